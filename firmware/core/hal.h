@@ -1,0 +1,89 @@
+// Hardware abstraction for the firmware core.
+//
+// The core never touches a register: every target (ATmega328P, the host emulator, the unit
+// tests) implements these small interfaces, in the style of ArduPilot's AP_HAL. All calls are
+// non-blocking or bounded in time, so a missing peripheral can never hang the control loop.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+namespace gl {
+namespace hal {
+
+// Monotonic time since boot. Wraps after ~71 minutes; callers compare with unsigned subtraction.
+class Clock {
+public:
+    virtual uint32_t micros() const = 0;
+protected:
+    ~Clock() = default;
+};
+
+// Byte stream to the host (USART on the board, a pseudo-terminal in the emulator).
+class Uart {
+public:
+    // Copies up to max received bytes into buf; returns how many (0 when none are waiting).
+    virtual size_t read(uint8_t* buf, size_t max) = 0;
+    // Queues up to n bytes for sending; returns how many were accepted (the rest are dropped by
+    // the caller's choice, never blocked on).
+    virtual size_t write(const uint8_t* buf, size_t n) = 0;
+    // Free space in the transmit queue, so a sender can keep whole frames together.
+    virtual size_t write_space() const = 0;
+protected:
+    ~Uart() = default;
+};
+
+enum class I2cStatus : uint8_t { ok = 0, nack_address = 1, nack_data = 2, timeout = 3, bus_error = 4 };
+
+// I2C master. One combined transaction: write tx_len bytes, then (if rx_len > 0) a repeated
+// start and read rx_len bytes. Returns within a bounded time (the target enforces a timeout).
+class I2c {
+public:
+    virtual I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
+                               uint8_t* rx, size_t rx_len) = 0;
+protected:
+    ~I2c() = default;
+};
+
+constexpr uint8_t kServoCount = 9;  // 8 leg servos (leg order of SPEC 1, front motor first) + back
+
+// Servo pulse outputs. A width of 0 switches the output off (no pulses: the servo goes limp).
+class ServoOutputs {
+public:
+    virtual void set_pulse_us(uint8_t channel, uint16_t width_us) = 0;
+protected:
+    ~ServoOutputs() = default;
+};
+
+// Non-volatile storage (EEPROM on the board, a file in the emulator).
+class Storage {
+public:
+    virtual uint16_t size() const = 0;
+    virtual bool read(uint16_t addr, uint8_t* buf, uint16_t n) = 0;
+    virtual bool write(uint16_t addr, const uint8_t* buf, uint16_t n) = 0;
+protected:
+    ~Storage() = default;
+};
+
+enum class ResetCause : uint8_t { unknown = 0, power_on = 1, external = 2, brown_out = 3, watchdog = 4, software = 5 };
+
+// Board services that are not peripherals.
+class System {
+public:
+    virtual ResetCause reset_cause() const = 0;
+    virtual void watchdog_kick() = 0;
+protected:
+    ~System() = default;
+};
+
+// Everything a target hands to the firmware core.
+struct Board {
+    Clock& clock;
+    Uart& uart;
+    I2c& i2c;
+    ServoOutputs& servos;
+    Storage& storage;
+    System& system;
+};
+
+}  // namespace hal
+}  // namespace gl

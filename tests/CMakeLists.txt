@@ -1,0 +1,25 @@
+# One doctest executable per area: tests/<area>/*.cpp. Each area's CMakeLists.txt calls
+# gaitlab_add_suite(<area> LIBS <libs...> [LABELS <labels...>]).
+include(doctest)
+add_library(gaitlab_doctest_main STATIC doctest_main.cpp)
+target_link_libraries(gaitlab_doctest_main PUBLIC doctest::doctest)
+
+function(gaitlab_add_suite area)
+  cmake_parse_arguments(S "" "" "LIBS;LABELS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  set(exe test_${area})
+  add_executable(${exe} ${srcs})
+  target_link_libraries(${exe} PRIVATE gaitlab_doctest_main ${S_LIBS})
+  target_compile_definitions(${exe} PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            GAITLAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(labels ${area} ${S_LABELS})
+  doctest_discover_tests(${exe} TEST_PREFIX "${area}: " PROPERTIES LABELS "${labels}")
+endfunction()
+
+file(GLOB areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(a ${areas})
+  get_filename_component(an ${a} NAME)
+  if(IS_DIRECTORY ${a} AND EXISTS ${a}/CMakeLists.txt AND NOT an IN_LIST GAITLAB_SKIP)
+    add_subdirectory(${a})
+  endif()
+endforeach()
