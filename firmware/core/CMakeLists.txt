@@ -1,0 +1,15 @@
+# The platform-free firmware core: motion (scheduler, foot path, IK, servo map), sensing
+# (INA219, energy) and the lead's command handler. Freestanding C++14: it is also built for the
+# ATmega328P, so every file here sticks to <stdint.h>/<math.h>/<string.h> and float maths.
+# The glob lets new core files (e.g. the command handler) join without editing this list.
+file(GLOB GAITLAB_FW_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(gaitlab_fw_core STATIC ${GAITLAB_FW_CORE_SOURCES} ${CORE_EXTRA_SOURCES})
+target_include_directories(gaitlab_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set_target_properties(gaitlab_fw_core PROPERTIES
+  CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS ON POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(gaitlab_fw_core PUBLIC gaitlab_fw_flags)
+# shared/protocol is written in parallel; link it as soon as its target exists.
+if(TARGET gaitlab_protocol)
+  target_link_libraries(gaitlab_fw_core PUBLIC gaitlab_protocol)
+endif()
+target_link_libraries(gaitlab_fw_core PUBLIC m)

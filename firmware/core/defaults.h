@@ -1,0 +1,19 @@
+// SPEC 1 defaults for the robot description, used until a robot file overrides them.
+#pragma once
+#include "core/types.h"
+
+namespace gl {
+
+// Geometry 35/42/68 mm with a 5 deg singularity margin; stance 80 mm below the axes, swing
+// 15 mm, stride centred (x offset 0); back amplitude 20 deg; slew limit 600 deg/s (MG90S
+// ~0.1 s / 60 deg); robot id 1. Every servo: centre 1500 us, direction +1, 2000 us per 180 deg
+// (636.62 us/rad), limits [600, 2400] us. Each leg servo's zero angle is its joint angle at the
+// nominal standing foot (x_offset, -stance_height), so the centre pulse is the standing pose;
+// the back servo's zero is 0 rad (flat back).
+RobotConfig default_robot_config();
+
+// Re-derives every leg servo's zero_angle_rad from cfg.leg and cfg.path (the standing pose
+// = centre pulse convention above). False, cfg untouched, if the standing foot is unreachable.
+bool set_standing_zero_angles(RobotConfig& cfg);
+
+}  // namespace gl

@@ -1,0 +1,41 @@
+// SPEC 2: inverse and forward kinematics of the symmetric five-bar leg.
+//
+// Leg frame: x forward, y up, origin midway between the motor axes. The front motor sits at
+// (+d/2, 0), the rear motor at (-d/2, 0). Each crank (length crank_mm) ends at an elbow; the two
+// distal links (distal_mm) meet at the foot. Motor angles are radians from +x, counter-clockwise.
+// The knees are kept outside: the front elbow lies ahead of the line front motor -> foot, the
+// rear elbow behind the line rear motor -> foot.
+#pragma once
+#include <stdint.h>
+#include "core/types.h"
+
+namespace gl {
+
+enum class IkStatus : uint8_t {
+    ok = 0,
+    not_finite,          // NaN or infinite target (or geometry)
+    out_of_reach_front,  // |P - front motor| outside the crank+distal annulus shrunk by the margin
+    out_of_reach_rear,   // same for the rear motor
+    near_singularity,    // the distal links at the foot within the margin of collinear
+};
+
+// Solves for the motor angles; on any status other than ok the outputs are left untouched.
+// The target is rejected, never clamped:
+//  - out_of_reach_*: the angle between crank and distal link at that elbow must stay within
+//    [margin, 180 deg - margin] (0 or 180 deg = crank and distal collinear, the annulus edge);
+//  - near_singularity: the angle between the two distal links at the foot must stay within
+//    [margin, 180 deg - margin] with the foot below the elbows (the branch five_bar_fk returns).
+// Cost: two square roots and two atan2 plus ~40 float mul/add; no other trig (the margin's
+// sine/cosine are cached between calls with the same margin).
+IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
+                     float& theta_rear);
+
+// Foot position for the given motor angles: the intersection of the two distal circles that lies
+// below the elbows (clockwise of the rear->front elbow direction). False when the elbows are too
+// far apart or coincide (no such foot), or on non-finite input; outputs then untouched.
+bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x, float& y);
+
+// Short lowercase name for logs and error messages ("ok", "out_of_reach_front", ...).
+const char* ik_status_name(IkStatus s);
+
+}  // namespace gl
