@@ -1,0 +1,38 @@
+// Where each foot goes over a gait cycle (SPEC 3), in the leg frame (x forward, y up, mm).
+#pragma once
+#include <stdint.h>
+#include "core/gait_scheduler.h"
+#include "core/types.h"
+
+namespace gl {
+
+struct FootTarget {
+    float x_mm;
+    float y_mm;
+};
+
+// Largest |dx/ds| of the swing at lift-off and touch-down, in stride lengths per unit of swing
+// progress. Exact velocity matching needs L (1 - psi)/psi, which explodes for short duties
+// (psi < 1/3 here) and would throw the foot far outside the stride; capped at 2 L, the swing
+// overshoots the stride ends by at most 0.121 L (e.g. 7.3 mm at L = 60 mm). The firmware's slew
+// limiter absorbs the remaining velocity jump, and the validator samples the overshoot too.
+constexpr float kSwingTangentLimit = 2.0f;
+
+// Foot target for a leg in phase ph with duty psi and stride L (direction +1 forward, -1
+// backward).
+// - Stance: straight line y = -stance_height from x_offset + L/2 to x_offset - L/2 at constant
+//   speed (walking forward, the foot moves backward relative to the body).
+// - Swing, progress s: y = -stance_height + swing_height sin^2(pi s) (no vertical velocity at
+//   lift-off or touch-down); x is the cubic Hermite from x_offset - L/2 to x_offset + L/2 whose
+//   end tangents equal the stance velocity expressed in swing-progress units,
+//   -L (1 - psi)/psi, limited to kSwingTangentLimit * L: the horizontal velocity is continuous
+//   at both switches for psi >= 1/3.
+// - direction -1 mirrors x about x_offset (walking backward).
+FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, PhaseState ph,
+                       int8_t direction);
+
+// The swing's end tangent dx/ds used by foot_target (negative for forward walking, mm per unit
+// swing progress), exposed so tests and the validator can reason about the overshoot.
+float swing_end_tangent_mm(float stride_mm, float duty);
+
+}  // namespace gl

@@ -1,0 +1,56 @@
+#include "core/ina219.h"
+
+namespace gl {
+
+Ina219::Ina219(hal::I2c& bus, uint8_t addr) : bus_(bus), addr_(addr) {}
+
+bool Ina219::write_reg(uint8_t reg, uint16_t value) {
+    const uint8_t tx[3] = {reg, static_cast<uint8_t>(value >> 8), static_cast<uint8_t>(value)};
+    status_ = bus_.transfer(addr_, tx, 3, nullptr, 0);
+    return status_ == hal::I2cStatus::ok;
+}
+
+bool Ina219::read_reg(uint8_t reg, uint16_t& value) {
+    uint8_t rx[2] = {0, 0};
+    status_ = bus_.transfer(addr_, &reg, 1, rx, 2);
+    if (status_ != hal::I2cStatus::ok) return false;
+    value = static_cast<uint16_t>((rx[0] << 8) | rx[1]);
+    return true;
+}
+
+bool Ina219::begin(float shunt_ohm, float max_expected_a) {
+    // Datasheet 8.5.1: Cal = trunc(0.04096 / (Current_LSB * R_shunt)).
+    const float lsb_a = max_expected_a / 32768.0f;
+    const float cal = 0.04096f / (lsb_a * shunt_ohm);
+    if (!(cal >= 1.0f && cal <= 65534.0f)) return false;  // also rejects NaN and inf
+    calibration_ = static_cast<uint16_t>(cal) & 0xFFFEu;   // bit 0 (FS0) is read-only zero
+    if (calibration_ == 0) return false;
+    current_lsb_ma_ = lsb_a * 1000.0f;
+
+    using namespace ina219;
+    if (!write_reg(kRegConfig, kConfig16V320mV12Bit)) return false;
+    if (!write_reg(kRegCalibration, calibration_)) return false;
+    uint16_t config = 0, cal_back = 0;
+    if (!read_reg(kRegConfig, config) || !read_reg(kRegCalibration, cal_back)) return false;
+    return config == kConfig16V320mV12Bit && cal_back == calibration_;
+}
+
+bool Ina219::read(Sample& out) {
+    using namespace ina219;
+    uint16_t bus = 0, current = 0, power = 0;
+    if (!read_reg(kRegBusVoltage, bus) || !read_reg(kRegCurrent, current) ||
+        !read_reg(kRegPower, power))
+        return false;
+    out.bus_mv = static_cast<float>(bus >> 3) * kBusLsbMv;
+    out.current_ma = static_cast<float>(static_cast<int16_t>(current)) * current_lsb_ma_;
+    out.power_mw = static_cast<float>(power) * (20.0f * current_lsb_ma_);
+    out.overflow = (bus & kBusOverflowBit) != 0;
+    return true;
+}
+
+bool Ina219::calibration_intact() {
+    uint16_t cal = 0;
+    return read_reg(ina219::kRegCalibration, cal) && cal == calibration_ && cal != 0;
+}
+
+}  // namespace gl

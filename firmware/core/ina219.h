@@ -1,0 +1,65 @@
+// INA219 high-side current/voltage monitor (TI datasheet SBOS448) on hal::I2c, shared by every
+// target: the emulator and the simavr model implement the chip at register level.
+// Registers are 16-bit big-endian. Write: [reg, msb, lsb]; read: write [reg], then read 2 bytes.
+#pragma once
+#include <stdint.h>
+#include "core/hal.h"
+
+namespace gl {
+
+namespace ina219 {
+constexpr uint8_t kRegConfig = 0x00;
+constexpr uint8_t kRegShuntVoltage = 0x01;
+constexpr uint8_t kRegBusVoltage = 0x02;
+constexpr uint8_t kRegPower = 0x03;
+constexpr uint8_t kRegCurrent = 0x04;
+constexpr uint8_t kRegCalibration = 0x05;
+// 16 V bus range (BRNG = 0), PGA /8 = +-320 mV (PG = 11), 12-bit bus and shunt ADC
+// (BADC = SADC = 0011), continuous shunt and bus conversions (MODE = 111).
+constexpr uint16_t kConfig16V320mV12Bit = (3u << 11) | (3u << 7) | (3u << 3) | 7u;  // 0x199F
+constexpr uint16_t kBusOverflowBit = 0x0001;    // OVF: the power/current maths overflowed
+constexpr uint16_t kBusConversionReady = 0x0002;  // CNVR
+constexpr float kBusLsbMv = 4.0f;
+}  // namespace ina219
+
+class Ina219 {
+public:
+    struct Sample {
+        float bus_mv;      // bus voltage (load side of the shunt)
+        float current_ma;  // signed: negative when current flows backwards through the shunt
+        float power_mw;    // the chip's power register (bus V * current)
+        bool overflow;     // OVF: current and power are not valid
+    };
+
+    explicit Ina219(hal::I2c& bus, uint8_t addr = 0x40);
+
+    // Writes the configuration and the calibration trunc(0.04096 / (current_lsb * r_shunt)),
+    // current_lsb = max_expected / 32768, and reads both back. False on an I2C error, a
+    // read-back mismatch, or arguments whose calibration does not fit the register
+    // (non-positive, non-finite, or above 0xFFFE; bit 0 of the register does not exist).
+    bool begin(float shunt_ohm = 0.1f, float max_expected_a = 3.2f);
+
+    // Reads bus voltage, current and power. False on any I2C error (see last_status()); the
+    // sample is then untouched.
+    bool read(Sample& out);
+
+    // True when the calibration register still holds what begin() wrote (a brown-out of the
+    // chip clears it to 0, after which current and power read 0).
+    bool calibration_intact();
+
+    hal::I2cStatus last_status() const { return status_; }
+    float current_lsb_ma() const { return current_lsb_ma_; }
+    uint16_t calibration() const { return calibration_; }
+
+private:
+    bool write_reg(uint8_t reg, uint16_t value);
+    bool read_reg(uint8_t reg, uint16_t& value);
+
+    hal::I2c& bus_;
+    uint8_t addr_;
+    hal::I2cStatus status_ = hal::I2cStatus::ok;
+    float current_lsb_ma_ = 0.0f;
+    uint16_t calibration_ = 0;
+};
+
+}  // namespace gl
