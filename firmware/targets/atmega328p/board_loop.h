@@ -1,0 +1,53 @@
+// The main loop every firmware image on this board runs: bring up the peripherals, hand the
+// Board to the application, then poll it continuously and tick it from the Timer1 frame.
+// App is gl::Firmware for the real image (or a bench / bring-up program with the same three calls).
+#pragma once
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <stdint.h>
+#include "eeprom_storage.h"
+#include "hal.h"
+#include "pins.h"
+#include "servo_frame.h"
+#include "system.h"
+#include "tick_meter.h"
+#include "twi_master.h"
+#include "usart.h"
+
+namespace gl {
+namespace avr {
+
+struct BoardParts {
+    EepromStorage eeprom;
+    AvrSystem system;
+    hal::Board board{servo_frame(), usart0(), twi_master(), servo_frame(), eeprom, system};
+};
+
+inline void start_peripherals(BoardParts& parts) {
+    servo_frame().begin();
+    usart0().begin();
+    twi_master().begin();
+    sei();
+    parts.system.begin();
+}
+
+// One pass of the loop: poll, and tick when the frame timer says so. The tick-busy pin (D12)
+// brackets the tick so its cost can be measured from outside; the watchdog is kicked only after a
+// completed tick, so a hung tick or a main loop that stopped ticking resets the board.
+template <class App>
+inline void loop_once(App& app, BoardParts& parts) {
+    app.poll();
+    if (servo_frame().take_tick()) {
+        PORTB |= _BV(kTickPinBit);
+        uint16_t t0 = TCNT1;
+        app.tick();
+        uint16_t t1 = TCNT1;
+        PORTB &= (uint8_t)~_BV(kTickPinBit);
+        servo_frame().publish();
+        tick_meter().add((uint16_t)(t1 - t0));
+        parts.system.watchdog_kick();
+    }
+}
+
+}  // namespace avr
+}  // namespace gl

@@ -1,0 +1,43 @@
+#include "system.h"
+#include <avr/io.h>
+#include <avr/wdt.h>
+
+namespace {
+uint8_t g_mcusr __attribute__((section(".noinit")));
+}
+
+// Runs before the C++ constructors and main(), with r2 still as the bootloader left it.
+extern "C" void gl_capture_reset_flags(void) __attribute__((naked, used, section(".init3")));
+extern "C" void gl_capture_reset_flags(void) {
+    uint8_t flags = MCUSR;
+    if (flags == 0) {
+        uint8_t r2;
+        __asm__ __volatile__("mov %0, r2" : "=r"(r2));
+        flags = r2 & 0x0F;
+    }
+    g_mcusr = flags;
+    MCUSR = 0;
+    wdt_disable();
+}
+
+namespace gl {
+namespace avr {
+
+hal::ResetCause reset_cause_from_mcusr(uint8_t mcusr) {
+    if (mcusr & _BV(WDRF)) return hal::ResetCause::watchdog;
+    if (mcusr & _BV(BORF)) return hal::ResetCause::brown_out;
+    if (mcusr & _BV(EXTRF)) return hal::ResetCause::external;
+    if (mcusr & _BV(PORF)) return hal::ResetCause::power_on;
+    return hal::ResetCause::unknown;
+}
+
+void AvrSystem::begin() { wdt_enable(WDTO_500MS); }
+
+hal::ResetCause AvrSystem::reset_cause() const { return reset_cause_from_mcusr(g_mcusr); }
+
+uint8_t AvrSystem::reset_flags() const { return g_mcusr; }
+
+void AvrSystem::watchdog_kick() { wdt_reset(); }
+
+}  // namespace avr
+}  // namespace gl

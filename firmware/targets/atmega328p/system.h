@@ -1,0 +1,27 @@
+// hal::System: the reset cause and the watchdog.
+//
+// The reset flags (MCUSR) are captured before main() in .init3 and MCUSR is cleared, which also
+// stops a watchdog reset from looping (the watchdog stays enabled after a watchdog reset until
+// WDRF is cleared). Optiboot (Uno) clears MCUSR itself and hands the value over in r2, so r2 is
+// used when MCUSR reads zero.
+#pragma once
+#include <stdint.h>
+#include "hal.h"
+
+namespace gl {
+namespace avr {
+
+class AvrSystem final : public hal::System {
+public:
+    void begin();                               // starts the watchdog (500 ms)
+    hal::ResetCause reset_cause() const override;
+    void watchdog_kick() override;
+    uint8_t reset_flags() const;                // raw MCUSR bits captured at boot
+};
+
+// Maps MCUSR bits to a cause; the strongest evidence wins (a watchdog or brown-out reset also
+// shows the flags of earlier resets if nobody cleared them).
+hal::ResetCause reset_cause_from_mcusr(uint8_t mcusr);
+
+}  // namespace avr
+}  // namespace gl

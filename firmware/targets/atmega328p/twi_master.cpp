@@ -1,0 +1,112 @@
+#include "twi_master.h"
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <util/twi.h>
+#include "servo_frame.h"
+
+namespace gl {
+namespace avr {
+
+namespace {
+TwiMaster g_twi(servo_frame());
+constexpr uint8_t kRun = _BV(TWINT) | _BV(TWEN) | _BV(TWIE);
+}  // namespace
+
+TwiMaster& twi_master() { return g_twi; }
+
+void TwiMaster::begin() {
+    PORTC |= _BV(PC4) | _BV(PC5);       // weak internal pull-ups (the INA219 board has real ones)
+    TWSR = 0;                           // prescaler 1
+    TWBR = (uint8_t)(((F_CPU / kTwiHz) - 16) / 2);   // 12 at 16 MHz
+    TWCR = _BV(TWEN);
+}
+
+void TwiMaster::finish(hal::I2cStatus status) {
+    status_ = status;
+    TWCR = _BV(TWINT) | _BV(TWEN) | _BV(TWSTO);   // stop, interrupt off
+    busy_ = 0;
+}
+
+hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
+                                   uint8_t* rx, size_t rx_len) {
+    if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
+    // A stop from the previous transaction may still be on the bus.
+    uint32_t t0 = clock_.micros();
+    while (TWCR & _BV(TWSTO)) {
+        if (clock_.micros() - t0 > kTwiTimeoutUs) break;
+    }
+    addr_ = addr7;
+    tx_ = tx;
+    rx_ = rx;
+    tx_len_ = (uint8_t)tx_len;
+    rx_len_ = (uint8_t)rx_len;
+    tx_i_ = 0;
+    rx_i_ = 0;
+    status_ = hal::I2cStatus::ok;
+    busy_ = 1;
+    TWCR = kRun | _BV(TWSTA);
+    t0 = clock_.micros();
+    while (busy_) {
+        if (clock_.micros() - t0 > kTwiTimeoutUs) {
+            // Reset the TWI unit: it releases SDA/SCL and forgets the transaction.
+            TWCR = 0;
+            busy_ = 0;
+            ++timeouts_;
+            TWCR = _BV(TWEN);
+            return hal::I2cStatus::timeout;
+        }
+    }
+    return status_;
+}
+
+void TwiMaster::on_twi() {
+    switch (TW_STATUS) {
+    case TW_START:
+    case TW_REP_START:
+        TWDR = (uint8_t)((addr_ << 1) | (tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
+        TWCR = kRun;
+        break;
+    case TW_MT_SLA_ACK:
+    case TW_MT_DATA_ACK:
+        if (tx_i_ < tx_len_) {
+            TWDR = tx_[tx_i_];
+            tx_i_ = (uint8_t)(tx_i_ + 1);
+            TWCR = kRun;
+        } else if (rx_len_) {
+            TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
+        } else {
+            finish(hal::I2cStatus::ok);
+        }
+        break;
+    case TW_MT_SLA_NACK:
+    case TW_MR_SLA_NACK:
+        finish(hal::I2cStatus::nack_address);
+        break;
+    case TW_MT_DATA_NACK:
+        finish(hal::I2cStatus::nack_data);
+        break;
+    case TW_MR_SLA_ACK:
+        TWCR = rx_len_ > 1 ? (uint8_t)(kRun | _BV(TWEA)) : kRun;   // NACK the last byte
+        break;
+    case TW_MR_DATA_ACK:
+        rx_[rx_i_] = TWDR;
+        rx_i_ = (uint8_t)(rx_i_ + 1);
+        TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
+        break;
+    case TW_MR_DATA_NACK:
+        rx_[rx_i_] = TWDR;
+        rx_i_ = (uint8_t)(rx_i_ + 1);
+        finish(hal::I2cStatus::ok);
+        break;
+    default:   // arbitration lost, bus error, unexpected state
+        finish(hal::I2cStatus::bus_error);
+        break;
+    }
+}
+
+}  // namespace avr
+}  // namespace gl
+
+// The handler runs a few dozen cycles with interrupts off (TWINT stays set until it is written,
+// so it cannot re-enable them earlier); servo edges tolerate that because they wake 12 us early.
+ISR(TWI_vect) { gl::avr::twi_master().on_twi(); }

@@ -1,0 +1,45 @@
+// Interrupt-driven TWI (I2C) master at 400 kHz for the INA219 on A4/A5.
+//
+// transfer() starts the transaction, lets the TWI interrupt walk it through its states, and waits
+// for the result for at most kTwiTimeoutUs: a missing sensor gives nack_address, a stuck bus or a
+// slave that stretches the clock forever gives timeout (the TWI unit is then reset), never a hang.
+// The interrupt path is used rather than polling TWINT, which is also what simavr models right.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+#include "hal.h"
+
+namespace gl {
+namespace avr {
+
+constexpr uint32_t kTwiHz = 400000;
+constexpr uint32_t kTwiTimeoutUs = 2000;
+
+class TwiMaster final : public hal::I2c {
+public:
+    explicit TwiMaster(const hal::Clock& clock) : clock_(clock) {}
+    void begin();
+    hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
+                            uint8_t* rx, size_t rx_len) override;
+    uint16_t timeouts() const { return timeouts_; }
+
+    void on_twi();   // TWI handler body
+
+private:
+    void finish(hal::I2cStatus status);
+
+    const hal::Clock& clock_;
+    const uint8_t* tx_ = nullptr;
+    uint8_t* rx_ = nullptr;
+    uint8_t addr_ = 0;
+    uint8_t tx_len_ = 0, rx_len_ = 0;
+    volatile uint8_t tx_i_ = 0, rx_i_ = 0;
+    volatile uint8_t busy_ = 0;
+    volatile hal::I2cStatus status_ = hal::I2cStatus::ok;
+    uint16_t timeouts_ = 0;
+};
+
+TwiMaster& twi_master();
+
+}  // namespace avr
+}  // namespace gl

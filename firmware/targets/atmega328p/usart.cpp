@@ -1,0 +1,78 @@
+#include "usart.h"
+#include <avr/interrupt.h>
+#include <avr/io.h>
+
+namespace gl {
+namespace avr {
+
+namespace {
+Usart0 g_usart;
+constexpr uint8_t kMask = kUartRingSize - 1;
+}  // namespace
+
+Usart0& usart0() { return g_usart; }
+
+void Usart0::begin() {
+    UCSR0A = _BV(U2X0);
+    UBRR0 = (uint16_t)((F_CPU / (8UL * kBaud)) - 1);   // 16 at 16 MHz
+    UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);                 // 8N1
+    UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
+}
+
+size_t Usart0::read(uint8_t* buf, size_t max) {
+    size_t n = 0;
+    uint8_t tail = rx_tail_;
+    while (n < max && tail != rx_head_) {
+        buf[n++] = rx_[tail];
+        tail = (uint8_t)((tail + 1) & kMask);
+    }
+    rx_tail_ = tail;
+    return n;
+}
+
+size_t Usart0::write_space() const {
+    return (size_t)((uint8_t)(tx_tail_ - tx_head_ - 1) & kMask);
+}
+
+size_t Usart0::write(const uint8_t* buf, size_t n) {
+    size_t done = 0;
+    uint8_t head = tx_head_;
+    while (done < n) {
+        uint8_t next = (uint8_t)((head + 1) & kMask);
+        if (next == tx_tail_) break;        // full: the caller decides what to drop
+        tx_[head] = buf[done++];
+        head = next;
+    }
+    tx_head_ = head;
+    if (done) UCSR0B |= _BV(UDRIE0);
+    return done;
+}
+
+void Usart0::on_rx() {
+    uint8_t c = UDR0;                   // reading UDR0 clears the request...
+    sei();                              // ...so the rest may be interrupted by a servo edge
+    uint8_t head = rx_head_;
+    uint8_t next = (uint8_t)((head + 1) & kMask);
+    if (next == rx_tail_) {
+        ++rx_overruns_;
+        return;
+    }
+    rx_[head] = c;
+    rx_head_ = next;
+}
+
+void Usart0::on_udre() {
+    uint8_t tail = tx_tail_;
+    if (tail == tx_head_) {
+        UCSR0B &= (uint8_t)~_BV(UDRIE0);   // nothing left: stop the requests
+        return;
+    }
+    UDR0 = tx_[tail];                   // writing UDR0 clears the request
+    tx_tail_ = (uint8_t)((tail + 1) & kMask);
+}
+
+}  // namespace avr
+}  // namespace gl
+
+ISR(USART_RX_vect) { gl::avr::usart0().on_rx(); }
+ISR(USART_UDRE_vect) { gl::avr::usart0().on_udre(); }

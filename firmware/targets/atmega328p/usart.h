@@ -1,0 +1,37 @@
+// USART0 at 115200 baud (U2X, UBRR 16: 117647 baud, +2.1 %, the rate every Arduino bootloader and
+// USB bridge uses), 8N1, with interrupt-driven 128-byte ring buffers in both directions.
+// The handlers move one byte and return: they never delay a servo edge (servo_frame.h).
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+#include "hal.h"
+
+namespace gl {
+namespace avr {
+
+constexpr uint32_t kBaud = 115200;
+constexpr uint8_t kUartRingSize = 128;   // power of two: indices wrap with a mask
+
+class Usart0 final : public hal::Uart {
+public:
+    void begin();
+    size_t read(uint8_t* buf, size_t max) override;
+    size_t write(const uint8_t* buf, size_t n) override;
+    size_t write_space() const override;
+    uint16_t rx_overruns() const { return rx_overruns_; }
+
+    void on_rx();     // USART_RX handler body
+    void on_udre();   // USART_UDRE handler body
+
+private:
+    uint8_t rx_[kUartRingSize];
+    uint8_t tx_[kUartRingSize];
+    volatile uint8_t rx_head_ = 0, rx_tail_ = 0;   // head written by the handler, tail by read()
+    volatile uint8_t tx_head_ = 0, tx_tail_ = 0;   // head written by write(), tail by the handler
+    volatile uint16_t rx_overruns_ = 0;            // bytes lost because the ring was full
+};
+
+Usart0& usart0();
+
+}  // namespace avr
+}  // namespace gl
