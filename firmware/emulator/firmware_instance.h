@@ -1,0 +1,25 @@
+// The program an emulated board runs, behind the three calls every target makes. The real one
+// is gl::Firmware (make_real_firmware); tests may plug in a small program of their own to
+// exercise one HAL piece in isolation.
+#pragma once
+#include <functional>
+#include <memory>
+
+#include "core/hal.h"
+
+namespace gl::emu {
+
+class FirmwareInstance {
+public:
+    virtual ~FirmwareInstance() = default;
+    virtual void begin() = 0;  // once per boot
+    virtual void poll() = 0;   // main loop
+    virtual void tick() = 0;   // every kTickPeriodUs
+};
+
+using FirmwareFactory = std::function<std::unique_ptr<FirmwareInstance>(const hal::Board&)>;
+
+// Builds the real firmware core (gl::Firmware) on a board.
+std::unique_ptr<FirmwareInstance> make_real_firmware(const hal::Board& board);
+
+}  // namespace gl::emu
