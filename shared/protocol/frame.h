@@ -1,0 +1,76 @@
+// Framing: raw frame = [type u8][seq u8][payload 0..kMaxPayload][crc16 u16 LE], where the CRC
+// (CRC-16/CCITT-FALSE) covers type, seq and payload. The raw frame is COBS-encoded and followed
+// by one 0x00 delimiter. See docs/protocol.md.
+#pragma once
+#include <stddef.h>
+#include <stdint.h>
+
+#include "protocol/cobs.h"
+
+namespace gl {
+namespace proto {
+
+constexpr uint8_t kMaxPayload = 96;
+constexpr size_t kFrameHeaderSize = 2;  // type, seq
+constexpr size_t kFrameCrcSize = 2;
+constexpr size_t kMinRawFrame = kFrameHeaderSize + kFrameCrcSize;
+constexpr size_t kMaxRawFrame = kFrameHeaderSize + kMaxPayload + kFrameCrcSize;
+// Largest number of bytes one frame occupies on the wire, delimiter included.
+constexpr size_t kMaxEncodedFrame = cobs_max_encoded(kMaxRawFrame) + 1;
+
+struct Frame {
+    uint8_t type;
+    uint8_t seq;
+    uint8_t len;  // payload length, 0..kMaxPayload
+    uint8_t payload[kMaxPayload];
+};
+
+// Writes the COBS-encoded frame and its 0x00 delimiter into out. Returns the total number of
+// bytes written, or 0 when f.len > kMaxPayload or out_cap is too small (kMaxEncodedFrame always
+// suffices).
+size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap);
+
+// Streaming decoder with a fixed buffer, fed one received byte at a time. It resynchronises on
+// every 0x00, so line noise costs at most the frame it garbles. Bytes are COBS-decoded as they
+// arrive, so only the raw frame is buffered (kMaxRawFrame bytes).
+class FrameDecoder {
+public:
+    enum class Result : uint8_t { none, frame, error };
+    struct Stats {
+        uint32_t frames;         // good frames delivered
+        uint32_t crc_errors;     // well-formed COBS, wrong CRC
+        uint32_t cobs_errors;    // a COBS block ran past the delimiter
+        uint32_t length_errors;  // shorter than type + seq + crc
+        uint32_t overruns;       // longer than kMaxRawFrame: discarded up to the next delimiter
+    };
+
+    FrameDecoder() { reset(); }
+
+    // Feeds one byte. Returns Result::frame (and fills out) when this byte is the delimiter of
+    // a good frame, Result::error when it is the delimiter of a bad one (see stats() for why),
+    // otherwise Result::none. Empty frames (consecutive delimiters) are ignored silently, so a
+    // sender may put an extra 0x00 before a frame to flush a receiver's partial garbage.
+    // out is written only when Result::frame is returned.
+    Result push(uint8_t byte, Frame& out);
+
+    const Stats& stats() const { return stats_; }
+
+    // Drops any partial frame and zeroes the statistics (e.g. when the port is reopened).
+    void reset();
+    // Drops any partial frame but keeps the statistics.
+    void discard_partial();
+
+private:
+    void append(uint8_t b);
+
+    uint8_t raw_[kMaxRawFrame];
+    uint8_t raw_len_;
+    uint8_t block_left_;     // data bytes still expected in the current COBS block
+    uint8_t block_code_;     // code byte of the current block (0 before the first)
+    bool receiving_;         // at least one byte since the last delimiter
+    bool overrun_;
+    Stats stats_;
+};
+
+}  // namespace proto
+}  // namespace gl

@@ -1,0 +1,1 @@
+gaitlab_add_suite(protocol LIBS gaitlab_protocol)
