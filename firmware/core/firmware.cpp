@@ -1,0 +1,311 @@
+// Lifecycle, link handling and the control tick. The command handlers are in
+// firmware_commands.cpp.
+#include "core/firmware.h"
+
+#include "core/config_store.h"
+#include "core/defaults.h"
+#include "core/motion.h"
+#include "protocol/version.h"
+
+namespace gl {
+
+Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) target_angle_[ch] = 0.0f;
+    sample_ = Ina219::Sample{0.0f, 0.0f, 0.0f, false};
+    result_ = proto::TrialDoneWire{0, 0, 0, 0, 0, 0};
+}
+
+void Firmware::begin() {
+    cfg_ = default_robot_config();
+    LoadResult loaded = load_calibration(board_.storage, cfg_);
+    cal_defaults_ = loaded != LoadResult::ok;
+    boot_counter_ = bump_boot_counter(board_.storage);
+    reset_cause_ = board_.system.reset_cause();
+
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        slew_[ch].set_limits(cfg_.servo[ch]);
+        board_.servos.set_pulse_us(ch, 0);  // limp until told to hold a pose
+    }
+    servos_on_ = false;
+    state_ = proto::DeviceState::idle;
+
+    sensor_ok_ = ina_.begin();
+    uint32_t now = board_.clock.micros();
+    uptime_last_us_ = now;
+    last_rx_us_ = now;
+    last_telemetry_us_ = now;
+
+    send_hello();
+    if (reset_cause_ == hal::ResetCause::watchdog) send_event(proto::EventCode::watchdog_reset, 0, 0);
+    if (cal_defaults_) send_event(proto::EventCode::storage_defaults, static_cast<uint8_t>(loaded), 0);
+    if (!sensor_ok_)
+        send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
+}
+
+void Firmware::update_uptime() {
+    uint32_t now = board_.clock.micros();
+    uptime_rem_us_ += now - uptime_last_us_;
+    uptime_last_us_ = now;
+    uptime_ms_ += uptime_rem_us_ / 1000;
+    uptime_rem_us_ %= 1000;
+}
+
+uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
+    if (channel >= hal::kServoCount || !servos_on_) return 0;
+    return slew_[channel].current();
+}
+
+// ---- Link ------------------------------------------------------------------------------------
+
+void Firmware::poll() {
+    board_.system.watchdog_kick();
+    uint8_t buf[32];
+    size_t n;
+    while ((n = board_.uart.read(buf, sizeof buf)) > 0) {
+        for (size_t i = 0; i < n; ++i) {
+            proto::FrameDecoder::Result r = decoder_.push(buf[i], rx_);
+            if (r == proto::FrameDecoder::Result::frame) {
+                handle_frame(rx_);
+            } else if (r == proto::FrameDecoder::Result::error) {
+                ++rx_bad_;
+            }
+        }
+    }
+}
+
+void Firmware::handle_frame(const proto::Frame& f) {
+    ++rx_ok_;
+    last_rx_us_ = board_.clock.micros();
+    update_uptime();
+    // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
+    if (have_reply_ && f.seq == reply_.seq && reply_.len > 0 && reply_.payload[0] == f.type) {
+        send(reply_);
+        return;
+    }
+    execute(f);
+    have_reply_ = true;
+    send(reply_);
+}
+
+void Firmware::send(const proto::Frame& f) {
+    uint8_t buf[proto::kMaxEncodedFrame];
+    size_t n = proto::encode_frame(f, buf, sizeof buf);
+    // Never block the control loop on a full queue: a dropped reply is recovered by the host's
+    // retransmission (answered from reply_), a dropped telemetry frame by the next one.
+    if (n == 0 || board_.uart.write_space() < n) {
+        ++tx_dropped_;
+        return;
+    }
+    board_.uart.write(buf, n);
+}
+
+void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value) {
+    proto::EventWire e{static_cast<uint8_t>(code), detail, value};
+    proto::Frame f;
+    if (proto::encode(e, f, tx_seq_++)) send(f);
+}
+
+proto::HelloBody Firmware::hello_body() const {
+    proto::HelloBody h;
+    h.proto_major = proto::kProtocolMajor;
+    h.proto_minor = proto::kProtocolMinor;
+    h.fw_version = kFirmwareVersion;
+    h.robot_id = cfg_.robot_id;
+    h.boot_counter = boot_counter_;
+    h.reset_cause = static_cast<uint8_t>(reset_cause_);
+    h.flags = static_cast<uint8_t>((cal_defaults_ ? proto::kHelloFlagCalibrationDefaults : 0) |
+                                   (sensor_ok_ ? proto::kHelloFlagCurrentSensorOk : 0));
+    h.capabilities = proto::kCapTelemetry | proto::kCapCurrentSensor | proto::kCapStorage;
+    h.max_payload = proto::kMaxPayload;
+    return h;
+}
+
+void Firmware::send_hello() {
+    proto::Frame f;
+    if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
+}
+
+void Firmware::ack(uint8_t type) { proto::encode_ack(type, nullptr, 0, reply_, rx_.seq); }
+
+void Firmware::ack_body(uint8_t type, const uint8_t* body, uint8_t len) {
+    proto::encode_ack(type, body, len, reply_, rx_.seq);
+}
+
+void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
+    proto::encode_nack(type, code, param, reply_, rx_.seq);
+}
+
+// ---- Motion ----------------------------------------------------------------------------------
+
+bool Firmware::standing_pose(float angles[hal::kServoCount]) const {
+    FootTarget feet[kLegCount];
+    for (uint8_t i = 0; i < kLegCount; ++i) feet[i] = FootTarget{cfg_.path.x_offset_mm, -cfg_.path.stance_height_mm};
+    return foot_pose(cfg_, feet, 0.0f, angles) == IkStatus::ok;
+}
+
+void Firmware::set_targets(const float angles[hal::kServoCount]) {
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) target_angle_[ch] = angles[ch];
+    if (!servos_on_) {
+        // From limp, the shaft position is unknown: start the limiter at the target itself.
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch)
+            slew_[ch].reset(angle_to_pulse_us(cfg_.servo[ch], target_angle_[ch]));
+        servos_on_ = true;
+    }
+}
+
+void Firmware::enter_safe_pose() {
+    float angles[hal::kServoCount];
+    if (standing_pose(angles)) {
+        set_targets(angles);
+        state_ = proto::DeviceState::holding_pose;
+    } else {
+        // Geometry without a reachable standing pose: going limp is the only safe choice.
+        servos_on_ = false;
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
+        state_ = proto::DeviceState::idle;
+    }
+}
+
+void Firmware::end_trial(proto::EndReason reason) {
+    uint32_t now = board_.clock.micros();
+    result_.duration_ms = (now - trial_start_us_) / 1000;
+    result_.charge_uas = static_cast<int32_t>(energy_.charge_mas() * 1000.0f);
+    result_.energy_uj = static_cast<int32_t>(energy_.energy_mj() * 1000.0f);
+    result_.cycles_done = cycles_done_;
+    result_.end_reason = static_cast<uint8_t>(reason);
+    result_.samples = energy_.samples();
+    have_result_ = true;
+    proto::Frame f;
+    if (proto::encode(result_, f, tx_seq_++)) send(f);
+    enter_safe_pose();
+}
+
+void Firmware::enter_fault(proto::EventCode why) {
+    if (state_ == proto::DeviceState::running_trial) end_trial(proto::EndReason::over_current);
+    state_ = proto::DeviceState::fault;
+    fault_event_ = why;
+    servos_on_ = false;
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
+    send_event(why, 0, static_cast<uint16_t>(sample_.current_ma));
+}
+
+void Firmware::update_servos() {
+    if (!servos_on_) return;
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        const ServoCalibration& c = cfg_.servo[ch];
+        uint16_t target = angle_to_pulse_us(c, target_angle_[ch]);
+        uint16_t p = slew_[ch].step(target, slew_step_us(cfg_.max_slew_deg_per_s, c, kTickPeriodUs));
+        // The hard limits once more, right at the output: nothing upstream can get past this.
+        if (p < c.min_us) p = c.min_us;
+        if (p > c.max_us) p = c.max_us;
+        board_.servos.set_pulse_us(ch, p);
+    }
+}
+
+// ---- Sensing ---------------------------------------------------------------------------------
+
+void Firmware::sample_current() {
+    if (!sensor_ok_) {
+        if (++sensor_retry_ >= kSensorRetryTicks) {
+            sensor_retry_ = 0;
+            sensor_ok_ = ina_.begin();
+        }
+        return;
+    }
+    Ina219::Sample s;
+    if (ina_.read(s)) {
+        sample_ = s;
+    } else {
+        sensor_ok_ = false;
+        sensor_retry_ = 0;
+        send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
+    }
+}
+
+void Firmware::check_supply() {
+    if (!sensor_ok_ || state_ == proto::DeviceState::fault) return;
+    over_current_ticks_ = sample_.current_ma > kOverCurrentMa ? over_current_ticks_ + 1 : 0;
+    if (over_current_ticks_ >= kOverCurrentTicks) {
+        over_current_ticks_ = 0;
+        enter_fault(proto::EventCode::over_current);
+        return;
+    }
+    if (state_ != proto::DeviceState::running_trial) return;
+    low_battery_ticks_ = sample_.bus_mv < kLowBatteryMv ? low_battery_ticks_ + 1 : 0;
+    if (low_battery_ticks_ >= kLowBatteryTicks) {
+        low_battery_ticks_ = 0;
+        send_event(proto::EventCode::low_battery, 0, static_cast<uint16_t>(sample_.bus_mv));
+        end_trial(proto::EndReason::low_battery);
+    }
+}
+
+namespace {
+int16_t saturate_i16(float v) {
+    if (!(v == v)) return 0;
+    if (v > 32767.0f) return 32767;
+    if (v < -32768.0f) return -32768;
+    return static_cast<int16_t>(v);
+}
+uint16_t saturate_u16(float v) {
+    if (!(v > 0.0f)) return 0;
+    if (v > 65535.0f) return 65535;
+    return static_cast<uint16_t>(v);
+}
+}  // namespace
+
+void Firmware::send_telemetry(uint32_t now_us) {
+    proto::TelemetryWire t;
+    t.t_ms = uptime_ms_;
+    t.state = static_cast<uint8_t>(state_);
+    t.current_dma = saturate_i16(sample_.current_ma * 10.0f);
+    t.bus_mv = saturate_u16(sample_.bus_mv);
+    t.charge_uas = static_cast<int32_t>(energy_.charge_mas() * 1000.0f);
+    t.energy_uj = static_cast<int32_t>(energy_.energy_mj() * 1000.0f);
+    t.cycles_done = cycles_done_;
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
+    proto::Frame f;
+    if (proto::encode(t, f, tx_seq_++)) send(f);
+    last_telemetry_us_ = now_us;
+}
+
+// ---- The control tick --------------------------------------------------------------------------
+
+void Firmware::tick() {
+    board_.system.watchdog_kick();
+    update_uptime();
+    uint32_t now = board_.clock.micros();
+    sample_current();
+
+    if (state_ == proto::DeviceState::running_trial) {
+        float t_ms = (now - trial_start_us_) / 1000.0f;
+        float total_ms = trial_cycles_ * gait_.period_ms;
+        if (!sensor_ok_) {
+            end_trial(proto::EndReason::sensor_missing);
+        } else if (failsafe_ms_ && now - last_rx_us_ > static_cast<uint32_t>(failsafe_ms_) * 1000UL) {
+            send_event(proto::EventCode::failsafe, 0, saturate_u16((now - last_rx_us_) / 1000.0f));
+            end_trial(proto::EndReason::failsafe);
+        } else {
+            energy_.add(sample_, kTickPeriodUs * 1e-6f);
+            if (t_ms >= total_ms) {
+                cycles_done_ = trial_cycles_;
+                end_trial(proto::EndReason::completed);
+            } else {
+                cycles_done_ = static_cast<uint16_t>(t_ms / gait_.period_ms);
+                float angles[hal::kServoCount];
+                IkStatus st = gait_pose(gait_, cfg_, t_ms, trial_dir_, angles);
+                if (st == IkStatus::ok) {
+                    set_targets(angles);
+                } else {
+                    send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
+                    end_trial(proto::EndReason::unreachable);
+                }
+            }
+        }
+    }
+    check_supply();
+    update_servos();
+    if (telemetry_ms_ && now - last_telemetry_us_ >= static_cast<uint32_t>(telemetry_ms_) * 1000UL)
+        send_telemetry(now);
+}
+
+}  // namespace gl

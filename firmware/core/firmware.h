@@ -1,0 +1,142 @@
+// The whole firmware as one object. A target constructs it with its Board and calls
+//   begin() once at boot,
+//   poll()  as often as it can from the main loop (link input, commands, replies),
+//   tick()  every kTickPeriodUs from a timer flag (scheduler, IK, servo output, current sampling,
+//           failsafe, telemetry).
+// Nothing in here knows which board it runs on (ArduPilot's AP_HAL shape): the ATmega328P
+// target, the host emulator and the unit tests run this very code.
+//
+// States (proto::DeviceState): idle (servos limp) -> holding_pose (HOLD_POSE, or the safe
+// standing pose after a trial) -> running_trial (START_TRIAL) -> back to holding_pose when the
+// trial ends for any reason; fault (over-current) switches the servos off until CLEAR_FAULT.
+#pragma once
+#include <stdint.h>
+
+#include "core/energy.h"
+#include "core/hal.h"
+#include "core/ina219.h"
+#include "core/servo_map.h"
+#include "core/types.h"
+#include "protocol/frame.h"
+#include "protocol/messages.h"
+
+namespace gl {
+
+constexpr uint32_t kTickHz = 100;
+constexpr uint32_t kTickPeriodUs = 1000000UL / kTickHz;
+
+constexpr uint16_t kFirmwareVersion = 0x0100;  // major << 8 | minor
+constexpr uint16_t kDefaultFailsafeMs = 500;
+constexpr uint16_t kDefaultTelemetryMs = 50;
+// Protection thresholds on the servo supply (MG90S: 4.8-6 V, stall ~700 mA each).
+constexpr float kOverCurrentMa = 3000.0f;     // sustained for kOverCurrentTicks => fault
+constexpr uint8_t kOverCurrentTicks = 5;
+constexpr float kLowBatteryMv = 4300.0f;      // sustained for kLowBatteryTicks => trial ends
+constexpr uint8_t kLowBatteryTicks = 20;
+constexpr uint8_t kSensorRetryTicks = 100;     // re-probe a missing INA219 once a second
+
+class Firmware {
+public:
+    explicit Firmware(const hal::Board& board);
+
+    void begin();
+    void poll();
+    void tick();
+
+    // Read-only views for targets, the emulator and tests.
+    proto::DeviceState state() const { return state_; }
+    const RobotConfig& config() const { return cfg_; }
+    uint16_t servo_pulse_us(uint8_t channel) const;  // 0 when the output is off
+    bool current_sensor_ok() const { return sensor_ok_; }
+    const proto::FrameDecoder::Stats& link_stats() const { return decoder_.stats(); }
+
+private:
+    // Link
+    void handle_frame(const proto::Frame& f);
+    void execute(const proto::Frame& f);   // fills reply_
+    void send(const proto::Frame& f);
+    void send_event(proto::EventCode code, uint8_t detail, uint16_t value);
+    void send_hello();
+    proto::HelloBody hello_body() const;
+    void ack(uint8_t type);
+    void ack_body(uint8_t type, const uint8_t* body, uint8_t len);
+    void nack(uint8_t type, proto::NackCode code, uint8_t param = proto::kParamNone);
+
+    // Commands
+    void cmd_set_gait(const proto::Frame& f);
+    void cmd_set_servo_cal(const proto::Frame& f);
+    void cmd_get_servo_cal(const proto::Frame& f);
+    void cmd_set_geometry(const proto::Frame& f);
+    void cmd_set_link_config(const proto::Frame& f);
+    void cmd_hold_pose(const proto::Frame& f);
+    void cmd_start_trial(const proto::Frame& f);
+
+    // Motion
+    bool standing_pose(float angles[hal::kServoCount]) const;
+    void set_targets(const float angles[hal::kServoCount]);
+    void enter_safe_pose();
+    void end_trial(proto::EndReason reason);
+    void enter_fault(proto::EventCode why);
+    void update_servos();
+
+    // Sensing
+    void sample_current();
+    void check_supply();
+    void send_telemetry(uint32_t now_us);
+
+    hal::Board board_;
+    Ina219 ina_;
+    proto::FrameDecoder decoder_;
+    proto::Frame rx_;
+    proto::Frame reply_;        // last reply, resent for a duplicate command
+    bool have_reply_ = false;
+    uint8_t tx_seq_ = 0;
+
+    RobotConfig cfg_;
+    bool cal_defaults_ = true;
+    uint16_t boot_counter_ = 0;
+    hal::ResetCause reset_cause_ = hal::ResetCause::unknown;
+
+    Gait gait_;
+    bool gait_valid_ = false;
+    proto::DeviceState state_ = proto::DeviceState::idle;
+    proto::EventCode fault_event_ = static_cast<proto::EventCode>(0);
+
+    // Trial
+    uint32_t trial_start_us_ = 0;
+    uint16_t trial_cycles_ = 0;
+    int8_t trial_dir_ = 1;
+    uint16_t cycles_done_ = 0;
+    EnergyIntegrator energy_;
+    proto::TrialDoneWire result_;
+    bool have_result_ = false;
+
+    // Servos
+    SlewLimiter slew_[hal::kServoCount];
+    float target_angle_[hal::kServoCount];  // joint angles (rad); pulses follow the calibration
+    bool servos_on_ = false;
+
+    // Sensor and supply
+    Ina219::Sample sample_;
+    bool sensor_ok_ = false;
+    uint8_t sensor_retry_ = 0;
+    uint8_t over_current_ticks_ = 0;
+    uint8_t low_battery_ticks_ = 0;
+
+    // Link timing
+    uint32_t last_rx_us_ = 0;
+    uint32_t last_telemetry_us_ = 0;
+    uint16_t failsafe_ms_ = kDefaultFailsafeMs;
+    uint16_t telemetry_ms_ = kDefaultTelemetryMs;
+    uint16_t rx_ok_ = 0;
+    uint16_t rx_bad_ = 0;
+    uint16_t tx_dropped_ = 0;
+
+    // Uptime that does not wrap with micros() (which does every ~71 minutes).
+    void update_uptime();
+    uint32_t uptime_ms_ = 0;
+    uint32_t uptime_last_us_ = 0;
+    uint32_t uptime_rem_us_ = 0;
+};
+
+}  // namespace gl

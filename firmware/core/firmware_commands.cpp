@@ -1,0 +1,219 @@
+// The command handler: one function per command, each validating every parameter before it
+// changes anything, and naming the offending one in its NACK (and an EVENT for gait genes).
+#include <math.h>
+#include <string.h>
+
+#include "core/config_store.h"
+#include "core/firmware.h"
+#include "core/five_bar_ik.h"
+#include "core/gait_validation.h"
+#include "core/motion.h"
+#include "core/wire_convert.h"
+
+namespace gl {
+
+using proto::NackCode;
+using State = proto::DeviceState;
+
+namespace {
+constexpr float kRadPerCdeg = 3.14159265358979f / 18000.0f;
+}
+
+void Firmware::execute(const proto::Frame& f) {
+    const uint8_t t = f.type;
+    switch (t) {
+    case proto::kHelloRequest:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        proto::encode_ack(hello_body(), reply_, f.seq);
+        return;
+    case proto::kPing: {
+        proto::PingWire p;
+        if (!proto::decode(f, p)) return nack(t, NackCode::bad_length);
+        proto::PingAckWire a;
+        a.uptime_ms = uptime_ms_;
+        a.len = p.len;
+        memcpy(a.echo, p.echo, p.len);
+        proto::encode_ack(a, reply_, f.seq);
+        return;
+    }
+    case proto::kSetGait: return cmd_set_gait(f);
+    case proto::kGetGait:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        if (!gait_valid_) return nack(t, NackCode::no_result);
+        proto::encode_ack(gait_to_wire(gait_), reply_, f.seq);
+        return;
+    case proto::kSetServoCal: return cmd_set_servo_cal(f);
+    case proto::kGetServoCal: return cmd_get_servo_cal(f);
+    case proto::kSetGeometry: return cmd_set_geometry(f);
+    case proto::kGetGeometry:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        proto::encode_ack(geometry_to_wire(cfg_), reply_, f.seq);
+        return;
+    case proto::kSaveCalibration:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        if (state_ == State::running_trial) return nack(t, NackCode::wrong_state);
+        if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
+        cal_defaults_ = false;
+        return ack(t);
+    case proto::kSetLinkConfig: return cmd_set_link_config(f);
+    case proto::kHoldPose: return cmd_hold_pose(f);
+    case proto::kStartTrial: return cmd_start_trial(f);
+    case proto::kStop:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
+        return ack(t);
+    case proto::kGetStatus: {
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        proto::StatusWire s;
+        s.state = static_cast<uint8_t>(state_);
+        s.fault_event = static_cast<uint8_t>(fault_event_);
+        s.uptime_ms = uptime_ms_;
+        s.rx_frames_ok = rx_ok_;
+        s.rx_frames_bad = rx_bad_;
+        proto::encode_ack(s, reply_, f.seq);
+        return;
+    }
+    case proto::kGetTrialResult:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        if (!have_result_) return nack(t, NackCode::no_result);
+        proto::encode_ack(result_, reply_, f.seq);
+        return;
+    case proto::kClearFault:
+        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
+        if (state_ == State::fault) {
+            state_ = State::idle;  // servos stay limp until the host asks for a pose
+            fault_event_ = static_cast<proto::EventCode>(0);
+        }
+        return ack(t);
+    default:
+        return nack(t, NackCode::unknown_type);
+    }
+}
+
+void Firmware::cmd_set_gait(const proto::Frame& f) {
+    proto::GaitWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+    Gait g = gait_from_wire(w);
+    ParamCheck pc = validate_gait(g, cfg_);
+    if (!pc.ok) {
+        bool path = pc.param_index == kParamPath;
+        send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
+                   pc.param_index, static_cast<uint16_t>(pc.ik));
+        return nack(f.type, path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
+    }
+    gait_ = g;
+    gait_valid_ = true;
+    ack(f.type);
+}
+
+// Field indices in ServoCalWire order, for NACK param_index.
+void Firmware::cmd_set_servo_cal(const proto::Frame& f) {
+    proto::ServoCalWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+    if (w.index >= hal::kServoCount) return nack(f.type, NackCode::bad_parameter, 0);
+    if (w.min_us < 500 || w.min_us >= w.max_us) return nack(f.type, NackCode::bad_parameter, 5);
+    if (w.max_us > 2500) return nack(f.type, NackCode::bad_parameter, 6);
+    if (w.centre_us < w.min_us || w.centre_us > w.max_us) return nack(f.type, NackCode::bad_parameter, 1);
+    if (w.direction != 1 && w.direction != -1) return nack(f.type, NackCode::bad_parameter, 2);
+    if (w.scale_dus_per_rad == 0) return nack(f.type, NackCode::bad_parameter, 3);
+    ServoCalibration c = servo_cal_from_wire(w);
+    if (!validate_servo_calibration(c)) return nack(f.type, NackCode::bad_parameter, proto::kParamNone);
+    cfg_.servo[w.index] = c;
+    slew_[w.index].set_limits(c);
+    ack(f.type);
+}
+
+void Firmware::cmd_get_servo_cal(const proto::Frame& f) {
+    proto::ServoIndexWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    if (w.index >= hal::kServoCount) return nack(f.type, NackCode::bad_parameter, 0);
+    proto::encode_ack(servo_cal_to_wire(w.index, cfg_.servo[w.index]), reply_, f.seq);
+}
+
+// Field indices in GeometryWire order, for NACK param_index.
+void Firmware::cmd_set_geometry(const proto::Frame& f) {
+    proto::GeometryWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+    if (w.axis_separation_cmm == 0) return nack(f.type, NackCode::bad_parameter, 1);
+    if (w.crank_cmm == 0) return nack(f.type, NackCode::bad_parameter, 2);
+    if (w.distal_cmm == 0) return nack(f.type, NackCode::bad_parameter, 3);
+    if (w.singularity_margin_cdeg > 4500) return nack(f.type, NackCode::bad_parameter, 4);
+    if (w.back_amplitude_cdeg > 9000) return nack(f.type, NackCode::bad_parameter, 8);
+    if (w.max_slew_deg_s < 10 || w.max_slew_deg_s > 3000) return nack(f.type, NackCode::bad_parameter, 9);
+    RobotConfig next = cfg_;
+    geometry_from_wire(w, next);
+    FootTarget feet[kLegCount];
+    for (uint8_t i = 0; i < kLegCount; ++i) feet[i] = FootTarget{next.path.x_offset_mm, -next.path.stance_height_mm};
+    float angles[hal::kServoCount];
+    if (!validate_geometry(next.leg, next.path) || foot_pose(next, feet, 0.0f, angles) != IkStatus::ok)
+        return nack(f.type, NackCode::unreachable, 5);  // the standing pose (stance height) is unreachable
+    cfg_ = next;
+    if (gait_valid_ && !validate_gait(gait_, cfg_).ok) gait_valid_ = false;
+    ack(f.type);
+}
+
+void Firmware::cmd_set_link_config(const proto::Frame& f) {
+    proto::LinkConfigWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    uint16_t fs = w.failsafe_timeout_ms ? w.failsafe_timeout_ms : kDefaultFailsafeMs;
+    if (fs < 50 || fs > 10000) return nack(f.type, NackCode::bad_parameter, 0);
+    if (w.telemetry_period_ms != 0 && (w.telemetry_period_ms < 10 || w.telemetry_period_ms > 10000))
+        return nack(f.type, NackCode::bad_parameter, 1);
+    failsafe_ms_ = fs;
+    telemetry_ms_ = w.telemetry_period_ms;
+    ack(f.type);
+}
+
+void Firmware::cmd_hold_pose(const proto::Frame& f) {
+    proto::HoldPoseWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    if (state_ == State::fault) return nack(f.type, NackCode::fault_active);
+    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+    float angles[hal::kServoCount];
+    if (w.mode == proto::kHoldFootTargets) {
+        FootTarget feet[kLegCount];
+        for (uint8_t i = 0; i < kLegCount; ++i) {
+            feet[i] = FootTarget{w.value[2 * i] / 100.0f, w.value[2 * i + 1] / 100.0f};
+            float a, b;
+            if (five_bar_ik(cfg_.leg, feet[i].x_mm, feet[i].y_mm, a, b) != IkStatus::ok)
+                return nack(f.type, NackCode::unreachable, i);  // param = leg index
+        }
+        if (foot_pose(cfg_, feet, w.value[8] * kRadPerCdeg, angles) != IkStatus::ok)
+            return nack(f.type, NackCode::unreachable, proto::kParamNone);
+    } else if (w.mode == proto::kHoldServoAngles) {
+        // Raw joint angles for calibration: the servo map still clamps into the hard limits.
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles[ch] = w.value[ch] * kRadPerCdeg;
+    } else {
+        return nack(f.type, NackCode::bad_parameter, 0);
+    }
+    set_targets(angles);
+    state_ = State::holding_pose;
+    ack(f.type);
+}
+
+void Firmware::cmd_start_trial(const proto::Frame& f) {
+    proto::StartTrialWire w;
+    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+    if (state_ == State::fault) return nack(f.type, NackCode::fault_active);
+    if (state_ == State::running_trial || !gait_valid_) return nack(f.type, NackCode::wrong_state);
+    if (w.cycles < 1 || w.cycles > 1000) return nack(f.type, NackCode::bad_parameter, 0);
+    if (w.direction != 1 && w.direction != -1) return nack(f.type, NackCode::bad_parameter, 1);
+    float angles[hal::kServoCount];
+    if (gait_pose(gait_, cfg_, 0.0f, w.direction, angles) != IkStatus::ok)
+        return nack(f.type, NackCode::unreachable, kParamPath);
+    trial_cycles_ = w.cycles;
+    trial_dir_ = w.direction;
+    trial_start_us_ = board_.clock.micros();
+    last_rx_us_ = trial_start_us_;
+    cycles_done_ = 0;
+    low_battery_ticks_ = 0;
+    energy_.reset();
+    set_targets(angles);
+    state_ = State::running_trial;
+    ack(f.type);
+}
+
+}  // namespace gl
