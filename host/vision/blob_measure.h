@@ -1,0 +1,30 @@
+// Measuring one bright spot: background-subtracted, intensity-weighted centroid in a small
+// window, with the figures the LED tracker gates on (contrast, size, whether it overflows the
+// window), and finding candidate spots in a region.
+#pragma once
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace gl::vision {
+
+struct BlobMeasurement {
+    bool ok = false;          // the window was inside the image and had signal
+    cv::Point2d centre;       // sub-pixel centroid (pixel centres at integer coordinates)
+    double contrast = 0;      // peak above the local background (grey levels)
+    double flux = 0;          // summed signal above the background
+    int area_half_max = 0;    // pixels brighter than half the contrast
+    double edge_fraction = 0; // largest residual on the window border / contrast (a blob that
+                              // overflows the window, e.g. a broad reflection, is large)
+};
+
+// The background is the plane fitted to the window's border pixels (it follows uneven
+// lighting); the centroid is recomputed around the previous estimate `iterations` times so the
+// window ends centred on the spot, where a background error biases it least.
+BlobMeasurement measure_blob(const cv::Mat& grey, cv::Point2d seed, int half_window, int iterations = 3);
+
+// Local maxima in `roi` at least `min_contrast` above the pixels `ring` px away on all four
+// sides, scanned every `step` pixels then climbed to the maximum; strongest first, at most `max`.
+std::vector<cv::Point> find_spot_candidates(const cv::Mat& grey, cv::Rect roi, double min_contrast, int ring,
+                                            int step, size_t max);
+
+}  // namespace gl::vision

@@ -1,0 +1,32 @@
+// PoseStream over a capture thread: frames from a camera, file or the virtual camera go through
+// the ArenaTracker; next() returns one sample per frame once the arena is calibrated (samples
+// are invalid while the LED is lost).
+#pragma once
+#include <memory>
+
+#include "vision/arena_tracker.h"
+#include "vision/capture_thread.h"
+#include "vision/pose_stream.h"
+
+namespace gl::vision {
+
+class CapturePoseStream : public PoseStream {
+public:
+    // If cfg has no intrinsics and the source knows its own (sim), those are used.
+    CapturePoseStream(std::unique_ptr<FrameSource> src, const ArenaSpec& arena, ArenaTrackerConfig cfg = {});
+    bool next(PoseSample& out, double timeout_s) override;
+    void flush() override;
+
+    const ArenaTracker& tracker() const { return tracker_; }
+    CaptureStats stats() const { return capture_.stats(); }
+    // The frame behind the last sample (for a live view).
+    const Frame& last_frame() const { return last_; }
+
+private:
+    static ArenaTrackerConfig with_source_intrinsics(ArenaTrackerConfig cfg, const FrameSource& src);
+    ArenaTracker tracker_;
+    CaptureThread capture_;
+    Frame last_;
+};
+
+}  // namespace gl::vision

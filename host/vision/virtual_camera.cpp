@@ -1,0 +1,109 @@
+#include "vision/virtual_camera.h"
+
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+
+#include "vision/plane_renderer.h"
+#include "vision/tag_render.h"
+
+namespace gl::vision {
+
+Intrinsics VirtualCameraConfig::default_intrinsics() {
+    Intrinsics in;
+    in.image_size = {640, 480};
+    in.K = cv::Matx33d(800, 0, 322.5, 0, 801, 237.0, 0, 0, 1);
+    in.dist = (cv::Mat_<double>(1, 5) << -0.12, 0.03, 0.0006, -0.0004, 0.0);
+    return in;
+}
+
+CameraPose VirtualCameraConfig::pose() const {
+    return CameraPose::looking_down({look_at_mm[0], look_at_mm[1], 0}, distance_mm, tilt_deg, roll_deg);
+}
+
+namespace {
+
+struct TagShade {
+    double x0, y_top, cell;  // left edge and top edge (max y) of the 10-cell grid
+    TagCells cells;
+};
+
+}  // namespace
+
+VirtualCamera::VirtualCamera(const ArenaSpec& arena, const VirtualCameraConfig& cfg)
+    : arena_(arena), cfg_(cfg), pose_(cfg.pose()), rng_(cfg.seed) {
+    std::vector<TagShade> tags;
+    for (const auto& t : arena.tags) {
+        double cell = t.size_mm / 8;  // the black square is 8 cells; the white border adds one each side
+        tags.push_back({t.x_mm - 5 * cell, t.y_mm + 5 * cell, cell, tag36h11_cells(t.id)});
+    }
+    const double L = arena.length_mm, Wd = arena.width_mm;
+    const float fg = cfg.floor_grey, bl = cfg.tag_black, wh = cfg.tag_white, out = cfg.outside_grey;
+    FloorShader shade = [=](double x, double y) -> float {
+        for (const auto& t : tags) {
+            double u = (x - t.x0) / t.cell, v = (t.y_top - y) / t.cell;  // v: rows down the printed tag
+            if (u >= 0 && u < 10 && v >= 0 && v < 10) return t.cells[int(v)][int(u)] ? wh : bl;
+        }
+        if (x < 0 || y < 0 || x > L || y > Wd) return out;
+        // Uneven lighting: brighter towards one corner, so no single global threshold is right.
+        return fg + float(15.0 * (x / L) + 8.0 * (y / Wd));
+    };
+    background_ = render_floor(cfg.intrinsics, pose_, shade, 6, cfg.outside_grey * 0.5f);
+}
+
+cv::Point2d VirtualCamera::project(const cv::Vec3d& w) const {
+    std::vector<cv::Point3d> obj{{w[0], w[1], w[2]}};
+    std::vector<cv::Point2d> img;
+    cv::projectPoints(obj, pose_.rvec(), pose_.t, cv::Mat(cfg_.intrinsics.K), cfg_.intrinsics.dist, img);
+    return img[0];
+}
+
+void VirtualCamera::add_spot(cv::Mat& img, cv::Point2d c, double sigma, double peak) const {
+    // Pixel-integrated Gaussian (difference of erf per axis): the exact image of a blurred point,
+    // so its intensity centroid is unbiased.
+    const int r = int(std::ceil(5 * sigma)) + 1;
+    const int i0 = std::max(0, int(std::floor(c.x)) - r), i1 = std::min(img.cols - 1, int(std::floor(c.x)) + r);
+    const int j0 = std::max(0, int(std::floor(c.y)) - r), j1 = std::min(img.rows - 1, int(std::floor(c.y)) + r);
+    if (i0 > i1 || j0 > j1) return;
+    const double k = 1.0 / (std::sqrt(2.0) * sigma);
+    const double total = peak * 2 * CV_PI * sigma * sigma;
+    std::vector<double> ex(size_t(i1 - i0 + 1)), ey(size_t(j1 - j0 + 1));
+    for (int i = i0; i <= i1; ++i) ex[size_t(i - i0)] = 0.5 * (std::erf((i + 0.5 - c.x) * k) - std::erf((i - 0.5 - c.x) * k));
+    for (int j = j0; j <= j1; ++j) ey[size_t(j - j0)] = 0.5 * (std::erf((j + 0.5 - c.y) * k) - std::erf((j - 0.5 - c.y) * k));
+    for (int j = j0; j <= j1; ++j) {
+        float* row = img.ptr<float>(j);
+        for (int i = i0; i <= i1; ++i) row[i] += float(total * ex[size_t(i - i0)] * ey[size_t(j - j0)]);
+    }
+}
+
+cv::Mat VirtualCamera::render(double x, double y, double t_s, RenderTruth* truth) {
+    background_.copyTo(work_);
+    const double h = arena_.led_height_mm;
+    cv::Point2d led = project({x, y, h});
+    std::uniform_real_distribution<double> uni(0, 1);
+    bool dropped = cfg_.dropout_probability > 0 && uni(rng_) < cfg_.dropout_probability;
+    bool inside = led.x >= 0 && led.y >= 0 && led.x <= work_.cols - 1 && led.y <= work_.rows - 1;
+    if (!dropped) add_spot(work_, led, cfg_.led_sigma_px, cfg_.led_peak);
+    for (const auto& s : cfg_.extra_spots) {
+        cv::Vec3d p = s.follows_led ? cv::Vec3d(x + s.x_mm, y + s.y_mm, s.z_mm) : cv::Vec3d(s.x_mm, s.y_mm, s.z_mm);
+        if (s.follows_led && dropped) continue;  // a reflection vanishes with its source
+        add_spot(work_, project(p), s.sigma_px, s.peak);
+    }
+    if (cfg_.noise_sigma > 0) {
+        noise_.create(work_.size(), CV_32F);
+        cv::theRNG().state = uint64_t(rng_()) | 1;
+        cv::randn(noise_, 0, cfg_.noise_sigma);
+        work_ += noise_;
+    }
+    cv::Mat out;
+    work_.convertTo(out, CV_8U);  // rounds and saturates like a sensor
+    if (truth) {
+        truth->t_s = t_s;
+        truth->led_x_mm = x;
+        truth->led_y_mm = y;
+        truth->led_px = led;
+        truth->led_visible = inside && !dropped;
+    }
+    return out;
+}
+
+}  // namespace gl::vision

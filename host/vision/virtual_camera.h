@@ -1,0 +1,77 @@
+// The virtual camera: renders 8-bit frames of the arena as the overhead webcam would see them,
+// with real tag36h11 tags (the real AprilTag detector finds them), the IR LED as a blurred
+// spot at its height above the floor, sensor noise, lens distortion, optional reflections and
+// second bright spots, LED dropouts, and the ground truth of each frame. Deterministic for a
+// given seed. Used by the tests, the benchmark, `--camera sim` and the physics twin.
+#pragma once
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "vision/arena_spec.h"
+#include "vision/camera_model.h"
+#include "vision/camera_pose.h"
+
+namespace gl::vision {
+
+// An extra bright spot: a reflection of the LED (follows it at an offset on the floor) or a
+// fixed light (a second LED, a lamp glint).
+struct ExtraSpot {
+    bool follows_led = true;
+    double x_mm = 0, y_mm = 0, z_mm = 0;  // offset from the LED's floor point if follows_led
+    double sigma_px = 4;
+    double peak = 60;  // grey levels above the background at the spot's centre
+};
+
+struct VirtualCameraConfig {
+    Intrinsics intrinsics = default_intrinsics();
+    double distance_mm = 1000;  // camera to the arena centre
+    double tilt_deg = 4;
+    double roll_deg = 1.5;
+    cv::Vec2d look_at_mm{300, 200};
+    double led_sigma_px = 1.4;   // blur of the LED image
+    double led_peak = 170;       // grey levels above the floor at the spot's centre
+    double noise_sigma = 2.0;    // sensor noise, grey levels
+    float floor_grey = 70;       // fabric, with a gentle illumination gradient
+    float tag_black = 20, tag_white = 190;
+    float outside_grey = 40;     // beyond the arena fabric
+    std::vector<ExtraSpot> extra_spots;
+    double dropout_probability = 0;  // LED hidden in a frame (occlusion by the robot, blink)
+    unsigned seed = 1;
+
+    static Intrinsics default_intrinsics();  // 640x480, f = 800 px, moderate barrel distortion
+    CameraPose pose() const;
+};
+
+struct RenderTruth {
+    double t_s = 0;
+    double led_x_mm = 0, led_y_mm = 0;  // the LED's floor projection (what the tracker reports)
+    cv::Point2d led_px{-1, -1};         // where the LED's centre is imaged (distorted pixels)
+    bool led_visible = false;           // in the image and not dropped out
+};
+
+class VirtualCamera {
+public:
+    VirtualCamera(const ArenaSpec& arena, const VirtualCameraConfig& cfg);
+    // Renders one CV_8UC1 frame with the LED at (led_x_mm, led_y_mm, arena.led_height_mm).
+    cv::Mat render(double led_x_mm, double led_y_mm, double t_s, RenderTruth* truth = nullptr);
+    // The static scene (floor and tags) without LED or noise, as CV_32F.
+    const cv::Mat& background() const { return background_; }
+    // Where a world point is imaged (distorted pixel coordinates).
+    cv::Point2d project(const cv::Vec3d& world_mm) const;
+    const ArenaSpec& arena() const { return arena_; }
+    const VirtualCameraConfig& config() const { return cfg_; }
+    const CameraPose& pose() const { return pose_; }
+
+private:
+    void add_spot(cv::Mat& img, cv::Point2d c, double sigma, double peak) const;
+
+    ArenaSpec arena_;
+    VirtualCameraConfig cfg_;
+    CameraPose pose_;
+    cv::Mat background_;
+    cv::Mat work_, noise_;
+    std::mt19937 rng_;
+};
+
+}  // namespace gl::vision
