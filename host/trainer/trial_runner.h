@@ -1,0 +1,45 @@
+// One trial attempt of SPEC 6: start pose, SET_GAIT, START_TRIAL for `cycles` T, the pose
+// stream until 7T has elapsed (camera time base) or the robot stopped moving (net displacement
+// below the threshold over the window: the robot is stopped early), then TRIAL_DONE for the
+// energy, then the fitness. Measurement failures give an invalid record with the reason.
+#pragma once
+#include <string>
+#include "config/session_config.h"
+#include "trainer/fitness.h"
+#include "trainer/robot_interface.h"
+#include "trainer/track.h"
+#include "vision/pose_stream.h"
+
+namespace gl::trainer {
+
+struct TrialRecord {
+    TrialLabel label;
+    bool valid = false;
+    std::string reason;          // why invalid; empty when valid
+    bool non_motion = false;     // ended early by the non-motion rule
+    TrackMetrics metrics;
+    double w_mj = 0, charge_mas = 0, robot_duration_s = 0;
+    double score = 0;            // meaningful only when valid
+    std::string end_reason, telemetry;
+    Track track;
+};
+
+class TrialRunner {
+public:
+    TrialRunner(const config::TrialConfig& trial, const config::FitnessConfig& fitness, TrialRobot& robot,
+                vision::PoseStream& poses)
+        : trial_(trial), fitness_(fitness), robot_(robot), poses_(poses) {}
+
+    // Never throws for measurement failures (they come back as an invalid record).
+    TrialRecord run(const Genes& genes, const TrialLabel& label);
+
+private:
+    void collect_track(const Genes& genes, TrialRecord& rec);
+
+    config::TrialConfig trial_;
+    config::FitnessConfig fitness_;
+    TrialRobot& robot_;
+    vision::PoseStream& poses_;
+};
+
+}  // namespace gl::trainer
