@@ -7,7 +7,9 @@ add_library(gaitlab_fw_core STATIC ${GAITLAB_FW_CORE_SOURCES} ${CORE_EXTRA_SOURC
 target_include_directories(gaitlab_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set_target_properties(gaitlab_fw_core PROPERTIES
   CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS ON POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(gaitlab_fw_core PUBLIC gaitlab_fw_flags)
+# PRIVATE (like gaitlab_protocol): the freestanding flags (-fno-exceptions -fno-rtti) say how
+# this library is compiled; they must not leak into the host code and tests that use it.
+target_link_libraries(gaitlab_fw_core PRIVATE gaitlab_fw_flags)
 # shared/protocol is written in parallel; link it as soon as its target exists.
 if(TARGET gaitlab_protocol)
   target_link_libraries(gaitlab_fw_core PUBLIC gaitlab_protocol)

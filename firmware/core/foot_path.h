@@ -14,7 +14,7 @@ struct FootTarget {
 // Largest |dx/ds| of the swing at lift-off and touch-down, in stride lengths per unit of swing
 // progress. Exact velocity matching needs L (1 - psi)/psi, which explodes for short duties
 // (psi < 1/3 here) and would throw the foot far outside the stride; capped at 2 L, the swing
-// overshoots the stride ends by at most 0.121 L (e.g. 7.3 mm at L = 60 mm). The firmware's slew
+// overshoots the stride ends by at most 0.1212 L (7.3 mm at L = 60 mm). The firmware's slew
 // limiter absorbs the remaining velocity jump, and the validator samples the overshoot too.
 constexpr float kSwingTangentLimit = 2.0f;
 

@@ -53,12 +53,15 @@ uint16_t SlewLimiter::step(uint16_t target_us, float max_us_per_step) {
         credit_us_ = 0.0f;  // holding: no credit builds up for a later jump
         return position_us_;
     }
-    const float cap = max_us_per_step < 1.0f ? 1.0f : max_us_per_step;
+    const uint16_t per_tick =
+        max_us_per_step < 2.0f ? 1 : max_us_per_step >= 65535.0f ? 65535
+                                                                  : static_cast<uint16_t>(max_us_per_step);
     credit_us_ += max_us_per_step;
-    if (credit_us_ > cap) credit_us_ = cap;
     const uint16_t distance = target > position_us_ ? target - position_us_ : position_us_ - target;
-    uint16_t move = credit_us_ >= distance ? distance : static_cast<uint16_t>(credit_us_);
+    uint16_t move = per_tick < distance ? per_tick : distance;
+    if (credit_us_ < move) move = static_cast<uint16_t>(credit_us_);  // 0 while credit < 1
     credit_us_ -= move;
+    if (credit_us_ > 1.0f) credit_us_ = 1.0f;  // no hoarding beyond one quantum
     position_us_ = target > position_us_ ? position_us_ + move : position_us_ - move;
     position_us_ = clamp(position_us_);
     return position_us_;

@@ -14,10 +14,12 @@ uint16_t angle_to_pulse_us(const ServoCalibration& c, float angle_rad);
 // Pulse change allowed per control tick for a joint speed limit: deg/s -> us per tick.
 float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t tick_period_us);
 
-// Moves a pulse towards its target by at most floor(max_us_per_step) us per tick (1 us, the
-// pulse quantum, when the limit is below 1 us per tick). Unused fractions carry over as credit
-// (capped at one tick's worth), so over n ticks the pulse moves at most n * max + 1 us and slow
-// limits still progress. Every output is inside the limits (set_limits; [500, 2500] until set).
+// Moves a pulse towards its target in whole microseconds: at most floor(max_us_per_step) per
+// tick, or 1 us (the pulse quantum) when the limit is below 1 us per tick. The unused fraction
+// carries over as credit (at most 1 us), so the average speed never exceeds the limit (over n
+// ticks at most n * max + 1 us), slow limits progress at exactly their rate, and faster ones at
+// between floor(max) and max. Every output is inside the limits (set_limits; [500, 2500] until
+// set).
 class SlewLimiter {
 public:
     void set_limits(uint16_t min_us, uint16_t max_us);

@@ -1,0 +1,1 @@
+gaitlab_add_suite(firmware_core LIBS gaitlab_fw_core)

@@ -1,0 +1,148 @@
+// The INA219 driver against a register-level fake of the chip on hal::I2c.
+#include <doctest/doctest.h>
+
+#include <limits>
+#include <vector>
+
+#include "core/ina219.h"
+
+using namespace gl;
+
+namespace {
+
+// Register pointer + 6 registers, as on the chip: a 1-byte write sets the pointer, a 3-byte
+// write sets the register, a read returns the pointed register big-endian.
+class FakeIna219 : public hal::I2c {
+public:
+    uint16_t reg[6] = {0x399F, 0, 0, 0, 0, 0};  // power-on reset values
+    uint8_t pointer = 0;
+    std::vector<std::vector<uint8_t>> writes;  // every 3-byte register write, verbatim
+    hal::I2cStatus fail_with = hal::I2cStatus::ok;
+    bool ignore_calibration = false;  // a chip (or clone) that drops the calibration write
+    int transfers = 0;
+
+    hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx,
+                            size_t rx_len) override {
+        ++transfers;
+        if (addr7 != 0x40) return hal::I2cStatus::nack_address;
+        if (fail_with != hal::I2cStatus::ok) return fail_with;
+        if (tx_len >= 1) {
+            if (tx[0] > 5) return hal::I2cStatus::nack_data;
+            pointer = tx[0];
+        }
+        if (tx_len == 3) {
+            writes.emplace_back(tx, tx + 3);
+            const uint16_t v = static_cast<uint16_t>((tx[1] << 8) | tx[2]);
+            if (pointer == 0) reg[0] = v & 0x7FFF;  // RST self-clears
+            if (pointer == 5 && !ignore_calibration) reg[5] = v & 0xFFFE;  // FS0 reads 0
+        } else if (tx_len != 1 && tx_len != 0) {
+            return hal::I2cStatus::bus_error;
+        }
+        if (rx_len > 0) {
+            if (rx_len != 2) return hal::I2cStatus::bus_error;
+            rx[0] = static_cast<uint8_t>(reg[pointer] >> 8);
+            rx[1] = static_cast<uint8_t>(reg[pointer]);
+        }
+        return hal::I2cStatus::ok;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("begin writes the configuration and calibration byte for byte") {
+    FakeIna219 chip;
+    Ina219 ina(chip);
+    REQUIRE(ina.begin(0.1f, 3.2f));
+    REQUIRE(chip.writes.size() == 2);
+    // 16 V, PGA /8, 12-bit bus and shunt, continuous shunt + bus = 0x199F.
+    CHECK(chip.writes[0] == std::vector<uint8_t>{0x00, 0x19, 0x9F});
+    // current_lsb = 3.2 A / 32768 = 97.66 uA; cal = trunc(0.04096 / (97.66e-6 * 0.1)) = 4194.
+    CHECK(chip.writes[1] == std::vector<uint8_t>{0x05, 0x10, 0x62});
+    CHECK(ina.calibration() == 4194);
+    CHECK(ina.current_lsb_ma() == doctest::Approx(3200.0 / 32768.0));
+    CHECK(ina.last_status() == hal::I2cStatus::ok);
+    CHECK(ina.calibration_intact());
+}
+
+TEST_CASE("begin with another shunt: 0.01 ohm, 10 A") {
+    FakeIna219 chip;
+    Ina219 ina(chip);
+    REQUIRE(ina.begin(0.01f, 10.0f));
+    // lsb = 305.18 uA, cal = trunc(0.04096 / 3.0518e-6) = 13421 -> 13420 (bit 0 does not exist).
+    CHECK(ina.calibration() == 13420);
+    CHECK(chip.writes[1] == std::vector<uint8_t>{0x05, 0x34, 0x6C});
+}
+
+TEST_CASE("begin fails on bad arguments, NACK and read-back mismatch") {
+    FakeIna219 chip;
+    Ina219 ina(chip);
+    CHECK_FALSE(ina.begin(0.1f, 0.0f));
+    CHECK_FALSE(ina.begin(-0.1f, 3.2f));
+    CHECK_FALSE(ina.begin(0.1f, std::numeric_limits<float>::quiet_NaN()));
+    CHECK_FALSE(ina.begin(0.001f, 0.01f));  // cal = 134217: does not fit the register
+    CHECK(chip.transfers == 0);              // nothing sent for bad arguments
+    Ina219 wrong_addr(chip, 0x41);
+    CHECK_FALSE(wrong_addr.begin());
+    CHECK(wrong_addr.last_status() == hal::I2cStatus::nack_address);
+    chip.ignore_calibration = true;
+    CHECK_FALSE(ina.begin());
+    CHECK(ina.last_status() == hal::I2cStatus::ok);  // the bus worked, the chip disagreed
+    CHECK_FALSE(ina.calibration_intact());
+}
+
+TEST_CASE("read converts known register values") {
+    FakeIna219 chip;
+    Ina219 ina(chip);
+    REQUIRE(ina.begin());
+    chip.reg[2] = static_cast<uint16_t>((3000u << 3) | 0x2);  // 12.000 V, CNVR set, no OVF
+    chip.reg[4] = 10240;                                      // 10240 * 97.66 uA = 1000 mA
+    chip.reg[3] = 600;                                        // 600 * 1.953 mW = 1171.9 mW
+    Ina219::Sample s{};
+    REQUIRE(ina.read(s));
+    CHECK(s.bus_mv == doctest::Approx(12000.0));
+    CHECK(s.current_ma == doctest::Approx(1000.0));
+    CHECK(s.power_mw == doctest::Approx(600 * 20 * 3200.0 / 32768.0));
+    CHECK_FALSE(s.overflow);
+
+    chip.reg[4] = 0xFC00;  // -1024 counts: current flowing backwards
+    chip.reg[2] = static_cast<uint16_t>((1u << 3) | 0x1);  // 4 mV with OVF
+    REQUIRE(ina.read(s));
+    CHECK(s.current_ma == doctest::Approx(-100.0));
+    CHECK(s.bus_mv == doctest::Approx(4.0));
+    CHECK(s.overflow);
+
+    chip.reg[2] = 0xFFF8;  // full scale 8191 * 4 mV
+    chip.reg[4] = 0x8000;  // most negative
+    chip.reg[3] = 0xFFFF;
+    REQUIRE(ina.read(s));
+    CHECK(s.bus_mv == doctest::Approx(32764.0));
+    CHECK(s.current_ma == doctest::Approx(-3200.0));
+    CHECK(s.power_mw == doctest::Approx(65535 * 20 * 3200.0 / 32768.0));
+}
+
+TEST_CASE("read returns false on NACK and keeps the sample and the status") {
+    FakeIna219 chip;
+    Ina219 ina(chip);
+    REQUIRE(ina.begin());
+    chip.fail_with = hal::I2cStatus::nack_data;
+    Ina219::Sample s{1.0f, 2.0f, 3.0f, true};
+    CHECK_FALSE(ina.read(s));
+    CHECK(ina.last_status() == hal::I2cStatus::nack_data);
+    CHECK(s.bus_mv == 1.0f);
+    CHECK(s.current_ma == 2.0f);
+    chip.fail_with = hal::I2cStatus::timeout;
+    CHECK_FALSE(ina.read(s));
+    CHECK(ina.last_status() == hal::I2cStatus::timeout);
+    chip.fail_with = hal::I2cStatus::ok;
+    CHECK(ina.read(s));
+    CHECK(ina.last_status() == hal::I2cStatus::ok);
+}
+
+TEST_CASE("a chip reset (calibration cleared) is detected") {
+    FakeIna219 chip;
+    Ina219 ina(chip);
+    REQUIRE(ina.begin());
+    CHECK(ina.calibration_intact());
+    chip.reg[5] = 0;  // brown-out of the sensor
+    CHECK_FALSE(ina.calibration_intact());
+}
