@@ -268,3 +268,13 @@ TEST_CASE("discard_partial drops a half-received frame but keeps statistics") {
     CHECK(got[0].type == 0x22);
     CHECK(d.stats().cobs_errors == 1);
 }
+
+TEST_CASE("the worked examples of docs/protocol.md are what the code sends") {
+    Frame f{};
+    REQUIRE(encode(StartTrialWire{7, 1}, f, 0x05));
+    CHECK(wire(f) == Bytes{0x04, 0x21, 0x05, 0x07, 0x04, 0x01, 0x1D, 0x9A, 0x00});
+    REQUIRE(encode_ack(kStartTrial, nullptr, 0, f, 0x05));
+    CHECK(wire(f) == Bytes{0x06, 0x70, 0x05, 0x21, 0x22, 0xDF, 0x00});
+    REQUIRE(encode_nack(kSetGait, NackCode::bad_parameter, param_duty(1), f, 0x06));
+    CHECK(wire(f) == Bytes{0x08, 0x71, 0x06, 0x10, 0x03, 0x04, 0xF6, 0xD7, 0x00});
+}
