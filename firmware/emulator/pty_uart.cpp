@@ -57,7 +57,6 @@ size_t PtyUart::budget(double& acc, uint64_t elapsed_us) {
 }
 
 void PtyUart::service(uint64_t now_us) {
-    transport_.service();
     const uint64_t elapsed = started_ ? now_us - last_us_ : 0;
     started_ = true;
     last_us_ = now_us;
@@ -77,6 +76,10 @@ void PtyUart::service(uint64_t now_us) {
         const size_t taken = transport_.write_some(chunk, kept);
         counters_.tx_lost += kept - taken;
     }
+
+    // After the bytes went out, so that a transport draining for an absent listener leaves
+    // nothing behind for the next one.
+    transport_.service();
 
     // Host -> board.
     size_t rx_n = ideal ? rx_.space() : budget(rx_acc_, elapsed);
