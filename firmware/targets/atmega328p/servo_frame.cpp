@@ -75,7 +75,7 @@ void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
         uint8_t bd = servo_portd_bit(ch), bb = servo_portb_bit(ch);
         out.set_d |= bd;
         out.set_b |= bb;
-        uint16_t at = (uint16_t)(w * kCountsPerUs);
+        uint16_t at = (uint16_t)(w * kCountsPerUs - kFallTrimCounts);
         uint8_t i = 0;
         while (i < out.edges && out.edge[i].at < at) ++i;
         if (i < out.edges && out.edge[i].at == at) {

@@ -33,6 +33,9 @@ constexpr uint16_t kFrameCounts = 40000;       // 20 ms
 constexpr uint16_t kHalfFrameCounts = 20000;   // 10 ms: tick period
 constexpr uint16_t kRiseCounts = 6000;         // 3 ms: pulses start here
 constexpr uint16_t kWakeLead = 24;             // 12 us early wake-up before an edge
+// A falling edge runs ~10 cycles more code after its wait than the common rising edge (measured
+// in simavr from the pin edges); ending each pulse one count early centres the width error.
+constexpr uint16_t kFallTrimCounts = 1;
 constexpr uint16_t kMinPulseUs = 500;          // hardware limits, whatever the calibration says
 constexpr uint16_t kMaxPulseUs = 2500;
 

@@ -60,12 +60,15 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
 }
 
 void TwiMaster::on_twi() {
+    const uint8_t after_address = addr_phase_;   // this status answers the address byte
+    addr_phase_ = 0;
     switch (TW_STATUS) {
     case TW_START:
     case TW_REP_START:
         TWDR = (uint8_t)((addr_ << 1) | (tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
         TWCR = kRun;
-        break;
+        addr_phase_ = 1;
+        return;
     case TW_MT_SLA_ACK:
     case TW_MT_DATA_ACK:
         if (tx_i_ < tx_len_) {
@@ -83,7 +86,9 @@ void TwiMaster::on_twi() {
         finish(hal::I2cStatus::nack_address);
         break;
     case TW_MT_DATA_NACK:
-        finish(hal::I2cStatus::nack_data);
+        // simavr reports the address byte of a write with the data status codes; a NACK right
+        // after the address is an address NACK whatever the code says.
+        finish(after_address ? hal::I2cStatus::nack_address : hal::I2cStatus::nack_data);
         break;
     case TW_MR_SLA_ACK:
         TWCR = rx_len_ > 1 ? (uint8_t)(kRun | _BV(TWEA)) : kRun;   // NACK the last byte

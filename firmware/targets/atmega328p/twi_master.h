@@ -35,6 +35,7 @@ private:
     uint8_t tx_len_ = 0, rx_len_ = 0;
     volatile uint8_t tx_i_ = 0, rx_i_ = 0;
     volatile uint8_t busy_ = 0;
+    uint8_t addr_phase_ = 0;       // the address byte is on the bus
     volatile hal::I2cStatus status_ = hal::I2cStatus::ok;
     uint16_t timeouts_ = 0;
 };

@@ -1,0 +1,57 @@
+# Hardware in the loop: the real firmware ELF on a simavr ATmega328P board (board/), and the
+# HIL test suite (tests/, ctest label `hil`) that runs against it, or against a real board when
+# GAITLAB_HIL_PORT names its serial port.
+# Debian's simavr.pc requires libelf.pc (libelf-dev), which only the static library needs: find
+# the shared library directly instead.
+find_library(SIMAVR_LIBRARY simavr REQUIRED)
+find_path(SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr REQUIRED)
+add_library(gaitlab_simavr INTERFACE)
+target_include_directories(gaitlab_simavr INTERFACE ${SIMAVR_INCLUDE_DIR})
+target_link_libraries(gaitlab_simavr INTERFACE ${SIMAVR_LIBRARY})
+find_package(CLI11 REQUIRED)
+include(ExternalProject)
+
+# --- the firmware images, built for the AVR by a nested build of this same tree ---------------
+set(GAITLAB_AVR_FW_DIR ${PROJECT_BINARY_DIR}/avr-firmware)
+set(GAITLAB_AVR_FW_ELF ${GAITLAB_AVR_FW_DIR}/firmware/gaitlab_fw.elf)
+set(GAITLAB_AVR_BRINGUP_ELF ${GAITLAB_AVR_FW_DIR}/firmware/gaitlab_bringup.elf)
+ExternalProject_Add(gaitlab_avr_firmware
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}
+  BINARY_DIR ${GAITLAB_AVR_FW_DIR}
+  CMAKE_GENERATOR Ninja
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/avr-gcc.cmake
+             -DGAITLAB_TARGET=avr -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND ""
+  BUILD_BYPRODUCTS ${GAITLAB_AVR_BRINGUP_ELF}
+  USES_TERMINAL_BUILD ON)
+
+# --- the simulated board -------------------------------------------------------------------------
+add_library(gaitlab_hil_board STATIC
+  board/ina219_twi_slave.cpp board/uart_pty_bridge.cpp board/pin_recorder.cpp
+  board/servo_load_model.cpp board/sim_board.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/emulator/ina219_model.cpp)   # the shared INA219 register model
+target_include_directories(gaitlab_hil_board PUBLIC board ${PROJECT_SOURCE_DIR}/firmware/emulator)
+target_link_libraries(gaitlab_hil_board PUBLIC gaitlab_simavr util)
+
+add_executable(gaitlab-hil-board board/main.cpp)
+target_link_libraries(gaitlab-hil-board PRIVATE gaitlab_hil_board CLI11::CLI11)
+set_target_properties(gaitlab-hil-board PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_dependencies(gaitlab-hil-board gaitlab_avr_firmware)
+
+# --- the HIL suite ---------------------------------------------------------------------------------
+file(GLOB hil_test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+add_executable(test_hil ${hil_test_srcs} ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+target_link_libraries(test_hil PRIVATE doctest::doctest)
+if(TARGET gaitlab_link)
+  target_link_libraries(test_hil PRIVATE gaitlab_link)
+  target_compile_definitions(test_hil PRIVATE GAITLAB_HIL_HAVE_LINK=1)
+endif()
+target_compile_definitions(test_hil PRIVATE
+  GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  GAITLAB_HIL_BOARD_EXE="$<TARGET_FILE:gaitlab-hil-board>"
+  GAITLAB_AVR_FW_ELF="${GAITLAB_AVR_FW_ELF}"
+  GAITLAB_AVR_BRINGUP_ELF="${GAITLAB_AVR_BRINGUP_ELF}")
+add_dependencies(test_hil gaitlab-hil-board gaitlab_avr_firmware)
+include(doctest)
+doctest_discover_tests(test_hil TEST_PREFIX "hil: " PROPERTIES LABELS hil RUN_SERIAL TRUE)

@@ -1,0 +1,74 @@
+// The simulated robot board: simavr's ATmega328P at 16 MHz running the real firmware ELF, with
+//  - USART0 on a pseudo-terminal (UartPtyBridge),
+//  - an INA219 on TWI address 0x40 (the shared register model) whose current follows the servo
+//    pulses (ServoLoadModel), switchable present / absent / NACKing at run time,
+//  - every servo and tick-pin edge recorded with its cycle (PinRecorder),
+//  - EEPROM contents optionally loaded from / saved to a file (survives board restarts),
+//  - external and power-on resets on request (the reset flags set as the chip would).
+// The simulation is throttled to real time (or a multiple) so host-side timeouts mean the same
+// as on the real board.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "ina219_model.h"
+#include "ina219_twi_slave.h"
+#include "pin_recorder.h"
+#include "servo_load_model.h"
+#include "uart_pty_bridge.h"
+
+struct avr_t;
+
+namespace gl::hil {
+
+enum class SensorMode { present, absent, nack };
+SensorMode parse_sensor_mode(const std::string& s);   // throws on anything else
+
+struct SimBoardOptions {
+    std::string elf;
+    std::string pty_link;          // optional symlink to the pty slave
+    std::string edges_path;        // optional edge log
+    std::string eeprom_path;       // optional EEPROM image (1024 bytes)
+    SensorMode sensor = SensorMode::present;
+    double speed = 1.0;            // simulated seconds per wall second; 0 = unthrottled
+};
+
+class SimBoard {
+public:
+    explicit SimBoard(const SimBoardOptions& opt);
+    ~SimBoard();
+
+    const std::string& pty_path() const { return pty_->slave_path(); }
+    // Runs until the time limit (simulated seconds, 0 = none) or until stop() is called;
+    // returns false if the core crashed.
+    bool run(double seconds, const std::function<void()>& every_ms);
+    void stop() { stop_ = true; }
+
+    void reset_external();
+    void reset_power_on();
+    void set_sensor(SensorMode m);
+    void save_eeprom();
+    uint64_t cycle() const;
+    double sim_seconds() const;
+    const PinRecorder& pins() const { return *pins_; }
+    PinRecorder& pins() { return *pins_; }
+    const emu::Ina219Model& sensor() const { return ina_; }
+    const UartPtyBridge& uart() const { return *pty_; }
+    const Ina219TwiSlave& twi() const { return *twi_; }
+
+private:
+    void load_eeprom();
+
+    SimBoardOptions opt_;
+    avr_t* avr_ = nullptr;
+    emu::Ina219Model ina_;
+    std::unique_ptr<ServoLoadModel> load_;
+    std::unique_ptr<Ina219TwiSlave> twi_;
+    std::unique_ptr<UartPtyBridge> pty_;
+    std::unique_ptr<PinRecorder> pins_;
+    bool stop_ = false;
+};
+
+}  // namespace gl::hil

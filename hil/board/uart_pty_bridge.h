@@ -1,0 +1,46 @@
+// Connects the simulated USART0 to a pseudo-terminal, so host programs open the board like a
+// real serial port. Single-threaded (serviced from the simulation loop), unlike simavr's own
+// uart_pty part, and with no fixed /tmp symlink, so several boards can run side by side.
+// Bytes from the host are fed to the UART only while simavr signals XON (its receive FIFO has
+// room); the UART then delivers them to the firmware at the baud rate.
+#pragma once
+#include <cstdint>
+#include <deque>
+#include <string>
+
+struct avr_t;
+struct avr_irq_t;
+
+namespace gl::hil {
+
+class UartPtyBridge {
+public:
+    // symlink_path: optional stable name for the pty slave (replaced if it is a symlink).
+    UartPtyBridge(avr_t* avr, const std::string& symlink_path);
+    ~UartPtyBridge();
+    UartPtyBridge(const UartPtyBridge&) = delete;
+    UartPtyBridge& operator=(const UartPtyBridge&) = delete;
+
+    const std::string& slave_path() const { return slave_path_; }
+    void service();                       // move bytes host -> board (call every ~1 ms)
+    uint64_t bytes_to_host() const { return to_host_; }
+    uint64_t bytes_from_host() const { return from_host_; }
+
+private:
+    static void on_output(avr_irq_t*, uint32_t value, void* self);
+    static void on_xon(avr_irq_t*, uint32_t, void* self);
+    static void on_xoff(avr_irq_t*, uint32_t, void* self);
+    void feed();
+
+    avr_t* avr_;
+    avr_irq_t* irq_ = nullptr;
+    int master_ = -1;
+    int slave_keep_ = -1;                 // our own slave fd: the master never sees a hangup
+    std::string slave_path_;
+    std::string symlink_path_;
+    std::deque<uint8_t> pending_;
+    bool xon_ = true;
+    uint64_t to_host_ = 0, from_host_ = 0;
+};
+
+}  // namespace gl::hil
