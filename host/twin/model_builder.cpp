@@ -210,8 +210,9 @@ std::string build_mjcf(const TwinOptions& o) {
           << mm3(25, 0, top + 5) << "\" mass=\"" << kg(o.payload_g / 2) << "\"/>\n";
     for (int leg : {1, 3}) write_leg(x, o, leg, ref);
 
-    const char* back_axis = o.back_axis == BackAxis::pitch ? kLegAxis : "0 0 1";
-    // Positive back angle = arch: about -y the rear half's far end goes down.
+    // Positive back angle: pitch = hollow (about +y the rear half's far end rises, the hinge is
+    // the low point); yaw = about +z, the rear end swings to the robot's left.
+    const char* back_axis = o.back_axis == BackAxis::pitch ? "0 1 0" : "0 0 1";
     x << "      <body name=\"rear_half\" pos=\"0 0 0\">\n"
       << "        <joint name=\"back\" type=\"hinge\" axis=\"" << back_axis << "\" armature=\""
       << num(o.back_servo.armature_kg_m2) << "\" frictionloss=\"" << num(o.back_servo.friction_nm)

@@ -10,8 +10,10 @@
 namespace gl::twin {
 
 // Axis of the active back hinge between the two body halves. The paper (Fig. 3) says only
-// "back curvature"; pitch (sagittal flexion, the spine of refs [29], [30]) is the default.
-// Positive angle: pitch = arch (hinge up, both ends down); yaw = rear half swings to the right.
+// "back curvature"; pitch (sagittal bending, the spine of refs [29], [30]) is the default.
+// Positive joint angle (after the back servo's calibration): pitch = hollow back (the hinge is
+// the low point, both ends rise); yaw = the rear half swings to the robot's left. The paper
+// gives no sign; docs/twin.md explains why hollow-positive (its best active gait walks forward).
 enum class BackAxis { pitch, yaw };
 
 // Axis of the torsion-spring shaft each leg hangs on (paper Fig. 2(a), "the passive DOF").
@@ -51,7 +53,7 @@ struct ContactParams {
 
 struct SpringShaft {
     ShaftAxis axis = ShaftAxis::lateral;
-    double stiffness_nm_per_rad = 0.5;  // ~4 deg under a 0.3 N horizontal foot force
+    double stiffness_nm_per_rad = 1.0;  // ~1.4 deg under a 0.3 N horizontal foot force
     double damping_nm_s_per_rad = 0.01;
 };
 
