@@ -1,15 +1,28 @@
-// The real firmware core behind FirmwareInstance.
-// TEMPORARY: gl::Firmware (firmware/core/firmware.h) is still being written by the lead; until
-// it is defined this factory refuses clearly instead of running something else.
-#include <stdexcept>
+// The real firmware core (gl::Firmware, firmware/core/firmware.h) behind FirmwareInstance:
+// the same object the ATmega328P target builds, here on the emulator's HAL.
+#include "core/firmware.h"
 
 #include "firmware_instance.h"
 
 namespace gl::emu {
+namespace {
 
-std::unique_ptr<FirmwareInstance> make_real_firmware(const hal::Board&) {
-    throw std::runtime_error("gaitlab-emu: gl::Firmware is not defined yet in firmware/core/firmware.h; "
-                             "this build cannot run the real firmware");
+class RealFirmware final : public FirmwareInstance {
+public:
+    explicit RealFirmware(const hal::Board& board) : fw_(board) {}
+    void begin() override { fw_.begin(); }
+    void poll() override { fw_.poll(); }
+    void tick() override { fw_.tick(); }
+    const Firmware& firmware() const { return fw_; }
+
+private:
+    Firmware fw_;
+};
+
+}  // namespace
+
+std::unique_ptr<FirmwareInstance> make_real_firmware(const hal::Board& board) {
+    return std::make_unique<RealFirmware>(board);
 }
 
 }  // namespace gl::emu
