@@ -6,12 +6,39 @@
 
 namespace gl::vision {
 
+cv::Mat arena_mask(const ArenaCalibration& cal, const ArenaSpec& a, cv::Size size, double margin) {
+    // The arena rectangle at LED height, traced along its edges so the lens distortion bends
+    // the outline as it bends the image.
+    const double x0 = -margin, y0 = -margin, x1 = a.length_mm + margin, y1 = a.width_mm + margin;
+    std::vector<cv::Point> poly;
+    const int n = 24;
+    auto edge = [&](double ax, double ay, double bx, double by) {
+        for (int i = 0; i < n; ++i) {
+            double f = double(i) / n;
+            cv::Point2d p = cal.project({ax + f * (bx - ax), ay + f * (by - ay), a.led_height_mm});
+            poly.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
+        }
+    };
+    edge(x0, y0, x1, y0);
+    edge(x1, y0, x1, y1);
+    edge(x1, y1, x0, y1);
+    edge(x0, y1, x0, y0);
+    cv::Mat m = cv::Mat::zeros(size, CV_8U);
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
+    return m;
+}
+
 ArenaTracker::ArenaTracker(const ArenaSpec& arena, const ArenaTrackerConfig& cfg)
     : arena_(arena), cfg_(cfg), led_(cfg.led) {}
 
 const ArenaCalibration& ArenaTracker::calibration() const {
     if (!cal_) throw std::logic_error("ArenaTracker: not calibrated yet");
     return *cal_;
+}
+
+void ArenaTracker::set_calibration(const ArenaCalibration& cal) {
+    cal_ = cal;
+    led_.set_search_mask(arena_mask(cal, arena_, cal.intrinsics.image_size, cfg_.search_margin_mm));
 }
 
 void ArenaTracker::accumulate_tags(const cv::Mat& grey) {
@@ -56,6 +83,7 @@ PoseSample ArenaTracker::process(const cv::Mat& frame, double t_s) {
             }
             cal_ = calibrate_arena(avg, arena_, intr, cfg_.min_tags);
             detector_.reset();
+            led_.set_search_mask(arena_mask(*cal_, arena_, grey.size(), cfg_.search_margin_mm));
         } else if (frames_seen_ >= cfg_.calibration_timeout_frames) {
             std::string ids;
             for (const auto& d : last_tags_) ids += (ids.empty() ? "" : ", ") + std::to_string(d.id);

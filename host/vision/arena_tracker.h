@@ -20,9 +20,13 @@ struct ArenaTrackerConfig {
     int calibration_frames = 5;             // frames whose tag corners are averaged
     int calibration_timeout_frames = 60;    // give up (throw) if the tags are not seen by then
     int min_tags = 2;
+    double search_margin_mm = 20;  // the LED is looked for over the arena plus this margin
     LedTrackerConfig led;
     TagDetectorConfig tags;
 };
+
+// Non-zero where the LED can be imaged: the arena (plus margin) at LED height.
+cv::Mat arena_mask(const ArenaCalibration& cal, const ArenaSpec& arena, cv::Size size, double margin_mm);
 
 class ArenaTracker {
 public:
@@ -33,7 +37,7 @@ public:
     bool calibrated() const { return cal_.has_value(); }
     const ArenaCalibration& calibration() const;
     // Use a calibration made elsewhere (e.g. loaded from a file) and skip the tag stage.
-    void set_calibration(const ArenaCalibration& cal) { cal_ = cal; }
+    void set_calibration(const ArenaCalibration& cal);
     const LedObservation& last_observation() const { return last_obs_; }
     const LedTracker& led_tracker() const { return led_; }
     const ArenaSpec& arena() const { return arena_; }

@@ -57,6 +57,7 @@ LedObservation LedTracker::update(const cv::Mat& grey, double t) {
     BlobMeasurement best;
     double best_score = 0;
     for (const auto& c : cands) {
+        if (!mask_.empty() && (mask_.size() != grey.size() || !mask_.at<uint8_t>(c))) continue;
         BlobMeasurement m = measure_blob(grey, cv::Point2d(c.x, c.y), cfg_.measure_half_window);
         if (!passes_gates(m)) {
             ++obs.rejected;

@@ -46,6 +46,9 @@ public:
     LedObservation update(const cv::Mat& grey, double t_s);
     TrackState state() const { return state_; }
     void reset();
+    // Only spots where `mask` (CV_8UC1, frame size) is non-zero are candidates: the image of the
+    // arena at LED height, so tags and lamps outside the arena never look like the LED. Empty: all.
+    void set_search_mask(const cv::Mat& mask) { mask_ = mask; }
     const LedTrackerConfig& config() const { return cfg_; }
 
 private:
@@ -53,6 +56,7 @@ private:
     cv::Point2d predict(double t_s) const;
 
     LedTrackerConfig cfg_;
+    cv::Mat mask_;
     TrackState state_ = TrackState::Searching;
     cv::Point2d last_px_{0, 0}, velocity_{0, 0};
     double last_t_ = 0;

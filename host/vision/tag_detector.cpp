@@ -46,8 +46,11 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& frame) {
         t.id = d->id;
         t.hamming = d->hamming;
         t.decision_margin = d->decision_margin;
-        t.centre = {d->c[0], d->c[1]};
-        for (int k = 0; k < 4; ++k) t.corners[size_t(k)] = {d->p[k][0], d->p[k][1]};
+        // libapriltag puts pixel centres at +0.5 (a pixel spans [i, i+1)); OpenCV, the LED tracker
+        // and the camera model put them at integers. Measured on the virtual camera: without this
+        // shift every corner is off by (+0.5, +0.5) px, i.e. ~0.6 mm on the floor at 1 m.
+        t.centre = {d->c[0] - 0.5, d->c[1] - 0.5};
+        for (int k = 0; k < 4; ++k) t.corners[size_t(k)] = {d->p[k][0] - 0.5, d->p[k][1] - 0.5};
         out.push_back(t);
     }
     apriltag_detections_destroy(found);

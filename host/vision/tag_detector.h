@@ -13,7 +13,8 @@ struct TagDetection {
     int hamming = 0;
     double decision_margin = 0;
     cv::Point2d centre;
-    // libapriltag's order: tag coordinates (-1,1), (1,1), (1,-1), (-1,-1), in distorted pixels.
+    // libapriltag's order: tag coordinates (-1,1), (1,1), (1,-1), (-1,-1), in distorted pixels
+    // with OpenCV's convention (pixel centres at integer coordinates).
     std::array<cv::Point2d, 4> corners;
 };
 
