@@ -1,90 +1,99 @@
 #include "core/five_bar_ik.h"
 
 #include <math.h>
+#include <string.h>
 
 namespace gl {
 namespace {
 
 constexpr float kDegToRad = 3.14159265f / 180.0f;
 
-// sin/cos of the singularity margin. Recomputing them each call would cost more than the whole
-// IK on the AVR, and the margin changes only when a new robot description arrives.
-struct MarginTrig {
-    float margin_deg = -1.0f;
-    float sin_m = 0.0f;
-    float cos_m = 1.0f;
+// Everything that depends only on the geometry: recomputing the margin's cosine each call would
+// cost more than the whole IK on the AVR (sinf/cosf ~1700 cycles), and the geometry changes only
+// when a new robot description arrives. The key compare is three float compares.
+struct GeometryCache {
+    float crank = -1.0f, distal = -1.0f, margin_deg = -1.0f;
+    float crank2 = 0.0f;       // a^2
+    float crank2_m_distal2 = 0.0f;  // a^2 - b^2
+    float min2 = 0.0f, max2 = 0.0f; // shrunk annulus, squared
+    float cross_min = 0.0f;    // b^2 sin(margin)
 };
-MarginTrig g_margin;
+GeometryCache g_cache;
 
-const MarginTrig& margin_trig(float margin_deg) {
-    if (margin_deg != g_margin.margin_deg) {
-        g_margin.margin_deg = margin_deg;
-        g_margin.sin_m = sinf(margin_deg * kDegToRad);
-        g_margin.cos_m = cosf(margin_deg * kDegToRad);
+const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
+    GeometryCache& c = g_cache;
+    if (g.crank_mm != c.crank || g.distal_mm != c.distal || g.singularity_margin_deg != c.margin_deg) {
+        const float a = g.crank_mm, b = g.distal_mm;
+        c.crank = a;
+        c.distal = b;
+        c.margin_deg = g.singularity_margin_deg;
+        const float m = g.singularity_margin_deg * kDegToRad;
+        // Law of cosines on the elbow angle gamma in [margin, 180 - margin]:
+        // |P - M|^2 = a^2 + b^2 - 2ab cos(gamma).
+        const float spread = 2.0f * a * b * cosf(m);
+        c.crank2 = a * a;
+        c.crank2_m_distal2 = a * a - b * b;
+        c.min2 = a * a + b * b - spread;
+        c.max2 = a * a + b * b + spread;
+        c.cross_min = b * b * sinf(m);
     }
-    return g_margin;
+    return c;
 }
 
-inline bool finite(float v) { return v - v == 0.0f; }  // false for NaN and +-inf
+// NaN and +-inf have an all-ones exponent. A bit test costs a few cycles on the AVR where a
+// float subtraction and compare cost ~150.
+inline bool finite(float v) {
+    uint32_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    return (bits & 0x7F800000UL) != 0x7F800000UL;
+}
 
-// Elbow of the crank on motor (mx, 0) for foot (px, py). side = +1 puts the elbow on the
-// counter-clockwise side of the direction motor -> foot (the front knee for a foot below the
-// axes), -1 on the clockwise side (the rear knee). dist2 = |P - M|^2, already range-checked.
-inline void elbow(float mx, float px, float py, float dist2, float crank, float distal, float side,
-                  float& ex, float& ey) {
-    const float ux = px - mx;
-    const float uy = py;
-    // Distance from the motor, along M->P, of the chord through both circle intersections,
-    // expressed as a fraction of |M - P| (avoids a division by the distance itself).
-    const float a_frac = (crank * crank - distal * distal + dist2) / (2.0f * dist2);
-    float h2 = crank * crank / dist2 - a_frac * a_frac;  // (half-chord / |M - P|)^2
-    if (h2 < 0.0f) h2 = 0.0f;                             // rounding at the annulus edge
+// Elbow of the crank on a motor, relative to that motor, for the foot at u = P - M with
+// dist2 = |u|^2 (already range-checked). side = +1 puts the elbow on the counter-clockwise side
+// of M -> P (the front knee for a foot below the axes), -1 on the clockwise side (the rear
+// knee). Fractions of |u| avoid taking |u| itself: one division and one square root.
+inline void elbow(const GeometryCache& c, float ux, float uy, float dist2, float side, float& rx,
+                  float& ry) {
+    const float inv = 1.0f / dist2;
+    // Distance from the motor to the chord through both circle intersections, / |u|.
+    const float a_frac = 0.5f * (c.crank2_m_distal2 + dist2) * inv;
+    float h2 = c.crank2 * inv - a_frac * a_frac;  // (half-chord / |u|)^2
+    if (h2 < 0.0f) h2 = 0.0f;                      // rounding at the annulus edge
     const float h_frac = side * sqrtf(h2);
-    ex = mx + a_frac * ux - h_frac * uy;
-    ey = a_frac * uy + h_frac * ux;
+    rx = a_frac * ux - h_frac * uy;
+    ry = a_frac * uy + h_frac * ux;
 }
 
 }  // namespace
 
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
-    if (!finite(x) || !finite(y)) return IkStatus::not_finite;
-    const float a = g.crank_mm;
-    const float b = g.distal_mm;
-    const float half_d = 0.5f * g.axis_separation_mm;
-    if (!finite(a) || !finite(b) || !finite(half_d) || !finite(g.singularity_margin_deg))
+    if (!finite(x) || !finite(y) || !finite(g.crank_mm) || !finite(g.distal_mm) ||
+        !finite(g.axis_separation_mm) || !finite(g.singularity_margin_deg))
         return IkStatus::not_finite;
-    const MarginTrig& m = margin_trig(g.singularity_margin_deg);
-
-    // Annulus shrunk by the margin, by the law of cosines on the elbow angle gamma:
-    // |P - M|^2 = a^2 + b^2 - 2ab cos(gamma), gamma in [margin, 180 - margin].
-    const float ab2 = a * a + b * b;
-    const float spread = 2.0f * a * b * m.cos_m;
-    const float min2 = ab2 - spread;
-    const float max2 = ab2 + spread;
+    const GeometryCache& c = geometry_cache(g);
+    const float half_d = 0.5f * g.axis_separation_mm;
 
     const float dxf = x - half_d;
     const float dxr = x + half_d;
     const float y2 = y * y;
     const float df2 = dxf * dxf + y2;
     const float dr2 = dxr * dxr + y2;
-    if (!(df2 >= min2 && df2 <= max2)) return IkStatus::out_of_reach_front;
-    if (!(dr2 >= min2 && dr2 <= max2)) return IkStatus::out_of_reach_rear;
+    if (!(df2 >= c.min2 && df2 <= c.max2)) return IkStatus::out_of_reach_front;
+    if (!(dr2 >= c.min2 && dr2 <= c.max2)) return IkStatus::out_of_reach_rear;
 
-    float efx, efy, erx, ery;
-    elbow(half_d, x, y, df2, a, b, +1.0f, efx, efy);
-    elbow(-half_d, x, y, dr2, a, b, -1.0f, erx, ery);
+    float fx, fy, rx, ry;  // elbows relative to their motors
+    elbow(c, dxf, y, df2, +1.0f, fx, fy);
+    elbow(c, dxr, y, dr2, -1.0f, rx, ry);
 
     // Angle between the distal links at the foot: cross(E_f - P, E_r - P) = b^2 sin(angle),
     // positive when the foot hangs below the elbows. Both collinear cases (links folded onto
-    // each other or stretched into one line) give sin = 0.
-    const float wfx = efx - x, wfy = efy - y;
-    const float wrx = erx - x, wry = ery - y;
-    const float cross = wfx * wry - wfy * wrx;
-    if (!(cross >= b * b * m.sin_m)) return IkStatus::near_singularity;
+    // each other or stretched into one line) give sin = 0. E_f - P = (f - u_f), same for r.
+    const float cross = (fx - dxf) * (ry - y) - (fy - y) * (rx - dxr);
+    if (!(cross >= c.cross_min)) return IkStatus::near_singularity;
 
-    theta_front = atan2f(efy, efx - half_d);
-    theta_rear = atan2f(ery, erx + half_d);
+    theta_front = atan2f(fy, fx);
+    theta_rear = atan2f(ry, rx);
     return IkStatus::ok;
 }
 

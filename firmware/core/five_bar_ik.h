@@ -25,8 +25,9 @@ enum class IkStatus : uint8_t {
 //    [margin, 180 deg - margin] (0 or 180 deg = crank and distal collinear, the annulus edge);
 //  - near_singularity: the angle between the two distal links at the foot must stay within
 //    [margin, 180 deg - margin] with the foot below the elbows (the branch five_bar_fk returns).
-// Cost: two square roots and two atan2 plus ~40 float mul/add; no other trig (the margin's
-// sine/cosine are cached between calls with the same margin).
+// Cost: two divisions, two square roots and two atan2 plus ~30 float mul/add; no other trig
+// (everything derived from the lengths and the margin is cached between calls with the same
+// geometry). Not reentrant across threads/interrupts because of that cache.
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear);
 
