@@ -1,0 +1,1 @@
+gaitlab_add_suite(config LIBS gaitlab_config)

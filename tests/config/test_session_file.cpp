@@ -1,0 +1,150 @@
+#include <doctest/doctest.h>
+#include <string>
+#include "config/config_error.h"
+#include "config/named_gaits.h"
+#include "config/session_file.h"
+
+using namespace gl::config;
+
+namespace {
+// Loads text expected to fail; returns the error.
+ConfigError load_bad(const std::string& text) {
+    try {
+        load_session_text(text, "bad.toml");
+    } catch (const ConfigError& e) {
+        return e;
+    }
+    FAIL("session text was accepted: " << text);
+    return ConfigError("", 0, "", "");
+}
+}  // namespace
+
+TEST_CASE("default session reproduces the paper") {
+    SessionConfig c;
+    CHECK(c.ga.generations == 15);
+    CHECK(c.ga.archive_size == 6);
+    CHECK(c.ga.initial_gaits.size() == 6);
+    CHECK(c.ga.first_random == 4);
+    CHECK(c.ga.random_per_generation == 2);
+    CHECK(c.ga.mutation_per_generation == 4);
+    CHECK(c.ga.pairing_per_generation == 4);
+    CHECK(c.ga.rho == 0.2);
+    CHECK(c.trial.repeats == 3);
+    CHECK(c.trial.cycles == 7);
+    CHECK(c.fitness.kv == 2);
+    CHECK(c.fitness.kd == 1);
+    CHECK(c.fitness.kw == 1);
+    CHECK(c.space.lower[kT] == 300);
+    CHECK(c.space.upper[kT] == 2000);
+    CHECK(c.space.lower[kPsi3] == 0.15);
+    CHECK(c.space.upper[kPsi3] == 0.95);
+    CHECK(c.space.lower[kPsiB] == 0);
+    CHECK(c.space.upper[kL] == 50);
+    for (const auto& name : c.ga.initial_gaits) CHECK(find_named_gait(name) != nullptr);
+}
+
+TEST_CASE("config/session.toml spells out exactly the defaults") {
+    SessionConfig f = load_session_file(GAITLAB_SOURCE_DIR "/config/session.toml");
+    SessionConfig d;
+    CHECK(f.name == "active-back");
+    CHECK(f.ga.generations == d.ga.generations);
+    CHECK(f.ga.initial_gaits == d.ga.initial_gaits);
+    CHECK(f.ga.mutation_probability == d.ga.mutation_probability);
+    CHECK(f.ga.seed == d.ga.seed);
+    CHECK(f.space.lower == d.space.lower);
+    CHECK(f.space.upper == d.space.upper);
+    for (auto& fr : f.space.frozen) CHECK_FALSE(fr.has_value());
+    CHECK(f.trial.non_motion_threshold_mm == d.trial.non_motion_threshold_mm);
+    CHECK(f.trial.max_retries == d.trial.max_retries);
+    CHECK(f.fitness.path_step_mm == d.fitness.path_step_mm);
+    CHECK(f.fitness.max_gap_s == d.fitness.max_gap_s);
+}
+
+TEST_CASE("passive-back session freezes the back genes") {
+    SessionConfig p = load_session_file(GAITLAB_SOURCE_DIR "/config/session-passive.toml");
+    REQUIRE(p.space.frozen[kPhiB].has_value());
+    REQUIRE(p.space.frozen[kPsiB].has_value());
+    CHECK(*p.space.frozen[kPsiB] == 0);
+    CHECK_FALSE(p.space.frozen[kT].has_value());
+}
+
+TEST_CASE("session overrides are read") {
+    auto c = load_session_text(R"(
+[ga]
+generations = 3
+seed = 42
+rho = 0.1
+initial_gaits = ["trot"]
+[bounds]
+T_ms = [400, 900]
+[trial]
+repeats = 2
+alternate_direction = false
+[fitness]
+kv = 1.5
+)", "x.toml");
+    CHECK(c.ga.generations == 3);
+    CHECK(c.ga.seed == 42);
+    CHECK(c.ga.rho == 0.1);
+    CHECK(c.ga.initial_gaits == std::vector<std::string>{"trot"});
+    CHECK(c.space.lower[kT] == 400);
+    CHECK(c.space.upper[kT] == 900);
+    CHECK(c.trial.repeats == 2);
+    CHECK_FALSE(c.trial.alternate_direction);
+    CHECK(c.fitness.kv == 1.5);
+    CHECK(c.trial.cycles == 7);  // untouched default
+}
+
+TEST_CASE("bad session files are rejected with file, line and key") {
+    auto e = load_bad("[ga]\ngenerations = 15\nmutaton_probability = 0.5\n");
+    CHECK(e.key() == "ga.mutaton_probability");
+    CHECK(e.line() == 3);
+    CHECK(e.file() == "bad.toml");
+    CHECK(std::string(e.what()).find("bad.toml:3") != std::string::npos);
+
+    e = load_bad("[ga]\nrho = 1.5\n");
+    CHECK(e.key() == "ga.rho");
+    CHECK(e.line() == 2);
+
+    e = load_bad("[ga]\ngenerations = \"many\"\n");
+    CHECK(e.key() == "ga.generations");
+
+    e = load_bad("\n\n[trial]\nrepeats = 2.5\n");
+    CHECK(e.key() == "trial.repeats");
+    CHECK(e.line() == 4);
+
+    e = load_bad("[bounds]\nT_ms = [900, 400]\n");
+    CHECK(e.key() == "bounds.T_ms");
+    CHECK(e.line() == 2);
+
+    e = load_bad("[bounds]\nT_ms = [50, 400]\n");  // below the firmware's validity range
+    CHECK(e.key() == "bounds.T_ms");
+
+    e = load_bad("[bounds]\npsi9 = [0, 1]\n");
+    CHECK(e.key() == "bounds.psi9");
+
+    e = load_bad("[frozen]\nphib = 1.0\n");  // a phase is in [0, 1)
+    CHECK(e.key() == "frozen.phib");
+
+    e = load_bad("[ga]\ninitial_gaits = [\"walk\", \"moonwalk\"]\n");
+    CHECK(e.key() == "ga.initial_gaits");
+    CHECK(std::string(e.what()).find("moonwalk") != std::string::npos);
+
+    e = load_bad("[fitness]\nmedian_window = 4\n");
+    CHECK(e.key() == "fitness.median_window");
+
+    e = load_bad("[ga]\nseed = -1\n");
+    CHECK(e.key() == "ga.seed");
+
+    e = load_bad("colour = \"red\"\n");
+    CHECK(e.key() == "colour");
+
+    e = load_bad("[ga]\nrho = \n");  // syntax error: line named, no key
+    CHECK(e.line() == 2);
+    CHECK(std::string(e.what()).find("syntax") != std::string::npos);
+}
+
+TEST_CASE("missing session file names the path") {
+    CHECK_THROWS_WITH_AS(load_session_file("/nonexistent/s.toml"), doctest::Contains("/nonexistent/s.toml"),
+                         std::runtime_error);
+}
