@@ -236,49 +236,70 @@ bool read(Reader& r, NackWire& x) {
 
 namespace {
 
+// The per-message functions below are thin wrappers around these non-template cores, so that
+// each message costs only a few instructions of flash on the ATmega328P (the templates used
+// before cost ~130 bytes per message). The lengths are checked before any field is read, so a
+// read into the caller's struct cannot fail halfway and x is left untouched on failure.
+using WriteFn = void (*)(Writer&, const void*);
+using ReadFn = bool (*)(Reader&, void*);
+
 template <class T>
-bool encode_as(uint8_t type, const T& x, Frame& f, uint8_t seq) {
+void write_erased(Writer& w, const void* x) { write(w, *static_cast<const T*>(x)); }
+template <class T>
+bool read_erased(Reader& r, void* x) { return read(r, *static_cast<T*>(x)); }
+
+bool encode_with(uint8_t type, WriteFn fn, const void* x, Frame& f, uint8_t seq) {
     f.type = type;
     f.seq = seq;
     Writer w(f.payload, kMaxPayload);
-    write(w, x);
+    fn(w, x);
     f.len = static_cast<uint8_t>(w.size());
     return w.ok();
 }
 
-// Decodes into a temporary so that x is untouched on failure.
-template <class T>
-bool decode_as(uint8_t type, const Frame& f, T& x) {
-    if (f.type != type || f.len > kMaxPayload) return false;
+bool decode_with(uint8_t type, const Frame& f, uint8_t min_len, uint8_t max_len, ReadFn fn,
+                 void* x) {
+    if (f.type != type || f.len < min_len || f.len > max_len) return false;
     Reader r(f.payload, f.len);
-    T tmp;
-    if (!read(r, tmp) || !r.at_end()) return false;
-    x = tmp;
-    return true;
+    return fn(r, x) && r.at_end();
 }
 
-template <class T>
-bool encode_ack_as(uint8_t acked_type, const T& x, Frame& f, uint8_t seq) {
+bool encode_ack_with(uint8_t acked_type, WriteFn fn, const void* x, Frame& f, uint8_t seq) {
     f.type = kAck;
     f.seq = seq;
     f.payload[0] = acked_type;
     Writer w(f.payload + 1, kMaxAckBody);
-    write(w, x);
+    fn(w, x);
     f.len = static_cast<uint8_t>(1 + w.size());
     return w.ok();
 }
 
+bool decode_ack_with(uint8_t acked_type, const Frame& f, uint8_t min_len, uint8_t max_len,
+                     ReadFn fn, void* x) {
+    if (f.type != kAck || f.len < 1 || f.len > kMaxPayload || f.payload[0] != acked_type) {
+        return false;
+    }
+    const uint8_t body_len = static_cast<uint8_t>(f.len - 1);
+    if (body_len < min_len || body_len > max_len) return false;
+    Reader r(f.payload + 1, body_len);
+    return fn(r, x) && r.at_end();
+}
+
 template <class T>
-bool decode_ack_as(uint8_t acked_type, const Frame& f, T& x) {
-    uint8_t type = 0;
-    const uint8_t* body = nullptr;
-    uint8_t body_len = 0;
-    if (!decode_ack(f, type, body, body_len) || type != acked_type) return false;
-    Reader r(body, body_len);
-    T tmp;
-    if (!read(r, tmp) || !r.at_end()) return false;
-    x = tmp;
-    return true;
+bool encode_as(uint8_t type, const T& x, Frame& f, uint8_t seq) {
+    return encode_with(type, &write_erased<T>, &x, f, seq);
+}
+template <class T>
+bool decode_as(uint8_t type, const Frame& f, T& x, uint8_t size) {
+    return decode_with(type, f, size, size, &read_erased<T>, &x);
+}
+template <class T>
+bool encode_ack_as(uint8_t acked_type, const T& x, Frame& f, uint8_t seq) {
+    return encode_ack_with(acked_type, &write_erased<T>, &x, f, seq);
+}
+template <class T>
+bool decode_ack_as(uint8_t acked_type, const Frame& f, T& x, uint8_t size) {
+    return decode_ack_with(acked_type, f, size, size, &read_erased<T>, &x);
 }
 
 }  // namespace
@@ -326,26 +347,26 @@ bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_as(kEvent
 bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_as(kNack, x, f, seq); }
 
 bool decode(const Frame& f, HelloRequest&) { return decode_empty(f, kHelloRequest); }
-bool decode(const Frame& f, PingWire& x) { return decode_as(kPing, f, x); }
-bool decode(const Frame& f, GaitWire& x) { return decode_as(kSetGait, f, x); }
+bool decode(const Frame& f, PingWire& x) { return decode_with(kPing, f, 0, kPingMaxEcho, &read_erased<PingWire>, &x); }
+bool decode(const Frame& f, GaitWire& x) { return decode_as(kSetGait, f, x, kGaitWireSize); }
 bool decode(const Frame& f, GetGait&) { return decode_empty(f, kGetGait); }
-bool decode(const Frame& f, ServoCalWire& x) { return decode_as(kSetServoCal, f, x); }
-bool decode(const Frame& f, ServoIndexWire& x) { return decode_as(kGetServoCal, f, x); }
-bool decode(const Frame& f, GeometryWire& x) { return decode_as(kSetGeometry, f, x); }
+bool decode(const Frame& f, ServoCalWire& x) { return decode_as(kSetServoCal, f, x, kServoCalWireSize); }
+bool decode(const Frame& f, ServoIndexWire& x) { return decode_as(kGetServoCal, f, x, kServoIndexWireSize); }
+bool decode(const Frame& f, GeometryWire& x) { return decode_as(kSetGeometry, f, x, kGeometryWireSize); }
 bool decode(const Frame& f, GetGeometry&) { return decode_empty(f, kGetGeometry); }
 bool decode(const Frame& f, SaveCalibration&) { return decode_empty(f, kSaveCalibration); }
-bool decode(const Frame& f, LinkConfigWire& x) { return decode_as(kSetLinkConfig, f, x); }
-bool decode(const Frame& f, HoldPoseWire& x) { return decode_as(kHoldPose, f, x); }
-bool decode(const Frame& f, StartTrialWire& x) { return decode_as(kStartTrial, f, x); }
+bool decode(const Frame& f, LinkConfigWire& x) { return decode_as(kSetLinkConfig, f, x, kLinkConfigWireSize); }
+bool decode(const Frame& f, HoldPoseWire& x) { return decode_as(kHoldPose, f, x, kHoldPoseWireSize); }
+bool decode(const Frame& f, StartTrialWire& x) { return decode_as(kStartTrial, f, x, kStartTrialWireSize); }
 bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }
 bool decode(const Frame& f, ClearFault&) { return decode_empty(f, kClearFault); }
-bool decode(const Frame& f, HelloBody& x) { return decode_as(kHello, f, x); }
-bool decode(const Frame& f, TelemetryWire& x) { return decode_as(kTelemetry, f, x); }
-bool decode(const Frame& f, TrialDoneWire& x) { return decode_as(kTrialDone, f, x); }
-bool decode(const Frame& f, EventWire& x) { return decode_as(kEvent, f, x); }
-bool decode(const Frame& f, NackWire& x) { return decode_as(kNack, f, x); }
+bool decode(const Frame& f, HelloBody& x) { return decode_as(kHello, f, x, kHelloBodySize); }
+bool decode(const Frame& f, TelemetryWire& x) { return decode_as(kTelemetry, f, x, kTelemetryWireSize); }
+bool decode(const Frame& f, TrialDoneWire& x) { return decode_as(kTrialDone, f, x, kTrialDoneWireSize); }
+bool decode(const Frame& f, EventWire& x) { return decode_as(kEvent, f, x, kEventWireSize); }
+bool decode(const Frame& f, NackWire& x) { return decode_as(kNack, f, x, kNackWireSize); }
 
 // ---- ACK ------------------------------------------------------------------------------------
 
@@ -374,13 +395,15 @@ bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_ac
 bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGeometry, x, f, seq); }
 bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetStatus, x, f, seq); }
 bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetTrialResult, x, f, seq); }
-bool decode_ack(const Frame& f, HelloBody& x) { return decode_ack_as(kHelloRequest, f, x); }
-bool decode_ack(const Frame& f, PingAckWire& x) { return decode_ack_as(kPing, f, x); }
-bool decode_ack(const Frame& f, GaitWire& x) { return decode_ack_as(kGetGait, f, x); }
-bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_ack_as(kGetServoCal, f, x); }
-bool decode_ack(const Frame& f, GeometryWire& x) { return decode_ack_as(kGetGeometry, f, x); }
-bool decode_ack(const Frame& f, StatusWire& x) { return decode_ack_as(kGetStatus, f, x); }
-bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_ack_as(kGetTrialResult, f, x); }
+bool decode_ack(const Frame& f, HelloBody& x) { return decode_ack_as(kHelloRequest, f, x, kHelloBodySize); }
+bool decode_ack(const Frame& f, PingAckWire& x) {
+    return decode_ack_with(kPing, f, 4, 4 + kPingMaxEcho, &read_erased<PingAckWire>, &x);
+}
+bool decode_ack(const Frame& f, GaitWire& x) { return decode_ack_as(kGetGait, f, x, kGaitWireSize); }
+bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_ack_as(kGetServoCal, f, x, kServoCalWireSize); }
+bool decode_ack(const Frame& f, GeometryWire& x) { return decode_ack_as(kGetGeometry, f, x, kGeometryWireSize); }
+bool decode_ack(const Frame& f, StatusWire& x) { return decode_ack_as(kGetStatus, f, x, kStatusWireSize); }
+bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_ack_as(kGetTrialResult, f, x, kTrialDoneWireSize); }
 
 }  // namespace proto
 }  // namespace gl
