@@ -20,10 +20,10 @@ ExternalProject_Add(gaitlab_avr_firmware
   BINARY_DIR ${GAITLAB_AVR_FW_DIR}
   CMAKE_GENERATOR Ninja
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/avr-gcc.cmake
-             -DGAITLAB_TARGET=avr -DCMAKE_BUILD_TYPE=RelWithDebInfo
+             -DGAITLAB_TARGET=avr -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAITLAB_ENFORCE_BUDGET=OFF
   BUILD_ALWAYS ON
   INSTALL_COMMAND ""
-  BUILD_BYPRODUCTS ${GAITLAB_AVR_BRINGUP_ELF}
+  BUILD_BYPRODUCTS ${GAITLAB_AVR_BRINGUP_ELF} ${GAITLAB_AVR_FW_ELF}
   USES_TERMINAL_BUILD ON)
 
 # --- the simulated board -------------------------------------------------------------------------

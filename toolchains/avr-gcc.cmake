@@ -27,14 +27,16 @@ set(CMAKE_C_FLAGS_INIT "-mmcu=${GAITLAB_AVR_MCU} -DF_CPU=${GAITLAB_AVR_F_CPU} -f
 set(CMAKE_CXX_FLAGS_INIT "-mmcu=${GAITLAB_AVR_MCU} -DF_CPU=${GAITLAB_AVR_F_CPU} -std=gnu++14 -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-mmcu=${GAITLAB_AVR_MCU} -Wl,--gc-sections -Wl,--relax")
 # Every build type optimises for size: the budget check (16 KB flash) is made on this image.
-foreach(cfg DEBUG RELEASE RELWITHDEBINFO MINSIZEREL)
-  set(CMAKE_C_FLAGS_${cfg}_INIT "-Os")
-  set(CMAKE_CXX_FLAGS_${cfg}_INIT "-Os")
-endforeach()
-set(CMAKE_C_FLAGS_RELWITHDEBINFO_INIT "-Os -g")
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-Os -g")
-set(CMAKE_C_FLAGS_DEBUG_INIT "-Os -g")
-set(CMAKE_CXX_FLAGS_DEBUG_INIT "-Os -g")
+# These are cache entries, not *_INIT values, because CMake's GNU compiler module appends -O2/-O3
+# to the *_INIT strings (and the last -O wins).
+set(CMAKE_C_FLAGS_RELEASE "-Os -DNDEBUG" CACHE STRING "")
+set(CMAKE_CXX_FLAGS_RELEASE "-Os -DNDEBUG" CACHE STRING "")
+set(CMAKE_C_FLAGS_RELWITHDEBINFO "-Os -g -DNDEBUG" CACHE STRING "")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-Os -g -DNDEBUG" CACHE STRING "")
+set(CMAKE_C_FLAGS_MINSIZEREL "-Os -DNDEBUG" CACHE STRING "")
+set(CMAKE_CXX_FLAGS_MINSIZEREL "-Os -DNDEBUG" CACHE STRING "")
+set(CMAKE_C_FLAGS_DEBUG "-Os -g" CACHE STRING "")
+set(CMAKE_CXX_FLAGS_DEBUG "-Os -g" CACHE STRING "")
 
 set(CMAKE_EXECUTABLE_SUFFIX ".elf")
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -2,6 +2,9 @@
 # toolchains/avr-gcc.cmake). Each image gets an .elf, a .hex, a size report and a budget check.
 set(GAITLAB_FLASH_BUDGET 16384 CACHE STRING "flash budget in bytes (half the chip)")
 set(GAITLAB_RAM_BUDGET 1024 CACHE STRING "static RAM budget in bytes (half the chip)")
+# ON: an image over budget fails the build (the `avr` preset). The HIL build turns it off so the
+# simulated board can still run an oversized image (the chip has 32 KB / 2 KB) and only warns.
+option(GAITLAB_ENFORCE_BUDGET "fail the build when an image exceeds the flash/RAM budget" ON)
 
 add_library(gaitlab_avr_target STATIC
   servo_frame.cpp usart.cpp twi_master.cpp eeprom_storage.cpp system.cpp cxx_support.cpp)
@@ -22,6 +25,7 @@ function(gaitlab_avr_image name)
     COMMAND ${CMAKE_OBJCOPY} -O ihex -R .eeprom $<TARGET_FILE:${name}> $<TARGET_FILE_DIR:${name}>/${name}.hex
     COMMAND ${CMAKE_COMMAND} -DSIZE=${AVR_SIZE} -DELF=$<TARGET_FILE:${name}>
             -DFLASH_MAX=${GAITLAB_FLASH_BUDGET} -DRAM_MAX=${GAITLAB_RAM_BUDGET}
+            -DENFORCE=${GAITLAB_ENFORCE_BUDGET}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_size.cmake
     VERBATIM)
 endfunction()
@@ -29,6 +33,6 @@ endfunction()
 gaitlab_avr_image(gaitlab_bringup SOURCES bringup_main.cpp)
 
 # The real firmware: the core's gl::Firmware on this board (only once the core provides it).
-if(TARGET gaitlab_fw_core AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/core/firmware_impl.h)
+if(TARGET gaitlab_fw_core AND EXISTS ${PROJECT_SOURCE_DIR}/firmware/core/firmware.cpp)
   gaitlab_avr_image(gaitlab_fw SOURCES main.cpp LIBS gaitlab_fw_core)
 endif()

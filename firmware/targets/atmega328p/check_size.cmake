@@ -1,6 +1,7 @@
 # Post-build budget check: cmake -DSIZE=avr-size -DELF=x.elf -DFLASH_MAX=n -DRAM_MAX=n -P check_size.cmake
 # Flash = .text + .data (the initial values of .data live in flash); static RAM = .data + .bss +
-# .noinit. Prints the figures and fails the build when either exceeds its budget.
+# .noinit. Prints the figures and fails the build when either exceeds its budget (only warns
+# with -DENFORCE=OFF).
 execute_process(COMMAND ${SIZE} -A ${ELF} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "avr-size failed on ${ELF}")
@@ -19,9 +20,13 @@ math(EXPR flash "${text} + ${data}")
 math(EXPR ram "${data} + ${bss} + ${noinit}")
 get_filename_component(name ${ELF} NAME)
 message(STATUS "${name}: flash ${flash} / ${FLASH_MAX} bytes, static RAM ${ram} / ${RAM_MAX} bytes")
+set(level FATAL_ERROR)
+if(DEFINED ENFORCE AND NOT ENFORCE)
+  set(level WARNING)
+endif()
 if(flash GREATER FLASH_MAX)
-  message(FATAL_ERROR "${name}: flash ${flash} bytes exceeds the budget of ${FLASH_MAX}")
+  message(${level} "${name}: flash ${flash} bytes exceeds the budget of ${FLASH_MAX}")
 endif()
 if(ram GREATER RAM_MAX)
-  message(FATAL_ERROR "${name}: static RAM ${ram} bytes exceeds the budget of ${RAM_MAX}")
+  message(${level} "${name}: static RAM ${ram} bytes exceeds the budget of ${RAM_MAX}")
 endif()

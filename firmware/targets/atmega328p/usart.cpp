@@ -7,7 +7,8 @@ namespace avr {
 
 namespace {
 Usart0 g_usart;
-constexpr uint8_t kMask = kUartRingSize - 1;
+constexpr uint8_t kRxMask = kUartRxSize - 1;
+constexpr uint8_t kTxMask = kUartTxSize - 1;
 }  // namespace
 
 Usart0& usart0() { return g_usart; }
@@ -24,21 +25,21 @@ size_t Usart0::read(uint8_t* buf, size_t max) {
     uint8_t tail = rx_tail_;
     while (n < max && tail != rx_head_) {
         buf[n++] = rx_[tail];
-        tail = (uint8_t)((tail + 1) & kMask);
+        tail = (uint8_t)((tail + 1) & kRxMask);
     }
     rx_tail_ = tail;
     return n;
 }
 
 size_t Usart0::write_space() const {
-    return (size_t)((uint8_t)(tx_tail_ - tx_head_ - 1) & kMask);
+    return (size_t)((uint8_t)(tx_tail_ - tx_head_ - 1) & kTxMask);
 }
 
 size_t Usart0::write(const uint8_t* buf, size_t n) {
     size_t done = 0;
     uint8_t head = tx_head_;
     while (done < n) {
-        uint8_t next = (uint8_t)((head + 1) & kMask);
+        uint8_t next = (uint8_t)((head + 1) & kTxMask);
         if (next == tx_tail_) break;        // full: the caller decides what to drop
         tx_[head] = buf[done++];
         head = next;
@@ -52,7 +53,7 @@ void Usart0::on_rx() {
     uint8_t c = UDR0;                   // reading UDR0 clears the request...
     sei();                              // ...so the rest may be interrupted by a servo edge
     uint8_t head = rx_head_;
-    uint8_t next = (uint8_t)((head + 1) & kMask);
+    uint8_t next = (uint8_t)((head + 1) & kRxMask);
     if (next == rx_tail_) {
         ++rx_overruns_;
         return;
@@ -68,7 +69,7 @@ void Usart0::on_udre() {
         return;
     }
     UDR0 = tx_[tail];                   // writing UDR0 clears the request
-    tx_tail_ = (uint8_t)((tail + 1) & kMask);
+    tx_tail_ = (uint8_t)((tail + 1) & kTxMask);
 }
 
 }  // namespace avr

@@ -1,5 +1,8 @@
 // USART0 at 115200 baud (U2X, UBRR 16: 117647 baud, +2.1 %, the rate every Arduino bootloader and
-// USB bridge uses), 8N1, with interrupt-driven 128-byte ring buffers in both directions.
+// USB bridge uses), 8N1, with interrupt-driven ring buffers: 64 bytes in (the host sends one
+// command at a time; 63 bytes are 5.5 ms of line time, and poll() runs far more often), 128 out
+// (a telemetry frame and a reply must fit together: the firmware drops a frame it cannot queue
+// whole).
 // The handlers move one byte and return: they never delay a servo edge (servo_frame.h).
 #pragma once
 #include <stddef.h>
@@ -10,7 +13,8 @@ namespace gl {
 namespace avr {
 
 constexpr uint32_t kBaud = 115200;
-constexpr uint8_t kUartRingSize = 128;   // power of two: indices wrap with a mask
+constexpr uint8_t kUartRxSize = 64;    // powers of two: indices wrap with a mask
+constexpr uint8_t kUartTxSize = 128;
 
 class Usart0 final : public hal::Uart {
 public:
@@ -24,8 +28,8 @@ public:
     void on_udre();   // USART_UDRE handler body
 
 private:
-    uint8_t rx_[kUartRingSize];
-    uint8_t tx_[kUartRingSize];
+    uint8_t rx_[kUartRxSize];
+    uint8_t tx_[kUartTxSize];
     volatile uint8_t rx_head_ = 0, rx_tail_ = 0;   // head written by the handler, tail by read()
     volatile uint8_t tx_head_ = 0, tx_tail_ = 0;   // head written by write(), tail by the handler
     volatile uint16_t rx_overruns_ = 0;            // bytes lost because the ring was full
