@@ -35,7 +35,8 @@ static ErrorStats position_errors(const VirtualCameraConfig& vc, bool with_intri
     if (with_intrinsics) cfg.intrinsics = vc.intrinsics;
     ArenaTracker tr(arena, cfg);
     double t = 0;
-    for (int i = 0; i < cfg.calibration_frames; ++i, t += 1 / 30.0) tr.process(cam.render(300, 200, t), t);
+    // Calibration frames with the robot standing at the serpentine's start.
+    for (int i = 0; i < cfg.calibration_frames; ++i, t += 1 / 30.0) tr.process(cam.render(10, 10, t), t);
     ErrorStats e;
     double s2 = 0;
     // A serpentine over the whole arena (10 mm from the edges) at 150 mm/s, one sample a frame.

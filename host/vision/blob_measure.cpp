@@ -7,15 +7,21 @@ namespace gl::vision {
 
 namespace {
 
-BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw) {
+BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw, const cv::Mat* bg, const cv::Mat* bgv) {
     BlobMeasurement m;
     if (c.x - hw < 0 || c.y - hw < 0 || c.x + hw >= g.cols || c.y + hw >= g.rows) return m;
+    cv::Rect win(c.x - hw, c.y - hw, 2 * hw + 1, 2 * hw + 1);
+    cv::Mat sub;  // the window as float, background removed when the model covers it
+    g(win).convertTo(sub, CV_32F);
+    if (bg && bgv && !bg->empty() && bg->size() == g.size() && cv::countNonZero((*bgv)(win)) == win.area())
+        sub -= (*bg)(win);
+    auto px = [&](int dx, int dy) { return double(sub.at<float>(dy + hw, dx + hw)); };
     // Plane a + b*dx + c*dy through the border pixels (the border is symmetric, so the least
     // squares solution separates into three sums).
     double s = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
     int n = 0;
     auto border = [&](int dx, int dy) {
-        double v = g.at<uint8_t>(c.y + dy, c.x + dx);
+        double v = px(dx, dy);
         s += v;
         sx += v * dx;
         sy += v * dy;
@@ -34,9 +40,8 @@ BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw) {
     const double a = s / n, bx = sx / sxx, by = sy / syy;
     double flux = 0, mx = 0, my = 0, peak = -1e9;
     for (int dy = -hw; dy <= hw; ++dy) {
-        const uint8_t* row = g.ptr<uint8_t>(c.y + dy);
         for (int dx = -hw; dx <= hw; ++dx) {
-            double r = row[c.x + dx] - (a + bx * dx + by * dy);
+            double r = px(dx, dy) - (a + bx * dx + by * dy);
             flux += r;
             mx += r * dx;
             my += r * dy;
@@ -47,9 +52,8 @@ BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw) {
     int area = 0;
     double edge = 0;
     for (int dy = -hw; dy <= hw; ++dy) {
-        const uint8_t* row = g.ptr<uint8_t>(c.y + dy);
         for (int dx = -hw; dx <= hw; ++dx) {
-            double r = row[c.x + dx] - (a + bx * dx + by * dy);
+            double r = px(dx, dy) - (a + bx * dx + by * dy);
             if (r > 0.5 * peak) ++area;
             if (std::abs(dx) == hw || std::abs(dy) == hw) edge = std::max(edge, std::fabs(r));
         }
@@ -65,11 +69,12 @@ BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw) {
 
 }  // namespace
 
-BlobMeasurement measure_blob(const cv::Mat& g, cv::Point2d seed, int hw, int iterations) {
+BlobMeasurement measure_blob(const cv::Mat& g, cv::Point2d seed, int hw, int iterations, const cv::Mat* bg,
+                             const cv::Mat* bgv) {
     cv::Point c(int(std::lround(seed.x)), int(std::lround(seed.y)));
     BlobMeasurement m;
     for (int it = 0; it < std::max(1, iterations); ++it) {
-        m = measure_once(g, c, hw);
+        m = measure_once(g, c, hw, bg, bgv);
         if (!m.ok) return m;
         cv::Point next(int(std::lround(m.centre.x)), int(std::lround(m.centre.y)));
         if (next == c) break;

@@ -20,7 +20,11 @@ struct BlobMeasurement {
 // The background is the plane fitted to the window's border pixels (it follows uneven
 // lighting); the centroid is recomputed around the previous estimate `iterations` times so the
 // window ends centred on the spot, where a background error biases it least.
-BlobMeasurement measure_blob(const cv::Mat& grey, cv::Point2d seed, int half_window, int iterations = 3);
+// With `background` (CV_32F, the scene without the LED) valid over the whole window, the frame
+// minus the background is measured instead, so edges of the scene (the fabric's border, a tag)
+// next to the spot do not bias the centroid; the border plane then only absorbs lighting drift.
+BlobMeasurement measure_blob(const cv::Mat& grey, cv::Point2d seed, int half_window, int iterations = 3,
+                             const cv::Mat* background = nullptr, const cv::Mat* background_valid = nullptr);
 
 // Local maxima in `roi` at least `min_contrast` above the pixels `ring` px away on all four
 // sides, scanned every `step` pixels then climbed to the maximum; strongest first, at most `max`.

@@ -1,6 +1,7 @@
 #include "vision/led_tracker.h"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace gl::vision {
@@ -26,6 +27,30 @@ void LedTracker::reset() {
 bool LedTracker::passes_gates(const BlobMeasurement& m) const {
     return m.ok && m.contrast >= cfg_.min_contrast && m.area_half_max >= cfg_.min_area &&
            m.area_half_max <= cfg_.max_area && m.edge_fraction <= cfg_.max_edge_fraction;
+}
+
+void LedTracker::update_background(const cv::Mat& grey) {
+    // Only while locked: then the LED's own position is known and left out of the model.
+    if (state_ != TrackState::Tracking) return;
+    if (bg_.size() != grey.size()) {
+        bg_ = cv::Mat::zeros(grey.size(), CV_32F);
+        bg_valid_ = cv::Mat::zeros(grey.size(), CV_8U);
+        frame_no_ = 0;
+    }
+    if (frame_no_++ % std::max(1, cfg_.background_interval) != 0) return;
+    update_mask_.create(grey.size(), CV_8U);
+    update_mask_.setTo(255);
+    cv::circle(update_mask_, cv::Point(int(last_px_.x), int(last_px_.y)), cfg_.background_exclusion_px, cv::Scalar(0), -1);
+    // Pixels seen for the first time are copied; known ones are averaged in (less noise).
+    cv::Mat fresh;
+    cv::bitwise_and(update_mask_, ~bg_valid_, fresh);
+    cv::Mat gf;
+    grey.convertTo(gf, CV_32F);
+    gf.copyTo(bg_, fresh);
+    cv::Mat known;
+    cv::bitwise_and(update_mask_, bg_valid_, known);
+    cv::accumulateWeighted(gf, bg_, cfg_.background_alpha, known);
+    bg_valid_ |= update_mask_;
 }
 
 cv::Point2d LedTracker::predict(double t) const {
@@ -58,7 +83,8 @@ LedObservation LedTracker::update(const cv::Mat& grey, double t) {
     double best_score = 0;
     for (const auto& c : cands) {
         if (!mask_.empty() && (mask_.size() != grey.size() || !mask_.at<uint8_t>(c))) continue;
-        BlobMeasurement m = measure_blob(grey, cv::Point2d(c.x, c.y), cfg_.measure_half_window);
+        BlobMeasurement m =
+            measure_blob(grey, cv::Point2d(c.x, c.y), cfg_.measure_half_window, 3, &bg_, &bg_valid_);
         if (!passes_gates(m)) {
             ++obs.rejected;
             continue;
@@ -103,6 +129,7 @@ LedObservation LedTracker::update(const cv::Mat& grey, double t) {
         if (state_ == TrackState::Lost) have_velocity_ = false;
     }
     obs.state = state_;
+    update_background(grey);
     return obs;
 }
 

@@ -28,6 +28,9 @@ struct LedTrackerConfig {
     double roi_margin_px = 10;
     int max_coast_frames = 5;
     size_t max_candidates = 8;
+    int background_interval = 8;     // frames between background model updates
+    double background_alpha = 0.3;   // weight of the new frame in an update
+    int background_exclusion_px = 12; // radius kept out of the update around the LED
 };
 
 struct LedObservation {
@@ -45,7 +48,8 @@ public:
     // `grey` must be CV_8UC1. Timestamps must not go backwards.
     LedObservation update(const cv::Mat& grey, double t_s);
     TrackState state() const { return state_; }
-    void reset();
+    void reset();  // forgets the lock (keeps the background model)
+    const cv::Mat& background() const { return bg_; }
     // Only spots where `mask` (CV_8UC1, frame size) is non-zero are candidates: the image of the
     // arena at LED height, so tags and lamps outside the arena never look like the LED. Empty: all.
     void set_search_mask(const cv::Mat& mask) { mask_ = mask; }
@@ -57,6 +61,9 @@ private:
 
     LedTrackerConfig cfg_;
     cv::Mat mask_;
+    void update_background(const cv::Mat& grey);
+    cv::Mat bg_, bg_valid_, update_mask_;  // background model: the scene without the LED
+    int64_t frame_no_ = 0;
     TrackState state_ = TrackState::Searching;
     cv::Point2d last_px_{0, 0}, velocity_{0, 0};
     double last_t_ = 0;
