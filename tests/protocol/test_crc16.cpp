@@ -11,7 +11,7 @@ TEST_CASE("CRC-16/CCITT-FALSE check value") {
     CHECK(crc16_ccitt(reinterpret_cast<const uint8_t*>(s), strlen(s)) == 0x29B1);
 }
 
-TEST_CASE("CRC-16/CCITT-FALSE of nothing is the initial value; single bytes match the catalogue") {
+TEST_CASE("CRC-16/CCITT-FALSE of nothing is the initial value, single bytes match a reference") {
     CHECK(crc16_ccitt(nullptr, 0) == 0xFFFF);
     const uint8_t zero = 0x00;
     const uint8_t a = 'A';

@@ -60,7 +60,7 @@ void check_strict(const T& x) {
 
 }  // namespace
 
-TEST_CASE("version 1.0; only the same major is compatible") {
+TEST_CASE("version 1.0, only the same major is compatible") {
     CHECK(kProtocolMajor == 1);
     CHECK(kProtocolMinor == 0);
     CHECK(version_compatible(1));
@@ -185,7 +185,7 @@ TEST_CASE("HOLD_POSE round trip in both modes") {
     check_strict(h);
 }
 
-TEST_CASE("PING round trip with 0..16 echo bytes; 17 refused") {
+TEST_CASE("PING round trip with 0..16 echo bytes, 17 refused") {
     for (uint8_t n = 0; n <= kPingMaxEcho; ++n) {
         PingWire p{};
         p.len = n;
