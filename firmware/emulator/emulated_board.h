@@ -52,6 +52,9 @@ public:
     uint64_t resets() const { return resets_; }        // after the first boot
     uint64_t late_ticks() const { return late_ticks_; } // realtime: ticks dropped to catch up
 
+    // The running gl::Firmware (state(), config(), servo_pulse_us()...); null before boot or
+    // when the board runs another program.
+    const Firmware* firmware() const { return fw_ ? fw_->real() : nullptr; }
     const hal::Board& board() const { return board_; }
     SimClock& clock() { return clock_; }
     PtyUart& uart() { return uart_; }

@@ -7,6 +7,10 @@
 
 #include "core/hal.h"
 
+namespace gl {
+class Firmware;
+}
+
 namespace gl::emu {
 
 class FirmwareInstance {
@@ -15,6 +19,8 @@ public:
     virtual void begin() = 0;  // once per boot
     virtual void poll() = 0;   // main loop
     virtual void tick() = 0;   // every kTickPeriodUs
+    // The real firmware object when this is one (for read-only inspection), else null.
+    virtual const Firmware* real() const { return nullptr; }
 };
 
 using FirmwareFactory = std::function<std::unique_ptr<FirmwareInstance>(const hal::Board&)>;

@@ -46,14 +46,16 @@ void PtyUart::set_faults(const ByteFaultConfig& rx, const ByteFaultConfig& tx) {
     tx_faults_.configure(tx);
 }
 
-size_t PtyUart::budget(double& acc, uint64_t elapsed_us) {
-    const double bytes_per_us = options_.baud / 10.0 / 1e6;
-    // An idle line does not store up capacity: at most 5 ms of line time carries over.
-    const double cap = std::max(16.0, bytes_per_us * 5000.0);
-    acc = std::min(cap, acc + bytes_per_us * static_cast<double>(elapsed_us));
-    const size_t whole = static_cast<size_t>(acc);
-    acc -= static_cast<double>(whole);
-    return whole;
+size_t PtyUart::budget(double& acc, uint64_t elapsed_us) const {
+    acc += options_.baud / 10.0 / 1e6 * static_cast<double>(elapsed_us);
+    return static_cast<size_t>(acc);
+}
+
+void PtyUart::settle(double& acc, size_t used) const {
+    // Line time not used now is gone, except about 1 ms of it: a byte written just after a
+    // service call would have gone out during that time on a real, idle UART.
+    const double carry = std::max(1.0, options_.baud / 10.0 / 1e3);
+    acc = std::min(acc - static_cast<double>(used), carry);
 }
 
 void PtyUart::service(uint64_t now_us) {
@@ -65,6 +67,7 @@ void PtyUart::service(uint64_t now_us) {
     // Board -> host.
     // What does not fit in this slice of line time waits in the ring for the next one.
     size_t tx_n = ideal ? tx_.size() : std::min(tx_.size(), budget(tx_acc_, elapsed));
+    if (!ideal) settle(tx_acc_, tx_n);
     uint8_t chunk[256];
     while (tx_n > 0) {
         const size_t n = tx_.pop(chunk, std::min(tx_n, sizeof chunk));
@@ -83,13 +86,12 @@ void PtyUart::service(uint64_t now_us) {
 
     // Host -> board.
     size_t rx_n = ideal ? rx_.space() : budget(rx_acc_, elapsed);
+    size_t rx_used = 0;
     while (rx_n > 0) {
         const size_t n = transport_.read_some(chunk, std::min(rx_n, sizeof chunk));
-        if (n == 0) {
-            if (!ideal) rx_acc_ = 0.0;  // the line was idle: no carry-over
-            break;
-        }
+        if (n == 0) break;
         rx_n -= n;
+        rx_used += n;
         for (size_t i = 0; i < n; ++i) {
             uint8_t b = chunk[i];
             if (!rx_faults_.pass(b)) continue;
@@ -97,6 +99,7 @@ void PtyUart::service(uint64_t now_us) {
             else ++counters_.rx_overruns;
         }
     }
+    if (!ideal) settle(rx_acc_, rx_used);
 }
 
 }  // namespace gl::emu

@@ -67,7 +67,8 @@ private:
         size_t count_ = 0;
     };
 
-    size_t budget(double& acc, uint64_t elapsed_us);
+    size_t budget(double& acc, uint64_t elapsed_us) const;  // whole bytes of line time available
+    void settle(double& acc, size_t used) const;             // keeps at most ~1 ms for later
 
     ByteTransport& transport_;
     UartOptions options_;

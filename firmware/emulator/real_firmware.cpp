@@ -13,7 +13,7 @@ public:
     void begin() override { fw_.begin(); }
     void poll() override { fw_.poll(); }
     void tick() override { fw_.tick(); }
-    const Firmware& firmware() const { return fw_; }
+    const Firmware* real() const override { return &fw_; }
 
 private:
     Firmware fw_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <random>
 
+#include "core/firmware.h"
 #include "emulated_board.h"
 #include "pseudo_terminal.h"
 #include "pty_helpers.h"
@@ -76,6 +77,8 @@ TEST_CASE("session: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIAL, telemet
     REQUIRE(c.command(cmd, &f));
     REQUIRE(f.type == proto::kAck);
     const uint64_t start_us = s.board.now_us();
+    REQUIRE(s.board.firmware() != nullptr);
+    CHECK(s.board.firmware()->state() == proto::DeviceState::running_trial);
 
     // Keep the link alive (failsafe 500 ms) with a status request every 200 ms of board time.
     proto::Frame done;
