@@ -36,3 +36,8 @@ endif()
 add_executable(gaitlab-emu main.cpp)
 target_link_libraries(gaitlab-emu PRIVATE gaitlab_emu CLI11::CLI11)
 set_target_properties(gaitlab-emu PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Figures: stepped speed, realtime tick jitter, pty round-trip latency.
+add_executable(gaitlab-emu-bench emu_bench.cpp)
+target_link_libraries(gaitlab-emu-bench PRIVATE gaitlab_emu)
+set_target_properties(gaitlab-emu-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
