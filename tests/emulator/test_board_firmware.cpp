@@ -1,0 +1,96 @@
+// The real firmware on in-process boards (MemoryTransport), as the twin and the trainer use it.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+
+#include "core/firmware.h"
+#include "emulated_board.h"
+#include "session_client.h"
+
+using namespace gl;
+using emu_test::SessionClient;
+
+namespace {
+
+SessionClient client_for(emu::EmulatedBoard& b) {
+    return SessionClient([&b](const std::vector<uint8_t>& v) { b.host_link()->host_write(v); },
+                         [&b] { return b.host_link()->host_read(); }, [&b](uint64_t us) { b.advance_us(us); });
+}
+
+proto::HelloBody hello_of(SessionClient& c) {
+    proto::Frame f;
+    REQUIRE(c.wait_type(proto::kHello, 100000, &f));
+    proto::HelloBody h{};
+    REQUIRE(proto::decode(f, h));
+    return h;
+}
+
+}  // namespace
+
+TEST_CASE("in-process: an armed watchdog never bites a healthy firmware; a watchdog reset is reported") {
+    emu::EmulatorOptions opt;
+    opt.watchdog_timeout_us = 250000;
+    emu::EmulatedBoard board(opt);
+    SessionClient c = client_for(board);
+    const proto::HelloBody first = hello_of(c);
+    board.advance_us(3000000);
+    CHECK(board.resets() == 0);
+    CHECK(board.system().kicks() > 300);
+
+    c.frames().clear();
+    board.reset(hal::ResetCause::watchdog);
+    const proto::HelloBody second = hello_of(c);
+    CHECK(second.reset_cause == static_cast<uint8_t>(proto::ResetCause::watchdog));
+    CHECK(second.boot_counter == first.boot_counter + 1);  // same EEPROM across the reset
+    const bool event = std::any_of(c.frames().begin(), c.frames().end(), [](const proto::Frame& f) {
+        proto::EventWire e{};
+        return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::watchdog_reset);
+    }) || c.wait_for([](const proto::Frame& f) {
+        proto::EventWire e{};
+        return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::watchdog_reset);
+    }, 50000);
+    CHECK(event);
+}
+
+TEST_CASE("in-process: two boards in one process are independent") {
+    emu::EmulatorOptions a_opt, b_opt;
+    b_opt.reset_cause = hal::ResetCause::brown_out;
+    b_opt.ina219_present = false;
+    emu::EmulatedBoard a(a_opt), b(b_opt);
+    SessionClient ca = client_for(a), cb = client_for(b);
+    const proto::HelloBody ha = hello_of(ca);
+    const proto::HelloBody hb = hello_of(cb);
+    CHECK(ha.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
+    CHECK(hb.reset_cause == static_cast<uint8_t>(proto::ResetCause::brown_out));
+    CHECK((ha.flags & proto::kHelloFlagCurrentSensorOk) != 0);
+    CHECK((hb.flags & proto::kHelloFlagCurrentSensorOk) == 0);
+
+    // A pose on board a moves only a's servos.
+    proto::HoldPoseWire pose{};
+    pose.mode = proto::kHoldServoAngles;
+    for (auto& v : pose.value) v = 9000;  // 90 deg
+    proto::Frame cmd, reply;
+    REQUIRE(proto::encode(pose, cmd, ca.next_seq()));
+    REQUIRE(ca.command(cmd, &reply));
+    CHECK(reply.type == proto::kAck);
+    a.advance_us(300000);
+    CHECK(a.firmware()->state() == proto::DeviceState::holding_pose);
+    CHECK(b.firmware()->state() == proto::DeviceState::idle);
+    CHECK(a.servos().commanded_us(0) != 0);
+    CHECK(b.servos().commanded_us(0) == 0);
+}
+
+TEST_CASE("in-process: the supply voltage option reaches the firmware's telemetry") {
+    emu::EmulatorOptions opt;
+    opt.power.supply_v = 6.0f;
+    opt.power.noise_ma = 0.0f;
+    emu::EmulatedBoard board(opt);
+    SessionClient c = client_for(board);
+    proto::Frame f;
+    REQUIRE(c.wait_type(proto::kTelemetry, 200000, &f));
+    proto::TelemetryWire t{};
+    REQUIRE(proto::decode(f, t));
+    // 6 V minus 0.15 ohm * ~0.12 A idle, in 4 mV steps.
+    CHECK(t.bus_mv == doctest::Approx(6000 - 18).epsilon(0.002));
+    CHECK(t.current_dma == doctest::Approx(1200).epsilon(0.01));
+}
