@@ -52,11 +52,12 @@ cv::Mat render_floor(const Intrinsics& intr, const CameraPose& pose, const Floor
     std::vector<cv::Point2d> floor(norm.size());
     for (size_t k = 0; k < norm.size(); ++k) {
         cv::Vec3d d = Rt * cv::Vec3d(norm[k].x, norm[k].y, 1);
-        if (d[2] >= -1e-9) {
+        // The plane is seen from either side (the arena from above, a chessboard from below).
+        double s = std::fabs(d[2]) > 1e-12 ? -C[2] / d[2] : -1;
+        if (s <= 0) {
             floor[k] = {nan, nan};
             continue;
         }
-        double s = -C[2] / d[2];
         floor[k] = {C[0] + s * d[0], C[1] + s * d[1]};
     }
     cv::Mat img(H, W, CV_32F);
