@@ -1,4 +1,6 @@
 #include "trainer/journal.h"
+#include <fcntl.h>
+#include <unistd.h>
 #include <filesystem>
 #include "trainer/sqlite_db.h"
 
@@ -84,17 +86,31 @@ Journal::~Journal() = default;
 
 Journal Journal::create(const std::string& path, const std::string& session_text, const std::string& session_source) {
     if (std::filesystem::exists(path)) throw JournalError(path + ": journal already exists (resume it instead)");
-    auto db = std::make_unique<SqliteDb>(path, true);
-    configure(*db);
-    db->exec("BEGIN IMMEDIATE");
-    db->exec(kSchema);
-    for (auto [k, v] : {std::pair<const char*, const std::string*>{"format", nullptr},
-                        {"session_text", &session_text}, {"session_source", &session_source}}) {
-        Statement st(*db, "INSERT INTO meta(key, value) VALUES(?, ?)");
-        st.bind(1, std::string(k)).bind(2, v ? *v : std::string(kFormat)).run();
+    // Built under a temporary name and renamed into place once complete, so a crash during
+    // creation never leaves a half-made journal that a resume would trip over.
+    const std::string tmp = path + ".creating";
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(tmp + suffix);
+    {
+        SqliteDb db(tmp, true);
+        db.exec("PRAGMA synchronous=FULL");
+        db.exec("BEGIN IMMEDIATE");
+        db.exec(kSchema);
+        for (auto [k, v] : {std::pair<const char*, const std::string*>{"format", nullptr},
+                            {"session_text", &session_text}, {"session_source", &session_source}}) {
+            Statement st(db, "INSERT INTO meta(key, value) VALUES(?, ?)");
+            st.bind(1, std::string(k)).bind(2, v ? *v : std::string(kFormat)).run();
+        }
+        db.exec("COMMIT");
+    }  // closed: rollback journal deleted, the file is complete on disk
+    std::filesystem::rename(tmp, path);
+    // Make the rename itself durable (power loss, not just a killed process).
+    std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
+    int fd = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY);
+    if (fd >= 0) {
+        ::fsync(fd);
+        ::close(fd);
     }
-    db->exec("COMMIT");
-    return Journal(std::move(db));
+    return open(path);
 }
 
 Journal Journal::open(const std::string& path) {
