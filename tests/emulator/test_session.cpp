@@ -2,7 +2,10 @@
 // opened like a serial port, in stepped board time.
 #include <doctest/doctest.h>
 
+#include <sys/ioctl.h>
+
 #include <algorithm>
+#include <chrono>
 #include <random>
 
 #include "core/firmware.h"
@@ -16,26 +19,50 @@ using emu_test::SessionClient;
 
 namespace {
 
+// The kernel moves pty bytes asynchronously (a workqueue), so a loaded machine may deliver
+// them late. The session waits, in wall time, until every byte that crossed the emulated wire
+// has arrived, which keeps the stepped test deterministic.
 struct PtySession {
     std::shared_ptr<emu::PseudoTerminal> pty = std::make_shared<emu::PseudoTerminal>();
     emu::EmulatedBoard board;
     int fd = -1;
+    uint64_t received = 0;
     SessionClient client;
 
     explicit PtySession(const emu::EmulatorOptions& opt)
         : board(opt, pty),
           fd(emu_test::open_serial(pty->slave_path())),
-          client([this](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                 [this] { return emu_test::read_available(fd, 0); },
-                 [this](uint64_t us) {
-                     board.advance_us(us);
-                     // Give the kernel's pty a moment to move what the board wrote.
-                     pollfd p{fd, POLLIN, 0};
-                     ::poll(&p, 1, 1);
-                 }) {
+          client([this](const std::vector<uint8_t>& b) { send(b); }, [this] { return receive(); },
+                 [this](uint64_t us) { board.advance_us(us); }) {
         REQUIRE(fd >= 0);
     }
     ~PtySession() { ::close(fd); }
+
+    static int pending(int f) {
+        int n = 0;
+        ::ioctl(f, FIONREAD, &n);
+        return n;
+    }
+    void send(const std::vector<uint8_t>& b) {
+        const int before = pending(pty->master_fd());
+        emu_test::write_all(fd, b);
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        while (pending(pty->master_fd()) < before + static_cast<int>(b.size()) &&
+               std::chrono::steady_clock::now() < deadline)
+            ::usleep(100);
+    }
+    std::vector<uint8_t> receive() {
+        const auto& k = board.uart().counters();
+        const uint64_t expected = k.tx_bytes - k.tx_lost - pty->drained_bytes();
+        std::vector<uint8_t> out;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        while (received < expected && std::chrono::steady_clock::now() < deadline) {
+            const auto chunk = emu_test::read_available(fd, 10);
+            received += chunk.size();
+            out.insert(out.end(), chunk.begin(), chunk.end());
+        }
+        return out;
+    }
 };
 
 proto::Frame empty_cmd(uint8_t type, uint8_t seq) {
