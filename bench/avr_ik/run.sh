@@ -1,0 +1,31 @@
+#!/bin/sh
+# ATmega328P bench of five_bar_ik / gait_pose / validate_gait on simavr (libsimavr runner).
+# Usage: bench/avr_ik/run.sh [git-rev] [grid_step_mm]   (default: the working tree, 1 mm grid)
+# Needs avr-g++ (5.4), g++ and Debian's libsimavr-dev. Prints cycles, accuracy vs double, sizes.
+set -e
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+out=${BENCH_OUT:-/tmp/avr_ik_bench}
+mkdir -p "$out"
+src="$root"
+if [ -n "$1" ] && [ "$1" != "." ]; then
+  src="$out/rev"
+  rm -rf "$src" && mkdir -p "$src"
+  (cd "$root" && git archive "$1" firmware/core shared) | tar -x -C "$src"
+fi
+core="$src/firmware/core"
+extra=""
+[ -f "$core/fast_math.cpp" ] && extra="$core/fast_math.cpp"
+avr-g++ -std=gnu++14 -mmcu=atmega328p -Os -fno-exceptions -fno-rtti -Wall -Wextra \
+  -ffunction-sections -fdata-sections -Wl,--gc-sections \
+  -I "$src/firmware" -I "$src/shared" -o "$out/ik_bench.elf" "$here/ik_bench.cpp" \
+  "$core/five_bar_ik.cpp" "$core/foot_path.cpp" "$core/gait_scheduler.cpp" \
+  "$core/gait_validation.cpp" "$core/motion.cpp" "$core/defaults.cpp" $extra -lm
+g++ -O2 -o "$out/runner" "$here/runner.cpp" -lsimavr
+box=$(avr-nm "$out/ik_bench.elf" | awk '$3 == "g_box" {print $1}')
+avr-size "$out/ik_bench.elf"
+for f in five_bar_ik fast_math; do
+  [ -f "$core/$f.cpp" ] && avr-g++ -std=gnu++14 -mmcu=atmega328p -Os -fno-exceptions -fno-rtti \
+    -I "$src/firmware" -I "$src/shared" -c "$core/$f.cpp" -o "$out/$f.o" && avr-size "$out/$f.o" | tail -1
+done
+"$out/runner" "$out/ik_bench.elf" "$box" "${2:-1}"
