@@ -5,6 +5,9 @@
 // Stepped clock: advance_us() runs the main loop every poll_interval_us and every tick() that
 // falls due, in virtual time, as fast as the host can. Realtime clock: run_realtime() does the
 // same against the wall clock until told to stop.
+//
+// Threads: the board is not locked. While run_realtime() runs on one thread, other threads talk
+// to it only through a MemoryTransport (which is thread-safe) and read nothing else.
 #pragma once
 #include <atomic>
 #include <cstdint>
