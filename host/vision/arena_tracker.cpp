@@ -84,6 +84,7 @@ PoseSample ArenaTracker::process(const cv::Mat& frame, double t_s) {
             cal_ = calibrate_arena(avg, arena_, intr, cfg_.min_tags);
             detector_.reset();
             led_.set_search_mask(arena_mask(*cal_, arena_, grey.size(), cfg_.search_margin_mm));
+            led_.reset();
         } else if (frames_seen_ >= cfg_.calibration_timeout_frames) {
             std::string ids;
             for (const auto& d : last_tags_) ids += (ids.empty() ? "" : ", ") + std::to_string(d.id);
@@ -92,10 +93,13 @@ PoseSample ArenaTracker::process(const cv::Mat& frame, double t_s) {
                                      " frames (detected ids: " + (ids.empty() ? "none" : ids) + ")");
         }
     }
-    last_obs_ = led_.update(grey, t_s);
     PoseSample s;
     s.t_s = t_s;
-    if (cal_ && last_obs_.valid) {
+    // No LED search before the arena is known: without the arena mask a bright tag cell could
+    // be taken for the LED.
+    if (!cal_) return s;
+    last_obs_ = led_.update(grey, t_s);
+    if (last_obs_.valid) {
         cv::Point2d p = cal_->floor_projection(last_obs_.px, arena_.led_height_mm);
         s.x_mm = p.x;
         s.y_mm = p.y;

@@ -22,7 +22,7 @@ struct LedTrackerConfig {
     int measure_half_window = 5;  // centroid window (11x11): >= 3.5 sigma of the LED spot
     double min_contrast = 40;     // grey levels above the local background
     int min_area = 2;             // pixels above half the contrast: rejects hot pixels...
-    int max_area = 40;            // ...and broad reflections
+    int max_area = 25;            // ...and broad reflections (the LED at sigma 1.4 px: ~8)
     double max_edge_fraction = 0.3;
     double max_speed_px_s = 600;  // plausible LED image speed
     double roi_margin_px = 10;

@@ -1,0 +1,1 @@
+gaitlab_add_suite(vision LIBS gaitlab_vision)
