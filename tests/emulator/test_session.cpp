@@ -198,7 +198,7 @@ TEST_CASE("session: lossy line (1% drops, 1% corruption): retransmitted commands
     CHECK(s.board.uart().counters().rx_bytes > 0);
 }
 
-TEST_CASE("session: no INA219, HELLO says so and a trial cannot run blind") {
+TEST_CASE("session: without an INA219 HELLO says so and a trial cannot run blind") {
     emu::EmulatorOptions opt;
     opt.ina219_present = false;
     PtySession s(opt);

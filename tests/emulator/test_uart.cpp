@@ -40,7 +40,7 @@ TEST_CASE("UART: bytes leave at 115200 baud in board time") {
     CHECK(uart.counters().tx_bytes == 256);
 }
 
-TEST_CASE("UART: host bytes arrive at line rate, a full RX ring overruns") {
+TEST_CASE("UART: host bytes arrive at line rate and a full RX ring overruns") {
     MemoryTransport wire;
     UartOptions opt;
     opt.rx_capacity = 64;
