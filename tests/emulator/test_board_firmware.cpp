@@ -27,7 +27,7 @@ proto::HelloBody hello_of(SessionClient& c) {
 
 }  // namespace
 
-TEST_CASE("in-process: an armed watchdog never bites a healthy firmware; a watchdog reset is reported") {
+TEST_CASE("in-process: an armed watchdog never bites a healthy firmware and a watchdog reset is reported") {
     emu::EmulatorOptions opt;
     opt.watchdog_timeout_us = 250000;
     emu::EmulatedBoard board(opt);

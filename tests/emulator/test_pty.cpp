@@ -62,7 +62,7 @@ TEST_CASE("pty: round trip host -> PtyUart -> host") {
     ::close(fd);
 }
 
-TEST_CASE("pty: the host may close and reopen; stale output is not delivered") {
+TEST_CASE("pty: the host may close and reopen and gets no stale output") {
     PseudoTerminal pty;
     PtyUart uart(pty);
     uint64_t t = 0;
