@@ -45,7 +45,7 @@ target_include_directories(fuzz_corpus_gen PRIVATE ${PROJECT_SOURCE_DIR}/shared
 
 # ---- Fuzz targets: one line each ----
 gaitlab_add_fuzzer(fuzz_frame_parser LIBS gaitlab_protocol)
-# gaitlab_add_fuzzer(fuzz_firmware LIBS gaitlab_fw_core gaitlab_protocol)
+gaitlab_add_fuzzer(fuzz_firmware LIBS gaitlab_fw_core gaitlab_protocol)
 
 # scripts/fuzz.sh reads the list of targets from here.
 get_property(targets GLOBAL PROPERTY GAITLAB_FUZZ_TARGETS)

@@ -1,0 +1,145 @@
+#include "session/link_trial_robot.h"
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "core/wire_convert.h"
+
+namespace gl::session {
+
+using trainer::TrialFailure;
+
+LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, LinkTrialRobotOptions opts)
+    : client_(client), robot_(robot), opts_(std::move(opts)), tele_(std::make_shared<TelemetryStats>()) {
+    if (!opts_.sleep)
+        opts_.sleep = [](double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); };
+    auto t = tele_;
+    client_.on_telemetry([t](const proto::TelemetryWire& w) {
+        double ma = w.current_dma / 10.0;
+        ++t->frames;
+        t->sum_ma += ma;
+        t->peak_ma = std::max(t->peak_ma, ma);
+        t->min_bus_mv = std::min<double>(t->min_bus_mv, w.bus_mv);
+    });
+}
+
+void LinkTrialRobot::ensure_link() {
+    if (client_.connected()) return;
+    try {
+        client_.reconnect();
+        upload_robot();
+    } catch (const std::exception& e) {
+        throw TrialFailure(std::string("link lost: ") + e.what());
+    }
+}
+
+void LinkTrialRobot::upload_robot() {
+    client_.set_link_config(opts_.failsafe_ms, opts_.telemetry_period_ms);
+    client_.command(geometry_to_wire(robot_));
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) client_.command(servo_cal_to_wire(ch, robot_.servo[ch]));
+}
+
+void LinkTrialRobot::hold_start_pose(double settle_s) {
+    ensure_link();
+    proto::HoldPoseWire p{};
+    p.mode = proto::kHoldFootTargets;
+    for (uint8_t leg = 0; leg < kLegCount; ++leg) {
+        proto::hold_foot_x(p, leg) = to_i16(robot_.path.x_offset_mm, 100.0f);
+        proto::hold_foot_y(p, leg) = to_i16(-robot_.path.stance_height_mm, 100.0f);
+    }
+    proto::hold_back(p) = 0;
+    try {
+        // A fault (e.g. over-current in the previous trial) is cleared once the robot is still.
+        if (client_.status().state == static_cast<uint8_t>(proto::DeviceState::fault)) client_.clear_fault();
+        client_.hold_pose(p);
+    } catch (const link::NackError& e) {
+        throw TrialFailure(std::string("start pose refused: ") + e.what());
+    } catch (const link::LinkError& e) {
+        throw TrialFailure(std::string("link lost: ") + e.what());
+    }
+    opts_.sleep(settle_s);
+}
+
+void LinkTrialRobot::set_gait(const trainer::Genes& g) {
+    for (size_t i = 0; i < g.v.size(); ++i)
+        if (!std::isfinite(g.v[i]))
+            throw std::invalid_argument("gene " + std::to_string(i) + " is not finite");
+    ensure_link();
+    try {
+        client_.set_gait(gait_to_wire(trainer::to_firmware_gait(g)));
+    } catch (const link::NackError& e) {
+        throw TrialFailure(std::string("gait refused by the firmware: ") + e.what());
+    } catch (const link::LinkError& e) {
+        throw TrialFailure(std::string("link lost: ") + e.what());
+    }
+}
+
+void LinkTrialRobot::start_trial(int cycles, int direction) {
+    ensure_link();
+    client_.clear_trial_done();
+    client_.take_events();
+    *tele_ = TelemetryStats{};
+    resets_at_start_ = client_.resets_seen();
+    try {
+        client_.set_keepalive(true);
+        client_.start_trial(static_cast<uint16_t>(cycles), static_cast<int8_t>(direction > 0 ? 1 : -1));
+    } catch (const link::NackError& e) {
+        client_.set_keepalive(false);
+        throw TrialFailure(std::string("trial refused: ") + e.what());
+    } catch (const link::LinkError& e) {
+        client_.set_keepalive(false);
+        throw TrialFailure(std::string("link lost: ") + e.what());
+    }
+}
+
+std::string LinkTrialRobot::telemetry_summary() const {
+    char buf[160];
+    double mean = tele_->frames ? tele_->sum_ma / tele_->frames : 0;
+    std::snprintf(buf, sizeof buf, "frames=%llu mean_ma=%.0f peak_ma=%.0f min_bus_mv=%.0f",
+                  static_cast<unsigned long long>(tele_->frames), mean, tele_->peak_ma,
+                  tele_->frames ? tele_->min_bus_mv : 0.0);
+    return buf;
+}
+
+trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
+    auto wall = std::chrono::milliseconds(static_cast<long>(timeout_s * opts_.wall_per_robot_s * 1000) + 200);
+    auto done = client_.wait_trial_done(wall);
+    client_.set_keepalive(false);
+    trainer::TrialOutcome out;
+    out.telemetry = telemetry_summary();
+    if (client_.resets_seen() != resets_at_start_) {
+        out.failure = "board reset during the trial";
+        return out;
+    }
+    if (!done) {
+        if (!client_.connected()) throw TrialFailure("link lost during the trial");
+        // The TRIAL_DONE frame may have been lost on the line: ask for the result.
+        try {
+            done = client_.trial_result();
+        } catch (const std::exception& e) {
+            throw TrialFailure(std::string("no TRIAL_DONE and no result: ") + e.what());
+        }
+        if (!done) throw TrialFailure("no TRIAL_DONE within " + std::to_string(timeout_s) + " s");
+    }
+    out.energy_mj = done->energy_uj / 1000.0;
+    out.charge_mas = done->charge_uas / 1000.0;
+    out.duration_s = done->duration_ms / 1000.0;
+    out.end_reason = proto::end_reason_name(done->end_reason);
+    auto reason = static_cast<proto::EndReason>(done->end_reason);
+    if (reason != proto::EndReason::completed && reason != proto::EndReason::stopped_by_host)
+        out.failure = std::string("trial ended by the firmware: ") + out.end_reason;
+    else if (done->samples == 0)
+        out.failure = "no current samples (sensor missing?)";
+    return out;
+}
+
+void LinkTrialRobot::stop() noexcept {
+    try {
+        client_.set_keepalive(false);
+        if (client_.connected()) client_.stop();
+    } catch (...) {
+    }
+}
+
+}  // namespace gl::session

@@ -1,0 +1,57 @@
+// The trainer's TrialRobot on a real link: a board on a serial port, or gaitlab-emu / the sim
+// world on a pseudo-terminal (the same code either way). Measurement failures (link lost,
+// board reset, failsafe, low battery, sensor missing, over-current) become TrialFailure or
+// TrialOutcome::failure, so the session retries them instead of scoring them.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "core/types.h"
+#include "link/client.h"
+#include "trainer/robot_interface.h"
+
+namespace gl::session {
+
+struct LinkTrialRobotOptions {
+    uint16_t telemetry_period_ms = 50;
+    uint16_t failsafe_ms = 500;
+    // How the robot's time passes while it settles: wall-clock sleep for a real board; the sim
+    // world passes a function that waits for its virtual clock.
+    std::function<void(double seconds)> sleep = nullptr;
+    // Wall-clock seconds per robot second, for TRIAL_DONE timeouts (1 for a real board; the
+    // sim world is faster, so 1 is a safe bound there too).
+    double wall_per_robot_s = 1.0;
+};
+
+class LinkTrialRobot final : public trainer::TrialRobot {
+public:
+    LinkTrialRobot(link::Client& client, const RobotConfig& robot, LinkTrialRobotOptions opts = {});
+
+    void label(const trainer::TrialLabel& l) override { label_ = l; }
+    void hold_start_pose(double settle_s) override;
+    void set_gait(const trainer::Genes& g) override;
+    void start_trial(int cycles, int direction) override;
+    trainer::TrialOutcome wait_trial_done(double timeout_s) override;
+    void stop() noexcept override;
+
+    // Uploads the robot description (geometry + every servo calibration) to the board.
+    void upload_robot();
+
+private:
+    void ensure_link();
+    std::string telemetry_summary() const;
+
+    link::Client& client_;
+    RobotConfig robot_;
+    LinkTrialRobotOptions opts_;
+    trainer::TrialLabel label_;
+    uint64_t resets_at_start_ = 0;
+    // Telemetry of the running trial.
+    struct TelemetryStats {
+        uint64_t frames = 0;
+        double peak_ma = 0, sum_ma = 0, min_bus_mv = 1e9;
+    };
+    std::shared_ptr<TelemetryStats> tele_;
+};
+
+}  // namespace gl::session
