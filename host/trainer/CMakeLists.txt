@@ -10,7 +10,7 @@ find_package(SQLite3 REQUIRED)
 add_library(gaitlab_trainer STATIC
   plain_number.cpp genes.cpp rng.cpp ga_operators.cpp generation_planner.cpp
   track_csv.cpp path_length.cpp fitness.cpp trial_runner.cpp
-  sqlite_db.cpp journal.cpp csv_export.cpp progress.cpp session_runner.cpp sim_robot.cpp)
+  sqlite_db.cpp journal.cpp csv_export.cpp progress.cpp session_runner.cpp sim_robot.cpp session_dir.cpp)
 target_include_directories(gaitlab_trainer PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(gaitlab_trainer PUBLIC gaitlab_config SQLite::SQLite3)
 target_compile_options(gaitlab_trainer PRIVATE -Wall -Wextra)

@@ -6,6 +6,7 @@
 #include "config/session_file.h"
 #include "trainer/csv_export.h"
 #include "trainer/journal.h"
+#include "trainer/session_dir.h"
 #include "trainer/session_runner.h"
 #include "trainer/sim_robot.h"
 
@@ -216,4 +217,23 @@ TEST_CASE("progress: plain log lines when not a terminal") {
     CHECK(out.find("score 1.5") != std::string::npos);
     CHECK(ConsoleProgress::format_duration(3725) == "1h02m");
     CHECK(ConsoleProgress::format_duration(185) == "3m05s");
+}
+
+TEST_CASE("session directory: create, refuse to recreate, resume with the journaled settings") {
+    const std::string dir = scratch("sessiondir") + "/s1";
+    const std::string file = scratch("sessiondir-file") + "/small.toml";
+    { std::FILE* f = std::fopen(file.c_str(), "w"); std::fputs(kSmallSession, f); std::fclose(f); }
+    {
+        SessionDir s = create_session_dir(dir, file);
+        CHECK(s.config.ga.generations == 3);
+        CHECK(fs::exists(journal_path(dir)));
+    }
+    CHECK_THROWS_AS(create_session_dir(dir, file), JournalError);
+    { std::FILE* f = std::fopen(file.c_str(), "w"); std::fputs("[ga]\ngenerations = 9\n", f); std::fclose(f); }
+    SessionDir r = resume_session_dir(dir);
+    CHECK(r.config.ga.generations == 3);  // the journal's copy, not the edited file
+    CHECK_THROWS_WITH(resume_session_dir(dir + "-nope"), doctest::Contains("no journal"));
+    { std::FILE* f = std::fopen(file.c_str(), "w"); std::fputs("[ga]\nrho = 7\n", f); std::fclose(f); }
+    CHECK_THROWS_WITH(create_session_dir(dir + "-bad", file), doctest::Contains("ga.rho"));
+    CHECK_FALSE(fs::exists(dir + "-bad"));
 }
