@@ -41,9 +41,9 @@ inline void loop_once(App& app, BoardParts& parts) {
         PORTB |= _BV(kTickPinBit);
         uint16_t t0 = TCNT1;
         app.tick();
+        servo_frame().publish();     // planning the frame is part of the tick's cost
         uint16_t t1 = TCNT1;
         PORTB &= (uint8_t)~_BV(kTickPinBit);
-        servo_frame().publish();
         tick_meter().add((uint16_t)(t1 - t0));
         parts.system.watchdog_kick();
     }

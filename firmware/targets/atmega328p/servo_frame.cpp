@@ -10,9 +10,6 @@ namespace avr {
 namespace {
 ServoFrame g_frame;
 
-// Event indices within a frame: 0 = next frame start, 1 = rise, 2..edges+1 = falls, edges+2 = half.
-inline uint8_t half_index(const ServoSchedule& s) { return (uint8_t)(s.edges + 2); }
-
 // Busy-waits until TCNT1 has reached t (modulo 2^16). Each pass reads TCNT1 in a few cycles,
 // so the edge lands within half a microsecond of t.
 inline void wait_until(uint16_t t) {
@@ -32,7 +29,7 @@ void ServoFrame::begin() {
     TCCR1B = _BV(CS11);         // F_CPU / 8 = 0.5 us per count
     TCNT1 = 0;
     // The first frame starts at count 5000; base_ is the start of the (virtual) frame before it.
-    k_ = 0;
+    phase_ = 0;
     base_ = (uint16_t)(5000u - kFrameCounts);
     frame_start_us_ = 0;
     OCR1A = 5000u;
@@ -64,30 +61,48 @@ void ServoFrame::set_pulse_us(uint8_t channel, uint16_t width_us) {
     }
 }
 
+namespace {
+// Adds a toggle at time t to the sorted schedule, sharing the write of an edge at the same time.
+void add_edge(ServoSchedule& out, uint16_t t, uint8_t d, uint8_t b) {
+    uint8_t i = 0;
+    while (i < out.edges && out.edge[i].at < t) ++i;
+    if (i < out.edges && out.edge[i].at == t) {
+        out.edge[i].toggle_d |= d;
+        out.edge[i].toggle_b |= b;
+        return;
+    }
+    for (uint8_t j = out.edges; j > i; --j) out.edge[j] = out.edge[j - 1];
+    out.edge[i].at = t;
+    out.edge[i].toggle_d = d;
+    out.edge[i].toggle_b = b;
+    ++out.edges;
+}
+
+// True when an edge at t could share a write or is at least kMinGapCounts from every edge.
+bool slot_free(const ServoSchedule& s, uint16_t t) {
+    for (uint8_t i = 0; i < s.edges; ++i) {
+        uint16_t a = s.edge[i].at;
+        uint16_t d = a > t ? (uint16_t)(a - t) : (uint16_t)(t - a);
+        if (d != 0 && d < kMinGapCounts) return false;
+    }
+    return true;
+}
+}  // namespace
+
 void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
-    // Insertion sort of the enabled channels by width; equal widths share one edge.
-    out.set_d = 0;
-    out.set_b = 0;
     out.edges = 0;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
         uint16_t w = widths[ch];
         if (w == 0) continue;
-        uint8_t bd = servo_portd_bit(ch), bb = servo_portb_bit(ch);
-        out.set_d |= bd;
-        out.set_b |= bb;
-        uint16_t at = (uint16_t)(w * kCountsPerUs - kFallTrimCounts);
-        uint8_t i = 0;
-        while (i < out.edges && out.edge[i].at < at) ++i;
-        if (i < out.edges && out.edge[i].at == at) {
-            out.edge[i].clear_d |= bd;
-            out.edge[i].clear_b |= bb;
-            continue;
-        }
-        for (uint8_t j = out.edges; j > i; --j) out.edge[j] = out.edge[j - 1];
-        out.edge[i].at = at;
-        out.edge[i].clear_d = bd;
-        out.edge[i].clear_b = bb;
-        ++out.edges;
+        uint16_t len = (uint16_t)(w * kCountsPerUs);   // rises and falls run the same code: no trim
+        // First offset (multiple of the gap) where both edges fit; 40 gaps = 960 us at most,
+        // so the last fall stays before 3 + 0.96 + 2.5 ms, far from the half-frame event.
+        uint16_t o = 0;
+        for (uint8_t k = 0; k < 40; ++k, o = (uint16_t)(o + kMinGapCounts))
+            if (slot_free(out, o) && slot_free(out, (uint16_t)(o + len))) break;
+        uint8_t d = servo_portd_bit(ch), b = servo_portb_bit(ch);
+        add_edge(out, o, d, b);
+        add_edge(out, (uint16_t)(o + len), d, b);
     }
 }
 
@@ -107,66 +122,62 @@ bool ServoFrame::take_tick() {
     return true;
 }
 
-uint16_t ServoFrame::event_time(uint8_t k) const {
-    const ServoSchedule& s = schedule_[active_];
-    if (k == 0) return (uint16_t)(base_ + kFrameCounts);
-    if (k == 1) return (uint16_t)(base_ + kRiseCounts);
-    if (k < half_index(s)) return (uint16_t)(base_ + kRiseCounts + s.edge[k - 2].at);
-    return (uint16_t)(base_ + kHalfFrameCounts);
-}
-
 void ServoFrame::raise_tick() {
     if (tick_pending_) ++overruns_;
     tick_pending_ = 1;
 }
 
+// Phases of the frame (phase_): 0 = waiting for the frame start, 1 = waiting for the rise slot,
+// 2 = waiting for edge i_, 3 = waiting for the half frame.
 void ServoFrame::on_compare() {
-    for (;;) {
-        uint8_t k = k_;
-        bool edge_next;
-        if (k == 0) {
-            // Frame start: no pin edge, the compare fired on the exact count.
-            base_ = (uint16_t)(base_ + kFrameCounts);
-            frame_start_us_ += kFrameCounts / kCountsPerUs;
-            raise_tick();
-            k_ = 1;
-            edge_next = true;
-        } else if (k == 1) {
-            if (swap_pending_) {        // the double-buffer swap happens only here
-                active_ ^= 1;
-                swap_pending_ = 0;
-            }
-            const ServoSchedule& s = schedule_[active_];
-            wait_until((uint16_t)(base_ + kRiseCounts));
-            PORTD |= s.set_d;
-            PORTB |= s.set_b;
-            k_ = 2;
-            edge_next = s.edges > 0;
-        } else {
-            const ServoSchedule& s = schedule_[active_];
-            if (k < half_index(s)) {
-                const ServoEdge& e = s.edge[k - 2];
-                wait_until((uint16_t)(base_ + kRiseCounts + e.at));
-                PORTD &= (uint8_t)~e.clear_d;
-                PORTB &= (uint8_t)~e.clear_b;
-                k_ = (uint8_t)(k + 1);
-                edge_next = k_ < half_index(s);
-            } else {
-                raise_tick();           // half frame
-                k_ = 0;
-                edge_next = false;
-            }
+    switch (phase_) {
+    case 0:
+        // Frame start: no pin edge, the compare fired on the exact count.
+        base_ = (uint16_t)(base_ + kFrameCounts);
+        frame_start_us_ += kFrameCounts / kCountsPerUs;
+        raise_tick();
+        phase_ = 1;
+        OCR1A = (uint16_t)(base_ + kRiseCounts - kWakeLead);
+        return;
+    case 1:
+        // The double-buffer swap happens only here: all servo pins are low, and the tick raised
+        // at the frame start (3 ms ago) has normally published this frame's widths.
+        if (swap_pending_) {
+            active_ ^= 1;
+            swap_pending_ = 0;
         }
-        // Arm the next event: early for an edge (the handler spins onto its exact count), exactly
-        // for the others. If it is already too close, produce it in this same run.
-        uint16_t t = event_time(k_);
-        uint16_t wake = (uint16_t)(t - (edge_next ? kWakeLead : 0));
+        i_ = 0;
+        phase_ = 2;
+        break;
+    case 2:
+        break;
+    default:
+        raise_tick();   // half frame
+        phase_ = 0;
+        OCR1A = (uint16_t)(base_ + kFrameCounts);
+        return;
+    }
+    const ServoSchedule& s = schedule_[active_];
+    const uint16_t t0 = (uint16_t)(base_ + kRiseCounts);
+    uint8_t i = i_;
+    while (i < s.edges) {
+        // Spin onto the exact count; stay for the next edge only if it is too close to leave
+        // (kMinGapCounts keeps distinct edges apart, so this is rare).
+        const ServoEdge& e = s.edge[i];
+        wait_until((uint16_t)(t0 + e.at));
+        PORTD ^= e.toggle_d;
+        PORTB ^= e.toggle_b;
+        ++i;
+        if (i >= s.edges) break;
+        uint16_t wake = (uint16_t)(t0 + s.edge[i].at - kWakeLead);
         if ((int16_t)(wake - TCNT1) > 8) {
+            i_ = i;
             OCR1A = wake;
             return;
         }
-        if (!edge_next) wait_until(t);
     }
+    phase_ = 3;
+    OCR1A = (uint16_t)(base_ + kHalfFrameCounts);
 }
 
 }  // namespace avr

@@ -4,23 +4,30 @@
 //  - the microsecond clock (frames counted in software plus TCNT1).
 //
 // Frame layout (offsets from frame start, in 0.5 us timer counts):
-//     0        frame start: tick flag, frame counter (no pin edge)
-//     kRise    all enabled servo pins go high together (one write per port)
-//     kRise+w  each pin falls after its own width; equal widths fall in the same write
-//     20000    half frame: second tick flag of the frame
-//     40000    next frame start
+//     0          frame start: tick flag, frame counter (no pin edge)
+//     kRise+o_c  channel c rises (o_c = 0 for most channels, see below)
+//     +w_c       and falls after exactly its width
+//     20000      half frame: second tick flag of the frame
+//     40000      next frame start
+// Two edges closer than kMinGapCounts (but not simultaneous) cannot both be exact: the handler
+// needs ~2 us per port write. So the schedule builder moves a whole pulse (rise and fall
+// together, so its width is untouched) by multiples of kMinGapCounts until every pair of
+// distinct edge times is at least that far apart; simultaneous edges share one port write.
+// Servos only care about the width, not where in the 20 ms frame the pulse sits.
 // kRise is 3 ms after the frame start, so the tick raised at offset 0 normally has computed and
 // published its servo widths before the pulses of the same frame begin: a pulse is never more
 // than one tick older than the command behind it.
 //
 // Jitter-free edges with plain GPIO: the compare interrupt is armed kWakeLead counts before an
 // edge, and the handler busy-waits on TCNT1 for the exact count before writing the port. Any other
-// interrupt handler or critical section shorter than kWakeLead (12 us) therefore delays nothing.
+// interrupt handler or critical section shorter than kWakeLead (32 us) minus this handler's own
+// entry (~6 us) therefore delays nothing. The cost: up to ~30 us of spinning per edge group, at
+// most ~1.5 % of the CPU for nine distinct widths.
 // Edges closer together than that are produced in one handler run.
 //
 // Double buffering: set_pulse_us() only records widths; publish() (main loop, after a tick) sorts
-// them into the spare schedule and flags it; the handler swaps schedules at the next frame start,
-// so a mid-frame update never cuts a pulse short or doubles it.
+// them into the spare schedule and flags it; the handler swaps schedules just before the next
+// pulses begin (all pins low), so a mid-frame update never cuts a pulse short or doubles it.
 #pragma once
 #include <stdint.h>
 #include "hal.h"
@@ -32,24 +39,24 @@ constexpr uint16_t kCountsPerUs = 2;           // Timer1 prescaler 8 at 16 MHz
 constexpr uint16_t kFrameCounts = 40000;       // 20 ms
 constexpr uint16_t kHalfFrameCounts = 20000;   // 10 ms: tick period
 constexpr uint16_t kRiseCounts = 6000;         // 3 ms: pulses start here
-constexpr uint16_t kWakeLead = 24;             // 12 us early wake-up before an edge
-// A falling edge runs ~10 cycles more code after its wait than the common rising edge (measured
-// in simavr from the pin edges); ending each pulse one count early centres the width error.
-constexpr uint16_t kFallTrimCounts = 1;
+constexpr uint16_t kWakeLead = 64;             // 32 us early wake-up before an edge
 constexpr uint16_t kMinPulseUs = 500;          // hardware limits, whatever the calibration says
 constexpr uint16_t kMaxPulseUs = 2500;
 
+constexpr uint16_t kMinGapCounts = 48;         // 24 us between distinct edge times
+constexpr uint8_t kMaxEdges = 2 * hal::kServoCount;
+
+// One port write: the pins to toggle at `at` counts after kRise. The handler owns the servo pins
+// and all are low at the frame start, so a toggle is a rise or a fall as planned.
 struct ServoEdge {
-    uint16_t at;          // counts after the rise
-    uint8_t clear_d;      // port D bits that fall here
-    uint8_t clear_b;      // port B bits that fall here
+    uint16_t at;
+    uint8_t toggle_d;
+    uint8_t toggle_b;
 };
 
 struct ServoSchedule {
-    uint8_t set_d;        // port D bits that rise at kRise
-    uint8_t set_b;
-    uint8_t edges;        // number of valid entries in edge[]
-    ServoEdge edge[hal::kServoCount];
+    uint8_t edges;        // number of valid entries in edge[], sorted by time
+    ServoEdge edge[kMaxEdges];
 };
 
 class ServoFrame final : public hal::Clock, public hal::ServoOutputs {
@@ -70,8 +77,10 @@ public:
     void on_compare();                                   // Timer1 COMPA handler body
 
 private:
+public:
+    // Plans the frame for these widths (0 = off); exposed for tests and benches.
     static void build(const uint16_t* widths, ServoSchedule& out);
-    uint16_t event_time(uint8_t k) const;
+private:
     void raise_tick();
 
     uint16_t width_us_[hal::kServoCount] = {};
@@ -81,10 +90,11 @@ private:
     volatile uint8_t swap_pending_ = 0;
     volatile uint8_t tick_pending_ = 0;
     volatile uint16_t overruns_ = 0;
-    // Handler state: latest frame start (TCNT1 value), next event index, micros() at base_.
+    // Handler state: latest frame start (TCNT1 value), micros() at base_, frame phase, next edge.
     volatile uint16_t base_ = 0;
     volatile uint32_t frame_start_us_ = 0;
-    uint8_t k_ = 0;
+    uint8_t phase_ = 0;
+    uint8_t i_ = 0;
 };
 
 ServoFrame& servo_frame();

@@ -113,5 +113,5 @@ void TwiMaster::on_twi() {
 }  // namespace gl
 
 // The handler runs a few dozen cycles with interrupts off (TWINT stays set until it is written,
-// so it cannot re-enable them earlier); servo edges tolerate that because they wake 12 us early.
+// so it cannot re-enable them earlier); servo edges tolerate that because they wake 32 us early.
 ISR(TWI_vect) { gl::avr::twi_master().on_twi(); }
