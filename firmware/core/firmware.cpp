@@ -115,7 +115,8 @@ proto::HelloBody Firmware::hello_body() const {
     h.reset_cause = static_cast<uint8_t>(reset_cause_);
     h.flags = static_cast<uint8_t>((cal_defaults_ ? proto::kHelloFlagCalibrationDefaults : 0) |
                                    (sensor_ok_ ? proto::kHelloFlagCurrentSensorOk : 0));
-    h.capabilities = proto::kCapTelemetry | proto::kCapCurrentSensor | proto::kCapStorage;
+    h.capabilities = static_cast<uint16_t>(proto::kCapTelemetry | proto::kCapCurrentSensor | proto::kCapStorage |
+                                           (board_.system.emulated() ? proto::kCapEmulator : 0));
     h.max_payload = proto::kMaxPayload;
     return h;
 }

@@ -71,6 +71,8 @@ class System {
 public:
     virtual ResetCause reset_cause() const = 0;
     virtual void watchdog_kick() = 0;
+    // True on the host emulator: HELLO says so, so a host never mistakes it for the robot.
+    virtual bool emulated() const { return false; }
 protected:
     ~System() = default;
 };

@@ -14,6 +14,7 @@ public:
     explicit SimSystem(hal::ResetCause cause = hal::ResetCause::power_on) : cause_(cause) {}
 
     hal::ResetCause reset_cause() const override { return cause_; }
+    bool emulated() const override { return true; }
     void watchdog_kick() override {
         ++kicks_;
         kicked_since_check_ = true;

@@ -21,6 +21,7 @@ TEST_CASE("boot sends HELLO with version, reset cause, boot counter and the defa
     CHECK(h.boot_counter == 1);
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) != 0);  // blank EEPROM
     CHECK((h.flags & proto::kHelloFlagCurrentSensorOk) != 0);
+    CHECK((h.capabilities & proto::kCapEmulator) != 0);
     auto events = b.of_type(proto::kEvent);
     REQUIRE(!events.empty());
     proto::EventWire e{};
