@@ -2,10 +2,6 @@
 # de-noising, GA operators and generation planning, trial runner, SQLite journal with resume,
 # the session loop, CSV export, progress reporting and an analytic simulator for dry runs.
 # It consumes host/vision/pose_stream.h (header only) and needs gaitlab_config.
-if(NOT TARGET gaitlab_config)
-  # host/CMakeLists.txt does not list "config" yet: bring it in from here.
-  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../config ${CMAKE_CURRENT_BINARY_DIR}/../config)
-endif()
 find_package(SQLite3 REQUIRED)
 add_library(gaitlab_trainer STATIC
   plain_number.cpp genes.cpp rng.cpp ga_operators.cpp generation_planner.cpp
