@@ -42,11 +42,9 @@ add_dependencies(gaitlab-hil-board gaitlab_avr_firmware)
 # --- the HIL suite ---------------------------------------------------------------------------------
 file(GLOB hil_test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
 add_executable(test_hil ${hil_test_srcs} ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
-target_link_libraries(test_hil PRIVATE doctest::doctest)
-if(TARGET gaitlab_link)
-  target_link_libraries(test_hil PRIVATE gaitlab_link)
-  target_compile_definitions(test_hil PRIVATE GAITLAB_HIL_HAVE_LINK=1)
-endif()
+# The suite talks to the board through the host's own link code, and predicts the pulse trains
+# with the firmware core built for the host.
+target_link_libraries(test_hil PRIVATE doctest::doctest gaitlab_link gaitlab_fw_core gaitlab_hil_board)
 target_compile_definitions(test_hil PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BINARY_DIR="${PROJECT_BINARY_DIR}"
   GAITLAB_HIL_BOARD_EXE="$<TARGET_FILE:gaitlab-hil-board>"

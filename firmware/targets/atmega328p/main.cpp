@@ -1,15 +1,16 @@
 // The robot firmware on the ATmega328P: the core's gl::Firmware on this board's HAL.
-// The Firmware object is static (it counts in the 1 KB static-RAM budget, not on the stack).
+// The Firmware object is a global (it counts in the static-RAM budget, not on the stack; a
+// function-local static would also cost a guard variable).
 #include "board_loop.h"
 #include "core/firmware.h"
 
 namespace {
 gl::avr::BoardParts g_parts;
-}
+gl::Firmware g_firmware(g_parts.board);   // after g_parts in this file: constructed after it
+}  // namespace
 
 int main() {
     gl::avr::start_peripherals(g_parts);
-    static gl::Firmware firmware(g_parts.board);
-    firmware.begin();
-    for (;;) gl::avr::loop_once(firmware, g_parts);
+    g_firmware.begin();
+    for (;;) gl::avr::loop_once(g_firmware, g_parts);
 }

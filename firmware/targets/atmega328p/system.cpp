@@ -31,7 +31,7 @@ hal::ResetCause reset_cause_from_mcusr(uint8_t mcusr) {
     return hal::ResetCause::unknown;
 }
 
-void AvrSystem::begin() { wdt_enable(WDTO_500MS); }
+void AvrSystem::begin() { wdt_enable(WDTO_1S); }
 
 hal::ResetCause AvrSystem::reset_cause() const { return reset_cause_from_mcusr(g_mcusr); }
 

@@ -13,7 +13,7 @@ namespace avr {
 
 class AvrSystem final : public hal::System {
 public:
-    void begin();                               // starts the watchdog (500 ms)
+    void begin();                               // starts the watchdog (1 s)
     hal::ResetCause reset_cause() const override;
     void watchdog_kick() override;
     uint8_t reset_flags() const;                // raw MCUSR bits captured at boot

@@ -1,8 +1,10 @@
 // USART0 at 115200 baud (U2X, UBRR 16: 117647 baud, +2.1 %, the rate every Arduino bootloader and
-// USB bridge uses), 8N1, with interrupt-driven ring buffers: 64 bytes in (the host sends one
-// command at a time; 63 bytes are 5.5 ms of line time, and poll() runs far more often), 128 out
-// (a telemetry frame and a reply must fit together: the firmware drops a frame it cannot queue
-// whole).
+// USB bridge uses), 8N1, with interrupt-driven 64-byte ring buffers (63 usable bytes each). In:
+// the host sends one command at a time and poll() runs far more often than the 5.5 ms the ring
+// takes to fill. Out: the largest frame the firmware sends (TELEMETRY, ~44 bytes encoded) fits
+// whole; the firmware drops a frame it cannot queue whole, and the host's retransmission
+// recovers a dropped reply. 128 bytes out would be kinder, but the chip's 2 KB of RAM is already
+// short for the core's stack (see the AVR notes in docs).
 // The handlers move one byte and return: they never delay a servo edge (servo_frame.h).
 #pragma once
 #include <stddef.h>
@@ -14,7 +16,7 @@ namespace avr {
 
 constexpr uint32_t kBaud = 115200;
 constexpr uint8_t kUartRxSize = 64;    // powers of two: indices wrap with a mask
-constexpr uint8_t kUartTxSize = 128;
+constexpr uint8_t kUartTxSize = 64;
 
 class Usart0 final : public hal::Uart {
 public:

@@ -1,0 +1,160 @@
+// HIL tests of the real firmware image (gl::Firmware on the ATmega328P target) through the host's
+// own link code (gl::link::Client, the same one the trainer uses). They run on the simulated
+// board, or on a real board when GAITLAB_HIL_PORT names its serial port; checks that need the
+// board's pins or its reset/sensor knobs are simulated-board only and say so.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include "hil_board.h"
+#include "link/client.h"
+
+using namespace gl;
+using namespace gl::hil::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+// The board under test plus a connected client.
+struct Rig {
+    std::unique_ptr<SimulatedBoard> sim;   // null on a real board
+    std::unique_ptr<link::Client> client;
+    proto::HelloBody hello{};
+
+    explicit Rig(const std::string& ina219 = "present", const std::string& eeprom = "") {
+        std::string port = real_board_port();
+        if (port.empty()) {
+            BoardConfig c;
+            c.elf = GAITLAB_AVR_FW_ELF;
+            c.ina219 = ina219;
+            c.eeprom_path = eeprom;
+            sim = std::make_unique<SimulatedBoard>(c);
+            port = sim->pty();
+        }
+        link::ClientOptions o;
+        o.port = port;
+        client = std::make_unique<link::Client>(o);
+        hello = client->connect();
+    }
+    bool simulated() const { return sim != nullptr; }
+    EdgeLog stop_and_log() {
+        client->disconnect();
+        sim->quit();
+        return EdgeLog::load(sim->edges_path());
+    }
+};
+
+bool needs_sim(const Rig& r) {
+    if (r.simulated()) return true;
+    MESSAGE("part skipped on the real board: needs the simulated board's pins or knobs");
+    return false;
+}
+
+bool has_event(const std::vector<proto::EventWire>& ev, proto::EventCode c) {
+    for (const auto& e : ev)
+        if (e.code == static_cast<uint8_t>(c)) return true;
+    return false;
+}
+
+// The paper's active-back final gait (SPEC 3), stride 35 mm.
+proto::GaitWire paper_gait() {
+    proto::GaitWire g{};
+    g.period_ms = 790;
+    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800};
+    const uint16_t duty[5] = {5600, 3000, 4300, 5200, 5000};
+    for (int i = 0; i < 5; ++i) {
+        g.phase[i] = phase[i];
+        g.duty[i] = duty[i];
+    }
+    g.stride_cmm = 3500;
+    return g;
+}
+
+}  // namespace
+
+TEST_CASE("HELLO reports the reset cause: power-on at start, external after a reset") {
+    Rig rig;
+    CHECK(rig.hello.proto_major == proto::kProtocolMajor);
+    CHECK(rig.hello.max_payload == proto::kMaxPayload);
+    if (!rig.simulated()) {
+        CHECK(rig.hello.reset_cause != static_cast<uint8_t>(proto::ResetCause::unknown));
+        return;
+    }
+    CHECK(rig.hello.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
+    CHECK((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) != 0);
+    rig.sim->control("reset");
+    std::this_thread::sleep_for(300ms);
+    CHECK(rig.client->resets_seen() >= 1);
+    proto::HelloBody h = rig.client->reconnect();
+    CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
+    CHECK(h.boot_counter == rig.hello.boot_counter + 1);
+}
+
+TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial ends on it") {
+    if (!real_board_port().empty()) {
+        MESSAGE("skipped on the real board: needs the simulated sensor knob");
+        return;
+    }
+    Rig rig("absent");
+    CHECK((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) == 0);
+    rig.client->set_gait(paper_gait());
+    rig.client->set_keepalive(true);
+    bool refused_or_ended = false;
+    try {
+        rig.client->start_trial(2, 1);
+        auto done = rig.client->wait_trial_done(2s);
+        REQUIRE(done.has_value());
+        CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::sensor_missing));
+        refused_or_ended = true;
+    } catch (const link::NackError&) {
+        refused_or_ended = true;
+    }
+    CHECK(refused_or_ended);
+    // The firmware re-probes once a second and reports the sensor again while it is missing.
+    std::this_thread::sleep_for(1500ms);
+    CHECK(has_event(rig.client->take_events(), proto::EventCode::sensor_missing));
+}
+
+TEST_CASE("servo calibration saved to EEPROM survives a reset") {
+    std::string eeprom = real_board_port().empty() ? temp_path("eeprom") + ".bin" : "";
+    Rig rig("present", eeprom);
+    proto::ServoIndexWire idx{3};
+    proto::ServoCalWire cal{};
+    {
+        proto::Frame f;
+        auto body = rig.client->command(idx);
+        proto::Reader r(body.data(), body.size());
+        REQUIRE(proto::read(r, cal));
+    }
+    proto::ServoCalWire changed = cal;
+    changed.centre_us = static_cast<uint16_t>(cal.centre_us == 1530 ? 1470 : 1530);
+    rig.client->command(changed);
+    rig.client->command_empty(proto::kSaveCalibration);
+    proto::HelloBody h{};
+    if (rig.simulated()) {
+        rig.sim->control("reset");
+        std::this_thread::sleep_for(300ms);
+        h = rig.client->reconnect();
+        CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
+    } else {
+        h = rig.client->reconnect();   // opening the port resets an Arduino (DTR)
+    }
+    CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
+    auto body = rig.client->command(idx);
+    proto::Reader r(body.data(), body.size());
+    proto::ServoCalWire back{};
+    REQUIRE(proto::read(r, back));
+    CHECK(back.centre_us == changed.centre_us);
+    CHECK(back.min_us == changed.min_us);
+    CHECK(back.max_us == changed.max_us);
+    // Put the original back so a real board is left as it was.
+    rig.client->command(cal);
+    rig.client->command_empty(proto::kSaveCalibration);
+    if (!eeprom.empty()) {
+        rig.client->disconnect();
+        rig.sim->quit();
+        std::remove(eeprom.c_str());
+    }
+}
