@@ -48,6 +48,10 @@ void validate(const TwinOptions& o) {
     require(positive(o.contact.sliding), "contact.sliding must be > 0");
     require(o.contact.solref_time_s >= 2.0 * o.timestep_s, "contact.solref_time_s must be >= 2 * timestep_s");
     require(positive(o.shaft.stiffness_nm_per_rad), "shaft.stiffness_nm_per_rad must be > 0");
+    if (o.walls.enabled)
+        require(positive(o.walls.length_mm) && positive(o.walls.width_mm) && positive(o.walls.height_mm) &&
+                    positive(o.walls.thickness_mm),
+                "walls.length_mm, width_mm, height_mm and thickness_mm must be > 0");
     for (const ServoSpec* s : {&o.leg_servo, &o.back_servo}) {
         require(positive(s->stall_torque_nm) && positive(s->no_load_speed_rad_s) && positive(s->kp_nm_per_rad) &&
                     positive(s->armature_kg_m2) && positive(s->mass_g),
@@ -193,8 +197,19 @@ std::string build_mjcf(const TwinOptions& o) {
       << "    <!-- the 600 x 400 mm fabric-covered arena; the plane is infinite for collisions -->\n"
       << "    <geom name=\"floor\" type=\"plane\" pos=\"0.3 0.2 0\" size=\"0.3 0.2 0.01\" " << kFloorContact
       << " condim=\"3\" friction=\"" << num(o.contact.sliding) << " " << num(o.contact.torsional) << " "
-      << num(o.contact.rolling) << "\"/>\n"
-      << "    <body name=\"front_half\" pos=\"" << mm3(100, 200, z0) << "\">\n";
+      << num(o.contact.rolling) << "\"/>\n";
+    if (o.walls.enabled) {
+        // Static boxes outside the border (inner faces on it), same contact class as the floor.
+        const auto& w = o.walls;
+        const double L = w.length_mm, W = w.width_mm, t = w.thickness_mm, h = w.height_mm;
+        const double sx[4] = {-t / 2, L + t / 2, L / 2, L / 2}, sy[4] = {W / 2, W / 2, -t / 2, W + t / 2};
+        const double hx[4] = {t / 2, t / 2, L / 2 + t, L / 2 + t}, hy[4] = {W / 2 + t, W / 2 + t, t / 2, t / 2};
+        const char* names[4] = {"wall_x0", "wall_x1", "wall_y0", "wall_y1"};
+        for (int i = 0; i < 4; ++i)
+            x << "    <geom name=\"" << names[i] << "\" type=\"box\" pos=\"" << mm3(sx[i], sy[i], h / 2) << "\" size=\""
+              << mm3(hx[i], hy[i], h / 2) << "\" " << kFloorContact << " condim=\"3\" friction=\"0.3 0.005 0.0001\"/>\n";
+    }
+    x << "    <body name=\"front_half\" pos=\"" << mm3(100, 200, z0) << "\">\n";
     if (!o.fixed_base) x << "      <freejoint name=\"root\"/>\n";
     x << "      <geom name=\"front_plate\" type=\"box\" size=\"" << mm3(b.half_length_mm / 2, b.width_mm / 2, top)
       << "\" pos=\"" << mm3(b.half_length_mm / 2, 0, 0) << "\" mass=\"" << kg(plate_mass_g(o)) << "\" "

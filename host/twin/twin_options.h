@@ -65,6 +65,18 @@ struct PowerSupply {
     double shunt_ohm = 0.1;             // the INA219 breakout's R100 shunt
 };
 
+// Walls around the arena (off by default): four static boxes whose inner faces stand on the
+// arena border, x = 0 / length_mm and y = 0 / width_mm, colliding with the robot only. The sim
+// world (host/simworld) turns them on so a long session cannot walk the robot out of the arena.
+// They are invisible to the virtual camera (a clear fence).
+struct ArenaWalls {
+    bool enabled = false;
+    double length_mm = 600.0;           // along x
+    double width_mm = 400.0;            // along y
+    double height_mm = 150.0;           // above the body plates, so the body meets them, not only the feet
+    double thickness_mm = 10.0;
+};
+
 struct TwinOptions {
     RobotConfig robot = default_robot_config();  // geometry and servo calibrations
     double payload_g = 0.0;             // extra mass split over the two halves, near the hinge
@@ -78,6 +90,7 @@ struct TwinOptions {
     ContactParams contact;
     SpringShaft shaft;
     PowerSupply supply;
+    ArenaWalls walls;
     ServoSpec leg_servo = ServoSpec::mg90s();
     ServoSpec back_servo = ServoSpec::vex393_5v();
 };

@@ -1,0 +1,3 @@
+add_executable(simworld_bench simworld_bench.cpp)
+target_link_libraries(simworld_bench PRIVATE gaitlab_simworld gaitlab_link)
+set_target_properties(simworld_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,151 @@
+// The sim world: `gaitlab train --robot sim --camera sim` as a real learning session.
+//
+//   host (gl::link::Client on port_path())  <-- pty -->  EmulatedBoard (the real gl::Firmware)
+//        servo pulses --> Twin (MuJoCo) --> current, bus voltage --> the board's INA219
+//        Twin LED --> VirtualCamera --> ArenaTracker (the real vision pipeline) --> poses()
+//
+// Everything runs in one virtual time base, the board clock (seconds since start()). One
+// physics step (the twin's timestep, 1 ms by default) per loop iteration:
+//   board.advance_us(step) -> commanded pulses -> twin.set_servo_pulses -> twin.step ->
+//   twin current / bus voltage -> the emulated INA219 (so the firmware's W is the twin's energy);
+// every camera period a frame is rendered at the twin's LED and tracked; the PoseSample
+// (t_s = virtual time of the frame) goes into the poses() queue. With `vision_thread` the
+// render + track runs on a second thread, pipelined behind the physics (bounded queue, frames in
+// order: the samples are the same as without the thread, for a given seed).
+//
+// Time: as fast as the CPU allows (realtime = false), with a host-silence guard: while no byte
+// came from the host for `guard_ms` of board time, the loop waits (wall clock, up to
+// `guard_wait_s`) for host traffic; if none comes it moves on by another guard_ms and waits
+// again. So a live host that talks at least every guard_ms of wall time (use a short keepalive,
+// e.g. 20 ms) never sees the 500 ms failsafe fire spuriously, and a dead host still triggers it
+// (the board then crawls at guard_ms / guard_wait_s of real time until the host is back).
+// realtime = true paces board time to the wall clock instead.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/types.h"
+#include "twin/twin.h"
+#include "twin/twin_options.h"
+#include "vision/pose_stream.h"
+
+namespace gl::emu {
+class EmulatedBoard;
+}
+
+namespace gl::simworld {
+
+struct SimCameraOptions {
+    bool enabled = true;        // false: no frames at all (poses() never yields a sample)
+    int width = 640;            // the vision defaults' camera scaled to this size (K scaled)
+    int height = 480;
+    double fps = 30;
+    double noise_sigma = 2.0;   // grey levels (VirtualCameraConfig default)
+    bool distortion = true;     // the default barrel distortion (false: an ideal lens)
+    double dropout_probability = 0;
+};
+
+struct SimWorldOptions {
+    RobotConfig robot = default_robot_config();  // the twin's geometry and servo calibrations
+                                                 // (the firmware uses its EEPROM, defaults alike)
+    std::string arena_file;        // empty: <source>/config/arena.toml, else the built-in default arena
+    std::string eeprom_path;       // empty: the board's EEPROM in memory
+    double payload_g = 0;
+    twin::TwinOptions twin;        // robot, payload, seed, walls and timestep are set from the fields here
+    bool walls = true;             // arena walls in the twin's world (twin::ArenaWalls)
+    double timestep_s = 0.001;     // physics step (the twin's MuJoCo timestep)
+    SimCameraOptions camera;
+    double start_x_mm = 300, start_y_mm = 200, start_heading_rad = 0;  // arena centre, facing +x
+    double settle_s = 0.5;         // standing settle of the twin at start() (no board time passes)
+    bool realtime = false;
+    unsigned seed = 1;             // camera noise, INA219 noise, twin variation
+    double guard_ms = 300;         // host-silence guard (0 = off)
+    double guard_wait_s = 1.0;
+    bool vision_thread = true;     // render + track on a second thread
+    std::string pty_symlink;       // optional symlink to the pty slave
+    uint32_t baud = 115200;        // emulated line rate (0 = ideal wire)
+    size_t max_queued_poses = 4096; // oldest samples are dropped beyond this (a host not reading)
+};
+
+// One camera frame: what the tracker reported and where the twin's LED really was.
+struct FrameRecord {
+    double t_s = 0;
+    vision::PoseSample sample;
+    double truth_x_mm = 0, truth_y_mm = 0;  // twin LED projected on the floor, arena frame
+};
+
+struct SimStats {
+    double sim_time_s = 0;         // board time since start()
+    double wall_s = 0;             // wall time since start()
+    double speedup = 0;            // sim_time_s / wall_s
+    uint64_t physics_steps = 0;
+    double steps_per_s = 0;        // physics steps per wall second
+    uint64_t frames = 0;           // frames rendered and tracked
+    uint64_t valid_samples = 0;
+    double frames_per_s = 0;       // per wall second
+    double render_ms = 0;          // per frame (mean)
+    double track_ms = 0;           // per frame (mean)
+    // Where the loop thread's wall time went (seconds).
+    double board_s = 0;            // emulated firmware + UART/pty
+    double physics_s = 0;          // twin.step
+    double vision_inline_s = 0;    // render + track on the loop thread (vision_thread = false)
+    double vision_wait_s = 0;      // loop waiting for the vision thread (pipeline full)
+    double guard_wait_s = 0;       // loop waiting for the host (silence guard)
+    double pace_wait_s = 0;        // realtime pacing
+    uint64_t guard_waits = 0;      // times the guard waited
+    uint64_t guard_timeouts = 0;   // ... and the host stayed silent for guard_wait_s
+    uint64_t host_bytes = 0;       // bytes the host sent
+    uint64_t dropped_poses = 0;    // queue overflow
+};
+
+class SimWorld {
+public:
+    explicit SimWorld(const SimWorldOptions& options);  // builds everything; throws on bad options
+    ~SimWorld();                                        // stop()
+    SimWorld(const SimWorld&) = delete;
+    SimWorld& operator=(const SimWorld&) = delete;
+
+    void start();  // places the robot at the start pose (standing, settled) and starts the loop
+    void stop();   // stops and joins the threads; poses().next() then returns false
+    bool running() const;
+    // An exception thrown in the loop (e.g. a diverging simulation) stops the world; its text.
+    std::string error() const;
+
+    std::string port_path() const;      // pty slave path: gl::link::ClientOptions::port
+    vision::PoseStream& poses();        // tracked LED positions, time base = time_s()
+    double time_s() const;              // virtual (board) time since start()
+    // Blocks until time_s() >= t_s (true) or the world stops / wall_timeout_s passes (false).
+    // Note: while the host is silent, the guard throttles the clock; use this with the host
+    // keepalive on, or expect the crawl.
+    bool wait_until(double t_s, double wall_timeout_s = 60) const;
+
+    // Puts the robot back at a pose (the experimenter carrying it back). Thread-safe: done by
+    // the loop before its next step, holding the pulses the firmware commands (the standing
+    // centre pulses while limp) and settling settle_s of twin time; board time does not move.
+    void reset_robot(double x_mm, double y_mm, double heading_rad);
+    void reset_robot() { reset_robot(opt_.start_x_mm, opt_.start_y_mm, opt_.start_heading_rad); }
+
+    // Ground truth of the last physics step (thread-safe snapshot).
+    twin::LedPose led_truth() const;
+    // Called on the vision side for every frame (loop or vision thread); set before start().
+    void on_frame(std::function<void(const FrameRecord&)> cb);
+
+    SimStats stats() const;
+    const SimWorldOptions& options() const { return opt_; }
+    // Direct access for tests and tools: only while the world is not running.
+    twin::Twin& twin();
+    emu::EmulatedBoard& board();
+
+private:
+    struct Impl;
+    SimWorldOptions opt_;
+    std::unique_ptr<Impl> impl_;
+};
+
+// The default arena file (GAITLAB_SOURCE_DIR/config/arena.toml) as built in.
+std::string default_arena_file();
+
+}  // namespace gl::simworld
