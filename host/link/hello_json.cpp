@@ -4,15 +4,15 @@
 
 namespace gl::link {
 
-nlohmann::json hello_to_json(const proto::HelloBody& h) {
+nlohmann::ordered_json hello_to_json(const proto::HelloBody& h) {
     char fw[16];
     std::snprintf(fw, sizeof fw, "%u.%u", h.fw_version >> 8, h.fw_version & 0xFF);
-    nlohmann::json caps = nlohmann::json::array();
+    nlohmann::ordered_json caps = nlohmann::ordered_json::array();
     if (h.capabilities & proto::kCapTelemetry) caps.push_back("telemetry");
     if (h.capabilities & proto::kCapCurrentSensor) caps.push_back("current_sensor");
     if (h.capabilities & proto::kCapStorage) caps.push_back("storage");
     if (h.capabilities & proto::kCapEmulator) caps.push_back("emulator");
-    return {
+    return nlohmann::ordered_json{
         {"protocol_version", std::to_string(h.proto_major) + "." + std::to_string(h.proto_minor)},
         {"firmware_version", fw},
         {"robot_id", h.robot_id},

@@ -5,5 +5,5 @@
 #include "protocol/messages.h"
 
 namespace gl::link {
-nlohmann::json hello_to_json(const proto::HelloBody& h);
+nlohmann::ordered_json hello_to_json(const proto::HelloBody& h);
 }

@@ -8,10 +8,13 @@ std::string journal_path(const std::string& dir) { return (std::filesystem::path
 std::string trials_csv_path(const std::string& dir) { return (std::filesystem::path(dir) / "trials.csv").string(); }
 
 SessionDir create_session_dir(const std::string& dir, const std::string& session_file) {
-    const std::string text = config::read_text_file(session_file);
-    config::SessionConfig cfg = config::load_session_text(text, session_file);  // validate before creating anything
+    return create_session_dir_from_text(dir, config::read_text_file(session_file), session_file);
+}
+
+SessionDir create_session_dir_from_text(const std::string& dir, const std::string& text, const std::string& source) {
+    config::SessionConfig cfg = config::load_session_text(text, source);  // validate before creating anything
     std::filesystem::create_directories(dir);
-    Journal j = Journal::create(journal_path(dir), text, session_file);
+    Journal j = Journal::create(journal_path(dir), text, source);
     return {dir, std::move(j), std::move(cfg)};
 }
 

@@ -24,3 +24,9 @@ SessionDir create_session_dir(const std::string& dir, const std::string& session
 SessionDir resume_session_dir(const std::string& dir);
 
 }  // namespace gl::trainer
+
+namespace gl::trainer {
+// As create_session_dir, from the session text itself (e.g. a file with command-line
+// overrides applied); source names where it came from in errors and in the journal.
+SessionDir create_session_dir_from_text(const std::string& dir, const std::string& text, const std::string& source);
+}  // namespace gl::trainer

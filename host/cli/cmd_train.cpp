@@ -1,0 +1,106 @@
+// gaitlab train: an unattended GA session (SPEC 6-7) against a board + webcam or the sim world.
+// Every trial is journaled (DIR/journal.sqlite) as it completes; --resume DIR continues a
+// killed session exactly where it stopped; DIR/trials.csv and DIR/report.html are written at
+// the end (and can be rebuilt from the journal with `gaitlab report DIR`).
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "command.h"
+#include "run_options.h"
+#include "config/config_error.h"
+#include "config/session_file.h"
+#if __has_include("report/report.h")
+#include "report/report.h"
+#define GAITLAB_HAVE_REPORT 1
+#endif
+#include "session/run_setup.h"
+#include "session/session_overrides.h"
+#include "trainer/csv_export.h"
+#include "trainer/progress.h"
+#include "trainer/session_dir.h"
+#include "trainer/session_runner.h"
+
+namespace {
+struct TrainArgs {
+    std::string config, out, resume;
+    gl::session::RunSpec run;
+    std::optional<unsigned long long> seed;
+    std::optional<int> generations;
+    bool no_report = false;
+};
+
+gl::trainer::SessionRunner* g_runner = nullptr;
+extern "C" void on_sigint(int) {
+    if (g_runner) g_runner->request_stop();
+}
+
+
+gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
+    auto a = std::make_shared<TrainArgs>();
+    auto* sub = app.add_subcommand("train", "Run an unattended GA training session (journaled, resumable)");
+    sub->add_option("--config", a->config, "session file (TOML); default: config/session.toml (the paper's settings)");
+    sub->add_option("--out", a->out, "session directory to create");
+    sub->add_option("--resume", a->resume, "continue the killed or stopped session in this directory");
+    sub->add_option("--seed", a->seed, "override the session's GA seed (also seeds the sim)");
+    sub->add_option("--generations", a->generations, "override the number of generations");
+    sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
+    gl::cli::add_run_options(sub, a->run);
+    sub->callback([a] {
+        if (a->out.empty() == a->resume.empty())
+            throw std::invalid_argument("give exactly one of --out DIR (new session) or --resume DIR");
+        std::optional<gl::trainer::SessionDir> sd;
+        if (!a->resume.empty()) {
+            if (a->seed || a->generations || !a->config.empty())
+                throw std::invalid_argument("--resume continues with the journaled settings: drop --config/--seed/--generations");
+            sd.emplace(gl::trainer::resume_session_dir(a->resume));
+        } else {
+            if (std::filesystem::exists(gl::trainer::journal_path(a->out)))
+                throw std::invalid_argument(a->out + " already holds a session: use --resume " + a->out + " or another --out");
+            std::string file = a->config.empty() ? std::string(GAITLAB_SOURCE_DIR) + "/config/session.toml" : a->config;
+            std::string text = gl::session::apply_session_overrides(gl::config::read_text_file(file), file, a->seed,
+                                                                    a->generations);
+            sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
+        }
+        a->run.seed = static_cast<unsigned>(sd->config.ga.seed);
+        std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,
+                    static_cast<unsigned long long>(sd->config.ga.seed));
+        gl::session::RunSetup setup(a->run);
+        std::printf("%s\n", setup.describe().c_str());
+        std::fflush(stdout);
+
+        gl::trainer::ConsoleProgress progress(stdout);
+        gl::trainer::SessionRunner runner(sd->config, setup.robot(), setup.poses(), sd->journal, progress);
+        g_runner = &runner;
+        std::signal(SIGINT, on_sigint);
+        std::signal(SIGTERM, on_sigint);
+        gl::trainer::SessionSummary sum;
+        try {
+            sum = runner.run();
+        } catch (...) {
+            g_runner = nullptr;
+            gl::trainer::export_trials_csv(sd->journal, gl::trainer::trials_csv_path(sd->dir));
+            throw;
+        }
+        g_runner = nullptr;
+        gl::trainer::export_trials_csv(sd->journal, gl::trainer::trials_csv_path(sd->dir));
+        std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",
+                    sum.complete ? "session complete" : "session stopped (resume with --resume)", sum.gaits,
+                    sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
+        std::string st = setup.stats();
+        if (!st.empty()) std::printf("%s\n", st.c_str());
+        std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(),
+                    gl::trainer::trials_csv_path(sd->dir).c_str());
+#if GAITLAB_HAVE_REPORT
+        if (!a->no_report) {
+            std::string report = gl::report::write_report(sd->journal, sd->dir);
+            std::printf("report:  %s\n", report.c_str());
+        }
+#endif
+        if (!sum.complete) throw gl::cli::Exit{3};
+    });
+});
+}  // namespace

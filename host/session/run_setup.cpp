@@ -1,0 +1,117 @@
+#include "session/run_setup.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "config/robot_file.h"
+#include "core/defaults.h"
+#include "link/client.h"
+#include "link/port_list.h"
+#include "session/link_trial_robot.h"
+#include "vision/arena_spec.h"
+#include "vision/camera_model.h"
+#include "vision/capture_pose_stream.h"
+#include "vision/frame_source.h"
+#if GAITLAB_HAVE_SIMWORLD
+#include "simworld/sim_world.h"
+#endif
+
+namespace gl::session {
+
+std::string default_arena_file() { return std::string(GAITLAB_SOURCE_DIR) + "/config/arena.toml"; }
+
+struct RunSetup::Impl {
+#if GAITLAB_HAVE_SIMWORLD
+    std::unique_ptr<simworld::SimWorld> world;
+#endif
+    std::unique_ptr<link::Client> client;
+    std::unique_ptr<LinkTrialRobot> robot;
+    std::unique_ptr<vision::PoseStream> owned_poses;
+    vision::PoseStream* poses = nullptr;
+    std::string description;
+};
+
+RunSetup::RunSetup(const RunSpec& spec) : impl_(std::make_unique<Impl>()) {
+    robot_cfg_ = spec.robot_file.empty() ? default_robot_config() : config::load_robot_file(spec.robot_file);
+    std::string arena_file = spec.arena_file.empty() ? default_arena_file() : spec.arena_file;
+    bool sim_robot = spec.robot == "sim", sim_camera = spec.camera == "sim";
+    if (sim_robot != sim_camera)
+        throw std::invalid_argument(
+            "--robot sim needs --camera sim and the other way round: the virtual camera films the physics "
+            "twin (got --robot " + spec.robot + " --camera " + spec.camera + ")");
+
+    link::ClientOptions lo;
+    LinkTrialRobotOptions ro;
+    if (sim_robot) {
+#if GAITLAB_HAVE_SIMWORLD
+        simworld::SimWorldOptions wo;
+        wo.robot = robot_cfg_;
+        wo.arena_file = arena_file;
+        wo.eeprom_path = spec.eeprom_file;
+        wo.payload_g = spec.payload_g;
+        wo.realtime = spec.realtime;
+        wo.seed = spec.seed;
+        impl_->world = std::make_unique<simworld::SimWorld>(wo);
+        impl_->world->start();
+        lo.port = impl_->world->port_path();
+        // Virtual time runs many times faster than the wall clock: PING often enough that the
+        // world's host-silence guard never has to hold it back for long.
+        lo.keepalive_period = std::chrono::milliseconds(10);
+        simworld::SimWorld* w = impl_->world.get();
+        ro.sleep = [w](double s) { w->wait_until(w->time_s() + s); };
+        impl_->poses = &w->poses();
+        impl_->description = "robot: sim world (the firmware core in the emulator on " + lo.port +
+                             ", driving the MuJoCo twin); camera: virtual camera + vision pipeline";
+#else
+        throw std::runtime_error("this gaitlab was built without the sim world (host/simworld)");
+#endif
+    } else {
+        lo.port = spec.robot;
+        if (spec.robot == "auto") {
+            auto found = link::find_board_port();
+            if (!found) throw std::runtime_error("--robot auto: no Arduino/CH340/FTDI board found (see gaitlab ports)");
+            lo.port = *found;
+        }
+        vision::ArenaSpec arena = vision::load_arena(arena_file);
+        vision::ArenaTrackerConfig tc;
+        if (!spec.intrinsics_file.empty()) tc.intrinsics = vision::load_intrinsics(spec.intrinsics_file);
+        auto src = vision::open_frame_source(spec.camera, {}, &arena);
+        impl_->owned_poses = std::make_unique<vision::CapturePoseStream>(std::move(src), arena, tc);
+        impl_->poses = impl_->owned_poses.get();
+        impl_->description = "robot: board on " + lo.port + "; camera: " + spec.camera;
+    }
+    impl_->client = std::make_unique<link::Client>(lo);
+    impl_->client->connect();
+    impl_->robot = std::make_unique<LinkTrialRobot>(*impl_->client, robot_cfg_, ro);
+    impl_->robot->upload_robot();
+}
+
+RunSetup::~RunSetup() {
+    if (!impl_) return;
+    impl_->robot.reset();
+    impl_->client.reset();
+#if GAITLAB_HAVE_SIMWORLD
+    if (impl_->world) impl_->world->stop();
+#endif
+}
+
+trainer::TrialRobot& RunSetup::robot() { return *impl_->robot; }
+vision::PoseStream& RunSetup::poses() { return *impl_->poses; }
+std::string RunSetup::describe() const { return impl_->description; }
+
+std::string RunSetup::stats() const {
+#if GAITLAB_HAVE_SIMWORLD
+    if (impl_->world) {
+        auto s = impl_->world->stats();
+        std::ostringstream o;
+        o.precision(3);
+        o << "sim: " << s.sim_time_s << " s virtual in " << s.wall_s << " s wall (x" << s.speedup << "), "
+          << s.steps_per_s << " physics steps/s, " << s.frames << " frames (render " << s.render_ms
+          << " ms, track " << s.track_ms << " ms per frame)";
+        return o.str();
+    }
+#endif
+    return "";
+}
+
+}  // namespace gl::session

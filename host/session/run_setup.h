@@ -1,0 +1,49 @@
+// What `gaitlab train` and `gaitlab run-gait` run against, from --robot and --camera:
+//   --robot PORT --camera DEV|FILE   a real board on a serial port, filmed by a webcam (or a
+//                                     recorded video / image sequence);
+//   --robot sim  --camera sim        the sim world: the real firmware core in the emulator on a
+//                                     pseudo-terminal, driving the MuJoCo twin, filmed by the
+//                                     virtual camera and tracked by the same vision pipeline.
+// Both give the trainer the same two things: a TrialRobot over the serial link and a PoseStream.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "core/types.h"
+#include "trainer/robot_interface.h"
+#include "vision/pose_stream.h"
+
+namespace gl::session {
+
+struct RunSpec {
+    std::string robot = "sim";      // serial port path, "auto" (find the board by USB VID/PID), or "sim"
+    std::string camera = "sim";     // /dev/videoN, index, video file, image pattern, or "sim"
+    std::string robot_file;         // robot description TOML; empty: built-in defaults
+    std::string arena_file;         // arena TOML; empty: config/arena.toml
+    std::string intrinsics_file;    // camera intrinsics YAML (webcams); empty: estimated from tags
+    std::string eeprom_file;        // sim: the emulated board's EEPROM file; empty: in memory
+    double payload_g = 0;           // sim: extra mass on the body (robustness test)
+    unsigned seed = 1;              // sim: twin and camera noise
+    bool realtime = false;          // sim: pace virtual time to the wall clock
+};
+
+class RunSetup {
+public:
+    explicit RunSetup(const RunSpec& spec);
+    ~RunSetup();
+    trainer::TrialRobot& robot();
+    vision::PoseStream& poses();
+    const RobotConfig& robot_config() const { return robot_cfg_; }
+    std::string describe() const;  // one line for logs
+    std::string stats() const;     // sim speed figures (empty for real hardware)
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    RobotConfig robot_cfg_;
+};
+
+// config/arena.toml of the source tree (GAITLAB_SOURCE_DIR) unless the file is given.
+std::string default_arena_file();
+
+}  // namespace gl::session
