@@ -76,7 +76,7 @@ TEST_CASE("link: handshake, a gait and a trial against the real firmware in gait
 }
 
 TEST_CASE("link: commands survive a line that drops and corrupts bytes, each executed once") {
-    // 0.5 % of the bytes lost and 0.5 % corrupted, each way: about one frame in three is hit.
+    // 0.5 % of the host->board bytes lost and 0.5 % corrupted: about one command in four is hit.
     Emu emu({"--line-drop", "0.005", "--line-corrupt", "0.005", "--seed", "5"});
     ClientOptions o;
     o.port = emu.path;
