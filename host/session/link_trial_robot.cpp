@@ -25,16 +25,20 @@ LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, L
 }
 
 void LinkTrialRobot::ensure_link() {
-    if (client_.connected()) return;
     try {
-        client_.reconnect();
-        upload_robot();
+        if (!client_.connected()) {
+            client_.reconnect();
+            upload_robot();
+        } else if (client_.resets_seen() != resets_at_upload_) {
+            upload_robot();
+        }
     } catch (const std::exception& e) {
         throw TrialFailure(std::string("link lost: ") + e.what());
     }
 }
 
 void LinkTrialRobot::upload_robot() {
+    resets_at_upload_ = client_.resets_seen();
     client_.set_link_config(opts_.failsafe_ms, opts_.telemetry_period_ms);
     client_.command(geometry_to_wire(robot_));
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) client_.command(servo_cal_to_wire(ch, robot_.servo[ch]));

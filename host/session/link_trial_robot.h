@@ -46,6 +46,7 @@ private:
     LinkTrialRobotOptions opts_;
     trainer::TrialLabel label_;
     uint64_t resets_at_start_ = 0;
+    uint64_t resets_at_upload_ = 0;  // a board reset loses what was not saved: upload again
     // Telemetry of the running trial.
     struct TelemetryStats {
         uint64_t frames = 0;
