@@ -3,6 +3,7 @@
 // world: gl::link::Client over the pty -> emulated firmware -> twin -> virtual camera ->
 // ArenaTracker. Prints sim steps/s, frames/s, render/track ms per frame, the speed-up over real
 // time and where the loop's time went; with and without rendering + tracking.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,8 +40,8 @@ proto::HoldPoseWire standing(const RobotConfig& r) {
 
 struct Config {
     bool camera = true, thread = true;
-    int w = 640, h = 480;
-    double fps = 30, dt_ms = 1, keepalive_ms = 10;
+    int w = 320, h = 240;  // the SimWorldOptions defaults
+    double fps = 30, dt_ms = 2, keepalive_ms = 10;
     int trials = 1;
 };
 
@@ -51,6 +52,13 @@ void run(const Config& c) {
     o.vision_thread = c.thread;
     o.timestep_s = c.dt_ms * 1e-3;
     simworld::SimWorld world(o);
+    double err2 = 0, err_max = 0;
+    long err_n = 0;  // tracked vs the twin's truth (written by the vision side, read after stop)
+    world.on_frame([&](const simworld::FrameRecord& f) {
+        if (!f.sample.valid) return;
+        const double e = std::hypot(f.sample.x_mm - f.truth_x_mm, f.sample.y_mm - f.truth_y_mm);
+        err2 += e * e, err_max = std::max(err_max, e), ++err_n;
+    });
     world.start();
     link::ClientOptions co;
     co.port = world.port_path();
@@ -92,6 +100,9 @@ void run(const Config& c) {
                 total_sim / wall, steps / wall, frames / wall);
     std::printf("  render %.2f ms/frame, track %.2f ms/frame (%llu frames, %llu valid)\n", st.render_ms, st.track_ms,
                 (unsigned long long)st.frames, (unsigned long long)st.valid_samples);
+    if (err_n)
+        std::printf("  tracking error vs twin truth: rms %.3f mm, max %.3f mm (%ld frames)\n", std::sqrt(err2 / err_n),
+                    err_max, err_n);
     std::printf("  loop time (whole run %.2f s wall): board %.2f s, physics %.2f s, vision inline %.2f s, "
                 "vision wait %.2f s, guard wait %.2f s (%llu waits, %llu timeouts)\n",
                 st.wall_s, st.board_s, st.physics_s, st.vision_inline_s, st.vision_wait_s, st.guard_wait_s,

@@ -40,8 +40,10 @@ namespace gl::simworld {
 
 struct SimCameraOptions {
     bool enabled = true;        // false: no frames at all (poses() never yields a sample)
-    int width = 640;            // the vision defaults' camera scaled to this size (K scaled)
-    int height = 480;
+    // The vision defaults' 640x480 camera scaled to this size (K scaled). 320x240 tracks the
+    // twin's LED within ~0.5 mm (640x480: ~0.15 mm) at a quarter of the render + track cost.
+    int width = 320;
+    int height = 240;
     double fps = 30;
     double noise_sigma = 2.0;   // grey levels (VirtualCameraConfig default)
     bool distortion = true;     // the default barrel distortion (false: an ideal lens)
@@ -56,7 +58,8 @@ struct SimWorldOptions {
     double payload_g = 0;
     twin::TwinOptions twin;        // robot, payload, seed, walls and timestep are set from the fields here
     bool walls = true;             // arena walls in the twin's world (twin::ArenaWalls)
-    double timestep_s = 0.001;     // physics step (the twin's MuJoCo timestep)
+    double timestep_s = 0.002;     // physics step (the twin's MuJoCo timestep; twin default 1 ms, its
+                                   // tests also pass at 2 ms, which doubles the speed; docs/simworld.md)
     SimCameraOptions camera;
     double start_x_mm = 300, start_y_mm = 200, start_heading_rad = 0;  // arena centre, facing +x
     double settle_s = 0.5;         // standing settle of the twin at start() (no board time passes)

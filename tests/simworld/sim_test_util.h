@@ -1,0 +1,53 @@
+// Helpers for the sim world tests: the paper's gait, the standing pose, a connected client.
+#pragma once
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "link/client.h"
+#include "simworld/sim_world.h"
+
+namespace simtest {
+
+using namespace std::chrono_literals;
+
+// The paper's final active-back gait: T = 790 ms, phase (.58 .13 .13 .20 .08),
+// duty (.56 .30 .43 .52 .50), L = 35 mm (fixed point: 1/10000, 0.01 mm).
+inline gl::proto::GaitWire paper_active_gait() {
+    gl::proto::GaitWire g{};
+    g.period_ms = 790;
+    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800}, duty[5] = {5600, 3000, 4300, 5200, 5000};
+    for (int i = 0; i < 5; ++i) g.phase[i] = phase[i], g.duty[i] = duty[i];
+    g.stride_cmm = 3500;
+    return g;
+}
+
+// Every foot at the standing point, back flat.
+inline gl::proto::HoldPoseWire standing(const gl::RobotConfig& r) {
+    gl::proto::HoldPoseWire h{};
+    h.mode = gl::proto::kHoldFootTargets;
+    for (int leg = 0; leg < 4; ++leg) {
+        h.value[2 * leg] = static_cast<int16_t>(std::lround(r.path.x_offset_mm * 100));
+        h.value[2 * leg + 1] = static_cast<int16_t>(std::lround(-r.path.stance_height_mm * 100));
+    }
+    return h;
+}
+
+// The defaults (2 ms physics, 320x240 @ 30 fps), camera on or off.
+inline gl::simworld::SimWorldOptions fast_options(bool camera = true) {
+    gl::simworld::SimWorldOptions o;
+    o.camera.enabled = camera;
+    return o;
+}
+
+inline std::unique_ptr<gl::link::Client> connect(gl::simworld::SimWorld& w, int keepalive_ms = 10) {
+    gl::link::ClientOptions co;
+    co.port = w.port_path();
+    co.keepalive_period = std::chrono::milliseconds(keepalive_ms);
+    auto c = std::make_unique<gl::link::Client>(co);
+    c->connect();
+    return c;
+}
+
+}  // namespace simtest
