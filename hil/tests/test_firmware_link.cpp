@@ -35,6 +35,9 @@ struct Rig {
         }
         link::ClientOptions o;
         o.port = port;
+        // SET_GAIT validates the whole foot path: ~0.55 s on the chip (and the simulation may run
+        // slower than the wall clock on a busy machine).
+        o.reply_timeout = std::chrono::milliseconds(1500);
         client = std::make_unique<link::Client>(o);
         hello = client->connect();
     }

@@ -152,8 +152,13 @@ TEST_CASE("the INA219 over interrupt-driven TWI: readings follow the servos and 
     const int idle = read_shunt(0);             // 10 uV per count over 0.1 ohm: 0.1 mA per count
     CHECK(idle == doctest::Approx(600).epsilon(0.05));   // board baseline 60 mA
     for (int ch = 0; ch < 9; ++ch) expect_ok(port, "P " + std::to_string(ch) + " 1500");
-    std::this_thread::sleep_for(100ms);
-    const int holding = read_shunt(0);
+    // The model sees the new pulses from the next frame on; on a busy machine the simulation may
+    // run slower than the wall clock, so wait for simulated time rather than sleep a fixed time.
+    int holding = idle;
+    for (int i = 0; i < 40 && holding - idle < 9 * 120 * 0.95; ++i) {
+        std::this_thread::sleep_for(50ms);
+        holding = read_shunt(0);
+    }
     CHECK(holding - idle == doctest::Approx(9 * 120).epsilon(0.05));   // 12 mA per held servo
     board.control("ina219 absent");
     read_shunt(1);                              // hal::I2cStatus::nack_address
