@@ -13,9 +13,8 @@
 #include "run_options.h"
 #include "config/config_error.h"
 #include "config/session_file.h"
-#if __has_include("report/report.h")
+#if GAITLAB_HAVE_REPORT
 #include "report/report.h"
-#define GAITLAB_HAVE_REPORT 1
 #endif
 #include "session/run_setup.h"
 #include "session/session_overrides.h"

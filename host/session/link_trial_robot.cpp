@@ -14,6 +14,7 @@ LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, L
     : client_(client), robot_(robot), opts_(std::move(opts)), tele_(std::make_shared<TelemetryStats>()) {
     if (!opts_.sleep)
         opts_.sleep = [](double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); };
+    if (opts_.keepalive_always) client_.set_keepalive(true);
     auto t = tele_;
     client_.on_telemetry([t](const proto::TelemetryWire& w) {
         double ma = w.current_dma / 10.0;
@@ -89,12 +90,16 @@ void LinkTrialRobot::start_trial(int cycles, int direction) {
         client_.set_keepalive(true);
         client_.start_trial(static_cast<uint16_t>(cycles), static_cast<int8_t>(direction > 0 ? 1 : -1));
     } catch (const link::NackError& e) {
-        client_.set_keepalive(false);
+        keepalive_off();
         throw TrialFailure(std::string("trial refused: ") + e.what());
     } catch (const link::LinkError& e) {
-        client_.set_keepalive(false);
+        keepalive_off();
         throw TrialFailure(std::string("link lost: ") + e.what());
     }
+}
+
+void LinkTrialRobot::keepalive_off() {
+    if (!opts_.keepalive_always) client_.set_keepalive(false);
 }
 
 std::string LinkTrialRobot::telemetry_summary() const {
@@ -109,7 +114,7 @@ std::string LinkTrialRobot::telemetry_summary() const {
 trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
     auto wall = std::chrono::milliseconds(static_cast<long>(timeout_s * opts_.wall_per_robot_s * 1000) + 200);
     auto done = client_.wait_trial_done(wall);
-    client_.set_keepalive(false);
+    keepalive_off();
     trainer::TrialOutcome out;
     out.telemetry = telemetry_summary();
     if (client_.resets_seen() != resets_at_start_) {
@@ -131,7 +136,10 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
     out.duration_s = done->duration_ms / 1000.0;
     out.end_reason = proto::end_reason_name(done->end_reason);
     auto reason = static_cast<proto::EndReason>(done->end_reason);
-    if (reason != proto::EndReason::completed && reason != proto::EndReason::stopped_by_host)
+    // Over-current is the gait's own doing (it drives the servos too hard): the trial stands,
+    // cut short, and scores what it achieved. Everything else is a failed measurement.
+    if (reason != proto::EndReason::completed && reason != proto::EndReason::stopped_by_host &&
+        reason != proto::EndReason::over_current)
         out.failure = std::string("trial ended by the firmware: ") + out.end_reason;
     else if (done->samples == 0)
         out.failure = "no current samples (sensor missing?)";
@@ -140,7 +148,7 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
 
 void LinkTrialRobot::stop() noexcept {
     try {
-        client_.set_keepalive(false);
+        keepalive_off();
         if (client_.connected()) client_.stop();
     } catch (...) {
     }

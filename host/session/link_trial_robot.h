@@ -21,6 +21,9 @@ struct LinkTrialRobotOptions {
     // Wall-clock seconds per robot second, for TRIAL_DONE timeouts (1 for a real board; the
     // sim world is faster, so 1 is a safe bound there too).
     double wall_per_robot_s = 1.0;
+    // PING all the time, not only during trials: the sim world's host-silence guard holds its
+    // virtual clock back while the host is silent, so a quiet host would slow it down.
+    bool keepalive_always = false;
 };
 
 class LinkTrialRobot final : public trainer::TrialRobot {
@@ -39,6 +42,7 @@ public:
 
 private:
     void ensure_link();
+    void keepalive_off();
     std::string telemetry_summary() const;
 
     link::Client& client_;

@@ -59,6 +59,7 @@ RunSetup::RunSetup(const RunSpec& spec) : impl_(std::make_unique<Impl>()) {
         lo.keepalive_period = std::chrono::milliseconds(10);
         simworld::SimWorld* w = impl_->world.get();
         ro.sleep = [w](double s) { w->wait_until(w->time_s() + s); };
+        ro.keepalive_always = true;
         impl_->poses = &w->poses();
         impl_->description = "robot: sim world (the firmware core in the emulator on " + lo.port +
                              ", driving the MuJoCo twin); camera: virtual camera + vision pipeline";
