@@ -29,8 +29,8 @@ constexpr uint16_t kFirmwareVersion = 0x0100;  // major << 8 | minor
 constexpr uint16_t kDefaultFailsafeMs = 500;
 constexpr uint16_t kDefaultTelemetryMs = 50;
 // Protection thresholds on the servo supply (MG90S: 4.8-6 V, stall ~700 mA each).
-constexpr float kOverCurrentMa = 3000.0f;     // sustained for kOverCurrentTicks => fault
-constexpr uint8_t kOverCurrentTicks = 5;
+constexpr float kOverCurrentMa = 3000.0f;     // sustained for kOverCurrentTicks => fault (INA219 range: 3.2 A)
+constexpr uint8_t kOverCurrentTicks = 20;   // 200 ms: a stall, not the inrush of a pose change
 constexpr float kLowBatteryMv = 4300.0f;      // sustained for kLowBatteryTicks => trial ends
 constexpr uint8_t kLowBatteryTicks = 20;
 constexpr uint8_t kSensorRetryTicks = 100;     // re-probe a missing INA219 once a second

@@ -151,7 +151,14 @@ TEST_CASE("over-current faults the board: servos off until CLEAR_FAULT") {
     REQUIRE(is_ack(b.cmd(proto::StartTrialWire{50, 1})));
     size_t from = b.frames.size();
     b.board.ina219().set_current_source([](uint64_t) { return 3200.0f; });
-    for (int i = 0; i < 20; ++i) {
+    // A short surge (the inrush of a pose change) is tolerated...
+    for (int i = 0; i < kOverCurrentTicks / 2; ++i) {
+        b.cmd(proto::PingWire{});
+        b.advance_ms(10);
+    }
+    CHECK(b.of_type(proto::kTrialDone, from).empty());
+    // ...a sustained one is not.
+    for (int i = 0; i < kOverCurrentTicks; ++i) {
         b.cmd(proto::PingWire{});
         b.advance_ms(10);
     }
