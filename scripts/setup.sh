@@ -14,6 +14,7 @@ PACKAGES=(
   libtomlplusplus-dev    # robot / session / arena TOML files
   nlohmann-json3-dev     # JSON output (info, fitness, run-gait)
   libsqlite3-dev         # crash-safe trial journal
+  gnuplot-nox            # SVG plots of report.html / comparison.html (run as a subprocess)
   libmujoco-dev          # physics twin
   gcc-avr avr-libc binutils-avr  # firmware for the ATmega328P
   simavr libsimavr-dev libsimavrparts1   # hardware-in-the-loop simulation of the real firmware binary

@@ -1,0 +1,43 @@
+// Running one session directory to its end, as `gaitlab train` does after it has created or
+// reopened DIR: the SessionRunner over the given robot and pose stream, DIR/trials.csv
+// exported at the end (also when the run throws), DIR/report.html written unless disabled.
+// `gaitlab experiment` runs each of its sub-sessions through this; `gaitlab train` may switch
+// to it. The robot and pose stream are interfaces, so tests drive it with trainer::SimWorld.
+#pragma once
+#include <functional>
+#include <string>
+#include "trainer/progress.h"
+#include "trainer/session_dir.h"
+#include "trainer/session_runner.h"
+
+namespace gl::report {
+
+enum class SessionState { absent, incomplete, complete };
+// From DIR/journal.sqlite alone: absent (no journal), complete (every configured generation
+// planned and every gait scored), else incomplete.
+SessionState session_state(const std::string& dir);
+const char* to_string(SessionState s);
+
+struct SessionRunOptions {
+    bool write_report = true;
+    // Called with the runner before it starts and with nullptr after it returned or threw
+    // (e.g. to let a SIGINT handler call request_stop()).
+    std::function<void(trainer::SessionRunner*)> on_runner;
+};
+
+struct SessionRunResult {
+    trainer::SessionSummary summary;
+    std::string csv_path;
+    std::string report_path;  // empty when not written
+};
+
+// Throws what SessionRunner::run throws (SessionStalled, JournalError, robot errors) after the
+// CSV export; report errors (e.g. GnuplotMissing) propagate after the session itself is done.
+SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot, vision::PoseStream& poses,
+                             trainer::ProgressReporter& progress, const SessionRunOptions& options = {});
+
+// Rebuilds DIR/trials.csv and DIR/report.html from DIR/journal.sqlite (`gaitlab report DIR`).
+// Returns the report path; the CSV is written first, so it exists even without gnuplot.
+std::string rebuild_outputs(const std::string& dir);
+
+}  // namespace gl::report
