@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/firmware.h"
 #include "emulated_board.h"
 #include "pseudo_terminal.h"
 #include "vision/arena_spec.h"
@@ -216,7 +217,31 @@ struct SimWorld::Impl {
         twin->set_servo_pulses(hold);
         twin->reset_pose(x, y, h, opt.settle_s);
         twin->set_servo_pulses(now);
+        ++ls.resets;
         publish_truth();
+    }
+
+    // Every 64 steps: fallen? near the border while no trial runs? -> back to the start pose.
+    void check_robot() {
+        ls.fallen = twin->fallen();
+        if (!opt.auto_recenter) return;
+        const Firmware* fw = board->firmware();
+        const bool in_trial = fw && fw->state() == proto::DeviceState::running_trial;
+        if (in_trial) trial_seen = true;
+        if (!fw || in_trial) return;
+        const twin::LedPose p = twin->led_pose();
+        const double m = opt.recenter_margin_mm;
+        const bool near = p.x_mm < m || p.y_mm < m || p.x_mm > arena.length_mm - m || p.y_mm > arena.width_mm - m;
+        const bool after_trial = trial_seen && opt.recenter_every_trial;
+        trial_seen = false;
+        if (!ls.fallen && !near && !after_trial) return;
+        {
+            std::lock_guard l(reset_m);
+            if (reset_pending) return;
+            reset_pending = true;
+            reset_x = opt.start_x_mm, reset_y = opt.start_y_mm, reset_h = opt.start_heading_rad;
+        }
+        ++ls.recenters;
     }
 
     void publish_truth() {
@@ -300,6 +325,7 @@ struct SimWorld::Impl {
                     ls.pace_wait_s += seconds_since(t3);
                 }
                 if ((ls.physics_steps & 63) == 0) {
+                    check_robot();
                     std::lock_guard l(stats_m);
                     shared_ls = ls;
                 }
@@ -343,6 +369,7 @@ struct SimWorld::Impl {
     std::unique_ptr<vision::ArenaTracker> tracker;
     double frame_period_s = 0;
     uint64_t step_us = 1000;
+    bool trial_seen = false;  // a trial ran since the last check (loop thread only)
     double current_ma = 0;  // loop thread only (the INA219 source runs inside advance_us)
 
     std::thread loop_thread, vision_thread;
@@ -355,7 +382,8 @@ struct SimWorld::Impl {
     struct LoopStats {
         uint64_t physics_steps = 0;
         double board_s = 0, physics_s = 0, vision_inline_s = 0, vision_wait_s = 0, guard_wait_s = 0, pace_wait_s = 0;
-        uint64_t guard_waits = 0, guard_timeouts = 0, host_bytes = 0;
+        uint64_t guard_waits = 0, guard_timeouts = 0, host_bytes = 0, resets = 0, recenters = 0;
+        bool fallen = false;
     } ls, shared_ls;
     mutable std::mutex stats_m;
 
@@ -518,6 +546,9 @@ SimStats SimWorld::stats() const {
     s.guard_waits = l.guard_waits;
     s.guard_timeouts = l.guard_timeouts;
     s.host_bytes = l.host_bytes;
+    s.resets = l.resets;
+    s.recenters = l.recenters;
+    s.fallen = l.fallen;
     std::lock_guard g(w.pm);
     s.frames = w.frames;
     s.valid_samples = w.valid_samples;

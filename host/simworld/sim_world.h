@@ -63,6 +63,15 @@ struct SimWorldOptions {
     SimCameraOptions camera;
     double start_x_mm = 300, start_y_mm = 200, start_heading_rad = 0;  // arena centre, facing +x
     double settle_s = 0.5;         // standing settle of the twin at start() (no board time passes)
+    // The experimenter: while no trial runs, a robot that has fallen or whose LED is within
+    // recenter_margin_mm of the arena border is carried back to the start pose (reset_robot()).
+    // It happens right after a TRIAL_DONE, so a trial's track is never cut.
+    // The margin is larger than half the robot's length (~110 mm at the LED), so a robot
+    // stopped by a wall counts as near. recenter_every_trial: every TRIAL_DONE (SPEC 6's fixed
+    // start pose) instead of only near the border.
+    bool auto_recenter = true;
+    double recenter_margin_mm = 150;
+    bool recenter_every_trial = false;
     bool realtime = false;
     unsigned seed = 1;             // camera noise, INA219 noise, twin variation
     double guard_ms = 300;         // host-silence guard (0 = off)
@@ -102,6 +111,9 @@ struct SimStats {
     uint64_t guard_timeouts = 0;   // ... and the host stayed silent for guard_wait_s
     uint64_t host_bytes = 0;       // bytes the host sent
     uint64_t dropped_poses = 0;    // queue overflow
+    uint64_t resets = 0;           // robot put back at a pose (reset_robot or auto recenter)
+    uint64_t recenters = 0;        // ... of them by auto_recenter
+    bool fallen = false;           // the twin's fallen() at the last check (every 64 steps)
 };
 
 class SimWorld {

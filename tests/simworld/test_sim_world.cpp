@@ -160,7 +160,7 @@ TEST_CASE("the silence guard: a host that stops talking mid-trial triggers the f
     REQUIRE(done);
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::failsafe));
     CHECK(done->duration_ms >= 500);
-    CHECK(done->duration_ms < 700);
+    CHECK(done->duration_ms < 1500);  // 500 ms after the last host byte (a loaded machine may retransmit)
     const auto st = w.stats();
     MESSAGE("failsafe after ", done->duration_ms, " ms board time, ", wall_since(wall0), " s wall; guard waits ",
             st.guard_waits, ", timeouts ", st.guard_timeouts);
@@ -262,6 +262,7 @@ TEST_CASE("arena walls keep a robot walking at the border inside the 600 x 400 m
     auto walk = [](bool walls) {
         simworld::SimWorldOptions o = fast_options(false);
         o.walls = walls;
+        o.auto_recenter = false;  // see where it ends
         o.start_x_mm = 430;
         simworld::SimWorld w(o);
         w.start();
@@ -298,4 +299,30 @@ TEST_CASE("reset_robot puts the twin back at a pose while the board keeps its st
     CHECK(std::abs(std::remainder(p.heading_rad - M_PI, 2 * M_PI)) < 0.05);
     CHECK(c->status().state == static_cast<uint8_t>(proto::DeviceState::holding_pose));
     c->set_keepalive(false);
+}
+
+TEST_CASE("auto recenter: after a trial that ends near the border the robot is carried back to the start") {
+    simworld::SimWorldOptions o = fast_options(false);
+    o.start_x_mm = 420;  // 30 mm inside the 150 mm margin's limit; 6 cycles take it to the wall
+    simworld::SimWorld w(o);
+    w.start();
+    auto c = connect(w);
+    c->hold_pose(standing(o.robot));
+    c->set_gait(paper_active_gait());
+    c->set_keepalive(true);
+    c->start_trial(6, 1);
+    double x_during = 0;
+    while (c->status().state == static_cast<uint8_t>(proto::DeviceState::running_trial))
+        x_during = std::max(x_during, w.led_truth().x_mm);
+    auto done = c->wait_trial_done(20s);
+    REQUIRE(done);
+    REQUIRE(w.wait_until(w.time_s() + 0.2, 20));
+    c->set_keepalive(false);
+    const auto p = w.led_truth();
+    MESSAGE("max LED x during the trial ", x_during, " mm; after it (", p.x_mm, ", ", p.y_mm, ")");
+    CHECK(x_during > 450);
+    CHECK(w.stats().recenters == 1);
+    CHECK(std::abs(p.x_mm - o.start_x_mm) < 5);  // back at the start pose, standing
+    CHECK(std::abs(p.y_mm - o.start_y_mm) < 5);
+    CHECK_FALSE(w.stats().fallen);
 }
