@@ -71,7 +71,7 @@ SimulatedBoard::~SimulatedBoard() {
         quit();
     } catch (...) {
     }
-    std::remove(edges_path_.c_str());
+    if (!std::getenv("GAITLAB_HIL_KEEP")) std::remove(edges_path_.c_str());   // keep for a post-mortem
 }
 
 void SimulatedBoard::quit() {
