@@ -16,7 +16,7 @@ fi
 core="$src/firmware/core"
 extra=""
 [ -f "$core/fast_math.cpp" ] && extra="$core/fast_math.cpp"
-avr-g++ -std=gnu++14 -mmcu=atmega328p -Os -fno-exceptions -fno-rtti -Wall -Wextra \
+avr-g++ -std=gnu++14 -mmcu=atmega328p ${AVR_OPT:--Os} -fno-exceptions -fno-rtti -Wall -Wextra \
   -ffunction-sections -fdata-sections -Wl,--gc-sections \
   -I "$src/firmware" -I "$src/shared" -o "$out/ik_bench.elf" "$here/ik_bench.cpp" \
   "$core/five_bar_ik.cpp" "$core/foot_path.cpp" "$core/gait_scheduler.cpp" \
@@ -28,4 +28,7 @@ for f in five_bar_ik fast_math; do
   [ -f "$core/$f.cpp" ] && avr-g++ -std=gnu++14 -mmcu=atmega328p -Os -fno-exceptions -fno-rtti \
     -I "$src/firmware" -I "$src/shared" -c "$core/$f.cpp" -o "$out/$f.o" && avr-size "$out/$f.o" | tail -1
 done
+avr-nm -n "$out/ik_bench.elf" > "$out/ik_bench.syms"
+# IK_BENCH_PROFILE=1 adds a per-function cycle profile of the timed calls.
+if [ -n "$IK_BENCH_PROFILE" ]; then export IK_BENCH_PROFILE="$out/ik_bench.syms"; fi
 "$out/runner" "$out/ik_bench.elf" "$box" "${2:-1}"

@@ -32,11 +32,13 @@ uint16_t g_box_addr;
 Job g_job;
 uint64_t g_t0, g_t1;
 bool g_have_result;
+bool g_timing;                     // between the start and stop markers
+uint64_t* g_prof;                  // cycles per flash byte address, when profiling
 
 void on_gpior0(avr_t* avr, avr_io_addr_t addr, uint8_t v, void*) {
     avr->data[addr] = v;
-    if (v == 1) g_t0 = avr->cycle;
-    else if (v == 2) g_t1 = avr->cycle;
+    if (v == 1) { g_t0 = avr->cycle; g_timing = true; }
+    else if (v == 2) { g_t1 = avr->cycle; g_timing = false; }
     else if (v == 3) {
         Box b;
         memset(&b, 0, sizeof b);
@@ -53,7 +55,10 @@ uint64_t run(const Job& j, Box& out) {
     g_job = j;
     g_have_result = false;
     while (!g_have_result) {
+        const uint32_t pc = g_avr->pc;
+        const uint64_t c0 = g_avr->cycle;
         const int st = avr_run(g_avr);
+        if (g_prof && g_timing && j.cmd == 1 && pc < 0x8000) g_prof[pc] += g_avr->cycle - c0;
         if (st == cpu_Done || st == cpu_Crashed) {
             fprintf(stderr, "AVR stopped (state %d)\n", st);
             exit(2);
@@ -114,6 +119,9 @@ int main(int argc, char** argv) {
     avr_load_firmware(g_avr, &f);
     avr_register_io_write(g_avr, 0x3E, on_gpior0, nullptr);  // GPIOR0 (I/O 0x1E)
 
+    // Optional profile of the IK calls: cycles per function, from `avr-nm -n` output.
+    const char* syms = getenv("IK_BENCH_PROFILE");
+    if (syms) g_prof = static_cast<uint64_t*>(calloc(0x8000, sizeof(uint64_t)));
     Box r;
     const uint64_t overhead = run(Job{4, 0, 0, 0}, r);
     // IK grid: every target in a box around the workspace (rejected ones timed separately).
@@ -145,6 +153,45 @@ int main(int argc, char** argv) {
                 rej_sum += c;
                 rej_max = c > rej_max ? c : rej_max;
             }
+        }
+    }
+    if (g_prof) {
+        FILE* f = fopen(syms, "r");
+        char line[512];
+        unsigned long addrs[4096];
+        char names[4096][96];
+        int n = 0;
+        while (f && n < 4096 && fgets(line, sizeof line, f)) {
+            char type;
+            if (sscanf(line, "%lx %c %95s", &addrs[n], &type, names[n]) == 3 && (type == 'T' || type == 't') &&
+                addrs[n] < 0x8000)
+                ++n;
+        }
+        if (f) fclose(f);
+        static uint64_t per[4096];
+        uint64_t total = 0;
+        for (unsigned a = 0; a < 0x8000; ++a) {
+            if (!g_prof[a]) continue;
+            total += g_prof[a];
+            int k = -1;
+            for (int i = 0; i < n; ++i) if (addrs[i] <= a && (k < 0 || addrs[i] > addrs[k])) k = i;
+            if (k >= 0) per[k] += g_prof[a];
+        }
+        if (getenv("IK_BENCH_PCS")) {
+            for (int pass = 0; pass < 40; ++pass) {
+                unsigned best = 0;
+                for (unsigned a = 0; a < 0x8000; ++a) if (g_prof[a] > g_prof[best]) best = a;
+                if (!g_prof[best]) break;
+                printf("  pc %04x %5.2f%%\n", best, 100.0 * g_prof[best] / total);
+                g_prof[best] = 0;
+            }
+        }
+        for (int pass = 0; pass < 15; ++pass) {
+            int best = -1;
+            for (int i = 0; i < n; ++i) if (per[i] && (best < 0 || per[i] > per[best])) best = i;
+            if (best < 0) break;
+            printf("  profile %5.1f%% %s\n", 100.0 * per[best] / total, names[best]);
+            per[best] = 0;
         }
     }
     printf("ik ok: %llu calls, cycles mean %.0f min %llu max %llu\n", (unsigned long long)ok_n,

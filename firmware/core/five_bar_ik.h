@@ -25,11 +25,21 @@ enum class IkStatus : uint8_t {
 //    [margin, 180 deg - margin] (0 or 180 deg = crank and distal collinear, the annulus edge);
 //  - near_singularity: the angle between the two distal links at the foot must stay within
 //    [margin, 180 deg - margin] with the foot below the elbows (the branch five_bar_fk returns).
-// Cost: two divisions, two square roots and two atan2 plus ~30 float mul/add; no other trig
-// (everything derived from the lengths and the margin is cached between calls with the same
-// geometry). Not reentrant across threads/interrupts because of that cache.
+// Implementation: exact-integer fixed point (core/fast_math.h), identical on the host and the
+// AVR: the target is rounded to the grid 2^-shift mm (shift = 8, 1/256 mm, for the default leg;
+// chosen so the reach fits 30000 steps), the annulus test is exact on that grid, each elbow
+// comes from Heron's form (no cancellation at the annulus edges) with one square root and one
+// normalisation, the angles from a polynomial atan2; no division, no float arithmetic besides
+// the two conversions in and out. Angles within 3e-6 rad of the exact solution for the rounded
+// target. Everything derived from the lengths and the margin is cached between calls with the
+// same geometry (not reentrant across threads/interrupts because of that cache). A geometry
+// whose reach exceeds 30 m is refused as not_finite.
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear);
+
+// five_bar_ik's status without the angles (bit-identical decision, ~25 % cheaper): for
+// validators that only need to know whether a target is accepted.
+IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y);
 
 // Foot position for the given motor angles: the intersection of the two distal circles that lies
 // below the elbows (clockwise of the rear->front elbow direction). False when the elbows are too

@@ -13,9 +13,23 @@ inline bool in_half_open(float v, float lo, float hi) { return v >= lo && v < hi
 ParamCheck pass() { return ParamCheck{true, kParamNone, IkStatus::ok}; }
 ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return ParamCheck{false, param, ik}; }
 
-// IK status of the first unreachable point of one leg's path (ok when all reachable).
-IkStatus check_path(const RobotConfig& cfg, float stride, float duty, int8_t direction) {
-    float front, rear;
+// The IK's verdict on a path point walking forward and, mirrored about x_offset, backward
+// (foot_target with direction -1 is x_offset - dx): one foot_target per point for both
+// directions, five_bar_reach (the IK without the angles) for the two targets.
+IkStatus check_point(const RobotConfig& cfg, float stride, float duty, PhaseState ph,
+                     IkStatus& backward) {
+    const FootTarget t = foot_target(cfg.path, stride, duty, ph, +1);
+    if (backward == IkStatus::ok) {
+        const float mirrored = cfg.path.x_offset_mm - (t.x_mm - cfg.path.x_offset_mm);
+        backward = five_bar_reach(cfg.leg, mirrored, t.y_mm);
+    }
+    return five_bar_reach(cfg.leg, t.x_mm, t.y_mm);
+}
+
+// IK status of the first unreachable point of one leg's path walking forward, else of the
+// first one walking backward (ok when all reachable).
+IkStatus check_path(const RobotConfig& cfg, float stride, float duty) {
+    IkStatus backward = IkStatus::ok;
     PhaseState ph;
     // Stance: s = 0 .. 1 inclusive (both switch points). A leg that is never in stance
     // (psi = 0) only visits the two ends, where its swing starts and stops.
@@ -23,21 +37,20 @@ IkStatus check_path(const RobotConfig& cfg, float stride, float duty, int8_t dir
     const uint8_t stance_step = duty > 0.0f ? 1 : kPathSamplesPerSegment;
     for (uint8_t k = 0; k <= kPathSamplesPerSegment; k = static_cast<uint8_t>(k + stance_step)) {
         ph.progress = static_cast<float>(k) / kPathSamplesPerSegment;
-        const FootTarget t = foot_target(cfg.path, stride, duty, ph, direction);
-        const IkStatus st = five_bar_ik(cfg.leg, t.x_mm, t.y_mm, front, rear);
+        const IkStatus st = check_point(cfg, stride, duty, ph, backward);
         if (st != IkStatus::ok) return st;
     }
     // Swing interior: its ends coincide with the stance ends checked above. A leg always in
     // stance (psi = 1) never swings.
-    if (duty >= 1.0f) return IkStatus::ok;
-    ph.stance = false;
-    for (uint8_t k = 1; k < kPathSamplesPerSegment; ++k) {
-        ph.progress = static_cast<float>(k) / kPathSamplesPerSegment;
-        const FootTarget t = foot_target(cfg.path, stride, duty, ph, direction);
-        const IkStatus st = five_bar_ik(cfg.leg, t.x_mm, t.y_mm, front, rear);
-        if (st != IkStatus::ok) return st;
+    if (duty < 1.0f) {
+        ph.stance = false;
+        for (uint8_t k = 1; k < kPathSamplesPerSegment; ++k) {
+            ph.progress = static_cast<float>(k) / kPathSamplesPerSegment;
+            const IkStatus st = check_point(cfg, stride, duty, ph, backward);
+            if (st != IkStatus::ok) return st;
+        }
     }
-    return IkStatus::ok;
+    return backward;
 }
 
 }  // namespace
@@ -56,8 +69,7 @@ ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg) {
         bool seen = false;
         for (uint8_t j = 0; j < i; ++j) seen = seen || g.duty[j] == g.duty[i];
         if (seen) continue;
-        IkStatus st = check_path(cfg, g.stride_mm, g.duty[i], +1);
-        if (st == IkStatus::ok) st = check_path(cfg, g.stride_mm, g.duty[i], -1);
+        const IkStatus st = check_path(cfg, g.stride_mm, g.duty[i]);
         if (st != IkStatus::ok) return fail(kParamPath, st);
     }
     return pass();
