@@ -2,6 +2,7 @@
 # ATmega328P bench of five_bar_ik / gait_pose / validate_gait on simavr (libsimavr runner).
 # Usage: bench/avr_ik/run.sh [git-rev] [grid_step_mm]   (default: the working tree, 1 mm grid)
 # Needs avr-g++ (5.4), g++ and Debian's libsimavr-dev. Prints cycles, accuracy vs double, sizes.
+# AVR_OPT=-O2 overrides -Os; IK_BENCH_PROFILE=1 (and IK_BENCH_PCS=1) add a cycle profile of the IK.
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)

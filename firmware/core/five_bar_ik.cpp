@@ -109,12 +109,19 @@ inline void elbow_unit(const GeometryCache& c, int16_t ux, int16_t uy, uint32_t 
     fm::unit_q30(wx, wy, ex, ey);
 }
 
+// v >> 14 for |v| < 2^29 with a 16-bit result: avr-gcc loops 14 times for a 32-bit shift; the
+// high word times 4 plus the top two bits of the low word cost a few instructions.
+inline int16_t shr14(int32_t v) {
+    return static_cast<int16_t>(static_cast<int16_t>(v >> 16) * 4 +
+                                (static_cast<uint8_t>(static_cast<uint16_t>(v) >> 8) >> 6));
+}
+
 // Distal link at the foot, elbow - foot = a e - u, Q_shift (rounded).
 inline void distal_vector(const GeometryCache& c, int32_t ex, int32_t ey, int16_t ux, int16_t uy,
                           int16_t& vx, int16_t& vy) {
-    // e (Q30) * a (Q_shift) / 2^16 = a e in Q_(shift + 14).
-    vx = static_cast<int16_t>(((fm::mulhi_s32_s16(ex, c.crank_q) + 0x2000L) >> 14) - ux);
-    vy = static_cast<int16_t>(((fm::mulhi_s32_s16(ey, c.crank_q) + 0x2000L) >> 14) - uy);
+    // e (Q30) * a (Q_shift) / 2^16 = a e in Q_(shift + 14); rounded to Q_shift.
+    vx = static_cast<int16_t>(shr14(fm::mulhi_s32_s16(ex, c.crank_q) + 0x2000L) - ux);
+    vy = static_cast<int16_t>(shr14(fm::mulhi_s32_s16(ey, c.crank_q) + 0x2000L) - uy);
 }
 
 // The whole solver; with angles = nullptr only the status (everything but the two angle
