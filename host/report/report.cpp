@@ -24,7 +24,7 @@ std::string empty_plot(const std::string& text) {
 std::string operator_text(const trainer::JournalGait& g) {
     std::string op(trainer::to_string(g.op));
     if (!g.name.empty()) op += " (" + g.name + ")";
-    return op;
+    return html_escape(op);
 }
 
 std::string parents_text(const trainer::JournalGait& g) {
@@ -111,14 +111,14 @@ std::string trajectory_plot(const SessionAnalysis& a, const trainer::Journal& j,
 }
 
 std::string trials_plot(const SessionAnalysis& a, const std::string& data) {
-    std::string dat = "# attempts valid_trials best_score best_gait (each time the best improved, then the end)\n";
+    std::string dat = "# attempts valid_trials best_score best_gait improved (1: the best improved here, 0: the end)\n";
     for (const auto& p : a.best_vs_trials)
         dat += std::to_string(p.attempts) + " " + std::to_string(p.valid_trials) + " " + num(p.best, 8) + " " +
-               std::to_string(p.best_gait) + "\n";
+               std::to_string(p.best_gait) + " 1\n";
     if (!a.best_vs_trials.empty()) {
         const auto& last = a.best_vs_trials.back();
         dat += std::to_string(a.attempts) + " " + std::to_string(a.valid_trials) + " " + num(last.best, 8) + " " +
-               std::to_string(last.best_gait) + "\n";
+               std::to_string(last.best_gait) + " 0\n";
     }
     const std::string dat_path = data + "/best-vs-trials.dat";
     write_text_file(dat_path, dat);
@@ -131,8 +131,8 @@ std::string trials_plot(const SessionAnalysis& a, const std::string& data) {
               empty_plot("no gait scored yet");
     } else {
         gp += "set xrange [0:" + std::to_string(std::max(1, a.attempts)) + "]\nset yrange [0:*]\nplot " +
-              gp_quote(dat_path) + " using 1:3 with steps lw 2 lc rgb '#1f5fa8', '' using 1:3 with points pt 7 lc "
-              "rgb '#1f5fa8'\n";
+              gp_quote(dat_path) + " using 1:3 with steps lw 2 lc rgb '#1f5fa8', '' using 1:($5 > 0 ? $3 : NaN) with points pt 7 "
+              "lc rgb '#1f5fa8'\n";
     }
     return run_gnuplot_svg(gp, data + "/best-vs-trials.gp", data + "/best-vs-trials.svg", "trials");
 }
