@@ -15,6 +15,10 @@ include(ExternalProject)
 set(GAITLAB_AVR_FW_DIR ${PROJECT_BINARY_DIR}/avr-firmware)
 set(GAITLAB_AVR_FW_ELF ${GAITLAB_AVR_FW_DIR}/firmware/gaitlab_fw.elf)
 set(GAITLAB_AVR_BRINGUP_ELF ${GAITLAB_AVR_FW_DIR}/firmware/gaitlab_bringup.elf)
+find_program(GAITLAB_AVR_SIZE_TOOL avr-size)
+# For bench/avr (configured after this directory).
+set(GAITLAB_AVR_FW_ELF ${GAITLAB_AVR_FW_ELF} PARENT_SCOPE)
+set(GAITLAB_AVR_BRINGUP_ELF ${GAITLAB_AVR_BRINGUP_ELF} PARENT_SCOPE)
 ExternalProject_Add(gaitlab_avr_firmware
   SOURCE_DIR ${PROJECT_SOURCE_DIR}
   BINARY_DIR ${GAITLAB_AVR_FW_DIR}

@@ -1,0 +1,256 @@
+// avr_bench: figures of the ATmega328P firmware, measured on the simulated board (simavr counts
+// every cycle). Prints:
+//  - control tick cost (cycles, worst and mean, and % of the 10 ms tick) of the real firmware,
+//    idle and while running a trial of the paper's active-back gait with telemetry every tick;
+//  - servo edge jitter under UART + I2C load (bring-up image: fixed widths, the UART answering a
+//    line every ~2 ms, the INA219 read every tick), and the frame period spread of the real
+//    firmware during the trial;
+//  - flash and static RAM of both images against the 16 KB / 1 KB budget.
+// The IK figures (cycles per leg, error vs double) come from bench/avr_ik/run.sh.
+#include <fcntl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "link/client.h"
+#include "sim_board.h"
+
+using namespace gl;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Edge {
+    uint64_t cycle;
+    int ch;
+    int level;
+};
+
+std::vector<Edge> load_edges(const std::string& path) {
+    std::vector<Edge> e;
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream l(line);
+        Edge x{};
+        l >> x.cycle >> x.ch >> x.level;
+        e.push_back(x);
+    }
+    return e;
+}
+
+struct Stats {
+    double min = 1e18, max = -1e18, sum = 0;
+    size_t n = 0;
+    void add(double v) { min = std::min(min, v); max = std::max(max, v); sum += v; ++n; }
+    double mean() const { return n ? sum / double(n) : 0; }
+};
+
+// Tick cost (tick pin high time) of ticks starting in [from, to).
+Stats tick_cost(const std::vector<Edge>& e, uint64_t from, uint64_t to) {
+    Stats s;
+    uint64_t rise = 0;
+    for (const Edge& x : e) {
+        if (x.ch != 9) continue;
+        if (x.level) rise = x.cycle;
+        else if (rise >= from && rise < to) s.add(double(x.cycle - rise));
+    }
+    return s;
+}
+
+void size_report(const char* name, const std::string& elf) {
+    std::string cmd = std::string(GAITLAB_AVR_SIZE) + " -A " + elf;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return;
+    std::map<std::string, long> sec;
+    char buf[256];
+    while (fgets(buf, sizeof buf, p)) {
+        char n[64];
+        long sz, addr;
+        if (std::sscanf(buf, "%63s %ld %ld", n, &sz, &addr) == 3) sec[n] = sz;
+    }
+    pclose(p);
+    long flash = sec[".text"] + sec[".data"], ram = sec[".data"] + sec[".bss"] + sec[".noinit"];
+    std::printf("  %-10s flash %6ld B (%5.1f %% of the 16 KB budget)   static RAM %5ld B (%5.1f %% of 1 KB)\n", name,
+                flash, 100.0 * flash / 16384, ram, 100.0 * ram / 1024);
+}
+
+int open_raw(const std::string& path) {
+    int fd = open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    termios t{};
+    tcgetattr(fd, &t);
+    cfmakeraw(&t);
+    tcsetattr(fd, TCSANOW, &t);
+    return fd;
+}
+
+void bringup_jitter() {
+    hil::SimBoardOptions o;
+    o.elf = GAITLAB_AVR_BRINGUP_ELF;
+    o.edges_path = "/tmp/gaitlab-avr-bench-bringup-" + std::to_string(getpid()) + ".txt";
+    hil::SimBoard board(o);
+    std::atomic<bool> done{false};
+    std::atomic<uint64_t> load_from{0}, load_to{0};
+    std::atomic<int> phase{0};
+    std::thread host([&] {
+        int fd = open_raw(board.pty_path());
+        std::this_thread::sleep_for(300ms);
+        std::string cmds;
+        for (int ch = 0; ch < 9; ++ch) cmds += "P " + std::to_string(ch) + " " + std::to_string(1000 + 111 * ch) + "\n";
+        cmds += "L 1\n";
+        (void)!write(fd, cmds.data(), cmds.size());
+        std::this_thread::sleep_for(300ms);
+        phase = 1;
+        auto end = std::chrono::steady_clock::now() + 3s;
+        char buf[512];
+        while (std::chrono::steady_clock::now() < end) {
+            (void)!write(fd, "T\n", 2);
+            std::this_thread::sleep_for(2ms);
+            while (read(fd, buf, sizeof buf) > 0) {
+            }
+        }
+        phase = 2;
+        close(fd);
+        done = true;
+    });
+    board.run(0, [&] {
+        if (phase == 1 && !load_from) load_from = board.cycle();
+        if (phase == 2 && !load_to) load_to = board.cycle();
+        if (done) board.stop();
+    });
+    host.join();
+    board.pins().flush();
+    const uint64_t i2c = board.twi().transactions();
+    const uint64_t uart = board.uart().bytes_to_host() + board.uart().bytes_from_host();
+    auto e = load_edges(o.edges_path);
+    std::remove(o.edges_path.c_str());
+    double worst_w = 0, worst_p = 0, worst_err = 0;
+    uint64_t rise[9] = {}, prev_rise[9] = {};
+    Stats w[9], per[9];
+    for (const Edge& x : e) {
+        if (x.ch > 8 || x.cycle < load_from || x.cycle >= load_to) continue;
+        if (x.level) {
+            if (rise[x.ch]) prev_rise[x.ch] = rise[x.ch];
+            rise[x.ch] = x.cycle;
+            if (prev_rise[x.ch]) per[x.ch].add(double(rise[x.ch] - prev_rise[x.ch]) / 16.0);
+        } else if (rise[x.ch]) {
+            double us = double(x.cycle - rise[x.ch]) / 16.0;
+            w[x.ch].add(us);
+            worst_err = std::max(worst_err, std::fabs(us - (1000 + 111 * x.ch)));
+        }
+    }
+    for (int ch = 0; ch < 9; ++ch) {
+        worst_w = std::max(worst_w, w[ch].max - w[ch].min);
+        worst_p = std::max(worst_p, per[ch].max - per[ch].min);
+    }
+    std::printf("servo edges under load (bring-up image, %.1f s: %llu UART bytes, %llu INA219 transactions):\n",
+                double(load_to - load_from) / 16e6, (unsigned long long)uart, (unsigned long long)i2c);
+    std::printf("  pulse width spread (max over 9 channels)   %.3f us   (target <= 1 us)\n", worst_w);
+    std::printf("  worst width error vs the command           %.3f us\n", worst_err);
+    std::printf("  frame period spread (max over 9 channels)  %.3f us\n", worst_p);
+    Stats t = tick_cost(e, load_from, load_to);
+    std::printf("  bring-up tick (3 INA219 register reads)    mean %.0f max %.0f cycles\n", t.mean(), t.max);
+}
+
+void firmware_trial() {
+    hil::SimBoardOptions o;
+    o.elf = GAITLAB_AVR_FW_ELF;
+    o.edges_path = "/tmp/gaitlab-avr-bench-fw-" + std::to_string(getpid()) + ".txt";
+    hil::SimBoard board(o);
+    std::atomic<int> phase{0};
+    std::atomic<uint64_t> marks[4] = {};
+    std::string failure;
+    std::thread host([&] {
+        try {
+            link::ClientOptions co;
+            co.port = board.pty_path();
+            co.reply_timeout = 1500ms;
+            link::Client c(co);
+            c.connect();
+            std::this_thread::sleep_for(500ms);
+            phase = 1;   // idle window
+            std::this_thread::sleep_for(1000ms);
+            phase = 2;
+            c.set_link_config(500, 10);   // telemetry every tick: UART TX load
+            proto::GaitWire g{};
+            g.period_ms = 790;
+            const uint16_t ph[5] = {5800, 1300, 1300, 2000, 800}, du[5] = {5600, 3000, 4300, 5200, 5000};
+            for (int i = 0; i < 5; ++i) {
+                g.phase[i] = ph[i];
+                g.duty[i] = du[i];
+            }
+            g.stride_cmm = 3500;
+            c.set_gait(g);
+            c.set_keepalive(true);
+            c.start_trial(3, 1);
+            phase = 3;   // trial window
+            c.wait_trial_done(5s);
+            phase = 4;
+            c.set_keepalive(false);
+        } catch (const std::exception& e) {
+            failure = e.what();
+        }
+        phase = 5;
+    });
+    board.run(0, [&] {
+        int p = phase;
+        if (p >= 1 && p <= 4 && !marks[p - 1]) marks[p - 1] = board.cycle();
+        if (p == 5) board.stop();
+    });
+    host.join();
+    board.pins().flush();
+    auto e = load_edges(o.edges_path);
+    std::remove(o.edges_path.c_str());
+    if (!failure.empty()) {
+        std::printf("firmware trial failed: %s\n", failure.c_str());
+        return;
+    }
+    Stats idle = tick_cost(e, marks[0], marks[1]);
+    Stats trial = tick_cost(e, marks[2] + 16 * 20000, marks[3]);   // skip the first 20 ms
+    const double tick_cycles = 160000.0;
+    std::printf("control tick of the real firmware (cycles at 16 MHz, tick = 160000 cycles):\n");
+    std::printf("  idle (INA219 sampling, telemetry 50 ms)    mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+                idle.mean(), 100 * idle.mean() / tick_cycles, idle.max, 100 * idle.max / tick_cycles, idle.n);
+    std::printf("  trial (gait, IK x4, energy, telemetry)     mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu   (target <= 10 %%)\n",
+                trial.mean(), 100 * trial.mean() / tick_cycles, trial.max, 100 * trial.max / tick_cycles, trial.n);
+    // Frame period spread during the trial: the first rise of each frame (its offset is 0).
+    Stats per;
+    uint64_t last_first = 0, last_any = 0;
+    for (const Edge& x : e) {
+        if (x.ch > 8 || !x.level || x.cycle < marks[2] || x.cycle >= marks[3]) continue;
+        if (last_any && x.cycle - last_any < 16 * 5000) {
+            last_any = x.cycle;
+            continue;   // a later rise of the same frame
+        }
+        if (last_first) per.add(double(x.cycle - last_first) / 16.0);
+        last_first = last_any = x.cycle;
+    }
+    std::printf("  frame period during the trial              %.3f .. %.3f us (spread %.3f us, n=%zu)\n", per.min, per.max,
+                per.max - per.min, per.n);
+}
+
+}  // namespace
+
+int main() {
+    std::printf("gaitlab avr_bench (simavr ATmega328P @ 16 MHz)\n\n");
+    std::printf("images:\n");
+    size_report("gaitlab_fw", GAITLAB_AVR_FW_ELF);
+    size_report("bringup", GAITLAB_AVR_BRINGUP_ELF);
+    std::printf("\n");
+    bringup_jitter();
+    std::printf("\n");
+    firmware_trial();
+    std::printf("\nIK cycles per leg and angle error vs double: bench/avr_ik/run.sh\n");
+    return 0;
+}
