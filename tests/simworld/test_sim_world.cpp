@@ -38,7 +38,11 @@ TEST_CASE("the pty speaks HELLO to gl::link::Client (the real firmware on the bo
 namespace {
 
 // One 7-cycle trial of the paper's active gait; returns the tracked dx.
-double paper_trial(const simworld::SimWorldOptions& o, double max_rms_mm) {
+double paper_trial(const simworld::SimWorldOptions& options, double max_rms_mm) {
+    // No recentering: it resets the twin's energy, which is compared with the firmware's W after
+    // TRIAL_DONE (a +150 mm walk from the centre ends within the recenter margin).
+    simworld::SimWorldOptions o = options;
+    o.auto_recenter = false;
     simworld::SimWorld w(o);
     std::mutex m;
     std::vector<simworld::FrameRecord> frames;
