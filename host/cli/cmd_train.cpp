@@ -13,12 +13,9 @@
 #include "run_options.h"
 #include "config/config_error.h"
 #include "config/session_file.h"
-#if GAITLAB_HAVE_REPORT
-#include "report/report.h"
-#endif
+#include "report/session_run.h"
 #include "session/run_setup.h"
 #include "session/session_overrides.h"
-#include "trainer/csv_export.h"
 #include "trainer/progress.h"
 #include "trainer/session_dir.h"
 #include "trainer/session_runner.h"
@@ -72,33 +69,23 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         std::fflush(stdout);
 
         gl::trainer::ConsoleProgress progress(stdout);
-        gl::trainer::SessionRunner runner(sd->config, setup.robot(), setup.poses(), sd->journal, progress);
-        g_runner = &runner;
-        std::signal(SIGINT, on_sigint);
-        std::signal(SIGTERM, on_sigint);
-        gl::trainer::SessionSummary sum;
-        try {
-            sum = runner.run();
-        } catch (...) {
-            g_runner = nullptr;
-            gl::trainer::export_trials_csv(sd->journal, gl::trainer::trials_csv_path(sd->dir));
-            throw;
-        }
+        gl::report::SessionRunOptions ro;
+        ro.write_report = !a->no_report;
+        ro.on_runner = [](gl::trainer::SessionRunner* r) {
+            g_runner = r;
+            std::signal(SIGINT, on_sigint);
+            std::signal(SIGTERM, on_sigint);
+        };
+        gl::report::SessionRunResult res = gl::report::run_session(*sd, setup.robot(), setup.poses(), progress, ro);
         g_runner = nullptr;
-        gl::trainer::export_trials_csv(sd->journal, gl::trainer::trials_csv_path(sd->dir));
+        const gl::trainer::SessionSummary& sum = res.summary;
         std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",
                     sum.complete ? "session complete" : "session stopped (resume with --resume)", sum.gaits,
                     sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
         std::string st = setup.stats();
         if (!st.empty()) std::printf("%s\n", st.c_str());
-        std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(),
-                    gl::trainer::trials_csv_path(sd->dir).c_str());
-#if GAITLAB_HAVE_REPORT
-        if (!a->no_report) {
-            std::string report = gl::report::write_report(sd->journal, sd->dir);
-            std::printf("report:  %s\n", report.c_str());
-        }
-#endif
+        std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(), res.csv_path.c_str());
+        if (!res.report_path.empty()) std::printf("report:  %s\n", res.report_path.c_str());
         if (!sum.complete) throw gl::cli::Exit{3};
     });
 });
