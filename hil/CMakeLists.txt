@@ -55,5 +55,10 @@ target_compile_definitions(test_hil PRIVATE
   GAITLAB_AVR_FW_ELF="${GAITLAB_AVR_FW_ELF}"
   GAITLAB_AVR_BRINGUP_ELF="${GAITLAB_AVR_BRINGUP_ELF}")
 add_dependencies(test_hil gaitlab-hil-board gaitlab_avr_firmware)
+# `gaitlab flash` is tested end to end when the CLI is part of this build.
+if(TARGET gaitlab)
+  target_compile_definitions(test_hil PRIVATE GAITLAB_CLI_EXE="$<TARGET_FILE:gaitlab>")
+  add_dependencies(test_hil gaitlab)
+endif()
 include(doctest)
 doctest_discover_tests(test_hil TEST_PREFIX "hil: " PROPERTIES LABELS hil RUN_SERIAL TRUE)
