@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -87,6 +88,7 @@ TEST_CASE("HELLO reports the reset cause: power-on at start, external after a re
     }
     CHECK(rig.hello.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
     CHECK((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) != 0);
+    CHECK((rig.hello.flags & proto::kHelloFlagCalibrationDefaults) != 0);   // blank EEPROM: defaults
     rig.sim->control("reset");
     std::this_thread::sleep_for(300ms);
     CHECK(rig.client->resets_seen() >= 1);
@@ -118,6 +120,25 @@ TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial end
     // The firmware re-probes once a second and reports the sensor again while it is missing.
     std::this_thread::sleep_for(1500ms);
     CHECK(has_event(rig.client->take_events(), proto::EventCode::sensor_missing));
+}
+
+TEST_CASE("a corrupt EEPROM falls back to the defaults and HELLO says so") {
+    if (!real_board_port().empty()) {
+        MESSAGE("skipped on the real board: needs the simulated EEPROM image");
+        return;
+    }
+    const std::string eeprom = temp_path("eeprom-corrupt") + ".bin";
+    {
+        std::ofstream f(eeprom, std::ios::binary);
+        for (int i = 0; i < 1024; ++i) f.put(static_cast<char>((i * 37 + 11) & 0xFF));   // not a valid record
+    }
+    {
+        Rig rig("present", eeprom);
+        CHECK((rig.hello.flags & proto::kHelloFlagCalibrationDefaults) != 0);
+        CHECK(has_event(rig.client->take_events(), proto::EventCode::storage_defaults));
+        rig.client->disconnect();
+    }
+    std::remove(eeprom.c_str());
 }
 
 TEST_CASE("servo calibration saved to EEPROM survives a reset") {
