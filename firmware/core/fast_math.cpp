@@ -1,147 +1,122 @@
 #include "core/fast_math.h"
 
-#include <string.h>
-
-#if defined(__AVR__)
-#include <avr/pgmspace.h>
-#define GL_FM_PROGMEM PROGMEM
-#define GL_FM_READ16(p) pgm_read_word(p)
-#else
-#define GL_FM_PROGMEM
-#define GL_FM_READ16(p) (*(p))
-#endif
+#include "core/flash_table.h"
 
 namespace gl {
 namespace fm {
 namespace {
 
-// rsqrt start: 1/sqrt at the middle of each [i, i + 1) / 32, i = 32 .. 127, Q15 (in flash on the
-// AVR). Relative error <= 0.78 %.
-const uint16_t kRsqrtStart[96] GL_FM_PROGMEM = {
-    32515, 32026, 31558, 31111, 30682, 30270, 29874, 29494, 29127, 28774, 28434, 28105,
-    27787, 27480, 27183, 26895, 26617, 26346, 26084, 25830, 25583, 25342, 25109, 24882,
-    24660, 24445, 24235, 24031, 23831, 23637, 23447, 23262, 23080, 22904, 22731, 22562,
-    22396, 22235, 22077, 21922, 21770, 21621, 21476, 21333, 21193, 21056, 20921, 20789,
-    20660, 20533, 20408, 20285, 20165, 20047, 19930, 19816, 19704, 19594, 19485, 19378,
-    19273, 19170, 19068, 18968, 18870, 18773, 18677, 18583, 18490, 18399, 18309, 18220,
-    18133, 18047, 17962, 17878, 17795, 17714, 17634, 17554, 17476, 17399, 17323, 17248,
-    17174, 17100, 17028, 16957, 16886, 16817, 16748, 16680, 16613, 16546, 16481, 16416,
+// atan(i / 64), i = 0 .. 64, Q16 radians, each lowered or raised by half the chord's sagitta
+// on its segments so that linear interpolation errs both ways: within 1.7e-5 rad.
+const uint16_t kAtanTable[65] GL_FLASH = {
+        0,  1024,  2047,  3070,  4091,  5110,  6126,  7140,  8150,  9156, 10158, 11155, 12147,
+    13134, 14114, 15088, 16055, 17016, 17968, 18913, 19850, 20779, 21699, 22611, 23513, 24406,
+    25290, 26164, 27028, 27883, 28727, 29562, 30386, 31200, 32004, 32798, 33581, 34353, 35116,
+    35867, 36609, 37340, 38061, 38772, 39472, 40162, 40843, 41513, 42173, 42824, 43464, 44095,
+    44717, 45329, 45932, 46525, 47110, 47685, 48252, 48810, 49359, 49900, 50432, 50956, 51472,
+};
+constexpr int32_t kQuarterPiQ16 = 51472;
+
+// 1 / (1 + i / 64), i = 0 .. 64, Q16 (the first clipped to 16 bits), sagitta-centred like the
+// atan table: interpolated within 3.2e-5 relative, which moves an atan by at most half that
+// (t atan'(t) <= 1/2).
+const uint16_t kRecipTable[65] GL_FLASH = {
+    65534, 64526, 63548, 62600, 61679, 60785, 59917, 59073, 58253, 57455, 56678, 55923, 55187,
+    54470, 53772, 53091, 52428, 51781, 51149, 50533, 49931, 49344, 48770, 48210, 47662, 47126,
+    46603, 46091, 45590, 45099, 44620, 44150, 43690, 43240, 42798, 42366, 41943, 41527, 41120,
+    40721, 40329, 39945, 39568, 39199, 38836, 38479, 38130, 37786, 37449, 37117, 36792, 36472,
+    36157, 35848, 35545, 35246, 34952, 34663, 34379, 34100, 33825, 33554, 33288, 33026, 32768,
 };
 
-// ~pi/8 rotation: the Q16 pair closest to unit length (|.| - 1 = 1.1e-7) with an angle near
-// 22.5 deg, and that pair's exact angle in Q29.
-constexpr uint16_t kRotCosQ16 = 60548;
-constexpr uint16_t kRotSinQ16 = 25078;
-constexpr int32_t kRotQ29 = 210815070;       // atan2(25078, 60548) * 2^29 (22.4985 deg)
-constexpr uint32_t kRotateAboveQ30 = 410903207;  // sin(pi/8) * 2^30
-// asin(z) - z = z^3 (c1 + c2 z^2 + c3 z^4), |z| <= 0.3831 (fit error 4e-8 rad), Q17.
-constexpr int16_t kAsinC1Q17 = 21849;
-constexpr int16_t kAsinC2Q17 = 9690;
-constexpr int16_t kAsinC3Q17 = 7271;
+// sqrt(1 + i / 32), i = 0 .. 32, Q15, sagitta-centred: interpolated within 2.9e-5.
+const uint16_t kSqrtTable[33] GL_FLASH = {
+    32768, 33277, 33777, 34270, 34756, 35236, 35708, 36175, 36636, 37091, 37541, 37985, 38424,
+    38858, 39288, 39712, 40133, 40549, 40960, 41368, 41771, 42171, 42567, 42959, 43348, 43734,
+    44115, 44494, 44870, 45242, 45611, 45978, 46341,
+};
+constexpr uint16_t kSqrt2Q15 = 46341;
 
+// Table value at pos: entry pos / 1024, the low 10 bits interpolate (tables rising or falling).
+inline uint16_t interpolate(const uint16_t* table, uint16_t pos) {
+    const uint16_t* p = table + (pos >> 10);
+    const uint16_t lo = flash_read_u16(p);
+    const uint16_t hi = flash_read_u16(p + 1);
+    const uint16_t frac = static_cast<uint16_t>(pos & 1023u);
+    // (step * frac) >> 10 via the middle bytes: -Os compiles a 32-bit shift by 10 into a loop.
+    if (hi >= lo) return static_cast<uint16_t>(lo + (static_cast<uint16_t>(umul16(static_cast<uint16_t>(hi - lo), frac) >> 8) >> 2));
+    return static_cast<uint16_t>(lo - (static_cast<uint16_t>(umul16(static_cast<uint16_t>(lo - hi), frac) >> 8) >> 2));
+}
+
+// v = m 2^e with m in [2^15, 2^16) (v > 0, low bits truncated). Byte steps first: a 32-bit shift
+// by one is four instructions on the AVR, by eight a register move.
+inline uint16_t mantissa16(uint32_t v, int8_t& exponent) {
+    int8_t e = exponent;  // a local counter: through the reference it is a load/store per step
+    if (v >= 0x10000UL) {
+        if (v >= 0x1000000UL) { v >>= 8; e = static_cast<int8_t>(e + 8); }
+        while (v >= 0x10000UL) { v >>= 1; ++e; }
+    }
+    uint16_t m = static_cast<uint16_t>(v);
+    if (m < 0x100u) { m = static_cast<uint16_t>(m << 8); e = static_cast<int8_t>(e - 8); }
+    while (m < 0x8000u) { m = static_cast<uint16_t>(m << 1); --e; }
+    exponent = e;
+    return m;
+}
+
+// atan(n / m) for 0 <= n <= m, m > 0, Q16 radians in [0, pi/4]: n / m through an interpolated
+// reciprocal of m's mantissa (a shift-subtract division would cost ~250 cycles on the AVR).
+__attribute__((noinline)) uint16_t atan_of_ratio(uint16_t n, uint16_t m) {
+    // Both scaled alike so that m fills 16 bits (n <= m keeps up).
+    if (!(m & 0xFF00u)) { m = static_cast<uint16_t>(m << 8); n = static_cast<uint16_t>(n << 8); }
+    while (!(m & 0x8000u)) { m = static_cast<uint16_t>(m << 1); n = static_cast<uint16_t>(n << 1); }
+    // m = x 2^15 with x in [1, 2); 1/x in Q16, so n / m = n recip / 2^31.
+    const uint16_t recip = interpolate(kRecipTable, static_cast<uint16_t>(m << 1));
+    const uint32_t prod = umul16(n, recip);
+    if (prod >= 0x80000000UL) return kQuarterPiQ16;  // n / m rounds up to 1 (the chord lies above 1/x)
+    const uint16_t t = static_cast<uint16_t>(static_cast<uint16_t>(prod >> 16) * 2u +
+                                             (static_cast<uint16_t>(prod) >> 15));  // Q16
+    return interpolate(kAtanTable, t);
+}
 
 }  // namespace
 
-uint32_t rsqrt_q31(uint32_t x) {
-    const uint16_t x14 = static_cast<uint16_t>(x >> 16);  // Q14
-    uint16_t r = GL_FM_READ16(&kRsqrtStart[(x14 >> 9) - 32]);  // Q15
-    // Newton on 16 bits: r += r (1 - x r^2) / 2 (x r^2 ~ 1 keeps the products in range);
-    // 0.78 % -> 1.2e-4 (with the Q15 resolution).
-    uint32_t r2 = umul16(r, r);                                                   // Q30
-    int32_t d = 0x10000000L - static_cast<int32_t>(mulhi_u32_u16(r2, x14));       // Q28
-    const int16_t d20 = static_cast<int16_t>(d >> 8);                            // Q20
-    r = static_cast<uint16_t>(r + (static_cast<int16_t>(usmul16(r, d20) >> 16) >> 5));
-    // Final Newton step with the whole x, result on 32 bits: R = r + r (1 - x r^2) / 2.
-    r2 = umul16(r, r);                                                            // Q30
-    d = 0x10000000L - static_cast<int32_t>(mulhi_u32(x, r2));                     // Q28, |d| < 2^16
-    const int16_t d26 = static_cast<int16_t>(d >> 2);                            // Q26
-    const int32_t corr = usmul16(r, d26);                                         // Q41 of r d
-    return (static_cast<uint32_t>(r) << 16) + ((corr >> 8) >> 3);                // + r d / 2, Q31
-}
-
-namespace {
-// v = m 2^e with m in [2^31, 2^32) (v > 0).
-inline uint32_t normalize32(uint32_t v, int8_t& e) {
-    while (v < 0x1000000UL) { v <<= 8; e -= 8; }
-    while (v < 0x80000000UL) { v <<= 1; --e; }
-    return v;
-}
-}  // namespace
-
-uint32_t sqrt_of_product(uint32_t a, uint32_t b) {
+uint16_t sqrt_of_product(uint32_t a, uint32_t b, int8_t& exponent) {
+    exponent = 0;
     if (a == 0 || b == 0) return 0;
     int8_t e = 0;
-    a = normalize32(a, e);
-    b = normalize32(b, e);
-    uint32_t p = mulhi_u32(a, b);  // [2^30, 2^32), a b = p 2^(32 + e)
-    e += 32;
-    if (e & 1) { p >>= 1; ++e; }   // p in [2^29, 2^32)
-    // x in [1, 4) as Q30: p = x 2^30, or x 2^28 (then x = 4 p / 2^30).
-    if (p < 0x40000000UL) { p <<= 2; e -= 2; }
-    // sqrt(p 2^e) = sqrt(x) 2^(15 + e/2); sqrt(x) = x / sqrt(x) as Q29.
-    uint32_t s = mulhi_u32(p, rsqrt_q31(p)) ;
-    int8_t sh = static_cast<int8_t>(e / 2 + 15 - 29);
-    while (sh <= -8) { s >>= 8; sh += 8; }
-    while (sh < 0) { s >>= 1; ++sh; }
-    while (sh > 0) { s <<= 1; --sh; }
+    const uint16_t ma = mantissa16(a, e);
+    const uint16_t mb = mantissa16(b, e);
+    uint32_t p = umul16(ma, mb);  // [2^30, 2^32), a b ~ p 2^e
+    if (!(p & 0x80000000UL)) { p <<= 1; --e; }
+    // a b = x 2^k with x = p / 2^31 in [1, 2), k = 31 + e.
+    int8_t k = static_cast<int8_t>(31 + e);
+    const uint16_t p16 = static_cast<uint16_t>(p >> 16);
+    uint16_t s = interpolate(kSqrtTable, static_cast<uint16_t>(p16 & 0x7FFFu));  // sqrt(x), Q15
+    if (k & 1) {  // sqrt(2 x) < 2 still fits Q15 in 16 bits
+        s = static_cast<uint16_t>((umul16(s, kSqrt2Q15) + 0x4000u) >> 15);
+        --k;
+    }
+    exponent = static_cast<int8_t>(k / 2 - 15);  // k even: k / 2 exact for negative k too
     return s;
 }
 
-void unit_q30(int32_t x, int32_t y, int32_t& c, int32_t& s) {
-    uint32_t ax = x < 0 ? 0UL - static_cast<uint32_t>(x) : static_cast<uint32_t>(x);
-    uint32_t ay = y < 0 ? 0UL - static_cast<uint32_t>(y) : static_cast<uint32_t>(y);
-    uint32_t m = ax > ay ? ax : ay;
-    if (m == 0) { c = 0x40000000L; s = 0; return; }
-    // Scale both so the larger lies in [2^30, 2^31).
-    if (m >= 0x80000000UL) { ax >>= 1; ay >>= 1; m >>= 1; }
-    while (m < 0x400000UL) { ax <<= 8; ay <<= 8; m <<= 8; }
-    while (m < 0x40000000UL) { ax <<= 1; ay <<= 1; m <<= 1; }
-    // n2 = |v|^2 / 2^32 in [2^28, 2^31): hi^2 + 2 hi lo / 2^16 per component.
-    const uint16_t hx = static_cast<uint16_t>(ax >> 16), hy = static_cast<uint16_t>(ay >> 16);
-    const uint32_t n2 = umul16(hx, hx) + umul16(hy, hy) +
-                        (umul16(hx, static_cast<uint16_t>(ax)) >> 15) +
-                        (umul16(hy, static_cast<uint16_t>(ay)) >> 15);
-    // With x = n2 / 2^28 in [1, 4): |v| = sqrt(x) 2^30, v / |v| (Q30) = a R / 2^31.
-    // With x = n2 / 2^30 in [1, 2): |v| = sqrt(x) 2^31, v / |v| (Q30) = a R / 2^32.
-    uint32_t cx, cy;
-    if (n2 < 0x40000000UL) {
-        const uint32_t r = rsqrt_q31(n2 << 2);
-        cx = mulhi_u32(ax, r) << 1;
-        cy = mulhi_u32(ay, r) << 1;
+int32_t atan2_q20(int16_t y, int16_t x) {
+    // Only the octant (three bits) stays live across the ratio: fewer registers to save.
+    uint16_t ax = static_cast<uint16_t>(x), ay = static_cast<uint16_t>(y);
+    uint8_t octant = 0;
+    if (x < 0) { ax = static_cast<uint16_t>(0u - ax); octant = 2; }
+    if (y < 0) { ay = static_cast<uint16_t>(0u - ay); octant |= 4; }
+    int32_t phi;
+    if (ay > ax) {
+        phi = atan_of_ratio(ax, ay);
+        octant |= 1;
     } else {
-        const uint32_t r = rsqrt_q31(n2);
-        cx = mulhi_u32(ax, r);
-        cy = mulhi_u32(ay, r);
+        if (ax == 0) return 0;
+        phi = atan_of_ratio(ay, ax);
     }
-    c = x < 0 ? -static_cast<int32_t>(cx) : static_cast<int32_t>(cx);
-    s = y < 0 ? -static_cast<int32_t>(cy) : static_cast<int32_t>(cy);
-}
-
-int32_t angle_of_unit_q29(int32_t c, int32_t s) {
-    uint32_t ax = c < 0 ? 0UL - static_cast<uint32_t>(c) : static_cast<uint32_t>(c);
-    uint32_t ay = s < 0 ? 0UL - static_cast<uint32_t>(s) : static_cast<uint32_t>(s);
-    const bool swapped = ay > ax;
-    if (swapped) { const uint32_t t = ax; ax = ay; ay = t; }
-    // Now the angle phi of (ax, ay) is in [0, pi/4] and ay = sin(phi).
-    int32_t base = 0;
-    int32_t z = static_cast<int32_t>(ay);  // Q30
-    if (ay > kRotateAboveQ30) {
-        // sin(phi - rot), phi - rot in [-pi/8, pi/8].
-        z = static_cast<int32_t>(mulhi_u32_u16(ay, kRotCosQ16)) -
-            static_cast<int32_t>(mulhi_u32_u16(ax, kRotSinQ16));
-        base = kRotQ29;
-    }
-    // asin(z) = z + z^3 (c1 + c2 z^2 + c3 z^4), rounded at each step; |z| < 2^29 so z << 2
-    // keeps the sign.
-    const int16_t z16 = static_cast<int16_t>((static_cast<uint32_t>(z << 2) + 0x8000UL) >> 16);  // Q16
-    const int16_t z2 = static_cast<int16_t>((smul16(z16, z16) + 0x8000L) >> 16);                  // Q16
-    int16_t p = static_cast<int16_t>(kAsinC2Q17 + ((smul16(z2, kAsinC3Q17) + 0x8000L) >> 16));   // Q17
-    p = static_cast<int16_t>(kAsinC1Q17 + ((smul16(z2, p) + 0x8000L) >> 16));                     // Q17
-    const int16_t z2p = static_cast<int16_t>((static_cast<uint32_t>(smul16(z2, p) << 3) + 0x8000UL) >> 16);  // Q20
-    int32_t phi = base + (z >> 1) + (mulhi_s32_s16(z, z2p) >> 5);                          // Q29
-    if (swapped) phi = kHalfPiQ29 - phi;
-    if (c < 0) phi = kPiQ29 - phi;
-    return s < 0 ? -phi : phi;
+    phi <<= 4;  // Q16 -> Q20
+    if (octant & 1) phi = kHalfPiQ20 - phi;
+    if (octant & 2) phi = kPiQ20 - phi;
+    return (octant & 4) ? -phi : phi;
 }
 
 }  // namespace fm

@@ -20,17 +20,16 @@ constexpr uint8_t kMaxShift = 20;
 // identities of the solver hold exactly for the rounded geometry (exact for lengths that are
 // multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
 struct GeometryCache {
-    uint32_t key[4] = {0xFFFFFFFFUL, 0, 0, 0};  // bits of crank, distal, separation, margin
+    uint32_t key[4] = {0xFFFFFFFFUL, 0, 0, 0};  // the geometry's bytes (a NaN: no match at first)
     bool usable = false;       // the reach fits the fixed-point frame
     uint8_t shift = 0;
     uint32_t exp_add = 0;      // fm::float_exp_add(shift)
-    int16_t crank_q = 0;       // a
     int32_t half_sep_q = 0;    // d/2
     int32_t reach_q = 0;       // floor(sqrt(max2)): larger |coordinate| is out of reach
     uint32_t min2 = 0, max2 = 0;    // shrunk annulus, squared
     int32_t k2 = 0;                 // a^2 - b^2
     uint32_t inner2 = 0, outer2 = 0;  // (a - b)^2, (a + b)^2
-    int32_t cross_min = 0;          // b^2 sin(margin)
+    int32_t margin_q20 = 0;         // singularity margin, Q20 radians
     uint32_t bound_x_bits = 0, bound_y_bits = 0;  // |x|, |y| (float bits) beyond: front out
 };
 GeometryCache g_cache;
@@ -41,14 +40,19 @@ inline uint32_t float_bits(float v) {
     return bits;
 }
 
-const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
-    GeometryCache& c = g_cache;
-    // Bitwise key (four 32-bit compares; a float compare is a ~50-cycle call on the AVR).
-    const uint32_t key[4] = {float_bits(g.crank_mm), float_bits(g.distal_mm),
-                             float_bits(g.axis_separation_mm), float_bits(g.singularity_margin_deg)};
-    if (key[0] == c.key[0] && key[1] == c.key[1] && key[2] == c.key[2] && key[3] == c.key[3])
-        return c;
-    memcpy(c.key, key, sizeof key);
+// NaN and +-inf have an all-ones exponent. A bit test on the high half costs a few cycles on the
+// AVR where a float compare costs ~50.
+inline bool finite(float v) {
+    return (static_cast<uint16_t>(float_bits(v) >> 16) & 0x7F80u) != 0x7F80u;
+}
+
+// Out of line: the float maths of a geometry change would otherwise bloat every solve's frame.
+__attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeometry& g) {
+    memcpy(c.key, &g, sizeof g);
+    c.usable = false;
+    if (!finite(g.crank_mm) || !finite(g.distal_mm) || !finite(g.axis_separation_mm) ||
+        !finite(g.singularity_margin_deg))
+        return;
     const float a = g.crank_mm, b = g.distal_mm;
     const float m = g.singularity_margin_deg * kDegToRad;
     // Law of cosines on the elbow angle gamma in [margin, 180 - margin]:
@@ -57,10 +61,9 @@ const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     const float max2 = a * a + b * b + spread;
     const float min2 = a * a + b * b - spread;
     const float reach = sqrtf(max2);
-    c.usable = false;
     if (!(reach > 0.0f) || !(reach * 1.0f <= kMaxScaled) || !(a > 0.0f) || !(b > 0.0f) ||
         !(a + b <= 2.0f * reach))
-        return c;
+        return;
     uint8_t k = 0;
     float scale = 1.0f;
     while (k < kMaxShift && reach * scale * 2.0f <= kMaxScaled && (a + b) * scale * 2.0f <= kMaxScaled) {
@@ -71,7 +74,6 @@ const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     c.exp_add = fm::float_exp_add(k);
     const int32_t aq = static_cast<int32_t>(a * scale + 0.5f);
     const int32_t bq = static_cast<int32_t>(b * scale + 0.5f);
-    c.crank_q = static_cast<int16_t>(aq);
     c.half_sep_q = static_cast<int32_t>(0.5f * g.axis_separation_mm * scale + 0.5f);
     const float s2 = scale * scale;
     c.max2 = static_cast<uint32_t>(max2 * s2);
@@ -80,57 +82,80 @@ const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     c.k2 = aq * aq - bq * bq;
     c.inner2 = static_cast<uint32_t>((aq - bq) * (aq - bq));
     c.outer2 = static_cast<uint32_t>((aq + bq) * (aq + bq));
-    c.cross_min = static_cast<int32_t>(static_cast<float>(bq * bq) * sinf(m) + 0.5f);
+    c.margin_q20 = static_cast<int32_t>(m * 1048576.0f + 0.5f);
     c.bound_x_bits = float_bits(reach + 0.5f * g.axis_separation_mm);
     c.bound_y_bits = float_bits(reach);
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
+}
+
+const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
+    GeometryCache& c = g_cache;
+    // Bitwise key, compared branch-free (a float compare is a ~50-cycle call on the AVR, memcmp a
+    // byte loop).
+    uint32_t key[4];
+    static_assert(sizeof key == sizeof g, "the cache key is the geometry's bytes");
+    memcpy(key, &g, sizeof g);
+    if (((key[0] ^ c.key[0]) | (key[1] ^ c.key[1]) | (key[2] ^ c.key[2]) | (key[3] ^ c.key[3])) != 0)
+        rebuild_cache(c, g);
     return c;
 }
 
-// NaN and +-inf have an all-ones exponent. A bit test costs a few cycles on the AVR where a
-// float subtraction and compare cost ~150.
-inline bool finite(float v) { return (float_bits(v) & 0x7F800000UL) != 0x7F800000UL; }
+// One motor's side of the solution for the foot at u = P - M (Q_shift, |u|^2 = dist2 already
+// range-checked). In the triangle motor M, elbow E, foot P (|ME| = a, |EP| = b, |MP| = d) with
+// alpha the angle at M and beta the angle at P:
+//   S = sqrt(f1 f2) = 2 a d sin(alpha) = 2 b d sin(beta),  f1 = d^2 - (a - b)^2, f2 = (a + b)^2 - d^2
+//   (Heron: no cancellation at the annulus edges), A = a^2 - b^2 + d^2 = 2 a d cos(alpha),
+//   B = b^2 - a^2 + d^2 = 2 b d cos(beta).
+// The front elbow (counter-clockwise of M -> P) lies at phi + alpha, the rear one at phi - alpha,
+// phi the direction of u; the distal link E - P at phi + pi - beta (front), phi - pi + beta (rear).
+// S, A, B are returned on one scale that fits int16, for atan2.
+struct Triangle {
+    int16_t s, a, b;
+};
 
-// The elbow of the crank on one motor for the foot at u = P - M (Q_shift, |u|^2 = dist2 already
-// range-checked), as a Q30 unit vector from the motor. side = +1 puts the elbow on the
-// counter-clockwise side of M -> P (the front knee), -1 on the clockwise side (the rear knee).
-// With r the elbow, |r| = a, |u| = d:
-//   2 d^2 r = (a^2 - b^2 + d^2) u + side * S * perp(u),  S = 2 d^2 h = sqrt(f1 f2),
-//   f1 = d^2 - (a - b)^2, f2 = (a + b)^2 - d^2     (Heron: no cancellation at the edges),
-// and only the direction of that vector is needed (its length 2 a d^2 is known).
-inline void elbow_unit(const GeometryCache& c, int16_t ux, int16_t uy, uint32_t dist2, int8_t side,
-                       int32_t& ex, int32_t& ey) {
-    const int32_t along = c.k2 + static_cast<int32_t>(dist2);  // |.| <= 2 a d, Q_2shift
-    int32_t across = static_cast<int32_t>(fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2));
-    if (side < 0) across = -across;
-    // (along u + across perp(u)) / 2^16, |.| = 2 a d^2 / 2^16 < 2^31.
-    const int32_t wx = fm::mulhi_s32_s16(along, ux) - fm::mulhi_s32_s16(across, uy);
-    const int32_t wy = fm::mulhi_s32_s16(along, uy) + fm::mulhi_s32_s16(across, ux);
-    fm::unit_q30(wx, wy, ex, ey);
+// v / 2^e rounded (e >= 1): byte step first, -Os turns a variable 32-bit shift into a loop.
+inline int16_t shift_down(int32_t v, uint8_t e) {
+    if (e > 8) { v >>= 8; e = static_cast<uint8_t>(e - 8); }
+    while (--e) v >>= 1;
+    return static_cast<int16_t>((v + 1) >> 1);
 }
 
-// v >> 14 for |v| < 2^29 with a 16-bit result: avr-gcc loops 14 times for a 32-bit shift; the
-// high word times 4 plus the top two bits of the low word cost a few instructions.
-inline int16_t shr14(int32_t v) {
-    return static_cast<int16_t>(static_cast<int16_t>(v >> 16) * 4 +
-                                (static_cast<uint8_t>(static_cast<uint16_t>(v) >> 8) >> 6));
+inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
+    int8_t se;
+    const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S = sm 2^se
+    const int32_t a = c.k2 + static_cast<int32_t>(dist2);
+    const int32_t b = static_cast<int32_t>(dist2) - c.k2;
+    // Smallest common shift e that brings A, B and S into int16 after rounding. Constant
+    // compares, no shifted tests: -Os makes m >> 14 a 14-step loop.
+    const uint32_t abs_a = static_cast<uint32_t>(a < 0 ? -a : a);
+    const uint32_t abs_b = static_cast<uint32_t>(b < 0 ? -b : b);
+    uint32_t m = abs_a > abs_b ? abs_a : abs_b;
+    uint8_t e = 1;
+    if (m >= 0xFFFF00UL) { m >>= 8; e = 9; }
+    while (m >= 0xFFFFUL) { m >>= 1; ++e; }
+    if (static_cast<int8_t>(e) <= se) e = static_cast<uint8_t>(se + 1);
+    Triangle t;
+    uint16_t s = sm;
+    for (int8_t k = static_cast<int8_t>(e - se); k > 1 && s; --k) s >>= 1;
+    s = static_cast<uint16_t>((s >> 1) + (s & 1u));  // rounded; 0xFFFF rounds to 2^15
+    t.s = static_cast<int16_t>(s > 0x7FFFu ? 0x7FFFu : s);
+    t.a = shift_down(a, e);
+    t.b = shift_down(b, e);
+    return t;
 }
 
-// Distal link at the foot, elbow - foot = a e - u, Q_shift (rounded).
-inline void distal_vector(const GeometryCache& c, int32_t ex, int32_t ey, int16_t ux, int16_t uy,
-                          int16_t& vx, int16_t& vy) {
-    // e (Q30) * a (Q_shift) / 2^16 = a e in Q_(shift + 14); rounded to Q_shift.
-    vx = static_cast<int16_t>(shr14(fm::mulhi_s32_s16(ex, c.crank_q) + 0x2000L) - ux);
-    vy = static_cast<int16_t>(shr14(fm::mulhi_s32_s16(ey, c.crank_q) + 0x2000L) - uy);
+// Angle into [-pi, pi] (one turn at most off: sums of two or three angles within [-pi, pi]).
+inline int32_t wrap_pi(int32_t a) {
+    if (a > fm::kPiQ20) return a - fm::kTwoPiQ20;
+    if (a < -fm::kPiQ20) return a + fm::kTwoPiQ20;
+    return a;
 }
 
-// The whole solver; with angles = nullptr only the status (everything but the two angle
-// extractions: validate_gait checks hundreds of targets).
+// The whole solver; with angles = nullptr only the status (everything but the crank angles:
+// validate_gait checks hundreds of targets).
 IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
-    if (!finite(x) || !finite(y) || !finite(g.crank_mm) || !finite(g.distal_mm) ||
-        !finite(g.axis_separation_mm) || !finite(g.singularity_margin_deg))
-        return IkStatus::not_finite;
-    const GeometryCache& c = geometry_cache(g);
+    if (!finite(x) || !finite(y)) return IkStatus::not_finite;
+    const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
     if (!c.usable) return IkStatus::not_finite;
     // Far targets (and everything that would not fit the fixed-point frame) are out of reach of
     // the front motor already: |x - d/2| >= |x| - d/2 > reach, or |y| > reach.
@@ -154,22 +179,21 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
     const uint32_t dr2 = static_cast<uint32_t>(fm::smul16(uxr, uxr)) + y2;
     if (!(dr2 >= c.min2 && dr2 <= c.max2)) return IkStatus::out_of_reach_rear;
 
-    int32_t fx, fy, rx, ry;  // elbows: unit vectors from their motors, Q30
-    elbow_unit(c, uxf, uy, df2, +1, fx, fy);
-    elbow_unit(c, uxr, uy, dr2, -1, rx, ry);
-
-    // Angle between the distal links at the foot: cross(E_f - P, E_r - P) = b^2 sin(angle),
-    // positive when the foot hangs below the elbows. Both collinear cases (links folded onto
-    // each other or stretched into one line) give sin = 0.
-    int16_t vfx, vfy, vrx, vry;
-    distal_vector(c, fx, fy, uxf, uy, vfx, vfy);
-    distal_vector(c, rx, ry, uxr, uy, vrx, vry);
-    const int32_t cross = fm::smul16(vfx, vry) - fm::smul16(vfy, vrx);
-    if (!(cross >= c.cross_min)) return IkStatus::near_singularity;
+    const int32_t phi_f = fm::atan2_q20(uy, uxf);
+    const int32_t phi_r = fm::atan2_q20(uy, uxr);
+    const Triangle f = triangle(c, df2);
+    const Triangle r = triangle(c, dr2);
+    // Signed angle from the front distal link to the rear one at the foot: (phi_r - pi + beta_r)
+    // - (phi_f + pi - beta_f). In (0, pi) the foot hangs below the elbows; 0 or pi are the two
+    // collinear cases (folded onto each other or stretched into one line).
+    const int32_t foot =
+        wrap_pi(wrap_pi(phi_r - phi_f) + fm::atan2_q20(f.s, f.b) + fm::atan2_q20(r.s, r.b));
+    if (!(foot >= c.margin_q20 && foot <= fm::kPiQ20 - c.margin_q20))
+        return IkStatus::near_singularity;
 
     if (angles) {
-        angles[0] = fm::fixed_to_float<29>(fm::angle_of_unit_q29(fx, fy));
-        angles[1] = fm::fixed_to_float<29>(fm::angle_of_unit_q29(rx, ry));
+        angles[0] = fm::fixed_to_float<20>(wrap_pi(phi_f + fm::atan2_q20(f.s, f.a)));
+        angles[1] = fm::fixed_to_float<20>(wrap_pi(phi_r - fm::atan2_q20(r.s, r.a)));
     }
     return IkStatus::ok;
 }

@@ -27,13 +27,14 @@ enum class IkStatus : uint8_t {
 //    [margin, 180 deg - margin] with the foot below the elbows (the branch five_bar_fk returns).
 // Implementation: exact-integer fixed point (core/fast_math.h), identical on the host and the
 // AVR: the target is rounded to the grid 2^-shift mm (shift = 8, 1/256 mm, for the default leg;
-// chosen so the reach fits 30000 steps), the annulus test is exact on that grid, each elbow
-// comes from Heron's form (no cancellation at the annulus edges) with one square root and one
-// normalisation, the angles from a polynomial atan2; no division, no float arithmetic besides
-// the two conversions in and out. Angles within 3e-6 rad of the exact solution for the rounded
-// target. Everything derived from the lengths and the margin is cached between calls with the
-// same geometry (not reentrant across threads/interrupts because of that cache). A geometry
-// whose reach exceeds 30 m is refused as not_finite.
+// chosen so the reach fits 30000 steps), the annulus test is exact on that grid; each motor's
+// triangle (motor, elbow, foot) comes from Heron's form (no cancellation at the annulus edges)
+// with one 16-bit square root, and its angles from a table-driven 16-bit atan2; no division, no
+// float arithmetic besides the two conversions in and out. Angles within 2e-4 rad (0.012 deg)
+// of the exact solution for the rounded target. Everything derived from the lengths and the
+// margin is cached between calls with the same geometry (not reentrant across
+// threads/interrupts because of that cache). A geometry whose reach exceeds 30 m is refused as
+// not_finite.
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear);
 

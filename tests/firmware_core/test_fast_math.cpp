@@ -1,9 +1,10 @@
-// core/fast_math: the fixed-point square roots and atan2 the IK is built on, against libm in
-// double precision over dense sweeps (all quadrants, both axes, tiny and huge vectors).
+// core/fast_math: the fixed-point square root and atan2 the IK is built on, against libm in
+// double precision over dense sweeps (all quadrants, both axes, short and full-range vectors).
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 #include "core/fast_math.h"
@@ -12,113 +13,103 @@ using namespace gl;
 
 namespace {
 
-constexpr double kQ29 = 536870912.0;  // 2^29
-constexpr double kQ30 = 1073741824.0;
+constexpr double kQ20 = 1048576.0;
 
-double angle_error(int32_t q29, double exact) {
-    return std::fabs(std::remainder(q29 / kQ29 - exact, 2 * M_PI));
+double angle_error(int32_t q20, double exact) {
+    return std::fabs(std::remainder(q20 / kQ20 - exact, 2 * M_PI));
+}
+
+double sqrt_value(uint32_t a, uint32_t b) {
+    int8_t e = 99;
+    const uint16_t m = fm::sqrt_of_product(a, b, e);
+    if (m != 0) {
+        CHECK(m >= 0x8000u);  // a normalised mantissa
+    }
+    return std::ldexp(double(m), e);
 }
 
 }  // namespace
 
-TEST_CASE("atan2_q29 within 3e-6 rad of atan2 over a dense sweep of directions and lengths") {
+TEST_CASE("atan2_q20 within 7e-5 rad of atan2 over a dense sweep of directions and lengths") {
     double worst = 0.0, worst_at = 0.0;
-    const double lengths[] = {3.0, 100.0, 30000.0, 1.0e6, 2.0e8, 2.1e9};
-    for (double len : lengths) {
+    for (double len : {3.0, 40.0, 700.0, 12000.0, 32767.0}) {
         for (int i = 0; i < 100000; ++i) {
             const double t = -M_PI + 2 * M_PI * (i + 0.37) / 100000;
             const double xd = std::round(len * std::cos(t)), yd = std::round(len * std::sin(t));
             if (xd == 0 && yd == 0) continue;
-            const int32_t x = static_cast<int32_t>(xd), y = static_cast<int32_t>(yd);
-            const double e = angle_error(fm::atan2_q29(y, x), std::atan2(double(y), double(x)));
+            const int16_t x = static_cast<int16_t>(xd), y = static_cast<int16_t>(yd);
+            const double e = angle_error(fm::atan2_q20(y, x), std::atan2(double(y), double(x)));
             if (e > worst) { worst = e; worst_at = t; }
         }
     }
-    MESSAGE("worst atan2_q29 error " << worst << " rad at " << worst_at * 180 / M_PI << " deg");
-    CHECK(worst < 3e-6);
+    MESSAGE("worst atan2_q20 error " << worst << " rad at " << worst_at * 180 / M_PI << " deg");
+    CHECK(worst < 7e-5);
 }
 
-TEST_CASE("atan2_q29 on the axes, the diagonals, the octant edges and the int32 extremes") {
-    const int32_t big = std::numeric_limits<int32_t>::max();
-    const int32_t most_negative = std::numeric_limits<int32_t>::min();
-    struct Case { int32_t y, x; };
+TEST_CASE("atan2_q20 on the axes, the diagonals, the octant edges and the int16 extremes") {
+    const int16_t big = std::numeric_limits<int16_t>::max();
+    const int16_t most_negative = std::numeric_limits<int16_t>::min();
+    struct Case { int16_t y, x; };
     const Case cases[] = {{0, 1}, {1, 0}, {0, -1}, {-1, 0}, {0, big}, {big, 0}, {0, most_negative},
                           {most_negative, 0}, {big, big}, {-big, big}, {big, -big}, {-big, -big},
-                          {most_negative, most_negative}, {1, 1}, {-1, -1}, {1, -1}, {7, 3},
-                          {3, 7}, {-3, 7}, {12540, 30274}, {30274, 12540}, {1, big}, {-1, big},
-                          {1, -big}, {-1, -big}, {big, 1}, {big, -1}};
+                          {most_negative, most_negative}, {most_negative, big}, {1, 1}, {-1, -1},
+                          {1, -1}, {7, 3}, {3, 7}, {-3, 7}, {12540, 30274}, {30274, 12540},
+                          {1, big}, {-1, big}, {1, -big}, {-1, -big}, {big, 1}, {big, -1},
+                          {big, big - 1}, {big - 1, big}};
     for (const Case& c : cases) {
         const double exact = std::atan2(double(c.y), double(c.x));
         CAPTURE(c.y);
         CAPTURE(c.x);
-        CHECK(angle_error(fm::atan2_q29(c.y, c.x), exact) < 3e-6);
+        CHECK(angle_error(fm::atan2_q20(c.y, c.x), exact) < 7e-5);
     }
     // The conventions of atan2: the +x axis is exactly 0, the -x axis +pi, the y axes +-pi/2.
-    CHECK(fm::atan2_q29(0, 5) == 0);
-    CHECK(fm::atan2_q29(0, -5) == fm::kPiQ29);
-    CHECK(fm::atan2_q29(5, 0) == fm::kHalfPiQ29);
-    CHECK(fm::atan2_q29(-5, 0) == -fm::kHalfPiQ29);
-    CHECK(fm::atan2_q29(0, 0) == 0);
-    // Results stay within [-pi, pi].
+    CHECK(fm::atan2_q20(0, 5) == 0);
+    CHECK(fm::atan2_q20(0, -5) == fm::kPiQ20);
+    CHECK(fm::atan2_q20(5, 0) == fm::kHalfPiQ20);
+    CHECK(fm::atan2_q20(-5, 0) == -fm::kHalfPiQ20);
+    CHECK(fm::atan2_q20(0, 0) == 0);
+    CHECK(fm::kPiQ20 == std::lround(M_PI * kQ20));
+    CHECK(fm::kTwoPiQ20 == std::lround(2 * M_PI * kQ20));
+    // Results stay within [-pi, pi] and keep the quadrant.
     for (int i = 0; i < 4096; ++i) {
         const double t = -M_PI + 2 * M_PI * i / 4096;
-        const int32_t a = fm::atan2_q29(static_cast<int32_t>(1e9 * std::sin(t)),
-                                        static_cast<int32_t>(1e9 * std::cos(t)));
-        CHECK(a >= -fm::kPiQ29);
-        CHECK(a <= fm::kPiQ29);
+        const int16_t y = static_cast<int16_t>(30000 * std::sin(t));
+        const int16_t x = static_cast<int16_t>(30000 * std::cos(t));
+        const int32_t a = fm::atan2_q20(y, x);
+        CHECK(a >= -fm::kPiQ20);
+        CHECK(a <= fm::kPiQ20);
+        if (y > 0) CHECK(a > 0);
+        if (y < 0) CHECK(a < 0);
     }
 }
 
-TEST_CASE("angle_of_unit_q29 on exact unit vectors, within 2e-6 rad everywhere") {
+TEST_CASE("sqrt_of_product within 1e-4 relative over the uint32 range, as mantissa and exponent") {
     double worst = 0.0;
-    for (int i = 0; i < 400000; ++i) {
-        const double t = -M_PI + 2 * M_PI * i / 400000;
-        const int32_t c = static_cast<int32_t>(std::lrint(std::cos(t) * kQ30));
-        const int32_t s = static_cast<int32_t>(std::lrint(std::sin(t) * kQ30));
-        worst = std::max(worst, angle_error(fm::angle_of_unit_q29(c, s), std::atan2(double(s), double(c))));
-    }
-    MESSAGE("worst angle_of_unit_q29 error " << worst << " rad");
-    CHECK(worst < 2e-6);
-}
-
-TEST_CASE("unit_q30 gives unit length and keeps the direction") {
-    double worst_len = 0.0, worst_dir = 0.0;
-    for (int i = 0; i < 50000; ++i) {
-        const double t = 2 * M_PI * i / 50000;
-        const double len = std::pow(10.0, 1 + (i % 9));
-        const int32_t x = static_cast<int32_t>(std::lrint(len * std::cos(t)));
-        const int32_t y = static_cast<int32_t>(std::lrint(len * std::sin(t)));
-        if (x == 0 && y == 0) continue;
-        int32_t c, s;
-        fm::unit_q30(x, y, c, s);
-        worst_len = std::max(worst_len, std::fabs(std::hypot(double(c), double(s)) / kQ30 - 1));
-        worst_dir = std::max(worst_dir, std::fabs(std::remainder(
-            std::atan2(double(s), double(c)) - std::atan2(double(y), double(x)), 2 * M_PI)));
-    }
-    MESSAGE("unit_q30: length error " << worst_len << ", direction error " << worst_dir);
-    CHECK(worst_len < 1e-7);
-    CHECK(worst_dir < 1e-8);
-}
-
-TEST_CASE("rsqrt_q31 and sqrt_of_product") {
-    double worst = 0.0;
-    for (uint64_t x = 1ull << 30; x < (1ull << 32); x += 4099) {
-        const double r = fm::rsqrt_q31(static_cast<uint32_t>(x)) / 2147483648.0;
-        worst = std::max(worst, std::fabs(r * std::sqrt(x / kQ30) - 1));
-    }
-    CHECK(worst < 5e-8);
-    double worst_p = 0.0;
-    for (int i = 1; i < 20000; ++i) {
-        const uint32_t a = static_cast<uint32_t>(i) * 104729u + 17u;
+    for (int i = 1; i < 100000; ++i) {
+        const uint32_t a = static_cast<uint32_t>(i) * 42943u + 17u;
         const uint32_t b = static_cast<uint32_t>(4000000000.0 / i) + 5u;
-        const double exact = std::sqrt(double(a) * b);
-        // Relative 1e-7 or the final rounding to an integer.
-        CHECK(std::fabs(fm::sqrt_of_product(a, b) - exact) <= std::max(1.0, 1e-7 * exact));
-        worst_p = std::max(worst_p, std::fabs(fm::sqrt_of_product(a, b) / exact - 1));
+        worst = std::max(worst, std::fabs(sqrt_value(a, b) / std::sqrt(double(a) * b) - 1));
     }
-    MESSAGE("rsqrt_q31 relative error " << worst << ", sqrt_of_product " << worst_p);
-    CHECK(fm::sqrt_of_product(0, 123) == 0);
-    CHECK(fm::sqrt_of_product(4294967295u, 4294967295u) >= 4294967290u);
+    // Small operands (exact mantissas, shifted up) and neighbours of powers of two.
+    for (uint32_t a = 1; a < 70000; a += 3) {
+        worst = std::max(worst, std::fabs(sqrt_value(a, a + 3) / std::sqrt(double(a) * (a + 3)) - 1));
+    }
+    for (int k = 0; k < 32; ++k) {
+        const uint32_t p = 1u << k;
+        for (uint32_t q : {p, p - 1, p + 1, 4294967295u, 1u}) {
+            if (q == 0) continue;
+            worst = std::max(worst, std::fabs(sqrt_value(p, q) / std::sqrt(double(p) * q) - 1));
+        }
+    }
+    MESSAGE("sqrt_of_product relative error " << worst);
+    CHECK(worst < 1e-4);
+    CHECK(sqrt_value(1, 1) == 1.0);
+    CHECK(sqrt_value(4, 9) == doctest::Approx(6.0).epsilon(1e-4));
+    int8_t e = 5;
+    CHECK(fm::sqrt_of_product(0, 123, e) == 0);
+    CHECK(e == 0);
+    CHECK(fm::sqrt_of_product(123, 0, e) == 0);
+    CHECK(sqrt_value(4294967295u, 4294967295u) == doctest::Approx(4294967295.0).epsilon(1e-4));
 }
 
 TEST_CASE("float_to_fixed rounds to nearest and fixed_to_float scales back exactly") {
@@ -134,7 +125,8 @@ TEST_CASE("float_to_fixed rounds to nearest and fixed_to_float scales back exact
         const float v = i * 0.0013f;
         CHECK(fm::float_to_fixed(v, e8) == static_cast<int32_t>(std::lround(double(v) * 256)));
     }
-    CHECK(fm::fixed_to_float<29>(fm::kPiQ29) == doctest::Approx(M_PI).epsilon(1e-7));
-    CHECK(fm::fixed_to_float<29>(-fm::kHalfPiQ29) == doctest::Approx(-M_PI / 2).epsilon(1e-7));
-    CHECK(fm::fixed_to_float<29>(0) == 0.0f);
+    CHECK(fm::fixed_to_float<20>(fm::kPiQ20) == doctest::Approx(M_PI).epsilon(1e-6));
+    CHECK(fm::fixed_to_float<20>(-fm::kHalfPiQ20) == doctest::Approx(-M_PI / 2).epsilon(1e-6));
+    CHECK(fm::fixed_to_float<16>(3) == 3.0f / 65536.0f);
+    CHECK(fm::fixed_to_float<16>(0) == 0.0f);
 }
