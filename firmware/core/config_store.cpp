@@ -9,7 +9,6 @@ namespace gl {
 namespace {
 constexpr uint8_t kHeader = 4;
 constexpr uint8_t kBody = proto::kGeometryWireSize + hal::kServoCount * proto::kServoCalWireSize;
-constexpr uint8_t kRecord = kHeader + kBody + 2;
 }  // namespace
 
 uint16_t bump_boot_counter(hal::Storage& s) {
@@ -30,50 +29,122 @@ uint16_t bump_boot_counter(hal::Storage& s) {
     return n;
 }
 
+namespace {
+constexpr uint16_t kGeometryAt = kCalibrationAddr + kHeader;
+constexpr uint16_t kServoAt = kGeometryAt + proto::kGeometryWireSize;
+constexpr uint16_t kCrcAt = kCalibrationAddr + kHeader + kBody;
+constexpr uint8_t kChunk = 16;
+
+// The record is written and read piece by piece (at most kChunk bytes on the stack at a time):
+// the whole record plus a RobotConfig copy would need ~300 bytes of a 2 KB MCU's stack, at boot,
+// below the IK's own frames.
+class RecordWriter {
+public:
+    explicit RecordWriter(hal::Storage& s) : s_(s) {}
+    void put(const uint8_t* b, uint8_t n) {
+        crc_ = proto::crc16_ccitt(b, n, crc_);
+        ok_ = ok_ && s_.write(addr_, b, n) && read_back_matches(addr_, b, n);
+        addr_ = static_cast<uint16_t>(addr_ + n);
+    }
+    uint16_t crc() const { return crc_; }
+    bool ok() const { return ok_; }
+
+private:
+    // A worn or absent EEPROM must not report success.
+    bool read_back_matches(uint16_t addr, const uint8_t* b, uint8_t n) {
+        uint8_t check[kChunk];
+        for (uint8_t done = 0; done < n; done = static_cast<uint8_t>(done + kChunk)) {
+            const uint8_t k = static_cast<uint8_t>(n - done < kChunk ? n - done : kChunk);
+            if (!s_.read(static_cast<uint16_t>(addr + done), check, k)) return false;
+            for (uint8_t i = 0; i < k; ++i)
+                if (check[i] != b[done + i]) return false;
+        }
+        return true;
+    }
+    hal::Storage& s_;
+    uint16_t addr_ = kCalibrationAddr;
+    uint16_t crc_ = 0xFFFF;
+    bool ok_ = true;
+};
+
+bool read_geometry(hal::Storage& s, proto::GeometryWire& g) {
+    uint8_t b[proto::kGeometryWireSize];
+    if (!s.read(kGeometryAt, b, sizeof b)) return false;
+    proto::Reader r(b, sizeof b);
+    return proto::read(r, g);
+}
+
+bool read_servo(hal::Storage& s, uint8_t i, proto::ServoCalWire& c) {
+    uint8_t b[proto::kServoCalWireSize];
+    if (!s.read(static_cast<uint16_t>(kServoAt + i * proto::kServoCalWireSize), b, sizeof b)) return false;
+    proto::Reader r(b, sizeof b);
+    return proto::read(r, c) && c.index == i;
+}
+}  // namespace
+
 bool save_calibration(hal::Storage& s, const RobotConfig& cfg) {
-    uint8_t rec[kRecord];
-    proto::Writer w(rec, sizeof rec);
-    w.u8('G');
-    w.u8('L');
-    w.u8(kCalibrationLayout);
-    w.u8(kBody);
-    proto::write(w, geometry_to_wire(cfg));
-    for (uint8_t i = 0; i < hal::kServoCount; ++i) proto::write(w, servo_cal_to_wire(i, cfg.servo[i]));
-    w.u16(proto::crc16_ccitt(rec, kHeader + kBody));
-    if (!w.ok() || w.size() != kRecord) return false;
-    if (!s.write(kCalibrationAddr, rec, kRecord)) return false;
-    // Read back: a worn or absent EEPROM must not report success.
-    uint8_t check[kRecord];
-    if (!s.read(kCalibrationAddr, check, kRecord)) return false;
-    for (uint8_t i = 0; i < kRecord; ++i)
-        if (check[i] != rec[i]) return false;
-    return true;
+    RecordWriter out(s);
+    uint8_t b[proto::kGeometryWireSize];  // the largest piece
+    const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};
+    out.put(head, kHeader);
+    {
+        proto::Writer w(b, sizeof b);
+        proto::write(w, geometry_to_wire(cfg));
+        if (!w.ok()) return false;
+        out.put(b, static_cast<uint8_t>(w.size()));
+    }
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
+        proto::Writer w(b, sizeof b);
+        proto::write(w, servo_cal_to_wire(i, cfg.servo[i]));
+        if (!w.ok()) return false;
+        out.put(b, static_cast<uint8_t>(w.size()));
+    }
+    const uint16_t crc = out.crc();
+    const uint8_t tail[2] = {static_cast<uint8_t>(crc), static_cast<uint8_t>(crc >> 8)};
+    out.put(tail, 2);
+    return out.ok();
 }
 
 LoadResult load_calibration(hal::Storage& s, RobotConfig& cfg) {
-    uint8_t rec[kRecord];
-    if (!s.read(kCalibrationAddr, rec, kRecord)) return LoadResult::blank;
+    // Blank check and CRC over the whole record, a chunk at a time.
+    uint8_t b[kChunk];
+    uint8_t head[kHeader] = {0, 0, 0, 0};
     bool blank = true;
-    for (uint8_t i = 0; i < kRecord; ++i) blank = blank && rec[i] == 0xFF;
-    if (blank) return LoadResult::blank;
-    if (rec[0] != 'G' || rec[1] != 'L' || rec[2] != kCalibrationLayout || rec[3] != kBody)
-        return LoadResult::corrupt;
-    uint16_t crc = static_cast<uint16_t>(rec[kHeader + kBody] | (rec[kHeader + kBody + 1] << 8));
-    if (crc != proto::crc16_ccitt(rec, kHeader + kBody)) return LoadResult::corrupt;
-
-    RobotConfig loaded = cfg;
-    proto::Reader r(rec + kHeader, kBody);
-    proto::GeometryWire g;
-    if (!proto::read(r, g)) return LoadResult::corrupt;
-    geometry_from_wire(g, loaded);
-    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
-        proto::ServoCalWire c;
-        if (!proto::read(r, c) || c.index != i) return LoadResult::corrupt;
-        loaded.servo[i] = servo_cal_from_wire(c);
-        if (!validate_servo_calibration(loaded.servo[i])) return LoadResult::invalid;
+    uint16_t crc = 0xFFFF;
+    for (uint8_t off = 0; off < kHeader + kBody; off = static_cast<uint8_t>(off + kChunk)) {
+        const uint8_t n = static_cast<uint8_t>(kHeader + kBody - off < kChunk ? kHeader + kBody - off : kChunk);
+        if (!s.read(static_cast<uint16_t>(kCalibrationAddr + off), b, n)) return LoadResult::blank;
+        for (uint8_t i = 0; i < n; ++i) blank = blank && b[i] == 0xFF;
+        if (off == 0)
+            for (uint8_t i = 0; i < kHeader; ++i) head[i] = b[i];
+        crc = proto::crc16_ccitt(b, n, crc);
     }
-    if (!validate_geometry(loaded.leg, loaded.path)) return LoadResult::invalid;
-    cfg = loaded;
+    if (!s.read(kCrcAt, b, 2)) return LoadResult::blank;
+    if (blank && b[0] == 0xFF && b[1] == 0xFF) return LoadResult::blank;
+    if (head[0] != 'G' || head[1] != 'L' || head[2] != kCalibrationLayout || head[3] != kBody)
+        return LoadResult::corrupt;
+    if (crc != static_cast<uint16_t>(b[0] | (b[1] << 8))) return LoadResult::corrupt;
+
+    // First pass: decode and validate everything without touching cfg.
+    proto::GeometryWire g;
+    if (!read_geometry(s, g)) return LoadResult::corrupt;
+    {
+        FiveBarGeometry leg;
+        FootPathConfig path;
+        geometry_from_wire(g, leg, path);
+        if (!validate_geometry(leg, path)) return LoadResult::invalid;
+    }
+    proto::ServoCalWire c;
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
+        if (!read_servo(s, i, c)) return LoadResult::corrupt;
+        if (!validate_servo_calibration(servo_cal_from_wire(c))) return LoadResult::invalid;
+    }
+    // Second pass: the record is whole and valid; apply it.
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
+        if (!read_servo(s, i, c)) return LoadResult::corrupt;  // storage failed in between
+        cfg.servo[i] = servo_cal_from_wire(c);
+    }
+    geometry_from_wire(g, cfg);
     return LoadResult::ok;
 }
 

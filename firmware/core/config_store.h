@@ -21,7 +21,9 @@ constexpr uint8_t kCalibrationLayout = 1;
 uint16_t bump_boot_counter(hal::Storage& s);
 
 enum class LoadResult : uint8_t { ok, blank, corrupt, invalid };
-// Loads the calibration record into cfg. On anything but ok, cfg is left untouched.
+// Loads the calibration record into cfg. On anything but ok, cfg is left untouched (the record
+// is checked whole before any of it is applied; only a storage device failing between the check
+// and the apply, reported as corrupt, could leave cfg part-written).
 LoadResult load_calibration(hal::Storage& s, RobotConfig& cfg);
 bool save_calibration(hal::Storage& s, const RobotConfig& cfg);
 

@@ -18,6 +18,11 @@ bool set_standing_zero_angles(RobotConfig& cfg) {
 
 RobotConfig default_robot_config() {
     RobotConfig cfg;
+    default_robot_config(cfg);
+    return cfg;
+}
+
+void default_robot_config(RobotConfig& cfg) {
     cfg.robot_id = 1;
     cfg.leg.axis_separation_mm = 35.0f;
     cfg.leg.crank_mm = 42.0f;
@@ -38,7 +43,6 @@ RobotConfig default_robot_config() {
         s.max_us = 2400;
     }
     set_standing_zero_angles(cfg);  // the default standing pose is reachable (checked in tests)
-    return cfg;
 }
 
 }  // namespace gl

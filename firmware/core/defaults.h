@@ -11,6 +11,8 @@ namespace gl {
 // nominal standing foot (x_offset, -stance_height), so the centre pulse is the standing pose;
 // the back servo's zero is 0 rad (flat back).
 RobotConfig default_robot_config();
+// The same, written in place (the firmware's boot: no RobotConfig temporary on the stack).
+void default_robot_config(RobotConfig& cfg);
 
 // Re-derives every leg servo's zero_angle_rad from cfg.leg and cfg.path (the standing pose
 // = centre pulse convention above). False, cfg untouched, if the standing foot is unreachable.

@@ -16,7 +16,7 @@ Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
 }
 
 void Firmware::begin() {
-    cfg_ = default_robot_config();
+    default_robot_config(cfg_);
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;
     boot_counter_ = bump_boot_counter(board_.storage);

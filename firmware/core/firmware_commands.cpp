@@ -143,14 +143,16 @@ void Firmware::cmd_set_geometry(const proto::Frame& f) {
     if (w.singularity_margin_cdeg > 4500) return nack(f.type, NackCode::bad_parameter, 4);
     if (w.back_amplitude_cdeg > 9000) return nack(f.type, NackCode::bad_parameter, 8);
     if (w.max_slew_deg_s < 10 || w.max_slew_deg_s > 3000) return nack(f.type, NackCode::bad_parameter, 9);
-    RobotConfig next = cfg_;
-    geometry_from_wire(w, next);
-    FootTarget feet[kLegCount];
-    for (uint8_t i = 0; i < kLegCount; ++i) feet[i] = FootTarget{next.path.x_offset_mm, -next.path.stance_height_mm};
-    float angles[hal::kServoCount];
-    if (!validate_geometry(next.leg, next.path) || foot_pose(next, feet, 0.0f, angles) != IkStatus::ok)
+    // Checked on the geometry alone, so cfg_ is untouched on a refusal (and no second RobotConfig
+    // sits on the stack).
+    FiveBarGeometry leg;
+    FootPathConfig path;
+    geometry_from_wire(w, leg, path);
+    float front, rear;
+    if (!validate_geometry(leg, path) ||
+        five_bar_ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok)
         return nack(f.type, NackCode::unreachable, 5);  // the standing pose (stance height) is unreachable
-    cfg_ = next;
+    geometry_from_wire(w, cfg_);
     if (gait_valid_ && !validate_gait(gait_, cfg_).ok) gait_valid_ = false;
     ack(f.type);
 }

@@ -69,16 +69,20 @@ proto::ServoCalWire servo_cal_to_wire(uint8_t index, const ServoCalibration& c) 
     return w;
 }
 
+void geometry_from_wire(const proto::GeometryWire& w, FiveBarGeometry& leg, FootPathConfig& path) {
+    leg.axis_separation_mm = w.axis_separation_cmm / kCmm;
+    leg.crank_mm = w.crank_cmm / kCmm;
+    leg.distal_mm = w.distal_cmm / kCmm;
+    leg.singularity_margin_deg = w.singularity_margin_cdeg / 100.0f;
+    path.stance_height_mm = w.stance_height_cmm / kCmm;
+    path.swing_height_mm = w.swing_height_cmm / kCmm;
+    path.x_offset_mm = w.x_offset_cmm / kCmm;
+    path.back_amplitude_deg = w.back_amplitude_cdeg / 100.0f;
+}
+
 void geometry_from_wire(const proto::GeometryWire& w, RobotConfig& cfg) {
     cfg.robot_id = w.robot_id;
-    cfg.leg.axis_separation_mm = w.axis_separation_cmm / kCmm;
-    cfg.leg.crank_mm = w.crank_cmm / kCmm;
-    cfg.leg.distal_mm = w.distal_cmm / kCmm;
-    cfg.leg.singularity_margin_deg = w.singularity_margin_cdeg / 100.0f;
-    cfg.path.stance_height_mm = w.stance_height_cmm / kCmm;
-    cfg.path.swing_height_mm = w.swing_height_cmm / kCmm;
-    cfg.path.x_offset_mm = w.x_offset_cmm / kCmm;
-    cfg.path.back_amplitude_deg = w.back_amplitude_cdeg / 100.0f;
+    geometry_from_wire(w, cfg.leg, cfg.path);
     cfg.max_slew_deg_per_s = w.max_slew_deg_s;
 }
 

@@ -7,7 +7,8 @@
 // Prints "PTY <slave path>" then "READY" on stdout. Control lines on stdin (one per line):
 //   reset | power | ina219 <present|absent|nack> | stats | save-eeprom | quit
 // "stats" answers "STATS cycle=<n> ticks=<n> tick_max=<cycles> tick_mean=<cycles> edges=<n>
-// ina219_transactions=<n> uart_out=<n> uart_in=<n>". End of stdin also quits, so the board never
+// ina219_transactions=<n> uart_out=<n> uart_in=<n> stack_free=<bytes> stack_used=<bytes>".
+// End of stdin also quits, so the board never
 // outlives the test that started it.
 #include <fcntl.h>
 #include <poll.h>
@@ -26,10 +27,11 @@ namespace {
 void print_stats(const gl::hil::SimBoard& b) {
     const auto& t = b.pins().tick_stats();
     std::printf("STATS cycle=%llu ticks=%llu tick_max=%llu tick_mean=%.1f edges=%llu "
-                "ina219_transactions=%u uart_out=%llu uart_in=%llu\n",
+                "ina219_transactions=%u uart_out=%llu uart_in=%llu stack_free=%d stack_used=%d\n",
                 (unsigned long long)b.cycle(), (unsigned long long)t.count,
                 (unsigned long long)t.max_cycles, t.mean_cycles(), (unsigned long long)b.pins().edges(),
-                b.twi().transactions(), (unsigned long long)b.uart().bytes_to_host(), (unsigned long long)b.uart().bytes_from_host());
+                b.twi().transactions(), (unsigned long long)b.uart().bytes_to_host(), (unsigned long long)b.uart().bytes_from_host(),
+                b.stack_use().free_bytes, b.stack_use().used_bytes);
     std::fflush(stdout);
 }
 

@@ -45,6 +45,7 @@ SimBoard::SimBoard(const SimBoardOptions& opt) : opt_(opt) {
     avr_init(avr_);
     avr_->frequency = kFcpu;
     avr_load_firmware(avr_, &fw);
+    static_end_ = 0x100 + fw.datasize + fw.bsssize;
     avr_->log = LOG_WARNING;
 
     load_ = std::make_unique<ServoLoadModel>(kFcpu);
@@ -100,6 +101,16 @@ void SimBoard::reset_external() {
 void SimBoard::reset_power_on() {
     avr_reset(avr_);
     avr_regbit_set(avr_, avr_->reset_flags.porf);
+}
+
+SimBoard::StackUse SimBoard::stack_use() const {
+    constexpr uint8_t kPaint = 0xC5;  // gl::avr::kStackPaint (firmware/targets/atmega328p/system.h)
+    uint32_t a = static_end_;
+    // .noinit (a few bytes) sits between .bss and the painted area.
+    for (int skip = 0; skip < 8 && a <= avr_->ramend && avr_->data[a] != kPaint; ++skip) ++a;
+    const uint32_t start = a;
+    while (a <= avr_->ramend && avr_->data[a] == kPaint) ++a;
+    return StackUse{int(a - start), int(avr_->ramend + 1 - a)};
 }
 
 uint64_t SimBoard::cycle() const { return avr_->cycle; }

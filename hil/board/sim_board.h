@@ -58,11 +58,21 @@ public:
     const UartPtyBridge& uart() const { return *pty_; }
     const Ina219TwiSlave& twi() const { return *twi_; }
 
+    // Stack high-water mark from the RAM the firmware paints at boot (gl::avr::kStackPaint):
+    // free = bytes between the statics and the deepest stack use that were never touched since
+    // the last reset, used = bytes from the top of RAM down to that point.
+    struct StackUse {
+        int free_bytes;
+        int used_bytes;
+    };
+    StackUse stack_use() const;
+
 private:
     void load_eeprom();
 
     SimBoardOptions opt_;
     avr_t* avr_ = nullptr;
+    uint32_t static_end_ = 0;   // first RAM address after .data and .bss
     emu::Ina219Model ina_;
     std::unique_ptr<ServoLoadModel> load_;
     std::unique_ptr<Ina219TwiSlave> twi_;

@@ -166,6 +166,14 @@ TEST_CASE("servo calibration saved to EEPROM survives a reset") {
         h = rig.client->reconnect();   // opening the port resets an Arduino (DTR)
     }
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
+    if (rig.simulated()) {
+        // Booting with a stored calibration validates it (the deepest stack of a boot): the
+        // stack must keep clear of the statics with a margin, or it corrupts them.
+        const uint64_t free_stack = rig.sim->stat("stack_free");
+        MESSAGE("stack after a boot that loads the calibration: " << rig.sim->stat("stack_used")
+                << " B used, " << free_stack << " B never touched");
+        CHECK(free_stack >= 128);
+    }
     auto body = rig.client->command(idx);
     proto::Reader r(body.data(), body.size());
     proto::ServoCalWire back{};

@@ -10,7 +10,9 @@
 namespace gl {
 namespace proto {
 
-constexpr uint8_t kMaxPayload = 96;
+// 48: the largest body (TELEMETRY, 37 bytes; an ACK carries at most 1 + 20) with room to grow,
+// small enough that the firmware's receive buffer, command and reply frames fit a 2 KB MCU.
+constexpr uint8_t kMaxPayload = 48;
 constexpr size_t kFrameHeaderSize = 2;  // type, seq
 constexpr size_t kFrameCrcSize = 2;
 constexpr size_t kMinRawFrame = kFrameHeaderSize + kFrameCrcSize;

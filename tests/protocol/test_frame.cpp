@@ -25,9 +25,9 @@ std::vector<Frame> test_frames() {
 
 }  // namespace
 
-TEST_CASE("kMaxEncodedFrame is the COBS worst case of 2 + 96 + 2 bytes plus the delimiter") {
-    static_assert(kMaxRawFrame == 100, "type + seq + 96 + crc");
-    static_assert(kMaxEncodedFrame == 102, "100 + one COBS code + delimiter");
+TEST_CASE("kMaxEncodedFrame is the COBS worst case of 2 + 48 + 2 bytes plus the delimiter") {
+    static_assert(kMaxRawFrame == 52, "type + seq + 48 + crc");
+    static_assert(kMaxEncodedFrame == 54, "52 + one COBS code + delimiter");
     Frame f = make_frame(0xFF, 0xFF, Bytes(kMaxPayload, 0xFF));
     CHECK(wire(f).size() <= kMaxEncodedFrame);
 }

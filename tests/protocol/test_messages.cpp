@@ -215,14 +215,14 @@ TEST_CASE("HELLO, TELEMETRY, TRIAL_DONE, EVENT, NACK round trips and layouts") {
     hp.push_back(4);
     hp.push_back(kHelloFlagCurrentSensorOk);
     le16(hp, kCapTelemetry | kCapCurrentSensor | kCapStorage);
-    hp.push_back(96);
+    hp.push_back(48);
     const HelloBody h = round_trip(samples::hello(), kHello, hp);
     CHECK(h.proto_major == 1);
     CHECK(h.fw_version == 0x0102);
     CHECK(h.boot_counter == 42);
     CHECK(h.reset_cause == 4);
     CHECK(h.capabilities == 7);
-    CHECK(h.max_payload == 96);
+    CHECK(h.max_payload == 48);
     check_strict(samples::hello());
 
     Bytes tp;

@@ -6,9 +6,15 @@ namespace {
 uint8_t g_mcusr __attribute__((section(".noinit")));
 }
 
+extern "C" uint8_t _end;  // linker: first byte after .data, .bss and .noinit
+
 // Runs before the C++ constructors and main(), with r2 still as the bootloader left it.
+// Also paints the free RAM between the statics and the stack with gl::avr::kStackPaint, so the
+// deepest stack use can be read off afterwards (by the simulated board, or by a debugger on a
+// real one): the lowest byte that is no longer paint is where the stack reached.
 extern "C" void gl_capture_reset_flags(void) __attribute__((naked, used, section(".init3")));
 extern "C" void gl_capture_reset_flags(void) {
+    for (uint8_t* p = &_end; p < reinterpret_cast<uint8_t*>(SP); ++p) *p = gl::avr::kStackPaint;
     uint8_t flags = MCUSR;
     if (flags == 0) {
         uint8_t r2;

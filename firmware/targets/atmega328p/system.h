@@ -11,6 +11,9 @@
 namespace gl {
 namespace avr {
 
+// Fill byte of the free RAM painted at boot (see system.cpp): a stack high-water mark.
+constexpr uint8_t kStackPaint = 0xC5;
+
 class AvrSystem final : public hal::System {
 public:
     void begin();                               // starts the watchdog (1 s)
