@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <thread>
 
 #include "hil_board.h"
@@ -64,8 +65,14 @@ TEST_CASE("servo pulses have the commanded widths within 1 us in an exact 20 ms 
     }
     // The whole train fits in the first half of the frame (pulses start 3 ms after the frame
     // start, shifted by at most 40 x 24 us to keep distinct edges apart).
+    // Compared within one frame a few before the end (the board stops at an arbitrary point, so
+    // the last frame may hold only some of the channels' pulses).
+    const int64_t ref = int64_t(log.pulses[0][log.pulses[0].size() - 5].rise_cycle);
     for (int ch = 1; ch < 9; ++ch) {
-        int64_t d = int64_t(log.pulses[ch].back().rise_cycle) - int64_t(log.pulses[0].back().rise_cycle);
+        CAPTURE(ch);
+        int64_t d = INT64_MAX;
+        for (const auto& p : log.pulses[ch])
+            if (std::llabs(int64_t(p.rise_cycle) - ref) < std::llabs(d)) d = int64_t(p.rise_cycle) - ref;
         CHECK(std::llabs(d) <= 960 * 16);
     }
 }
