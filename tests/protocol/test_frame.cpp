@@ -102,7 +102,7 @@ TEST_CASE("every single-bit flip of an encoded frame is rejected") {
         }
     }
     MESSAGE("single-bit flips tried: " << flips);
-    CHECK(flips > 5000);
+    CHECK(flips > 4000);  // every bit of every sample frame (4920 with kMaxPayload 48)
 }
 
 TEST_CASE("truncated frames are rejected and the decoder goes on") {

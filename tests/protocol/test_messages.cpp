@@ -384,7 +384,7 @@ TEST_CASE("raw ACK: empty body, longest body, too long, malformed") {
     CHECK(f.len == kMaxPayload);
     REQUIRE(decode_ack(f, t, body, n));
     CHECK(n == kMaxAckBody);
-    CHECK(body[94] == 94);
+    CHECK(body[kMaxAckBody - 1] == kMaxAckBody - 1);
     CHECK_FALSE(encode_ack(kPing, big, kMaxAckBody + 1, f, 9));
     CHECK_FALSE(encode_ack(kPing, nullptr, 3, f, 9));
 
