@@ -215,14 +215,14 @@ TEST_CASE("HELLO, TELEMETRY, TRIAL_DONE, EVENT, NACK round trips and layouts") {
     hp.push_back(4);
     hp.push_back(kHelloFlagCurrentSensorOk);
     le16(hp, kCapTelemetry | kCapCurrentSensor | kCapStorage);
-    hp.push_back(96);
+    hp.push_back(48);
     const HelloBody h = round_trip(samples::hello(), kHello, hp);
     CHECK(h.proto_major == 1);
     CHECK(h.fw_version == 0x0102);
     CHECK(h.boot_counter == 42);
     CHECK(h.reset_cause == 4);
     CHECK(h.capabilities == 7);
-    CHECK(h.max_payload == 96);
+    CHECK(h.max_payload == 48);
     check_strict(samples::hello());
 
     Bytes tp;
@@ -384,7 +384,7 @@ TEST_CASE("raw ACK: empty body, longest body, too long, malformed") {
     CHECK(f.len == kMaxPayload);
     REQUIRE(decode_ack(f, t, body, n));
     CHECK(n == kMaxAckBody);
-    CHECK(body[94] == 94);
+    CHECK(body[kMaxAckBody - 1] == kMaxAckBody - 1);
     CHECK_FALSE(encode_ack(kPing, big, kMaxAckBody + 1, f, 9));
     CHECK_FALSE(encode_ack(kPing, nullptr, 3, f, 9));
 
