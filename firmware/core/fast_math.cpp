@@ -15,7 +15,7 @@ const uint16_t kAtanTable[65] GL_FLASH = {
     35867, 36609, 37340, 38061, 38772, 39472, 40162, 40843, 41513, 42173, 42824, 43464, 44095,
     44717, 45329, 45932, 46525, 47110, 47685, 48252, 48810, 49359, 49900, 50432, 50956, 51472,
 };
-constexpr int32_t kQuarterPiQ16 = 51472;
+constexpr uint32_t kQuarterPiQ20 = 823550;  // round(pi/4 * 2^20)
 
 // 1 / (1 + i / 64), i = 0 .. 64, Q16 (the first clipped to 16 bits), sagitta-centred like the
 // atan table: interpolated within 3.2e-5 relative, which moves an atan by at most half that
@@ -36,45 +36,46 @@ const uint16_t kSqrtTable[33] GL_FLASH = {
 };
 constexpr uint16_t kSqrt2Q15 = 46341;
 
-// Table value at pos: entry pos / 1024, the low 10 bits interpolate (tables rising or falling).
-inline uint16_t interpolate(const uint16_t* table, uint16_t pos) {
+// Table value at pos: entry pos / 1024, the low 10 bits interpolate; the direction is known at
+// compile time (no branch). Inlined: a call costs as much as the arithmetic.
+template <bool kRising>
+__attribute__((always_inline)) inline uint16_t interpolate(const uint16_t* table, uint16_t pos) {
     const uint16_t* p = table + (pos >> 10);
     const uint16_t lo = flash_read_u16(p);
     const uint16_t hi = flash_read_u16(p + 1);
     const uint16_t frac = static_cast<uint16_t>(pos & 1023u);
     // (step * frac) >> 10 via the middle bytes: -Os compiles a 32-bit shift by 10 into a loop.
-    if (hi >= lo) return static_cast<uint16_t>(lo + (static_cast<uint16_t>(umul16(static_cast<uint16_t>(hi - lo), frac) >> 8) >> 2));
+    if (kRising)
+        return static_cast<uint16_t>(lo + (static_cast<uint16_t>(umul16(static_cast<uint16_t>(hi - lo), frac) >> 8) >> 2));
     return static_cast<uint16_t>(lo - (static_cast<uint16_t>(umul16(static_cast<uint16_t>(lo - hi), frac) >> 8) >> 2));
 }
 
-// v = m 2^e with m in [2^15, 2^16) (v > 0, low bits truncated). Byte steps first: a 32-bit shift
-// by one is four instructions on the AVR, by eight a register move.
+// v = m 2^e with m in [2^15, 2^16) (v > 0, low bits truncated): shifted left until the top bit
+// of the high word is set, tested on that byte (a 32-bit compare per step costs more).
 inline uint16_t mantissa16(uint32_t v, int8_t& exponent) {
-    int8_t e = exponent;  // a local counter: through the reference it is a load/store per step
-    if (v >= 0x10000UL) {
-        if (v >= 0x1000000UL) { v >>= 8; e = static_cast<int8_t>(e + 8); }
-        while (v >= 0x10000UL) { v >>= 1; ++e; }
-    }
-    uint16_t m = static_cast<uint16_t>(v);
-    if (m < 0x100u) { m = static_cast<uint16_t>(m << 8); e = static_cast<int8_t>(e - 8); }
-    while (m < 0x8000u) { m = static_cast<uint16_t>(m << 1); --e; }
+    int8_t e = static_cast<int8_t>(exponent + 16);
+    if (v < 0x10000UL) { v <<= 16; e = static_cast<int8_t>(e - 16); }
+    if (v < 0x1000000UL) { v <<= 8; e = static_cast<int8_t>(e - 8); }
+    while (!(static_cast<uint8_t>(v >> 24) & 0x80u)) { v <<= 1; --e; }
     exponent = e;
-    return m;
+    return static_cast<uint16_t>(v >> 16);
 }
 
-// atan(n / m) for 0 <= n <= m, m > 0, Q16 radians in [0, pi/4]: n / m through an interpolated
+// atan(n / m) for 0 <= n <= m, m > 0, Q20 radians in [0, pi/4]: n / m through an interpolated
 // reciprocal of m's mantissa (a shift-subtract division would cost ~250 cycles on the AVR).
-__attribute__((noinline)) uint16_t atan_of_ratio(uint16_t n, uint16_t m) {
+__attribute__((noinline)) uint32_t atan_of_ratio(uint16_t n, uint16_t m) {
     // Both scaled alike so that m fills 16 bits (n <= m keeps up).
     if (!(m & 0xFF00u)) { m = static_cast<uint16_t>(m << 8); n = static_cast<uint16_t>(n << 8); }
     while (!(m & 0x8000u)) { m = static_cast<uint16_t>(m << 1); n = static_cast<uint16_t>(n << 1); }
     // m = x 2^15 with x in [1, 2); 1/x in Q16, so n / m = n recip / 2^31.
-    const uint16_t recip = interpolate(kRecipTable, static_cast<uint16_t>(m << 1));
+    const uint16_t recip = interpolate<false>(kRecipTable, static_cast<uint16_t>(m << 1));
     const uint32_t prod = umul16(n, recip);
-    if (prod >= 0x80000000UL) return kQuarterPiQ16;  // n / m rounds up to 1 (the chord lies above 1/x)
+    if (prod >= 0x80000000UL) return kQuarterPiQ20;  // n / m rounds up to 1 (the chord lies above 1/x)
     const uint16_t t = static_cast<uint16_t>(static_cast<uint16_t>(prod >> 16) * 2u +
                                              (static_cast<uint16_t>(prod) >> 15));  // Q16
-    return interpolate(kAtanTable, t);
+    const uint16_t v = interpolate<true>(kAtanTable, t);  // Q16
+    // v << 4 as two 16-bit halves: -Os loops over a 32-bit shift by 4.
+    return (static_cast<uint32_t>(v >> 12) << 16) | static_cast<uint16_t>(v << 4);
 }
 
 }  // namespace
@@ -90,7 +91,7 @@ uint16_t sqrt_of_product(uint32_t a, uint32_t b, int8_t& exponent) {
     // a b = x 2^k with x = p / 2^31 in [1, 2), k = 31 + e.
     int8_t k = static_cast<int8_t>(31 + e);
     const uint16_t p16 = static_cast<uint16_t>(p >> 16);
-    uint16_t s = interpolate(kSqrtTable, static_cast<uint16_t>(p16 & 0x7FFFu));  // sqrt(x), Q15
+    uint16_t s = interpolate<true>(kSqrtTable, static_cast<uint16_t>(p16 & 0x7FFFu));  // sqrt(x), Q15
     if (k & 1) {  // sqrt(2 x) < 2 still fits Q15 in 16 bits
         s = static_cast<uint16_t>((umul16(s, kSqrt2Q15) + 0x4000u) >> 15);
         --k;
@@ -105,15 +106,14 @@ int32_t atan2_q20(int16_t y, int16_t x) {
     uint8_t octant = 0;
     if (x < 0) { ax = static_cast<uint16_t>(0u - ax); octant = 2; }
     if (y < 0) { ay = static_cast<uint16_t>(0u - ay); octant |= 4; }
-    int32_t phi;
+    int32_t phi;  // Q20
     if (ay > ax) {
-        phi = atan_of_ratio(ax, ay);
+        phi = static_cast<int32_t>(atan_of_ratio(ax, ay));
         octant |= 1;
     } else {
         if (ax == 0) return 0;
-        phi = atan_of_ratio(ay, ax);
+        phi = static_cast<int32_t>(atan_of_ratio(ay, ax));
     }
-    phi <<= 4;  // Q16 -> Q20
     if (octant & 1) phi = kHalfPiQ20 - phi;
     if (octant & 2) phi = kPiQ20 - phi;
     return (octant & 4) ? -phi : phi;

@@ -28,6 +28,7 @@ struct GeometryCache {
     int32_t reach_q = 0;       // floor(sqrt(max2)): larger |coordinate| is out of reach
     uint32_t min2 = 0, max2 = 0;    // shrunk annulus, squared
     int32_t k2 = 0;                 // a^2 - b^2
+    uint32_t abs_k2 = 0;            // |a^2 - b^2|
     uint32_t inner2 = 0, outer2 = 0;  // (a - b)^2, (a + b)^2
     int32_t margin_q20 = 0;         // singularity margin, Q20 radians
     uint32_t bound_x_bits = 0, bound_y_bits = 0;  // |x|, |y| (float bits) beyond: front out
@@ -80,6 +81,7 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.min2 = static_cast<uint32_t>(min2 * s2 + 0.5f);
     c.reach_q = static_cast<int32_t>(reach * scale);
     c.k2 = aq * aq - bq * bq;
+    c.abs_k2 = static_cast<uint32_t>(c.k2 < 0 ? -c.k2 : c.k2);
     c.inner2 = static_cast<uint32_t>((aq - bq) * (aq - bq));
     c.outer2 = static_cast<uint32_t>((aq + bq) * (aq + bq));
     c.margin_q20 = static_cast<int32_t>(m * 1048576.0f + 0.5f);
@@ -113,34 +115,27 @@ struct Triangle {
     int16_t s, a, b;
 };
 
-// v / 2^e rounded (e >= 1): byte step first, -Os turns a variable 32-bit shift into a loop.
-inline int16_t shift_down(int32_t v, uint8_t e) {
-    if (e > 8) { v >>= 8; e = static_cast<uint8_t>(e - 8); }
-    while (--e) v >>= 1;
-    return static_cast<int16_t>((v + 1) >> 1);
-}
-
 inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
     int8_t se;
-    const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S = sm 2^se
-    const int32_t a = c.k2 + static_cast<int32_t>(dist2);
-    const int32_t b = static_cast<int32_t>(dist2) - c.k2;
-    // Smallest common shift e that brings A, B and S into int16 after rounding. Constant
-    // compares, no shifted tests: -Os makes m >> 14 a 14-step loop.
-    const uint32_t abs_a = static_cast<uint32_t>(a < 0 ? -a : a);
-    const uint32_t abs_b = static_cast<uint32_t>(b < 0 ? -b : b);
-    uint32_t m = abs_a > abs_b ? abs_a : abs_b;
-    uint8_t e = 1;
-    if (m >= 0xFFFF00UL) { m >>= 8; e = 9; }
-    while (m >= 0xFFFFUL) { m >>= 1; ++e; }
-    if (static_cast<int8_t>(e) <= se) e = static_cast<uint8_t>(se + 1);
+    const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S ~ sm 2^se
+    // max(|A|, |B|) = d^2 + |a^2 - b^2| (< 2^31 - 2^16 for a usable geometry). Everything is
+    // scaled by 2^(k - 16), k the left shift that brings that maximum just below 2^31, so that
+    // the int16 values are high words (a 32-bit shift by 16 is free, by a variable count a loop).
+    uint16_t top = static_cast<uint16_t>(static_cast<uint16_t>((dist2 + c.abs_k2) >> 16) + 1u);
+    int8_t k = 0;
+    if (top < 0x40u) { top = static_cast<uint16_t>(top << 8); k = 8; }
+    while (top < 0x4000u) { top = static_cast<uint16_t>(top << 1); ++k; }
+    if (se + k > 15) k = static_cast<int8_t>(15 - se);  // S 2^(k - 16) must fit too
+    int32_t a = c.k2 + static_cast<int32_t>(dist2);
+    int32_t b = static_cast<int32_t>(dist2) - c.k2;
+    for (int8_t i = k; i > 0; --i) { a *= 2; b *= 2; }
     Triangle t;
-    uint16_t s = sm;
-    for (int8_t k = static_cast<int8_t>(e - se); k > 1 && s; --k) s >>= 1;
-    s = static_cast<uint16_t>((s >> 1) + (s & 1u));  // rounded; 0xFFFF rounds to 2^15
-    t.s = static_cast<int16_t>(s > 0x7FFFu ? 0x7FFFu : s);
-    t.a = shift_down(a, e);
-    t.b = shift_down(b, e);
+    t.a = static_cast<int16_t>((a + 0x8000L) >> 16);  // rounded; cannot overflow (see top)
+    t.b = static_cast<int16_t>((b + 0x8000L) >> 16);
+    uint16_t sv = sm;
+    for (int8_t i = static_cast<int8_t>(15 - k - se); i > 0 && sv; --i) sv >>= 1;
+    sv = static_cast<uint16_t>((sv >> 1) + (sv & 1u));  // rounded; 0xFFFF rounds to 2^15
+    t.s = static_cast<int16_t>(sv > 0x7FFFu ? 0x7FFFu : sv);
     return t;
 }
 
