@@ -1,6 +1,6 @@
 #include "core/fast_math.h"
 
-#include "core/flash_table.h"
+#include "core/avr_port.h"
 
 namespace gl {
 namespace fm {
@@ -74,8 +74,7 @@ __attribute__((noinline)) uint32_t atan_of_ratio(uint16_t n, uint16_t m) {
     const uint16_t t = static_cast<uint16_t>(static_cast<uint16_t>(prod >> 16) * 2u +
                                              (static_cast<uint16_t>(prod) >> 15));  // Q16
     const uint16_t v = interpolate<true>(kAtanTable, t);  // Q16
-    // v << 4 as two 16-bit halves: -Os loops over a 32-bit shift by 4.
-    return (static_cast<uint32_t>(v >> 12) << 16) | static_cast<uint16_t>(v << 4);
+    return umul16(v, 16u);  // Q20 (-Os turns a 32-bit shift by 4 into a loop)
 }
 
 }  // namespace

@@ -94,10 +94,9 @@ const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     GeometryCache& c = g_cache;
     // Bitwise key, compared branch-free (a float compare is a ~50-cycle call on the AVR, memcmp a
     // byte loop).
-    uint32_t key[4];
-    static_assert(sizeof key == sizeof g, "the cache key is the geometry's bytes");
-    memcpy(key, &g, sizeof g);
-    if (((key[0] ^ c.key[0]) | (key[1] ^ c.key[1]) | (key[2] ^ c.key[2]) | (key[3] ^ c.key[3])) != 0)
+    static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
+    if (((float_bits(g.axis_separation_mm) ^ c.key[0]) | (float_bits(g.crank_mm) ^ c.key[1]) |
+         (float_bits(g.distal_mm) ^ c.key[2]) | (float_bits(g.singularity_margin_deg) ^ c.key[3])) != 0)
         rebuild_cache(c, g);
     return c;
 }
@@ -115,7 +114,7 @@ struct Triangle {
     int16_t s, a, b;
 };
 
-inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
+__attribute__((always_inline)) inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
     int8_t se;
     const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S ~ sm 2^se
     // max(|A|, |B|) = d^2 + |a^2 - b^2| (< 2^31 - 2^16 for a usable geometry). Everything is
@@ -146,9 +145,9 @@ inline int32_t wrap_pi(int32_t a) {
     return a;
 }
 
-// The whole solver; with angles = nullptr only the status (everything but the crank angles:
+// The whole solver; with theta_front = nullptr only the status (everything but the crank angles:
 // validate_gait checks hundreds of targets).
-IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
+IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, float* theta_rear) {
     if (!finite(x) || !finite(y)) return IkStatus::not_finite;
     const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
     if (!c.usable) return IkStatus::not_finite;
@@ -186,9 +185,9 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
     if (!(foot >= c.margin_q20 && foot <= fm::kPiQ20 - c.margin_q20))
         return IkStatus::near_singularity;
 
-    if (angles) {
-        angles[0] = fm::fixed_to_float<20>(wrap_pi(phi_f + fm::atan2_q20(f.s, f.a)));
-        angles[1] = fm::fixed_to_float<20>(wrap_pi(phi_r - fm::atan2_q20(r.s, r.a)));
+    if (theta_front) {
+        *theta_front = fm::fixed_to_float<20>(wrap_pi(phi_f + fm::atan2_q20(f.s, f.a)));
+        *theta_rear = fm::fixed_to_float<20>(wrap_pi(phi_r - fm::atan2_q20(r.s, r.a)));
     }
     return IkStatus::ok;
 }
@@ -197,17 +196,11 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
 
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
-    float angles[2];
-    const IkStatus st = solve(g, x, y, angles);
-    if (st == IkStatus::ok) {
-        theta_front = angles[0];
-        theta_rear = angles[1];
-    }
-    return st;
+    return solve(g, x, y, &theta_front, &theta_rear);  // written only once the target is accepted
 }
 
 IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y) {
-    return solve(g, x, y, nullptr);
+    return solve(g, x, y, nullptr, nullptr);
 }
 
 bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x,
