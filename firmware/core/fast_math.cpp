@@ -41,8 +41,8 @@ constexpr uint16_t kSqrt2Q15 = 46341;
 template <bool kRising>
 __attribute__((always_inline)) inline uint16_t interpolate(const uint16_t* table, uint16_t pos) {
     const uint16_t* p = table + (pos >> 10);
-    const uint16_t lo = flash_read_u16(p);
-    const uint16_t hi = flash_read_u16(p + 1);
+    uint16_t lo, hi;
+    flash_read_u16_pair(p, lo, hi);
     const uint16_t frac = static_cast<uint16_t>(pos & 1023u);
     // (step * frac) >> 10 via the middle bytes: -Os compiles a 32-bit shift by 10 into a loop.
     if (kRising)
@@ -63,7 +63,7 @@ inline uint16_t mantissa16(uint32_t v, int8_t& exponent) {
 
 // atan(n / m) for 0 <= n <= m, m > 0, Q20 radians in [0, pi/4]: n / m through an interpolated
 // reciprocal of m's mantissa (a shift-subtract division would cost ~250 cycles on the AVR).
-__attribute__((noinline)) uint32_t atan_of_ratio(uint16_t n, uint16_t m) {
+__attribute__((always_inline)) inline uint32_t atan_of_ratio(uint16_t n, uint16_t m) {
     // Both scaled alike so that m fills 16 bits (n <= m keeps up).
     if (!(m & 0xFF00u)) { m = static_cast<uint16_t>(m << 8); n = static_cast<uint16_t>(n << 8); }
     while (!(m & 0x8000u)) { m = static_cast<uint16_t>(m << 1); n = static_cast<uint16_t>(n << 1); }
@@ -100,19 +100,19 @@ uint16_t sqrt_of_product(uint32_t a, uint32_t b, int8_t& exponent) {
 }
 
 int32_t atan2_q20(int16_t y, int16_t x) {
-    // Only the octant (three bits) stays live across the ratio: fewer registers to save.
     uint16_t ax = static_cast<uint16_t>(x), ay = static_cast<uint16_t>(y);
     uint8_t octant = 0;
     if (x < 0) { ax = static_cast<uint16_t>(0u - ax); octant = 2; }
     if (y < 0) { ay = static_cast<uint16_t>(0u - ay); octant |= 4; }
-    int32_t phi;  // Q20
     if (ay > ax) {
-        phi = static_cast<int32_t>(atan_of_ratio(ax, ay));
+        const uint16_t t = ax;
+        ax = ay;
+        ay = t;
         octant |= 1;
-    } else {
-        if (ax == 0) return 0;
-        phi = static_cast<int32_t>(atan_of_ratio(ay, ax));
+    } else if (ax == 0) {
+        return 0;
     }
+    int32_t phi = static_cast<int32_t>(atan_of_ratio(ay, ax));  // Q20
     if (octant & 1) phi = kHalfPiQ20 - phi;
     if (octant & 2) phi = kPiQ20 - phi;
     return (octant & 4) ? -phi : phi;

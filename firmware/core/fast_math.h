@@ -20,17 +20,8 @@ constexpr int32_t kPiQ20 = 3294199;      // round(pi * 2^20)
 constexpr int32_t kHalfPiQ20 = 1647099;  // round(pi/2 * 2^20)
 constexpr int32_t kTwoPiQ20 = 6588397;   // round(2 pi * 2^20)
 
-// 16x16 -> 32 products (one __umulhisi3-style call on the AVR, never a 32x32 __mulsi3).
-inline uint32_t umul16(uint16_t a, uint16_t b) {
-    GL_OPAQUE(a);
-    GL_OPAQUE(b);
-    return static_cast<uint32_t>(a) * b;
-}
-inline int32_t smul16(int16_t a, int16_t b) {
-    GL_OPAQUE(a);
-    GL_OPAQUE(b);
-    return static_cast<int32_t>(a) * b;
-}
+// 16x16 -> 32 product (inline MULs on the AVR, see core/avr_port.h).
+__attribute__((always_inline)) inline uint32_t umul16(uint16_t a, uint16_t b) { return mul_u16(a, b); }
 
 // sqrt(a * b) ~ m 2^exponent with the mantissa m in [2^15, 2^16) (0 with exponent 0 if a or b is
 // 0): both cut to 16-bit mantissas, then an interpolated table; relative error < 5e-5.

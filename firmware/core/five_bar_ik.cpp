@@ -90,13 +90,23 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
 }
 
+// OR of the XORed bytes 0 .. I, unrolled: one load pair, eor and or per byte.
+template <uint8_t I>
+__attribute__((always_inline)) inline uint8_t differing_bits(const uint8_t* p, const uint8_t* q) {
+    return static_cast<uint8_t>((p[I] ^ q[I]) | differing_bits<I - 1>(p, q));
+}
+template <>
+__attribute__((always_inline)) inline uint8_t differing_bits<0>(const uint8_t* p, const uint8_t* q) {
+    return static_cast<uint8_t>(p[0] ^ q[0]);
+}
+
 const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     GeometryCache& c = g_cache;
-    // Bitwise key, compared branch-free (a float compare is a ~50-cycle call on the AVR, memcmp a
-    // byte loop).
+    // Bitwise key, compared branch-free byte by byte (a float compare is a ~50-cycle call on the
+    // AVR, memcmp a byte loop, 32-bit XORs cost register shuffles).
     static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
-    if (((float_bits(g.axis_separation_mm) ^ c.key[0]) | (float_bits(g.crank_mm) ^ c.key[1]) |
-         (float_bits(g.distal_mm) ^ c.key[2]) | (float_bits(g.singularity_margin_deg) ^ c.key[3])) != 0)
+    if (differing_bits<sizeof g - 1>(reinterpret_cast<const uint8_t*>(&g),
+                                     reinterpret_cast<const uint8_t*>(c.key)) != 0)
         rebuild_cache(c, g);
     return c;
 }
@@ -138,6 +148,12 @@ __attribute__((always_inline)) inline Triangle triangle(const GeometryCache& c, 
     return t;
 }
 
+// v^2 as an unsigned product (the signed one costs a correction call more on the AVR).
+__attribute__((always_inline)) inline uint32_t square(int16_t v) {
+    const uint16_t m = static_cast<uint16_t>(v < 0 ? -v : v);
+    return fm::umul16(m, m);
+}
+
 // Angle into [-pi, pi] (one turn at most off: sums of two or three angles within [-pi, pi]).
 inline int32_t wrap_pi(int32_t a) {
     if (a > fm::kPiQ20) return a - fm::kTwoPiQ20;
@@ -165,12 +181,12 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, f
         return IkStatus::out_of_reach_front;
     const int16_t uy = static_cast<int16_t>(yq);
     const int16_t uxf = static_cast<int16_t>(dxf);
-    const uint32_t y2 = static_cast<uint32_t>(fm::smul16(uy, uy));
-    const uint32_t df2 = static_cast<uint32_t>(fm::smul16(uxf, uxf)) + y2;
+    const uint32_t y2 = square(uy);
+    const uint32_t df2 = square(uxf) + y2;
     if (!(df2 >= c.min2 && df2 <= c.max2)) return IkStatus::out_of_reach_front;
     if (dxr > c.reach_q || dxr < -c.reach_q) return IkStatus::out_of_reach_rear;
     const int16_t uxr = static_cast<int16_t>(dxr);
-    const uint32_t dr2 = static_cast<uint32_t>(fm::smul16(uxr, uxr)) + y2;
+    const uint32_t dr2 = square(uxr) + y2;
     if (!(dr2 >= c.min2 && dr2 <= c.max2)) return IkStatus::out_of_reach_rear;
 
     const int32_t phi_f = fm::atan2_q20(uy, uxf);
