@@ -5,7 +5,8 @@
 //  - servo edge jitter under UART + I2C load (bring-up image: fixed widths, the UART answering a
 //    line every ~2 ms, the INA219 read every tick), and the frame period spread of the real
 //    firmware during the trial;
-//  - flash and static RAM of both images against the 16 KB / 1 KB budget.
+//  - flash and static RAM of both images against the 16 KB / 1 KB budget, and the stack
+//    high-water mark of the firmware run (from the RAM it paints at boot).
 // The IK figures (cycles per leg, error vs double) come from bench/avr_ik/run.sh.
 #include <fcntl.h>
 #include <termios.h>
@@ -238,6 +239,9 @@ void firmware_trial() {
     }
     std::printf("  frame period during the trial              %.3f .. %.3f us (spread %.3f us, n=%zu)\n", per.min, per.max,
                 per.max - per.min, per.n);
+    const hil::SimBoard::StackUse st = board.stack_use();
+    std::printf("stack high-water mark (boot, SET_GAIT validation, trial): %d B used, %d B never touched\n",
+                st.used_bytes, st.free_bytes);
 }
 
 }  // namespace

@@ -6,7 +6,11 @@ file(GLOB GAITLAB_FW_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(gaitlab_fw_core STATIC ${GAITLAB_FW_CORE_SOURCES} ${CORE_EXTRA_SOURCES})
 target_include_directories(gaitlab_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set_target_properties(gaitlab_fw_core PROPERTIES
-  CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS ON POSITION_INDEPENDENT_CODE ON)
+  CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS ON)
+# PIC only on the host (the emulator's shared pieces link it); avr-gcc has no PIC.
+if(NOT GAITLAB_TARGET STREQUAL "avr")
+  set_target_properties(gaitlab_fw_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 # PRIVATE (like gaitlab_protocol): the freestanding flags (-fno-exceptions -fno-rtti) say how
 # this library is compiled; they must not leak into the host code and tests that use it.
 target_link_libraries(gaitlab_fw_core PRIVATE gaitlab_fw_flags)
