@@ -2,6 +2,8 @@
 // firmware_commands.cpp.
 #include "core/firmware.h"
 
+#include <string.h>
+
 #include "core/config_store.h"
 #include "core/defaults.h"
 #include "core/motion.h"
@@ -63,9 +65,9 @@ void Firmware::poll() {
     size_t n;
     while ((n = board_.uart.read(buf, sizeof buf)) > 0) {
         for (size_t i = 0; i < n; ++i) {
-            proto::FrameDecoder::Result r = decoder_.push(buf[i], rx_);
+            proto::FrameDecoder::Result r = decoder_.push(buf[i]);
             if (r == proto::FrameDecoder::Result::frame) {
-                handle_frame(rx_);
+                handle_frame(decoder_.frame());
             } else if (r == proto::FrameDecoder::Result::error) {
                 ++rx_bad_;
             }
@@ -73,25 +75,51 @@ void Firmware::poll() {
     }
 }
 
+bool Firmware::read_only(uint8_t t) {
+    return t == proto::kHelloRequest || t == proto::kPing || t == proto::kGetGait ||
+           t == proto::kGetServoCal || t == proto::kGetGeometry || t == proto::kGetStatus ||
+           t == proto::kGetTrialResult;
+}
+
+void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& reply) {
+    ReplyCache& c = last_reply_;
+    c.command_type = command.type;
+    c.command_seq = command.seq;
+    c.reply_type = reply.type;
+    c.valid = reply.len <= kReplyCacheBody && !read_only(command.type);
+    c.len = c.valid ? reply.len : 0;
+    memcpy(c.payload, reply.payload, c.len);
+}
+
 void Firmware::handle_frame(const proto::Frame& f) {
     ++rx_ok_;
     last_rx_us_ = board_.clock.micros();
     update_uptime();
+    proto::Frame reply;
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
-    if (have_reply_ && f.seq == reply_.seq && reply_.len > 0 && reply_.payload[0] == f.type) {
-        send(reply_);
+    const ReplyCache& c = last_reply_;
+    if (c.valid && f.seq == c.command_seq && f.type == c.command_type) {
+        reply.type = c.reply_type;
+        reply.seq = c.command_seq;
+        reply.len = c.len;
+        memcpy(reply.payload, c.payload, c.len);
+        send(reply);
         return;
     }
+    reply.type = proto::kNack;
+    reply.len = 0;
+    reply_ = &reply;
     execute(f);
-    have_reply_ = true;
-    send(reply_);
+    reply_ = nullptr;
+    remember_reply(f, reply);
+    send(reply);
 }
 
 void Firmware::send(const proto::Frame& f) {
     uint8_t buf[proto::kMaxEncodedFrame];
     size_t n = proto::encode_frame(f, buf, sizeof buf);
     // Never block the control loop on a full queue: a dropped reply is recovered by the host's
-    // retransmission (answered from reply_), a dropped telemetry frame by the next one.
+    // retransmission (answered from last_reply_ or afresh), a dropped telemetry frame by the next one.
     if (n == 0 || board_.uart.write_space() < n) {
         ++tx_dropped_;
         return;
@@ -126,14 +154,14 @@ void Firmware::send_hello() {
     if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
 }
 
-void Firmware::ack(uint8_t type) { proto::encode_ack(type, nullptr, 0, reply_, rx_.seq); }
+void Firmware::ack(uint8_t type) { proto::encode_ack(type, nullptr, 0, *reply_, decoder_.frame().seq); }
 
 void Firmware::ack_body(uint8_t type, const uint8_t* body, uint8_t len) {
-    proto::encode_ack(type, body, len, reply_, rx_.seq);
+    proto::encode_ack(type, body, len, *reply_, decoder_.frame().seq);
 }
 
 void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
-    proto::encode_nack(type, code, param, reply_, rx_.seq);
+    proto::encode_nack(type, code, param, *reply_, decoder_.frame().seq);
 }
 
 // ---- Motion ----------------------------------------------------------------------------------

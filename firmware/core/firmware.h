@@ -86,11 +86,26 @@ private:
 
     hal::Board board_;
     Ina219 ina_;
-    proto::FrameDecoder decoder_;
-    proto::Frame rx_;
-    proto::Frame reply_;        // last reply, resent for a duplicate command
-    bool have_reply_ = false;
+    proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
+    proto::Frame* reply_ = nullptr;  // the reply being built (on handle_frame's stack)
     uint8_t tx_seq_ = 0;
+
+    // The last reply, resent when the host retransmits a command (same seq and type) instead of
+    // running it again. Only the short replies of commands that change state are kept (at most
+    // SET_SERVO_CAL's echo); a longer reply comes from a read-only command (HELLO_REQUEST, PING,
+    // GET_*), which is simply answered afresh. Saves a 51-byte Frame of the 2 KB MCU's RAM.
+    static constexpr uint8_t kReplyCacheBody = 1 + proto::kServoCalWireSize;
+    struct ReplyCache {
+        uint8_t command_type;   // what was answered
+        uint8_t command_seq;
+        uint8_t reply_type;     // ACK or NACK
+        uint8_t len;            // payload length
+        uint8_t payload[kReplyCacheBody];
+        bool valid;             // a reply of a state-changing command is in payload
+    };
+    ReplyCache last_reply_{};
+    void remember_reply(const proto::Frame& command, const proto::Frame& reply);
+    static bool read_only(uint8_t command_type);
 
     RobotConfig cfg_;
     bool cal_defaults_ = true;

@@ -24,7 +24,7 @@ void Firmware::execute(const proto::Frame& f) {
     switch (t) {
     case proto::kHelloRequest:
         if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
-        proto::encode_ack(hello_body(), reply_, f.seq);
+        proto::encode_ack(hello_body(), *reply_, f.seq);
         return;
     case proto::kPing: {
         proto::PingWire p;
@@ -33,21 +33,21 @@ void Firmware::execute(const proto::Frame& f) {
         a.uptime_ms = uptime_ms_;
         a.len = p.len;
         memcpy(a.echo, p.echo, p.len);
-        proto::encode_ack(a, reply_, f.seq);
+        proto::encode_ack(a, *reply_, f.seq);
         return;
     }
     case proto::kSetGait: return cmd_set_gait(f);
     case proto::kGetGait:
         if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (!gait_valid_) return nack(t, NackCode::no_result);
-        proto::encode_ack(gait_to_wire(gait_), reply_, f.seq);
+        proto::encode_ack(gait_to_wire(gait_), *reply_, f.seq);
         return;
     case proto::kSetServoCal: return cmd_set_servo_cal(f);
     case proto::kGetServoCal: return cmd_get_servo_cal(f);
     case proto::kSetGeometry: return cmd_set_geometry(f);
     case proto::kGetGeometry:
         if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
-        proto::encode_ack(geometry_to_wire(cfg_), reply_, f.seq);
+        proto::encode_ack(geometry_to_wire(cfg_), *reply_, f.seq);
         return;
     case proto::kSaveCalibration:
         if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
@@ -70,13 +70,13 @@ void Firmware::execute(const proto::Frame& f) {
         s.uptime_ms = uptime_ms_;
         s.rx_frames_ok = rx_ok_;
         s.rx_frames_bad = rx_bad_;
-        proto::encode_ack(s, reply_, f.seq);
+        proto::encode_ack(s, *reply_, f.seq);
         return;
     }
     case proto::kGetTrialResult:
         if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (!have_result_) return nack(t, NackCode::no_result);
-        proto::encode_ack(result_, reply_, f.seq);
+        proto::encode_ack(result_, *reply_, f.seq);
         return;
     case proto::kClearFault:
         if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
@@ -129,7 +129,7 @@ void Firmware::cmd_get_servo_cal(const proto::Frame& f) {
     proto::ServoIndexWire w;
     if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
     if (w.index >= hal::kServoCount) return nack(f.type, NackCode::bad_parameter, 0);
-    proto::encode_ack(servo_cal_to_wire(w.index, cfg_.servo[w.index]), reply_, f.seq);
+    proto::encode_ack(servo_cal_to_wire(w.index, cfg_.servo[w.index]), *reply_, f.seq);
 }
 
 // Field indices in GeometryWire order, for NACK param_index.

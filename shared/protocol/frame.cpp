@@ -1,11 +1,14 @@
 #include "protocol/frame.h"
 
+#include <stddef.h>
 #include <string.h>
 
 #include "protocol/crc16.h"
 
 namespace gl {
 namespace proto {
+
+static_assert(offsetof(Frame, seq) == 1, "the decoder's CRC covers type and seq as one piece");
 
 size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap) {
     if (f.len > kMaxPayload) return 0;
@@ -42,10 +45,26 @@ void FrameDecoder::append(uint8_t b) {
         overrun_ = true;
         return;
     }
-    raw_[raw_len_++] = b;
+    const uint8_t i = raw_len_++;
+    if (i == 0) {
+        frame_.type = b;
+    } else if (i == 1) {
+        frame_.seq = b;
+    } else if (i - kFrameHeaderSize < kMaxPayload) {
+        frame_.payload[i - kFrameHeaderSize] = b;
+    } else {
+        tail_[i - kFrameHeaderSize - kMaxPayload] = b;
+    }
 }
 
-FrameDecoder::Result FrameDecoder::push(uint8_t byte, Frame& out) {
+uint8_t FrameDecoder::at(uint8_t i) const {
+    if (i == 0) return frame_.type;
+    if (i == 1) return frame_.seq;
+    if (i - kFrameHeaderSize < kMaxPayload) return frame_.payload[i - kFrameHeaderSize];
+    return tail_[i - kFrameHeaderSize - kMaxPayload];
+}
+
+FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
         receiving_ = true;
         if (overrun_) return Result::none;  // skipping to the next delimiter
@@ -71,21 +90,32 @@ FrameDecoder::Result FrameDecoder::push(uint8_t byte, Frame& out) {
     } else if (raw_len_ < kMinRawFrame) {
         ++stats_.length_errors;
     } else {
-        const size_t body = raw_len_ - kFrameCrcSize;
-        const uint16_t got = static_cast<uint16_t>(raw_[body] | (raw_[body + 1] << 8));
-        if (crc16_ccitt(raw_, body) != got) {
+        const uint8_t len = static_cast<uint8_t>(raw_len_ - kFrameHeaderSize - kFrameCrcSize);
+        const uint16_t got = static_cast<uint16_t>(at(static_cast<uint8_t>(raw_len_ - 2)) |
+                                                   (at(static_cast<uint8_t>(raw_len_ - 1)) << 8));
+        // type and seq are the Frame's first two bytes; the payload follows its len field.
+        const uint16_t crc = crc16_ccitt(frame_.payload, len, crc16_ccitt(&frame_.type, kFrameHeaderSize));
+        if (crc != got) {
             ++stats_.crc_errors;
         } else {
-            out.type = raw_[0];
-            out.seq = raw_[1];
-            out.len = static_cast<uint8_t>(body - kFrameHeaderSize);
-            memcpy(out.payload, raw_ + kFrameHeaderSize, out.len);
+            frame_.len = len;
             ++stats_.frames;
             result = Result::frame;
         }
     }
     discard_partial();
     return result;
+}
+
+FrameDecoder::Result FrameDecoder::push(uint8_t byte, Frame& out) {
+    const Result r = push(byte);
+    if (r == Result::frame) {
+        out.type = frame_.type;
+        out.seq = frame_.seq;
+        out.len = frame_.len;
+        memcpy(out.payload, frame_.payload, frame_.len);
+    }
+    return r;
 }
 
 }  // namespace proto

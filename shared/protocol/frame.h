@@ -34,7 +34,8 @@ size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap);
 
 // Streaming decoder with a fixed buffer, fed one received byte at a time. It resynchronises on
 // every 0x00, so line noise costs at most the frame it garbles. Bytes are COBS-decoded as they
-// arrive, so only the raw frame is buffered (kMaxRawFrame bytes).
+// arrive straight into a Frame (plus two bytes for the CRC), so a receiver needs no second copy
+// of the frame: an MCU can execute the command from frame() in place.
 class FrameDecoder {
 public:
     enum class Result : uint8_t { none, frame, error };
@@ -48,12 +49,17 @@ public:
 
     FrameDecoder() { reset(); }
 
-    // Feeds one byte. Returns Result::frame (and fills out) when this byte is the delimiter of
-    // a good frame, Result::error when it is the delimiter of a bad one (see stats() for why),
-    // otherwise Result::none. Empty frames (consecutive delimiters) are ignored silently, so a
-    // sender may put an extra 0x00 before a frame to flush a receiver's partial garbage.
-    // out is written only when Result::frame is returned.
+    // Feeds one byte. Returns Result::frame when this byte is the delimiter of a good frame (then
+    // frame() holds it until the next push), Result::error when it is the delimiter of a bad one
+    // (see stats() for why), otherwise Result::none. Empty frames (consecutive delimiters) are
+    // ignored silently, so a sender may put an extra 0x00 before a frame to flush a receiver's
+    // partial garbage.
+    Result push(uint8_t byte);
+    // The same, copying a good frame into out (out is written only when Result::frame is
+    // returned).
     Result push(uint8_t byte, Frame& out);
+    // The last good frame; valid after push() returned Result::frame, until the next push.
+    const Frame& frame() const { return frame_; }
 
     const Stats& stats() const { return stats_; }
 
@@ -64,9 +70,11 @@ public:
 
 private:
     void append(uint8_t b);
+    uint8_t at(uint8_t i) const;  // decoded byte i of the current frame
 
-    uint8_t raw_[kMaxRawFrame];
-    uint8_t raw_len_;
+    Frame frame_;            // decoded bytes 0, 1 and 2.. (type, seq, payload); len set when whole
+    uint8_t tail_[kFrameCrcSize];  // decoded bytes beyond a full payload (the CRC of a longest frame)
+    uint8_t raw_len_;        // decoded bytes so far
     uint8_t block_left_;     // data bytes still expected in the current COBS block
     uint8_t block_code_;     // code byte of the current block (0 before the first)
     bool receiving_;         // at least one byte since the last delimiter
