@@ -125,6 +125,51 @@ TEST_CASE("a repeated command (same seq) is answered again but not executed twic
     CHECK(is_ack(b.request(start, uint8_t{91})));  // not NACK wrong_state: not re-executed
 }
 
+TEST_CASE("a repeated SET_SERVO_CAL gets its echo again; a repeated read-only command is answered afresh") {
+    Board b;
+    proto::ServoCalWire cal{};
+    cal.index = 2;
+    cal.centre_us = 1550;
+    cal.direction = -1;
+    cal.scale_dus_per_rad = 6366;
+    cal.zero_cdeg = 1000;
+    cal.min_us = 700;
+    cal.max_us = 2300;
+    proto::Frame set;
+    REQUIRE(proto::encode(cal, set, 0));
+    const proto::Frame first = b.request(set, uint8_t{40});
+    REQUIRE(is_ack(first));
+    REQUIRE(first.len == 1 + proto::kServoCalWireSize);   // the longest reply that is kept
+    const proto::Frame again = b.request(set, uint8_t{40});
+    CHECK(again.type == first.type);
+    CHECK(again.seq == 40);
+    CHECK(again.len == first.len);
+    CHECK(memcmp(again.payload, first.payload, first.len) == 0);
+
+    // GET_STATUS carries the uptime: a retransmission is run again, so it reports a later one.
+    proto::Frame status;
+    REQUIRE(proto::encode_empty(proto::kGetStatus, status, 0));
+    const proto::Frame s1 = b.request(status, uint8_t{41});
+    b.advance_ms(300);
+    const proto::Frame s2 = b.request(status, uint8_t{41});
+    REQUIRE(is_ack(s1));
+    REQUIRE(is_ack(s2));
+    CHECK(s2.seq == 41);
+    proto::StatusWire w1{}, w2{};
+    proto::Reader r1(s1.payload + 1, uint8_t(s1.len - 1)), r2(s2.payload + 1, uint8_t(s2.len - 1));
+    REQUIRE(proto::read(r1, w1));
+    REQUIRE(proto::read(r2, w2));
+    CHECK(w2.uptime_ms >= w1.uptime_ms + 300);
+    // GET_GEOMETRY (21 bytes, longer than what is kept) answered twice, identically.
+    proto::Frame geo;
+    REQUIRE(proto::encode_empty(proto::kGetGeometry, geo, 0));
+    const proto::Frame g1 = b.request(geo, uint8_t{42});
+    const proto::Frame g2 = b.request(geo, uint8_t{42});
+    REQUIRE(g1.len == 1 + proto::kGeometryWireSize);
+    CHECK(g2.len == g1.len);
+    CHECK(memcmp(g1.payload, g2.payload, g1.len) == 0);
+}
+
 TEST_CASE("START_TRIAL needs a gait and valid arguments; HOLD_POSE names the unreachable leg") {
     Board b;
     CHECK(nack_of(b.cmd(proto::StartTrialWire{7, 1})).code == static_cast<uint8_t>(proto::NackCode::wrong_state));
