@@ -16,22 +16,24 @@ constexpr uint8_t kMaxShift = 20;
 
 // Everything that depends only on the geometry, in the fixed-point frame of the solver
 // (lengths Q_shift, squared lengths Q_2shift), recomputed only when the geometry changes (the
-// key compare is four float compares). Lengths are rounded to the grid once, so the integer
+// key is the geometry's 16 bytes). Lengths are rounded to the grid once, so the integer
 // identities of the solver hold exactly for the rounded geometry (exact for lengths that are
 // multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
 struct GeometryCache {
-    uint32_t key[4] = {0xFFFFFFFFUL, 0, 0, 0};  // the geometry's bytes (a NaN: no match at first)
-    bool usable = false;       // the reach fits the fixed-point frame
-    uint8_t shift = 0;
-    uint32_t exp_add = 0;      // fm::float_exp_add(shift)
-    int32_t half_sep_q = 0;    // d/2
-    int32_t reach_q = 0;       // floor(sqrt(max2)): larger |coordinate| is out of reach
-    uint32_t min2 = 0, max2 = 0;    // shrunk annulus, squared
-    int32_t k2 = 0;                 // a^2 - b^2
-    uint32_t abs_k2 = 0;            // |a^2 - b^2|
-    uint32_t inner2 = 0, outer2 = 0;  // (a - b)^2, (a + b)^2
-    int32_t margin_q20 = 0;         // singularity margin, Q20 radians
-    uint32_t bound_x_bits = 0, bound_y_bits = 0;  // |x|, |y| (float bits) beyond: front out
+    // The geometry's bytes. Zero at start (the cache lives in .bss): an all-zero geometry matches
+    // it and finds usable = false, which is what rebuilding it would give (no crank).
+    uint32_t key[4];
+    bool usable;                // the reach fits the fixed-point frame
+    uint8_t shift;
+    uint32_t exp_add;           // fm::float_exp_add(shift)
+    int32_t half_sep_q;         // d/2
+    int32_t reach_q;            // floor(sqrt(max2)): larger |coordinate| is out of reach
+    uint32_t min2, max2;        // shrunk annulus, squared
+    int32_t k2;                 // a^2 - b^2
+    uint32_t abs_k2;            // |a^2 - b^2|
+    uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
+    int32_t margin_q20;         // singularity margin, Q20 radians
+    uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| (float bits) beyond: front out
 };
 GeometryCache g_cache;
 
@@ -191,8 +193,12 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, f
 
     const int32_t phi_f = fm::atan2_q20(uy, uxf);
     const int32_t phi_r = fm::atan2_q20(uy, uxr);
-    const Triangle f = triangle(c, df2);
-    const Triangle r = triangle(c, dr2);
+    // One inlined copy of the triangle for both motors (a loop, not two expansions: flash).
+    Triangle tri[2];
+    const uint32_t dist2[2] = {df2, dr2};
+    for (uint8_t i = 0; i < 2; ++i) tri[i] = triangle(c, dist2[i]);
+    const Triangle& f = tri[0];
+    const Triangle& r = tri[1];
     // Signed angle from the front distal link to the rear one at the foot: (phi_r - pi + beta_r)
     // - (phi_f + pi - beta_f). In (0, pi) the foot hangs below the elbows; 0 or pi are the two
     // collinear cases (folded onto each other or stretched into one line).

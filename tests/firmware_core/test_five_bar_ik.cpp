@@ -22,7 +22,80 @@ void elbow_of(const FiveBarGeometry& g, float mx, float theta, double& ex, doubl
 
 double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
+// SPEC 2 in double precision for the default leg, with the IK's rejection rules; also returns how
+// close the target is to a rejection boundary (squared-distance slack in mm^2, sine slack).
+struct Reference {
+    int status;  // IkStatus as int
+    double theta_front, theta_rear;
+    double reach_slack, sine_slack;
+};
+
+Reference reference_ik(double x, double y) {
+    const double a = 42.0, b = 68.0, h = 17.5, margin = 5.0 * M_PI / 180.0;
+    const double spread = 2 * a * b * std::cos(margin);
+    const double min2 = a * a + b * b - spread, max2 = a * a + b * b + spread;
+    Reference r{0, 0.0, 0.0, 1e9, 1e9};
+    const double u[2][2] = {{x - h, y}, {x + h, y}};
+    double e[2][2];
+    for (int k = 0; k < 2; ++k) {
+        const double d2 = u[k][0] * u[k][0] + u[k][1] * u[k][1];
+        r.reach_slack = std::min(r.reach_slack, std::min(std::fabs(d2 - min2), std::fabs(d2 - max2)));
+        if (!(d2 >= min2 && d2 <= max2)) {
+            r.status = k == 0 ? int(IkStatus::out_of_reach_front) : int(IkStatus::out_of_reach_rear);
+            return r;
+        }
+        const double along = 0.5 * (a * a - b * b + d2) / d2;
+        const double across = (k == 0 ? 1.0 : -1.0) * std::sqrt(std::max(0.0, a * a / d2 - along * along));
+        e[k][0] = along * u[k][0] - across * u[k][1];
+        e[k][1] = along * u[k][1] + across * u[k][0];
+    }
+    const double s = cross(e[0][0] - u[0][0], e[0][1] - u[0][1], e[1][0] - u[1][0], e[1][1] - u[1][1]) / (b * b);
+    r.sine_slack = std::fabs(s - std::sin(margin));
+    if (!(s >= std::sin(margin))) {
+        r.status = int(IkStatus::near_singularity);
+        return r;
+    }
+    r.theta_front = std::atan2(e[0][1], e[0][0]);
+    r.theta_rear = std::atan2(e[1][1], e[1][0]);
+    return r;
+}
+
 }  // namespace
+
+TEST_CASE("IK angles within 2e-4 rad of double precision; statuses agree away from the edges") {
+    const FiveBarGeometry g = default_leg();
+    double worst = 0.0, worst_x = 0.0, worst_y = 0.0;
+    int solved = 0, edge_disagreements = 0;
+    // An off-grid sweep (steps that are not multiples of the 1/256 mm grid) over the whole
+    // workspace and beyond; the reference gets the target rounded to that grid like the IK.
+    for (double y = -126.0; y <= 45.0; y += 0.377) {
+        for (double x = -85.0; x <= 85.0; x += 0.413) {
+            const double xr = std::round(x * 256.0) / 256.0, yr = std::round(y * 256.0) / 256.0;
+            const Reference ref = reference_ik(xr, yr);
+            float tf = 0, tr = 0;
+            const int st = int(five_bar_ik(g, float(x), float(y), tf, tr));
+            if (st != ref.status) {
+                // Only where the double decision itself is within rounding of a threshold.
+                CAPTURE(x);
+                CAPTURE(y);
+                CHECK((ref.reach_slack < 0.01 || ref.sine_slack < 1e-4));
+                ++edge_disagreements;
+                continue;
+            }
+            if (st != 0) continue;
+            ++solved;
+            const double e = std::max(std::fabs(std::remainder(tf - ref.theta_front, 2 * M_PI)),
+                                      std::fabs(std::remainder(tr - ref.theta_rear, 2 * M_PI)));
+            if (e > worst) { worst = e; worst_x = x; worst_y = y; }
+        }
+    }
+    MESSAGE(solved << " solved, worst " << worst << " rad (" << worst * 180 / M_PI << " deg) at ("
+                   << worst_x << ", " << worst_y << "), " << edge_disagreements
+                   << " status disagreements at the edges");
+    CHECK(solved > 50000);
+    CHECK(worst < 2e-4);
+    CHECK(edge_disagreements < 20);
+}
 
 TEST_CASE("IK then FK returns the target within 0.01 mm over the reachable grid") {
     const FiveBarGeometry g = default_leg();
