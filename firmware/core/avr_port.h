@@ -17,7 +17,8 @@
 namespace gl {
 inline uint16_t flash_read_u16(const uint16_t* p) { return pgm_read_word(p); }
 // Two consecutive entries in one Z+ sequence (one address setup instead of two).
-__attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first, uint16_t& second) {
+__attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first,
+                                                              uint16_t& second) {
     const uint32_t both = pgm_read_dword(p);
     first = static_cast<uint16_t>(both);
     second = static_cast<uint16_t>(both >> 16);
@@ -48,7 +49,7 @@ __attribute__((always_inline)) inline uint32_t mul_u16(uint16_t a, uint16_t b) {
 #define GL_FLASH
 namespace gl {
 inline uint16_t flash_read_u16(const uint16_t* p) { return *p; }
-__attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first, uint16_t& second) {
+inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first, uint16_t& second) {
     first = p[0];
     second = p[1];
 }

@@ -28,38 +28,6 @@ const uint16_t kRecipTable[65] GL_FLASH = {
     36157, 35848, 35545, 35246, 34952, 34663, 34379, 34100, 33825, 33554, 33288, 33026, 32768,
 };
 
-// sqrt(1 + i / 32), i = 0 .. 32, Q15, sagitta-centred: interpolated within 2.9e-5.
-const uint16_t kSqrtTable[33] GL_FLASH = {
-    32768, 33277, 33777, 34270, 34756, 35236, 35708, 36175, 36636, 37091, 37541, 37985, 38424,
-    38858, 39288, 39712, 40133, 40549, 40960, 41368, 41771, 42171, 42567, 42959, 43348, 43734,
-    44115, 44494, 44870, 45242, 45611, 45978, 46341,
-};
-constexpr uint16_t kSqrt2Q15 = 46341;
-
-// Table value at pos: entry pos / 1024, the low 10 bits interpolate; the direction is known at
-// compile time (no branch). Inlined: a call costs as much as the arithmetic.
-template <bool kRising>
-__attribute__((always_inline)) inline uint16_t interpolate(const uint16_t* table, uint16_t pos) {
-    const uint16_t* p = table + (pos >> 10);
-    uint16_t lo, hi;
-    flash_read_u16_pair(p, lo, hi);
-    const uint16_t frac = static_cast<uint16_t>(pos & 1023u);
-    // (step * frac) >> 10 via the middle bytes: -Os compiles a 32-bit shift by 10 into a loop.
-    if (kRising)
-        return static_cast<uint16_t>(lo + (static_cast<uint16_t>(umul16(static_cast<uint16_t>(hi - lo), frac) >> 8) >> 2));
-    return static_cast<uint16_t>(lo - (static_cast<uint16_t>(umul16(static_cast<uint16_t>(lo - hi), frac) >> 8) >> 2));
-}
-
-// v = m 2^e with m in [2^15, 2^16) (v > 0, low bits truncated): shifted left until the top bit
-// of the high word is set, tested on that byte (a 32-bit compare per step costs more).
-inline uint16_t mantissa16(uint32_t v, int8_t& exponent) {
-    int8_t e = static_cast<int8_t>(exponent + 16);
-    if (v < 0x10000UL) { v <<= 16; e = static_cast<int8_t>(e - 16); }
-    if (v < 0x1000000UL) { v <<= 8; e = static_cast<int8_t>(e - 8); }
-    while (!(static_cast<uint8_t>(v >> 24) & 0x80u)) { v <<= 1; --e; }
-    exponent = e;
-    return static_cast<uint16_t>(v >> 16);
-}
 
 // atan(n / m) for 0 <= n <= m, m > 0, Q20 radians in [0, pi/4]: n / m through an interpolated
 // reciprocal of m's mantissa (a shift-subtract division would cost ~250 cycles on the AVR).
@@ -68,36 +36,17 @@ __attribute__((always_inline)) inline uint32_t atan_of_ratio(uint16_t n, uint16_
     if (!(m & 0xFF00u)) { m = static_cast<uint16_t>(m << 8); n = static_cast<uint16_t>(n << 8); }
     while (!(m & 0x8000u)) { m = static_cast<uint16_t>(m << 1); n = static_cast<uint16_t>(n << 1); }
     // m = x 2^15 with x in [1, 2); 1/x in Q16, so n / m = n recip / 2^31.
-    const uint16_t recip = interpolate<false>(kRecipTable, static_cast<uint16_t>(m << 1));
+    const uint16_t recip = detail::interpolate<false>(kRecipTable, static_cast<uint16_t>(m << 1));
     const uint32_t prod = umul16(n, recip);
-    if (prod >= 0x80000000UL) return kQuarterPiQ20;  // n / m rounds up to 1 (the chord lies above 1/x)
+    // n / m rounds up to 1 (the reciprocal's chord lies above 1/x).
+    if (prod >= 0x80000000UL) return kQuarterPiQ20;
     const uint16_t t = static_cast<uint16_t>(static_cast<uint16_t>(prod >> 16) * 2u +
                                              (static_cast<uint16_t>(prod) >> 15));  // Q16
-    const uint16_t v = interpolate<true>(kAtanTable, t);  // Q16
+    const uint16_t v = detail::interpolate<true>(kAtanTable, t);  // Q16
     return umul16(v, 16u);  // Q20 (-Os turns a 32-bit shift by 4 into a loop)
 }
 
 }  // namespace
-
-uint16_t sqrt_of_product(uint32_t a, uint32_t b, int8_t& exponent) {
-    exponent = 0;
-    if (a == 0 || b == 0) return 0;
-    int8_t e = 0;
-    const uint16_t ma = mantissa16(a, e);
-    const uint16_t mb = mantissa16(b, e);
-    uint32_t p = umul16(ma, mb);  // [2^30, 2^32), a b ~ p 2^e
-    if (!(p & 0x80000000UL)) { p <<= 1; --e; }
-    // a b = x 2^k with x = p / 2^31 in [1, 2), k = 31 + e.
-    int8_t k = static_cast<int8_t>(31 + e);
-    const uint16_t p16 = static_cast<uint16_t>(p >> 16);
-    uint16_t s = interpolate<true>(kSqrtTable, static_cast<uint16_t>(p16 & 0x7FFFu));  // sqrt(x), Q15
-    if (k & 1) {  // sqrt(2 x) < 2 still fits Q15 in 16 bits
-        s = static_cast<uint16_t>((umul16(s, kSqrt2Q15) + 0x4000u) >> 15);
-        --k;
-    }
-    exponent = static_cast<int8_t>(k / 2 - 15);  // k even: k / 2 exact for negative k too
-    return s;
-}
 
 int32_t atan2_q20(int16_t y, int16_t x) {
     uint16_t ax = static_cast<uint16_t>(x), ay = static_cast<uint16_t>(y);
@@ -117,6 +66,15 @@ int32_t atan2_q20(int16_t y, int16_t x) {
     if (octant & 2) phi = kPiQ20 - phi;
     return (octant & 4) ? -phi : phi;
 }
+
+namespace detail {
+// sqrt(1 + i / 32), i = 0 .. 32, Q15, sagitta-centred: interpolated within 2.9e-5.
+const uint16_t kSqrtTable[33] GL_FLASH = {
+    32768, 33277, 33777, 34270, 34756, 35236, 35708, 36175, 36636, 37091, 37541, 37985, 38424,
+    38858, 39288, 39712, 40133, 40549, 40960, 41368, 41771, 42171, 42567, 42959, 43348, 43734,
+    44115, 44494, 44870, 45242, 45611, 45978, 46341,
+};
+}  // namespace detail
 
 }  // namespace fm
 }  // namespace gl

@@ -92,32 +92,25 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
 }
 
-// OR of the XORed bytes 0 .. I, unrolled: one load pair, eor and or per byte.
-template <uint8_t I>
-__attribute__((always_inline)) inline uint8_t differing_bits(const uint8_t* p, const uint8_t* q) {
-    return static_cast<uint8_t>((p[I] ^ q[I]) | differing_bits<I - 1>(p, q));
-}
-template <>
-__attribute__((always_inline)) inline uint8_t differing_bits<0>(const uint8_t* p, const uint8_t* q) {
-    return static_cast<uint8_t>(p[0] ^ q[0]);
-}
-
 const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     GeometryCache& c = g_cache;
-    // Bitwise key, compared branch-free byte by byte (a float compare is a ~50-cycle call on the
-    // AVR, memcmp a byte loop, 32-bit XORs cost register shuffles).
+    // Bitwise key, the XORed bytes ORed in a loop without an early exit (a float compare is a
+    // ~50-cycle call on the AVR; unrolled, the 16 bytes cost ~180 bytes of flash).
     static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
-    if (differing_bits<sizeof g - 1>(reinterpret_cast<const uint8_t*>(&g),
-                                     reinterpret_cast<const uint8_t*>(c.key)) != 0)
-        rebuild_cache(c, g);
+    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
+    const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
+    uint8_t differ = 0;
+    for (uint8_t i = 0; i < sizeof g; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
+    if (differ) rebuild_cache(c, g);
     return c;
 }
 
 // One motor's side of the solution for the foot at u = P - M (Q_shift, |u|^2 = dist2 already
 // range-checked). In the triangle motor M, elbow E, foot P (|ME| = a, |EP| = b, |MP| = d) with
 // alpha the angle at M and beta the angle at P:
-//   S = sqrt(f1 f2) = 2 a d sin(alpha) = 2 b d sin(beta),  f1 = d^2 - (a - b)^2, f2 = (a + b)^2 - d^2
-//   (Heron: no cancellation at the annulus edges), A = a^2 - b^2 + d^2 = 2 a d cos(alpha),
+//   S = sqrt(f1 f2) = 2 a d sin(alpha) = 2 b d sin(beta),
+//   f1 = d^2 - (a - b)^2, f2 = (a + b)^2 - d^2 (Heron: no cancellation at the annulus edges),
+//   A = a^2 - b^2 + d^2 = 2 a d cos(alpha),
 //   B = b^2 - a^2 + d^2 = 2 b d cos(beta).
 // The front elbow (counter-clockwise of M -> P) lies at phi + alpha, the rear one at phi - alpha,
 // phi the direction of u; the distal link E - P at phi + pi - beta (front), phi - pi + beta (rear).
