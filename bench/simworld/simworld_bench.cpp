@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "protocol/paper_gaits.h"
 #include "link/client.h"
 #include "simworld/sim_world.h"
 
@@ -19,14 +20,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-proto::GaitWire paper_active_gait() {
-    proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800}, duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) g.phase[i] = phase[i], g.duty[i] = duty[i];
-    g.stride_cmm = 3500;
-    return g;
-}
 
 proto::HoldPoseWire standing(const RobotConfig& r) {
     proto::HoldPoseWire h{};
@@ -67,7 +60,7 @@ void run(const Config& c) {
     client.connect();
     client.hold_pose(standing(o.robot));
     world.wait_until(world.time_s() + 0.3, 10);
-    client.set_gait(paper_active_gait());
+    client.set_gait(gl::proto::paper_active_gait_wire());
     const auto before = world.stats();
     const double x0 = world.led_truth().x_mm;
     client.set_keepalive(true);

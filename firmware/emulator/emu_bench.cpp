@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "protocol/paper_gaits.h"
 #include "core/firmware.h"
 #include "emulated_board.h"
 #include "protocol/frame.h"
@@ -43,11 +44,7 @@ void bench_stepped() {
     emu::EmulatedBoard board(opt);
     auto* link = board.host_link();
     board.advance_us(50000);
-    proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800}, duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) { g.phase[i] = phase[i]; g.duty[i] = duty[i]; }
-    g.stride_cmm = 3500;
+    const proto::GaitWire g = proto::paper_active_gait_wire();
     proto::Frame f;
     uint8_t seq = 1;
     proto::encode(g, f, seq++);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "protocol/paper_gaits.h"
 #include "hil_board.h"
 #include "link/client.h"
 
@@ -62,19 +63,6 @@ bool has_event(const std::vector<proto::EventWire>& ev, proto::EventCode c) {
     return false;
 }
 
-// The paper's active-back final gait (SPEC 3), stride 35 mm.
-proto::GaitWire paper_gait() {
-    proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800};
-    const uint16_t duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) {
-        g.phase[i] = phase[i];
-        g.duty[i] = duty[i];
-    }
-    g.stride_cmm = 3500;
-    return g;
-}
 
 }  // namespace
 
@@ -104,7 +92,7 @@ TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial end
     }
     Rig rig("absent");
     CHECK((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) == 0);
-    rig.client->set_gait(paper_gait());
+    rig.client->set_gait(gl::proto::paper_active_gait_wire());
     rig.client->set_keepalive(true);
     bool refused_or_ended = false;
     try {

@@ -9,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "protocol/paper_gaits.h"
 #include "firmware_predictor.h"
 #include "hil_board.h"
 #include "link/client.h"
@@ -47,18 +48,6 @@ bool sim_only() {
     return false;
 }
 
-proto::GaitWire paper_gait() {
-    proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800};
-    const uint16_t duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) {
-        g.phase[i] = phase[i];
-        g.duty[i] = duty[i];
-    }
-    g.stride_cmm = 3500;
-    return g;
-}
 
 proto::Frame frame_of(const proto::GaitWire& g, uint8_t seq) {
     proto::Frame f;
@@ -122,7 +111,7 @@ struct TrainMatch {
 // One trial on a fresh simulated board, fitted against the predictor.
 TrainMatch run_and_match_trial() {
     SimRig rig;
-    const proto::GaitWire gait = paper_gait();
+    const proto::GaitWire gait = gl::proto::paper_active_gait_wire();
     rig.client->set_gait(gait);
     rig.client->set_keepalive(true);
     rig.client->start_trial(2, 1);
@@ -247,7 +236,7 @@ TEST_CASE("SET_GAIT and START_TRIAL produce the pulse trains the host-built firm
 TEST_CASE("the failsafe ends a trial and holds the servos still when the host goes silent") {
     if (!sim_only()) return;
     SimRig rig;
-    rig.client->set_gait(paper_gait());
+    rig.client->set_gait(gl::proto::paper_active_gait_wire());
     rig.client->set_link_config(300, 0);   // failsafe 300 ms, no telemetry
     rig.client->start_trial(20, 1);        // would run 15.8 s
     // Silence: no keepalive, no commands.
@@ -319,7 +308,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
     }
     CHECK(nacked >= 25);
     // A real trial on top, then let it settle.
-    rig.client->set_gait(paper_gait());
+    rig.client->set_gait(gl::proto::paper_active_gait_wire());
     rig.client->set_keepalive(true);
     attempt([&] { rig.client->start_trial(1, -1); });
     rig.client->wait_trial_done(3s);

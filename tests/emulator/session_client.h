@@ -6,6 +6,7 @@
 #include <functional>
 #include <vector>
 
+#include "protocol/paper_gaits.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
 
@@ -78,19 +79,5 @@ private:
     bool matched_ = false;
 };
 
-// The paper's final active-back gait (section 3 of SPEC): T = 790 ms,
-// (phi, psi) = (.58,.56) (.13,.30) (.13,.43) (.20,.52), back (.08,.50), L = 35 mm.
-inline gl::proto::GaitWire paper_active_back_gait() {
-    gl::proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800};
-    const uint16_t duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) {
-        g.phase[i] = phase[i];
-        g.duty[i] = duty[i];
-    }
-    g.stride_cmm = 3500;
-    return g;
-}
 
 }  // namespace emu_test

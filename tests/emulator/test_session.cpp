@@ -94,7 +94,7 @@ TEST_CASE("session: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIAL, telemet
     CHECK(again.boot_counter == hello.boot_counter);
 
     proto::Frame cmd;
-    REQUIRE(proto::encode(emu_test::paper_active_back_gait(), cmd, c.next_seq()));
+    REQUIRE(proto::encode(gl::proto::paper_active_gait_wire(), cmd, c.next_seq()));
     REQUIRE(c.command(cmd, &f));
     REQUIRE(f.type == proto::kAck);
 
@@ -219,7 +219,7 @@ TEST_CASE("session: without an INA219 HELLO says so and a trial cannot run blind
 
     // A trial needs the sensor: with a valid gait it is refused or ends at once, never runs blind.
     proto::Frame cmd;
-    REQUIRE(proto::encode(emu_test::paper_active_back_gait(), cmd, c.next_seq()));
+    REQUIRE(proto::encode(gl::proto::paper_active_gait_wire(), cmd, c.next_seq()));
     REQUIRE(c.command(cmd, &f));
     REQUIRE(f.type == proto::kAck);
     REQUIRE(proto::encode(proto::StartTrialWire{2, 1}, cmd, c.next_seq()));

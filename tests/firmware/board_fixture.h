@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "protocol/paper_gaits.h"
 #include "emulated_board.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
@@ -80,18 +81,5 @@ inline proto::NackWire nack_of(const proto::Frame& f) {
     return n;
 }
 
-// SPEC 3: the paper's final active-back gait, L = nominal 35 mm.
-inline proto::GaitWire paper_active_gait() {
-    proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800};
-    const uint16_t duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) {
-        g.phase[i] = phase[i];
-        g.duty[i] = duty[i];
-    }
-    g.stride_cmm = 3500;
-    return g;
-}
 
 }  // namespace gl::test

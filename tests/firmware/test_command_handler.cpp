@@ -36,7 +36,7 @@ TEST_CASE("boot sends HELLO with version, reset cause, boot counter and the defa
 
 TEST_CASE("SET_GAIT names the offending gene in the NACK and in an EVENT") {
     Board b;
-    CHECK(is_ack(b.cmd(paper_active_gait())));
+    CHECK(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
 
     struct Case {
         const char* what;
@@ -55,7 +55,7 @@ TEST_CASE("SET_GAIT names the offending gene in the NACK and in an EVENT") {
     };
     for (const Case& c : cases) {
         CAPTURE(c.what);
-        proto::GaitWire g = paper_active_gait();
+        proto::GaitWire g = gl::proto::paper_active_gait_wire();
         c.mutate(g);
         size_t before = b.frames.size();
         proto::Frame r = b.cmd(g);
@@ -86,7 +86,7 @@ TEST_CASE("a gait whose foot path leaves the workspace is refused as unreachable
     geo.stance_height_cmm = 10400;
     geo.swing_height_cmm = 500;
     REQUIRE(is_ack(b.cmd(geo)));
-    proto::GaitWire g = paper_active_gait();
+    proto::GaitWire g = gl::proto::paper_active_gait_wire();
     g.stride_cmm = 6000;
     proto::NackWire n = nack_of(b.cmd(g));
     CHECK(n.code == static_cast<uint8_t>(proto::NackCode::unreachable));
@@ -95,7 +95,7 @@ TEST_CASE("a gait whose foot path leaves the workspace is refused as unreachable
 
 TEST_CASE("a repeated command (same seq) is answered again but not executed twice") {
     Board b;
-    REQUIRE(is_ack(b.cmd(paper_active_gait())));
+    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     proto::Frame start;
     REQUIRE(proto::encode(proto::StartTrialWire{20, 1}, start, 0));
     proto::Frame first = b.request(start, uint8_t{77});
@@ -173,7 +173,7 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its echo again; a repeated read-only co
 TEST_CASE("START_TRIAL needs a gait and valid arguments; HOLD_POSE names the unreachable leg") {
     Board b;
     CHECK(nack_of(b.cmd(proto::StartTrialWire{7, 1})).code == static_cast<uint8_t>(proto::NackCode::wrong_state));
-    REQUIRE(is_ack(b.cmd(paper_active_gait())));
+    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     auto n0 = nack_of(b.cmd(proto::StartTrialWire{0, 1}));
     CHECK(n0.param_index == 0);
     auto n1 = nack_of(b.cmd(proto::StartTrialWire{7, 2}));

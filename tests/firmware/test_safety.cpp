@@ -22,7 +22,7 @@ proto::TrialDoneWire trial_done(const Board& b, size_t from = 0) {
 
 TEST_CASE("a complete trial runs 7 cycles and integrates charge and energy at the tick rate") {
     Board b;
-    REQUIRE(is_ack(b.cmd(paper_active_gait())));
+    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     REQUIRE(is_ack(b.cmd(proto::StartTrialWire{7, 1})));
     size_t from = b.frames.size();
     // Keep the link alive as a host does (PING every 100 ms) for 7 T = 5530 ms and a bit.
@@ -54,7 +54,7 @@ TEST_CASE("failsafe: host silence during a trial stops the robot within one tick
         Board b;
         if (timeout) REQUIRE(is_ack(b.cmd(proto::LinkConfigWire{timeout, 50})));
         uint16_t expect = timeout ? timeout : kDefaultFailsafeMs;
-        REQUIRE(is_ack(b.cmd(paper_active_gait())));
+        REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
         REQUIRE(is_ack(b.cmd(proto::StartTrialWire{100, 1})));
         uint64_t last_frame_us = b.board.now_us();  // the START_TRIAL reply came within 1 ms
         size_t from = b.frames.size();
@@ -147,7 +147,7 @@ TEST_CASE("no pulse ever leaves the calibrated limits, whatever the host sends")
 
 TEST_CASE("over-current faults the board: servos off until CLEAR_FAULT") {
     Board b;
-    REQUIRE(is_ack(b.cmd(paper_active_gait())));
+    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     REQUIRE(is_ack(b.cmd(proto::StartTrialWire{50, 1})));
     size_t from = b.frames.size();
     b.board.ina219().set_current_source([](uint64_t) { return 3200.0f; });
@@ -179,7 +179,7 @@ TEST_CASE("over-current faults the board: servos off until CLEAR_FAULT") {
 TEST_CASE("low battery ends the trial, and a missing sensor ends it as sensor_missing") {
     {
         Board b;
-        REQUIRE(is_ack(b.cmd(paper_active_gait())));
+        REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
         REQUIRE(is_ack(b.cmd(proto::StartTrialWire{50, 1})));
         size_t from = b.frames.size();
         b.board.ina219().set_supply_v(4.0f);
@@ -196,7 +196,7 @@ TEST_CASE("low battery ends the trial, and a missing sensor ends it as sensor_mi
         proto::HelloBody h{};
         REQUIRE(proto::decode(b.of_type(proto::kHello)[0], h));
         CHECK((h.flags & proto::kHelloFlagCurrentSensorOk) == 0);
-        REQUIRE(is_ack(b.cmd(paper_active_gait())));
+        REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
         REQUIRE(is_ack(b.cmd(proto::StartTrialWire{7, 1})));
         size_t from = b.frames.size();
         b.advance_ms(30);

@@ -7,23 +7,11 @@
 
 #include <vector>
 
+#include "protocol/paper_gaits.h"
 #include "protocol/messages.h"
 
 namespace gl::proto::samples {
 
-inline GaitWire gait() {
-    // The paper's active-back final gait (SPEC 3), stride 35 mm.
-    GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800};
-    const uint16_t duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) {
-        g.phase[i] = phase[i];
-        g.duty[i] = duty[i];
-    }
-    g.stride_cmm = 3500;
-    return g;
-}
 
 inline ServoCalWire servo_cal() {
     return ServoCalWire{5, 1500, -1, 6366, -4500, 600, 2400};
@@ -106,7 +94,7 @@ inline std::vector<Frame> all_frames() {
     };
     add(HelloRequest{});
     add(ping());
-    add(gait());
+    add(paper_active_gait_wire());
     add(GetGait{});
     add(servo_cal());
     add(ServoIndexWire{8});
@@ -132,7 +120,7 @@ inline std::vector<Frame> all_frames() {
     };
     add_ack(hello());
     add_ack(ping_ack());
-    add_ack(gait());
+    add_ack(paper_active_gait_wire());
     add_ack(servo_cal());
     add_ack(geometry());
     add_ack(status());

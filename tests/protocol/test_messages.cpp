@@ -70,7 +70,7 @@ TEST_CASE("version 1.0, only the same major is compatible") {
 
 TEST_CASE("payload sizes are the ones of the protocol table") {
     Frame f{};
-    encode(samples::gait(), f, 0);        CHECK(f.len == 24);
+    encode(gl::proto::paper_active_gait_wire(), f, 0);        CHECK(f.len == 24);
     encode(samples::servo_cal(), f, 0);   CHECK(f.len == 12);
     encode(samples::geometry(), f, 0);    CHECK(f.len == 20);
     encode(samples::link_config(), f, 0); CHECK(f.len == 4);
@@ -85,7 +85,7 @@ TEST_CASE("payload sizes are the ones of the protocol table") {
 }
 
 TEST_CASE("SET_GAIT round trip and layout") {
-    const GaitWire g = samples::gait();
+    const GaitWire g = gl::proto::paper_active_gait_wire();
     Bytes p;
     le16(p, 790);
     for (unsigned v : {5800, 1300, 1300, 2000, 800}) le16(p, v);
@@ -328,7 +328,7 @@ TEST_CASE("typed ACKs carry the acked command type and exactly the body") {
     CHECK_FALSE(decode_ack(shorter, s));
 
     GaitWire g{};
-    REQUIRE(encode_ack(samples::gait(), f, 2));
+    REQUIRE(encode_ack(gl::proto::paper_active_gait_wire(), f, 2));
     CHECK(f.payload[0] == kGetGait);
     REQUIRE(decode_ack(f, g));
     CHECK(g.period_ms == 790);
@@ -393,7 +393,7 @@ TEST_CASE("raw ACK: empty body, longest body, too long, malformed") {
 }
 
 TEST_CASE("a failed decode leaves the target untouched") {
-    GaitWire g = samples::gait();
+    GaitWire g = gl::proto::paper_active_gait_wire();
     Frame f = make_frame(kSetGait, 1, Bytes(23, 0x00));
     CHECK_FALSE(decode(f, g));
     CHECK(g.period_ms == 790);

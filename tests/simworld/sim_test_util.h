@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "protocol/paper_gaits.h"
 #include "link/client.h"
 #include "simworld/sim_world.h"
 
@@ -12,16 +13,6 @@ namespace simtest {
 
 using namespace std::chrono_literals;
 
-// The paper's final active-back gait: T = 790 ms, phase (.58 .13 .13 .20 .08),
-// duty (.56 .30 .43 .52 .50), L = 35 mm (fixed point: 1/10000, 0.01 mm).
-inline gl::proto::GaitWire paper_active_gait() {
-    gl::proto::GaitWire g{};
-    g.period_ms = 790;
-    const uint16_t phase[5] = {5800, 1300, 1300, 2000, 800}, duty[5] = {5600, 3000, 4300, 5200, 5000};
-    for (int i = 0; i < 5; ++i) g.phase[i] = phase[i], g.duty[i] = duty[i];
-    g.stride_cmm = 3500;
-    return g;
-}
 
 // Every foot at the standing point, back flat.
 inline gl::proto::HoldPoseWire standing(const gl::RobotConfig& r) {

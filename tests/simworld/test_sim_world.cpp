@@ -54,7 +54,7 @@ double paper_trial(const simworld::SimWorldOptions& options, double max_rms_mm) 
     auto c = connect(w);
     c->hold_pose(standing(o.robot));
     REQUIRE(w.wait_until(w.time_s() + 0.5, 20));
-    c->set_gait(paper_active_gait());
+    c->set_gait(gl::proto::paper_active_gait_wire());
     c->set_keepalive(true);
     w.poses().flush();
     const auto wall0 = std::chrono::steady_clock::now();
@@ -155,7 +155,7 @@ TEST_CASE("the silence guard: a host that stops talking mid-trial triggers the f
     simworld::SimWorld w(fast_options(false));
     w.start();
     auto c = connect(w);
-    c->set_gait(paper_active_gait());
+    c->set_gait(gl::proto::paper_active_gait_wire());
     // No keepalive: after START_TRIAL's ACK the host says nothing.
     const double t0 = w.time_s();
     const auto wall0 = std::chrono::steady_clock::now();
@@ -176,7 +176,7 @@ TEST_CASE("the silence guard holds the board back while the host is alive but sl
     simworld::SimWorld w(fast_options(false));
     w.start();
     auto c = connect(w);
-    c->set_gait(paper_active_gait());
+    c->set_gait(gl::proto::paper_active_gait_wire());
     c->start_trial(3, 1);
     // A host busy for 150 ms of wall time between PINGs (longer than the failsafe at x20 speed).
     for (int i = 0; i < 15; ++i) {
@@ -272,7 +272,7 @@ TEST_CASE("arena walls keep a robot walking at the border inside the 600 x 400 m
         w.start();
         auto c = connect(w);
         c->hold_pose(standing(o.robot));
-        c->set_gait(paper_active_gait());
+        c->set_gait(gl::proto::paper_active_gait_wire());
         c->set_keepalive(true);
         c->start_trial(7, 1);
         auto done = c->wait_trial_done(20s);
@@ -312,7 +312,7 @@ TEST_CASE("auto recenter: after a trial that ends near the border the robot is c
     w.start();
     auto c = connect(w);
     c->hold_pose(standing(o.robot));
-    c->set_gait(paper_active_gait());
+    c->set_gait(gl::proto::paper_active_gait_wire());
     c->set_keepalive(true);
     c->start_trial(6, 1);
     double x_during = 0;
