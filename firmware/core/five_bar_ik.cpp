@@ -53,9 +53,8 @@ inline bool finite(float v) {
 __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeometry& g) {
     memcpy(c.key, &g, sizeof g);
     c.usable = false;
-    if (!finite(g.crank_mm) || !finite(g.distal_mm) || !finite(g.axis_separation_mm) ||
-        !finite(g.singularity_margin_deg))
-        return;
+    for (uint8_t i = 0; i < 4; ++i)  // the four floats' bits, one test
+        if ((static_cast<uint16_t>(c.key[i] >> 16) & 0x7F80u) == 0x7F80u) return;
     const float a = g.crank_mm, b = g.distal_mm;
     const float m = g.singularity_margin_deg * kDegToRad;
     // Law of cosines on the elbow angle gamma in [margin, 180 - margin]:
@@ -64,7 +63,12 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     const float max2 = a * a + b * b + spread;
     const float min2 = a * a + b * b - spread;
     const float reach = sqrtf(max2);
-    if (!(reach > 0.0f) || !(reach * 1.0f <= kMaxScaled) || !(a > 0.0f) || !(b > 0.0f) ||
+    // Sign and order tests on the bits (for non-NaN floats the int order is the float order; a
+    // NaN reach fails both): float compares are calls, and this is the firmware's largest
+    // cold function.
+    const int32_t reach_bits = static_cast<int32_t>(float_bits(reach));
+    if (!(reach_bits > 0 && reach_bits <= static_cast<int32_t>(float_bits(kMaxScaled))) ||
+        !(static_cast<int32_t>(float_bits(a)) > 0) || !(static_cast<int32_t>(float_bits(b)) > 0) ||
         !(a + b <= 2.0f * reach))
         return;
     uint8_t k = 0;
@@ -150,7 +154,8 @@ __attribute__((always_inline)) inline uint32_t square(int16_t v) {
 }
 
 // Angle into [-pi, pi] (one turn at most off: sums of two or three angles within [-pi, pi]).
-inline int32_t wrap_pi(int32_t a) {
+// Out of line: four call sites with 32-bit constants cost ~150 bytes of flash inlined.
+__attribute__((noinline)) int32_t wrap_pi(int32_t a) {
     if (a > fm::kPiQ20) return a - fm::kTwoPiQ20;
     if (a < -fm::kPiQ20) return a + fm::kTwoPiQ20;
     return a;
