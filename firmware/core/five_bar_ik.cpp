@@ -200,9 +200,12 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, f
     // Signed angle from the front distal link to the rear one at the foot: (phi_r - pi + beta_r)
     // - (phi_f + pi - beta_f). In (0, pi) the foot hangs below the elbows; 0 or pi are the two
     // collinear cases (folded onto each other or stretched into one line).
+    // Accepted: sin(foot) >= sin(margin), i.e. foot in [margin, pi - margin] (which wraps
+    // around +-pi for a negative margin).
     const int32_t foot =
         wrap_pi(wrap_pi(phi_r - phi_f) + fm::atan2_q20(f.s, f.b) + fm::atan2_q20(r.s, r.b));
-    if (!(foot >= c.margin_q20 && foot <= fm::kPiQ20 - c.margin_q20))
+    const int32_t m = c.margin_q20;
+    if (m >= 0 ? !(foot >= m && foot <= fm::kPiQ20 - m) : !(foot >= m || foot <= -fm::kPiQ20 - m))
         return IkStatus::near_singularity;
 
     if (theta_front) {

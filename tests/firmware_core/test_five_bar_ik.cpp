@@ -22,16 +22,17 @@ void elbow_of(const FiveBarGeometry& g, float mx, float theta, double& ex, doubl
 
 double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
-// SPEC 2 in double precision for the default leg, with the IK's rejection rules; also returns how
-// close the target is to a rejection boundary (squared-distance slack in mm^2, sine slack).
+// SPEC 2 in double precision (default leg unless told), with the IK's rejection rules; also
+// returns how close the target is to a rejection boundary (squared-distance slack in mm^2, sine
+// slack).
 struct Reference {
     int status;  // IkStatus as int
     double theta_front, theta_rear;
     double reach_slack, sine_slack;
 };
 
-Reference reference_ik(double x, double y) {
-    const double a = 42.0, b = 68.0, h = 17.5, margin = 5.0 * M_PI / 180.0;
+Reference reference_ik(double x, double y, double margin_deg = 5.0, double b = 68.0) {
+    const double a = 42.0, h = 17.5, margin = margin_deg * M_PI / 180.0;
     const double spread = 2 * a * b * std::cos(margin);
     const double min2 = a * a + b * b - spread, max2 = a * a + b * b + spread;
     Reference r{0, 0.0, 0.0, 1e9, 1e9};
@@ -255,4 +256,36 @@ TEST_CASE("ik_status_name names every status") {
     CHECK(std::string(ik_status_name(IkStatus::out_of_reach_rear)) == "out_of_reach_rear");
     CHECK(std::string(ik_status_name(IkStatus::near_singularity)) == "near_singularity");
     CHECK(std::string(ik_status_name(static_cast<IkStatus>(99))) == "unknown");
+}
+
+TEST_CASE("a negative margin admits the links slightly past collinear, as sin(angle) >= sin(margin)") {
+    // Not a configuration the validators allow (margin in [0, 45) deg), but the IK's rule is
+    // the sine test whatever the sign: with -3 deg the annulus is the 3 deg one and feet whose
+    // distal links are up to 3 deg past straight (or folded) still solve. 40 mm distal links
+    // (2 b < separation + 2 a) can be stretched into one line across the foot.
+    FiveBarGeometry g = default_leg();
+    g.singularity_margin_deg = -3.0f;
+    g.distal_mm = 40.0f;
+    int solved = 0, singular = 0, edge = 0;
+    for (double y = -115.0; y <= 60.0; y += 0.73) {
+        for (double x = -90.0; x <= 90.0; x += 0.71) {
+            const double xr = std::round(x * 256.0) / 256.0, yr = std::round(y * 256.0) / 256.0;
+            const Reference ref = reference_ik(xr, yr, -3.0, 40.0);
+            float tf, tr;
+            const int st = int(five_bar_ik(g, float(x), float(y), tf, tr));
+            if (st != ref.status) {
+                CAPTURE(x);
+                CAPTURE(y);
+                CHECK((ref.reach_slack < 0.01 || ref.sine_slack < 1e-4));
+                ++edge;
+                continue;
+            }
+            if (st == 0) ++solved;
+            if (st == int(IkStatus::near_singularity)) ++singular;
+        }
+    }
+    MESSAGE(solved << " solved, " << singular << " near-singular, " << edge << " at the edges");
+    CHECK(solved > 10000);
+    CHECK(singular > 0);
+    CHECK(edge < 10);
 }
