@@ -30,15 +30,17 @@ enum class IkStatus : uint8_t {
 // chosen so the reach fits 30000 steps), the annulus test is exact on that grid; each motor's
 // triangle (motor, elbow, foot) comes from Heron's form (no cancellation at the annulus edges)
 // with one 16-bit square root, and its angles from a table-driven 16-bit atan2; no division, no
-// float arithmetic besides the two conversions in and out. Angles within 2e-4 rad (0.012 deg)
-// of the exact solution for the rounded target. Everything derived from the lengths and the
-// margin is cached between calls with the same geometry (not reentrant across
-// threads/interrupts because of that cache). A geometry whose reach exceeds 30 m is refused as
-// not_finite.
+// float arithmetic besides the two conversions in and out. Angles within 1.2e-4 rad (0.007 deg)
+// of the exact solution for the rounded target while the distal link is at most twice the crank
+// (the default leg: 1.1e-4 rad); a much longer distal link costs bits of the crank's vector
+// (3e-4 rad at 7x, 4e-4 rad at 10x). Decisions near the singularity margin can differ from
+// exact arithmetic by ~1e-4 in sin(angle). Everything derived from the lengths and the margin is
+// cached between calls with the same geometry (not reentrant across threads/interrupts because
+// of that cache). A geometry whose reach exceeds 30 m is refused as not_finite.
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear);
 
-// five_bar_ik's status without the angles (bit-identical decision, ~25 % cheaper): for
+// five_bar_ik's status without the angles (bit-identical decision, ~20 % cheaper): for
 // validators that only need to know whether a target is accepted.
 IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y);
 
