@@ -163,11 +163,54 @@ void bringup_jitter() {
     std::printf("  bring-up tick (3 INA219 register reads)    mean %.0f max %.0f cycles\n", t.mean(), t.max);
 }
 
+// AVR_BENCH_PROFILE=1: where the trial's tick cycles go, per function (self time, from
+// `avr-nm -n` of the firmware ELF), per tick of the trial window.
+void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<uint64_t>& to, size_t ticks) {
+    std::string nm = GAITLAB_AVR_SIZE;
+    const size_t k = nm.rfind("size");
+    if (k == std::string::npos) return;
+    nm.replace(k, 4, "nm");
+    FILE* p = popen((nm + " -n -C " + GAITLAB_AVR_FW_ELF).c_str(), "r");
+    if (!p) return;
+    std::vector<std::pair<unsigned long, std::string>> syms;
+    char line[512];
+    while (fgets(line, sizeof line, p)) {
+        unsigned long a;
+        char type;
+        int off = 0;
+        if (std::sscanf(line, "%lx %c %n", &a, &type, &off) >= 2 && (type == 'T' || type == 't' || type == 'W' || type == 'w') && a < 0x8000) {
+            std::string name(line + off);
+            while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
+            syms.emplace_back(a, name);
+        }
+    }
+    pclose(p);
+    std::map<std::string, uint64_t> per;
+    uint64_t total = 0;
+    for (size_t w = 0; w < to.size(); ++w) {
+        const uint64_t c = to[w] - (w < from.size() ? from[w] : 0);
+        if (!c) continue;
+        total += c;
+        const unsigned long a = w * 2;
+        auto it = std::upper_bound(syms.begin(), syms.end(), std::make_pair(a, std::string("\xff")));
+        per[it == syms.begin() ? std::string("?") : std::prev(it)->second] += c;
+    }
+    std::vector<std::pair<uint64_t, std::string>> v;
+    for (auto& x : per) v.emplace_back(x.second, x.first);
+    std::sort(v.rbegin(), v.rend());
+    std::printf("  tick profile (self cycles per trial tick, %zu ticks):\n", ticks);
+    for (size_t i = 0; i < v.size() && i < 40; ++i)
+        std::printf("    %8.0f %5.1f %%  %s\n", double(v[i].first) / double(ticks ? ticks : 1), 100.0 * v[i].first / total,
+                    v[i].second.c_str());
+}
+
 void firmware_trial() {
     hil::SimBoardOptions o;
     o.elf = GAITLAB_AVR_FW_ELF;
     o.edges_path = "/tmp/gaitlab-avr-bench-fw-" + std::to_string(getpid()) + ".txt";
+    o.profile_tick = getenv("AVR_BENCH_PROFILE") != nullptr;
     hil::SimBoard board(o);
+    std::vector<uint64_t> prof_from, prof_to;
     std::atomic<int> phase{0};
     std::atomic<uint64_t> marks[4] = {};
     std::string failure;
@@ -195,8 +238,11 @@ void firmware_trial() {
             c.set_keepalive(true);
             c.start_trial(3, 1);
             phase = 3;   // trial window
-            c.wait_trial_done(5s);
+            auto done = c.wait_trial_done(5s);
             phase = 4;
+            if (!done) failure = "no TRIAL_DONE within 5 s";
+            else if (done->end_reason != uint8_t(proto::EndReason::completed))
+                failure = "trial ended with reason " + std::to_string(done->end_reason);
             c.set_keepalive(false);
         } catch (const std::exception& e) {
             failure = e.what();
@@ -205,8 +251,13 @@ void firmware_trial() {
     });
     board.run(0, [&] {
         int p = phase;
-        if (p >= 1 && p <= 4 && !marks[p - 1]) marks[p - 1] = board.cycle();
-        if (p == 5) board.stop();
+        if (p == 5 && !marks[3]) p = 4;   // the host went 4 -> 5 between two callbacks
+        if (p >= 1 && p <= 4 && !marks[p - 1]) {
+            marks[p - 1] = board.cycle();
+            if (p == 3) prof_from = board.tick_profile();
+            if (p == 4) prof_to = board.tick_profile();
+        }
+        if (phase == 5) board.stop();
     });
     host.join();
     board.pins().flush();
@@ -238,6 +289,7 @@ void firmware_trial() {
     }
     std::printf("  frame period during the trial              %.3f .. %.3f us (spread %.3f us, n=%zu)\n", per.min, per.max,
                 per.max - per.min, per.n);
+    if (!prof_to.empty()) tick_profile_report(prof_from, prof_to, trial.n);
 }
 
 }  // namespace

@@ -10,7 +10,10 @@
 namespace gl {
 
 Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) target_angle_[ch] = 0.0f;
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        target_q16_[ch] = 0;
+        target_us_[ch] = 1500;
+    }
     sample_ = Ina219::Sample{0.0f, 0.0f, 0.0f, false};
     result_ = proto::TrialDoneWire{0, 0, 0, 0, 0, 0};
 }
@@ -26,6 +29,7 @@ void Firmware::begin() {
         slew_[ch].set_limits(cfg_.servo[ch]);
         board_.servos.set_pulse_us(ch, 0);  // limp until told to hold a pose
     }
+    refresh_servo_maps();
     servos_on_ = false;
     state_ = proto::DeviceState::idle;
 
@@ -144,14 +148,43 @@ bool Firmware::standing_pose(float angles[hal::kServoCount]) const {
     return foot_pose(cfg_, feet, 0.0f, angles) == IkStatus::ok;
 }
 
+void Firmware::set_target_q16(uint8_t ch, int32_t angle_q16) {
+    target_q16_[ch] = angle_q16;
+    target_us_[ch] = angle_q16_to_pulse_us(cfg_.servo[ch], map_[ch], angle_q16);
+}
+
 void Firmware::set_targets(const float angles[hal::kServoCount]) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) target_angle_[ch] = angles[ch];
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angle_rad_to_q16(angles[ch]));
     if (!servos_on_) {
         // From limp, the shaft position is unknown: start the limiter at the target itself.
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch)
-            slew_[ch].reset(angle_to_pulse_us(cfg_.servo[ch], target_angle_[ch]));
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
         servos_on_ = true;
     }
+}
+
+void Firmware::refresh_servo_maps() {
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        const ServoCalibration& c = cfg_.servo[ch];
+        map_[ch] = prepare_servo_map(c);
+        slew_q8_[ch] = slew_step_q8(slew_step_us(cfg_.max_slew_deg_per_s, c, kTickPeriodUs));
+        set_target_q16(ch, target_q16_[ch]);   // a held pose follows the new calibration
+    }
+}
+
+IkStatus Firmware::trial_pose(uint16_t cyc_q16, uint8_t first_leg, uint8_t count) {
+    IkStatus first = IkStatus::ok;
+    for (uint8_t i = first_leg; i < first_leg + count; ++i) {
+        int32_t front, rear;
+        const IkStatus st = leg_pose_q(plan_, cfg_.leg, i, cyc_q16, trial_dir_, front, rear);
+        if (st != IkStatus::ok) {
+            if (first == IkStatus::ok) first = st;
+            continue;
+        }
+        set_target_q16(static_cast<uint8_t>(2 * i), front);
+        set_target_q16(static_cast<uint8_t>(2 * i + 1), rear);
+    }
+    set_target_q16(kBackServo, back_pose_q(plan_, cyc_q16));
+    return first;
 }
 
 void Firmware::enter_safe_pose() {
@@ -194,8 +227,7 @@ void Firmware::update_servos() {
     if (!servos_on_) return;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
         const ServoCalibration& c = cfg_.servo[ch];
-        uint16_t target = angle_to_pulse_us(c, target_angle_[ch]);
-        uint16_t p = slew_[ch].step(target, slew_step_us(cfg_.max_slew_deg_per_s, c, kTickPeriodUs));
+        uint16_t p = slew_[ch].step_q8(target_us_[ch], slew_q8_[ch]);
         // The hard limits once more, right at the output: nothing upstream can get past this.
         if (p < c.min_us) p = c.min_us;
         if (p > c.max_us) p = c.max_us;
@@ -278,25 +310,27 @@ void Firmware::tick() {
     sample_current();
 
     if (state_ == proto::DeviceState::running_trial) {
-        float t_ms = (now - trial_start_us_) / 1000.0f;
-        float total_ms = trial_cycles_ * gait_.period_ms;
         if (!sensor_ok_) {
             end_trial(proto::EndReason::sensor_missing);
         } else if (failsafe_ms_ && now - last_rx_us_ > static_cast<uint32_t>(failsafe_ms_) * 1000UL) {
-            send_event(proto::EventCode::failsafe, 0, saturate_u16((now - last_rx_us_) / 1000.0f));
+            const uint32_t silent_ms = (now - last_rx_us_) / 1000u;
+            send_event(proto::EventCode::failsafe, 0, silent_ms > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(silent_ms));
             end_trial(proto::EndReason::failsafe);
         } else {
             energy_.add(sample_, kTickPeriodUs * 1e-6f);
-            if (t_ms >= total_ms) {
+            uint16_t done = 0;
+            const uint16_t cyc = cycle_q16(plan_.gait, now - trial_start_us_, done);
+            if (done >= trial_cycles_) {
                 cycles_done_ = trial_cycles_;
                 end_trial(proto::EndReason::completed);
             } else {
-                cycles_done_ = static_cast<uint16_t>(t_ms / gait_.period_ms);
-                float angles[hal::kServoCount];
-                IkStatus st = gait_pose(gait_, cfg_, t_ms, trial_dir_, angles);
-                if (st == IkStatus::ok) {
-                    set_targets(angles);
-                } else {
+                cycles_done_ = done;
+                // Two legs' IK per tick, alternating: the servo frame (20 ms, two ticks) takes one
+                // set of widths, so every leg is still refreshed once per frame; the back every tick.
+                const uint8_t first = trial_legs_next_;
+                trial_legs_next_ = static_cast<uint8_t>(first ^ 2);
+                const IkStatus st = trial_pose(cyc, first, 2);
+                if (st != IkStatus::ok) {
                     send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
                     end_trial(proto::EndReason::unreachable);
                 }

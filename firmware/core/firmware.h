@@ -15,6 +15,7 @@
 #include "core/energy.h"
 #include "core/hal.h"
 #include "core/ina219.h"
+#include "core/motion.h"
 #include "core/servo_map.h"
 #include "core/types.h"
 #include "protocol/frame.h"
@@ -74,6 +75,11 @@ private:
     // Motion
     bool standing_pose(float angles[hal::kServoCount]) const;
     void set_targets(const float angles[hal::kServoCount]);
+    void set_target_q16(uint8_t ch, int32_t angle_q16);
+    void refresh_servo_maps();    // after any change of cfg_.servo or cfg_.max_slew_deg_per_s
+    // Legs [first, first + count) and the back at cycle phase cyc into the targets; the first
+    // IK failure (the failing leg keeps its previous targets).
+    IkStatus trial_pose(uint16_t cyc_q16, uint8_t first_leg, uint8_t count);
     void enter_safe_pose();
     void end_trial(proto::EndReason reason);
     void enter_fault(proto::EventCode why);
@@ -106,6 +112,8 @@ private:
     uint32_t trial_start_us_ = 0;
     uint16_t trial_cycles_ = 0;
     int8_t trial_dir_ = 1;
+    uint8_t trial_legs_next_ = 0;   // first leg of the pair whose IK the next tick runs
+    MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
     uint16_t cycles_done_ = 0;
     EnergyIntegrator energy_;
     proto::TrialDoneWire result_;
@@ -113,7 +121,10 @@ private:
 
     // Servos
     SlewLimiter slew_[hal::kServoCount];
-    float target_angle_[hal::kServoCount];  // joint angles (rad); pulses follow the calibration
+    int32_t target_q16_[hal::kServoCount];  // joint angles (Q16 rad); pulses follow the calibration
+    uint16_t target_us_[hal::kServoCount];  // target_q16_ through the servo map
+    ServoMapQ map_[hal::kServoCount];       // cfg_.servo prepared for the integer map
+    uint32_t slew_q8_[hal::kServoCount];    // slew limit per tick, 1/256 us
     bool servos_on_ = false;
 
     // Sensor and supply

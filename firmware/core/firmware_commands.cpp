@@ -122,6 +122,7 @@ void Firmware::cmd_set_servo_cal(const proto::Frame& f) {
     if (!validate_servo_calibration(c)) return nack(f.type, NackCode::bad_parameter, proto::kParamNone);
     cfg_.servo[w.index] = c;
     slew_[w.index].set_limits(c);
+    refresh_servo_maps();
     ack(f.type);
 }
 
@@ -153,6 +154,7 @@ void Firmware::cmd_set_geometry(const proto::Frame& f) {
         five_bar_ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok)
         return nack(f.type, NackCode::unreachable, 5);  // the standing pose (stance height) is unreachable
     geometry_from_wire(w, cfg_);
+    refresh_servo_maps();   // the slew limit is part of the geometry record
     if (gait_valid_ && !validate_gait(gait_, cfg_).ok) gait_valid_ = false;
     ack(f.type);
 }
@@ -203,17 +205,30 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     if (state_ == State::running_trial || !gait_valid_) return nack(f.type, NackCode::wrong_state);
     if (w.cycles < 1 || w.cycles > 1000) return nack(f.type, NackCode::bad_parameter, 0);
     if (w.direction != 1 && w.direction != -1) return nack(f.type, NackCode::bad_parameter, 1);
-    float angles[hal::kServoCount];
-    if (gait_pose(gait_, cfg_, 0.0f, w.direction, angles) != IkStatus::ok)
-        return nack(f.type, NackCode::unreachable, kParamPath);
-    trial_cycles_ = w.cycles;
+    // The tick's integer plan of the gait; the pose at t = 0 (all four legs) must be reachable.
+    if (!prepare_motion_q(gait_, cfg_, plan_)) return nack(f.type, NackCode::wrong_state);
+    const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
+    const bool was_on = servos_on_;
+    int32_t saved_q16[hal::kServoCount];
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) saved_q16[ch] = target_q16_[ch];
+    if (trial_pose(0, 0, kLegCount) != IkStatus::ok) {
+        trial_dir_ = prev_dir;
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, saved_q16[ch]);
+        return nack(f.type, NackCode::unreachable, kParamPath);
+    }
+    trial_legs_next_ = 0;
+    trial_cycles_ = w.cycles;
     trial_start_us_ = board_.clock.micros();
     last_rx_us_ = trial_start_us_;
     cycles_done_ = 0;
     low_battery_ticks_ = 0;
     energy_.reset();
-    set_targets(angles);
+    if (!was_on) {
+        // From limp, the shaft position is unknown: start the limiters at the targets.
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
+        servos_on_ = true;
+    }
     state_ = State::running_trial;
     ack(f.type);
 }

@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "core/fast_math.h"
+
 namespace gl {
 namespace {
 constexpr float kPi = 3.14159265f;
@@ -35,6 +37,58 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
     FootTarget t;
     t.x_mm = cfg.x_offset_mm + (direction < 0 ? -dx : dx);
     t.y_mm = y;
+    return t;
+}
+
+int32_t mm_to_q8(float mm) {
+    const float v = mm * 256.0f;
+    if (!(v == v)) return 0;
+    if (v >= 16777216.0f) return 16777216L;
+    if (v <= -16777216.0f) return -16777216L;
+    return static_cast<int32_t>(v < 0.0f ? v - 0.5f : v + 0.5f);
+}
+
+void prepare_foot_path_q(const FootPathConfig& cfg, const Gait& g, FootPathQ& out) {
+    out.x_offset_q8 = mm_to_q8(cfg.x_offset_mm);
+    out.stance_y_q8 = mm_to_q8(-cfg.stance_height_mm);
+    out.swing_h_q8 = mm_to_q8(cfg.swing_height_mm);
+    out.stride_q8 = mm_to_q8(g.stride_mm);
+    for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = mm_to_q8(swing_end_tangent_mm(g.stride_mm, g.duty[i]));
+}
+
+namespace {
+// (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: a split into 16-bit
+// halves (a = hi 2^16 + lo, lo unsigned), each half times b.
+inline int32_t mul_q16(int32_t a, uint32_t b) {
+    const int32_t hi = a >> 16;                             // arithmetic shift: floor
+    const uint16_t lo = static_cast<uint16_t>(a & 0xFFFF);
+    const uint32_t lo_b = b > 0xFFFFu ? (static_cast<uint32_t>(lo) << 16) : fm::umul16(lo, static_cast<uint16_t>(b));
+    return hi * static_cast<int32_t>(b) + static_cast<int32_t>(lo_b >> 16);
+}
+}  // namespace
+
+FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction) {
+    const int32_t L = p.stride_q8;
+    const int32_t half = L / 2;
+    const uint16_t s = ph.progress_q16;
+    int32_t dx;
+    int32_t y = p.stance_y_q8;
+    if (ph.stance) {
+        dx = half - mul_q16(L, s);
+    } else {
+        // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s), all factors in Q16.
+        const uint32_t s2 = fm::umul16(s, s) >> 16;
+        const uint32_t s3 = (s2 * s) >> 16;
+        const uint32_t h = 3 * s2 - 2 * s3;                 // in [0, 65536]
+        const uint32_t a = s ? fm::umul16(s, static_cast<uint16_t>(65536UL - s)) >> 16 : 0;  // s (1 - s)
+        const int32_t b = 65536L - 2L * static_cast<int32_t>(s);   // 1 - 2s, Q16, in (-65536, 65536]
+        const int32_t g = (static_cast<int32_t>(a) * b) >> 16;     // s (1 - s)(1 - 2s), |g| < 6400
+        dx = -half + mul_q16(L, h) + ((p.tangent_q8[leg] * g) >> 16);
+        y += mul_q16(p.swing_h_q8, sin2_pi_q16(s));
+    }
+    FootTargetQ t;
+    t.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
+    t.y_q8 = y;
     return t;
 }
 

@@ -35,4 +35,23 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
 // swing progress), exposed so tests and the validator can reason about the overshoot.
 float swing_end_tangent_mm(float stride_mm, float duty);
 
+// ---- Integer form for the control tick --------------------------------------------------------
+// Lengths in Q8 mm (1/256 mm), progress in Q16. Prepared once from the float configuration;
+// within 0.01 mm of foot_target for the same (rounded) inputs (stride/heights up to 100 mm).
+struct FootPathQ {
+    int32_t x_offset_q8;
+    int32_t stance_y_q8;   // -stance_height
+    int32_t swing_h_q8;
+    int32_t stride_q8;     // L
+    int32_t tangent_q8[kLegCount];  // swing_end_tangent_mm(L, psi_i) per leg
+};
+struct FootTargetQ {
+    int32_t x_q8;
+    int32_t y_q8;
+};
+// mm -> Q8 mm, rounded, saturated to +-2^24 (65 m); NaN gives 0.
+int32_t mm_to_q8(float mm);
+void prepare_foot_path_q(const FootPathConfig& cfg, const Gait& g, FootPathQ& out);
+FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction);
+
 }  // namespace gl

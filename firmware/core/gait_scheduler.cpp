@@ -2,6 +2,9 @@
 
 #include <math.h>
 
+#include "core/fast_math.h"
+#include "core/flash_table.h"
+
 namespace gl {
 namespace {
 
@@ -53,6 +56,86 @@ float back_bend_rad(const Gait& g, const FootPathConfig& path, float t_ms) {
     if (!(q < psi)) return 0.0f;
     const float sn = sinf(kPi * (q / psi));
     return path.back_amplitude_deg * (kPi / 180.0f) * sn * sn;
+}
+
+// ---- Integer form ----------------------------------------------------------------------------
+
+namespace {
+
+// round(v * 65536) for v in [0, 1]; v is already range-checked.
+uint32_t to_q16(float v) { return static_cast<uint32_t>(v * 65536.0f + 0.5f); }
+
+uint32_t recip32(uint32_t d) { return d ? 0xFFFFFFFFUL / d : 0; }
+
+// floor-ish (a * r) >> 16 for a 16-bit a and a 32-bit r, with two 16x16 products.
+inline uint16_t mul_hi(uint16_t a, uint32_t r) {
+    const uint32_t hi = fm::umul16(a, static_cast<uint16_t>(r >> 16));
+    const uint32_t lo = fm::umul16(a, static_cast<uint16_t>(r)) >> 16;
+    return static_cast<uint16_t>(hi + lo);
+}
+
+// sin^2(pi i / 128), i = 0..64, Q15.
+const uint16_t kSin2Q15[65] GL_FLASH = {
+    0, 20, 79, 177, 315, 491, 705, 958, 1247, 1573, 1935,
+    2331, 2761, 3224, 3719, 4244, 4799, 5381, 5990, 6624, 7282, 7961,
+    8661, 9379, 10114, 10864, 11628, 12403, 13188, 13980, 14778, 15580, 16384,
+    17188, 17990, 18788, 19580, 20365, 21140, 21904, 22654, 23389, 24107, 24807,
+    25486, 26144, 26778, 27387, 27969, 28524, 29049, 29544, 30007, 30437, 30833,
+    31195, 31521, 31810, 32063, 32277, 32453, 32591, 32689, 32748, 32768};
+
+}  // namespace
+
+bool prepare_gait_q(const Gait& g, GaitQ& out) {
+    if (!(g.period_ms >= 100.0f && g.period_ms <= 5000.0f)) return false;
+    GaitQ q;
+    q.period8 = static_cast<uint16_t>(g.period_ms * 8.0f + 0.5f);
+    for (uint8_t i = 0; i < 5; ++i) {
+        if (!(g.phase[i] >= 0.0f && g.phase[i] < 1.0f) || !(g.duty[i] >= 0.0f && g.duty[i] <= 1.0f)) return false;
+        q.phase_q16[i] = static_cast<uint16_t>(to_q16(g.phase[i]));  // phi near 1 rounds to 0 mod 1
+        q.duty_q16[i] = to_q16(g.duty[i]);
+        q.stance_recip[i] = recip32(q.duty_q16[i]);
+        q.swing_recip[i] = recip32(65536UL - q.duty_q16[i]);
+    }
+    out = q;
+    return true;
+}
+
+uint16_t cycle_q16(const GaitQ& q, uint32_t t_us, uint16_t& cycles_done) {
+    const uint32_t t8 = t_us / 125u;
+    const uint32_t n = t8 / q.period8;
+    const uint16_t r = static_cast<uint16_t>(t8 % q.period8);  // one divmod call with the /
+    cycles_done = n > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(n);
+    return static_cast<uint16_t>((static_cast<uint32_t>(r) << 16) / q.period8);
+}
+
+PhaseQ leg_phase_q(const GaitQ& q, uint8_t i, uint16_t cyc_q16) {
+    PhaseQ s;
+    const uint16_t p = static_cast<uint16_t>(cyc_q16 - q.phase_q16[i]);
+    if (p < q.duty_q16[i]) {
+        s.stance = true;
+        s.progress_q16 = mul_hi(p, q.stance_recip[i]);
+    } else {
+        s.stance = false;
+        s.progress_q16 = mul_hi(static_cast<uint16_t>(p - q.duty_q16[i]), q.swing_recip[i]);
+    }
+    return s;
+}
+
+uint32_t sin2_pi_q16(uint16_t u) {
+    const uint16_t v = u <= 32768u ? u : static_cast<uint16_t>(-u);  // sin^2(pi s) = sin^2(pi (1 - s))
+    const uint8_t k = static_cast<uint8_t>(v >> 9);                  // 0..64
+    const uint16_t f = v & 511u;
+    const uint16_t a = flash_read_u16(&kSin2Q15[k]);
+    if (k == 64) return static_cast<uint32_t>(a) << 1;
+    const uint16_t b = flash_read_u16(&kSin2Q15[k + 1]);
+    const int32_t d = static_cast<int32_t>(b) - a;
+    return static_cast<uint32_t>((static_cast<int32_t>(a) << 1) + ((d * f) >> 8));
+}
+
+int32_t back_bend_q16(const GaitQ& q, uint32_t amplitude_q16, uint16_t cyc_q16) {
+    const PhaseQ s = leg_phase_q(q, kBackIndex, cyc_q16);
+    if (!s.stance) return 0;
+    return static_cast<int32_t>(((amplitude_q16 >> 1) * sin2_pi_q16(s.progress_q16)) >> 15);
 }
 
 }  // namespace gl

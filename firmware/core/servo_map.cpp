@@ -1,5 +1,9 @@
 #include "core/servo_map.h"
 
+#include <string.h>
+
+#include "core/fast_math.h"
+
 namespace gl {
 namespace {
 
@@ -24,6 +28,50 @@ uint16_t angle_to_pulse_us(const ServoCalibration& c, float angle_rad) {
     return p;
 }
 
+int32_t angle_rad_to_q16(float angle_rad) {
+    uint32_t b;
+    memcpy(&b, &angle_rad, sizeof b);
+    const uint32_t e = b & 0x7F800000UL;
+    if (e == 0x7F800000UL && (b & 0x007FFFFFUL)) return kAngleNanQ16;
+    // |v| >= 2^13 rad (exponent >= 127 + 13), or infinite: saturate.
+    if (e >= (127UL + 13) << 23) return (b & 0x80000000UL) ? -(1L << 29) : (1L << 29);
+    return fm::float_to_fixed(angle_rad, fm::float_exp_add(16));
+}
+
+ServoMapQ prepare_servo_map(const ServoCalibration& c) {
+    ServoMapQ m;
+    const float k = static_cast<float>(c.direction) * c.us_per_rad * 256.0f;
+    const int32_t z = angle_rad_to_q16(c.zero_angle_rad);
+    if (!(k == k) || z == kAngleNanQ16) {
+        m.zero_q16 = 0;
+        m.scale_q8 = 0;
+        return m;
+    }
+    m.zero_q16 = z;
+    m.scale_q8 = k >= 1073741824.0f ? (1L << 30) : k <= -1073741824.0f ? -(1L << 30)
+                                                 : static_cast<int32_t>(k < 0 ? k - 0.5f : k + 0.5f);
+    return m;
+}
+
+uint16_t angle_q16_to_pulse_us(const ServoCalibration& c, const ServoMapQ& m, int32_t angle_q16) {
+    uint16_t p;
+    if (angle_q16 == kAngleNanQ16) {
+        p = c.centre_us;
+        if (p < c.min_us) p = c.min_us;
+        if (p > c.max_us) p = c.max_us;
+    } else {
+        const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
+        // centre + d * scale in Q24 us, rounded to nearest (ties up, as round_into's + 0.5).
+        const int64_t v = static_cast<int64_t>(d) * m.scale_q8 + (static_cast<int64_t>(c.centre_us) << 24) +
+                          (static_cast<int64_t>(1) << 23);
+        if (v < (static_cast<int64_t>(c.min_us) << 24)) p = c.min_us;
+        else if (v >= (static_cast<int64_t>(c.max_us) << 24)) p = c.max_us;
+        else p = static_cast<uint16_t>(static_cast<uint32_t>(v >> 24));
+    }
+    if (p > c.max_us) p = c.max_us;  // a corrupt calibration with min > max
+    return p;
+}
+
 float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t tick_period_us) {
     return max_slew_deg_per_s * (kPi / 180.0f) * c.us_per_rad *
            (static_cast<float>(tick_period_us) * 1e-6f);
@@ -43,25 +91,33 @@ uint16_t SlewLimiter::clamp(uint16_t us) const {
 
 void SlewLimiter::reset(uint16_t pulse_us) {
     position_us_ = clamp(pulse_us);
-    credit_us_ = 0.0f;
+    credit_q8_ = 0;
+}
+
+uint32_t slew_step_q8(float max_us_per_step) {
+    if (!(max_us_per_step > 0.0f) || max_us_per_step - max_us_per_step != 0.0f) return 0;
+    if (max_us_per_step >= 65535.0f) return 65535UL << 8;
+    const uint32_t q = static_cast<uint32_t>(max_us_per_step * 256.0f);
+    return q ? q : 1;
 }
 
 uint16_t SlewLimiter::step(uint16_t target_us, float max_us_per_step) {
+    return step_q8(target_us, slew_step_q8(max_us_per_step));
+}
+
+uint16_t SlewLimiter::step_q8(uint16_t target_us, uint32_t max_q8) {
     const uint16_t target = clamp(target_us);
-    if (target == position_us_ || !(max_us_per_step > 0.0f) ||
-        max_us_per_step - max_us_per_step != 0.0f) {
-        credit_us_ = 0.0f;  // holding: no credit builds up for a later jump
+    if (target == position_us_ || max_q8 == 0) {
+        credit_q8_ = 0;  // holding: no credit builds up for a later jump
         return position_us_;
     }
-    const uint16_t per_tick =
-        max_us_per_step < 2.0f ? 1 : max_us_per_step >= 65535.0f ? 65535
-                                                                  : static_cast<uint16_t>(max_us_per_step);
-    credit_us_ += max_us_per_step;
+    const uint16_t per_tick = max_q8 < (2UL << 8) ? 1 : static_cast<uint16_t>(max_q8 >> 8);
+    uint32_t credit = credit_q8_ + max_q8;
     const uint16_t distance = target > position_us_ ? target - position_us_ : position_us_ - target;
     uint16_t move = per_tick < distance ? per_tick : distance;
-    if (credit_us_ < move) move = static_cast<uint16_t>(credit_us_);  // 0 while credit < 1
-    credit_us_ -= move;
-    if (credit_us_ > 1.0f) credit_us_ = 1.0f;  // no hoarding beyond one quantum
+    if (credit < (static_cast<uint32_t>(move) << 8)) move = static_cast<uint16_t>(credit >> 8);  // 0 while credit < 1 us
+    credit -= static_cast<uint32_t>(move) << 8;
+    credit_q8_ = credit > 256 ? 256 : static_cast<uint16_t>(credit);  // no hoarding beyond one quantum
     position_us_ = target > position_us_ ? position_us_ + move : position_us_ - move;
     position_us_ = clamp(position_us_);
     return position_us_;

@@ -2,6 +2,7 @@
 // follow (SPEC 3: never send a step command).
 #pragma once
 #include <stdint.h>
+#include <limits.h>
 #include "core/types.h"
 
 namespace gl {
@@ -13,6 +14,30 @@ uint16_t angle_to_pulse_us(const ServoCalibration& c, float angle_rad);
 
 // Pulse change allowed per control tick for a joint speed limit: deg/s -> us per tick.
 float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t tick_period_us);
+
+// Integer form of the servo map for the control tick (no float arithmetic per call): joint
+// angles in Q16 radians (1/65536 rad), the calibration prepared once by prepare_servo_map.
+// angle_q16_to_pulse_us gives angle_to_pulse_us of the same angle within 1 us (the only
+// difference is rounding of the 2^-24 us product, so a result can differ when the exact value
+// lies within ~1e-4 us of a half microsecond), with the same hard-limit clamping.
+struct ServoMapQ {
+    int32_t zero_q16;    // zero_angle_rad in Q16 (saturated to +-2^29)
+    int32_t scale_q8;    // direction * us_per_rad in Q8 (us per rad * 256), saturated to +-2^30;
+                         // 0 for a non-finite calibration (the pulse is then the centre)
+};
+ServoMapQ prepare_servo_map(const ServoCalibration& c);
+// c: the calibration m was prepared from (centre and hard limits are read from it).
+uint16_t angle_q16_to_pulse_us(const ServoCalibration& c, const ServoMapQ& m, int32_t angle_q16);
+// Float radians -> Q16 (round to nearest), saturated to +-2^29 (8192 rad); NaN gives the sentinel
+// kAngleNanQ16, which angle_q16_to_pulse_us maps to the centre. Cheap on the AVR: the scale
+// moves the float exponent, one float -> int conversion.
+constexpr int32_t kAngleNanQ16 = INT32_MIN;
+int32_t angle_rad_to_q16(float angle_rad);
+
+// slew_step_us in Q8 (1/256 us per tick), the argument of SlewLimiter::step_q8: rounded down,
+// at least 1 for any positive limit, saturated at 65535 us; 0 for a non-positive or non-finite
+// limit (holds the position).
+uint32_t slew_step_q8(float max_us_per_step);
 
 // Moves a pulse towards its target in whole microseconds: at most floor(max_us_per_step) per
 // tick, or 1 us (the pulse quantum) when the limit is below 1 us per tick. The unused fraction
@@ -28,12 +53,15 @@ public:
     void reset(uint16_t pulse_us);
     // One tick towards target_us (clamped). A non-finite or negative step holds the position.
     uint16_t step(uint16_t target_us, float max_us_per_step);
+    // Same as step(target_us, max_us_per_step) with max_us_per_step = slew_step_q8(...) / 256:
+    // integer only (step() itself is this with the limit converted).
+    uint16_t step_q8(uint16_t target_us, uint32_t max_q8_per_step);
     uint16_t current() const;
 
 private:
     uint16_t clamp(uint16_t us) const;
     uint16_t position_us_ = 1500;
-    float credit_us_ = 0.0f;
+    uint16_t credit_q8_ = 0;   // carried-over fraction, 1/256 us, at most 256 between steps
     uint16_t min_us_ = 500;
     uint16_t max_us_ = 2500;
 };

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ina219_model.h"
 #include "ina219_twi_slave.h"
@@ -33,6 +34,7 @@ struct SimBoardOptions {
     std::string eeprom_path;       // optional EEPROM image (1024 bytes)
     SensorMode sensor = SensorMode::present;
     double speed = 1.0;            // simulated seconds per wall second; 0 = unthrottled
+    bool profile_tick = false;     // count cycles per program word while the tick pin is high
 };
 
 class SimBoard {
@@ -67,6 +69,10 @@ public:
     };
     StackUse stack_use() const;
 
+    // With SimBoardOptions::profile_tick: cycles spent at each program word address (index =
+    // byte address / 2) while the tick-busy pin (PB4) was high, since construction.
+    const std::vector<uint64_t>& tick_profile() const { return profile_; }
+
 private:
     void load_eeprom();
 
@@ -79,6 +85,7 @@ private:
     std::unique_ptr<UartPtyBridge> pty_;
     std::unique_ptr<PinRecorder> pins_;
     bool stop_ = false;
+    std::vector<uint64_t> profile_;
 };
 
 }  // namespace gl::hil

@@ -108,6 +108,11 @@ void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
 
 void ServoFrame::publish() {
     if (!dirty_) return;
+    // In the second half of the frame (waiting for the next frame start) a schedule built now
+    // would only be replaced by the tick at the frame start, which runs before the next rise:
+    // keep the widths pending for that tick instead of planning twice per frame. (A tick at the
+    // frame start that overruns the rise still publishes, for the frame after.)
+    if (phase_ == 0) return;
     // Retract a schedule not yet taken, so the newest widths always win; while swap_pending_
     // is 0 the handler never touches the spare buffer, so it can be rebuilt safely.
     swap_pending_ = 0;

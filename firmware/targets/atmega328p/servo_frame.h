@@ -66,7 +66,9 @@ public:
     void set_pulse_us(uint8_t channel, uint16_t width_us) override;
 
     // Main loop, after each tick: hands the widths set since the last call to the timer; they
-    // take effect at the next rise (a newer publish replaces one not yet taken).
+    // take effect at the next rise (a newer publish replaces one not yet taken). Called in the
+    // second half of the frame it plans nothing and leaves the widths to the next call (the tick
+    // at the frame start), which is the one whose schedule the next rise takes.
     void publish();
     // True once per tick period; clears the flag. overruns() counts ticks raised while the
     // previous one was still pending (the control loop fell behind).
