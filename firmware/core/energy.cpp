@@ -1,5 +1,7 @@
 #include "core/energy.h"
 
+#include "core/fast_math.h"
+
 namespace gl {
 namespace {
 inline bool finite(float v) { return v - v == 0.0f; }
@@ -23,6 +25,55 @@ void EnergyIntegrator::add(const Ina219::Sample& s, float dt_s) {
     }
     charge_mas_ += s.current_ma * dt_s;
     energy_mj_ += s.power_mw * dt_s;
+    bump(samples_);
+}
+
+namespace {
+uint16_t factor_q8(float units_per_raw) {
+    const float v = units_per_raw * 256.0f;
+    if (!(v > 0.0f)) return 0;
+    if (v >= 65535.0f) return 65535;   // |raw| * factor stays below 2^31 (current), 2^32 (power)
+    return static_cast<uint16_t>(v + 0.5f);
+}
+}  // namespace
+
+void EnergyCounter::Sum::add_q8(int32_t v) {
+    // v within +-2^31: split into whole units (floor) and the fraction, then saturate.
+    const int32_t w = v >> 8;  // arithmetic shift: floor
+    const uint16_t f = static_cast<uint16_t>(frac + (v & 0xFF));
+    const int32_t carry = f >> 8;
+    frac = static_cast<uint8_t>(f);
+    const int32_t inc = w + carry;
+    if (inc > 0 && whole > 0x7FFFFFFFL - inc) whole = 0x7FFFFFFFL;
+    else if (inc < 0 && whole < (-0x7FFFFFFFL - 1) - inc) whole = -0x7FFFFFFFL - 1;
+    else whole += inc;
+}
+
+int32_t EnergyCounter::Sum::units() const {
+    // whole + frac/256 truncated toward zero: negative values with a fraction round up.
+    return whole < 0 && frac ? whole + 1 : whole;
+}
+
+void EnergyCounter::reset(float current_lsb_ma, float dt_s) {
+    charge_ = Sum();
+    energy_ = Sum();
+    charge_factor_q8_ = factor_q8(current_lsb_ma * dt_s * 1000.0f);
+    energy_factor_q8_ = factor_q8(20.0f * current_lsb_ma * dt_s * 1000.0f);
+    samples_ = 0;
+    rejected_ = 0;
+}
+
+void EnergyCounter::add(const Ina219::RawSample& s) {
+    if (s.overflow()) {
+        bump(rejected_);
+        return;
+    }
+    charge_.add_q8(static_cast<int32_t>(s.current) * static_cast<int32_t>(charge_factor_q8_));
+    // The power register is unsigned: its product can exceed 2^31, so it goes in two halves.
+    const uint32_t p = fm::umul16(s.power, energy_factor_q8_);
+    const int32_t half = static_cast<int32_t>(p >> 1);
+    energy_.add_q8(half);
+    energy_.add_q8(half + static_cast<int32_t>(p & 1u));
     bump(samples_);
 }
 

@@ -24,4 +24,36 @@ private:
     uint16_t rejected_ = 0;
 };
 
+// The same integration on the INA219's raw registers, in integers (the firmware's tick path):
+// each sample adds raw * factor with the factors current_lsb * dt and 20 current_lsb * dt in
+// Q8 uAs / uJ, rounded once at reset (exact for the firmware's 3.2 A / 0.1 ohm calibration,
+// where they are 250 and 5000; otherwise within 1/512 of a unit per sample). Overflowed samples
+// are rejected. The totals in uAs / uJ are truncated toward zero and saturated to int32, as the
+// float integrator's charge_mas() * 1000 and energy_mj() * 1000 converted to integers.
+class EnergyCounter {
+public:
+    void reset(float current_lsb_ma, float dt_s);
+    void add(const Ina219::RawSample& s);
+    int32_t charge_uas() const { return charge_.units(); }
+    int32_t energy_uj() const { return energy_.units(); }
+    uint16_t samples() const { return samples_; }
+    uint16_t rejected() const { return rejected_; }
+
+private:
+    // A saturating sum in Q8 units held as whole units plus the 1/256 fraction (no 64-bit
+    // arithmetic on the AVR).
+    struct Sum {
+        int32_t whole = 0;
+        uint8_t frac = 0;   // always a non-negative fraction: value = whole + frac / 256
+        void add_q8(int32_t v);
+        int32_t units() const;   // truncated toward zero
+    };
+    Sum charge_;
+    Sum energy_;
+    uint16_t charge_factor_q8_ = 0;
+    uint16_t energy_factor_q8_ = 0;
+    uint16_t samples_ = 0;
+    uint16_t rejected_ = 0;
+};
+
 }  // namespace gl

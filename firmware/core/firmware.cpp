@@ -14,7 +14,7 @@ Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
         target_q16_[ch] = 0;
         target_us_[ch] = 1500;
     }
-    sample_ = Ina219::Sample{0.0f, 0.0f, 0.0f, false};
+    sample_ = Ina219::RawSample{0, 0, 0};
     result_ = proto::TrialDoneWire{0, 0, 0, 0, 0, 0};
 }
 
@@ -34,6 +34,7 @@ void Firmware::begin() {
     state_ = proto::DeviceState::idle;
 
     sensor_ok_ = ina_.begin();
+    over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -50,8 +51,15 @@ void Firmware::update_uptime() {
     uint32_t now = board_.clock.micros();
     uptime_rem_us_ += now - uptime_last_us_;
     uptime_last_us_ = now;
-    uptime_ms_ += uptime_rem_us_ / 1000;
-    uptime_rem_us_ %= 1000;
+    // Called every tick (~10000 us): a few subtractions instead of a 32-bit division.
+    if (uptime_rem_us_ >= 64000UL) {
+        uptime_ms_ += uptime_rem_us_ / 1000;
+        uptime_rem_us_ %= 1000;
+    }
+    while (uptime_rem_us_ >= 1000) {
+        uptime_rem_us_ -= 1000;
+        ++uptime_ms_;
+    }
 }
 
 uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
@@ -203,8 +211,8 @@ void Firmware::enter_safe_pose() {
 void Firmware::end_trial(proto::EndReason reason) {
     uint32_t now = board_.clock.micros();
     result_.duration_ms = (now - trial_start_us_) / 1000;
-    result_.charge_uas = static_cast<int32_t>(energy_.charge_mas() * 1000.0f);
-    result_.energy_uj = static_cast<int32_t>(energy_.energy_mj() * 1000.0f);
+    result_.charge_uas = energy_.charge_uas();
+    result_.energy_uj = energy_.energy_uj();
     result_.cycles_done = cycles_done_;
     result_.end_reason = static_cast<uint8_t>(reason);
     result_.samples = energy_.samples();
@@ -220,7 +228,7 @@ void Firmware::enter_fault(proto::EventCode why) {
     fault_event_ = why;
     servos_on_ = false;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
-    send_event(why, 0, static_cast<uint16_t>(sample_.current_ma));
+    send_event(why, 0, static_cast<uint16_t>(ina_.current_dma(sample_.current) / 10));
 }
 
 void Firmware::update_servos() {
@@ -242,11 +250,12 @@ void Firmware::sample_current() {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
             sensor_ok_ = ina_.begin();
+            over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
         }
         return;
     }
-    Ina219::Sample s;
-    if (ina_.read(s)) {
+    Ina219::RawSample s;
+    if (ina_.read_raw(s)) {
         sample_ = s;
     } else {
         sensor_ok_ = false;
@@ -257,43 +266,30 @@ void Firmware::sample_current() {
 
 void Firmware::check_supply() {
     if (!sensor_ok_ || state_ == proto::DeviceState::fault) return;
-    over_current_ticks_ = sample_.current_ma > kOverCurrentMa ? over_current_ticks_ + 1 : 0;
+    over_current_ticks_ = sample_.current > over_current_raw_ ? over_current_ticks_ + 1 : 0;
     if (over_current_ticks_ >= kOverCurrentTicks) {
         over_current_ticks_ = 0;
         enter_fault(proto::EventCode::over_current);
         return;
     }
     if (state_ != proto::DeviceState::running_trial) return;
-    low_battery_ticks_ = sample_.bus_mv < kLowBatteryMv ? low_battery_ticks_ + 1 : 0;
+    low_battery_ticks_ = sample_.bus_mv() < static_cast<uint16_t>(kLowBatteryMv) ? low_battery_ticks_ + 1 : 0;
     if (low_battery_ticks_ >= kLowBatteryTicks) {
         low_battery_ticks_ = 0;
-        send_event(proto::EventCode::low_battery, 0, static_cast<uint16_t>(sample_.bus_mv));
+        send_event(proto::EventCode::low_battery, 0, sample_.bus_mv());
         end_trial(proto::EndReason::low_battery);
     }
 }
 
-namespace {
-int16_t saturate_i16(float v) {
-    if (!(v == v)) return 0;
-    if (v > 32767.0f) return 32767;
-    if (v < -32768.0f) return -32768;
-    return static_cast<int16_t>(v);
-}
-uint16_t saturate_u16(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v > 65535.0f) return 65535;
-    return static_cast<uint16_t>(v);
-}
-}  // namespace
 
 void Firmware::send_telemetry(uint32_t now_us) {
     proto::TelemetryWire t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
-    t.current_dma = saturate_i16(sample_.current_ma * 10.0f);
-    t.bus_mv = saturate_u16(sample_.bus_mv);
-    t.charge_uas = static_cast<int32_t>(energy_.charge_mas() * 1000.0f);
-    t.energy_uj = static_cast<int32_t>(energy_.energy_mj() * 1000.0f);
+    t.current_dma = ina_.current_dma(sample_.current);
+    t.bus_mv = sample_.bus_mv();
+    t.charge_uas = energy_.charge_uas();
+    t.energy_uj = energy_.energy_uj();
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
     proto::Frame f;
@@ -317,7 +313,7 @@ void Firmware::tick() {
             send_event(proto::EventCode::failsafe, 0, silent_ms > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(silent_ms));
             end_trial(proto::EndReason::failsafe);
         } else {
-            energy_.add(sample_, kTickPeriodUs * 1e-6f);
+            energy_.add(sample_);
             uint16_t done = 0;
             const uint16_t cyc = cycle_q16(plan_.gait, now - trial_start_us_, done);
             if (done >= trial_cycles_) {

@@ -115,7 +115,7 @@ private:
     uint8_t trial_legs_next_ = 0;   // first leg of the pair whose IK the next tick runs
     MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
     uint16_t cycles_done_ = 0;
-    EnergyIntegrator energy_;
+    EnergyCounter energy_;
     proto::TrialDoneWire result_;
     bool have_result_ = false;
 
@@ -128,7 +128,8 @@ private:
     bool servos_on_ = false;
 
     // Sensor and supply
-    Ina219::Sample sample_;
+    Ina219::RawSample sample_;
+    int32_t over_current_raw_ = 0x7FFFFFFFL;   // kOverCurrentMa as a raw current limit
     bool sensor_ok_ = false;
     uint8_t sensor_retry_ = 0;
     uint8_t over_current_ticks_ = 0;

@@ -223,7 +223,7 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     last_rx_us_ = trial_start_us_;
     cycles_done_ = 0;
     low_battery_ticks_ = 0;
-    energy_.reset();
+    energy_.reset(ina_.current_lsb_ma(), kTickPeriodUs * 1e-6f);
     if (!was_on) {
         // From limp, the shaft position is unknown: start the limiters at the targets.
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);

@@ -59,7 +59,7 @@ void prepare_foot_path_q(const FootPathConfig& cfg, const Gait& g, FootPathQ& ou
 namespace {
 // (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: a split into 16-bit
 // halves (a = hi 2^16 + lo, lo unsigned), each half times b.
-inline int32_t mul_q16(int32_t a, uint32_t b) {
+__attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
     const int32_t hi = a >> 16;                             // arithmetic shift: floor
     const uint16_t lo = static_cast<uint16_t>(a & 0xFFFF);
     const uint32_t lo_b = b > 0xFFFFu ? (static_cast<uint32_t>(lo) << 16) : fm::umul16(lo, static_cast<uint16_t>(b));

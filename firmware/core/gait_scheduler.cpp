@@ -65,14 +65,6 @@ namespace {
 // round(v * 65536) for v in [0, 1]; v is already range-checked.
 uint32_t to_q16(float v) { return static_cast<uint32_t>(v * 65536.0f + 0.5f); }
 
-uint32_t recip32(uint32_t d) { return d ? 0xFFFFFFFFUL / d : 0; }
-
-// floor-ish (a * r) >> 16 for a 16-bit a and a 32-bit r, with two 16x16 products.
-inline uint16_t mul_hi(uint16_t a, uint32_t r) {
-    const uint32_t hi = fm::umul16(a, static_cast<uint16_t>(r >> 16));
-    const uint32_t lo = fm::umul16(a, static_cast<uint16_t>(r)) >> 16;
-    return static_cast<uint16_t>(hi + lo);
-}
 
 // sin^2(pi i / 128), i = 0..64, Q15.
 const uint16_t kSin2Q15[65] GL_FLASH = {
@@ -88,24 +80,34 @@ const uint16_t kSin2Q15[65] GL_FLASH = {
 bool prepare_gait_q(const Gait& g, GaitQ& out) {
     if (!(g.period_ms >= 100.0f && g.period_ms <= 5000.0f)) return false;
     GaitQ q;
-    q.period8 = static_cast<uint16_t>(g.period_ms * 8.0f + 0.5f);
+    q.period_us = static_cast<uint32_t>(g.period_ms * 8.0f + 0.5f) * 125UL;
     for (uint8_t i = 0; i < 5; ++i) {
         if (!(g.phase[i] >= 0.0f && g.phase[i] < 1.0f) || !(g.duty[i] >= 0.0f && g.duty[i] <= 1.0f)) return false;
         q.phase_q16[i] = static_cast<uint16_t>(to_q16(g.phase[i]));  // phi near 1 rounds to 0 mod 1
         q.duty_q16[i] = to_q16(g.duty[i]);
-        q.stance_recip[i] = recip32(q.duty_q16[i]);
-        q.swing_recip[i] = recip32(65536UL - q.duty_q16[i]);
     }
     out = q;
     return true;
 }
 
+uint16_t fraction_q16(uint32_t r, uint32_t d) {
+    uint16_t q = 0;
+    for (uint8_t i = 0; i < 16; ++i) {
+        r <<= 1;
+        q = static_cast<uint16_t>(q << 1);
+        if (r >= d) {
+            r -= d;
+            q |= 1u;
+        }
+    }
+    return q;
+}
+
 uint16_t cycle_q16(const GaitQ& q, uint32_t t_us, uint16_t& cycles_done) {
-    const uint32_t t8 = t_us / 125u;
-    const uint32_t n = t8 / q.period8;
-    const uint16_t r = static_cast<uint16_t>(t8 % q.period8);  // one divmod call with the /
+    const uint32_t n = t_us / q.period_us;
+    const uint32_t r = t_us % q.period_us;  // one divmod call with the /
     cycles_done = n > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(n);
-    return static_cast<uint16_t>((static_cast<uint32_t>(r) << 16) / q.period8);
+    return fraction_q16(r, q.period_us);
 }
 
 PhaseQ leg_phase_q(const GaitQ& q, uint8_t i, uint16_t cyc_q16) {
@@ -113,10 +115,10 @@ PhaseQ leg_phase_q(const GaitQ& q, uint8_t i, uint16_t cyc_q16) {
     const uint16_t p = static_cast<uint16_t>(cyc_q16 - q.phase_q16[i]);
     if (p < q.duty_q16[i]) {
         s.stance = true;
-        s.progress_q16 = mul_hi(p, q.stance_recip[i]);
+        s.progress_q16 = fraction_q16(p, q.duty_q16[i]);
     } else {
         s.stance = false;
-        s.progress_q16 = mul_hi(static_cast<uint16_t>(p - q.duty_q16[i]), q.swing_recip[i]);
+        s.progress_q16 = fraction_q16(p - q.duty_q16[i], 65536UL - q.duty_q16[i]);
     }
     return s;
 }

@@ -26,28 +26,28 @@ float back_bend_rad(const Gait& g, const FootPathConfig& path, float t_ms);
 float cycle_phase(float period_ms, float phase_offset, float t_ms);
 
 // ---- Integer form for the control tick (no float arithmetic per tick) ------------------------
-// The gait prepared once (prepare_gait_q, at trial start): times in 1/8 ms, fractions of the
-// cycle in Q16 (1/65536). Against the float functions above: the time is truncated to 125 us
-// and phi/psi rounded to 1/65536, so a phase differs by at most ~1/(8T) + 2^-15 of the cycle.
+// The gait prepared once (prepare_gait_q, at trial start): times in microseconds, fractions of
+// the cycle in Q16 (1/65536). Against the float functions above: T is rounded to 1/8 ms (exact
+// for the wire's whole milliseconds), the cycle phase truncated to 1/65536 and phi/psi rounded
+// to 1/65536, so a phase differs by less than 2^-15 of the cycle (plus 2^-13 T/T for a T that
+// is not a multiple of 1/8 ms).
 struct GaitQ {
-    uint16_t period8;             // T in 125 us units (800 .. 40000)
+    uint32_t period_us;           // T (100000 .. 5000000), a multiple of 125 us
     uint16_t phase_q16[5];        // phi_i * 65536, rounded, mod 65536
     uint32_t duty_q16[5];         // psi_i * 65536, rounded (0 .. 65536)
-    uint32_t stance_recip[5];     // floor((2^32 - 1) / duty_q16), 0 for duty 0
-    uint32_t swing_recip[5];      // floor((2^32 - 1) / (65536 - duty_q16)), 0 for duty 1
 };
 
 // False (out untouched) when T is outside [100, 5000] ms or a phase/duty outside the validity
 // ranges (or NaN): the validator has already refused such a gait.
 bool prepare_gait_q(const Gait& g, GaitQ& out);
 
-// Time since the trial start t_us -> cycle phase frac(t/T) in Q16 and the number of completed
-// cycles (saturated at 65535).
+// Time since the trial start t_us -> cycle phase floor(frac(t/T) 65536) and the number of
+// completed cycles (saturated at 65535). One 32-bit division and a 16-step fraction loop.
 uint16_t cycle_q16(const GaitQ& q, uint32_t t_us, uint16_t& cycles_done);
 
 struct PhaseQ {
     bool stance;
-    uint16_t progress_q16;  // fraction of the stance (swing) elapsed, [0, 65536)
+    uint16_t progress_q16;  // fraction of the stance (swing) elapsed, [0, 65536), truncated
 };
 
 // leg_phase at the cycle phase cyc (index 0..3 legs, 4 = the back's q/psi_b as stance).
@@ -56,6 +56,9 @@ PhaseQ leg_phase_q(const GaitQ& q, uint8_t index, uint16_t cyc_q16);
 // sin^2(pi s) for s = u / 65536 in [0, 1], Q16 (0 .. 65536): a 65-entry table over a quarter
 // period, linearly interpolated; within 1.6e-4 of the exact value.
 uint32_t sin2_pi_q16(uint16_t u);
+
+// floor(r 65536 / d) for r < d < 2^31 (16 steps of shift and subtract).
+uint16_t fraction_q16(uint32_t r, uint32_t d);
 
 // back_bend_rad in Q16 rad from the prepared gait and the amplitude (Q16 rad).
 int32_t back_bend_q16(const GaitQ& q, uint32_t amplitude_q16, uint16_t cyc_q16);

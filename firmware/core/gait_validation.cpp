@@ -1,5 +1,6 @@
 #include "core/gait_validation.h"
 
+#include "core/fast_math.h"
 #include "core/foot_path.h"
 
 namespace gl {
@@ -13,42 +14,41 @@ inline bool in_half_open(float v, float lo, float hi) { return v >= lo && v < hi
 ParamCheck pass() { return ParamCheck{true, kParamNone, IkStatus::ok}; }
 ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return ParamCheck{false, param, ik}; }
 
-// The IK's verdict on a path point walking forward and, mirrored about x_offset, backward
-// (foot_target with direction -1 is x_offset - dx): one foot_target per point for both
-// directions, five_bar_reach (the IK without the angles) for the two targets.
-IkStatus check_point(const RobotConfig& cfg, float stride, float duty, PhaseState ph,
-                     IkStatus& backward) {
-    const FootTarget t = foot_target(cfg.path, stride, duty, ph, +1);
-    if (backward == IkStatus::ok) {
-        const float mirrored = cfg.path.x_offset_mm - (t.x_mm - cfg.path.x_offset_mm);
-        backward = five_bar_reach(cfg.leg, mirrored, t.y_mm);
-    }
-    return five_bar_reach(cfg.leg, t.x_mm, t.y_mm);
+// The IK's verdict on a path point walking forward and, mirrored about x_offset, backward:
+// the integer foot path the control tick plays (foot_target_q), five_bar_reach (the IK without
+// the angles) for the two targets.
+IkStatus check_point(const RobotConfig& cfg, const FootPathQ& path, uint8_t leg, PhaseQ ph, IkStatus& backward) {
+    const FootTargetQ fwd = foot_target_q(path, leg, ph, +1);
+    const float y = fm::fixed_to_float<8>(fwd.y_q8);
+    if (backward == IkStatus::ok)
+        backward = five_bar_reach(cfg.leg, fm::fixed_to_float<8>(foot_target_q(path, leg, ph, -1).x_q8), y);
+    return five_bar_reach(cfg.leg, fm::fixed_to_float<8>(fwd.x_q8), y);
 }
 
 // IK status of the first unreachable point of one leg's path walking forward, else of the
-// first one walking backward (ok when all reachable).
-IkStatus check_path(const RobotConfig& cfg, float stride, float duty) {
+// first one walking backward (ok when all reachable). Progress k / kPathSamplesPerSegment in
+// Q16; the stance end s = 1 is the same point as the swing start s = 0 (and the swing end the
+// stance start), which the Q16 progress (< 1) reaches that way.
+IkStatus check_path(const RobotConfig& cfg, const FootPathQ& path, uint8_t leg, float duty) {
     IkStatus backward = IkStatus::ok;
-    PhaseState ph;
-    // Stance: s = 0 .. 1 inclusive (both switch points). A leg that is never in stance
+    constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
+    PhaseQ ph;
+    // Stance: s = 0 .. 1 (s = 1 as the swing start below). A leg that is never in stance
     // (psi = 0) only visits the two ends, where its swing starts and stops.
     ph.stance = true;
-    const uint8_t stance_step = duty > 0.0f ? 1 : kPathSamplesPerSegment;
-    for (uint8_t k = 0; k <= kPathSamplesPerSegment; k = static_cast<uint8_t>(k + stance_step)) {
-        ph.progress = static_cast<float>(k) / kPathSamplesPerSegment;
-        const IkStatus st = check_point(cfg, stride, duty, ph, backward);
+    const uint8_t stance_n = duty > 0.0f ? kPathSamplesPerSegment : 1;
+    for (uint8_t k = 0; k < stance_n; ++k) {
+        ph.progress_q16 = static_cast<uint16_t>(k * kStep);
+        const IkStatus st = check_point(cfg, path, leg, ph, backward);
         if (st != IkStatus::ok) return st;
     }
-    // Swing interior: its ends coincide with the stance ends checked above. A leg always in
-    // stance (psi = 1) never swings.
-    if (duty < 1.0f) {
-        ph.stance = false;
-        for (uint8_t k = 1; k < kPathSamplesPerSegment; ++k) {
-            ph.progress = static_cast<float>(k) / kPathSamplesPerSegment;
-            const IkStatus st = check_point(cfg, stride, duty, ph, backward);
-            if (st != IkStatus::ok) return st;
-        }
+    // Swing: s = 0 (the stance end) always; the interior unless the leg never swings (psi = 1).
+    ph.stance = false;
+    const uint8_t swing_n = duty < 1.0f ? kPathSamplesPerSegment : 1;
+    for (uint8_t k = 0; k < swing_n; ++k) {
+        ph.progress_q16 = static_cast<uint16_t>(k * kStep);
+        const IkStatus st = check_point(cfg, path, leg, ph, backward);
+        if (st != IkStatus::ok) return st;
     }
     return backward;
 }
@@ -65,11 +65,13 @@ ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg) {
 
     // The path of a leg depends only on its duty (through the swing tangent), so legs sharing a
     // duty are checked once.
+    FootPathQ path;
+    prepare_foot_path_q(cfg.path, g, path);
     for (uint8_t i = 0; i < kLegCount; ++i) {
         bool seen = false;
         for (uint8_t j = 0; j < i; ++j) seen = seen || g.duty[j] == g.duty[i];
         if (seen) continue;
-        const IkStatus st = check_path(cfg, g.stride_mm, g.duty[i]);
+        const IkStatus st = check_path(cfg, path, i, g.duty[i]);
         if (st != IkStatus::ok) return fail(kParamPath, st);
     }
     return pass();

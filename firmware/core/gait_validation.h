@@ -31,6 +31,8 @@ constexpr uint8_t kPathSamplesPerSegment = 32;  // 33 stance + 31 inner swing = 
 
 // T in [100, 5000] ms, phi in [0, 1), psi in [0, 1], L in [0, 60] mm, NaN/inf rejected (checked
 // in gene order), then every leg's foot path, walking forward and backward, reachable by the IK.
+// The path checked is the one the firmware plays: the integer foot_target_q (within 0.01 mm of
+// the float foot_target).
 // Assumes the robot's geometry passed validate_geometry.
 ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg);
 

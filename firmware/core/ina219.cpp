@@ -1,5 +1,9 @@
 #include "core/ina219.h"
 
+#include <math.h>
+
+#include "core/fast_math.h"
+
 namespace gl {
 
 Ina219::Ina219(hal::I2c& bus, uint8_t addr) : bus_(bus), addr_(addr) {}
@@ -26,6 +30,8 @@ bool Ina219::begin(float shunt_ohm, float max_expected_a) {
     calibration_ = static_cast<uint16_t>(cal) & 0xFFFEu;   // bit 0 (FS0) is read-only zero
     if (calibration_ == 0) return false;
     current_lsb_ma_ = lsb_a * 1000.0f;
+    const float f = current_lsb_ma_ * 10.0f * 65536.0f;
+    current_dma_q16_ = f < 4.0e9f ? static_cast<uint32_t>(f + 0.5f) : 0xFFFFFFFFUL;
 
     using namespace ina219;
     if (!write_reg(kRegConfig, kConfig16V320mV12Bit)) return false;
@@ -35,17 +41,52 @@ bool Ina219::begin(float shunt_ohm, float max_expected_a) {
     return config == kConfig16V320mV12Bit && cal_back == calibration_;
 }
 
-bool Ina219::read(Sample& out) {
+bool Ina219::read_raw(RawSample& out) {
     using namespace ina219;
     uint16_t bus = 0, current = 0, power = 0;
     if (!read_reg(kRegBusVoltage, bus) || !read_reg(kRegCurrent, current) ||
         !read_reg(kRegPower, power))
         return false;
-    out.bus_mv = static_cast<float>(bus >> 3) * kBusLsbMv;
-    out.current_ma = static_cast<float>(static_cast<int16_t>(current)) * current_lsb_ma_;
-    out.power_mw = static_cast<float>(power) * (20.0f * current_lsb_ma_);
-    out.overflow = (bus & kBusOverflowBit) != 0;
+    out.bus = bus;
+    out.current = static_cast<int16_t>(current);
+    out.power = power;
     return true;
+}
+
+Ina219::Sample Ina219::to_sample(const RawSample& r) const {
+    using namespace ina219;
+    Sample out;
+    out.bus_mv = static_cast<float>(r.bus >> 3) * kBusLsbMv;
+    out.current_ma = static_cast<float>(r.current) * current_lsb_ma_;
+    out.power_mw = static_cast<float>(r.power) * (20.0f * current_lsb_ma_);
+    out.overflow = r.overflow();
+    return out;
+}
+
+bool Ina219::read(Sample& out) {
+    RawSample r;
+    if (!read_raw(r)) return false;
+    out = to_sample(r);
+    return true;
+}
+
+int16_t Ina219::current_dma(int16_t raw) const {
+    // raw * lsb * 10, truncated toward zero like a float -> int conversion; the factor in Q16
+    // (exact for the default 3.2 A range: 64000) or, for coarser LSBs, Q8.
+    const bool fine = current_dma_q16_ <= 0xFFFFu;
+    const uint16_t f = static_cast<uint16_t>(fine ? current_dma_q16_ : (current_dma_q16_ >> 8) > 0xFFFFu ? 0xFFFFu : current_dma_q16_ >> 8);
+    const uint16_t mag = static_cast<uint16_t>(raw < 0 ? -static_cast<int32_t>(raw) : raw);
+    const uint32_t v = fm::umul16(mag, f) >> (fine ? 16 : 8);
+    const uint32_t q = v > 32767u ? (raw < 0 ? 32768u : 32767u) : v;
+    return raw < 0 ? static_cast<int16_t>(-static_cast<int32_t>(q)) : static_cast<int16_t>(q);
+}
+
+int32_t Ina219::raw_current_limit(float ma) const {
+    if (!(current_lsb_ma_ > 0.0f)) return 0x7FFFFFFFL;
+    const float r = floorf(ma / current_lsb_ma_);   // raw > r <=> raw * lsb > ma
+    if (!(r < 2.0e9f)) return 0x7FFFFFFFL;
+    if (!(r > -2.0e9f)) return -0x7FFFFFFFL;
+    return static_cast<int32_t>(r);
 }
 
 bool Ina219::calibration_intact() {

@@ -30,6 +30,14 @@ public:
         float power_mw;    // the chip's power register (bus V * current)
         bool overflow;     // OVF: current and power are not valid
     };
+    // The three registers as read (for integer processing without float arithmetic).
+    struct RawSample {
+        uint16_t bus;      // bus voltage register: (mV / 4) << 3 | CNVR << 1 | OVF
+        int16_t current;   // current register, current_lsb_ma() per unit
+        uint16_t power;    // power register, 20 * current_lsb_ma() mW per unit
+        uint16_t bus_mv() const { return static_cast<uint16_t>((bus >> 3) * 4u); }
+        bool overflow() const { return (bus & ina219::kBusOverflowBit) != 0; }
+    };
 
     explicit Ina219(hal::I2c& bus, uint8_t addr = 0x40);
 
@@ -42,6 +50,16 @@ public:
     // Reads bus voltage, current and power. False on any I2C error (see last_status()); the
     // sample is then untouched.
     bool read(Sample& out);
+    // The same registers without the conversion (read() is this plus to_sample()).
+    bool read_raw(RawSample& out);
+    Sample to_sample(const RawSample& r) const;
+    // Current of a raw register value in 0.1 mA, truncated toward zero (as the float
+    // current_ma * 10 converted to an integer), saturated to int16.
+    int16_t current_dma(int16_t raw) const;
+    // Largest raw current register value whose current raw * current_lsb_ma() (as a float
+    // product) is not above ma: raw > raw_current_limit(ma) <=> raw * lsb > ma, for threshold
+    // tests on raw values. INT32_MAX before begin() succeeded.
+    int32_t raw_current_limit(float ma) const;
 
     // True when the calibration register still holds what begin() wrote (a brown-out of the
     // chip clears it to 0, after which current and power read 0).
@@ -59,6 +77,7 @@ private:
     uint8_t addr_;
     hal::I2cStatus status_ = hal::I2cStatus::ok;
     float current_lsb_ma_ = 0.0f;
+    uint32_t current_dma_q16_ = 0;   // current_lsb_ma_ * 10 * 2^16, rounded
     uint16_t calibration_ = 0;
 };
 
