@@ -54,7 +54,7 @@ struct PhaseQ {
 PhaseQ leg_phase_q(const GaitQ& q, uint8_t index, uint16_t cyc_q16);
 
 // sin^2(pi s) for s = u / 65536 in [0, 1], Q16 (0 .. 65536): a 65-entry table over a quarter
-// period, linearly interpolated; within 1.6e-4 of the exact value.
+// period, linearly interpolated; within 2e-4 of the exact value.
 uint32_t sin2_pi_q16(uint16_t u);
 
 // floor(r 65536 / d) for r < d < 2^31 (16 steps of shift and subtract).

@@ -40,15 +40,15 @@ int32_t angle_rad_to_q16(float angle_rad) {
 
 ServoMapQ prepare_servo_map(const ServoCalibration& c) {
     ServoMapQ m;
-    const float k = static_cast<float>(c.direction) * c.us_per_rad * 256.0f;
+    const float k = static_cast<float>(c.direction) * c.us_per_rad * 65536.0f;
     const int32_t z = angle_rad_to_q16(c.zero_angle_rad);
     if (!(k == k) || z == kAngleNanQ16) {
         m.zero_q16 = 0;
-        m.scale_q8 = 0;
+        m.scale_q16 = 0;
         return m;
     }
     m.zero_q16 = z;
-    m.scale_q8 = k >= 1073741824.0f ? (1L << 30) : k <= -1073741824.0f ? -(1L << 30)
+    m.scale_q16 = k >= 1073741824.0f ? (1L << 30) : k <= -1073741824.0f ? -(1L << 30)
                                                  : static_cast<int32_t>(k < 0 ? k - 0.5f : k + 0.5f);
     return m;
 }
@@ -61,12 +61,17 @@ uint16_t angle_q16_to_pulse_us(const ServoCalibration& c, const ServoMapQ& m, in
         if (p > c.max_us) p = c.max_us;
     } else {
         const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
-        // centre + d * scale in Q24 us, rounded to nearest (ties up, as round_into's + 0.5).
-        const int64_t v = static_cast<int64_t>(d) * m.scale_q8 + (static_cast<int64_t>(c.centre_us) << 24) +
-                          (static_cast<int64_t>(1) << 23);
-        if (v < (static_cast<int64_t>(c.min_us) << 24)) p = c.min_us;
-        else if (v >= (static_cast<int64_t>(c.max_us) << 24)) p = c.max_us;
-        else p = static_cast<uint16_t>(static_cast<uint32_t>(v >> 24));
+        // d * scale is the pulse offset in Q32 us: its upper half is floor(offset) in us and the
+        // top bit of the lower half rounds (ties up, as round_into's + 0.5). Taking the halves
+        // is a register move on the AVR, unlike a general 64-bit shift.
+        const int64_t prod = static_cast<int64_t>(d) * m.scale_q16;
+        int32_t off = static_cast<int32_t>(prod >> 32) + static_cast<int32_t>(static_cast<uint32_t>(prod) >> 31);
+        if (off > 100000L) off = 100000L;   // far past any limit either way
+        if (off < -100000L) off = -100000L;
+        const int32_t v = static_cast<int32_t>(c.centre_us) + off;
+        if (v < static_cast<int32_t>(c.min_us)) p = c.min_us;
+        else if (v > static_cast<int32_t>(c.max_us)) p = c.max_us;
+        else p = static_cast<uint16_t>(v);
     }
     if (p > c.max_us) p = c.max_us;  // a corrupt calibration with min > max
     return p;

@@ -17,13 +17,16 @@ float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t
 
 // Integer form of the servo map for the control tick (no float arithmetic per call): joint
 // angles in Q16 radians (1/65536 rad), the calibration prepared once by prepare_servo_map.
-// angle_q16_to_pulse_us gives angle_to_pulse_us of the same angle within 1 us (the only
-// difference is rounding of the 2^-24 us product, so a result can differ when the exact value
-// lies within ~1e-4 us of a half microsecond), with the same hard-limit clamping.
+// angle_q16_to_pulse_us gives angle_to_pulse_us of the same angle (both round to the nearest
+// us) with the same hard-limit clamping; they can differ by 1 us only where the exact value lies
+// within us_per_rad * 2^-17 (zero_angle rounded to Q16: 0.005 us for the MG90S scale) plus
+// |angle - zero| * 2^-17 (the scale in Q16) plus ~1e-3 us (the float's own rounding) of a half
+// microsecond.
 struct ServoMapQ {
     int32_t zero_q16;    // zero_angle_rad in Q16 (saturated to +-2^29)
-    int32_t scale_q8;    // direction * us_per_rad in Q8 (us per rad * 256), saturated to +-2^30;
-                         // 0 for a non-finite calibration (the pulse is then the centre)
+    int32_t scale_q16;   // direction * us_per_rad in Q16 (us per rad * 65536), saturated to
+                         // +-2^30 (16384 us/rad); 0 for a non-finite calibration (the pulse is
+                         // then the centre)
 };
 ServoMapQ prepare_servo_map(const ServoCalibration& c);
 // c: the calibration m was prepared from (centre and hard limits are read from it).

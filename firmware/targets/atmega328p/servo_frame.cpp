@@ -79,11 +79,13 @@ void add_edge(ServoSchedule& out, uint16_t t, uint8_t d, uint8_t b) {
 }
 
 // True when an edge at t could share a write or is at least kMinGapCounts from every edge.
+// The schedule is sorted by time: edges before t - gap are skipped, the scan stops at t + gap.
 bool slot_free(const ServoSchedule& s, uint16_t t) {
     for (uint8_t i = 0; i < s.edges; ++i) {
-        uint16_t a = s.edge[i].at;
-        uint16_t d = a > t ? (uint16_t)(a - t) : (uint16_t)(t - a);
-        if (d != 0 && d < kMinGapCounts) return false;
+        const uint16_t a = s.edge[i].at;
+        if ((uint16_t)(a + kMinGapCounts) <= t) continue;   // far before (a + gap never wraps)
+        if (a >= (uint16_t)(t + kMinGapCounts)) break;      // this and all later ones are far after
+        if (a != t) return false;
     }
     return true;
 }
