@@ -17,12 +17,17 @@ fi
 core="$src/firmware/core"
 extra=""
 [ -f "$core/fast_math.cpp" ] && extra="$core/fast_math.cpp"
-avr-g++ -std=gnu++14 -mmcu=atmega328p ${AVR_OPT:--Os} -fno-exceptions -fno-rtti -Wall -Wextra \
+intq=""
+grep -q leg_pose_q "$core/motion.h" && intq="$core/servo_map.cpp" && CXXFLAGS_Q=-DIK_BENCH_INTQ
+avr-g++ -std=gnu++14 $CXXFLAGS_Q -mmcu=atmega328p ${AVR_OPT:--Os} -fno-exceptions -fno-rtti -Wall -Wextra \
   -ffunction-sections -fdata-sections -Wl,--gc-sections \
   -I "$src/firmware" -I "$src/shared" -o "$out/ik_bench.elf" "$here/ik_bench.cpp" \
   "$core/five_bar_ik.cpp" "$core/foot_path.cpp" "$core/gait_scheduler.cpp" \
-  "$core/gait_validation.cpp" "$core/motion.cpp" "$core/defaults.cpp" $extra -lm
-g++ -O2 -o "$out/runner" "$here/runner.cpp" -lsimavr
+  "$core/gait_validation.cpp" "$core/motion.cpp" "$core/defaults.cpp" $extra $intq -lm
+# The runner links the same core sources for the host: the integer tick pose must be bit-identical.
+g++ -std=gnu++14 $CXXFLAGS_Q -O2 -I "$src/firmware" -I "$src/shared" -o "$out/runner" "$here/runner.cpp" \
+  "$core/five_bar_ik.cpp" "$core/foot_path.cpp" "$core/gait_scheduler.cpp" "$core/motion.cpp" \
+  "$core/defaults.cpp" $extra $intq -lsimavr
 box=$(avr-nm "$out/ik_bench.elf" | awk '$3 == "g_box" {print $1}')
 avr-size "$out/ik_bench.elf"
 for f in five_bar_ik fast_math; do

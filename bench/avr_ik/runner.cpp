@@ -6,6 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef IK_BENCH_INTQ
+#include "core/defaults.h"
+#include "core/motion.h"
+#include "core/servo_map.h"
+#endif
 #include <simavr/sim_avr.h>
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
@@ -34,6 +39,7 @@ uint64_t g_t0, g_t1;
 bool g_have_result;
 bool g_timing;                     // between the start and stop markers
 uint64_t* g_prof;                  // cycles per flash byte address, when profiling
+uint8_t g_prof_cmd = 1;            // which job the profile covers (IK_BENCH_PROFILE_CMD, default the IK)
 
 void on_gpior0(avr_t* avr, avr_io_addr_t addr, uint8_t v, void*) {
     avr->data[addr] = v;
@@ -58,7 +64,7 @@ uint64_t run(const Job& j, Box& out) {
         const uint32_t pc = g_avr->pc;
         const uint64_t c0 = g_avr->cycle;
         const int st = avr_run(g_avr);
-        if (g_prof && g_timing && j.cmd == 1 && pc < 0x8000) g_prof[pc] += g_avr->cycle - c0;
+        if (g_prof && g_timing && j.cmd == g_prof_cmd && pc < 0x8000) g_prof[pc] += g_avr->cycle - c0;
         if (st == cpu_Done || st == cpu_Crashed) {
             fprintf(stderr, "AVR stopped (state %d)\n", st);
             exit(2);
@@ -122,6 +128,7 @@ int main(int argc, char** argv) {
     // Optional profile of the IK calls: cycles per function, from `avr-nm -n` output.
     const char* syms = getenv("IK_BENCH_PROFILE");
     if (syms) g_prof = static_cast<uint64_t*>(calloc(0x8000, sizeof(uint64_t)));
+    if (getenv("IK_BENCH_PROFILE_CMD")) g_prof_cmd = static_cast<uint8_t>(atoi(getenv("IK_BENCH_PROFILE_CMD")));
     Box r;
     const uint64_t overhead = run(Job{4, 0, 0, 0}, r);
     // IK grid: every target in a box around the workspace (rejected ones timed separately).
@@ -155,6 +162,63 @@ int main(int argc, char** argv) {
             }
         }
     }
+    printf("ik ok: %llu calls, cycles mean %.0f min %llu max %llu\n", (unsigned long long)ok_n,
+           double(ok_sum) / ok_n, (unsigned long long)ok_min, (unsigned long long)ok_max);
+    printf("ik rejected: %llu calls, cycles mean %.0f max %llu\n", (unsigned long long)rej_n,
+           rej_n ? double(rej_sum) / rej_n : 0.0, (unsigned long long)rej_max);
+    printf("ik max angle error vs double: %.6f deg at (%.2f, %.2f); status mismatches %llu\n",
+           worst * 180 / M_PI, wx, wy, (unsigned long long)mism);
+    // Control tick: gait_pose over one period of the paper active gait, both directions.
+    uint64_t p_sum = 0, p_max = 0, p_n = 0, p_fail = 0;
+    for (int dir = -1; dir <= 1; dir += 2)
+        for (int t = 0; t < 790; t += 10) {
+            const uint64_t c = run(Job{2, float(t), 0, int8_t(dir)}, r) - overhead;
+            p_sum += c;
+            p_max = c > p_max ? c : p_max;
+            ++p_n;
+            p_fail += r.status != 0;
+        }
+    printf("gait_pose: %llu ticks, cycles mean %.0f max %llu (%.2f%% of a 10 ms tick), %llu failed\n",
+           (unsigned long long)p_n, double(p_sum) / p_n, (unsigned long long)p_max,
+           100.0 * p_max / 160000.0, (unsigned long long)p_fail);
+#ifdef IK_BENCH_INTQ
+    {
+        // The firmware tick's integer pose (4 legs + back to pulses), and the same code built for
+        // the host: every pulse must be identical (the HIL predictor relies on it).
+        const gl::RobotConfig cfg = gl::default_robot_config();
+        const gl::Gait g{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
+        gl::MotionPlanQ plan;
+        gl::prepare_motion_q(g, cfg, plan);
+        uint64_t q_sum = 0, q_max = 0, q_n = 0, q_mism = 0;
+        for (int dir = -1; dir <= 1; dir += 2)
+            for (uint32_t t = 0; t < 2 * 790000u; t += 2500) {
+                const uint64_t c = run(Job{5, float(t), 0, int8_t(dir)}, r) - overhead;
+                q_sum += c;
+                q_max = c > q_max ? c : q_max;
+                ++q_n;
+                uint16_t done = 0;
+                const uint16_t cyc = gl::cycle_q16(plan.gait, t, done);
+                uint16_t us[9];
+                for (uint8_t leg = 0; leg < 4; ++leg) {
+                    int32_t q[2] = {0, 0};
+                    gl::leg_pose_q(plan, cfg.leg, leg, cyc, int8_t(dir), q[0], q[1]);
+                    for (int j = 0; j < 2; ++j)
+                        us[2 * leg + j] = gl::angle_q16_to_pulse_us(cfg.servo[2 * leg + j], gl::prepare_servo_map(cfg.servo[2 * leg + j]), q[j]);
+                }
+                us[8] = gl::angle_q16_to_pulse_us(cfg.servo[8], gl::prepare_servo_map(cfg.servo[8]), gl::back_pose_q(plan, cyc));
+                for (int ch = 0; ch < 9; ++ch)
+                    if (float(us[ch]) != r.out[ch]) {
+                        if (q_mism < 10) printf("int pose mismatch t=%u dir %d ch %d: avr %.0f host %u\n", t, dir, ch, r.out[ch], us[ch]);
+                        ++q_mism;
+                    }
+            }
+        printf("tick pose (integer, 4 legs + back -> pulses): %llu calls, cycles mean %.0f max %llu; per leg ~%.0f; "
+               "AVR vs host pulse mismatches %llu\n",
+               (unsigned long long)q_n, double(q_sum) / q_n, (unsigned long long)q_max, double(q_sum) / q_n / 4,
+               (unsigned long long)q_mism);
+    }
+#endif
+    const uint64_t v = run(Job{3, 0, 0, 0}, r) - overhead;
     if (g_prof) {
         FILE* f = fopen(syms, "r");
         char line[512];
@@ -194,26 +258,6 @@ int main(int argc, char** argv) {
             per[best] = 0;
         }
     }
-    printf("ik ok: %llu calls, cycles mean %.0f min %llu max %llu\n", (unsigned long long)ok_n,
-           double(ok_sum) / ok_n, (unsigned long long)ok_min, (unsigned long long)ok_max);
-    printf("ik rejected: %llu calls, cycles mean %.0f max %llu\n", (unsigned long long)rej_n,
-           rej_n ? double(rej_sum) / rej_n : 0.0, (unsigned long long)rej_max);
-    printf("ik max angle error vs double: %.6f deg at (%.2f, %.2f); status mismatches %llu\n",
-           worst * 180 / M_PI, wx, wy, (unsigned long long)mism);
-    // Control tick: gait_pose over one period of the paper active gait, both directions.
-    uint64_t p_sum = 0, p_max = 0, p_n = 0, p_fail = 0;
-    for (int dir = -1; dir <= 1; dir += 2)
-        for (int t = 0; t < 790; t += 10) {
-            const uint64_t c = run(Job{2, float(t), 0, int8_t(dir)}, r) - overhead;
-            p_sum += c;
-            p_max = c > p_max ? c : p_max;
-            ++p_n;
-            p_fail += r.status != 0;
-        }
-    printf("gait_pose: %llu ticks, cycles mean %.0f max %llu (%.2f%% of a 10 ms tick), %llu failed\n",
-           (unsigned long long)p_n, double(p_sum) / p_n, (unsigned long long)p_max,
-           100.0 * p_max / 160000.0, (unsigned long long)p_fail);
-    const uint64_t v = run(Job{3, 0, 0, 0}, r) - overhead;
     printf("validate_gait (paper active): %llu cycles = %.1f ms, ok %d param %d\n",
            (unsigned long long)v, v / 16000.0, r.status, r.param);
     return 0;

@@ -69,7 +69,7 @@ __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
 
 FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction) {
     const int32_t L = p.stride_q8;
-    const int32_t half = L / 2;
+    const int32_t half = L >> 1;   // L >= 0 (validated); a shift, not a library division
     const uint16_t s = ph.progress_q16;
     int32_t dx;
     int32_t y = p.stance_y_q8;

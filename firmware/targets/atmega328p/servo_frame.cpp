@@ -110,17 +110,18 @@ void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
 
 void ServoFrame::publish() {
     if (!dirty_) return;
-    // In the second half of the frame (waiting for the next frame start) a schedule built now
-    // would only be replaced by the tick at the frame start, which runs before the next rise:
-    // keep the widths pending for that tick instead of planning twice per frame. (A tick at the
-    // frame start that overruns the rise still publishes, for the frame after.)
-    if (phase_ == 0) return;
-    // Retract a schedule not yet taken, so the newest widths always win; while swap_pending_
-    // is 0 the handler never touches the spare buffer, so it can be rebuilt safely.
-    swap_pending_ = 0;
-    build(width_us_, schedule_[active_ ^ 1]);
+    uint8_t a, r;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        a = active_;
+        r = ready_;
+    }
+    // The buffer neither playing nor waiting. The handler only ever switches active_ to ready_,
+    // so it stays free while it is planned, even if the handler takes ready_ meanwhile.
+    uint8_t b = 0;
+    while (b == a || b == r) ++b;
+    build(width_us_, schedule_[b]);
     dirty_ = false;
-    swap_pending_ = 1;          // single byte store: the handler sees all or nothing
+    ready_ = b;                 // single byte store: the handler sees all or nothing
 }
 
 bool ServoFrame::take_tick() {
@@ -149,9 +150,9 @@ void ServoFrame::on_compare() {
     case 1:
         // The double-buffer swap happens only here: all servo pins are low, and the tick raised
         // at the frame start (3 ms ago) has normally published this frame's widths.
-        if (swap_pending_) {
-            active_ ^= 1;
-            swap_pending_ = 0;
+        if (ready_ != kNoSchedule) {
+            active_ = ready_;
+            ready_ = kNoSchedule;
         }
         i_ = 0;
         phase_ = 2;

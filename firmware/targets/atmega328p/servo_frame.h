@@ -25,9 +25,13 @@
 // most ~1.5 % of the CPU for nine distinct widths.
 // Edges closer together than that are produced in one handler run.
 //
-// Double buffering: set_pulse_us() only records widths; publish() (main loop, after a tick) sorts
-// them into the spare schedule and flags it; the handler swaps schedules just before the next
-// pulses begin (all pins low), so a mid-frame update never cuts a pulse short or doubles it.
+// Triple buffering: set_pulse_us() only records widths; publish() (main loop, after a tick) sorts
+// them into a schedule neither playing nor waiting and then marks it ready in one byte store; the
+// handler switches to the ready schedule just before the next pulses begin (all pins low), so a
+// mid-frame update never cuts a pulse short or doubles it, and a publish that is still planning
+// when the pulses begin never withdraws the schedule published before it (with two buffers the
+// spare had to be retracted while it was rebuilt: a tick ending just before the rise left the
+// frame with the widths of two ticks ago).
 #pragma once
 #include <stdint.h>
 #include "hal.h"
@@ -66,9 +70,8 @@ public:
     void set_pulse_us(uint8_t channel, uint16_t width_us) override;
 
     // Main loop, after each tick: hands the widths set since the last call to the timer; they
-    // take effect at the next rise (a newer publish replaces one not yet taken). Called in the
-    // second half of the frame it plans nothing and leaves the widths to the next call (the tick
-    // at the frame start), which is the one whose schedule the next rise takes.
+    // take effect at the next rise (a newer publish replaces one not yet taken). The hand-over
+    // is atomic at the end of the call (one byte store), however long planning takes.
     void publish();
     // True once per tick period; clears the flag. overruns() counts ticks raised while the
     // previous one was still pending (the control loop fell behind).
@@ -87,9 +90,12 @@ private:
 
     uint16_t width_us_[hal::kServoCount] = {};
     bool dirty_ = false;
-    ServoSchedule schedule_[2] = {};
+    // Triple buffer: the handler plays schedule_[active_]; ready_ is the newest complete one not
+    // yet taken (kNoSchedule if none); publish() plans into the third, which neither touches.
+    static constexpr uint8_t kNoSchedule = 0xFF;
+    ServoSchedule schedule_[3] = {};
     volatile uint8_t active_ = 0;
-    volatile uint8_t swap_pending_ = 0;
+    volatile uint8_t ready_ = kNoSchedule;
     volatile uint8_t tick_pending_ = 0;
     volatile uint16_t overruns_ = 0;
     // Handler state: latest frame start (TCNT1 value), micros() at base_, frame phase, next edge.
