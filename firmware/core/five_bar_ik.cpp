@@ -16,21 +16,24 @@ constexpr uint8_t kMaxShift = 20;
 
 // Everything that depends only on the geometry, in the fixed-point frame of the solver
 // (lengths Q_shift, squared lengths Q_2shift), recomputed only when the geometry changes (the
-// key compare is four float compares). Lengths are rounded to the grid once, so the integer
+// key is the geometry's 16 bytes). Lengths are rounded to the grid once, so the integer
 // identities of the solver hold exactly for the rounded geometry (exact for lengths that are
 // multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
 struct GeometryCache {
-    uint32_t key[4] = {0xFFFFFFFFUL, 0, 0, 0};  // the geometry's bytes (a NaN: no match at first)
-    bool usable = false;       // the reach fits the fixed-point frame
-    uint8_t shift = 0;
-    uint32_t exp_add = 0;      // fm::float_exp_add(shift)
-    int32_t half_sep_q = 0;    // d/2
-    int32_t reach_q = 0;       // floor(sqrt(max2)): larger |coordinate| is out of reach
-    uint32_t min2 = 0, max2 = 0;    // shrunk annulus, squared
-    int32_t k2 = 0;                 // a^2 - b^2
-    uint32_t inner2 = 0, outer2 = 0;  // (a - b)^2, (a + b)^2
-    int32_t margin_q20 = 0;         // singularity margin, Q20 radians
-    uint32_t bound_x_bits = 0, bound_y_bits = 0;  // |x|, |y| (float bits) beyond: front out
+    // The geometry's bytes. Zero at start (the cache lives in .bss): an all-zero geometry matches
+    // it and finds usable = false, which is what rebuilding it would give (no crank).
+    uint32_t key[4];
+    bool usable;                // the reach fits the fixed-point frame
+    uint8_t shift;
+    uint32_t exp_add;           // fm::float_exp_add(shift)
+    int32_t half_sep_q;         // d/2
+    int32_t reach_q;            // floor(sqrt(max2)): larger |coordinate| is out of reach
+    uint32_t min2, max2;        // shrunk annulus, squared
+    int32_t k2;                 // a^2 - b^2
+    uint32_t abs_k2;            // |a^2 - b^2|
+    uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
+    int32_t margin_q20;         // singularity margin, Q20 radians
+    uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| (float bits) beyond: front out
 };
 GeometryCache g_cache;
 
@@ -50,9 +53,8 @@ inline bool finite(float v) {
 __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeometry& g) {
     memcpy(c.key, &g, sizeof g);
     c.usable = false;
-    if (!finite(g.crank_mm) || !finite(g.distal_mm) || !finite(g.axis_separation_mm) ||
-        !finite(g.singularity_margin_deg))
-        return;
+    for (uint8_t i = 0; i < 4; ++i)  // the four floats' bits, one test
+        if ((static_cast<uint16_t>(c.key[i] >> 16) & 0x7F80u) == 0x7F80u) return;
     const float a = g.crank_mm, b = g.distal_mm;
     const float m = g.singularity_margin_deg * kDegToRad;
     // Law of cosines on the elbow angle gamma in [margin, 180 - margin]:
@@ -61,7 +63,12 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     const float max2 = a * a + b * b + spread;
     const float min2 = a * a + b * b - spread;
     const float reach = sqrtf(max2);
-    if (!(reach > 0.0f) || !(reach * 1.0f <= kMaxScaled) || !(a > 0.0f) || !(b > 0.0f) ||
+    // Sign and order tests on the bits (for non-NaN floats the int order is the float order; a
+    // NaN reach fails both): float compares are calls, and this is the firmware's largest
+    // cold function.
+    const int32_t reach_bits = static_cast<int32_t>(float_bits(reach));
+    if (!(reach_bits > 0 && reach_bits <= static_cast<int32_t>(float_bits(kMaxScaled))) ||
+        !(static_cast<int32_t>(float_bits(a)) > 0) || !(static_cast<int32_t>(float_bits(b)) > 0) ||
         !(a + b <= 2.0f * reach))
         return;
     uint8_t k = 0;
@@ -80,6 +87,7 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.min2 = static_cast<uint32_t>(min2 * s2 + 0.5f);
     c.reach_q = static_cast<int32_t>(reach * scale);
     c.k2 = aq * aq - bq * bq;
+    c.abs_k2 = static_cast<uint32_t>(c.k2 < 0 ? -c.k2 : c.k2);
     c.inner2 = static_cast<uint32_t>((aq - bq) * (aq - bq));
     c.outer2 = static_cast<uint32_t>((aq + bq) * (aq + bq));
     c.margin_q20 = static_cast<int32_t>(m * 1048576.0f + 0.5f);
@@ -90,21 +98,23 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
 
 const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     GeometryCache& c = g_cache;
-    // Bitwise key, compared branch-free (a float compare is a ~50-cycle call on the AVR, memcmp a
-    // byte loop).
-    uint32_t key[4];
-    static_assert(sizeof key == sizeof g, "the cache key is the geometry's bytes");
-    memcpy(key, &g, sizeof g);
-    if (((key[0] ^ c.key[0]) | (key[1] ^ c.key[1]) | (key[2] ^ c.key[2]) | (key[3] ^ c.key[3])) != 0)
-        rebuild_cache(c, g);
+    // Bitwise key, the XORed bytes ORed in a loop without an early exit (a float compare is a
+    // ~50-cycle call on the AVR; unrolled, the 16 bytes cost ~180 bytes of flash).
+    static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
+    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
+    const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
+    uint8_t differ = 0;
+    for (uint8_t i = 0; i < sizeof g; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
+    if (differ) rebuild_cache(c, g);
     return c;
 }
 
 // One motor's side of the solution for the foot at u = P - M (Q_shift, |u|^2 = dist2 already
 // range-checked). In the triangle motor M, elbow E, foot P (|ME| = a, |EP| = b, |MP| = d) with
 // alpha the angle at M and beta the angle at P:
-//   S = sqrt(f1 f2) = 2 a d sin(alpha) = 2 b d sin(beta),  f1 = d^2 - (a - b)^2, f2 = (a + b)^2 - d^2
-//   (Heron: no cancellation at the annulus edges), A = a^2 - b^2 + d^2 = 2 a d cos(alpha),
+//   S = sqrt(f1 f2) = 2 a d sin(alpha) = 2 b d sin(beta),
+//   f1 = d^2 - (a - b)^2, f2 = (a + b)^2 - d^2 (Heron: no cancellation at the annulus edges),
+//   A = a^2 - b^2 + d^2 = 2 a d cos(alpha),
 //   B = b^2 - a^2 + d^2 = 2 b d cos(beta).
 // The front elbow (counter-clockwise of M -> P) lies at phi + alpha, the rear one at phi - alpha,
 // phi the direction of u; the distal link E - P at phi + pi - beta (front), phi - pi + beta (rear).
@@ -113,47 +123,47 @@ struct Triangle {
     int16_t s, a, b;
 };
 
-// v / 2^e rounded (e >= 1): byte step first, -Os turns a variable 32-bit shift into a loop.
-inline int16_t shift_down(int32_t v, uint8_t e) {
-    if (e > 8) { v >>= 8; e = static_cast<uint8_t>(e - 8); }
-    while (--e) v >>= 1;
-    return static_cast<int16_t>((v + 1) >> 1);
-}
-
-inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
+__attribute__((always_inline)) inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
     int8_t se;
-    const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S = sm 2^se
-    const int32_t a = c.k2 + static_cast<int32_t>(dist2);
-    const int32_t b = static_cast<int32_t>(dist2) - c.k2;
-    // Smallest common shift e that brings A, B and S into int16 after rounding. Constant
-    // compares, no shifted tests: -Os makes m >> 14 a 14-step loop.
-    const uint32_t abs_a = static_cast<uint32_t>(a < 0 ? -a : a);
-    const uint32_t abs_b = static_cast<uint32_t>(b < 0 ? -b : b);
-    uint32_t m = abs_a > abs_b ? abs_a : abs_b;
-    uint8_t e = 1;
-    if (m >= 0xFFFF00UL) { m >>= 8; e = 9; }
-    while (m >= 0xFFFFUL) { m >>= 1; ++e; }
-    if (static_cast<int8_t>(e) <= se) e = static_cast<uint8_t>(se + 1);
+    const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S ~ sm 2^se
+    // max(|A|, |B|) = d^2 + |a^2 - b^2| (< 2^31 - 2^16 for a usable geometry). Everything is
+    // scaled by 2^(k - 16), k the left shift that brings that maximum just below 2^31, so that
+    // the int16 values are high words (a 32-bit shift by 16 is free, by a variable count a loop).
+    uint16_t top = static_cast<uint16_t>(static_cast<uint16_t>((dist2 + c.abs_k2) >> 16) + 1u);
+    int8_t k = 0;
+    if (top < 0x40u) { top = static_cast<uint16_t>(top << 8); k = 8; }
+    while (top < 0x4000u) { top = static_cast<uint16_t>(top << 1); ++k; }
+    if (se + k > 15) k = static_cast<int8_t>(15 - se);  // S 2^(k - 16) must fit too
+    int32_t a = c.k2 + static_cast<int32_t>(dist2);
+    int32_t b = static_cast<int32_t>(dist2) - c.k2;
+    for (int8_t i = k; i > 0; --i) { a *= 2; b *= 2; }
     Triangle t;
-    uint16_t s = sm;
-    for (int8_t k = static_cast<int8_t>(e - se); k > 1 && s; --k) s >>= 1;
-    s = static_cast<uint16_t>((s >> 1) + (s & 1u));  // rounded; 0xFFFF rounds to 2^15
-    t.s = static_cast<int16_t>(s > 0x7FFFu ? 0x7FFFu : s);
-    t.a = shift_down(a, e);
-    t.b = shift_down(b, e);
+    t.a = static_cast<int16_t>((a + 0x8000L) >> 16);  // rounded; cannot overflow (see top)
+    t.b = static_cast<int16_t>((b + 0x8000L) >> 16);
+    uint16_t sv = sm;
+    for (int8_t i = static_cast<int8_t>(15 - k - se); i > 0 && sv; --i) sv >>= 1;
+    sv = static_cast<uint16_t>((sv >> 1) + (sv & 1u));  // rounded; 0xFFFF rounds to 2^15
+    t.s = static_cast<int16_t>(sv > 0x7FFFu ? 0x7FFFu : sv);
     return t;
 }
 
+// v^2 as an unsigned product (the signed one costs a correction call more on the AVR).
+__attribute__((always_inline)) inline uint32_t square(int16_t v) {
+    const uint16_t m = static_cast<uint16_t>(v < 0 ? -v : v);
+    return fm::umul16(m, m);
+}
+
 // Angle into [-pi, pi] (one turn at most off: sums of two or three angles within [-pi, pi]).
-inline int32_t wrap_pi(int32_t a) {
+// Out of line: four call sites with 32-bit constants cost ~150 bytes of flash inlined.
+__attribute__((noinline)) int32_t wrap_pi(int32_t a) {
     if (a > fm::kPiQ20) return a - fm::kTwoPiQ20;
     if (a < -fm::kPiQ20) return a + fm::kTwoPiQ20;
     return a;
 }
 
-// The whole solver; with angles = nullptr only the status (everything but the crank angles:
+// The whole solver; with theta_front = nullptr only the status (everything but the crank angles:
 // validate_gait checks hundreds of targets).
-IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
+IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, float* theta_rear) {
     if (!finite(x) || !finite(y)) return IkStatus::not_finite;
     const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
     if (!c.usable) return IkStatus::not_finite;
@@ -171,29 +181,36 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
         return IkStatus::out_of_reach_front;
     const int16_t uy = static_cast<int16_t>(yq);
     const int16_t uxf = static_cast<int16_t>(dxf);
-    const uint32_t y2 = static_cast<uint32_t>(fm::smul16(uy, uy));
-    const uint32_t df2 = static_cast<uint32_t>(fm::smul16(uxf, uxf)) + y2;
+    const uint32_t y2 = square(uy);
+    const uint32_t df2 = square(uxf) + y2;
     if (!(df2 >= c.min2 && df2 <= c.max2)) return IkStatus::out_of_reach_front;
     if (dxr > c.reach_q || dxr < -c.reach_q) return IkStatus::out_of_reach_rear;
     const int16_t uxr = static_cast<int16_t>(dxr);
-    const uint32_t dr2 = static_cast<uint32_t>(fm::smul16(uxr, uxr)) + y2;
+    const uint32_t dr2 = square(uxr) + y2;
     if (!(dr2 >= c.min2 && dr2 <= c.max2)) return IkStatus::out_of_reach_rear;
 
     const int32_t phi_f = fm::atan2_q20(uy, uxf);
     const int32_t phi_r = fm::atan2_q20(uy, uxr);
-    const Triangle f = triangle(c, df2);
-    const Triangle r = triangle(c, dr2);
+    // One inlined copy of the triangle for both motors (a loop, not two expansions: flash).
+    Triangle tri[2];
+    const uint32_t dist2[2] = {df2, dr2};
+    for (uint8_t i = 0; i < 2; ++i) tri[i] = triangle(c, dist2[i]);
+    const Triangle& f = tri[0];
+    const Triangle& r = tri[1];
     // Signed angle from the front distal link to the rear one at the foot: (phi_r - pi + beta_r)
     // - (phi_f + pi - beta_f). In (0, pi) the foot hangs below the elbows; 0 or pi are the two
     // collinear cases (folded onto each other or stretched into one line).
+    // Accepted: sin(foot) >= sin(margin), i.e. foot in [margin, pi - margin] (which wraps
+    // around +-pi for a negative margin).
     const int32_t foot =
         wrap_pi(wrap_pi(phi_r - phi_f) + fm::atan2_q20(f.s, f.b) + fm::atan2_q20(r.s, r.b));
-    if (!(foot >= c.margin_q20 && foot <= fm::kPiQ20 - c.margin_q20))
+    const int32_t m = c.margin_q20;
+    if (m >= 0 ? !(foot >= m && foot <= fm::kPiQ20 - m) : !(foot >= m || foot <= -fm::kPiQ20 - m))
         return IkStatus::near_singularity;
 
-    if (angles) {
-        angles[0] = fm::fixed_to_float<20>(wrap_pi(phi_f + fm::atan2_q20(f.s, f.a)));
-        angles[1] = fm::fixed_to_float<20>(wrap_pi(phi_r - fm::atan2_q20(r.s, r.a)));
+    if (theta_front) {
+        *theta_front = fm::fixed_to_float<20>(wrap_pi(phi_f + fm::atan2_q20(f.s, f.a)));
+        *theta_rear = fm::fixed_to_float<20>(wrap_pi(phi_r - fm::atan2_q20(r.s, r.a)));
     }
     return IkStatus::ok;
 }
@@ -202,17 +219,11 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* angles) {
 
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
-    float angles[2];
-    const IkStatus st = solve(g, x, y, angles);
-    if (st == IkStatus::ok) {
-        theta_front = angles[0];
-        theta_rear = angles[1];
-    }
-    return st;
+    return solve(g, x, y, &theta_front, &theta_rear);  // written only once the target is accepted
 }
 
 IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y) {
-    return solve(g, x, y, nullptr);
+    return solve(g, x, y, nullptr, nullptr);
 }
 
 bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x,
