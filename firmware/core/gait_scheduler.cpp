@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "core/fast_math.h"
-#include "core/flash_table.h"
+#include "core/avr_port.h"
 
 namespace gl {
 namespace {
