@@ -53,7 +53,8 @@ void Firmware::update_uptime() {
     uint32_t now = board_.clock.micros();
     uptime_rem_us_ += now - uptime_last_us_;
     uptime_last_us_ = now;
-    // Called every tick (~10000 us): a few subtractions instead of a 32-bit division.
+    // Usually called every tick or telemetry period (10..50 ms): a few subtractions instead of a
+    // 32-bit division.
     if (uptime_rem_us_ >= 64000UL) {
         uptime_ms_ += uptime_rem_us_ / 1000;
         uptime_rem_us_ %= 1000;
@@ -311,6 +312,7 @@ void Firmware::check_supply() {
 
 
 void Firmware::send_telemetry(uint32_t now_us) {
+    update_uptime();
     proto::TelemetryWire t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
@@ -329,7 +331,12 @@ void Firmware::send_telemetry(uint32_t now_us) {
 
 void Firmware::tick() {
     board_.system.watchdog_kick();
-    update_uptime();
+    // The uptime is brought up to date where it is read (frames, telemetry) and once a second
+    // here, so micros() wrapping (every ~71 minutes) is never missed.
+    if (++uptime_ticks_ >= kTickHz) {
+        uptime_ticks_ = 0;
+        update_uptime();
+    }
     uint32_t now = board_.clock.micros();
     sample_current();
 

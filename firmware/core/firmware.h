@@ -164,6 +164,7 @@ private:
     uint32_t uptime_ms_ = 0;
     uint32_t uptime_last_us_ = 0;
     uint32_t uptime_rem_us_ = 0;
+    uint8_t uptime_ticks_ = 0;   // ticks since the tick last brought the uptime up to date
 };
 
 }  // namespace gl
