@@ -29,7 +29,7 @@ void EnergyIntegrator::add(const Ina219::Sample& s, float dt_s) {
 }
 
 namespace {
-uint16_t factor_q8(float units_per_raw) {
+__attribute__((noinline)) uint16_t factor_q8(float units_per_raw) {
     const float v = units_per_raw * 256.0f;
     if (!(v > 0.0f)) return 0;
     if (v >= 65535.0f) return 65535;   // |raw| * factor stays below 2^31 (current), 2^32 (power)

@@ -63,7 +63,7 @@ float back_bend_rad(const Gait& g, const FootPathConfig& path, float t_ms) {
 namespace {
 
 // round(v * 65536) for v in [0, 1]; v is already range-checked.
-uint32_t to_q16(float v) { return static_cast<uint32_t>(v * 65536.0f + 0.5f); }
+__attribute__((noinline)) uint32_t to_q16(float v) { return static_cast<uint32_t>(v * 65536.0f + 0.5f); }
 
 
 // sin^2(pi i / 128), i = 0..64, Q15.
