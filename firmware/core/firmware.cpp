@@ -12,8 +12,11 @@
 namespace gl {
 
 Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) target_angle_[ch] = 0.0f;
-    sample_ = Ina219::Sample{0.0f, 0.0f, 0.0f, false};
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        target_q16_[ch] = 0;
+        target_us_[ch] = 1500;
+    }
+    sample_ = Ina219::RawSample{0, 0, 0};
     result_ = proto::TrialDoneWire{0, 0, 0, 0, 0, 0};
 }
 
@@ -28,10 +31,12 @@ void Firmware::begin() {
         slew_[ch].set_limits(cfg_.servo[ch]);
         board_.servos.set_pulse_us(ch, 0);  // limp until told to hold a pose
     }
+    refresh_servo_maps();
     servos_on_ = false;
     state_ = proto::DeviceState::idle;
 
     sensor_ok_ = ina_.begin();
+    over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -48,8 +53,16 @@ void Firmware::update_uptime() {
     uint32_t now = board_.clock.micros();
     uptime_rem_us_ += now - uptime_last_us_;
     uptime_last_us_ = now;
-    uptime_ms_ += uptime_rem_us_ / 1000;
-    uptime_rem_us_ %= 1000;
+    // Usually called every tick or telemetry period (10..50 ms): a few subtractions instead of a
+    // 32-bit division.
+    if (uptime_rem_us_ >= 64000UL) {
+        uptime_ms_ += uptime_rem_us_ / 1000;
+        uptime_rem_us_ %= 1000;
+    }
+    while (uptime_rem_us_ >= 1000) {
+        uptime_rem_us_ -= 1000;
+        ++uptime_ms_;
+    }
 }
 
 uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
@@ -172,14 +185,43 @@ bool Firmware::standing_pose(float angles[hal::kServoCount]) const {
     return foot_pose(cfg_, feet, 0.0f, angles) == IkStatus::ok;
 }
 
+void Firmware::set_target_q16(uint8_t ch, int32_t angle_q16) {
+    target_q16_[ch] = angle_q16;
+    target_us_[ch] = angle_q16_to_pulse_us(cfg_.servo[ch], map_[ch], angle_q16);
+}
+
 void Firmware::set_targets(const float angles[hal::kServoCount]) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) target_angle_[ch] = angles[ch];
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angle_rad_to_q16(angles[ch]));
     if (!servos_on_) {
         // From limp, the shaft position is unknown: start the limiter at the target itself.
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch)
-            slew_[ch].reset(angle_to_pulse_us(cfg_.servo[ch], target_angle_[ch]));
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
         servos_on_ = true;
     }
+}
+
+void Firmware::refresh_servo_maps() {
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        const ServoCalibration& c = cfg_.servo[ch];
+        map_[ch] = prepare_servo_map(c);
+        slew_q8_[ch] = slew_step_q8(slew_step_us(cfg_.max_slew_deg_per_s, c, kTickPeriodUs));
+        set_target_q16(ch, target_q16_[ch]);   // a held pose follows the new calibration
+    }
+}
+
+IkStatus Firmware::trial_pose(uint16_t cyc_q16, uint8_t first_leg, uint8_t count) {
+    IkStatus first = IkStatus::ok;
+    for (uint8_t i = first_leg; i < first_leg + count; ++i) {
+        int32_t front, rear;
+        const IkStatus st = leg_pose_q(plan_, cfg_.leg, i, cyc_q16, trial_dir_, front, rear);
+        if (st != IkStatus::ok) {
+            if (first == IkStatus::ok) first = st;
+            continue;
+        }
+        set_target_q16(static_cast<uint8_t>(2 * i), front);
+        set_target_q16(static_cast<uint8_t>(2 * i + 1), rear);
+    }
+    set_target_q16(kBackServo, back_pose_q(plan_, cyc_q16));
+    return first;
 }
 
 void Firmware::enter_safe_pose() {
@@ -198,8 +240,8 @@ void Firmware::enter_safe_pose() {
 void Firmware::end_trial(proto::EndReason reason) {
     uint32_t now = board_.clock.micros();
     result_.duration_ms = (now - trial_start_us_) / 1000;
-    result_.charge_uas = static_cast<int32_t>(energy_.charge_mas() * 1000.0f);
-    result_.energy_uj = static_cast<int32_t>(energy_.energy_mj() * 1000.0f);
+    result_.charge_uas = energy_.charge_uas();
+    result_.energy_uj = energy_.energy_uj();
     result_.cycles_done = cycles_done_;
     result_.end_reason = static_cast<uint8_t>(reason);
     result_.samples = energy_.samples();
@@ -215,15 +257,14 @@ void Firmware::enter_fault(proto::EventCode why) {
     fault_event_ = why;
     servos_on_ = false;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
-    send_event(why, 0, static_cast<uint16_t>(sample_.current_ma));
+    send_event(why, 0, static_cast<uint16_t>(ina_.current_dma(sample_.current) / 10));
 }
 
 void Firmware::update_servos() {
     if (!servos_on_) return;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
         const ServoCalibration& c = cfg_.servo[ch];
-        uint16_t target = angle_to_pulse_us(c, target_angle_[ch]);
-        uint16_t p = slew_[ch].step(target, slew_step_us(cfg_.max_slew_deg_per_s, c, kTickPeriodUs));
+        uint16_t p = slew_[ch].step_q8(target_us_[ch], slew_q8_[ch]);
         // The hard limits once more, right at the output: nothing upstream can get past this.
         if (p < c.min_us) p = c.min_us;
         if (p > c.max_us) p = c.max_us;
@@ -238,11 +279,12 @@ void Firmware::sample_current() {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
             sensor_ok_ = ina_.begin();
+            over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
         }
         return;
     }
-    Ina219::Sample s;
-    if (ina_.read(s)) {
+    Ina219::RawSample s;
+    if (ina_.read_raw(s)) {
         sample_ = s;
     } else {
         sensor_ok_ = false;
@@ -253,43 +295,31 @@ void Firmware::sample_current() {
 
 void Firmware::check_supply() {
     if (!sensor_ok_ || state_ == proto::DeviceState::fault) return;
-    over_current_ticks_ = sample_.current_ma > kOverCurrentMa ? over_current_ticks_ + 1 : 0;
+    over_current_ticks_ = sample_.current > over_current_raw_ ? over_current_ticks_ + 1 : 0;
     if (over_current_ticks_ >= kOverCurrentTicks) {
         over_current_ticks_ = 0;
         enter_fault(proto::EventCode::over_current);
         return;
     }
     if (state_ != proto::DeviceState::running_trial) return;
-    low_battery_ticks_ = sample_.bus_mv < kLowBatteryMv ? low_battery_ticks_ + 1 : 0;
+    low_battery_ticks_ = sample_.bus_mv() < static_cast<uint16_t>(kLowBatteryMv) ? low_battery_ticks_ + 1 : 0;
     if (low_battery_ticks_ >= kLowBatteryTicks) {
         low_battery_ticks_ = 0;
-        send_event(proto::EventCode::low_battery, 0, static_cast<uint16_t>(sample_.bus_mv));
+        send_event(proto::EventCode::low_battery, 0, sample_.bus_mv());
         end_trial(proto::EndReason::low_battery);
     }
 }
 
-namespace {
-int16_t saturate_i16(float v) {
-    if (!(v == v)) return 0;
-    if (v > 32767.0f) return 32767;
-    if (v < -32768.0f) return -32768;
-    return static_cast<int16_t>(v);
-}
-uint16_t saturate_u16(float v) {
-    if (!(v > 0.0f)) return 0;
-    if (v > 65535.0f) return 65535;
-    return static_cast<uint16_t>(v);
-}
-}  // namespace
 
 void Firmware::send_telemetry(uint32_t now_us) {
+    update_uptime();
     proto::TelemetryWire t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
-    t.current_dma = saturate_i16(sample_.current_ma * 10.0f);
-    t.bus_mv = saturate_u16(sample_.bus_mv);
-    t.charge_uas = static_cast<int32_t>(energy_.charge_mas() * 1000.0f);
-    t.energy_uj = static_cast<int32_t>(energy_.energy_mj() * 1000.0f);
+    t.current_dma = ina_.current_dma(sample_.current);
+    t.bus_mv = sample_.bus_mv();
+    t.charge_uas = energy_.charge_uas();
+    t.energy_uj = energy_.energy_uj();
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
     proto::Frame f;
@@ -301,30 +331,37 @@ void Firmware::send_telemetry(uint32_t now_us) {
 
 void Firmware::tick() {
     board_.system.watchdog_kick();
-    update_uptime();
+    // The uptime is brought up to date where it is read (frames, telemetry) and once a second
+    // here, so micros() wrapping (every ~71 minutes) is never missed.
+    if (++uptime_ticks_ >= kTickHz) {
+        uptime_ticks_ = 0;
+        update_uptime();
+    }
     uint32_t now = board_.clock.micros();
     sample_current();
 
     if (state_ == proto::DeviceState::running_trial) {
-        float t_ms = (now - trial_start_us_) / 1000.0f;
-        float total_ms = trial_cycles_ * gait_.period_ms;
         if (!sensor_ok_) {
             end_trial(proto::EndReason::sensor_missing);
         } else if (failsafe_ms_ && now - last_rx_us_ > static_cast<uint32_t>(failsafe_ms_) * 1000UL) {
-            send_event(proto::EventCode::failsafe, 0, saturate_u16((now - last_rx_us_) / 1000.0f));
+            const uint32_t silent_ms = (now - last_rx_us_) / 1000u;
+            send_event(proto::EventCode::failsafe, 0, silent_ms > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(silent_ms));
             end_trial(proto::EndReason::failsafe);
         } else {
-            energy_.add(sample_, kTickPeriodUs * 1e-6f);
-            if (t_ms >= total_ms) {
+            energy_.add(sample_);
+            uint16_t done = 0;
+            const uint16_t cyc = cycle_q16(plan_.gait, now - trial_start_us_, done);
+            if (done >= trial_cycles_) {
                 cycles_done_ = trial_cycles_;
                 end_trial(proto::EndReason::completed);
             } else {
-                cycles_done_ = static_cast<uint16_t>(t_ms / gait_.period_ms);
-                float angles[hal::kServoCount];
-                IkStatus st = gait_pose(gait_, cfg_, t_ms, trial_dir_, angles);
-                if (st == IkStatus::ok) {
-                    set_targets(angles);
-                } else {
+                cycles_done_ = done;
+                // Two legs' IK per tick, alternating: the servo frame (20 ms, two ticks) takes one
+                // set of widths, so every leg is still refreshed once per frame; the back every tick.
+                const uint8_t first = trial_legs_next_;
+                trial_legs_next_ = static_cast<uint8_t>(first ^ 2);
+                const IkStatus st = trial_pose(cyc, first, 2);
+                if (st != IkStatus::ok) {
                     send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
                     end_trial(proto::EndReason::unreachable);
                 }

@@ -79,11 +79,13 @@ void add_edge(ServoSchedule& out, uint16_t t, uint8_t d, uint8_t b) {
 }
 
 // True when an edge at t could share a write or is at least kMinGapCounts from every edge.
+// The schedule is sorted by time: edges before t - gap are skipped, the scan stops at t + gap.
 bool slot_free(const ServoSchedule& s, uint16_t t) {
     for (uint8_t i = 0; i < s.edges; ++i) {
-        uint16_t a = s.edge[i].at;
-        uint16_t d = a > t ? (uint16_t)(a - t) : (uint16_t)(t - a);
-        if (d != 0 && d < kMinGapCounts) return false;
+        const uint16_t a = s.edge[i].at;
+        if ((uint16_t)(a + kMinGapCounts) <= t) continue;   // far before (a + gap never wraps)
+        if (a >= (uint16_t)(t + kMinGapCounts)) break;      // this and all later ones are far after
+        if (a != t) return false;
     }
     return true;
 }
@@ -108,12 +110,18 @@ void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
 
 void ServoFrame::publish() {
     if (!dirty_) return;
-    // Retract a schedule not yet taken, so the newest widths always win; while swap_pending_
-    // is 0 the handler never touches the spare buffer, so it can be rebuilt safely.
-    swap_pending_ = 0;
-    build(width_us_, schedule_[active_ ^ 1]);
+    uint8_t a, r;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        a = active_;
+        r = ready_;
+    }
+    // The buffer neither playing nor waiting. The handler only ever switches active_ to ready_,
+    // so it stays free while it is planned, even if the handler takes ready_ meanwhile.
+    uint8_t b = 0;
+    while (b == a || b == r) ++b;
+    build(width_us_, schedule_[b]);
     dirty_ = false;
-    swap_pending_ = 1;          // single byte store: the handler sees all or nothing
+    ready_ = b;                 // single byte store: the handler sees all or nothing
 }
 
 bool ServoFrame::take_tick() {
@@ -142,9 +150,9 @@ void ServoFrame::on_compare() {
     case 1:
         // The double-buffer swap happens only here: all servo pins are low, and the tick raised
         // at the frame start (3 ms ago) has normally published this frame's widths.
-        if (swap_pending_) {
-            active_ ^= 1;
-            swap_pending_ = 0;
+        if (ready_ != kNoSchedule) {
+            active_ = ready_;
+            ready_ = kNoSchedule;
         }
         i_ = 0;
         phase_ = 2;
