@@ -86,13 +86,16 @@ TEST_CASE("servo edges stay within 1 us under UART and I2C load") {
     expect_ok(port, "L 1");   // the tick now reads three INA219 registers every 10 ms
     std::this_thread::sleep_for(100ms);
     const uint64_t load_from = board.stat("cycle");
-    // Keep the UART busy both ways: each T line is answered with a ~20-byte line.
-    auto end = std::chrono::steady_clock::now() + 1500ms;
+    // Keep the UART busy both ways: each T line is answered with a ~20-byte line. The window is
+    // 1.5 s of simulated time (a loaded machine runs the board slower than the wall clock).
+    const uint64_t window_cycles = 24000000;   // 1.5 s at 16 MHz
+    const auto give_up = std::chrono::steady_clock::now() + 30s;
     int answers = 0;
-    while (std::chrono::steady_clock::now() < end) {
+    for (int round = 0; std::chrono::steady_clock::now() < give_up; ++round) {
         port.write_line("T");
         port.write_line("T");
         while (auto l = port.read_line(5ms)) answers += l->rfind("T ", 0) == 0;
+        if (round % 8 == 7 && board.stat("cycle") - load_from >= window_cycles) break;
     }
     const uint64_t load_to = board.stat("cycle");
     const uint64_t i2c = board.stat("ina219_transactions");
