@@ -107,10 +107,23 @@ void bringup_jitter() {
     std::thread host([&] {
         int fd = open_raw(board.pty_path());
         std::this_thread::sleep_for(300ms);
-        std::string cmds;
-        for (int ch = 0; ch < 9; ++ch) cmds += "P " + std::to_string(ch) + " " + std::to_string(1000 + 111 * ch) + "\n";
-        cmds += "L 1\n";
-        (void)!write(fd, cmds.data(), cmds.size());
+        // One command at a time, each answered before the next: a burst would overrun the
+        // monitor's 64-byte receive ring while it waits to send its answers.
+        std::vector<std::string> cmds;
+        for (int ch = 0; ch < 9; ++ch) cmds.push_back("P " + std::to_string(ch) + " " + std::to_string(1000 + 111 * ch) + "\n");
+        cmds.push_back("L 1\n");
+        for (const std::string& c : cmds) {
+            (void)!write(fd, c.data(), c.size());
+            std::string got;
+            char b[64];
+            const auto give_up = std::chrono::steady_clock::now() + 2s;
+            while (got.find("OK\n") == std::string::npos && std::chrono::steady_clock::now() < give_up) {
+                const ssize_t n = read(fd, b, sizeof b);
+                if (n > 0) got.append(b, size_t(n));
+                else std::this_thread::sleep_for(1ms);
+            }
+            if (got.find("OK\n") == std::string::npos) std::fprintf(stderr, "avr_bench: no OK for %s", c.c_str());
+        }
         std::this_thread::sleep_for(300ms);
         phase = 1;
         auto end = std::chrono::steady_clock::now() + 3s;

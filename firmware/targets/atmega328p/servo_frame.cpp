@@ -1,4 +1,5 @@
 #include "servo_frame.h"
+#include "barrier.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <util/atomic.h>
@@ -121,6 +122,7 @@ void ServoFrame::publish() {
     while (b == a || b == r) ++b;
     build(width_us_, schedule_[b]);
     dirty_ = false;
+    compiler_barrier();         // the schedule is whole before it is offered
     ready_ = b;                 // single byte store: the handler sees all or nothing
 }
 

@@ -1,4 +1,5 @@
 #include "twi_master.h"
+#include "barrier.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <util/twi.h>
@@ -43,6 +44,7 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
     tx_i_ = 0;
     rx_i_ = 0;
     status_ = hal::I2cStatus::ok;
+    compiler_barrier();                 // the transaction is set up before the handler can run
     busy_ = 1;
     TWCR = kRun | _BV(TWSTA);
     t0 = clock_.micros();
@@ -56,6 +58,7 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
             return hal::I2cStatus::timeout;
         }
     }
+    compiler_barrier();                 // what the handler received is read after busy_ fell
     return status_;
 }
 

@@ -1,4 +1,5 @@
 #include "usart.h"
+#include "barrier.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
 
@@ -23,10 +24,13 @@ void Usart0::begin() {
 size_t Usart0::read(uint8_t* buf, size_t max) {
     size_t n = 0;
     uint8_t tail = rx_tail_;
-    while (n < max && tail != rx_head_) {
+    const uint8_t head = rx_head_;
+    compiler_barrier();                 // the bytes up to head are read after head
+    while (n < max && tail != head) {
         buf[n++] = rx_[tail];
         tail = (uint8_t)((tail + 1) & kRxMask);
     }
+    compiler_barrier();                 // ...and before their slots are handed back
     rx_tail_ = tail;
     return n;
 }
@@ -44,6 +48,7 @@ size_t Usart0::write(const uint8_t* buf, size_t n) {
         tx_[head] = buf[done++];
         head = next;
     }
+    compiler_barrier();                 // the bytes are in the ring before head publishes them
     tx_head_ = head;
     if (done) UCSR0B |= _BV(UDRIE0);
     return done;
@@ -59,6 +64,7 @@ void Usart0::on_rx() {
         return;
     }
     rx_[head] = c;
+    compiler_barrier();
     rx_head_ = next;
 }
 
@@ -68,6 +74,7 @@ void Usart0::on_udre() {
         UCSR0B &= (uint8_t)~_BV(UDRIE0);   // nothing left: stop the requests
         return;
     }
+    compiler_barrier();
     UDR0 = tx_[tail];                   // writing UDR0 clears the request
     tx_tail_ = (uint8_t)((tail + 1) & kTxMask);
 }
