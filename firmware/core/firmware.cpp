@@ -10,6 +10,12 @@
 #include "protocol/version.h"
 
 namespace gl {
+namespace {
+// ina_.raw_current_limit(kOverCurrentMa) once ina_.begin() has run (it sets the LSB whether or
+// not the chip answers).
+constexpr int32_t kOverCurrentRaw =
+    ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
+}  // namespace
 
 Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
@@ -36,7 +42,7 @@ void Firmware::begin() {
     state_ = proto::DeviceState::idle;
 
     sensor_ok_ = ina_.begin();
-    over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
+    over_current_raw_ = kOverCurrentRaw;
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -279,7 +285,7 @@ void Firmware::sample_current() {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
             sensor_ok_ = ina_.begin();
-            over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
+            over_current_raw_ = kOverCurrentRaw;
         }
         return;
     }

@@ -23,15 +23,16 @@ bool Ina219::read_reg(uint8_t reg, uint16_t& value) {
 }
 
 bool Ina219::begin(float shunt_ohm, float max_expected_a) {
-    // Datasheet 8.5.1: Cal = trunc(0.04096 / (Current_LSB * R_shunt)).
-    const float lsb_a = max_expected_a / 32768.0f;
-    const float cal = 0.04096f / (lsb_a * shunt_ohm);
-    if (!(cal >= 1.0f && cal <= 65534.0f)) return false;  // also rejects NaN and inf
-    calibration_ = static_cast<uint16_t>(cal) & 0xFFFEu;   // bit 0 (FS0) is read-only zero
-    if (calibration_ == 0) return false;
-    current_lsb_ma_ = lsb_a * 1000.0f;
-    const float f = current_lsb_ma_ * 10.0f * 65536.0f;
-    current_dma_q16_ = f < 4.0e9f ? static_cast<uint32_t>(f + 0.5f) : 0xFFFFFFFFUL;
+    const ina219::Calibration c = ina219::calibration_for(shunt_ohm, max_expected_a);
+    if (c.zero_reg) calibration_ = 0;
+    if (!c.ok) return false;
+    return program(c.reg, c.lsb_ma, c.dma_q16);
+}
+
+bool Ina219::program(uint16_t reg, float lsb_ma, uint32_t dma_q16) {
+    calibration_ = reg;
+    current_lsb_ma_ = lsb_ma;
+    current_dma_q16_ = dma_q16;
 
     using namespace ina219;
     if (!write_reg(kRegConfig, kConfig16V320mV12Bit)) return false;

@@ -20,6 +20,42 @@ constexpr uint16_t kConfig16V320mV12Bit = (3u << 11) | (3u << 7) | (3u << 3) | 7
 constexpr uint16_t kBusOverflowBit = 0x0001;    // OVF: the power/current maths overflowed
 constexpr uint16_t kBusConversionReady = 0x0002;  // CNVR
 constexpr float kBusLsbMv = 4.0f;
+
+// What Ina219::begin(shunt_ohm, max_expected_a) derives from its arguments, the same float
+// operations in the same order (constexpr: the firmware's fixed shunt and range cost no float
+// code at run time). ok is false where begin() rejects the arguments.
+struct Calibration {
+    bool ok;
+    bool zero_reg;       // rejected because the register rounds to 0 (begin() then stores 0)
+    uint16_t reg;        // the calibration register
+    float lsb_ma;        // current LSB, mA
+    uint32_t dma_q16;    // lsb_ma * 10 * 2^16, rounded (saturated)
+};
+constexpr Calibration calibration_for(float shunt_ohm, float max_expected_a) {
+    // Datasheet 8.5.1: Cal = trunc(0.04096 / (Current_LSB * R_shunt)).
+    const float lsb_a = max_expected_a / 32768.0f;
+    const float cal = 0.04096f / (lsb_a * shunt_ohm);
+    if (!(cal >= 1.0f && cal <= 65534.0f)) return Calibration{false, false, 0, 0.0f, 0};  // NaN, inf too
+    const uint16_t reg = static_cast<uint16_t>(static_cast<uint16_t>(cal) & 0xFFFEu);  // FS0 is 0
+    if (reg == 0) return Calibration{false, true, 0, 0.0f, 0};
+    const float lsb_ma = lsb_a * 1000.0f;
+    const float f = lsb_ma * 10.0f * 65536.0f;
+    return Calibration{true, false, reg, lsb_ma,
+                       f < 4.0e9f ? static_cast<uint32_t>(f + 0.5f) : 0xFFFFFFFFUL};
+}
+// Ina219::raw_current_limit(ma) for a current LSB of lsb_ma (> 0), at compile time.
+constexpr int32_t raw_current_limit_for(float ma, float lsb_ma) {
+    const float q = ma / lsb_ma;
+    if (!(q < 2.0e9f)) return 0x7FFFFFFFL;
+    if (!(q > -2.0e9f)) return -0x7FFFFFFFL;
+    // floor: truncation, one down for a negative non-integer (|q| < 2^31 here)
+    return static_cast<float>(static_cast<int32_t>(q)) > q ? static_cast<int32_t>(q) - 1
+                                                           : static_cast<int32_t>(q);
+}
+constexpr float kDefaultShuntOhm = 0.1f;
+constexpr float kDefaultMaxExpectedA = 3.2f;
+constexpr Calibration kDefaultCalibration = calibration_for(kDefaultShuntOhm, kDefaultMaxExpectedA);
+static_assert(kDefaultCalibration.ok, "the default shunt and range fit the calibration register");
 }  // namespace ina219
 
 class Ina219 {
@@ -45,7 +81,13 @@ public:
     // current_lsb = max_expected / 32768, and reads both back. False on an I2C error, a
     // read-back mismatch, or arguments whose calibration does not fit the register
     // (non-positive, non-finite, or above 0xFFFE; bit 0 of the register does not exist).
-    bool begin(float shunt_ohm = 0.1f, float max_expected_a = 3.2f);
+    bool begin(float shunt_ohm, float max_expected_a);
+    // begin(ina219::kDefaultShuntOhm, ina219::kDefaultMaxExpectedA), calibration computed at
+    // compile time.
+    bool begin() {
+        return program(ina219::kDefaultCalibration.reg, ina219::kDefaultCalibration.lsb_ma,
+                       ina219::kDefaultCalibration.dma_q16);
+    }
 
     // Reads bus voltage, current and power. False on any I2C error (see last_status()); the
     // sample is then untouched.
@@ -70,6 +112,7 @@ public:
     uint16_t calibration() const { return calibration_; }
 
 private:
+    bool program(uint16_t reg, float lsb_ma, uint32_t dma_q16);
     bool write_reg(uint8_t reg, uint16_t value);
     bool read_reg(uint8_t reg, uint16_t& value);
 

@@ -21,6 +21,22 @@ TEST_CASE("INA219 driver on the model: begin writes config and calibration") {
     CHECK(drv.calibration_intact());
 }
 
+TEST_CASE("INA219 driver: begin() with the compile-time calibration equals begin(0.1, 3.2)") {
+    Ina219Model chip(0.1f);
+    SimI2c bus;
+    bus.attach_model(0x40, chip);
+    gl::Ina219 run_time(bus), compile_time(bus);
+    REQUIRE(run_time.begin(0.1f, 3.2f));
+    REQUIRE(compile_time.begin());
+    CHECK(compile_time.calibration() == run_time.calibration());
+    CHECK(compile_time.current_lsb_ma() == run_time.current_lsb_ma());
+    for (int16_t raw : {0, 1, -1, 77, -77, 30000, -30000, 32767, -32768})
+        CHECK(compile_time.current_dma(raw) == run_time.current_dma(raw));
+    for (float ma : {3000.0f, 0.0f, -3000.0f, 1.0f, 3199.9f, -0.05f})
+        CHECK(gl::ina219::raw_current_limit_for(ma, gl::ina219::kDefaultCalibration.lsb_ma) ==
+              run_time.raw_current_limit(ma));
+}
+
 TEST_CASE("INA219 driver on the model: samples follow the truth") {
     Ina219Model chip(0.1f);
     SimI2c bus;
