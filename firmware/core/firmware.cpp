@@ -186,9 +186,17 @@ void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
 // ---- Motion ----------------------------------------------------------------------------------
 
 bool Firmware::standing_pose(float angles[hal::kServoCount]) const {
-    FootTarget feet[kLegCount];
-    for (uint8_t i = 0; i < kLegCount; ++i) feet[i] = FootTarget{cfg_.path.x_offset_mm, -cfg_.path.stance_height_mm};
-    return foot_pose(cfg_, feet, 0.0f, angles) == IkStatus::ok;
+    // All four feet at the same target: one IK (foot_pose would solve it four times).
+    float front, rear;
+    if (five_bar_ik(cfg_.leg, cfg_.path.x_offset_mm, -cfg_.path.stance_height_mm, front, rear) !=
+        IkStatus::ok)
+        return false;
+    for (uint8_t i = 0; i < kLegCount; ++i) {
+        angles[2 * i] = front;
+        angles[2 * i + 1] = rear;
+    }
+    angles[kBackServo] = 0.0f;
+    return true;
 }
 
 void Firmware::set_target_q16(uint8_t ch, int32_t angle_q16) {

@@ -178,15 +178,13 @@ void Firmware::cmd_hold_pose(const proto::Frame& f) {
     if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
     float angles[hal::kServoCount];
     if (w.mode == proto::kHoldFootTargets) {
-        FootTarget feet[kLegCount];
+        // Each leg's IK once: five_bar_ik writes the angles only for an accepted target.
         for (uint8_t i = 0; i < kLegCount; ++i) {
-            feet[i] = FootTarget{w.value[2 * i] / 100.0f, w.value[2 * i + 1] / 100.0f};
-            float a, b;
-            if (five_bar_ik(cfg_.leg, feet[i].x_mm, feet[i].y_mm, a, b) != IkStatus::ok)
+            if (five_bar_ik(cfg_.leg, w.value[2 * i] / 100.0f, w.value[2 * i + 1] / 100.0f,
+                            angles[2 * i], angles[2 * i + 1]) != IkStatus::ok)
                 return nack(f.type, NackCode::unreachable, i);  // param = leg index
         }
-        if (foot_pose(cfg_, feet, w.value[8] * kRadPerCdeg, angles) != IkStatus::ok)
-            return nack(f.type, NackCode::unreachable, proto::kParamNone);
+        angles[kBackServo] = w.value[8] * kRadPerCdeg;
     } else if (w.mode == proto::kHoldServoAngles) {
         // Raw joint angles for calibration: the servo map still clamps into the hard limits.
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles[ch] = w.value[ch] * kRadPerCdeg;
