@@ -21,9 +21,14 @@ constexpr float kRadPerCdeg = 3.14159265358979f / 18000.0f;
 
 void Firmware::execute(const proto::Frame& f) {
     const uint8_t t = f.type;
+    // The commands without a body (proto::decode_empty): a frame with one is refused first.
+    static_assert(proto::kStop + 1 == proto::kGetStatus && proto::kGetStatus + 1 == proto::kGetTrialResult &&
+                      proto::kGetTrialResult + 1 == proto::kClearFault, "kStop .. kClearFault are consecutive");
+    const bool no_body = t == proto::kHelloRequest || t == proto::kGetGait || t == proto::kGetGeometry ||
+                         t == proto::kSaveCalibration || (t >= proto::kStop && t <= proto::kClearFault);
+    if (no_body && f.len != 0) return nack(t, NackCode::bad_length);
     switch (t) {
     case proto::kHelloRequest:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         proto::encode_ack(hello_body(), *reply_, f.seq);
         return;
     case proto::kPing: {
@@ -38,7 +43,6 @@ void Firmware::execute(const proto::Frame& f) {
     }
     case proto::kSetGait: return cmd_set_gait(f);
     case proto::kGetGait:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (!gait_valid_) return nack(t, NackCode::no_result);
         proto::encode_ack(gait_to_wire(gait_), *reply_, f.seq);
         return;
@@ -46,11 +50,9 @@ void Firmware::execute(const proto::Frame& f) {
     case proto::kGetServoCal: return cmd_get_servo_cal(f);
     case proto::kSetGeometry: return cmd_set_geometry(f);
     case proto::kGetGeometry:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         proto::encode_ack(geometry_to_wire(cfg_), *reply_, f.seq);
         return;
     case proto::kSaveCalibration:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (state_ == State::running_trial) return nack(t, NackCode::wrong_state);
         if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
         cal_defaults_ = false;
@@ -59,11 +61,9 @@ void Firmware::execute(const proto::Frame& f) {
     case proto::kHoldPose: return cmd_hold_pose(f);
     case proto::kStartTrial: return cmd_start_trial(f);
     case proto::kStop:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
         return ack(t);
     case proto::kGetStatus: {
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         proto::StatusWire s;
         s.state = static_cast<uint8_t>(state_);
         s.fault_event = static_cast<uint8_t>(fault_event_);
@@ -74,12 +74,10 @@ void Firmware::execute(const proto::Frame& f) {
         return;
     }
     case proto::kGetTrialResult:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (!have_result_) return nack(t, NackCode::no_result);
         proto::encode_ack(result_, *reply_, f.seq);
         return;
     case proto::kClearFault:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (state_ == State::fault) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose
             fault_event_ = static_cast<proto::EventCode>(0);
