@@ -11,10 +11,13 @@
 #pragma once
 #include <stdint.h>
 
+#include <string.h>
 #if defined(__AVR__)
 #include <avr/pgmspace.h>
 #define GL_FLASH PROGMEM
 namespace gl {
+// n bytes of a GL_FLASH object into RAM.
+inline void flash_copy(void* dst, const void* src, size_t n) { memcpy_P(dst, src, n); }
 inline uint16_t flash_read_u16(const uint16_t* p) { return pgm_read_word(p); }
 // Two consecutive entries in one Z+ sequence (one address setup instead of two).
 __attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first,
@@ -48,6 +51,7 @@ __attribute__((always_inline)) inline uint32_t mul_u16(uint16_t a, uint16_t b) {
 #else
 #define GL_FLASH
 namespace gl {
+inline void flash_copy(void* dst, const void* src, size_t n) { memcpy(dst, src, n); }
 inline uint16_t flash_read_u16(const uint16_t* p) { return *p; }
 inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first, uint16_t& second) {
     first = p[0];

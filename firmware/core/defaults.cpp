@@ -1,5 +1,6 @@
 #include "core/defaults.h"
 
+#include "core/avr_port.h"
 #include "core/five_bar_ik.h"
 
 namespace gl {
@@ -22,26 +23,25 @@ RobotConfig default_robot_config() {
     return cfg;
 }
 
+namespace {
+static_assert(hal::kServoCount == 9, "kDefaults lists nine servos");
+constexpr float kDefaultUsPerRad = 2000.0f / 3.14159265f;  // 2000 us per 180 deg = 636.62 us/rad
+// centre, direction, scale, zero (the back: flat; the legs' zeros follow below), limits
+#define GL_DEFAULT_SERVO {1500, 1, kDefaultUsPerRad, 0.0f, 600, 2400}
+// In flash, copied in one go: field by field, the float constants cost ~3x their size in code.
+const RobotConfig kDefaults GL_FLASH = {
+    1,                              // robot_id
+    {35.0f, 42.0f, 68.0f, 5.0f},    // axis separation, crank, distal, singularity margin
+    {80.0f, 15.0f, 0.0f, 20.0f},    // stance height, swing height, x offset, back amplitude
+    {GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO,
+     GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO},
+    600.0f,                         // max_slew_deg_per_s
+};
+#undef GL_DEFAULT_SERVO
+}  // namespace
+
 void default_robot_config(RobotConfig& cfg) {
-    cfg.robot_id = 1;
-    cfg.leg.axis_separation_mm = 35.0f;
-    cfg.leg.crank_mm = 42.0f;
-    cfg.leg.distal_mm = 68.0f;
-    cfg.leg.singularity_margin_deg = 5.0f;
-    cfg.path.stance_height_mm = 80.0f;
-    cfg.path.swing_height_mm = 15.0f;
-    cfg.path.x_offset_mm = 0.0f;
-    cfg.path.back_amplitude_deg = 20.0f;
-    cfg.max_slew_deg_per_s = 600.0f;
-    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
-        ServoCalibration& s = cfg.servo[i];
-        s.centre_us = 1500;
-        s.direction = 1;
-        s.us_per_rad = 2000.0f / 3.14159265f;  // 2000 us per 180 deg = 636.62 us/rad
-        s.zero_angle_rad = 0.0f;               // the back: flat
-        s.min_us = 600;
-        s.max_us = 2400;
-    }
+    flash_copy(&cfg, &kDefaults, sizeof cfg);
     set_standing_zero_angles(cfg);  // the default standing pose is reachable (checked in tests)
 }
 
