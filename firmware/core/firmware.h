@@ -92,7 +92,6 @@ private:
 
     hal::Board board_;
     Ina219 ina_;
-    proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
     proto::Frame* reply_ = nullptr;  // the reply being built (on handle_frame's stack)
     uint8_t tx_seq_ = 0;
 
@@ -109,16 +108,13 @@ private:
         uint8_t payload[kReplyCacheBody];
         bool valid;             // a reply of a state-changing command is in payload
     };
-    ReplyCache last_reply_{};
     void remember_reply(const proto::Frame& command, const proto::Frame& reply);
     static bool read_only(uint8_t command_type);
 
-    RobotConfig cfg_;
     bool cal_defaults_ = true;
     uint16_t boot_counter_ = 0;
     hal::ResetCause reset_cause_ = hal::ResetCause::unknown;
 
-    Gait gait_;
     bool gait_valid_ = false;
     proto::DeviceState state_ = proto::DeviceState::idle;
     proto::EventCode fault_event_ = static_cast<proto::EventCode>(0);
@@ -128,18 +124,10 @@ private:
     uint16_t trial_cycles_ = 0;
     int8_t trial_dir_ = 1;
     uint8_t trial_legs_next_ = 0;   // first leg of the pair whose IK the next tick runs
-    MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
     uint16_t cycles_done_ = 0;
-    EnergyCounter energy_;
-    proto::TrialDoneWire result_;
     bool have_result_ = false;
 
     // Servos
-    SlewLimiter slew_[hal::kServoCount];
-    int32_t target_q16_[hal::kServoCount];  // joint angles (Q16 rad); pulses follow the calibration
-    uint16_t target_us_[hal::kServoCount];  // target_q16_ through the servo map
-    ServoMapQ map_[hal::kServoCount];       // cfg_.servo prepared for the integer map
-    uint32_t slew_q8_[hal::kServoCount];    // slew limit per tick, 1/256 us
     bool servos_on_ = false;
 
     // Sensor and supply
@@ -165,6 +153,21 @@ private:
     uint32_t uptime_last_us_ = 0;
     uint32_t uptime_rem_us_ = 0;
     uint8_t uptime_ticks_ = 0;   // ticks since the tick last brought the uptime up to date
+
+    // The large members last: the scalars above stay within the AVR's short displacement
+    // (Y/Z + 0..63) from `this`, which keeps every access to them one instruction.
+    proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
+    ReplyCache last_reply_{};
+    RobotConfig cfg_;
+    Gait gait_;
+    MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
+    EnergyCounter energy_;
+    proto::TrialDoneWire result_;
+    SlewLimiter slew_[hal::kServoCount];
+    int32_t target_q16_[hal::kServoCount];  // joint angles (Q16 rad); pulses follow the calibration
+    uint16_t target_us_[hal::kServoCount];  // target_q16_ through the servo map
+    ServoMapQ map_[hal::kServoCount];       // cfg_.servo prepared for the integer map
+    uint32_t slew_q8_[hal::kServoCount];    // slew limit per tick, 1/256 us
 };
 
 }  // namespace gl
