@@ -7,6 +7,9 @@ namespace {
 constexpr float kRadPerCdeg = 3.14159265358979f / 18000.0f;
 constexpr float kFraction = 10000.0f;  // phase/duty units: 1/10000 of T
 constexpr float kCmm = 100.0f;         // 0.01 mm
+// v / 100 (the wire's 0.01 mm and 0.01 deg); out of line: each inline conversion and division
+// costs the AVR ~30 bytes of argument moves (the int -> float conversion is exact either way).
+__attribute__((noinline)) float hundredths(int32_t v) { return static_cast<float>(v) / 100.0f; }
 }  // namespace
 
 uint16_t to_u16(float v, float scale) {
@@ -31,7 +34,7 @@ Gait gait_from_wire(const proto::GaitWire& w) {
         g.phase[i] = w.phase[i] / kFraction;
         g.duty[i] = w.duty[i] / kFraction;
     }
-    g.stride_mm = w.stride_cmm / kCmm;
+    g.stride_mm = hundredths(w.stride_cmm);
     return g;
 }
 
@@ -70,14 +73,15 @@ proto::ServoCalWire servo_cal_to_wire(uint8_t index, const ServoCalibration& c) 
 }
 
 void geometry_from_wire(const proto::GeometryWire& w, FiveBarGeometry& leg, FootPathConfig& path) {
-    leg.axis_separation_mm = w.axis_separation_cmm / kCmm;
-    leg.crank_mm = w.crank_cmm / kCmm;
-    leg.distal_mm = w.distal_cmm / kCmm;
-    leg.singularity_margin_deg = w.singularity_margin_cdeg / 100.0f;
-    path.stance_height_mm = w.stance_height_cmm / kCmm;
-    path.swing_height_mm = w.swing_height_cmm / kCmm;
-    path.x_offset_mm = w.x_offset_cmm / kCmm;
-    path.back_amplitude_deg = w.back_amplitude_cdeg / 100.0f;
+    static_assert(kCmm == 100.0f, "hundredths() is the cmm conversion");
+    leg.axis_separation_mm = hundredths(w.axis_separation_cmm);
+    leg.crank_mm = hundredths(w.crank_cmm);
+    leg.distal_mm = hundredths(w.distal_cmm);
+    leg.singularity_margin_deg = hundredths(w.singularity_margin_cdeg);
+    path.stance_height_mm = hundredths(w.stance_height_cmm);
+    path.swing_height_mm = hundredths(w.swing_height_cmm);
+    path.x_offset_mm = hundredths(w.x_offset_cmm);
+    path.back_amplitude_deg = hundredths(w.back_amplitude_cdeg);
 }
 
 void geometry_from_wire(const proto::GeometryWire& w, RobotConfig& cfg) {
