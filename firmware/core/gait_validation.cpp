@@ -6,10 +6,12 @@
 namespace gl {
 namespace {
 
-inline bool finite(float v) { return v - v == 0.0f; }
+// Out of line: every float compare is a library call on the AVR, inlined ~20 bytes each.
+__attribute__((noinline)) bool finite(float v) { return v - v == 0.0f; }
 // The negated comparisons reject NaN as well as out-of-range values.
-inline bool in_closed(float v, float lo, float hi) { return v >= lo && v <= hi; }
-inline bool in_half_open(float v, float lo, float hi) { return v >= lo && v < hi; }
+__attribute__((noinline)) bool in_closed(float v, float lo, float hi) { return v >= lo && v <= hi; }
+__attribute__((noinline)) bool in_half_open(float v, float lo, float hi) { return v >= lo && v < hi; }
+__attribute__((noinline)) bool positive_finite(float v) { return v > 0.0f && finite(v); }
 
 ParamCheck pass() { return ParamCheck{true, kParamNone, IkStatus::ok}; }
 ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return ParamCheck{false, param, ik}; }
@@ -78,11 +80,11 @@ ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg) {
 }
 
 bool validate_geometry(const FiveBarGeometry& leg, const FootPathConfig& path) {
-    if (!(leg.axis_separation_mm > 0.0f) || !finite(leg.axis_separation_mm)) return false;
-    if (!(leg.crank_mm > 0.0f) || !finite(leg.crank_mm)) return false;
-    if (!(leg.distal_mm > 0.0f) || !finite(leg.distal_mm)) return false;
+    if (!positive_finite(leg.axis_separation_mm)) return false;
+    if (!positive_finite(leg.crank_mm)) return false;
+    if (!positive_finite(leg.distal_mm)) return false;
     if (!in_half_open(leg.singularity_margin_deg, 0.0f, 45.0f)) return false;
-    if (!(path.stance_height_mm > 0.0f) || !finite(path.stance_height_mm)) return false;
+    if (!positive_finite(path.stance_height_mm)) return false;
     if (!in_half_open(path.swing_height_mm, 0.0f, path.stance_height_mm)) return false;
     if (!finite(path.x_offset_mm)) return false;
     if (!in_closed(path.back_amplitude_deg, 0.0f, 90.0f)) return false;
@@ -95,7 +97,7 @@ bool validate_geometry(const FiveBarGeometry& leg, const FootPathConfig& path) {
 
 bool validate_servo_calibration(const ServoCalibration& c) {
     if (c.direction != 1 && c.direction != -1) return false;
-    if (!(c.us_per_rad > 0.0f) || !finite(c.us_per_rad)) return false;
+    if (!positive_finite(c.us_per_rad)) return false;
     if (!finite(c.zero_angle_rad)) return false;
     if (c.min_us < 500 || c.max_us > 2500 || !(c.min_us < c.max_us)) return false;
     return c.centre_us >= c.min_us && c.centre_us <= c.max_us;
