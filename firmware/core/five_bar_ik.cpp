@@ -49,6 +49,13 @@ inline bool finite(float v) {
     return (static_cast<uint16_t>(float_bits(v) >> 16) & 0x7F80u) != 0x7F80u;
 }
 
+// (v k + bias) truncated toward zero, for the cache's conversions: |v k + bias| < 2^31 (the reach bounds
+// every scaled length). Out of line: each float operation inline is a call plus ~8 bytes of
+// argument moves.
+__attribute__((noinline)) int32_t scaled(float v, float k, float bias) {
+    return static_cast<int32_t>(v * k + bias);
+}
+
 // Out of line: the float maths of a geometry change would otherwise bloat every solve's frame.
 __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeometry& g) {
     memcpy(c.key, &g, sizeof g);
@@ -79,18 +86,18 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     }
     c.shift = k;
     c.exp_add = fm::float_exp_add(k);
-    const int32_t aq = static_cast<int32_t>(a * scale + 0.5f);
-    const int32_t bq = static_cast<int32_t>(b * scale + 0.5f);
-    c.half_sep_q = static_cast<int32_t>(0.5f * g.axis_separation_mm * scale + 0.5f);
+    const int32_t aq = scaled(a, scale, 0.5f);
+    const int32_t bq = scaled(b, scale, 0.5f);
+    c.half_sep_q = scaled(0.5f * g.axis_separation_mm, scale, 0.5f);
     const float s2 = scale * scale;
-    c.max2 = static_cast<uint32_t>(max2 * s2);
-    c.min2 = static_cast<uint32_t>(min2 * s2 + 0.5f);
-    c.reach_q = static_cast<int32_t>(reach * scale);
+    c.max2 = static_cast<uint32_t>(scaled(max2, s2, 0.0f));
+    c.min2 = static_cast<uint32_t>(scaled(min2, s2, 0.5f));
+    c.reach_q = scaled(reach, scale, 0.0f);
     c.k2 = aq * aq - bq * bq;
     c.abs_k2 = static_cast<uint32_t>(c.k2 < 0 ? -c.k2 : c.k2);
     c.inner2 = static_cast<uint32_t>((aq - bq) * (aq - bq));
     c.outer2 = static_cast<uint32_t>((aq + bq) * (aq + bq));
-    c.margin_q20 = static_cast<int32_t>(m * 1048576.0f + 0.5f);
+    c.margin_q20 = scaled(m, 1048576.0f, 0.5f);
     c.bound_x_bits = float_bits(reach + 0.5f * g.axis_separation_mm);
     c.bound_y_bits = float_bits(reach);
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
