@@ -28,15 +28,6 @@ void EnergyIntegrator::add(const Ina219::Sample& s, float dt_s) {
     bump(samples_);
 }
 
-namespace {
-__attribute__((noinline)) uint16_t factor_q8(float units_per_raw) {
-    const float v = units_per_raw * 256.0f;
-    if (!(v > 0.0f)) return 0;
-    if (v >= 65535.0f) return 65535;   // |raw| * factor stays below 2^31 (current), 2^32 (power)
-    return static_cast<uint16_t>(v + 0.5f);
-}
-}  // namespace
-
 void EnergyCounter::Sum::add_q8(int32_t v) {
     // v within +-2^31: split into whole units (floor) and the fraction, then saturate.
     const int32_t w = v >> 8;  // arithmetic shift: floor
@@ -55,10 +46,14 @@ int32_t EnergyCounter::Sum::units() const {
 }
 
 void EnergyCounter::reset(float current_lsb_ma, float dt_s) {
+    reset_q8(charge_factor_q8(current_lsb_ma, dt_s), energy_factor_q8(current_lsb_ma, dt_s));
+}
+
+void EnergyCounter::reset_q8(uint16_t charge_factor_q8, uint16_t energy_factor_q8) {
     charge_ = Sum();
     energy_ = Sum();
-    charge_factor_q8_ = factor_q8(current_lsb_ma * dt_s * 1000.0f);
-    energy_factor_q8_ = factor_q8(20.0f * current_lsb_ma * dt_s * 1000.0f);
+    charge_factor_q8_ = charge_factor_q8;
+    energy_factor_q8_ = energy_factor_q8;
     samples_ = 0;
     rejected_ = 0;
 }

@@ -32,7 +32,23 @@ private:
 // float integrator's charge_mas() * 1000 and energy_mj() * 1000 converted to integers.
 class EnergyCounter {
 public:
+    // One factor: units_per_raw in Q8, rounded, saturated to [0, 65535] (0 for NaN).
+    static constexpr uint16_t factor_q8(float units_per_raw) {
+        // |raw| * factor stays below 2^31 (current), 2^32 (power)
+        return !(units_per_raw * 256.0f > 0.0f) ? 0
+               : units_per_raw * 256.0f >= 65535.0f ? 65535
+               : static_cast<uint16_t>(units_per_raw * 256.0f + 0.5f);
+    }
+    static constexpr uint16_t charge_factor_q8(float current_lsb_ma, float dt_s) {
+        return factor_q8(current_lsb_ma * dt_s * 1000.0f);
+    }
+    static constexpr uint16_t energy_factor_q8(float current_lsb_ma, float dt_s) {
+        return factor_q8(20.0f * current_lsb_ma * dt_s * 1000.0f);
+    }
+    // reset_q8(charge_factor_q8(current_lsb_ma, dt_s), energy_factor_q8(current_lsb_ma, dt_s)).
     void reset(float current_lsb_ma, float dt_s);
+    // Zero totals, the given factors (the firmware's are constants).
+    void reset_q8(uint16_t charge_factor_q8, uint16_t energy_factor_q8);
     void add(const Ina219::RawSample& s);
     int32_t charge_uas() const { return charge_.units(); }
     int32_t energy_uj() const { return energy_.units(); }

@@ -219,7 +219,15 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     last_rx_us_ = trial_start_us_;
     cycles_done_ = 0;
     low_battery_ticks_ = 0;
-    energy_.reset(ina_.current_lsb_ma(), kTickPeriodUs * 1e-6f);
+    // energy_.reset(ina_.current_lsb_ma(), kTickPeriodUs * 1e-6f) with the factors folded at
+    // compile time: the LSB is the default calibration's once ina_.begin() has run (which also
+    // sets the calibration register value), 0 before.
+    constexpr float kDtS = kTickPeriodUs * 1e-6f;
+    constexpr uint16_t kCharge = EnergyCounter::charge_factor_q8(ina219::kDefaultCalibration.lsb_ma, kDtS);
+    constexpr uint16_t kEnergy = EnergyCounter::energy_factor_q8(ina219::kDefaultCalibration.lsb_ma, kDtS);
+    static_assert(kCharge == 250 && kEnergy == 5000, "the 3.2 A / 0.1 ohm factors (core/energy.h)");
+    const bool begun = ina_.calibration() != 0;
+    energy_.reset_q8(begun ? kCharge : 0, begun ? kEnergy : 0);
     if (!was_on) {
         // From limp, the shaft position is unknown: start the limiters at the targets.
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
