@@ -93,7 +93,6 @@ private:
     // Triple buffer: the handler plays schedule_[active_]; ready_ is the newest complete one not
     // yet taken (kNoSchedule if none); publish() plans into the third, which neither touches.
     static constexpr uint8_t kNoSchedule = 0xFF;
-    ServoSchedule schedule_[3] = {};
     volatile uint8_t active_ = 0;
     volatile uint8_t ready_ = kNoSchedule;
     volatile uint8_t tick_pending_ = 0;
@@ -103,6 +102,8 @@ private:
     volatile uint32_t frame_start_us_ = 0;
     uint8_t phase_ = 0;
     uint8_t i_ = 0;
+    // Last: the scalars above stay within the AVR's 0..63 displacement from this.
+    ServoSchedule schedule_[3] = {};
 };
 
 ServoFrame& servo_frame();
