@@ -30,11 +30,12 @@ public:
     void on_udre();   // USART_UDRE handler body
 
 private:
-    uint8_t rx_[kUartRxSize];
-    uint8_t tx_[kUartTxSize];
     volatile uint8_t rx_head_ = 0, rx_tail_ = 0;   // head written by the handler, tail by read()
     volatile uint8_t tx_head_ = 0, tx_tail_ = 0;   // head written by write(), tail by the handler
     volatile uint16_t rx_overruns_ = 0;            // bytes lost because the ring was full
+    // The rings last: the indices above stay within the AVR's 0..63 displacement from this.
+    uint8_t rx_[kUartRxSize];
+    uint8_t tx_[kUartTxSize];
 };
 
 Usart0& usart0();
