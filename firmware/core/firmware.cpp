@@ -10,6 +10,12 @@
 #include "protocol/version.h"
 
 namespace gl {
+namespace {
+// ina_.raw_current_limit(kOverCurrentMa) once ina_.begin() has run (it sets the LSB whether or
+// not the chip answers).
+constexpr int32_t kOverCurrentRaw =
+    ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
+}  // namespace
 
 Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
@@ -36,7 +42,7 @@ void Firmware::begin() {
     state_ = proto::DeviceState::idle;
 
     sensor_ok_ = ina_.begin();
-    over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
+    over_current_raw_ = kOverCurrentRaw;
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -180,9 +186,17 @@ void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
 // ---- Motion ----------------------------------------------------------------------------------
 
 bool Firmware::standing_pose(float angles[hal::kServoCount]) const {
-    FootTarget feet[kLegCount];
-    for (uint8_t i = 0; i < kLegCount; ++i) feet[i] = FootTarget{cfg_.path.x_offset_mm, -cfg_.path.stance_height_mm};
-    return foot_pose(cfg_, feet, 0.0f, angles) == IkStatus::ok;
+    // All four feet at the same target: one IK (foot_pose would solve it four times).
+    float front, rear;
+    if (five_bar_ik(cfg_.leg, cfg_.path.x_offset_mm, -cfg_.path.stance_height_mm, front, rear) !=
+        IkStatus::ok)
+        return false;
+    for (uint8_t i = 0; i < kLegCount; ++i) {
+        angles[2 * i] = front;
+        angles[2 * i + 1] = rear;
+    }
+    angles[kBackServo] = 0.0f;
+    return true;
 }
 
 void Firmware::set_target_q16(uint8_t ch, int32_t angle_q16) {
@@ -279,7 +293,7 @@ void Firmware::sample_current() {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
             sensor_ok_ = ina_.begin();
-            over_current_raw_ = ina_.raw_current_limit(kOverCurrentMa);
+            over_current_raw_ = kOverCurrentRaw;
         }
         return;
     }

@@ -21,9 +21,14 @@ constexpr float kRadPerCdeg = 3.14159265358979f / 18000.0f;
 
 void Firmware::execute(const proto::Frame& f) {
     const uint8_t t = f.type;
+    // The commands without a body (proto::decode_empty): a frame with one is refused first.
+    static_assert(proto::kStop + 1 == proto::kGetStatus && proto::kGetStatus + 1 == proto::kGetTrialResult &&
+                      proto::kGetTrialResult + 1 == proto::kClearFault, "kStop .. kClearFault are consecutive");
+    const bool no_body = t == proto::kHelloRequest || t == proto::kGetGait || t == proto::kGetGeometry ||
+                         t == proto::kSaveCalibration || (t >= proto::kStop && t <= proto::kClearFault);
+    if (no_body && f.len != 0) return nack(t, NackCode::bad_length);
     switch (t) {
     case proto::kHelloRequest:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         proto::encode_ack(hello_body(), *reply_, f.seq);
         return;
     case proto::kPing: {
@@ -38,7 +43,6 @@ void Firmware::execute(const proto::Frame& f) {
     }
     case proto::kSetGait: return cmd_set_gait(f);
     case proto::kGetGait:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (!gait_valid_) return nack(t, NackCode::no_result);
         proto::encode_ack(gait_to_wire(gait_), *reply_, f.seq);
         return;
@@ -46,11 +50,9 @@ void Firmware::execute(const proto::Frame& f) {
     case proto::kGetServoCal: return cmd_get_servo_cal(f);
     case proto::kSetGeometry: return cmd_set_geometry(f);
     case proto::kGetGeometry:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         proto::encode_ack(geometry_to_wire(cfg_), *reply_, f.seq);
         return;
     case proto::kSaveCalibration:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (state_ == State::running_trial) return nack(t, NackCode::wrong_state);
         if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
         cal_defaults_ = false;
@@ -59,11 +61,9 @@ void Firmware::execute(const proto::Frame& f) {
     case proto::kHoldPose: return cmd_hold_pose(f);
     case proto::kStartTrial: return cmd_start_trial(f);
     case proto::kStop:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
         return ack(t);
     case proto::kGetStatus: {
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         proto::StatusWire s;
         s.state = static_cast<uint8_t>(state_);
         s.fault_event = static_cast<uint8_t>(fault_event_);
@@ -74,12 +74,10 @@ void Firmware::execute(const proto::Frame& f) {
         return;
     }
     case proto::kGetTrialResult:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (!have_result_) return nack(t, NackCode::no_result);
         proto::encode_ack(result_, *reply_, f.seq);
         return;
     case proto::kClearFault:
-        if (!proto::decode_empty(f, t)) return nack(t, NackCode::bad_length);
         if (state_ == State::fault) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose
             fault_event_ = static_cast<proto::EventCode>(0);
@@ -178,15 +176,13 @@ void Firmware::cmd_hold_pose(const proto::Frame& f) {
     if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
     float angles[hal::kServoCount];
     if (w.mode == proto::kHoldFootTargets) {
-        FootTarget feet[kLegCount];
+        // Each leg's IK once: five_bar_ik writes the angles only for an accepted target.
         for (uint8_t i = 0; i < kLegCount; ++i) {
-            feet[i] = FootTarget{w.value[2 * i] / 100.0f, w.value[2 * i + 1] / 100.0f};
-            float a, b;
-            if (five_bar_ik(cfg_.leg, feet[i].x_mm, feet[i].y_mm, a, b) != IkStatus::ok)
+            if (five_bar_ik(cfg_.leg, w.value[2 * i] / 100.0f, w.value[2 * i + 1] / 100.0f,
+                            angles[2 * i], angles[2 * i + 1]) != IkStatus::ok)
                 return nack(f.type, NackCode::unreachable, i);  // param = leg index
         }
-        if (foot_pose(cfg_, feet, w.value[8] * kRadPerCdeg, angles) != IkStatus::ok)
-            return nack(f.type, NackCode::unreachable, proto::kParamNone);
+        angles[kBackServo] = w.value[8] * kRadPerCdeg;
     } else if (w.mode == proto::kHoldServoAngles) {
         // Raw joint angles for calibration: the servo map still clamps into the hard limits.
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles[ch] = w.value[ch] * kRadPerCdeg;
@@ -223,7 +219,15 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     last_rx_us_ = trial_start_us_;
     cycles_done_ = 0;
     low_battery_ticks_ = 0;
-    energy_.reset(ina_.current_lsb_ma(), kTickPeriodUs * 1e-6f);
+    // energy_.reset(ina_.current_lsb_ma(), kTickPeriodUs * 1e-6f) with the factors folded at
+    // compile time: the LSB is the default calibration's once ina_.begin() has run (which also
+    // sets the calibration register value), 0 before.
+    constexpr float kDtS = kTickPeriodUs * 1e-6f;
+    constexpr uint16_t kCharge = EnergyCounter::charge_factor_q8(ina219::kDefaultCalibration.lsb_ma, kDtS);
+    constexpr uint16_t kEnergy = EnergyCounter::energy_factor_q8(ina219::kDefaultCalibration.lsb_ma, kDtS);
+    static_assert(kCharge == 250 && kEnergy == 5000, "the 3.2 A / 0.1 ohm factors (core/energy.h)");
+    const bool begun = ina_.calibration() != 0;
+    energy_.reset_q8(begun ? kCharge : 0, begun ? kEnergy : 0);
     if (!was_on) {
         // From limp, the shaft position is unknown: start the limiters at the targets.
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
