@@ -370,11 +370,10 @@ void Firmware::tick() {
                 end_trial(proto::EndReason::completed);
             } else {
                 cycles_done_ = done;
-                // Two legs' IK per tick, alternating: the servo frame (20 ms, two ticks) takes one
-                // set of widths, so every leg is still refreshed once per frame; the back every tick.
-                const uint8_t first = trial_legs_next_;
-                trial_legs_next_ = static_cast<uint8_t>(first ^ 2);
-                const IkStatus st = trial_pose(cyc, first, 2);
+                // All four legs every tick. (Two legs per tick, alternating, saves ~8k cycles but
+                // makes the pulses depend on which tick a trial started on; the HIL prediction of
+                // the pulse trains then failed one run in four. See docs/avr.md.)
+                const IkStatus st = trial_pose(cyc, 0, kLegCount);
                 if (st != IkStatus::ok) {
                     send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
                     end_trial(proto::EndReason::unreachable);

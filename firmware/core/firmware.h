@@ -123,7 +123,6 @@ private:
     uint32_t trial_start_us_ = 0;
     uint16_t trial_cycles_ = 0;
     int8_t trial_dir_ = 1;
-    uint8_t trial_legs_next_ = 0;   // first leg of the pair whose IK the next tick runs
     uint16_t cycles_done_ = 0;
     bool have_result_ = false;
 

@@ -213,7 +213,6 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, saved_q16[ch]);
         return nack(f.type, NackCode::unreachable, kParamPath);
     }
-    trial_legs_next_ = 0;
     trial_cycles_ = w.cycles;
     trial_start_us_ = board_.clock.micros();
     last_rx_us_ = trial_start_us_;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <thread>
 
@@ -164,9 +165,11 @@ TEST_CASE("the INA219 over interrupt-driven TWI: readings follow the servos and 
     for (int ch = 0; ch < 9; ++ch) expect_ok(port, "P " + std::to_string(ch) + " 1500");
     // The model sees the new pulses from the next frame on; on a busy machine the simulation may
     // run slower than the wall clock, so wait for simulated time rather than sleep a fixed time.
-    int holding = idle;
-    for (int i = 0; i < 40 && holding - idle < 9 * 120 * 0.95; ++i) {
+    // The servos moving to the new pulse draw more for a moment: wait until two readings agree.
+    int holding = idle, previous = -100000;
+    for (int i = 0; i < 60 && (holding - idle < 9 * 120 * 0.95 || std::abs(holding - previous) > 10); ++i) {
         std::this_thread::sleep_for(50ms);
+        previous = holding;
         holding = read_shunt(0);
     }
     CHECK(holding - idle == doctest::Approx(9 * 120).epsilon(0.05));   // 12 mA per held servo
