@@ -11,8 +11,8 @@
 
 namespace gl {
 namespace {
-// ina_.raw_current_limit(kOverCurrentMa) once ina_.begin() has run (it sets the LSB whether or
-// not the chip answers).
+// kOverCurrentMa as a raw current register value of the default calibration, the one
+// ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
 }  // namespace
@@ -42,7 +42,6 @@ void Firmware::begin() {
     state_ = proto::DeviceState::idle;
 
     sensor_ok_ = ina_.begin();
-    over_current_raw_ = kOverCurrentRaw;
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -206,11 +205,14 @@ void Firmware::set_target_q16(uint8_t ch, int32_t angle_q16) {
 
 void Firmware::set_targets(const float angles[hal::kServoCount]) {
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angle_rad_to_q16(angles[ch]));
-    if (!servos_on_) {
-        // From limp, the shaft position is unknown: start the limiter at the target itself.
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
-        servos_on_ = true;
-    }
+    power_servos();
+}
+
+void Firmware::power_servos() {
+    if (servos_on_) return;
+    // From limp, the shaft position is unknown: start the limiters at the targets themselves.
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
+    servos_on_ = true;
 }
 
 void Firmware::refresh_servo_maps() {
@@ -222,9 +224,9 @@ void Firmware::refresh_servo_maps() {
     }
 }
 
-IkStatus Firmware::trial_pose(uint16_t cyc_q16, uint8_t first_leg, uint8_t count) {
+IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
     IkStatus first = IkStatus::ok;
-    for (uint8_t i = first_leg; i < first_leg + count; ++i) {
+    for (uint8_t i = 0; i < kLegCount; ++i) {
         int32_t front, rear;
         const IkStatus st = leg_pose_q(plan_, cfg_.leg, i, cyc_q16, trial_dir_, front, rear);
         if (st != IkStatus::ok) {
@@ -293,7 +295,6 @@ void Firmware::sample_current() {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
             sensor_ok_ = ina_.begin();
-            over_current_raw_ = kOverCurrentRaw;
         }
         return;
     }
@@ -309,7 +310,7 @@ void Firmware::sample_current() {
 
 void Firmware::check_supply() {
     if (!sensor_ok_ || state_ == proto::DeviceState::fault) return;
-    over_current_ticks_ = sample_.current > over_current_raw_ ? over_current_ticks_ + 1 : 0;
+    over_current_ticks_ = sample_.current > kOverCurrentRaw ? over_current_ticks_ + 1 : 0;
     if (over_current_ticks_ >= kOverCurrentTicks) {
         over_current_ticks_ = 0;
         enter_fault(proto::EventCode::over_current);
@@ -373,7 +374,7 @@ void Firmware::tick() {
                 // All four legs every tick. (Two legs per tick, alternating, saves ~8k cycles but
                 // makes the pulses depend on which tick a trial started on; the HIL prediction of
                 // the pulse trains then failed one run in four. See docs/avr.md.)
-                const IkStatus st = trial_pose(cyc, 0, kLegCount);
+                const IkStatus st = trial_pose(cyc);
                 if (st != IkStatus::ok) {
                     send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
                     end_trial(proto::EndReason::unreachable);

@@ -77,9 +77,10 @@ private:
     void set_targets(const float angles[hal::kServoCount]);
     void set_target_q16(uint8_t ch, int32_t angle_q16);
     void refresh_servo_maps();    // after any change of cfg_.servo or cfg_.max_slew_deg_per_s
-    // Legs [first, first + count) and the back at cycle phase cyc into the targets; the first
-    // IK failure (the failing leg keeps its previous targets).
-    IkStatus trial_pose(uint16_t cyc_q16, uint8_t first_leg, uint8_t count);
+    void power_servos();          // from limp: the slew limiters start at the targets
+    // The four legs and the back at cycle phase cyc into the targets; the first IK failure
+    // (the failing leg keeps its previous targets).
+    IkStatus trial_pose(uint16_t cyc_q16);
     void enter_safe_pose();
     void end_trial(proto::EndReason reason);
     void enter_fault(proto::EventCode why);
@@ -131,7 +132,6 @@ private:
 
     // Sensor and supply
     Ina219::RawSample sample_;
-    int32_t over_current_raw_ = 0x7FFFFFFFL;   // kOverCurrentMa as a raw current limit
     bool sensor_ok_ = false;
     uint8_t sensor_retry_ = 0;
     uint8_t over_current_ticks_ = 0;

@@ -205,10 +205,9 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     if (!prepare_motion_q(gait_, cfg_, plan_)) return nack(f.type, NackCode::wrong_state);
     const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
-    const bool was_on = servos_on_;
     int32_t saved_q16[hal::kServoCount];
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) saved_q16[ch] = target_q16_[ch];
-    if (trial_pose(0, 0, kLegCount) != IkStatus::ok) {
+    if (trial_pose(0) != IkStatus::ok) {
         trial_dir_ = prev_dir;
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, saved_q16[ch]);
         return nack(f.type, NackCode::unreachable, kParamPath);
@@ -227,11 +226,7 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     static_assert(kCharge == 250 && kEnergy == 5000, "the 3.2 A / 0.1 ohm factors (core/energy.h)");
     const bool begun = ina_.calibration() != 0;
     energy_.reset_q8(begun ? kCharge : 0, begun ? kEnergy : 0);
-    if (!was_on) {
-        // From limp, the shaft position is unknown: start the limiters at the targets.
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) slew_[ch].reset(target_us_[ch]);
-        servos_on_ = true;
-    }
+    power_servos();
     state_ = State::running_trial;
     ack(f.type);
 }
