@@ -1,7 +1,6 @@
 #include "core/config_store.h"
 
 #include "core/gait_validation.h"
-#include "core/wire_convert.h"
 #include "protocol/crc16.h"
 #include "protocol/messages.h"
 
@@ -82,20 +81,20 @@ bool read_servo(hal::Storage& s, uint8_t i, proto::ServoCalWire& c) {
 }
 }  // namespace
 
-bool save_calibration(hal::Storage& s, const RobotConfig& cfg) {
+bool save_calibration(hal::Storage& s, const FirmwareConfig& cfg) {
     RecordWriter out(s);
     uint8_t b[proto::kGeometryWireSize];  // the largest piece
     const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};
     out.put(head, kHeader);
     {
         proto::Writer w(b, sizeof b);
-        proto::write(w, geometry_to_wire(cfg));
+        proto::write(w, cfg.geometry);
         if (!w.ok()) return false;
         out.put(b, static_cast<uint8_t>(w.size()));
     }
     for (uint8_t i = 0; i < hal::kServoCount; ++i) {
         proto::Writer w(b, sizeof b);
-        proto::write(w, servo_cal_to_wire(i, cfg.servo[i]));
+        proto::write(w, cfg.servo[i]);
         if (!w.ok()) return false;
         out.put(b, static_cast<uint8_t>(w.size()));
     }
@@ -105,7 +104,7 @@ bool save_calibration(hal::Storage& s, const RobotConfig& cfg) {
     return out.ok();
 }
 
-LoadResult load_calibration(hal::Storage& s, RobotConfig& cfg) {
+LoadResult load_calibration(hal::Storage& s, FirmwareConfig& cfg) {
     // Blank check and CRC over the whole record, a chunk at a time.
     uint8_t b[kChunk];
     uint8_t head[kHeader] = {0, 0, 0, 0};
@@ -128,23 +127,16 @@ LoadResult load_calibration(hal::Storage& s, RobotConfig& cfg) {
     // First pass: decode and validate everything without touching cfg.
     proto::GeometryWire g;
     if (!read_geometry(s, g)) return LoadResult::corrupt;
-    {
-        FiveBarGeometry leg;
-        FootPathConfig path;
-        geometry_from_wire(g, leg, path);
-        if (!validate_geometry(leg, path)) return LoadResult::invalid;
-    }
+    if (!check_geometry(g).ok) return LoadResult::invalid;
     proto::ServoCalWire c;
     for (uint8_t i = 0; i < hal::kServoCount; ++i) {
         if (!read_servo(s, i, c)) return LoadResult::corrupt;
-        if (!validate_servo_calibration(servo_cal_from_wire(c))) return LoadResult::invalid;
+        if (check_servo_calibration(c) != kParamNone) return LoadResult::invalid;
     }
     // Second pass: the record is whole and valid; apply it.
-    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
-        if (!read_servo(s, i, c)) return LoadResult::corrupt;  // storage failed in between
-        cfg.servo[i] = servo_cal_from_wire(c);
-    }
-    geometry_from_wire(g, cfg);
+    for (uint8_t i = 0; i < hal::kServoCount; ++i)
+        if (!read_servo(s, i, cfg.servo[i])) return LoadResult::corrupt;  // storage failed in between
+    cfg.geometry = g;
     return LoadResult::ok;
 }
 

@@ -8,7 +8,7 @@
 #pragma once
 #include <stdint.h>
 #include "core/hal.h"
-#include "core/types.h"
+#include "core/firmware_config.h"
 
 namespace gl {
 
@@ -24,7 +24,7 @@ enum class LoadResult : uint8_t { ok, blank, corrupt, invalid };
 // Loads the calibration record into cfg. On anything but ok, cfg is left untouched (the record
 // is checked whole before any of it is applied; only a storage device failing between the check
 // and the apply, reported as corrupt, could leave cfg part-written).
-LoadResult load_calibration(hal::Storage& s, RobotConfig& cfg);
-bool save_calibration(hal::Storage& s, const RobotConfig& cfg);
+LoadResult load_calibration(hal::Storage& s, FirmwareConfig& cfg);
+bool save_calibration(hal::Storage& s, const FirmwareConfig& cfg);
 
 }  // namespace gl

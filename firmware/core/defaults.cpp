@@ -38,7 +38,22 @@ const RobotConfig kDefaults GL_FLASH = {
     600.0f,                         // max_slew_deg_per_s
 };
 #undef GL_DEFAULT_SERVO
+
+// centre, direction, scale (0.1 us/rad), zero (0.01 deg), limits; the index in front.
+#define GL_FRONT_SERVO(i) {i, 1500, 1, 6366, -4634, 600, 2400}
+#define GL_REAR_SERVO(i) {i, 1500, 1, 6366, -13366, 600, 2400}
+const FirmwareConfig kFirmwareDefaults GL_FLASH = {
+    // robot id; separation, crank, distal (0.01 mm), margin (0.01 deg); stance height, swing
+    // height, x offset (0.01 mm), back amplitude (0.01 deg); slew limit (deg/s)
+    {1, 3500, 4200, 6800, 500, 8000, 1500, 0, 2000, 600},
+    {GL_FRONT_SERVO(0), GL_REAR_SERVO(1), GL_FRONT_SERVO(2), GL_REAR_SERVO(3), GL_FRONT_SERVO(4),
+     GL_REAR_SERVO(5), GL_FRONT_SERVO(6), GL_REAR_SERVO(7), {8, 1500, 1, 6366, 0, 600, 2400}},
+};
+#undef GL_FRONT_SERVO
+#undef GL_REAR_SERVO
 }  // namespace
+
+void default_firmware_config(FirmwareConfig& cfg) { flash_copy(&cfg, &kFirmwareDefaults, sizeof cfg); }
 
 void default_robot_config(RobotConfig& cfg) {
     flash_copy(&cfg, &kDefaults, sizeof cfg);

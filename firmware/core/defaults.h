@@ -1,5 +1,6 @@
 // SPEC 1 defaults for the robot description, used until a robot file overrides them.
 #pragma once
+#include "core/firmware_config.h"
 #include "core/types.h"
 
 namespace gl {
@@ -13,6 +14,12 @@ namespace gl {
 RobotConfig default_robot_config();
 // The same, written in place (the firmware's boot: no RobotConfig temporary on the stack).
 void default_robot_config(RobotConfig& cfg);
+
+// The same defaults as the firmware holds them (wire units: 0.01 mm, 0.01 deg, 0.1 us/rad), a
+// constant in flash: each leg servo's zero is the standing pose's joint angle rounded to
+// 0.01 deg (-46.34 deg front, -133.66 deg rear; tests check them against the IK), the scale
+// 636.6 us/rad.
+void default_firmware_config(FirmwareConfig& cfg);
 
 // Re-derives every leg servo's zero_angle_rad from cfg.leg and cfg.path (the standing pose
 // = centre pulse convention above). False, cfg untouched, if the standing foot is unreachable.

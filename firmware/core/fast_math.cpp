@@ -48,6 +48,20 @@ __attribute__((always_inline)) inline uint32_t atan_of_ratio(uint16_t n, uint16_
 
 }  // namespace
 
+uint32_t mul_q30(uint32_t a, uint32_t b) {
+    const uint16_t ah = static_cast<uint16_t>(a >> 16), al = static_cast<uint16_t>(a);
+    const uint16_t bh = static_cast<uint16_t>(b >> 16), bl = static_cast<uint16_t>(b);
+    // The 64-bit product as two words, exactly, then shifted: floor(a b / 2^30).
+    const uint32_t m1 = umul16(ah, bl), m2 = umul16(al, bh);
+    uint32_t lo = umul16(al, bl);
+    uint32_t hi = umul16(ah, bh) + (m1 >> 16) + (m2 >> 16);
+    const uint32_t t1 = lo + (m1 << 16);
+    hi += t1 < lo ? 1u : 0u;
+    lo = t1 + (m2 << 16);
+    hi += lo < t1 ? 1u : 0u;
+    return (hi << 2) | (lo >> 30);
+}
+
 int32_t atan2_q20(int16_t y, int16_t x) {
     uint16_t ax = static_cast<uint16_t>(x), ay = static_cast<uint16_t>(y);
     uint8_t octant = 0;

@@ -82,6 +82,10 @@ __attribute__((always_inline)) inline uint16_t sqrt_of_product(uint32_t a, uint3
     return s;
 }
 
+// floor(a b / 2^30) for a b < 2^62, from four 16x16 products: no 64-bit library code on the
+// AVR. The configuration paths' fixed-point scaling.
+uint32_t mul_q30(uint32_t a, uint32_t b);
+
 // atan2(y, x) in Q20 radians, [-pi, pi] (atan2(0, 0) = 0, atan2(0, -x) = +pi): octant reduction,
 // the ratio through an interpolated reciprocal, an interpolated atan table. 16-bit inputs: the
 // caller scales a wider vector into int16 (the angle only depends on the direction).

@@ -6,6 +6,7 @@
 
 #include "core/config_store.h"
 #include "core/defaults.h"
+#include "core/foot_path.h"
 #include "core/motion.h"
 #include "protocol/version.h"
 
@@ -27,14 +28,14 @@ Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
 }
 
 void Firmware::begin() {
-    default_robot_config(cfg_);
+    default_firmware_config(cfg_);
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;
     boot_counter_ = bump_boot_counter(board_.storage);
     reset_cause_ = board_.system.reset_cause();
 
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        slew_[ch].set_limits(cfg_.servo[ch]);
+        slew_[ch].set_limits(cfg_.servo[ch].min_us, cfg_.servo[ch].max_us);
         board_.servos.set_pulse_us(ch, 0);  // limp until told to hold a pose
     }
     refresh_servo_maps();
@@ -156,7 +157,7 @@ proto::HelloBody Firmware::hello_body() const {
     h.proto_major = proto::kProtocolMajor;
     h.proto_minor = proto::kProtocolMinor;
     h.fw_version = kFirmwareVersion;
-    h.robot_id = cfg_.robot_id;
+    h.robot_id = cfg_.geometry.robot_id;
     h.boot_counter = boot_counter_;
     h.reset_cause = static_cast<uint8_t>(reset_cause_);
     h.flags = static_cast<uint8_t>((cal_defaults_ ? proto::kHelloFlagCalibrationDefaults : 0) |
@@ -184,28 +185,24 @@ void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
 
 // ---- Motion ----------------------------------------------------------------------------------
 
-bool Firmware::standing_pose(float angles[hal::kServoCount]) const {
-    // All four feet at the same target: one IK (foot_pose would solve it four times).
-    float front, rear;
-    if (five_bar_ik(cfg_.leg, cfg_.path.x_offset_mm, -cfg_.path.stance_height_mm, front, rear) !=
+bool Firmware::standing_targets() {
+    // All four feet at the same target: one IK.
+    const proto::GeometryWire& g = cfg_.geometry;
+    int32_t front, rear;
+    if (five_bar_ik_q(leg_geometry(g), cmm_to_q8(g.x_offset_cmm), -cmm_to_q8(g.stance_height_cmm), front, rear) !=
         IkStatus::ok)
         return false;
     for (uint8_t i = 0; i < kLegCount; ++i) {
-        angles[2 * i] = front;
-        angles[2 * i + 1] = rear;
+        set_target_q16(static_cast<uint8_t>(2 * i), front);
+        set_target_q16(static_cast<uint8_t>(2 * i + 1), rear);
     }
-    angles[kBackServo] = 0.0f;
+    set_target_q16(kBackServo, 0);
     return true;
 }
 
 void Firmware::set_target_q16(uint8_t ch, int32_t angle_q16) {
     target_q16_[ch] = angle_q16;
     target_us_[ch] = angle_q16_to_pulse_us(cfg_.servo[ch], map_[ch], angle_q16);
-}
-
-void Firmware::set_targets(const float angles[hal::kServoCount]) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angle_rad_to_q16(angles[ch]));
-    power_servos();
 }
 
 void Firmware::power_servos() {
@@ -216,19 +213,21 @@ void Firmware::power_servos() {
 }
 
 void Firmware::refresh_servo_maps() {
+    static_assert(kTickPeriodUs == 10000, "slew_step_q8(deg/s, scale) is per 10 ms tick");
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        const ServoCalibration& c = cfg_.servo[ch];
+        const proto::ServoCalWire& c = cfg_.servo[ch];
         map_[ch] = prepare_servo_map(c);
-        slew_q8_[ch] = slew_step_q8(slew_step_us(cfg_.max_slew_deg_per_s, c, kTickPeriodUs));
+        slew_q8_[ch] = slew_step_q8(cfg_.geometry.max_slew_deg_s, c.scale_dus_per_rad);
         set_target_q16(ch, target_q16_[ch]);   // a held pose follows the new calibration
     }
 }
 
 IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
     IkStatus first = IkStatus::ok;
+    const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
     for (uint8_t i = 0; i < kLegCount; ++i) {
         int32_t front, rear;
-        const IkStatus st = leg_pose_q(plan_, cfg_.leg, i, cyc_q16, trial_dir_, front, rear);
+        const IkStatus st = leg_pose_q(plan_, leg, i, cyc_q16, trial_dir_, front, rear);
         if (st != IkStatus::ok) {
             if (first == IkStatus::ok) first = st;
             continue;
@@ -241,9 +240,8 @@ IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
 }
 
 void Firmware::enter_safe_pose() {
-    float angles[hal::kServoCount];
-    if (standing_pose(angles)) {
-        set_targets(angles);
+    if (standing_targets()) {
+        power_servos();
         state_ = proto::DeviceState::holding_pose;
     } else {
         // Geometry without a reachable standing pose: going limp is the only safe choice.
@@ -279,7 +277,7 @@ void Firmware::enter_fault(proto::EventCode why) {
 void Firmware::update_servos() {
     if (!servos_on_) return;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        const ServoCalibration& c = cfg_.servo[ch];
+        const proto::ServoCalWire& c = cfg_.servo[ch];
         uint16_t p = slew_[ch].step_q8(target_us_[ch], slew_q8_[ch]);
         // The hard limits once more, right at the output: nothing upstream can get past this.
         if (p < c.min_us) p = c.min_us;

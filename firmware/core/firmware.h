@@ -13,11 +13,11 @@
 #include <stdint.h>
 
 #include "core/energy.h"
+#include "core/firmware_config.h"
 #include "core/hal.h"
 #include "core/ina219.h"
 #include "core/motion.h"
 #include "core/servo_map.h"
-#include "core/types.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
 
@@ -46,7 +46,7 @@ public:
 
     // Read-only views for targets, the emulator and tests.
     proto::DeviceState state() const { return state_; }
-    const RobotConfig& config() const { return cfg_; }
+    const FirmwareConfig& config() const { return cfg_; }
     uint16_t servo_pulse_us(uint8_t channel) const;  // 0 when the output is off
     bool current_sensor_ok() const { return sensor_ok_; }
     const proto::FrameDecoder::Stats& link_stats() const { return decoder_.stats(); }
@@ -73,10 +73,11 @@ private:
     void cmd_start_trial(const proto::Frame& f);
 
     // Motion
-    bool standing_pose(float angles[hal::kServoCount]) const;
-    void set_targets(const float angles[hal::kServoCount]);
+    // Every foot at the standing point, the back flat, into the targets; false (targets
+    // untouched) if the geometry has no reachable standing pose.
+    bool standing_targets();
     void set_target_q16(uint8_t ch, int32_t angle_q16);
-    void refresh_servo_maps();    // after any change of cfg_.servo or cfg_.max_slew_deg_per_s
+    void refresh_servo_maps();    // after any change of cfg_.servo or the slew limit
     void power_servos();          // from limp: the slew limiters start at the targets
     // The four legs and the back at cycle phase cyc into the targets; the first IK failure
     // (the failing leg keeps its previous targets).
@@ -157,8 +158,8 @@ private:
     // (Y/Z + 0..63) from `this`, which keeps every access to them one instruction.
     proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
     ReplyCache last_reply_{};
-    RobotConfig cfg_;
-    Gait gait_;
+    FirmwareConfig cfg_;
+    proto::GaitWire gait_;          // valid while gait_valid_
     MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
     EnergyCounter energy_;
     proto::TrialDoneWire result_;

@@ -1,23 +1,18 @@
 // The command handler: one function per command, each validating every parameter before it
 // changes anything, and naming the offending one in its NACK (and an EVENT for gait genes).
-#include <math.h>
 #include <string.h>
 
 #include "core/config_store.h"
 #include "core/firmware.h"
 #include "core/five_bar_ik.h"
+#include "core/foot_path.h"
 #include "core/gait_validation.h"
 #include "core/motion.h"
-#include "core/wire_convert.h"
 
 namespace gl {
 
 using proto::NackCode;
 using State = proto::DeviceState;
-
-namespace {
-constexpr float kRadPerCdeg = 3.14159265358979f / 18000.0f;
-}
 
 void Firmware::execute(const proto::Frame& f) {
     const uint8_t t = f.type;
@@ -44,13 +39,13 @@ void Firmware::execute(const proto::Frame& f) {
     case proto::kSetGait: return cmd_set_gait(f);
     case proto::kGetGait:
         if (!gait_valid_) return nack(t, NackCode::no_result);
-        proto::encode_ack(gait_to_wire(gait_), *reply_, f.seq);
+        proto::encode_ack(gait_, *reply_, f.seq);
         return;
     case proto::kSetServoCal: return cmd_set_servo_cal(f);
     case proto::kGetServoCal: return cmd_get_servo_cal(f);
     case proto::kSetGeometry: return cmd_set_geometry(f);
     case proto::kGetGeometry:
-        proto::encode_ack(geometry_to_wire(cfg_), *reply_, f.seq);
+        proto::encode_ack(cfg_.geometry, *reply_, f.seq);
         return;
     case proto::kSaveCalibration:
         if (state_ == State::running_trial) return nack(t, NackCode::wrong_state);
@@ -92,15 +87,14 @@ void Firmware::cmd_set_gait(const proto::Frame& f) {
     proto::GaitWire w;
     if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
     if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
-    Gait g = gait_from_wire(w);
-    ParamCheck pc = validate_gait(g, cfg_);
+    const ParamCheck pc = validate_gait(w, cfg_.geometry);
     if (!pc.ok) {
         bool path = pc.param_index == kParamPath;
         send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
                    pc.param_index, static_cast<uint16_t>(pc.ik));
         return nack(f.type, path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     }
-    gait_ = g;
+    gait_ = w;
     gait_valid_ = true;
     ack(f.type);
 }
@@ -110,16 +104,10 @@ void Firmware::cmd_set_servo_cal(const proto::Frame& f) {
     proto::ServoCalWire w;
     if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
     if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
-    if (w.index >= hal::kServoCount) return nack(f.type, NackCode::bad_parameter, 0);
-    if (w.min_us < 500 || w.min_us >= w.max_us) return nack(f.type, NackCode::bad_parameter, 5);
-    if (w.max_us > 2500) return nack(f.type, NackCode::bad_parameter, 6);
-    if (w.centre_us < w.min_us || w.centre_us > w.max_us) return nack(f.type, NackCode::bad_parameter, 1);
-    if (w.direction != 1 && w.direction != -1) return nack(f.type, NackCode::bad_parameter, 2);
-    if (w.scale_dus_per_rad == 0) return nack(f.type, NackCode::bad_parameter, 3);
-    ServoCalibration c = servo_cal_from_wire(w);
-    if (!validate_servo_calibration(c)) return nack(f.type, NackCode::bad_parameter, proto::kParamNone);
-    cfg_.servo[w.index] = c;
-    slew_[w.index].set_limits(c);
+    const uint8_t bad = check_servo_calibration(w);
+    if (bad != kParamNone) return nack(f.type, NackCode::bad_parameter, bad);
+    cfg_.servo[w.index] = w;
+    slew_[w.index].set_limits(w.min_us, w.max_us);
     refresh_servo_maps();
     ack(f.type);
 }
@@ -128,7 +116,7 @@ void Firmware::cmd_get_servo_cal(const proto::Frame& f) {
     proto::ServoIndexWire w;
     if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
     if (w.index >= hal::kServoCount) return nack(f.type, NackCode::bad_parameter, 0);
-    proto::encode_ack(servo_cal_to_wire(w.index, cfg_.servo[w.index]), *reply_, f.seq);
+    proto::encode_ack(cfg_.servo[w.index], *reply_, f.seq);
 }
 
 // Field indices in GeometryWire order, for NACK param_index.
@@ -136,24 +124,12 @@ void Firmware::cmd_set_geometry(const proto::Frame& f) {
     proto::GeometryWire w;
     if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
     if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
-    if (w.axis_separation_cmm == 0) return nack(f.type, NackCode::bad_parameter, 1);
-    if (w.crank_cmm == 0) return nack(f.type, NackCode::bad_parameter, 2);
-    if (w.distal_cmm == 0) return nack(f.type, NackCode::bad_parameter, 3);
-    if (w.singularity_margin_cdeg > 4500) return nack(f.type, NackCode::bad_parameter, 4);
-    if (w.back_amplitude_cdeg > 9000) return nack(f.type, NackCode::bad_parameter, 8);
-    if (w.max_slew_deg_s < 10 || w.max_slew_deg_s > 3000) return nack(f.type, NackCode::bad_parameter, 9);
-    // Checked on the geometry alone, so cfg_ is untouched on a refusal (and no second RobotConfig
-    // sits on the stack).
-    FiveBarGeometry leg;
-    FootPathConfig path;
-    geometry_from_wire(w, leg, path);
-    float front, rear;
-    if (!validate_geometry(leg, path) ||
-        five_bar_ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok)
-        return nack(f.type, NackCode::unreachable, 5);  // the standing pose (stance height) is unreachable
-    geometry_from_wire(w, cfg_);
+    // Checked on the record alone, so cfg_ is untouched on a refusal.
+    const ParamCheck pc = check_geometry(w);
+    if (!pc.ok) return nack(f.type, pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
+    cfg_.geometry = w;
     refresh_servo_maps();   // the slew limit is part of the geometry record
-    if (gait_valid_ && !validate_gait(gait_, cfg_).ok) gait_valid_ = false;
+    if (gait_valid_ && !validate_gait(gait_, cfg_.geometry).ok) gait_valid_ = false;
     ack(f.type);
 }
 
@@ -174,22 +150,24 @@ void Firmware::cmd_hold_pose(const proto::Frame& f) {
     if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
     if (state_ == State::fault) return nack(f.type, NackCode::fault_active);
     if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
-    float angles[hal::kServoCount];
+    int32_t angles_q16[hal::kServoCount];
     if (w.mode == proto::kHoldFootTargets) {
-        // Each leg's IK once: five_bar_ik writes the angles only for an accepted target.
+        // Each leg's IK once: five_bar_ik_q writes the angles only for an accepted target.
+        const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
         for (uint8_t i = 0; i < kLegCount; ++i) {
-            if (five_bar_ik(cfg_.leg, w.value[2 * i] / 100.0f, w.value[2 * i + 1] / 100.0f,
-                            angles[2 * i], angles[2 * i + 1]) != IkStatus::ok)
+            if (five_bar_ik_q(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
+                              angles_q16[2 * i + 1]) != IkStatus::ok)
                 return nack(f.type, NackCode::unreachable, i);  // param = leg index
         }
-        angles[kBackServo] = w.value[8] * kRadPerCdeg;
+        angles_q16[kBackServo] = cdeg_to_q16(w.value[8]);
     } else if (w.mode == proto::kHoldServoAngles) {
         // Raw joint angles for calibration: the servo map still clamps into the hard limits.
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles[ch] = w.value[ch] * kRadPerCdeg;
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
     } else {
         return nack(f.type, NackCode::bad_parameter, 0);
     }
-    set_targets(angles);
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angles_q16[ch]);
+    power_servos();
     state_ = State::holding_pose;
     ack(f.type);
 }
@@ -202,7 +180,7 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     if (w.cycles < 1 || w.cycles > 1000) return nack(f.type, NackCode::bad_parameter, 0);
     if (w.direction != 1 && w.direction != -1) return nack(f.type, NackCode::bad_parameter, 1);
     // The tick's integer plan of the gait; the pose at t = 0 (all four legs) must be reachable.
-    if (!prepare_motion_q(gait_, cfg_, plan_)) return nack(f.type, NackCode::wrong_state);
+    if (!prepare_motion_q(gait_, cfg_.geometry, plan_)) return nack(f.type, NackCode::wrong_state);
     const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
     int32_t saved_q16[hal::kServoCount];

@@ -33,7 +33,7 @@ struct GeometryCache {
     uint32_t abs_k2;            // |a^2 - b^2|
     uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
     int32_t margin_q20;         // singularity margin, Q20 radians
-    uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| (float bits) beyond: front out
+    uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| beyond: front out (float bits; Q8 in g_cache_q)
 };
 GeometryCache g_cache;
 
@@ -168,20 +168,12 @@ __attribute__((noinline)) int32_t wrap_pi(int32_t a) {
     return a;
 }
 
-// The whole solver; with theta_front = nullptr only the status (everything but the crank angles:
-// validate_gait checks hundreds of targets).
-IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, float* theta_rear) {
-    if (!finite(x) || !finite(y)) return IkStatus::not_finite;
-    const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
-    if (!c.usable) return IkStatus::not_finite;
-    // Far targets (and everything that would not fit the fixed-point frame) are out of reach of
-    // the front motor already: |x - d/2| >= |x| - d/2 > reach, or |y| > reach.
-    if ((float_bits(x) & 0x7FFFFFFFUL) > c.bound_x_bits ||
-        (float_bits(y) & 0x7FFFFFFFUL) > c.bound_y_bits)
-        return IkStatus::out_of_reach_front;
-    const int32_t xq = fm::float_to_fixed(x, c.exp_add);
-    const int32_t yq = fm::float_to_fixed(y, c.exp_add);
+// Q20 -> Q16 rad, rounded half away from zero (what angle_rad_to_q16 gives the float angle).
+inline int32_t q20_to_q16(int32_t v) { return v >= 0 ? (v + 8) >> 4 : -((8 - v) >> 4); }
 
+// The whole solver on the cache's grid (xq, yq in Q_shift); with front_q20 = nullptr only the
+// status (everything but the crank angles: validate_gait checks hundreds of targets).
+IkStatus solve_fixed(const GeometryCache& c, int32_t xq, int32_t yq, int32_t* front_q20, int32_t* rear_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
     if (dxf > c.reach_q || dxf < -c.reach_q || yq > c.reach_q || yq < -c.reach_q)
@@ -215,11 +207,144 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, f
     if (m >= 0 ? !(foot >= m && foot <= fm::kPiQ20 - m) : !(foot >= m || foot <= -fm::kPiQ20 - m))
         return IkStatus::near_singularity;
 
-    if (theta_front) {
-        *theta_front = fm::fixed_to_float<20>(wrap_pi(phi_f + fm::atan2_q20(f.s, f.a)));
-        *theta_rear = fm::fixed_to_float<20>(wrap_pi(phi_r - fm::atan2_q20(r.s, r.a)));
+    if (front_q20) {
+        *front_q20 = wrap_pi(phi_f + fm::atan2_q20(f.s, f.a));
+        *rear_q20 = wrap_pi(phi_r - fm::atan2_q20(r.s, r.a));
     }
     return IkStatus::ok;
+}
+
+// The float interface (the host's): the target onto the grid through the float's exponent.
+IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, float* theta_rear) {
+    if (!finite(x) || !finite(y)) return IkStatus::not_finite;
+    const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
+    if (!c.usable) return IkStatus::not_finite;
+    // Far targets (and everything that would not fit the fixed-point frame) are out of reach of
+    // the front motor already: |x - d/2| >= |x| - d/2 > reach, or |y| > reach.
+    if ((float_bits(x) & 0x7FFFFFFFUL) > c.bound_x_bits ||
+        (float_bits(y) & 0x7FFFFFFFUL) > c.bound_y_bits)
+        return IkStatus::out_of_reach_front;
+    int32_t front, rear;
+    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, c.exp_add), fm::float_to_fixed(y, c.exp_add),
+                                    theta_front ? &front : nullptr, &rear);
+    if (st == IkStatus::ok && theta_front) {
+        *theta_front = fm::fixed_to_float<20>(front);
+        *theta_rear = fm::fixed_to_float<20>(rear);
+    }
+    return st;
+}
+
+// ---- The integer interface (the firmware's) ---------------------------------------------------
+
+// cos of |cdeg| <= 9000 hundredths of a degree in Q30: Taylor to x^10 in Horner form (error
+// below 5e-7 at 90 deg, 1e-10 at the validators' 45 deg).
+uint32_t cos_cdeg_q30(uint16_t cdeg) {
+    const uint32_t x = (static_cast<uint32_t>(cdeg) * 374807UL + 1) >> 1;  // rad, Q30 (pi / 18000 * 2^30)
+    const uint32_t x2 = fm::mul_q30(x, x);
+    // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))); every factor but the last
+    // stays in (0, 1].
+    uint32_t t = (1UL << 30) - x2 / 90;
+    t = (1UL << 30) - fm::mul_q30(x2, t) / 56;
+    t = (1UL << 30) - fm::mul_q30(x2, t) / 30;
+    t = (1UL << 30) - fm::mul_q30(x2, t) / 12;
+    const uint32_t last = fm::mul_q30(x2, t) / 2;
+    return last < (1UL << 30) ? (1UL << 30) - last : 0;
+}
+
+uint32_t isqrt32(uint32_t v) {
+    uint32_t r = 0, bit = 1UL << 30;
+    while (bit > v) bit >>= 2;
+    while (bit) {
+        if (v >= r + bit) {
+            v -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return r;
+}
+
+// The cache of an integer geometry, in integers only: the same grid and the same quantities as
+// rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
+GeometryCache g_cache_q;
+
+__attribute__((noinline)) void rebuild_cache_q(GeometryCache& c, const FiveBarGeometryQ& g) {
+    memset(c.key, 0, sizeof c.key);
+    memcpy(c.key, &g, sizeof g);
+    c.usable = false;
+    const uint32_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
+    const int16_t m = g.singularity_margin_cdeg;
+    const uint16_t abs_m = static_cast<uint16_t>(m < 0 ? -m : m);
+    if (a == 0 || b == 0 || abs_m > 9000) return;
+    // The finest grid 2^-k mm on which a + b (>= the reach) still fits 30000 steps.
+    uint8_t k = 0;
+    while (k < kMaxShift && a + b <= (3000000UL >> (k + 1))) ++k;
+    if (d >= (0x7FFFFFFFUL >> k)) return;
+    c.shift = k;
+    const uint32_t aq = ((a << k) + 50) / 100;   // cmm -> Q_k mm, rounded
+    const uint32_t bq = ((b << k) + 50) / 100;
+    c.half_sep_q = static_cast<int32_t>(((d << k) + 100) / 200);
+    // Law of cosines on the elbow angle in [margin, 180 - margin] (see rebuild_cache).
+    const uint32_t sum2 = aq * aq + bq * bq;
+    const uint32_t two_spread = fm::mul_q30((aq * bq) << 2, cos_cdeg_q30(abs_m));  // 2 (2 a b cos m)
+    c.max2 = sum2 + (two_spread >> 1);
+    c.min2 = sum2 - ((two_spread + 1) >> 1);
+    c.reach_q = static_cast<int32_t>(isqrt32(c.max2));
+    c.k2 = static_cast<int32_t>(aq * aq) - static_cast<int32_t>(bq * bq);
+    c.abs_k2 = static_cast<uint32_t>(c.k2 < 0 ? -c.k2 : c.k2);
+    c.inner2 = aq > bq ? (aq - bq) * (aq - bq) : (bq - aq) * (bq - aq);
+    c.outer2 = (aq + bq) * (aq + bq);
+    const int32_t mq = static_cast<int32_t>(((static_cast<uint32_t>(abs_m) * 374807UL + 1) >> 1) + 512) >> 10;
+    c.margin_q20 = m < 0 ? -mq : mq;
+    // |x| (Q8) beyond which the front motor is out of reach, |y| likewise (see solve); they also
+    // keep the conversion onto a finer grid from overflowing.
+    const uint32_t bx = static_cast<uint32_t>(c.reach_q + c.half_sep_q), by = static_cast<uint32_t>(c.reach_q);
+    if (k >= 8) {
+        c.bound_x_bits = (bx >> (k - 8)) + 1;
+        c.bound_y_bits = (by >> (k - 8)) + 1;
+    } else {
+        const uint8_t up = static_cast<uint8_t>(8 - k);
+        c.bound_x_bits = bx > (0x7FFFFFFFUL >> up) ? 0x7FFFFFFFUL : bx << up;
+        c.bound_y_bits = by << up;
+    }
+    c.usable = true;
+}
+
+const GeometryCache& geometry_cache_q(const FiveBarGeometryQ& g) {
+    GeometryCache& c = g_cache_q;
+    if (memcmp(c.key, &g, sizeof g) != 0) rebuild_cache_q(c, g);
+    return c;
+}
+
+// Q8 mm onto the cache's grid 2^-shift mm, |v| within the bounds; rounded half away from zero
+// when the grid is coarser (as the float interface's float_to_fixed rounds).
+inline int32_t q8_to_grid(int32_t v, uint8_t shift) {
+    if (shift >= 8) {
+        for (uint8_t i = static_cast<uint8_t>(shift - 8); i > 0; --i) v *= 2;
+        return v;
+    }
+    const uint8_t down = static_cast<uint8_t>(8 - shift);
+    const int32_t half = 1L << (down - 1);
+    return v >= 0 ? (v + half) >> down : -((half - v) >> down);
+}
+
+IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
+    const GeometryCache& c = geometry_cache_q(g);
+    if (!c.usable) return IkStatus::not_finite;
+    // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
+    if (x_q8 > static_cast<int32_t>(c.bound_x_bits) || x_q8 < -static_cast<int32_t>(c.bound_x_bits) ||
+        y_q8 > static_cast<int32_t>(c.bound_y_bits) || y_q8 < -static_cast<int32_t>(c.bound_y_bits))
+        return IkStatus::out_of_reach_front;
+    int32_t front, rear;
+    const IkStatus st = solve_fixed(c, q8_to_grid(x_q8, c.shift), q8_to_grid(y_q8, c.shift),
+                                    front_q16 ? &front : nullptr, &rear);
+    if (st == IkStatus::ok && front_q16) {
+        *front_q16 = q20_to_q16(front);
+        *rear_q16 = q20_to_q16(rear);
+    }
+    return st;
 }
 
 }  // namespace
@@ -231,6 +356,15 @@ IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_fr
 
 IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y) {
     return solve(g, x, y, nullptr, nullptr);
+}
+
+IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
+                       int32_t& rear_q16) {
+    return solve_q(g, x_q8, y_q8, &front_q16, &rear_q16);
+}
+
+IkStatus five_bar_reach_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8) {
+    return solve_q(g, x_q8, y_q8, nullptr, nullptr);
 }
 
 bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x,

@@ -44,6 +44,25 @@ IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_fr
 // validators that only need to know whether a target is accepted.
 IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y);
 
+// ---- The integer interface (the firmware's: no float anywhere) ---------------------------------
+// The leg geometry in the wire's units (shared/protocol GeometryWire).
+struct FiveBarGeometryQ {
+    uint16_t axis_separation_cmm;      // 0.01 mm
+    uint16_t crank_cmm;
+    uint16_t distal_cmm;
+    int16_t singularity_margin_cdeg;   // 0.01 deg; |margin| <= 90 deg, else the geometry is unusable
+};
+
+// five_bar_ik for a target in Q8 mm (1/256 mm, the integer foot path's unit); the angles in Q16
+// rad (the solver's Q20 rounded half away from zero). The same solver on the same grid: its
+// cache is derived from the integer lengths in integers only (cosine by a Taylor series, an
+// integer square root), equal to the float geometry's cache for the same lengths in mm (exactly
+// for lengths on the grid, e.g. the default leg) up to the cosine's last bits. not_finite:
+// a zero length or a margin beyond +-90 deg.
+IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
+                       int32_t& rear_q16);
+IkStatus five_bar_reach_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8);
+
 // Foot position for the given motor angles: the intersection of the two distal circles that lies
 // below the elbows (clockwise of the rear->front elbow direction). False when the elbows are too
 // far apart or coincide (no such foot), or on non-finite input; outputs then untouched.

@@ -40,20 +40,27 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
     return t;
 }
 
-int32_t mm_to_q8(float mm) {
-    const float v = mm * 256.0f;
-    if (!(v == v)) return 0;
-    if (v >= 16777216.0f) return 16777216L;
-    if (v <= -16777216.0f) return -16777216L;
-    return static_cast<int32_t>(v < 0.0f ? v - 0.5f : v + 0.5f);
+int32_t cmm_to_q8(int32_t cmm) {
+    // 256 / 100 = 64 / 25; |cmm| < 2^25 (the wire's fields are 16-bit).
+    const uint32_t m = static_cast<uint32_t>(cmm < 0 ? -cmm : cmm);
+    const int32_t q = static_cast<int32_t>((m * 64 + 12) / 25);
+    return cmm < 0 ? -q : q;
 }
 
-void prepare_foot_path_q(const FootPathConfig& cfg, const Gait& g, FootPathQ& out) {
-    out.x_offset_q8 = mm_to_q8(cfg.x_offset_mm);
-    out.stance_y_q8 = mm_to_q8(-cfg.stance_height_mm);
-    out.swing_h_q8 = mm_to_q8(cfg.swing_height_mm);
-    out.stride_q8 = mm_to_q8(g.stride_mm);
-    for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = mm_to_q8(swing_end_tangent_mm(g.stride_mm, g.duty[i]));
+int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty) {
+    // As swing_end_tangent_mm: -L (1 - psi) / psi, limited to 2 L (also for psi = 0).
+    const uint32_t l = static_cast<uint32_t>(cmm_to_q8(stride_cmm));   // <= 167772
+    const uint16_t rest = duty < 10000 ? static_cast<uint16_t>(10000 - duty) : 0;
+    if (rest >= 2UL * duty) return -static_cast<int32_t>(2 * l);
+    return -static_cast<int32_t>((l * rest + duty / 2) / duty);          // < 2^31
+}
+
+void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
+    out.x_offset_q8 = cmm_to_q8(geo.x_offset_cmm);
+    out.stance_y_q8 = -cmm_to_q8(geo.stance_height_cmm);
+    out.swing_h_q8 = cmm_to_q8(geo.swing_height_cmm);
+    out.stride_q8 = cmm_to_q8(g.stride_cmm);
+    for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = swing_end_tangent_q8(g.stride_cmm, g.duty[i]);
 }
 
 namespace {

@@ -36,8 +36,8 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
 float swing_end_tangent_mm(float stride_mm, float duty);
 
 // ---- Integer form for the control tick --------------------------------------------------------
-// Lengths in Q8 mm (1/256 mm), progress in Q16. Prepared once from the float configuration;
-// within 0.01 mm of foot_target for the same (rounded) inputs (stride/heights up to 100 mm).
+// Lengths in Q8 mm (1/256 mm), progress in Q16. Prepared once from the wire records (geometry
+// and gait); within 0.01 mm of foot_target for the same genes (stride/heights up to 100 mm).
 struct FootPathQ {
     int32_t x_offset_q8;
     int32_t stance_y_q8;   // -stance_height
@@ -49,9 +49,11 @@ struct FootTargetQ {
     int32_t x_q8;
     int32_t y_q8;
 };
-// mm -> Q8 mm, rounded, saturated to +-2^24 (65 m); NaN gives 0.
-int32_t mm_to_q8(float mm);
-void prepare_foot_path_q(const FootPathConfig& cfg, const Gait& g, FootPathQ& out);
+// The wire's 0.01 mm -> Q8 mm, rounded half away from zero.
+int32_t cmm_to_q8(int32_t cmm);
+// swing_end_tangent_mm in Q8 for the wire's stride (0.01 mm) and duty (1/10000).
+int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty);
+void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out);
 FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction);
 
 }  // namespace gl

@@ -62,8 +62,6 @@ float back_bend_rad(const Gait& g, const FootPathConfig& path, float t_ms) {
 
 namespace {
 
-// round(v * 65536) for v in [0, 1]; v is already range-checked.
-__attribute__((noinline)) uint32_t to_q16(float v) { return static_cast<uint32_t>(v * 65536.0f + 0.5f); }
 
 
 // sin^2(pi i / 128), i = 0..64, Q15.
@@ -77,14 +75,16 @@ const uint16_t kSin2Q15[65] GL_FLASH = {
 
 }  // namespace
 
-bool prepare_gait_q(const Gait& g, GaitQ& out) {
-    if (!(g.period_ms >= 100.0f && g.period_ms <= 5000.0f)) return false;
+uint32_t ten_thousandths_to_q16(uint16_t v) { return (static_cast<uint32_t>(v) * 65536UL + 5000) / 10000; }
+
+bool prepare_gait_q(const proto::GaitWire& g, GaitQ& out) {
+    if (g.period_ms < 100 || g.period_ms > 5000) return false;
     GaitQ q;
-    q.period_us = static_cast<uint32_t>(g.period_ms * 8.0f + 0.5f) * 125UL;
+    q.period_us = static_cast<uint32_t>(g.period_ms) * 1000UL;
     for (uint8_t i = 0; i < 5; ++i) {
-        if (!(g.phase[i] >= 0.0f && g.phase[i] < 1.0f) || !(g.duty[i] >= 0.0f && g.duty[i] <= 1.0f)) return false;
-        q.phase_q16[i] = static_cast<uint16_t>(to_q16(g.phase[i]));  // phi near 1 rounds to 0 mod 1
-        q.duty_q16[i] = to_q16(g.duty[i]);
+        if (g.phase[i] > 9999 || g.duty[i] > 10000) return false;
+        q.phase_q16[i] = static_cast<uint16_t>(ten_thousandths_to_q16(g.phase[i]));  // 9999 -> 65529
+        q.duty_q16[i] = ten_thousandths_to_q16(g.duty[i]);
     }
     out = q;
     return true;

@@ -3,6 +3,7 @@
 #pragma once
 #include <stdint.h>
 #include "core/types.h"
+#include "protocol/messages.h"
 
 namespace gl {
 
@@ -26,20 +27,22 @@ float back_bend_rad(const Gait& g, const FootPathConfig& path, float t_ms);
 float cycle_phase(float period_ms, float phase_offset, float t_ms);
 
 // ---- Integer form for the control tick (no float arithmetic per tick) ------------------------
-// The gait prepared once (prepare_gait_q, at trial start): times in microseconds, fractions of
-// the cycle in Q16 (1/65536). Against the float functions above: T is rounded to 1/8 ms (exact
-// for the wire's whole milliseconds), the cycle phase truncated to 1/65536 and phi/psi rounded
-// to 1/65536, so a phase differs by less than 2^-15 of the cycle (plus 2^-13 T/T for a T that
-// is not a multiple of 1/8 ms).
+// The gait prepared once (prepare_gait_q, at trial start) from its wire record: times in
+// microseconds, fractions of the cycle in Q16 (1/65536). Against the float functions above for
+// the same genes: the cycle phase truncated to 1/65536 and phi/psi rounded from 1/10000 to
+// 1/65536, so a phase differs by less than 2^-15 of the cycle.
 struct GaitQ {
-    uint32_t period_us;           // T (100000 .. 5000000), a multiple of 125 us
+    uint32_t period_us;           // T (100000 .. 5000000)
     uint16_t phase_q16[5];        // phi_i * 65536, rounded, mod 65536
     uint32_t duty_q16[5];         // psi_i * 65536, rounded (0 .. 65536)
 };
 
 // False (out untouched) when T is outside [100, 5000] ms or a phase/duty outside the validity
-// ranges (or NaN): the validator has already refused such a gait.
-bool prepare_gait_q(const Gait& g, GaitQ& out);
+// ranges: the validator has already refused such a gait.
+bool prepare_gait_q(const proto::GaitWire& g, GaitQ& out);
+
+// 1/10000 (the wire's phase and duty unit) -> Q16, rounded: 0..10000 -> 0..65536.
+uint32_t ten_thousandths_to_q16(uint16_t v);
 
 // Time since the trial start t_us -> cycle phase floor(frac(t/T) 65536) and the number of
 // completed cycles (saturated at 65535). One 32-bit division and a 16-step fraction loop.

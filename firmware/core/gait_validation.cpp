@@ -1,7 +1,9 @@
 #include "core/gait_validation.h"
 
 #include "core/fast_math.h"
+#include "core/firmware_config.h"
 #include "core/foot_path.h"
+#include "core/wire_convert.h"
 
 namespace gl {
 namespace {
@@ -17,45 +19,93 @@ ParamCheck pass() { return ParamCheck{true, kParamNone, IkStatus::ok}; }
 ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return ParamCheck{false, param, ik}; }
 
 // The IK's verdict on a path point walking forward and, mirrored about x_offset, backward:
-// the integer foot path the control tick plays (foot_target_q), five_bar_reach (the IK without
+// the integer foot path the control tick plays (foot_target_q), five_bar_reach_q (the IK without
 // the angles) for the two targets.
-IkStatus check_point(const RobotConfig& cfg, const FootPathQ& path, uint8_t leg, PhaseQ ph, IkStatus& backward) {
+IkStatus check_point(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, PhaseQ ph, IkStatus& backward) {
     const FootTargetQ fwd = foot_target_q(path, leg, ph, +1);
-    const float y = fm::fixed_to_float<8>(fwd.y_q8);
-    if (backward == IkStatus::ok)
-        backward = five_bar_reach(cfg.leg, fm::fixed_to_float<8>(foot_target_q(path, leg, ph, -1).x_q8), y);
-    return five_bar_reach(cfg.leg, fm::fixed_to_float<8>(fwd.x_q8), y);
+    if (backward == IkStatus::ok) backward = five_bar_reach_q(leg_geo, foot_target_q(path, leg, ph, -1).x_q8, fwd.y_q8);
+    return five_bar_reach_q(leg_geo, fwd.x_q8, fwd.y_q8);
 }
 
 // IK status of the first unreachable point of one leg's path walking forward, else of the
 // first one walking backward (ok when all reachable). Progress k / kPathSamplesPerSegment in
 // Q16; the stance end s = 1 is the same point as the swing start s = 0 (and the swing end the
 // stance start), which the Q16 progress (< 1) reaches that way.
-IkStatus check_path(const RobotConfig& cfg, const FootPathQ& path, uint8_t leg, float duty) {
+IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, uint16_t duty) {
     IkStatus backward = IkStatus::ok;
     constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
     PhaseQ ph;
     // Stance: s = 0 .. 1 (s = 1 as the swing start below). A leg that is never in stance
     // (psi = 0) only visits the two ends, where its swing starts and stops.
     ph.stance = true;
-    const uint8_t stance_n = duty > 0.0f ? kPathSamplesPerSegment : 1;
+    const uint8_t stance_n = duty > 0 ? kPathSamplesPerSegment : 1;
     for (uint8_t k = 0; k < stance_n; ++k) {
         ph.progress_q16 = static_cast<uint16_t>(k * kStep);
-        const IkStatus st = check_point(cfg, path, leg, ph, backward);
+        const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
         if (st != IkStatus::ok) return st;
     }
     // Swing: s = 0 (the stance end) always; the interior unless the leg never swings (psi = 1).
     ph.stance = false;
-    const uint8_t swing_n = duty < 1.0f ? kPathSamplesPerSegment : 1;
+    const uint8_t swing_n = duty < 10000 ? kPathSamplesPerSegment : 1;
     for (uint8_t k = 0; k < swing_n; ++k) {
         ph.progress_q16 = static_cast<uint16_t>(k * kStep);
-        const IkStatus st = check_point(cfg, path, leg, ph, backward);
+        const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
         if (st != IkStatus::ok) return st;
     }
     return backward;
 }
 
 }  // namespace
+
+ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo) {
+    if (g.period_ms < 100 || g.period_ms > 5000) return fail(kParamPeriod);
+    for (uint8_t i = 0; i <= kBackIndex; ++i) {
+        if (g.phase[i] > 9999) return fail(static_cast<uint8_t>(1 + 2 * i));
+        if (g.duty[i] > 10000) return fail(static_cast<uint8_t>(2 + 2 * i));
+    }
+    if (g.stride_cmm > 6000) return fail(kParamStride);
+
+    // The path of a leg depends only on its duty (through the swing tangent), so legs sharing a
+    // duty are checked once.
+    FootPathQ path;
+    prepare_foot_path_q(geo, g, path);
+    const FiveBarGeometryQ leg_geo = leg_geometry(geo);
+    for (uint8_t i = 0; i < kLegCount; ++i) {
+        bool seen = false;
+        for (uint8_t j = 0; j < i; ++j) seen = seen || g.duty[j] == g.duty[i];
+        if (seen) continue;
+        const IkStatus st = check_path(leg_geo, path, i, g.duty[i]);
+        if (st != IkStatus::ok) return fail(kParamPath, st);
+    }
+    return pass();
+}
+
+ParamCheck check_geometry(const proto::GeometryWire& g) {
+    if (g.axis_separation_cmm == 0) return fail(1);
+    if (g.crank_cmm == 0) return fail(2);
+    if (g.distal_cmm == 0) return fail(3);
+    if (g.singularity_margin_cdeg >= 4500) return fail(4);
+    if (g.stance_height_cmm == 0) return fail(5);
+    if (g.swing_height_cmm >= g.stance_height_cmm) return fail(6);
+    if (g.back_amplitude_cdeg > 9000) return fail(8);
+    if (g.max_slew_deg_s < 10 || g.max_slew_deg_s > 3000) return fail(9);
+    const FiveBarGeometryQ leg = leg_geometry(g);
+    const int32_t x = cmm_to_q8(g.x_offset_cmm);
+    const int32_t stance_y = -cmm_to_q8(g.stance_height_cmm);
+    IkStatus st = five_bar_reach_q(leg, x, stance_y);
+    if (st == IkStatus::ok) st = five_bar_reach_q(leg, x, stance_y + cmm_to_q8(g.swing_height_cmm));
+    return st == IkStatus::ok ? pass() : fail(5, st);
+}
+
+uint8_t check_servo_calibration(const proto::ServoCalWire& c) {
+    if (c.index >= hal::kServoCount) return 0;
+    if (c.min_us < 500 || c.min_us >= c.max_us) return 5;
+    if (c.max_us > 2500) return 6;
+    if (c.centre_us < c.min_us || c.centre_us > c.max_us) return 1;
+    if (c.direction != 1 && c.direction != -1) return 2;
+    if (c.scale_dus_per_rad == 0) return 3;
+    return kParamNone;
+}
 
 ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg) {
     if (!in_closed(g.period_ms, 100.0f, 5000.0f)) return fail(kParamPeriod);
@@ -64,19 +114,11 @@ ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg) {
         if (!in_closed(g.duty[i], 0.0f, 1.0f)) return fail(static_cast<uint8_t>(2 + 2 * i));
     }
     if (!in_closed(g.stride_mm, 0.0f, 60.0f)) return fail(kParamStride);
-
-    // The path of a leg depends only on its duty (through the swing tangent), so legs sharing a
-    // duty are checked once.
-    FootPathQ path;
-    prepare_foot_path_q(cfg.path, g, path);
-    for (uint8_t i = 0; i < kLegCount; ++i) {
-        bool seen = false;
-        for (uint8_t j = 0; j < i; ++j) seen = seen || g.duty[j] == g.duty[i];
-        if (seen) continue;
-        const IkStatus st = check_path(cfg, path, i, g.duty[i]);
-        if (st != IkStatus::ok) return fail(kParamPath, st);
-    }
-    return pass();
+    // A phase just below 1 rounds to 10000 on the wire, which is phase 0 of the next cycle.
+    proto::GaitWire w = gait_to_wire(g);
+    for (uint8_t i = 0; i <= kBackIndex; ++i)
+        if (w.phase[i] > 9999) w.phase[i] = 0;
+    return validate_gait(w, geometry_to_wire(cfg));
 }
 
 bool validate_geometry(const FiveBarGeometry& leg, const FootPathConfig& path) {

@@ -4,6 +4,7 @@
 #include <stdint.h>
 #include "core/five_bar_ik.h"
 #include "core/types.h"
+#include "protocol/messages.h"
 
 namespace gl {
 
@@ -29,11 +30,30 @@ struct ParamCheck {
 // both switch points included).
 constexpr uint8_t kPathSamplesPerSegment = 32;  // 33 stance + 31 inner swing = 64 per cycle
 
+// ---- The firmware's checks, on the wire records (integers only) ------------------------------
+// SET_GAIT: T in [100, 5000] ms, phi in [0, 9999], psi in [0, 10000] (1/10000), L in [0, 6000]
+// (0.01 mm), checked in gene order, then every leg's foot path, walking forward and backward,
+// reachable by the IK. The path checked is the one the firmware plays: the integer foot_target_q
+// (within 0.01 mm of the float foot_target) through the integer IK.
+// Assumes the geometry passed check_geometry.
+ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo);
+
+// SET_GEOMETRY and the EEPROM record: param_index = the first offending GeometryWire field
+// (1 axis separation, 2 crank, 3 distal: zero; 4 margin >= 45 deg; 5 stance height zero;
+// 6 swing height >= stance height; 8 back amplitude > 90 deg; 9 slew limit outside
+// [10, 3000] deg/s), or 5 with ik != ok when the standing foot (x_offset, -stance_height) or the
+// swing apex is unreachable.
+ParamCheck check_geometry(const proto::GeometryWire& g);
+
+// SET_SERVO_CAL and the EEPROM record: the first offending ServoCalWire field (0 index >= 9,
+// 5 min < 500 or min >= max, 6 max > 2500, 1 centre outside [min, max], 2 direction not +-1,
+// 3 scale 0), kParamNone when valid.
+uint8_t check_servo_calibration(const proto::ServoCalWire& c);
+
+// ---- The host's checks, on the float quantities -------------------------------------------
 // T in [100, 5000] ms, phi in [0, 1), psi in [0, 1], L in [0, 60] mm, NaN/inf rejected (checked
-// in gene order), then every leg's foot path, walking forward and backward, reachable by the IK.
-// The path checked is the one the firmware plays: the integer foot_target_q (within 0.01 mm of
-// the float foot_target).
-// Assumes the robot's geometry passed validate_geometry.
+// in gene order), then the firmware's validate_gait on the gait and geometry as they go on the
+// wire (core/wire_convert.h): what the robot will answer to SET_GAIT.
 ParamCheck validate_gait(const Gait& g, const RobotConfig& cfg);
 
 // Finite, positive lengths, margin in [0, 45) deg, stance height > 0, swing height in

@@ -31,24 +31,19 @@ IkStatus gait_pose(const Gait& g, const RobotConfig& cfg, float t_ms, int8_t dir
     return foot_pose(cfg, feet, back_bend_rad(g, cfg.path, t_ms), angles_rad);
 }
 
-bool prepare_motion_q(const Gait& g, const RobotConfig& cfg, MotionPlanQ& out) {
+bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, MotionPlanQ& out) {
     if (!prepare_gait_q(g, out.gait)) return false;
-    prepare_foot_path_q(cfg.path, g, out.path);
-    const float amp = cfg.path.back_amplitude_deg * (3.14159265f / 180.0f) * 65536.0f;
+    prepare_foot_path_q(geo, g, out.path);
     // Validated to <= 90 deg; capped at 2 rad so the Q16 product cannot overflow.
-    out.back_amp_q16 = amp > 0.0f ? (amp < 131072.0f ? static_cast<uint32_t>(amp + 0.5f) : 131072UL) : 0;
+    const int32_t amp = cdeg_to_q16(geo.back_amplitude_cdeg);
+    out.back_amp_q16 = amp < 131072L ? static_cast<uint32_t>(amp) : 131072UL;
     return true;
 }
 
-IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometry& leg_geometry, uint8_t leg, uint16_t cyc_q16,
+IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometryQ& leg_geometry, uint8_t leg, uint16_t cyc_q16,
                     int8_t direction, int32_t& front_q16, int32_t& rear_q16) {
     const FootTargetQ t = foot_target_q(m.path, leg, leg_phase_q(m.gait, leg, cyc_q16), direction);
-    float front, rear;
-    const IkStatus st = five_bar_ik(leg_geometry, fm::fixed_to_float<8>(t.x_q8), fm::fixed_to_float<8>(t.y_q8), front, rear);
-    if (st != IkStatus::ok) return st;
-    front_q16 = angle_rad_to_q16(front);
-    rear_q16 = angle_rad_to_q16(rear);
-    return IkStatus::ok;
+    return five_bar_ik_q(leg_geometry, t.x_q8, t.y_q8, front_q16, rear_q16);
 }
 
 }  // namespace gl

@@ -5,6 +5,7 @@
 #include "core/foot_path.h"
 #include "core/hal.h"
 #include "core/types.h"
+#include "protocol/messages.h"
 
 namespace gl {
 
@@ -21,21 +22,21 @@ IkStatus foot_pose(const RobotConfig& cfg, const FootTarget feet[kLegCount], flo
                    float angles_rad[hal::kServoCount]);
 
 // ---- Integer form for the control tick --------------------------------------------------------
-// Everything of gait_pose that only changes with the gait or the geometry, prepared once
-// (prepare_motion_q, at trial start), so that a tick computes a leg or the back with integer
-// arithmetic around the IK (whose float interface costs two conversions each way).
+// Everything of gait_pose that only changes with the gait or the geometry, prepared once from
+// the wire records (prepare_motion_q, at trial start), so that a tick computes a leg or the back
+// in integers only, the IK included.
 struct MotionPlanQ {
     GaitQ gait;
     FootPathQ path;
     uint32_t back_amp_q16;   // A_b in Q16 rad
 };
 // False when the gait is outside the validity ranges (see prepare_gait_q).
-bool prepare_motion_q(const Gait& g, const RobotConfig& cfg, MotionPlanQ& out);
+bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, MotionPlanQ& out);
 
 // Foot target of leg at cycle phase cyc (Q16) through the IK: the two motor angles in Q16 rad
 // (see angle_rad_to_q16), untouched unless ok. Matches gait_pose's angles for the same time
 // within the tolerance stated at GaitQ and FootPathQ (~0.02 mm at the foot).
-IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometry& leg_geometry, uint8_t leg, uint16_t cyc_q16,
+IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometryQ& leg_geometry, uint8_t leg, uint16_t cyc_q16,
                     int8_t direction, int32_t& front_q16, int32_t& rear_q16);
 
 // Back bend of the plan at cyc, Q16 rad.

@@ -38,22 +38,23 @@ int32_t angle_rad_to_q16(float angle_rad) {
     return fm::float_to_fixed(angle_rad, fm::float_exp_add(16));
 }
 
-ServoMapQ prepare_servo_map(const ServoCalibration& c) {
+int32_t cdeg_to_q16(int32_t cdeg) {
+    // cdeg pi / 18000 * 65536 = (cdeg 2^9) (pi / 18000 2^38) / 2^31, rounded.
+    const uint32_t a = static_cast<uint32_t>(cdeg < 0 ? -cdeg : cdeg);
+    const int32_t q = static_cast<int32_t>((fm::mul_q30(a << 9, 47975245UL) + 1) >> 1);
+    return cdeg < 0 ? -q : q;
+}
+
+ServoMapQ prepare_servo_map(const proto::ServoCalWire& c) {
     ServoMapQ m;
-    const float k = static_cast<float>(c.direction) * c.us_per_rad * 65536.0f;
-    const int32_t z = angle_rad_to_q16(c.zero_angle_rad);
-    if (!(k == k) || z == kAngleNanQ16) {
-        m.zero_q16 = 0;
-        m.scale_q16 = 0;
-        return m;
-    }
-    m.zero_q16 = z;
-    m.scale_q16 = k >= 1073741824.0f ? (1L << 30) : k <= -1073741824.0f ? -(1L << 30)
-                                                 : static_cast<int32_t>(k < 0 ? k - 0.5f : k + 0.5f);
+    m.zero_q16 = cdeg_to_q16(c.zero_cdeg);
+    // 0.1 us/rad -> us/rad in Q16: * 65536 / 10 = * 32768 / 5, rounded (< 2^31).
+    const int32_t k = static_cast<int32_t>((static_cast<uint32_t>(c.scale_dus_per_rad) * 32768UL + 2) / 5);
+    m.scale_q16 = c.direction < 0 ? -k : k;
     return m;
 }
 
-uint16_t angle_q16_to_pulse_us(const ServoCalibration& c, const ServoMapQ& m, int32_t angle_q16) {
+uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
     uint16_t p;
     if (angle_q16 == kAngleNanQ16) {
         p = c.centre_us;
@@ -114,6 +115,15 @@ uint32_t slew_step_q8(float max_us_per_step) {
     if (!(max_us_per_step > 0.0f) || max_us_per_step - max_us_per_step != 0.0f) return 0;
     if (max_us_per_step >= 65535.0f) return 65535UL << 8;
     const uint32_t q = static_cast<uint32_t>(max_us_per_step * 256.0f);
+    return q ? q : 1;
+}
+
+uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad) {
+    // deg/s pi/180 * us/rad (scale / 10) * 0.01 s * 256 = deg/s * scale * (pi 256 / 1.8e9) * 1e4,
+    // the constant in Q30.
+    const uint32_t p = static_cast<uint32_t>(max_slew_deg_s) * scale_dus_per_rad;  // < 2^32
+    if (p == 0) return 0;
+    const uint32_t q = fm::mul_q30(p, 4797525UL);
     return q ? q : 1;
 }
 

@@ -4,6 +4,7 @@
 #include <stdint.h>
 #include <limits.h>
 #include "core/types.h"
+#include "protocol/messages.h"
 
 namespace gl {
 
@@ -15,22 +16,22 @@ uint16_t angle_to_pulse_us(const ServoCalibration& c, float angle_rad);
 // Pulse change allowed per control tick for a joint speed limit: deg/s -> us per tick.
 float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t tick_period_us);
 
-// Integer form of the servo map for the control tick (no float arithmetic per call): joint
-// angles in Q16 radians (1/65536 rad), the calibration prepared once by prepare_servo_map.
-// angle_q16_to_pulse_us gives angle_to_pulse_us of the same angle (both round to the nearest
-// us) with the same hard-limit clamping; they can differ by 1 us only where the exact value lies
-// within us_per_rad * 2^-17 (zero_angle rounded to Q16: 0.005 us for the MG90S scale) plus
-// |angle - zero| * 2^-17 (the scale in Q16) plus ~1e-3 us (the float's own rounding) of a half
-// microsecond.
+// Integer form of the servo map (the firmware's; no float anywhere): joint angles in Q16
+// radians (1/65536 rad), the calibration's wire record prepared once by prepare_servo_map.
+// angle_q16_to_pulse_us gives angle_to_pulse_us of the same angle and the calibration the wire
+// record stands for (both round to the nearest us) with the same hard-limit clamping; they can
+// differ by 1 us only where the exact value lies within us_per_rad * 2^-17 (zero angle rounded
+// to Q16: 0.005 us for the MG90S scale) plus |angle - zero| * 2^-17 (the scale in Q16) plus
+// ~1e-3 us (the float's own rounding) of a half microsecond.
 struct ServoMapQ {
-    int32_t zero_q16;    // zero_angle_rad in Q16 (saturated to +-2^29)
-    int32_t scale_q16;   // direction * us_per_rad in Q16 (us per rad * 65536), saturated to
-                         // +-2^30 (16384 us/rad); 0 for a non-finite calibration (the pulse is
-                         // then the centre)
+    int32_t zero_q16;    // zero_cdeg in Q16 rad
+    int32_t scale_q16;   // direction * us per rad in Q16 (scale_dus_per_rad * 65536 / 10)
 };
-ServoMapQ prepare_servo_map(const ServoCalibration& c);
+ServoMapQ prepare_servo_map(const proto::ServoCalWire& c);
 // c: the calibration m was prepared from (centre and hard limits are read from it).
-uint16_t angle_q16_to_pulse_us(const ServoCalibration& c, const ServoMapQ& m, int32_t angle_q16);
+uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16);
+// The wire's 0.01 deg -> Q16 rad, rounded (|cdeg| <= 32768).
+int32_t cdeg_to_q16(int32_t cdeg);
 // Float radians -> Q16 (round to nearest), saturated to +-2^29 (8192 rad); NaN gives the sentinel
 // kAngleNanQ16, which angle_q16_to_pulse_us maps to the centre. Cheap on the AVR: the scale
 // moves the float exponent, one float -> int conversion.
@@ -41,6 +42,10 @@ int32_t angle_rad_to_q16(float angle_rad);
 // at least 1 for any positive limit, saturated at 65535 us; 0 for a non-positive or non-finite
 // limit (holds the position).
 uint32_t slew_step_q8(float max_us_per_step);
+// The same limit in integers from the wire's units, per 10 ms control tick: the joint speed
+// limit (deg/s) through the calibration's scale (0.1 us/rad), floor in 1/256 us, at least 1 for
+// a positive limit, 0 (hold) for none.
+uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad);
 
 // Moves a pulse towards its target in whole microseconds: at most floor(max_us_per_step) per
 // tick, or 1 us (the pulse quantum) when the limit is below 1 us per tick. The unused fraction

@@ -105,4 +105,18 @@ proto::GeometryWire geometry_to_wire(const RobotConfig& cfg) {
     return w;
 }
 
+FirmwareConfig to_firmware_config(const RobotConfig& cfg) {
+    FirmwareConfig fw;
+    fw.geometry = geometry_to_wire(cfg);
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) fw.servo[i] = servo_cal_to_wire(i, cfg.servo[i]);
+    return fw;
+}
+
+RobotConfig from_firmware_config(const FirmwareConfig& fw) {
+    RobotConfig cfg;
+    geometry_from_wire(fw.geometry, cfg);
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) cfg.servo[i] = servo_cal_from_wire(fw.servo[i]);
+    return cfg;
+}
+
 }  // namespace gl

@@ -1,7 +1,9 @@
-// Fixed-point wire structs (shared/protocol) <-> the core's float quantities.
-// Conversion only: range checks happen afterwards on the float values (gait_validation.h), so
-// there is one place that decides what is valid and it can name the offending parameter.
+// Fixed-point wire structs (shared/protocol) <-> the host's float quantities (core/types.h).
+// Conversion only: the firmware holds and validates the wire records themselves
+// (core/firmware_config.h, gait_validation.h); the host converts its float configuration with
+// these before it goes on the wire.
 #pragma once
+#include "core/firmware_config.h"
 #include "core/types.h"
 #include "protocol/messages.h"
 
@@ -19,6 +21,10 @@ void geometry_from_wire(const proto::GeometryWire& w, RobotConfig& cfg);
 // without copying a whole RobotConfig (173 bytes of a 2 KB MCU's stack).
 void geometry_from_wire(const proto::GeometryWire& w, FiveBarGeometry& leg, FootPathConfig& path);
 proto::GeometryWire geometry_to_wire(const RobotConfig& cfg);
+
+// The whole configuration as the firmware would hold it after the host sent it, and back.
+FirmwareConfig to_firmware_config(const RobotConfig& cfg);
+RobotConfig from_firmware_config(const FirmwareConfig& fw);
 
 // Fixed-point helpers (round to nearest, saturate into the field's range).
 uint16_t to_u16(float v, float scale);

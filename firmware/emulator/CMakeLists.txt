@@ -26,7 +26,7 @@ target_compile_options(gaitlab_emu PRIVATE -Wall -Wextra)
 set_target_properties(gaitlab_emu PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The core is linked for its code and headers only: its usage requirements carry the
 # freestanding flags (-fno-exceptions -fno-rtti), which are wrong for this host library.
-target_link_libraries(gaitlab_emu PUBLIC $<LINK_ONLY:gaitlab_fw_core>)
+target_link_libraries(gaitlab_emu PUBLIC gaitlab_fw_core)
 target_include_directories(gaitlab_emu PUBLIC $<TARGET_PROPERTY:gaitlab_fw_core,INTERFACE_INCLUDE_DIRECTORIES>)
 if(TARGET gaitlab_protocol)
   target_link_libraries(gaitlab_emu PUBLIC $<LINK_ONLY:gaitlab_protocol>)

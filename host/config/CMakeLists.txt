@@ -4,9 +4,8 @@ find_package(tomlplusplus REQUIRED)
 add_library(gaitlab_config STATIC
   toml_reader.cpp session_file.cpp robot_file.cpp named_gaits.cpp)
 target_include_directories(gaitlab_config PUBLIC ${PROJECT_SOURCE_DIR}/host)
-# LINK_ONLY: gaitlab_fw_core carries the firmware world's -fno-exceptions/-fno-rtti flags, which
-# must not leak into host code; only its headers and object code are needed here.
-target_include_directories(gaitlab_config PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-target_link_libraries(gaitlab_config PUBLIC tomlplusplus::tomlplusplus $<LINK_ONLY:gaitlab_fw_core>)
+# gaitlab_fw_core keeps the firmware world's -fno-exceptions/-fno-rtti flags PRIVATE, so linking
+# it brings only its headers (and the protocol's) and object code into host code.
+target_link_libraries(gaitlab_config PUBLIC tomlplusplus::tomlplusplus gaitlab_fw_core)
 target_compile_options(gaitlab_config PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_config CACHE INTERNAL "")

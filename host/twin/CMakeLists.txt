@@ -10,7 +10,7 @@ target_include_directories(gaitlab_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # the twin is host code that throws, so it takes the core's headers and archive without them.
 get_target_property(GAITLAB_FW_CORE_INCLUDES gaitlab_fw_core INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(gaitlab_twin PUBLIC ${GAITLAB_FW_CORE_INCLUDES})
-target_link_libraries(gaitlab_twin PUBLIC $<LINK_ONLY:gaitlab_fw_core> PRIVATE ${GAITLAB_MUJOCO_LIB})
+target_link_libraries(gaitlab_twin PUBLIC gaitlab_fw_core PRIVATE ${GAITLAB_MUJOCO_LIB})
 target_include_directories(gaitlab_twin PRIVATE ${GAITLAB_MUJOCO_INCLUDE})
 target_compile_options(gaitlab_twin PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_twin CACHE INTERNAL "")

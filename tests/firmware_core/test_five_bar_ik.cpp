@@ -289,3 +289,125 @@ TEST_CASE("a negative margin admits the links slightly past collinear, as sin(an
     CHECK(singular > 0);
     CHECK(edge < 10);
 }
+
+// ---- The integer interface (the firmware's) --------------------------------------------------
+
+namespace {
+FiveBarGeometryQ q_leg(uint16_t d, uint16_t a, uint16_t b, int16_t margin) { return FiveBarGeometryQ{d, a, b, margin}; }
+FiveBarGeometry f_leg(const FiveBarGeometryQ& q) {
+    return FiveBarGeometry{q.axis_separation_cmm / 100.0f, q.crank_cmm / 100.0f, q.distal_cmm / 100.0f,
+                           q.singularity_margin_cdeg / 100.0f};
+}
+// round(v * 65536) half away from zero, what angle_rad_to_q16 gives a float angle.
+int32_t to_q16(float v) { return static_cast<int32_t>(v < 0 ? -std::floor(-v * 65536.0 + 0.5) : std::floor(v * 65536.0 + 0.5)); }
+}  // namespace
+
+TEST_CASE("integer IK equals the float IK bit for bit on the default leg (Q8 targets)") {
+    const FiveBarGeometryQ gq = q_leg(3500, 4200, 6800, 500);
+    const FiveBarGeometry gf = f_leg(gq);
+    int ok = 0, total = 0;
+    for (int32_t y = -120 * 256; y <= 40 * 256; y += 97) {
+        for (int32_t x = -120 * 256; x <= 120 * 256; x += 89) {
+            float ff = 0, fr = 0;
+            int32_t qf = 0, qr = 0;
+            const IkStatus sf = five_bar_ik(gf, x / 256.0f, y / 256.0f, ff, fr);
+            const IkStatus sq = five_bar_ik_q(gq, x, y, qf, qr);
+            CAPTURE(x);
+            CAPTURE(y);
+            REQUIRE(sq == sf);
+            CHECK(five_bar_reach_q(gq, x, y) == sq);
+            if (sq == IkStatus::ok) {
+                CHECK(qf == to_q16(ff));
+                CHECK(qr == to_q16(fr));
+                ++ok;
+            }
+            ++total;
+        }
+    }
+    CHECK(ok > total / 5);
+}
+
+TEST_CASE("integer IK on other legs: the float IK's decisions away from the edges, its angles") {
+    // Coarser and finer grids than the default (long legs: shift < 8; short legs: shift > 8),
+    // odd lengths that are not on the grid, margins from 0 to 44.99 deg.
+    const FiveBarGeometryQ legs[] = {q_leg(3500, 4200, 6800, 0),    q_leg(12000, 15000, 25000, 1000),
+                                     q_leg(900, 1100, 1900, 4499),  q_leg(3333, 4111, 6777, 777),
+                                     q_leg(20000, 30000, 30000, 300), q_leg(150, 300, 500, 250)};
+    for (const FiveBarGeometryQ& gq : legs) {
+        const FiveBarGeometry gf = f_leg(gq);
+        const double reach = (gq.crank_cmm + gq.distal_cmm) / 100.0;
+        const int32_t span = static_cast<int32_t>(reach * 1.1 * 256);
+        int agree = 0, ok = 0, n = 0;
+        for (int32_t y = -span; y <= span / 3; y += span / 53) {
+            for (int32_t x = -span; x <= span; x += span / 61) {
+                float ff = 0, fr = 0;
+                int32_t qf = 0, qr = 0;
+                const IkStatus sf = five_bar_ik(gf, x / 256.0f, y / 256.0f, ff, fr);
+                const IkStatus sq = five_bar_ik_q(gq, x, y, qf, qr);
+                ++n;
+                agree += sf == sq;
+                if (sf == IkStatus::ok && sq == IkStatus::ok) {
+                    ++ok;
+                    CAPTURE(x);
+                    CAPTURE(y);
+                    // The same grid and lengths: the same solver steps (only the annulus
+                    // bounds come from a different cosine).
+                    CHECK(qf == to_q16(ff));
+                    CHECK(qr == to_q16(fr));
+                }
+            }
+        }
+        CAPTURE(gq.crank_cmm);
+        CHECK(ok > n / 20);
+        CHECK(agree >= n - n / 100);   // only targets at an edge may differ (grid rounding)
+    }
+}
+
+TEST_CASE("integer IK refuses unusable geometries and far targets without overflow") {
+    int32_t f = 7, r = 9;
+    CHECK(five_bar_ik_q(q_leg(3500, 0, 6800, 500), 0, -80 * 256, f, r) == IkStatus::not_finite);
+    CHECK(five_bar_ik_q(q_leg(3500, 4200, 0, 500), 0, -80 * 256, f, r) == IkStatus::not_finite);
+    CHECK(five_bar_ik_q(q_leg(3500, 4200, 6800, 9001), 0, -80 * 256, f, r) == IkStatus::not_finite);
+    CHECK(f == 7);
+    CHECK(r == 9);
+    const FiveBarGeometryQ g = q_leg(3500, 4200, 6800, 500);
+    for (int32_t v : {INT32_MAX, INT32_MIN + 1, 1 << 30, -(1 << 30), 200 * 256}) {
+        CHECK(five_bar_ik_q(g, v, -80 * 256, f, r) == IkStatus::out_of_reach_front);
+        CHECK(five_bar_ik_q(g, 0, v, f, r) == IkStatus::out_of_reach_front);
+    }
+    // Tiny legs (the finest grid) and huge ones (the coarsest) still solve their own standing pose.
+    CHECK(five_bar_ik_q(q_leg(10, 20, 30, 0), 0, -1 * 64, f, r) == IkStatus::ok);  // 0.25 mm below
+    CHECK(five_bar_ik_q(q_leg(60000, 65535, 65535, 500), 0, -900 * 256, f, r) == IkStatus::ok);
+}
+
+TEST_CASE("the default firmware configuration's zero angles are the standing pose's") {
+    FirmwareConfig fw;
+    default_firmware_config(fw);
+    int32_t f = 0, r = 0;
+    REQUIRE(five_bar_ik_q(leg_geometry(fw.geometry), 0, -80 * 256, f, r) == IkStatus::ok);
+    const double f_cdeg = f / 65536.0 * 18000.0 / M_PI, r_cdeg = r / 65536.0 * 18000.0 / M_PI;
+    for (uint8_t leg = 0; leg < 4; ++leg) {
+        CHECK(std::fabs(fw.servo[2 * leg].zero_cdeg - f_cdeg) < 0.6);
+        CHECK(std::fabs(fw.servo[2 * leg + 1].zero_cdeg - r_cdeg) < 0.6);
+        CHECK(fw.servo[2 * leg].index == 2 * leg);
+        CHECK(fw.servo[2 * leg + 1].index == 2 * leg + 1);
+    }
+    CHECK(fw.servo[8].zero_cdeg == 0);
+    // The float defaults say the same things in float units.
+    const RobotConfig def = default_robot_config();
+    CHECK(fw.geometry.crank_cmm == std::lround(def.leg.crank_mm * 100));
+    CHECK(fw.geometry.distal_cmm == std::lround(def.leg.distal_mm * 100));
+    CHECK(fw.geometry.axis_separation_cmm == std::lround(def.leg.axis_separation_mm * 100));
+    CHECK(fw.geometry.singularity_margin_cdeg == std::lround(def.leg.singularity_margin_deg * 100));
+    CHECK(fw.geometry.stance_height_cmm == std::lround(def.path.stance_height_mm * 100));
+    CHECK(fw.geometry.swing_height_cmm == std::lround(def.path.swing_height_mm * 100));
+    CHECK(fw.geometry.back_amplitude_cdeg == std::lround(def.path.back_amplitude_deg * 100));
+    CHECK(fw.geometry.max_slew_deg_s == std::lround(def.max_slew_deg_per_s));
+    for (uint8_t ch = 0; ch < 9; ++ch) {
+        CHECK(fw.servo[ch].scale_dus_per_rad == std::lround(def.servo[ch].us_per_rad * 10));
+        CHECK(fw.servo[ch].zero_cdeg == std::lround(def.servo[ch].zero_angle_rad * 18000.0 / M_PI));
+        CHECK(fw.servo[ch].centre_us == def.servo[ch].centre_us);
+        CHECK(fw.servo[ch].min_us == def.servo[ch].min_us);
+        CHECK(fw.servo[ch].max_us == def.servo[ch].max_us);
+    }
+}

@@ -1,6 +1,7 @@
-// The control tick's integer paths against the float/double definitions of SPEC 3-4 (and the
-// float functions the host uses): cycle phase, leg phase, sin^2, foot path, back bend, servo
-// map, slew step conversion, energy counter, INA219 raw conversions, whole-leg pose.
+// The control tick's integer paths (prepared from the wire records the firmware holds) against
+// the float/double definitions of SPEC 3-4 (and the float functions the host uses): cycle phase,
+// leg phase, sin^2, foot path, back bend, servo map, slew step conversion, energy counter,
+// INA219 raw conversions, whole-leg pose.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "core/gait_scheduler.h"
 #include "core/motion.h"
 #include "core/servo_map.h"
+#include "core/wire_convert.h"
 
 using namespace gl;
 
@@ -65,7 +67,7 @@ TEST_CASE("cycle_q16: frac(t/T) in Q16 and whole cycles, against double") {
         Gait g = paper_active();
         g.period_ms = T;
         GaitQ q;
-        REQUIRE(prepare_gait_q(g, q));
+        REQUIRE(prepare_gait_q(gait_to_wire(g), q));
         CHECK(q.period_us == static_cast<uint32_t>(T * 1000.0f));
         std::uniform_int_distribution<uint32_t> tt(0, 0xFFFFFFFFu);
         for (int k = 0; k < 5000; ++k) {
@@ -81,35 +83,39 @@ TEST_CASE("cycle_q16: frac(t/T) in Q16 and whole cycles, against double") {
             CHECK(c == static_cast<uint16_t>(std::floor(frac(exact) * 65536.0)));
         }
     }
-    // Non-integer T: rounded to 1/8 ms.
+    // The wire carries whole milliseconds.
     Gait g = paper_active();
     g.period_ms = 790.06f;
     GaitQ q;
-    REQUIRE(prepare_gait_q(g, q));
+    REQUIRE(prepare_gait_q(gait_to_wire(g), q));
     CHECK(q.period_us == 790000u);
 }
 
-TEST_CASE("prepare_gait_q refuses what the validator refuses") {
+TEST_CASE("prepare_gait_q refuses what the validator refuses, converts 1/10000 to Q16") {
     GaitQ q{};
-    Gait g = paper_active();
-    g.period_ms = 99.0f;
+    const proto::GaitWire good = gait_to_wire(paper_active());
+    proto::GaitWire g = good;
+    g.period_ms = 99;
     CHECK_FALSE(prepare_gait_q(g, q));
-    g = paper_active();
-    g.period_ms = std::numeric_limits<float>::quiet_NaN();
+    g = good;
+    g.period_ms = 5001;
     CHECK_FALSE(prepare_gait_q(g, q));
-    g = paper_active();
-    g.phase[2] = 1.0f;
+    g = good;
+    g.phase[2] = 10000;
     CHECK_FALSE(prepare_gait_q(g, q));
-    g = paper_active();
-    g.duty[4] = 1.01f;
+    g = good;
+    g.duty[4] = 10001;
     CHECK_FALSE(prepare_gait_q(g, q));
-    g = paper_active();
-    g.duty[1] = std::numeric_limits<float>::quiet_NaN();
-    CHECK_FALSE(prepare_gait_q(g, q));
-    g = paper_active();
-    g.phase[0] = 0.99999994f;  // rounds to 65536 = 0 mod 1
+    g = good;
+    g.phase[0] = 9999;
+    g.duty[1] = 10000;
+    g.duty[2] = 1;
     REQUIRE(prepare_gait_q(g, q));
-    CHECK(q.phase_q16[0] == 0);
+    CHECK(q.phase_q16[0] == 65529);   // round(0.9999 * 65536)
+    CHECK(q.duty_q16[1] == 65536);
+    CHECK(q.duty_q16[2] == 7);        // round(6.5536)
+    CHECK(q.period_us == 790000u);
+    for (uint32_t v = 0; v <= 10000; ++v) CHECK(ten_thousandths_to_q16(static_cast<uint16_t>(v)) == static_cast<uint32_t>(std::floor(v * 6.5536 + 0.5)));
 }
 
 TEST_CASE("leg_phase_q against the SPEC 3 definition in double") {
@@ -121,7 +127,7 @@ TEST_CASE("leg_phase_q against the SPEC 3 definition in double") {
             g.phase[1] = phi;
             g.duty[1] = psi;
             GaitQ q;
-            REQUIRE(prepare_gait_q(g, q));
+            REQUIRE(prepare_gait_q(gait_to_wire(g), q));   // these genes are exact in 1/10000
             for (int k = 0; k < 3000; ++k) {
                 const uint16_t c = static_cast<uint16_t>(cyc(rng));
                 const PhaseQ s = leg_phase_q(q, 1, c);
@@ -164,7 +170,7 @@ TEST_CASE("foot_target_q within 0.01 mm of foot_target (stance and swing, both d
             g.stride_mm = L;
             for (int i = 0; i < 4; ++i) g.duty[i] = psi;
             FootPathQ pq;
-            prepare_foot_path_q(cfg.path, g, pq);
+            prepare_foot_path_q(geometry_to_wire(cfg), gait_to_wire(g), pq);
             for (int k = 0; k < 400; ++k) {
                 const uint16_t s = static_cast<uint16_t>(k < 4 ? (k == 0 ? 0 : k == 1 ? 65535 : k == 2 ? 32768 : 16384) : prog(rng));
                 for (bool stance : {true, false}) {
@@ -184,14 +190,27 @@ TEST_CASE("foot_target_q within 0.01 mm of foot_target (stance and swing, both d
     }
 }
 
-TEST_CASE("mm_to_q8 rounds and saturates") {
-    CHECK(mm_to_q8(1.0f) == 256);
-    CHECK(mm_to_q8(-1.0f) == -256);
-    CHECK(mm_to_q8(0.001953125f) == 1);   // exactly 0.5 / 256 mm rounds away from zero
-    CHECK(mm_to_q8(-0.001953125f) == -1);
-    CHECK(mm_to_q8(1e9f) == 16777216);
-    CHECK(mm_to_q8(-1e9f) == -16777216);
-    CHECK(mm_to_q8(std::numeric_limits<float>::quiet_NaN()) == 0);
+TEST_CASE("cmm_to_q8 rounds half away from zero over the wire's whole range") {
+    CHECK(cmm_to_q8(100) == 256);
+    CHECK(cmm_to_q8(-100) == -256);
+    CHECK(cmm_to_q8(1) == 3);      // 2.56
+    CHECK(cmm_to_q8(-1) == -3);
+    for (int32_t v = -32768; v <= 65535; ++v) {
+        const double exact = v * 2.56;
+        CHECK(cmm_to_q8(v) == static_cast<int32_t>(exact < 0 ? -std::floor(-exact + 0.5) : std::floor(exact + 0.5)));
+    }
+}
+
+TEST_CASE("swing_end_tangent_q8 is swing_end_tangent_mm in Q8") {
+    for (uint16_t L : {0, 1, 1000, 3500, 6000}) {
+        for (uint16_t psi = 0; psi <= 10000; psi = static_cast<uint16_t>(psi + 37)) {
+            const double want = swing_end_tangent_mm(L / 100.0f, psi / 10000.0f) * 256.0;
+            CAPTURE(L);
+            CAPTURE(psi);
+            // L rounded to Q8 (half a unit, times at most 2) plus the result's own rounding.
+            CHECK(std::fabs(swing_end_tangent_q8(L, psi) - want) <= 1.5 + std::fabs(want) * 1e-5);
+        }
+    }
 }
 
 TEST_CASE("back_pose_q follows back_bend_rad; flat back for psi_b = 0") {
@@ -199,7 +218,7 @@ TEST_CASE("back_pose_q follows back_bend_rad; flat back for psi_b = 0") {
     cfg.path.back_amplitude_deg = 30.0f;
     Gait g = paper_active();
     MotionPlanQ m;
-    REQUIRE(prepare_motion_q(g, cfg, m));
+    REQUIRE(prepare_motion_q(gait_to_wire(g), geometry_to_wire(cfg), m));
     const double amp = 30.0 * kPi / 180.0;
     for (int t = 0; t < 790; t += 1) {
         const uint16_t cyc = static_cast<uint16_t>(std::floor(t / 790.0 * 65536.0));
@@ -209,12 +228,12 @@ TEST_CASE("back_pose_q follows back_bend_rad; flat back for psi_b = 0") {
         CHECK(std::fabs(back_pose_q(m, cyc) / 65536.0 - want) < amp * (2e-4 + kPi / 0.5 * 3.0 / 65536.0) + 2.0 / 65536.0);
     }
     g.duty[4] = 0.0f;
-    REQUIRE(prepare_motion_q(g, cfg, m));
+    REQUIRE(prepare_motion_q(gait_to_wire(g), geometry_to_wire(cfg), m));
     for (int c = 0; c < 65536; c += 257) CHECK(back_pose_q(m, static_cast<uint16_t>(c)) == 0);
     // The largest valid amplitude (90 deg) at the peak does not overflow.
     cfg.path.back_amplitude_deg = 90.0f;
     g = paper_active();
-    REQUIRE(prepare_motion_q(g, cfg, m));
+    REQUIRE(prepare_motion_q(gait_to_wire(g), geometry_to_wire(cfg), m));
     int32_t peak = 0;
     for (int c = 0; c < 65536; ++c) peak = std::max(peak, back_pose_q(m, static_cast<uint16_t>(c)));
     CHECK(std::fabs(peak / 65536.0 - kPi / 2) < 2e-4);
@@ -238,35 +257,46 @@ TEST_CASE("angle_rad_to_q16 rounds to nearest, saturates, flags NaN") {
     CHECK(angle_rad_to_q16(std::numeric_limits<float>::quiet_NaN()) == kAngleNanQ16);
 }
 
+TEST_CASE("cdeg_to_q16 rounds 0.01 deg to Q16 rad") {
+    for (int32_t v = -32768; v <= 32768; ++v) {
+        const double exact = v * kPi / 18000.0 * 65536.0;
+        CAPTURE(v);
+        CHECK(std::fabs(cdeg_to_q16(v) - exact) <= 0.5 + 1e-6 * std::fabs(exact));
+    }
+    CHECK(cdeg_to_q16(18000) == 205887);   // round(pi 65536)
+    CHECK(cdeg_to_q16(-18000) == -205887);
+}
+
 TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding tie") {
     std::mt19937 rng(6);
     std::uniform_real_distribution<float> angle(-6.5f, 6.5f);
     std::uniform_int_distribution<int> scale(1, 65535), zero(-32768, 32767), centre(500, 2500);
-    const RobotConfig def = default_robot_config();
+    const FirmwareConfig def = to_firmware_config(default_robot_config());
     int compared = 0;
     for (int k = 0; k < 40000; ++k) {
-        ServoCalibration c = def.servo[k % 9];
+        proto::ServoCalWire w = def.servo[k % 9];
         if (k % 2) {  // a random calibration as SET_SERVO_CAL can make it
-            c.us_per_rad = scale(rng) / 10.0f;
-            c.zero_angle_rad = zero(rng) * static_cast<float>(kPi / 18000.0);
-            c.direction = (k / 2) % 2 ? 1 : -1;
-            c.min_us = static_cast<uint16_t>(std::min(centre(rng), 2400));
-            c.max_us = static_cast<uint16_t>(std::max<int>(c.min_us + 1, centre(rng)));
-            c.centre_us = static_cast<uint16_t>((c.min_us + c.max_us) / 2);
+            w.scale_dus_per_rad = static_cast<uint16_t>(scale(rng));
+            w.zero_cdeg = static_cast<int16_t>(zero(rng));
+            w.direction = (k / 2) % 2 ? 1 : -1;
+            w.min_us = static_cast<uint16_t>(std::min(centre(rng), 2400));
+            w.max_us = static_cast<uint16_t>(std::max<int>(w.min_us + 1, centre(rng)));
+            w.centre_us = static_cast<uint16_t>((w.min_us + w.max_us) / 2);
         }
+        const ServoCalibration c = servo_cal_from_wire(w);   // what the host means by the record
         // Angles on the Q16 grid, so both functions see the same value.
         const int32_t q = angle_rad_to_q16(angle(rng));
         const float a = static_cast<float>(q / 65536.0);
-        const ServoMapQ m = prepare_servo_map(c);
-        const uint16_t got = angle_q16_to_pulse_us(c, m, q);
+        const ServoMapQ m = prepare_servo_map(w);
+        const uint16_t got = angle_q16_to_pulse_us(w, m, q);
         const uint16_t want = angle_to_pulse_us(c, a);
         const double exact = c.centre_us + c.direction * static_cast<double>(c.us_per_rad) * (a - static_cast<double>(c.zero_angle_rad));
         // The stated bound: zero and scale rounded to Q16, plus the float's own rounding.
         const double tie = c.us_per_rad / 131072.0 + std::fabs(a - static_cast<double>(c.zero_angle_rad)) / 131072.0 + 1e-3;
         CAPTURE(exact);
         CAPTURE(tie);
-        CHECK(got >= c.min_us);
-        CHECK(got <= c.max_us);
+        CHECK(got >= w.min_us);
+        CHECK(got <= w.max_us);
         if (std::fabs(frac(exact) - 0.5) < tie) {
             CHECK(std::abs(int(got) - int(want)) <= 1);
         } else {
@@ -275,19 +305,39 @@ TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding
         }
     }
     CHECK(compared > 38000);
-    ServoCalibration c = def.servo[0];
-    const ServoMapQ m = prepare_servo_map(c);
-    CHECK(angle_q16_to_pulse_us(c, m, kAngleNanQ16) == c.centre_us);
-    CHECK(angle_q16_to_pulse_us(c, m, 1 << 29) == (c.direction > 0 ? c.max_us : c.min_us));
-    CHECK(angle_q16_to_pulse_us(c, m, -(1 << 29)) == (c.direction > 0 ? c.min_us : c.max_us));
-    // A non-finite calibration holds the centre; min > max never exceeds max.
-    c.us_per_rad = std::numeric_limits<float>::quiet_NaN();
-    CHECK(angle_q16_to_pulse_us(c, prepare_servo_map(c), 12345) == c.centre_us);
-    c = def.servo[0];
-    c.min_us = 2000;
-    c.max_us = 1000;
-    CHECK(angle_q16_to_pulse_us(c, prepare_servo_map(c), 0) <= 1000);
-    CHECK(angle_to_pulse_us(c, 0.0f) == angle_q16_to_pulse_us(c, prepare_servo_map(c), 0));
+    proto::ServoCalWire w = def.servo[0];
+    const ServoMapQ m = prepare_servo_map(w);
+    CHECK(angle_q16_to_pulse_us(w, m, kAngleNanQ16) == w.centre_us);
+    CHECK(angle_q16_to_pulse_us(w, m, 1 << 29) == (w.direction > 0 ? w.max_us : w.min_us));
+    CHECK(angle_q16_to_pulse_us(w, m, -(1 << 29)) == (w.direction > 0 ? w.min_us : w.max_us));
+    // A zero scale holds the centre; min > max never exceeds max.
+    w.scale_dus_per_rad = 0;
+    CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 12345) == w.centre_us);
+    w = def.servo[0];
+    w.min_us = 2000;
+    w.max_us = 1000;
+    CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 0) <= 1000);
+}
+
+TEST_CASE("slew_step_q8 from the wire's deg/s and 0.1 us/rad: floor of the 10 ms limit in 1/256 us") {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> speed(0, 65535), scale(0, 65535);
+    for (int k = 0; k < 100000; ++k) {
+        const uint16_t v = static_cast<uint16_t>(k < 3000 ? k : speed(rng));
+        const uint16_t s = static_cast<uint16_t>(k < 3000 ? 6366 : scale(rng));
+        const double exact = v * kPi / 180.0 * (s / 10.0) * 0.01 * 256.0;
+        const uint32_t got = slew_step_q8(v, s);
+        CAPTURE(v);
+        CAPTURE(s);
+        if (v == 0 || s == 0) {
+            CHECK(got == 0);
+        } else {
+            // floor, give or take the constant's and the product's last bits
+            CHECK(std::fabs(got - std::max(1.0, std::floor(exact))) <= 1.0 + exact * 2e-7);
+        }
+    }
+    CHECK(slew_step_q8(600, 6366) == 17066);   // MG90S default: 66.66 us per tick
+    CHECK(slew_step_q8(1, 1) == 1);            // 0.0045 / 256 us: at least one
 }
 
 TEST_CASE("slew_step_q8: floor of the limit in 1/256 us, at least 1, saturated, 0 = hold") {
@@ -387,13 +437,15 @@ TEST_CASE("Ina219 raw conversions: current_dma and the over-current limit match 
 }
 
 TEST_CASE("leg_pose_q and back_pose_q give gait_pose's pulses within 1 us over the paper gaits") {
-    const RobotConfig cfg = default_robot_config();
+    // The float reference is the configuration the wire records stand for.
+    const FirmwareConfig fw = to_firmware_config(default_robot_config());
+    const RobotConfig cfg = from_firmware_config(fw);
     const Gait gaits[2] = {paper_active(),
                            Gait{950.0f, {0.61f, 0.31f, 0.11f, 0.26f, 0.0f}, {0.46f, 0.42f, 0.0f, 0.96f, 0.0f}, 35.0f}};
     int worst = 0, differ = 0, n = 0;
     for (const Gait& g : gaits) {
         MotionPlanQ m;
-        REQUIRE(prepare_motion_q(g, cfg, m));
+        REQUIRE(prepare_motion_q(gait_to_wire(g), fw.geometry, m));
         const uint32_t T_us = static_cast<uint32_t>(g.period_ms * 1000.0f);
         for (int8_t dir : {int8_t(1), int8_t(-1)}) {
             for (uint32_t t_us = 0; t_us < 2 * T_us; t_us += 2500) {
@@ -404,18 +456,18 @@ TEST_CASE("leg_pose_q and back_pose_q give gait_pose's pulses within 1 us over t
                 CHECK(done == t_us / T_us);
                 for (uint8_t leg = 0; leg < 4; ++leg) {
                     int32_t f = 0, r = 0;
-                    REQUIRE(leg_pose_q(m, cfg.leg, leg, cyc, dir, f, r) == IkStatus::ok);
+                    REQUIRE(leg_pose_q(m, leg_geometry(fw.geometry), leg, cyc, dir, f, r) == IkStatus::ok);
                     const int32_t q[2] = {f, r};
                     for (int j = 0; j < 2; ++j) {
                         const uint8_t ch = static_cast<uint8_t>(2 * leg + j);
-                        const int d = int(angle_q16_to_pulse_us(cfg.servo[ch], prepare_servo_map(cfg.servo[ch]), q[j])) -
+                        const int d = int(angle_q16_to_pulse_us(fw.servo[ch], prepare_servo_map(fw.servo[ch]), q[j])) -
                                       int(angle_to_pulse_us(cfg.servo[ch], angles[ch]));
                         worst = std::max(worst, std::abs(d));
                         differ += d != 0;
                         ++n;
                     }
                 }
-                const int d = int(angle_q16_to_pulse_us(cfg.servo[8], prepare_servo_map(cfg.servo[8]), back_pose_q(m, cyc))) -
+                const int d = int(angle_q16_to_pulse_us(fw.servo[8], prepare_servo_map(fw.servo[8]), back_pose_q(m, cyc))) -
                               int(angle_to_pulse_us(cfg.servo[8], angles[8]));
                 worst = std::max(worst, std::abs(d));
             }
