@@ -1,308 +1,279 @@
 #include "protocol/messages.h"
 
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#endif
+
 namespace gl {
 namespace proto {
 
-// ---- Field (de)serialisation ------------------------------------------------------------------
+// ---- Layouts --------------------------------------------------------------------------------
+//
+// Each wire struct is described once, by a table of its fields in wire order, and one routine
+// pair (write_fields / read_fields) walks any table. Field-by-field functions per message cost
+// 80..120 bytes of AVR code each; a table costs 2 bytes per field and lives in flash.
+//
+// A field is copied byte for byte: the wire is little-endian and so are both targets (AVR, x86 /
+// ARM hosts), so the width only sets the unit in which a short buffer stops a write or a read,
+// the same unit as the Writer/Reader calls of the hand-written code. Signedness does not matter
+// for a two's complement copy.
 
-void write(Writer& w, const GaitWire& x) {
-    w.u16(x.period_ms);
-    for (uint8_t i = 0; i < 5; ++i) w.u16(x.phase[i]);
-    for (uint8_t i = 0; i < 5; ++i) w.u16(x.duty[i]);
-    w.u16(x.stride_cmm);
-}
-bool read(Reader& r, GaitWire& x) {
-    r.u16(x.period_ms);
-    for (uint8_t i = 0; i < 5; ++i) r.u16(x.phase[i]);
-    for (uint8_t i = 0; i < 5; ++i) r.u16(x.duty[i]);
-    r.u16(x.stride_cmm);
-    return r.ok();
-}
-
-void write(Writer& w, const ServoCalWire& x) {
-    w.u8(x.index);
-    w.u16(x.centre_us);
-    w.i8(x.direction);
-    w.u16(x.scale_dus_per_rad);
-    w.i16(x.zero_cdeg);
-    w.u16(x.min_us);
-    w.u16(x.max_us);
-}
-bool read(Reader& r, ServoCalWire& x) {
-    r.u8(x.index);
-    r.u16(x.centre_us);
-    r.i8(x.direction);
-    r.u16(x.scale_dus_per_rad);
-    r.i16(x.zero_cdeg);
-    r.u16(x.min_us);
-    r.u16(x.max_us);
-    return r.ok();
-}
-
-void write(Writer& w, const ServoIndexWire& x) { w.u8(x.index); }
-bool read(Reader& r, ServoIndexWire& x) { return r.u8(x.index); }
-
-void write(Writer& w, const GeometryWire& x) {
-    w.u16(x.robot_id);
-    w.u16(x.axis_separation_cmm);
-    w.u16(x.crank_cmm);
-    w.u16(x.distal_cmm);
-    w.u16(x.singularity_margin_cdeg);
-    w.u16(x.stance_height_cmm);
-    w.u16(x.swing_height_cmm);
-    w.i16(x.x_offset_cmm);
-    w.u16(x.back_amplitude_cdeg);
-    w.u16(x.max_slew_deg_s);
-}
-bool read(Reader& r, GeometryWire& x) {
-    r.u16(x.robot_id);
-    r.u16(x.axis_separation_cmm);
-    r.u16(x.crank_cmm);
-    r.u16(x.distal_cmm);
-    r.u16(x.singularity_margin_cdeg);
-    r.u16(x.stance_height_cmm);
-    r.u16(x.swing_height_cmm);
-    r.i16(x.x_offset_cmm);
-    r.u16(x.back_amplitude_cdeg);
-    r.u16(x.max_slew_deg_s);
-    return r.ok();
-}
-
-void write(Writer& w, const LinkConfigWire& x) {
-    w.u16(x.failsafe_timeout_ms);
-    w.u16(x.telemetry_period_ms);
-}
-bool read(Reader& r, LinkConfigWire& x) {
-    r.u16(x.failsafe_timeout_ms);
-    r.u16(x.telemetry_period_ms);
-    return r.ok();
-}
-
-void write(Writer& w, const HoldPoseWire& x) {
-    w.u8(x.mode);
-    for (uint8_t i = 0; i < 9; ++i) w.i16(x.value[i]);
-}
-bool read(Reader& r, HoldPoseWire& x) {
-    r.u8(x.mode);
-    for (uint8_t i = 0; i < 9; ++i) r.i16(x.value[i]);
-    return r.ok();
-}
-
-void write(Writer& w, const StartTrialWire& x) {
-    w.u16(x.cycles);
-    w.i8(x.direction);
-}
-bool read(Reader& r, StartTrialWire& x) {
-    r.u16(x.cycles);
-    r.i8(x.direction);
-    return r.ok();
-}
-
-void write(Writer& w, const StatusWire& x) {
-    w.u8(x.state);
-    w.u8(x.fault_event);
-    w.u32(x.uptime_ms);
-    w.u16(x.rx_frames_ok);
-    w.u16(x.rx_frames_bad);
-}
-bool read(Reader& r, StatusWire& x) {
-    r.u8(x.state);
-    r.u8(x.fault_event);
-    r.u32(x.uptime_ms);
-    r.u16(x.rx_frames_ok);
-    r.u16(x.rx_frames_bad);
-    return r.ok();
-}
-
-void write(Writer& w, const PingWire& x) {
-    if (x.len > kPingMaxEcho) {
-        w.fail();
-        return;
-    }
-    w.bytes(x.echo, x.len);
-}
-bool read(Reader& r, PingWire& x) {
-    const size_t n = r.remaining();
-    if (n > kPingMaxEcho) return false;
-    x.len = static_cast<uint8_t>(n);
-    return r.bytes(x.echo, n);
-}
-
-void write(Writer& w, const PingAckWire& x) {
-    w.u32(x.uptime_ms);
-    if (x.len > kPingMaxEcho) {
-        w.fail();
-        return;
-    }
-    w.bytes(x.echo, x.len);
-}
-bool read(Reader& r, PingAckWire& x) {
-    if (!r.u32(x.uptime_ms)) return false;
-    const size_t n = r.remaining();
-    if (n > kPingMaxEcho) return false;
-    x.len = static_cast<uint8_t>(n);
-    return r.bytes(x.echo, n);
-}
-
-void write(Writer& w, const HelloBody& x) {
-    w.u8(x.proto_major);
-    w.u8(x.proto_minor);
-    w.u16(x.fw_version);
-    w.u16(x.robot_id);
-    w.u16(x.boot_counter);
-    w.u8(x.reset_cause);
-    w.u8(x.flags);
-    w.u16(x.capabilities);
-    w.u8(x.max_payload);
-}
-bool read(Reader& r, HelloBody& x) {
-    r.u8(x.proto_major);
-    r.u8(x.proto_minor);
-    r.u16(x.fw_version);
-    r.u16(x.robot_id);
-    r.u16(x.boot_counter);
-    r.u8(x.reset_cause);
-    r.u8(x.flags);
-    r.u16(x.capabilities);
-    r.u8(x.max_payload);
-    return r.ok();
-}
-
-void write(Writer& w, const TelemetryWire& x) {
-    w.u32(x.t_ms);
-    w.u8(x.state);
-    w.i16(x.current_dma);
-    w.u16(x.bus_mv);
-    w.i32(x.charge_uas);
-    w.i32(x.energy_uj);
-    w.u16(x.cycles_done);
-    for (uint8_t i = 0; i < kServoChannels; ++i) w.u16(x.servo_us[i]);
-}
-bool read(Reader& r, TelemetryWire& x) {
-    r.u32(x.t_ms);
-    r.u8(x.state);
-    r.i16(x.current_dma);
-    r.u16(x.bus_mv);
-    r.i32(x.charge_uas);
-    r.i32(x.energy_uj);
-    r.u16(x.cycles_done);
-    for (uint8_t i = 0; i < kServoChannels; ++i) r.u16(x.servo_us[i]);
-    return r.ok();
-}
-
-void write(Writer& w, const TrialDoneWire& x) {
-    w.u32(x.duration_ms);
-    w.i32(x.charge_uas);
-    w.i32(x.energy_uj);
-    w.u16(x.cycles_done);
-    w.u8(x.end_reason);
-    w.u16(x.samples);
-}
-bool read(Reader& r, TrialDoneWire& x) {
-    r.u32(x.duration_ms);
-    r.i32(x.charge_uas);
-    r.i32(x.energy_uj);
-    r.u16(x.cycles_done);
-    r.u8(x.end_reason);
-    r.u16(x.samples);
-    return r.ok();
-}
-
-void write(Writer& w, const EventWire& x) {
-    w.u8(x.code);
-    w.u8(x.detail);
-    w.u16(x.value);
-}
-bool read(Reader& r, EventWire& x) {
-    r.u8(x.code);
-    r.u8(x.detail);
-    r.u16(x.value);
-    return r.ok();
-}
-
-void write(Writer& w, const NackWire& x) {
-    w.u8(x.acked_type);
-    w.u8(x.code);
-    w.u8(x.param_index);
-}
-bool read(Reader& r, NackWire& x) {
-    r.u8(x.acked_type);
-    r.u8(x.code);
-    r.u8(x.param_index);
-    return r.ok();
-}
-
-// ---- Whole messages -------------------------------------------------------------------------
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "fields are copied byte for byte onto a little-endian wire");
 
 namespace {
 
-// The per-message functions below are thin wrappers around these non-template cores, so that
-// each message costs only a few instructions of flash on the ATmega328P (the templates used
-// before cost ~130 bytes per message). The lengths are checked before any field is read, so a
-// read into the caller's struct cannot fail halfway and x is left untouched on failure.
-using WriteFn = void (*)(Writer&, const void*);
-using ReadFn = bool (*)(Reader&, void*);
+// One table entry: the field's byte offset in the struct (low byte) and its shape count << 3 |
+// width (high byte): count elements of width 1, 2 or 4 bytes, so an array is one entry. Width 0
+// is the echo of PING and its ACK: a length byte at the offset, then up to count bytes.
+using Field = uint16_t;
+constexpr Field kEnd = 0;  // ends every table (count 0)
 
-template <class T>
-void write_erased(Writer& w, const void* x) { write(w, *static_cast<const T*>(x)); }
-template <class T>
-bool read_erased(Reader& r, void* x) { return read(r, *static_cast<T*>(x)); }
+constexpr Field field(size_t offset, unsigned width, unsigned count) {
+    return static_cast<Field>(offset | (count << 3 | width) << 8);
+}
+constexpr unsigned width_of(Field e) { return (e >> 8) & 7u; }
+constexpr unsigned count_of(Field e) { return e >> 11; }
 
-bool encode_with(uint8_t type, WriteFn fn, const void* x, Frame& f, uint8_t seq) {
+// Width and count of a member's type: a scalar, or an array of scalars.
+template <class U>
+struct Shape {
+    static_assert(sizeof(U) == 1 || sizeof(U) == 2 || sizeof(U) == 4, "fields are 1, 2 or 4 bytes");
+    static constexpr unsigned width = sizeof(U);
+    static constexpr unsigned count = 1;
+};
+template <class U, size_t N>
+struct Shape<U[N]> {
+    static_assert(N < 32, "an array entry holds at most 31 elements");
+    static constexpr unsigned width = Shape<U>::width;
+    static constexpr unsigned count = N;
+};
+
+#define GL_FIELD(T, m) \
+    field(offsetof(T, m), Shape<decltype(T::m)>::width, Shape<decltype(T::m)>::count)
+// The echo: T::len then T::echo right after it (checked below for both structs).
+#define GL_ECHO(T) field(offsetof(T, len), 0, sizeof(T::echo))
+
+#if defined(__AVR__)
+// In flash, or every table would be copied into the 2 KB of RAM at start-up (as in
+// firmware/core/avr_port.h, which the protocol library does not depend on).
+#define GL_LAYOUT PROGMEM
+Field entry(const Field* p) { return pgm_read_word(p); }
+#else
+#define GL_LAYOUT
+Field entry(const Field* p) { return *p; }
+#endif
+
+// Compile-time checks of a table: entries in struct order without overlap, an echo only last,
+// and the number of fixed wire bytes (the echo excluded), to compare with the documented size.
+constexpr bool in_struct_order(const Field* t) {
+    unsigned end = 0;
+    for (; *t != kEnd; ++t) {
+        if ((*t & 0xFF) < end) return false;
+        if (width_of(*t) == 0) return t[1] == kEnd;
+        end = (*t & 0xFF) + width_of(*t) * count_of(*t);
+    }
+    return true;
+}
+constexpr unsigned fixed_size(const Field* t) {
+    unsigned n = 0;
+    for (; *t != kEnd; ++t) n += width_of(*t) * count_of(*t);
+    return n;
+}
+
+// The one place per message layout. Field order = wire order = the struct's order (messages.h).
+constexpr Field kGaitLayout[] GL_LAYOUT = {
+    GL_FIELD(GaitWire, period_ms), GL_FIELD(GaitWire, phase), GL_FIELD(GaitWire, duty),
+    GL_FIELD(GaitWire, stride_cmm), kEnd};
+constexpr Field kServoCalLayout[] GL_LAYOUT = {
+    GL_FIELD(ServoCalWire, index), GL_FIELD(ServoCalWire, centre_us),
+    GL_FIELD(ServoCalWire, direction), GL_FIELD(ServoCalWire, scale_dus_per_rad),
+    GL_FIELD(ServoCalWire, zero_cdeg), GL_FIELD(ServoCalWire, min_us),
+    GL_FIELD(ServoCalWire, max_us), kEnd};
+constexpr Field kServoIndexLayout[] GL_LAYOUT = {GL_FIELD(ServoIndexWire, index), kEnd};
+constexpr Field kGeometryLayout[] GL_LAYOUT = {
+    GL_FIELD(GeometryWire, robot_id), GL_FIELD(GeometryWire, axis_separation_cmm),
+    GL_FIELD(GeometryWire, crank_cmm), GL_FIELD(GeometryWire, distal_cmm),
+    GL_FIELD(GeometryWire, singularity_margin_cdeg), GL_FIELD(GeometryWire, stance_height_cmm),
+    GL_FIELD(GeometryWire, swing_height_cmm), GL_FIELD(GeometryWire, x_offset_cmm),
+    GL_FIELD(GeometryWire, back_amplitude_cdeg), GL_FIELD(GeometryWire, max_slew_deg_s), kEnd};
+constexpr Field kLinkConfigLayout[] GL_LAYOUT = {
+    GL_FIELD(LinkConfigWire, failsafe_timeout_ms), GL_FIELD(LinkConfigWire, telemetry_period_ms),
+    kEnd};
+constexpr Field kHoldPoseLayout[] GL_LAYOUT = {
+    GL_FIELD(HoldPoseWire, mode), GL_FIELD(HoldPoseWire, value), kEnd};
+constexpr Field kStartTrialLayout[] GL_LAYOUT = {
+    GL_FIELD(StartTrialWire, cycles), GL_FIELD(StartTrialWire, direction), kEnd};
+constexpr Field kStatusLayout[] GL_LAYOUT = {
+    GL_FIELD(StatusWire, state), GL_FIELD(StatusWire, fault_event),
+    GL_FIELD(StatusWire, uptime_ms), GL_FIELD(StatusWire, rx_frames_ok),
+    GL_FIELD(StatusWire, rx_frames_bad), kEnd};
+constexpr Field kPingLayout[] GL_LAYOUT = {GL_ECHO(PingWire), kEnd};
+constexpr Field kPingAckLayout[] GL_LAYOUT = {
+    GL_FIELD(PingAckWire, uptime_ms), GL_ECHO(PingAckWire), kEnd};
+constexpr Field kHelloLayout[] GL_LAYOUT = {
+    GL_FIELD(HelloBody, proto_major), GL_FIELD(HelloBody, proto_minor),
+    GL_FIELD(HelloBody, fw_version), GL_FIELD(HelloBody, robot_id),
+    GL_FIELD(HelloBody, boot_counter), GL_FIELD(HelloBody, reset_cause),
+    GL_FIELD(HelloBody, flags), GL_FIELD(HelloBody, capabilities),
+    GL_FIELD(HelloBody, max_payload), kEnd};
+constexpr Field kTelemetryLayout[] GL_LAYOUT = {
+    GL_FIELD(TelemetryWire, t_ms), GL_FIELD(TelemetryWire, state),
+    GL_FIELD(TelemetryWire, current_dma), GL_FIELD(TelemetryWire, bus_mv),
+    GL_FIELD(TelemetryWire, charge_uas), GL_FIELD(TelemetryWire, energy_uj),
+    GL_FIELD(TelemetryWire, cycles_done), GL_FIELD(TelemetryWire, servo_us), kEnd};
+constexpr Field kTrialDoneLayout[] GL_LAYOUT = {
+    GL_FIELD(TrialDoneWire, duration_ms), GL_FIELD(TrialDoneWire, charge_uas),
+    GL_FIELD(TrialDoneWire, energy_uj), GL_FIELD(TrialDoneWire, cycles_done),
+    GL_FIELD(TrialDoneWire, end_reason), GL_FIELD(TrialDoneWire, samples), kEnd};
+constexpr Field kEventLayout[] GL_LAYOUT = {
+    GL_FIELD(EventWire, code), GL_FIELD(EventWire, detail), GL_FIELD(EventWire, value), kEnd};
+constexpr Field kNackLayout[] GL_LAYOUT = {
+    GL_FIELD(NackWire, acked_type), GL_FIELD(NackWire, code), GL_FIELD(NackWire, param_index),
+    kEnd};
+
+#define GL_CHECK_LAYOUT(t, size) \
+    static_assert(in_struct_order(t) && fixed_size(t) == (size), #t " does not match " #size)
+GL_CHECK_LAYOUT(kGaitLayout, kGaitWireSize);
+GL_CHECK_LAYOUT(kServoCalLayout, kServoCalWireSize);
+GL_CHECK_LAYOUT(kServoIndexLayout, kServoIndexWireSize);
+GL_CHECK_LAYOUT(kGeometryLayout, kGeometryWireSize);
+GL_CHECK_LAYOUT(kLinkConfigLayout, kLinkConfigWireSize);
+GL_CHECK_LAYOUT(kHoldPoseLayout, kHoldPoseWireSize);
+GL_CHECK_LAYOUT(kStartTrialLayout, kStartTrialWireSize);
+GL_CHECK_LAYOUT(kStatusLayout, kStatusWireSize);
+GL_CHECK_LAYOUT(kPingLayout, 0);
+GL_CHECK_LAYOUT(kPingAckLayout, 4);
+GL_CHECK_LAYOUT(kHelloLayout, kHelloBodySize);
+GL_CHECK_LAYOUT(kTelemetryLayout, kTelemetryWireSize);
+GL_CHECK_LAYOUT(kTrialDoneLayout, kTrialDoneWireSize);
+GL_CHECK_LAYOUT(kEventLayout, kEventWireSize);
+GL_CHECK_LAYOUT(kNackLayout, kNackWireSize);
+static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
+                  offsetof(PingAckWire, echo) == offsetof(PingAckWire, len) + 1 &&
+                  sizeof(PingWire::echo) == kPingMaxEcho && sizeof(PingAckWire::echo) == kPingMaxEcho,
+              "GL_ECHO: the echo bytes follow their length byte");
+
+// Writes x's fields as t lists them. A Writer that runs out of room stops at the element that
+// does not fit (and stays failed), exactly where the Writer calls of the hand-written code did.
+void write_fields(Writer& w, const Field* t, const void* x) {
+    for (;; ++t) {
+        const Field e = entry(t);
+        const uint8_t* p = static_cast<const uint8_t*>(x) + (e & 0xFF);
+        const uint8_t width = static_cast<uint8_t>(width_of(e));
+        uint8_t count = static_cast<uint8_t>(count_of(e));
+        if (count == 0) return;
+        if (width == 0) {  // echo
+            if (*p > count) {  // longer than the protocol allows
+                w.fail();
+                return;
+            }
+            w.bytes(p + 1, *p);
+            continue;
+        }
+        for (; count != 0; --count, p += width) w.bytes(p, width);
+    }
+}
+
+// Reads x's fields as t lists them; the echo takes all remaining bytes (false if more than its
+// maximum). Returns false at the first element that is not there: the fields before it are
+// stored, the others left as they were (as the hand-written code, whose later calls on a failed
+// Reader did nothing). The caller checks at_end().
+bool read_fields(Reader& r, const Field* t, void* x) {
+    for (;; ++t) {
+        const Field e = entry(t);
+        uint8_t* p = static_cast<uint8_t*>(x) + (e & 0xFF);
+        const uint8_t width = static_cast<uint8_t>(width_of(e));
+        uint8_t count = static_cast<uint8_t>(count_of(e));
+        if (count == 0) return true;
+        if (width == 0) {  // echo
+            const size_t n = r.remaining();
+            if (n > count) return false;
+            *p = static_cast<uint8_t>(n);
+            if (!r.bytes(p + 1, n)) return false;
+            continue;
+        }
+        for (; count != 0; --count, p += width) {
+            if (!r.bytes(p, width)) return false;
+        }
+    }
+}
+
+// Frame cores shared by every message. A body starts at payload[at]: 0, or 1 after an ACK's
+// acked type. Decoding checks the length before any field is read, so a read into the
+// caller's struct cannot fail halfway and x is left untouched on failure.
+bool encode_fields(uint8_t type, uint8_t at, const Field* t, const void* x, Frame& f,
+                   uint8_t seq) {
     f.type = type;
     f.seq = seq;
-    Writer w(f.payload, kMaxPayload);
-    fn(w, x);
-    f.len = static_cast<uint8_t>(w.size());
+    Writer w(f.payload + at, kMaxPayload - at);
+    write_fields(w, t, x);
+    f.len = static_cast<uint8_t>(at + w.size());
     return w.ok();
 }
 
-bool decode_with(uint8_t type, const Frame& f, uint8_t min_len, uint8_t max_len, ReadFn fn,
-                 void* x) {
-    if (f.type != type || f.len < min_len || f.len > max_len) return false;
-    Reader r(f.payload, f.len);
-    return fn(r, x) && r.at_end();
-}
-
-bool encode_ack_with(uint8_t acked_type, WriteFn fn, const void* x, Frame& f, uint8_t seq) {
-    f.type = kAck;
-    f.seq = seq;
-    f.payload[0] = acked_type;
-    Writer w(f.payload + 1, kMaxAckBody);
-    fn(w, x);
-    f.len = static_cast<uint8_t>(1 + w.size());
-    return w.ok();
-}
-
-bool decode_ack_with(uint8_t acked_type, const Frame& f, uint8_t min_len, uint8_t max_len,
-                     ReadFn fn, void* x) {
-    if (f.type != kAck || f.len < 1 || f.len > kMaxPayload || f.payload[0] != acked_type) {
-        return false;
-    }
-    const uint8_t body_len = static_cast<uint8_t>(f.len - 1);
+bool decode_fields(uint8_t type, const Frame& f, uint8_t at, uint8_t min_len, uint8_t max_len,
+                   const Field* t, void* x) {
+    if (f.type != type || f.len < at) return false;
+    const uint8_t body_len = static_cast<uint8_t>(f.len - at);
     if (body_len < min_len || body_len > max_len) return false;
-    Reader r(f.payload + 1, body_len);
-    return fn(r, x) && r.at_end();
+    Reader r(f.payload + at, body_len);
+    return read_fields(r, t, x) && r.at_end();
 }
 
-template <class T>
-bool encode_as(uint8_t type, const T& x, Frame& f, uint8_t seq) {
-    return encode_with(type, &write_erased<T>, &x, f, seq);
+bool encode_as(uint8_t type, const Field* t, const void* x, Frame& f, uint8_t seq) {
+    return encode_fields(type, 0, t, x, f, seq);
 }
-template <class T>
-bool decode_as(uint8_t type, const Frame& f, T& x, uint8_t size) {
-    return decode_with(type, f, size, size, &read_erased<T>, &x);
+bool decode_as(uint8_t type, const Frame& f, uint8_t size, const Field* t, void* x) {
+    return decode_fields(type, f, 0, size, size, t, x);
 }
-template <class T>
-bool encode_ack_as(uint8_t acked_type, const T& x, Frame& f, uint8_t seq) {
-    return encode_ack_with(acked_type, &write_erased<T>, &x, f, seq);
+bool encode_ack_as(uint8_t acked_type, const Field* t, const void* x, Frame& f, uint8_t seq) {
+    f.payload[0] = acked_type;
+    return encode_fields(kAck, 1, t, x, f, seq);
 }
-template <class T>
-bool decode_ack_as(uint8_t acked_type, const Frame& f, T& x, uint8_t size) {
-    return decode_ack_with(acked_type, f, size, size, &read_erased<T>, &x);
+bool decode_ack_as(uint8_t acked_type, const Frame& f, uint8_t min_len, uint8_t max_len,
+                   const Field* t, void* x) {
+    if (f.len < 1 || f.payload[0] != acked_type) return false;
+    return decode_fields(kAck, f, 1, min_len, max_len, t, x);
 }
 
 }  // namespace
+
+// ---- Field (de)serialisation ------------------------------------------------------------------
+
+void write(Writer& w, const GaitWire& x) { write_fields(w, kGaitLayout, &x); }
+void write(Writer& w, const ServoCalWire& x) { write_fields(w, kServoCalLayout, &x); }
+void write(Writer& w, const ServoIndexWire& x) { write_fields(w, kServoIndexLayout, &x); }
+void write(Writer& w, const GeometryWire& x) { write_fields(w, kGeometryLayout, &x); }
+void write(Writer& w, const LinkConfigWire& x) { write_fields(w, kLinkConfigLayout, &x); }
+void write(Writer& w, const HoldPoseWire& x) { write_fields(w, kHoldPoseLayout, &x); }
+void write(Writer& w, const StartTrialWire& x) { write_fields(w, kStartTrialLayout, &x); }
+void write(Writer& w, const StatusWire& x) { write_fields(w, kStatusLayout, &x); }
+void write(Writer& w, const PingWire& x) { write_fields(w, kPingLayout, &x); }
+void write(Writer& w, const PingAckWire& x) { write_fields(w, kPingAckLayout, &x); }
+void write(Writer& w, const HelloBody& x) { write_fields(w, kHelloLayout, &x); }
+void write(Writer& w, const TelemetryWire& x) { write_fields(w, kTelemetryLayout, &x); }
+void write(Writer& w, const TrialDoneWire& x) { write_fields(w, kTrialDoneLayout, &x); }
+void write(Writer& w, const EventWire& x) { write_fields(w, kEventLayout, &x); }
+void write(Writer& w, const NackWire& x) { write_fields(w, kNackLayout, &x); }
+
+bool read(Reader& r, GaitWire& x) { return read_fields(r, kGaitLayout, &x); }
+bool read(Reader& r, ServoCalWire& x) { return read_fields(r, kServoCalLayout, &x); }
+bool read(Reader& r, ServoIndexWire& x) { return read_fields(r, kServoIndexLayout, &x); }
+bool read(Reader& r, GeometryWire& x) { return read_fields(r, kGeometryLayout, &x); }
+bool read(Reader& r, LinkConfigWire& x) { return read_fields(r, kLinkConfigLayout, &x); }
+bool read(Reader& r, HoldPoseWire& x) { return read_fields(r, kHoldPoseLayout, &x); }
+bool read(Reader& r, StartTrialWire& x) { return read_fields(r, kStartTrialLayout, &x); }
+bool read(Reader& r, StatusWire& x) { return read_fields(r, kStatusLayout, &x); }
+bool read(Reader& r, PingWire& x) { return read_fields(r, kPingLayout, &x); }
+bool read(Reader& r, PingAckWire& x) { return read_fields(r, kPingAckLayout, &x); }
+bool read(Reader& r, HelloBody& x) { return read_fields(r, kHelloLayout, &x); }
+bool read(Reader& r, TelemetryWire& x) { return read_fields(r, kTelemetryLayout, &x); }
+bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, kTrialDoneLayout, &x); }
+bool read(Reader& r, EventWire& x) { return read_fields(r, kEventLayout, &x); }
+bool read(Reader& r, NackWire& x) { return read_fields(r, kNackLayout, &x); }
+
+// ---- Whole messages -------------------------------------------------------------------------
 
 bool is_command(uint8_t type) {
     switch (type) {
@@ -325,48 +296,48 @@ bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
 bool decode_empty(const Frame& f, uint8_t type) { return f.type == type && f.len == 0; }
 
 bool encode(const HelloRequest&, Frame& f, uint8_t seq) { return encode_empty(kHelloRequest, f, seq); }
-bool encode(const PingWire& x, Frame& f, uint8_t seq) { return encode_as(kPing, x, f, seq); }
-bool encode(const GaitWire& x, Frame& f, uint8_t seq) { return encode_as(kSetGait, x, f, seq); }
+bool encode(const PingWire& x, Frame& f, uint8_t seq) { return encode_as(kPing, kPingLayout, &x, f, seq); }
+bool encode(const GaitWire& x, Frame& f, uint8_t seq) { return encode_as(kSetGait, kGaitLayout, &x, f, seq); }
 bool encode(const GetGait&, Frame& f, uint8_t seq) { return encode_empty(kGetGait, f, seq); }
-bool encode(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_as(kSetServoCal, x, f, seq); }
-bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq) { return encode_as(kGetServoCal, x, f, seq); }
-bool encode(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_as(kSetGeometry, x, f, seq); }
+bool encode(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_as(kSetServoCal, kServoCalLayout, &x, f, seq); }
+bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq) { return encode_as(kGetServoCal, kServoIndexLayout, &x, f, seq); }
+bool encode(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_as(kSetGeometry, kGeometryLayout, &x, f, seq); }
 bool encode(const GetGeometry&, Frame& f, uint8_t seq) { return encode_empty(kGetGeometry, f, seq); }
 bool encode(const SaveCalibration&, Frame& f, uint8_t seq) { return encode_empty(kSaveCalibration, f, seq); }
-bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq) { return encode_as(kSetLinkConfig, x, f, seq); }
-bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq) { return encode_as(kHoldPose, x, f, seq); }
-bool encode(const StartTrialWire& x, Frame& f, uint8_t seq) { return encode_as(kStartTrial, x, f, seq); }
+bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq) { return encode_as(kSetLinkConfig, kLinkConfigLayout, &x, f, seq); }
+bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq) { return encode_as(kHoldPose, kHoldPoseLayout, &x, f, seq); }
+bool encode(const StartTrialWire& x, Frame& f, uint8_t seq) { return encode_as(kStartTrial, kStartTrialLayout, &x, f, seq); }
 bool encode(const Stop&, Frame& f, uint8_t seq) { return encode_empty(kStop, f, seq); }
 bool encode(const GetStatus&, Frame& f, uint8_t seq) { return encode_empty(kGetStatus, f, seq); }
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq) { return encode_empty(kGetTrialResult, f, seq); }
 bool encode(const ClearFault&, Frame& f, uint8_t seq) { return encode_empty(kClearFault, f, seq); }
-bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_as(kHello, x, f, seq); }
-bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_as(kTelemetry, x, f, seq); }
-bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_as(kTrialDone, x, f, seq); }
-bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_as(kEvent, x, f, seq); }
-bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_as(kNack, x, f, seq); }
+bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_as(kHello, kHelloLayout, &x, f, seq); }
+bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_as(kTelemetry, kTelemetryLayout, &x, f, seq); }
+bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_as(kTrialDone, kTrialDoneLayout, &x, f, seq); }
+bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_as(kEvent, kEventLayout, &x, f, seq); }
+bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_as(kNack, kNackLayout, &x, f, seq); }
 
 bool decode(const Frame& f, HelloRequest&) { return decode_empty(f, kHelloRequest); }
-bool decode(const Frame& f, PingWire& x) { return decode_with(kPing, f, 0, kPingMaxEcho, &read_erased<PingWire>, &x); }
-bool decode(const Frame& f, GaitWire& x) { return decode_as(kSetGait, f, x, kGaitWireSize); }
+bool decode(const Frame& f, PingWire& x) { return decode_fields(kPing, f, 0, 0, kPingMaxEcho, kPingLayout, &x); }
+bool decode(const Frame& f, GaitWire& x) { return decode_as(kSetGait, f, kGaitWireSize, kGaitLayout, &x); }
 bool decode(const Frame& f, GetGait&) { return decode_empty(f, kGetGait); }
-bool decode(const Frame& f, ServoCalWire& x) { return decode_as(kSetServoCal, f, x, kServoCalWireSize); }
-bool decode(const Frame& f, ServoIndexWire& x) { return decode_as(kGetServoCal, f, x, kServoIndexWireSize); }
-bool decode(const Frame& f, GeometryWire& x) { return decode_as(kSetGeometry, f, x, kGeometryWireSize); }
+bool decode(const Frame& f, ServoCalWire& x) { return decode_as(kSetServoCal, f, kServoCalWireSize, kServoCalLayout, &x); }
+bool decode(const Frame& f, ServoIndexWire& x) { return decode_as(kGetServoCal, f, kServoIndexWireSize, kServoIndexLayout, &x); }
+bool decode(const Frame& f, GeometryWire& x) { return decode_as(kSetGeometry, f, kGeometryWireSize, kGeometryLayout, &x); }
 bool decode(const Frame& f, GetGeometry&) { return decode_empty(f, kGetGeometry); }
 bool decode(const Frame& f, SaveCalibration&) { return decode_empty(f, kSaveCalibration); }
-bool decode(const Frame& f, LinkConfigWire& x) { return decode_as(kSetLinkConfig, f, x, kLinkConfigWireSize); }
-bool decode(const Frame& f, HoldPoseWire& x) { return decode_as(kHoldPose, f, x, kHoldPoseWireSize); }
-bool decode(const Frame& f, StartTrialWire& x) { return decode_as(kStartTrial, f, x, kStartTrialWireSize); }
+bool decode(const Frame& f, LinkConfigWire& x) { return decode_as(kSetLinkConfig, f, kLinkConfigWireSize, kLinkConfigLayout, &x); }
+bool decode(const Frame& f, HoldPoseWire& x) { return decode_as(kHoldPose, f, kHoldPoseWireSize, kHoldPoseLayout, &x); }
+bool decode(const Frame& f, StartTrialWire& x) { return decode_as(kStartTrial, f, kStartTrialWireSize, kStartTrialLayout, &x); }
 bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }
 bool decode(const Frame& f, ClearFault&) { return decode_empty(f, kClearFault); }
-bool decode(const Frame& f, HelloBody& x) { return decode_as(kHello, f, x, kHelloBodySize); }
-bool decode(const Frame& f, TelemetryWire& x) { return decode_as(kTelemetry, f, x, kTelemetryWireSize); }
-bool decode(const Frame& f, TrialDoneWire& x) { return decode_as(kTrialDone, f, x, kTrialDoneWireSize); }
-bool decode(const Frame& f, EventWire& x) { return decode_as(kEvent, f, x, kEventWireSize); }
-bool decode(const Frame& f, NackWire& x) { return decode_as(kNack, f, x, kNackWireSize); }
+bool decode(const Frame& f, HelloBody& x) { return decode_as(kHello, f, kHelloBodySize, kHelloLayout, &x); }
+bool decode(const Frame& f, TelemetryWire& x) { return decode_as(kTelemetry, f, kTelemetryWireSize, kTelemetryLayout, &x); }
+bool decode(const Frame& f, TrialDoneWire& x) { return decode_as(kTrialDone, f, kTrialDoneWireSize, kTrialDoneLayout, &x); }
+bool decode(const Frame& f, EventWire& x) { return decode_as(kEvent, f, kEventWireSize, kEventLayout, &x); }
+bool decode(const Frame& f, NackWire& x) { return decode_as(kNack, f, kNackWireSize, kNackLayout, &x); }
 
 // ---- ACK ------------------------------------------------------------------------------------
 
@@ -388,22 +359,22 @@ bool decode_ack(const Frame& f, uint8_t& acked_type, const uint8_t*& body, uint8
     return true;
 }
 
-bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_ack_as(kHelloRequest, x, f, seq); }
-bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kPing, x, f, seq); }
-bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGait, x, f, seq); }
-bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetServoCal, x, f, seq); }
-bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGeometry, x, f, seq); }
-bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetStatus, x, f, seq); }
-bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetTrialResult, x, f, seq); }
-bool decode_ack(const Frame& f, HelloBody& x) { return decode_ack_as(kHelloRequest, f, x, kHelloBodySize); }
+bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_ack_as(kHelloRequest, kHelloLayout, &x, f, seq); }
+bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kPing, kPingAckLayout, &x, f, seq); }
+bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGait, kGaitLayout, &x, f, seq); }
+bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetServoCal, kServoCalLayout, &x, f, seq); }
+bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGeometry, kGeometryLayout, &x, f, seq); }
+bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetStatus, kStatusLayout, &x, f, seq); }
+bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetTrialResult, kTrialDoneLayout, &x, f, seq); }
+bool decode_ack(const Frame& f, HelloBody& x) { return decode_ack_as(kHelloRequest, f, kHelloBodySize, kHelloBodySize, kHelloLayout, &x); }
 bool decode_ack(const Frame& f, PingAckWire& x) {
-    return decode_ack_with(kPing, f, 4, 4 + kPingMaxEcho, &read_erased<PingAckWire>, &x);
+    return decode_ack_as(kPing, f, 4, 4 + kPingMaxEcho, kPingAckLayout, &x);
 }
-bool decode_ack(const Frame& f, GaitWire& x) { return decode_ack_as(kGetGait, f, x, kGaitWireSize); }
-bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_ack_as(kGetServoCal, f, x, kServoCalWireSize); }
-bool decode_ack(const Frame& f, GeometryWire& x) { return decode_ack_as(kGetGeometry, f, x, kGeometryWireSize); }
-bool decode_ack(const Frame& f, StatusWire& x) { return decode_ack_as(kGetStatus, f, x, kStatusWireSize); }
-bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_ack_as(kGetTrialResult, f, x, kTrialDoneWireSize); }
+bool decode_ack(const Frame& f, GaitWire& x) { return decode_ack_as(kGetGait, f, kGaitWireSize, kGaitWireSize, kGaitLayout, &x); }
+bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_ack_as(kGetServoCal, f, kServoCalWireSize, kServoCalWireSize, kServoCalLayout, &x); }
+bool decode_ack(const Frame& f, GeometryWire& x) { return decode_ack_as(kGetGeometry, f, kGeometryWireSize, kGeometryWireSize, kGeometryLayout, &x); }
+bool decode_ack(const Frame& f, StatusWire& x) { return decode_ack_as(kGetStatus, f, kStatusWireSize, kStatusWireSize, kStatusLayout, &x); }
+bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_ack_as(kGetTrialResult, f, kTrialDoneWireSize, kTrialDoneWireSize, kTrialDoneLayout, &x); }
 
 }  // namespace proto
 }  // namespace gl
