@@ -155,21 +155,22 @@ static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
               "GL_ECHO: the echo bytes follow their length byte");
 
 // Writes x's fields as t lists them. A Writer that runs out of room stops at the element that
-// does not fit (and stays failed), exactly where the Writer calls of the hand-written code did.
-void write_fields(Writer& w, const Field* t, const void* x) {
+// does not fit (and stays failed), exactly where the Writer calls of the hand-written code did;
+// the echo is one all-or-nothing write, as before.
+void write_fields(Writer& w, const void* x, const Field* t) {
     for (;; ++t) {
         const Field e = entry(t);
         const uint8_t* p = static_cast<const uint8_t*>(x) + (e & 0xFF);
-        const uint8_t width = static_cast<uint8_t>(width_of(e));
+        uint8_t width = static_cast<uint8_t>(width_of(e));
         uint8_t count = static_cast<uint8_t>(count_of(e));
         if (count == 0) return;
-        if (width == 0) {  // echo
+        if (width == 0) {  // echo: one element of *p bytes after the length byte
             if (*p > count) {  // longer than the protocol allows
                 w.fail();
                 return;
             }
-            w.bytes(p + 1, *p);
-            continue;
+            width = *p++;
+            count = 1;
         }
         for (; count != 0; --count, p += width) w.bytes(p, width);
     }
@@ -179,19 +180,19 @@ void write_fields(Writer& w, const Field* t, const void* x) {
 // maximum). Returns false at the first element that is not there: the fields before it are
 // stored, the others left as they were (as the hand-written code, whose later calls on a failed
 // Reader did nothing). The caller checks at_end().
-bool read_fields(Reader& r, const Field* t, void* x) {
+bool read_fields(Reader& r, void* x, const Field* t) {
     for (;; ++t) {
         const Field e = entry(t);
         uint8_t* p = static_cast<uint8_t*>(x) + (e & 0xFF);
-        const uint8_t width = static_cast<uint8_t>(width_of(e));
+        uint8_t width = static_cast<uint8_t>(width_of(e));
         uint8_t count = static_cast<uint8_t>(count_of(e));
         if (count == 0) return true;
         if (width == 0) {  // echo
             const size_t n = r.remaining();
             if (n > count) return false;
-            *p = static_cast<uint8_t>(n);
-            if (!r.bytes(p + 1, n)) return false;
-            continue;
+            *p++ = static_cast<uint8_t>(n);
+            width = static_cast<uint8_t>(n);
+            count = 1;
         }
         for (; count != 0; --count, p += width) {
             if (!r.bytes(p, width)) return false;
@@ -199,79 +200,119 @@ bool read_fields(Reader& r, const Field* t, void* x) {
     }
 }
 
-// Frame cores shared by every message. A body starts at payload[at]: 0, or 1 after an ACK's
-// acked type. Decoding checks the length before any field is read, so a read into the
-// caller's struct cannot fail halfway and x is left untouched on failure.
-bool encode_fields(uint8_t type, uint8_t at, const Field* t, const void* x, Frame& f,
-                   uint8_t seq) {
-    f.type = type;
+// ---- Catalogue: which frame carries which layout ------------------------------------------------
+//
+// One record per message that has a body, in flash too, so that every encode/decode overload is
+// a single jump into the two cores below with one pointer more (the overloads are the public
+// API). type is the frame type; an ACK body has type kAck and the acked command in acked.
+struct Message {
+    uint8_t type;
+    uint8_t acked;
+    const Field* layout;
+};
+
+#if defined(__AVR__)
+Message load(const Message* m) {
+    Message r;
+    memcpy_P(&r, m, sizeof r);
+    return r;
+}
+#else
+Message load(const Message* m) { return *m; }
+#endif
+
+// Commands and device messages.
+constexpr Message kPingMsg GL_LAYOUT = {kPing, 0, kPingLayout};
+constexpr Message kSetGaitMsg GL_LAYOUT = {kSetGait, 0, kGaitLayout};
+constexpr Message kSetServoCalMsg GL_LAYOUT = {kSetServoCal, 0, kServoCalLayout};
+constexpr Message kGetServoCalMsg GL_LAYOUT = {kGetServoCal, 0, kServoIndexLayout};
+constexpr Message kSetGeometryMsg GL_LAYOUT = {kSetGeometry, 0, kGeometryLayout};
+constexpr Message kSetLinkConfigMsg GL_LAYOUT = {kSetLinkConfig, 0, kLinkConfigLayout};
+constexpr Message kHoldPoseMsg GL_LAYOUT = {kHoldPose, 0, kHoldPoseLayout};
+constexpr Message kStartTrialMsg GL_LAYOUT = {kStartTrial, 0, kStartTrialLayout};
+constexpr Message kHelloMsg GL_LAYOUT = {kHello, 0, kHelloLayout};
+constexpr Message kTelemetryMsg GL_LAYOUT = {kTelemetry, 0, kTelemetryLayout};
+constexpr Message kTrialDoneMsg GL_LAYOUT = {kTrialDone, 0, kTrialDoneLayout};
+constexpr Message kEventMsg GL_LAYOUT = {kEvent, 0, kEventLayout};
+constexpr Message kNackMsg GL_LAYOUT = {kNack, 0, kNackLayout};
+// Typed ACK bodies.
+constexpr Message kHelloAck GL_LAYOUT = {kAck, kHelloRequest, kHelloLayout};
+constexpr Message kPingAck GL_LAYOUT = {kAck, kPing, kPingAckLayout};
+constexpr Message kGetGaitAck GL_LAYOUT = {kAck, kGetGait, kGaitLayout};
+constexpr Message kGetServoCalAck GL_LAYOUT = {kAck, kGetServoCal, kServoCalLayout};
+constexpr Message kGetGeometryAck GL_LAYOUT = {kAck, kGetGeometry, kGeometryLayout};
+constexpr Message kGetStatusAck GL_LAYOUT = {kAck, kGetStatus, kStatusLayout};
+constexpr Message kGetTrialResultAck GL_LAYOUT = {kAck, kGetTrialResult, kTrialDoneLayout};
+
+// The body starts at payload[at]: 0, or 1 after an ACK's acked type.
+bool encode_message(const void* x, Frame& f, uint8_t seq, const Message* msg) {
+    const Message m = load(msg);
+    const uint8_t at = m.type == kAck ? 1 : 0;
+    f.type = m.type;
     f.seq = seq;
+    if (at != 0) f.payload[0] = m.acked;
     Writer w(f.payload + at, kMaxPayload - at);
-    write_fields(w, t, x);
+    write_fields(w, x, m.layout);
     f.len = static_cast<uint8_t>(at + w.size());
     return w.ok();
 }
 
-bool decode_fields(uint8_t type, const Frame& f, uint8_t at, uint8_t min_len, uint8_t max_len,
-                   const Field* t, void* x) {
-    if (f.type != type || f.len < at) return false;
+// The body length must be exactly the fixed fields' (plus at most the echo's maximum), checked
+// before any field is read, so a read cannot fail halfway and x is left untouched on failure.
+bool decode_message(const Frame& f, void* x, const Message* msg) {
+    const Message m = load(msg);
+    const uint8_t at = m.type == kAck ? 1 : 0;
+    if (f.type != m.type || f.len < at || (at != 0 && f.payload[0] != m.acked)) return false;
+    uint8_t min_len = 0;
+    uint8_t max_len = 0;
+    for (const Field* t = m.layout;; ++t) {
+        const Field e = entry(t);
+        if (e == kEnd) break;
+        const uint8_t n = static_cast<uint8_t>(width_of(e) * count_of(e));
+        min_len = static_cast<uint8_t>(min_len + n);  // an echo (width 0) adds nothing here
+        max_len = static_cast<uint8_t>(max_len + (n != 0 ? n : count_of(e)));
+    }
     const uint8_t body_len = static_cast<uint8_t>(f.len - at);
     if (body_len < min_len || body_len > max_len) return false;
     Reader r(f.payload + at, body_len);
-    return read_fields(r, t, x) && r.at_end();
-}
-
-bool encode_as(uint8_t type, const Field* t, const void* x, Frame& f, uint8_t seq) {
-    return encode_fields(type, 0, t, x, f, seq);
-}
-bool decode_as(uint8_t type, const Frame& f, uint8_t size, const Field* t, void* x) {
-    return decode_fields(type, f, 0, size, size, t, x);
-}
-bool encode_ack_as(uint8_t acked_type, const Field* t, const void* x, Frame& f, uint8_t seq) {
-    f.payload[0] = acked_type;
-    return encode_fields(kAck, 1, t, x, f, seq);
-}
-bool decode_ack_as(uint8_t acked_type, const Frame& f, uint8_t min_len, uint8_t max_len,
-                   const Field* t, void* x) {
-    if (f.len < 1 || f.payload[0] != acked_type) return false;
-    return decode_fields(kAck, f, 1, min_len, max_len, t, x);
+    return read_fields(r, x, m.layout) && r.at_end();
 }
 
 }  // namespace
 
 // ---- Field (de)serialisation ------------------------------------------------------------------
 
-void write(Writer& w, const GaitWire& x) { write_fields(w, kGaitLayout, &x); }
-void write(Writer& w, const ServoCalWire& x) { write_fields(w, kServoCalLayout, &x); }
-void write(Writer& w, const ServoIndexWire& x) { write_fields(w, kServoIndexLayout, &x); }
-void write(Writer& w, const GeometryWire& x) { write_fields(w, kGeometryLayout, &x); }
-void write(Writer& w, const LinkConfigWire& x) { write_fields(w, kLinkConfigLayout, &x); }
-void write(Writer& w, const HoldPoseWire& x) { write_fields(w, kHoldPoseLayout, &x); }
-void write(Writer& w, const StartTrialWire& x) { write_fields(w, kStartTrialLayout, &x); }
-void write(Writer& w, const StatusWire& x) { write_fields(w, kStatusLayout, &x); }
-void write(Writer& w, const PingWire& x) { write_fields(w, kPingLayout, &x); }
-void write(Writer& w, const PingAckWire& x) { write_fields(w, kPingAckLayout, &x); }
-void write(Writer& w, const HelloBody& x) { write_fields(w, kHelloLayout, &x); }
-void write(Writer& w, const TelemetryWire& x) { write_fields(w, kTelemetryLayout, &x); }
-void write(Writer& w, const TrialDoneWire& x) { write_fields(w, kTrialDoneLayout, &x); }
-void write(Writer& w, const EventWire& x) { write_fields(w, kEventLayout, &x); }
-void write(Writer& w, const NackWire& x) { write_fields(w, kNackLayout, &x); }
+void write(Writer& w, const GaitWire& x) { write_fields(w, &x, kGaitLayout); }
+void write(Writer& w, const ServoCalWire& x) { write_fields(w, &x, kServoCalLayout); }
+void write(Writer& w, const ServoIndexWire& x) { write_fields(w, &x, kServoIndexLayout); }
+void write(Writer& w, const GeometryWire& x) { write_fields(w, &x, kGeometryLayout); }
+void write(Writer& w, const LinkConfigWire& x) { write_fields(w, &x, kLinkConfigLayout); }
+void write(Writer& w, const HoldPoseWire& x) { write_fields(w, &x, kHoldPoseLayout); }
+void write(Writer& w, const StartTrialWire& x) { write_fields(w, &x, kStartTrialLayout); }
+void write(Writer& w, const StatusWire& x) { write_fields(w, &x, kStatusLayout); }
+void write(Writer& w, const PingWire& x) { write_fields(w, &x, kPingLayout); }
+void write(Writer& w, const PingAckWire& x) { write_fields(w, &x, kPingAckLayout); }
+void write(Writer& w, const HelloBody& x) { write_fields(w, &x, kHelloLayout); }
+void write(Writer& w, const TelemetryWire& x) { write_fields(w, &x, kTelemetryLayout); }
+void write(Writer& w, const TrialDoneWire& x) { write_fields(w, &x, kTrialDoneLayout); }
+void write(Writer& w, const EventWire& x) { write_fields(w, &x, kEventLayout); }
+void write(Writer& w, const NackWire& x) { write_fields(w, &x, kNackLayout); }
 
-bool read(Reader& r, GaitWire& x) { return read_fields(r, kGaitLayout, &x); }
-bool read(Reader& r, ServoCalWire& x) { return read_fields(r, kServoCalLayout, &x); }
-bool read(Reader& r, ServoIndexWire& x) { return read_fields(r, kServoIndexLayout, &x); }
-bool read(Reader& r, GeometryWire& x) { return read_fields(r, kGeometryLayout, &x); }
-bool read(Reader& r, LinkConfigWire& x) { return read_fields(r, kLinkConfigLayout, &x); }
-bool read(Reader& r, HoldPoseWire& x) { return read_fields(r, kHoldPoseLayout, &x); }
-bool read(Reader& r, StartTrialWire& x) { return read_fields(r, kStartTrialLayout, &x); }
-bool read(Reader& r, StatusWire& x) { return read_fields(r, kStatusLayout, &x); }
-bool read(Reader& r, PingWire& x) { return read_fields(r, kPingLayout, &x); }
-bool read(Reader& r, PingAckWire& x) { return read_fields(r, kPingAckLayout, &x); }
-bool read(Reader& r, HelloBody& x) { return read_fields(r, kHelloLayout, &x); }
-bool read(Reader& r, TelemetryWire& x) { return read_fields(r, kTelemetryLayout, &x); }
-bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, kTrialDoneLayout, &x); }
-bool read(Reader& r, EventWire& x) { return read_fields(r, kEventLayout, &x); }
-bool read(Reader& r, NackWire& x) { return read_fields(r, kNackLayout, &x); }
+bool read(Reader& r, GaitWire& x) { return read_fields(r, &x, kGaitLayout); }
+bool read(Reader& r, ServoCalWire& x) { return read_fields(r, &x, kServoCalLayout); }
+bool read(Reader& r, ServoIndexWire& x) { return read_fields(r, &x, kServoIndexLayout); }
+bool read(Reader& r, GeometryWire& x) { return read_fields(r, &x, kGeometryLayout); }
+bool read(Reader& r, LinkConfigWire& x) { return read_fields(r, &x, kLinkConfigLayout); }
+bool read(Reader& r, HoldPoseWire& x) { return read_fields(r, &x, kHoldPoseLayout); }
+bool read(Reader& r, StartTrialWire& x) { return read_fields(r, &x, kStartTrialLayout); }
+bool read(Reader& r, StatusWire& x) { return read_fields(r, &x, kStatusLayout); }
+bool read(Reader& r, PingWire& x) { return read_fields(r, &x, kPingLayout); }
+bool read(Reader& r, PingAckWire& x) { return read_fields(r, &x, kPingAckLayout); }
+bool read(Reader& r, HelloBody& x) { return read_fields(r, &x, kHelloLayout); }
+bool read(Reader& r, TelemetryWire& x) { return read_fields(r, &x, kTelemetryLayout); }
+bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, &x, kTrialDoneLayout); }
+bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventLayout); }
+bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackLayout); }
 
 // ---- Whole messages -------------------------------------------------------------------------
 
@@ -296,48 +337,48 @@ bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
 bool decode_empty(const Frame& f, uint8_t type) { return f.type == type && f.len == 0; }
 
 bool encode(const HelloRequest&, Frame& f, uint8_t seq) { return encode_empty(kHelloRequest, f, seq); }
-bool encode(const PingWire& x, Frame& f, uint8_t seq) { return encode_as(kPing, kPingLayout, &x, f, seq); }
-bool encode(const GaitWire& x, Frame& f, uint8_t seq) { return encode_as(kSetGait, kGaitLayout, &x, f, seq); }
+bool encode(const PingWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kPingMsg); }
+bool encode(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetGaitMsg); }
 bool encode(const GetGait&, Frame& f, uint8_t seq) { return encode_empty(kGetGait, f, seq); }
-bool encode(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_as(kSetServoCal, kServoCalLayout, &x, f, seq); }
-bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq) { return encode_as(kGetServoCal, kServoIndexLayout, &x, f, seq); }
-bool encode(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_as(kSetGeometry, kGeometryLayout, &x, f, seq); }
+bool encode(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetServoCalMsg); }
+bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetServoCalMsg); }
+bool encode(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetGeometryMsg); }
 bool encode(const GetGeometry&, Frame& f, uint8_t seq) { return encode_empty(kGetGeometry, f, seq); }
 bool encode(const SaveCalibration&, Frame& f, uint8_t seq) { return encode_empty(kSaveCalibration, f, seq); }
-bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq) { return encode_as(kSetLinkConfig, kLinkConfigLayout, &x, f, seq); }
-bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq) { return encode_as(kHoldPose, kHoldPoseLayout, &x, f, seq); }
-bool encode(const StartTrialWire& x, Frame& f, uint8_t seq) { return encode_as(kStartTrial, kStartTrialLayout, &x, f, seq); }
+bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetLinkConfigMsg); }
+bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHoldPoseMsg); }
+bool encode(const StartTrialWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kStartTrialMsg); }
 bool encode(const Stop&, Frame& f, uint8_t seq) { return encode_empty(kStop, f, seq); }
 bool encode(const GetStatus&, Frame& f, uint8_t seq) { return encode_empty(kGetStatus, f, seq); }
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq) { return encode_empty(kGetTrialResult, f, seq); }
 bool encode(const ClearFault&, Frame& f, uint8_t seq) { return encode_empty(kClearFault, f, seq); }
-bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_as(kHello, kHelloLayout, &x, f, seq); }
-bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_as(kTelemetry, kTelemetryLayout, &x, f, seq); }
-bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_as(kTrialDone, kTrialDoneLayout, &x, f, seq); }
-bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_as(kEvent, kEventLayout, &x, f, seq); }
-bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_as(kNack, kNackLayout, &x, f, seq); }
+bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHelloMsg); }
+bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kTelemetryMsg); }
+bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kTrialDoneMsg); }
+bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kEventMsg); }
+bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kNackMsg); }
 
 bool decode(const Frame& f, HelloRequest&) { return decode_empty(f, kHelloRequest); }
-bool decode(const Frame& f, PingWire& x) { return decode_fields(kPing, f, 0, 0, kPingMaxEcho, kPingLayout, &x); }
-bool decode(const Frame& f, GaitWire& x) { return decode_as(kSetGait, f, kGaitWireSize, kGaitLayout, &x); }
+bool decode(const Frame& f, PingWire& x) { return decode_message(f, &x, &kPingMsg); }
+bool decode(const Frame& f, GaitWire& x) { return decode_message(f, &x, &kSetGaitMsg); }
 bool decode(const Frame& f, GetGait&) { return decode_empty(f, kGetGait); }
-bool decode(const Frame& f, ServoCalWire& x) { return decode_as(kSetServoCal, f, kServoCalWireSize, kServoCalLayout, &x); }
-bool decode(const Frame& f, ServoIndexWire& x) { return decode_as(kGetServoCal, f, kServoIndexWireSize, kServoIndexLayout, &x); }
-bool decode(const Frame& f, GeometryWire& x) { return decode_as(kSetGeometry, f, kGeometryWireSize, kGeometryLayout, &x); }
+bool decode(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, &kSetServoCalMsg); }
+bool decode(const Frame& f, ServoIndexWire& x) { return decode_message(f, &x, &kGetServoCalMsg); }
+bool decode(const Frame& f, GeometryWire& x) { return decode_message(f, &x, &kSetGeometryMsg); }
 bool decode(const Frame& f, GetGeometry&) { return decode_empty(f, kGetGeometry); }
 bool decode(const Frame& f, SaveCalibration&) { return decode_empty(f, kSaveCalibration); }
-bool decode(const Frame& f, LinkConfigWire& x) { return decode_as(kSetLinkConfig, f, kLinkConfigWireSize, kLinkConfigLayout, &x); }
-bool decode(const Frame& f, HoldPoseWire& x) { return decode_as(kHoldPose, f, kHoldPoseWireSize, kHoldPoseLayout, &x); }
-bool decode(const Frame& f, StartTrialWire& x) { return decode_as(kStartTrial, f, kStartTrialWireSize, kStartTrialLayout, &x); }
+bool decode(const Frame& f, LinkConfigWire& x) { return decode_message(f, &x, &kSetLinkConfigMsg); }
+bool decode(const Frame& f, HoldPoseWire& x) { return decode_message(f, &x, &kHoldPoseMsg); }
+bool decode(const Frame& f, StartTrialWire& x) { return decode_message(f, &x, &kStartTrialMsg); }
 bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }
 bool decode(const Frame& f, ClearFault&) { return decode_empty(f, kClearFault); }
-bool decode(const Frame& f, HelloBody& x) { return decode_as(kHello, f, kHelloBodySize, kHelloLayout, &x); }
-bool decode(const Frame& f, TelemetryWire& x) { return decode_as(kTelemetry, f, kTelemetryWireSize, kTelemetryLayout, &x); }
-bool decode(const Frame& f, TrialDoneWire& x) { return decode_as(kTrialDone, f, kTrialDoneWireSize, kTrialDoneLayout, &x); }
-bool decode(const Frame& f, EventWire& x) { return decode_as(kEvent, f, kEventWireSize, kEventLayout, &x); }
-bool decode(const Frame& f, NackWire& x) { return decode_as(kNack, f, kNackWireSize, kNackLayout, &x); }
+bool decode(const Frame& f, HelloBody& x) { return decode_message(f, &x, &kHelloMsg); }
+bool decode(const Frame& f, TelemetryWire& x) { return decode_message(f, &x, &kTelemetryMsg); }
+bool decode(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, &kTrialDoneMsg); }
+bool decode(const Frame& f, EventWire& x) { return decode_message(f, &x, &kEventMsg); }
+bool decode(const Frame& f, NackWire& x) { return decode_message(f, &x, &kNackMsg); }
 
 // ---- ACK ------------------------------------------------------------------------------------
 
@@ -359,22 +400,20 @@ bool decode_ack(const Frame& f, uint8_t& acked_type, const uint8_t*& body, uint8
     return true;
 }
 
-bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_ack_as(kHelloRequest, kHelloLayout, &x, f, seq); }
-bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kPing, kPingAckLayout, &x, f, seq); }
-bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGait, kGaitLayout, &x, f, seq); }
-bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetServoCal, kServoCalLayout, &x, f, seq); }
-bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetGeometry, kGeometryLayout, &x, f, seq); }
-bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetStatus, kStatusLayout, &x, f, seq); }
-bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_ack_as(kGetTrialResult, kTrialDoneLayout, &x, f, seq); }
-bool decode_ack(const Frame& f, HelloBody& x) { return decode_ack_as(kHelloRequest, f, kHelloBodySize, kHelloBodySize, kHelloLayout, &x); }
-bool decode_ack(const Frame& f, PingAckWire& x) {
-    return decode_ack_as(kPing, f, 4, 4 + kPingMaxEcho, kPingAckLayout, &x);
-}
-bool decode_ack(const Frame& f, GaitWire& x) { return decode_ack_as(kGetGait, f, kGaitWireSize, kGaitWireSize, kGaitLayout, &x); }
-bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_ack_as(kGetServoCal, f, kServoCalWireSize, kServoCalWireSize, kServoCalLayout, &x); }
-bool decode_ack(const Frame& f, GeometryWire& x) { return decode_ack_as(kGetGeometry, f, kGeometryWireSize, kGeometryWireSize, kGeometryLayout, &x); }
-bool decode_ack(const Frame& f, StatusWire& x) { return decode_ack_as(kGetStatus, f, kStatusWireSize, kStatusWireSize, kStatusLayout, &x); }
-bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_ack_as(kGetTrialResult, f, kTrialDoneWireSize, kTrialDoneWireSize, kTrialDoneLayout, &x); }
+bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHelloAck); }
+bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kPingAck); }
+bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetGaitAck); }
+bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetServoCalAck); }
+bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetGeometryAck); }
+bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetStatusAck); }
+bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetTrialResultAck); }
+bool decode_ack(const Frame& f, HelloBody& x) { return decode_message(f, &x, &kHelloAck); }
+bool decode_ack(const Frame& f, PingAckWire& x) { return decode_message(f, &x, &kPingAck); }
+bool decode_ack(const Frame& f, GaitWire& x) { return decode_message(f, &x, &kGetGaitAck); }
+bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, &kGetServoCalAck); }
+bool decode_ack(const Frame& f, GeometryWire& x) { return decode_message(f, &x, &kGetGeometryAck); }
+bool decode_ack(const Frame& f, StatusWire& x) { return decode_message(f, &x, &kGetStatusAck); }
+bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, &kGetTrialResultAck); }
 
 }  // namespace proto
 }  // namespace gl
