@@ -57,10 +57,10 @@ struct Shape<U[N]> {
 #if defined(__AVR__)
 // In flash, or every table would be copied into the 2 KB of RAM at start-up (as in
 // firmware/core/avr_port.h, which the protocol library does not depend on).
-#define GL_LAYOUT PROGMEM
+#define GL_PROTO_FLASH PROGMEM
 Field entry(const Field* p) { return pgm_read_word(p); }
 #else
-#define GL_LAYOUT
+#define GL_PROTO_FLASH
 Field entry(const Field* p) { return *p; }
 #endif
 
@@ -82,53 +82,53 @@ constexpr unsigned fixed_size(const Field* t) {
 }
 
 // The one place per message layout. Field order = wire order = the struct's order (messages.h).
-constexpr Field kGaitLayout[] GL_LAYOUT = {
+constexpr Field kGaitLayout[] GL_PROTO_FLASH = {
     GL_FIELD(GaitWire, period_ms), GL_FIELD(GaitWire, phase), GL_FIELD(GaitWire, duty),
     GL_FIELD(GaitWire, stride_cmm), kEnd};
-constexpr Field kServoCalLayout[] GL_LAYOUT = {
+constexpr Field kServoCalLayout[] GL_PROTO_FLASH = {
     GL_FIELD(ServoCalWire, index), GL_FIELD(ServoCalWire, centre_us),
     GL_FIELD(ServoCalWire, direction), GL_FIELD(ServoCalWire, scale_dus_per_rad),
     GL_FIELD(ServoCalWire, zero_cdeg), GL_FIELD(ServoCalWire, min_us),
     GL_FIELD(ServoCalWire, max_us), kEnd};
-constexpr Field kServoIndexLayout[] GL_LAYOUT = {GL_FIELD(ServoIndexWire, index), kEnd};
-constexpr Field kGeometryLayout[] GL_LAYOUT = {
+constexpr Field kServoIndexLayout[] GL_PROTO_FLASH = {GL_FIELD(ServoIndexWire, index), kEnd};
+constexpr Field kGeometryLayout[] GL_PROTO_FLASH = {
     GL_FIELD(GeometryWire, robot_id), GL_FIELD(GeometryWire, axis_separation_cmm),
     GL_FIELD(GeometryWire, crank_cmm), GL_FIELD(GeometryWire, distal_cmm),
     GL_FIELD(GeometryWire, singularity_margin_cdeg), GL_FIELD(GeometryWire, stance_height_cmm),
     GL_FIELD(GeometryWire, swing_height_cmm), GL_FIELD(GeometryWire, x_offset_cmm),
     GL_FIELD(GeometryWire, back_amplitude_cdeg), GL_FIELD(GeometryWire, max_slew_deg_s), kEnd};
-constexpr Field kLinkConfigLayout[] GL_LAYOUT = {
+constexpr Field kLinkConfigLayout[] GL_PROTO_FLASH = {
     GL_FIELD(LinkConfigWire, failsafe_timeout_ms), GL_FIELD(LinkConfigWire, telemetry_period_ms),
     kEnd};
-constexpr Field kHoldPoseLayout[] GL_LAYOUT = {
+constexpr Field kHoldPoseLayout[] GL_PROTO_FLASH = {
     GL_FIELD(HoldPoseWire, mode), GL_FIELD(HoldPoseWire, value), kEnd};
-constexpr Field kStartTrialLayout[] GL_LAYOUT = {
+constexpr Field kStartTrialLayout[] GL_PROTO_FLASH = {
     GL_FIELD(StartTrialWire, cycles), GL_FIELD(StartTrialWire, direction), kEnd};
-constexpr Field kStatusLayout[] GL_LAYOUT = {
+constexpr Field kStatusLayout[] GL_PROTO_FLASH = {
     GL_FIELD(StatusWire, state), GL_FIELD(StatusWire, fault_event),
     GL_FIELD(StatusWire, uptime_ms), GL_FIELD(StatusWire, rx_frames_ok),
     GL_FIELD(StatusWire, rx_frames_bad), kEnd};
-constexpr Field kPingLayout[] GL_LAYOUT = {GL_ECHO(PingWire), kEnd};
-constexpr Field kPingAckLayout[] GL_LAYOUT = {
+constexpr Field kPingLayout[] GL_PROTO_FLASH = {GL_ECHO(PingWire), kEnd};
+constexpr Field kPingAckLayout[] GL_PROTO_FLASH = {
     GL_FIELD(PingAckWire, uptime_ms), GL_ECHO(PingAckWire), kEnd};
-constexpr Field kHelloLayout[] GL_LAYOUT = {
+constexpr Field kHelloLayout[] GL_PROTO_FLASH = {
     GL_FIELD(HelloBody, proto_major), GL_FIELD(HelloBody, proto_minor),
     GL_FIELD(HelloBody, fw_version), GL_FIELD(HelloBody, robot_id),
     GL_FIELD(HelloBody, boot_counter), GL_FIELD(HelloBody, reset_cause),
     GL_FIELD(HelloBody, flags), GL_FIELD(HelloBody, capabilities),
     GL_FIELD(HelloBody, max_payload), kEnd};
-constexpr Field kTelemetryLayout[] GL_LAYOUT = {
+constexpr Field kTelemetryLayout[] GL_PROTO_FLASH = {
     GL_FIELD(TelemetryWire, t_ms), GL_FIELD(TelemetryWire, state),
     GL_FIELD(TelemetryWire, current_dma), GL_FIELD(TelemetryWire, bus_mv),
     GL_FIELD(TelemetryWire, charge_uas), GL_FIELD(TelemetryWire, energy_uj),
     GL_FIELD(TelemetryWire, cycles_done), GL_FIELD(TelemetryWire, servo_us), kEnd};
-constexpr Field kTrialDoneLayout[] GL_LAYOUT = {
+constexpr Field kTrialDoneLayout[] GL_PROTO_FLASH = {
     GL_FIELD(TrialDoneWire, duration_ms), GL_FIELD(TrialDoneWire, charge_uas),
     GL_FIELD(TrialDoneWire, energy_uj), GL_FIELD(TrialDoneWire, cycles_done),
     GL_FIELD(TrialDoneWire, end_reason), GL_FIELD(TrialDoneWire, samples), kEnd};
-constexpr Field kEventLayout[] GL_LAYOUT = {
+constexpr Field kEventLayout[] GL_PROTO_FLASH = {
     GL_FIELD(EventWire, code), GL_FIELD(EventWire, detail), GL_FIELD(EventWire, value), kEnd};
-constexpr Field kNackLayout[] GL_LAYOUT = {
+constexpr Field kNackLayout[] GL_PROTO_FLASH = {
     GL_FIELD(NackWire, acked_type), GL_FIELD(NackWire, code), GL_FIELD(NackWire, param_index),
     kEnd};
 
@@ -222,27 +222,27 @@ Message load(const Message* m) { return *m; }
 #endif
 
 // Commands and device messages.
-constexpr Message kPingMsg GL_LAYOUT = {kPing, 0, kPingLayout};
-constexpr Message kSetGaitMsg GL_LAYOUT = {kSetGait, 0, kGaitLayout};
-constexpr Message kSetServoCalMsg GL_LAYOUT = {kSetServoCal, 0, kServoCalLayout};
-constexpr Message kGetServoCalMsg GL_LAYOUT = {kGetServoCal, 0, kServoIndexLayout};
-constexpr Message kSetGeometryMsg GL_LAYOUT = {kSetGeometry, 0, kGeometryLayout};
-constexpr Message kSetLinkConfigMsg GL_LAYOUT = {kSetLinkConfig, 0, kLinkConfigLayout};
-constexpr Message kHoldPoseMsg GL_LAYOUT = {kHoldPose, 0, kHoldPoseLayout};
-constexpr Message kStartTrialMsg GL_LAYOUT = {kStartTrial, 0, kStartTrialLayout};
-constexpr Message kHelloMsg GL_LAYOUT = {kHello, 0, kHelloLayout};
-constexpr Message kTelemetryMsg GL_LAYOUT = {kTelemetry, 0, kTelemetryLayout};
-constexpr Message kTrialDoneMsg GL_LAYOUT = {kTrialDone, 0, kTrialDoneLayout};
-constexpr Message kEventMsg GL_LAYOUT = {kEvent, 0, kEventLayout};
-constexpr Message kNackMsg GL_LAYOUT = {kNack, 0, kNackLayout};
+constexpr Message kPingMsg GL_PROTO_FLASH = {kPing, 0, kPingLayout};
+constexpr Message kSetGaitMsg GL_PROTO_FLASH = {kSetGait, 0, kGaitLayout};
+constexpr Message kSetServoCalMsg GL_PROTO_FLASH = {kSetServoCal, 0, kServoCalLayout};
+constexpr Message kGetServoCalMsg GL_PROTO_FLASH = {kGetServoCal, 0, kServoIndexLayout};
+constexpr Message kSetGeometryMsg GL_PROTO_FLASH = {kSetGeometry, 0, kGeometryLayout};
+constexpr Message kSetLinkConfigMsg GL_PROTO_FLASH = {kSetLinkConfig, 0, kLinkConfigLayout};
+constexpr Message kHoldPoseMsg GL_PROTO_FLASH = {kHoldPose, 0, kHoldPoseLayout};
+constexpr Message kStartTrialMsg GL_PROTO_FLASH = {kStartTrial, 0, kStartTrialLayout};
+constexpr Message kHelloMsg GL_PROTO_FLASH = {kHello, 0, kHelloLayout};
+constexpr Message kTelemetryMsg GL_PROTO_FLASH = {kTelemetry, 0, kTelemetryLayout};
+constexpr Message kTrialDoneMsg GL_PROTO_FLASH = {kTrialDone, 0, kTrialDoneLayout};
+constexpr Message kEventMsg GL_PROTO_FLASH = {kEvent, 0, kEventLayout};
+constexpr Message kNackMsg GL_PROTO_FLASH = {kNack, 0, kNackLayout};
 // Typed ACK bodies.
-constexpr Message kHelloAck GL_LAYOUT = {kAck, kHelloRequest, kHelloLayout};
-constexpr Message kPingAck GL_LAYOUT = {kAck, kPing, kPingAckLayout};
-constexpr Message kGetGaitAck GL_LAYOUT = {kAck, kGetGait, kGaitLayout};
-constexpr Message kGetServoCalAck GL_LAYOUT = {kAck, kGetServoCal, kServoCalLayout};
-constexpr Message kGetGeometryAck GL_LAYOUT = {kAck, kGetGeometry, kGeometryLayout};
-constexpr Message kGetStatusAck GL_LAYOUT = {kAck, kGetStatus, kStatusLayout};
-constexpr Message kGetTrialResultAck GL_LAYOUT = {kAck, kGetTrialResult, kTrialDoneLayout};
+constexpr Message kHelloAck GL_PROTO_FLASH = {kAck, kHelloRequest, kHelloLayout};
+constexpr Message kPingAck GL_PROTO_FLASH = {kAck, kPing, kPingAckLayout};
+constexpr Message kGetGaitAck GL_PROTO_FLASH = {kAck, kGetGait, kGaitLayout};
+constexpr Message kGetServoCalAck GL_PROTO_FLASH = {kAck, kGetServoCal, kServoCalLayout};
+constexpr Message kGetGeometryAck GL_PROTO_FLASH = {kAck, kGetGeometry, kGeometryLayout};
+constexpr Message kGetStatusAck GL_PROTO_FLASH = {kAck, kGetStatus, kStatusLayout};
+constexpr Message kGetTrialResultAck GL_PROTO_FLASH = {kAck, kGetTrialResult, kTrialDoneLayout};
 
 // The body starts at payload[at]: 0, or 1 after an ACK's acked type.
 bool encode_message(const void* x, Frame& f, uint8_t seq, const Message* msg) {

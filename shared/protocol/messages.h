@@ -111,6 +111,8 @@ constexpr uint8_t kServoChannels = 9;   // leg i: front motor 2i, rear 2i+1; bac
 constexpr uint8_t kMaxAckBody = kMaxPayload - 1;
 
 // ---- Payload structs (field order = wire order) ---------------------------------------------
+// Each struct's wire layout is one table in messages.cpp: a field added here goes there too
+// (a compile-time check compares each table with the kXxxSize constant).
 // SET_GAIT payload and GET_GAIT ACK body. Index order of phase/duty: LH, LF, RH, RF, back.
 struct GaitWire {
     uint16_t period_ms;   // T
