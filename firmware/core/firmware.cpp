@@ -343,6 +343,12 @@ void Firmware::send_telemetry(uint32_t now_us) {
 // ---- The control tick --------------------------------------------------------------------------
 
 void Firmware::tick() {
+    // The tick's time first, before any bookkeeping: the pose is the gait at this instant, a
+    // fixed few cycles after the tick starts. (Read after the once-a-second uptime update below,
+    // every 100th tick came 40..200 us late on the AVR, up to 0.6 us of pulse on a fast servo,
+    // and the HIL prediction of the pulse trains, which times the ticks by their start, missed
+    // those by 1 us.)
+    const uint32_t now = board_.clock.micros();
     board_.system.watchdog_kick();
     // The uptime is brought up to date where it is read (frames, telemetry) and once a second
     // here, so micros() wrapping (every ~71 minutes) is never missed.
@@ -350,7 +356,6 @@ void Firmware::tick() {
         uptime_ticks_ = 0;
         update_uptime();
     }
-    uint32_t now = board_.clock.micros();
     sample_current();
 
     if (state_ == proto::DeviceState::running_trial) {
