@@ -55,8 +55,14 @@ size_t Usart0::write(const uint8_t* buf, size_t n) {
 }
 
 void Usart0::on_rx() {
-    uint8_t c = UDR0;                   // reading UDR0 clears the request...
-    sei();                              // ...so the rest may be interrupted by a servo edge
+    // Interrupts stay off to the end: the handler is a few us, well inside the servo frame's
+    // wake lead (servo_frame.h). Reading UDR0 clears the request only if no second byte waits in
+    // the receiver's buffer: when the handler starts late (behind a long servo edge group), one
+    // does, and with interrupts re-enabled here (as they were) the handler ran again nested,
+    // between this one's read of rx_head_ and its store, and the two bytes shared one slot: a
+    // lost byte, a bad frame (about one trial in fifteen lost a keep-alive PING that way in the
+    // HIL pulse-train test, and the failsafe ended it).
+    uint8_t c = UDR0;
     uint8_t head = rx_head_;
     uint8_t next = (uint8_t)((head + 1) & kRxMask);
     if (next == rx_tail_) {
