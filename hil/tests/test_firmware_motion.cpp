@@ -60,27 +60,49 @@ size_t last_tick_before(const std::vector<uint64_t>& ticks, uint64_t cycle) {
     return size_t(it - ticks.begin()) - 1;   // callers make sure one exists
 }
 
-// The tick whose widths a pulse carries: the last one that had published (its tick-pin fall:
-// publish() runs inside the measured window) before the frame's schedule swap, which happens
-// kWakeLead (32 us) before the frame's first rise. first_rise(R) finds that first rise.
-struct PulseToTick {
-    const EdgeLog& log;
-    std::vector<uint64_t> frame_rises;   // every rise of any channel, sorted
-    explicit PulseToTick(const EdgeLog& l) : log(l) {
-        for (int ch = 0; ch < 9; ++ch)
-            for (const Pulse& p : l.pulses[ch]) frame_rises.push_back(p.rise_cycle);
-        std::sort(frame_rises.begin(), frame_rises.end());
-    }
-    // Index into log.tick_rise, or SIZE_MAX when no tick had published yet.
-    size_t operator()(uint64_t rise) const {
-        // The frame's first rise: the earliest rise within 1 ms (the largest pulse shift) before.
-        auto it = std::lower_bound(frame_rises.begin(), frame_rises.end(), rise > 16000 ? rise - 16000 : 0);
-        const uint64_t swap = *it - 32 * 16;
-        auto f = std::lower_bound(log.tick_fall.begin(), log.tick_fall.end(), swap);
-        if (f == log.tick_fall.begin()) return SIZE_MAX;
-        return size_t(f - log.tick_fall.begin()) - 1;
-    }
+// The trial's servo frames as the pulses show them, each with the tick whose widths it carries:
+// the last one that had handed its schedule over before the frame's swap. The hand-over is the
+// last store of publish(), which runs inside the tick pin's high time, so it shortly precedes
+// the tick's pin fall; the swap interrupt is armed kWakeLead (32 us) before the frame's first
+// rise. That estimate of the swap is a few us early (the interrupt's entry), and an interrupt
+// that preempts a tick between its hand-over and its pin fall delays the fall past the frame's
+// first rises: a tick whose fall comes within kSwapGuard after the estimate may have made the
+// frame or not, so the frame may carry its widths or its predecessor's (all of them one tick's
+// either way). Rare: in 16 trials no tick fell within 80 us after the estimate (many within
+// 20 us before it).
+struct ServoFrameSeen {
+    size_t tick;    // index into log.tick_rise
+    bool or_next;   // tick + 1 ended within kSwapGuard after the swap estimate
+    std::vector<std::pair<int, double>> pulses;   // channel, width (us)
 };
+
+std::vector<ServoFrameSeen> frames_of(const EdgeLog& log) {
+    constexpr uint64_t kFrameSpan = 1000 * 16;   // pulses start within 1 ms (the largest shift)
+    constexpr uint64_t kSwapGuard = 100 * 16;
+    std::vector<std::pair<uint64_t, std::pair<int, double>>> all;
+    for (int ch = 0; ch < 9; ++ch)
+        for (const Pulse& p : log.pulses[ch]) all.push_back({p.rise_cycle, {ch, p.width_us}});
+    std::sort(all.begin(), all.end());
+    std::vector<ServoFrameSeen> frames;
+    uint64_t first = 0;
+    bool have = false;
+    for (const auto& [rise, pulse] : all) {
+        if (!have || rise - first >= kFrameSpan) {
+            first = rise;
+            have = true;
+            const uint64_t swap = rise - 32 * 16;
+            auto f = std::lower_bound(log.tick_fall.begin(), log.tick_fall.end(), swap);
+            // No tick had published: no frame to check (the servos were limp until one did).
+            if (f == log.tick_fall.begin()) continue;
+            ServoFrameSeen fr;
+            fr.tick = size_t(f - log.tick_fall.begin()) - 1;
+            fr.or_next = f != log.tick_fall.end() && *f - swap <= kSwapGuard;
+            frames.push_back(fr);
+        }
+        if (!frames.empty()) frames.back().pulses.push_back(pulse);
+    }
+    return frames;
+}
 
 std::array<proto::ServoCalWire, 9> read_cals(link::Client& c) {
     std::array<proto::ServoCalWire, 9> cal{};
@@ -99,17 +121,8 @@ struct TrainMatch {
     double best = 1e9;
     size_t compared = 0, within_1us = 0;
     uint32_t start_offset_us = 0;
+    unsigned phase = 0;
     bool completed = false;
-    double share() const { return compared ? double(within_1us) / double(compared) : 0.0; }
-    bool better_than(const TrainMatch& o) const {
-        if (completed != o.completed) return completed;
-        return share() > o.share();
-    }
-    bool ok() const {
-        // Every pulse carries the widths of one tick (timing within one tick) and matches the
-        // prediction within 1 us, plus the board's 0.5 us output resolution.
-        return completed && compared >= 9 * 80 && best <= 1.5 && double(within_1us) >= 0.97 * double(compared);
-    }
 };
 
 // One trial on a fresh simulated board, fitted against the predictor.
@@ -121,8 +134,9 @@ TrainMatch run_and_match_trial() {
     rig.client->start_trial(2, 1);
     auto done = rig.client->wait_trial_done(5s);
     REQUIRE(done.has_value());
-    // A trial cut short (e.g. the failsafe when a loaded machine starves the host's keepalive)
-    // is a failed attempt, not a failed test: the caller tries a fresh one.
+    // A trial cut short fails the test: the caller checks `completed`. (The failsafe used to end
+    // about one trial in fifteen here: a keep-alive PING lost to the USART receive handler's
+    // nested-interrupt race, see usart.cpp.)
     const bool completed = done->end_reason == static_cast<uint8_t>(proto::EndReason::completed);
     if (!completed) MESSAGE("trial ended with reason " << int(done->end_reason) << " instead of completed");
     rig.client->set_keepalive(false);
@@ -138,14 +152,20 @@ TrainMatch run_and_match_trial() {
     const size_t k0 = last_tick_before(log.tick_rise, first_rise);   // frame-start tick of that frame
     REQUIRE(k0 >= 1);
     const size_t kb = k0 >= 10 ? k0 - 10 : 0;   // earliest tick START_TRIAL can precede
-    auto t_us = [&](size_t k) { return uint32_t(log.tick_rise[k] / 16); };
-    const PulseToTick tick_of(log);
+    const std::vector<ServoFrameSeen> frames = frames_of(log);
+    // The firmware's clock at tick k: the AVR's micros() is Timer1 at F_CPU/16 from a phase the
+    // test cannot see (where TCNT1 started, plus the fixed cycles from the tick's start to its
+    // clock read), so it reads (cycle + phase) / 16 for one phase in 0..15. With the right phase
+    // the predictor is given exactly the times the firmware used; with phase 0 only, a tick now
+    // and then comes 1 us off, which moves a fast servo's pulse across a rounding step often
+    // enough to matter (a few pulses a trial).
+    auto t_us = [&](size_t k, unsigned phase) { return uint32_t((log.tick_rise[k] + phase) / 16); };
 
     // START_TRIAL reached the board somewhere in the ~100 ms before (ticks are late while the
-    // board is busy): find where by replaying the commands into the predictor at every 100 us of
-    // that window, and keep the best match.
-    const uint32_t s_from = t_us(kb) > 21000 ? t_us(kb) - 20000 : 1;
-    auto predict = [&](uint32_t s) {
+    // board is busy), at a time s of the same clock: replay the commands into the predictor
+    // for candidate (s, phase) and keep the best match.
+    const uint32_t s_from = t_us(kb, 0) > 21000 ? t_us(kb, 0) - 20000 : 1;
+    auto predict = [&](uint32_t s, unsigned phase) {
         FirmwarePredictor p;
         p.set_time_us(s_from - 1);
         p.command(frame_of(gait, 1));
@@ -153,14 +173,15 @@ TrainMatch run_and_match_trial() {
         bool started = false;
         uint8_t seq = 10;
         for (size_t k = kb; k < log.tick_rise.size(); ++k) {
-            if (!started && s <= t_us(k)) {
+            const uint32_t t = t_us(k, phase);
+            if (!started && s <= t) {
                 p.set_time_us(s);
                 proto::Frame f;
                 proto::encode(proto::StartTrialWire{2, 1}, f, seq++);
                 p.command(f);
                 started = true;
             }
-            p.set_time_us(t_us(k));
+            p.set_time_us(t);
             proto::Frame ping;
             proto::encode(proto::PingWire{0, {}}, ping, seq++);
             p.command(ping);
@@ -169,81 +190,109 @@ TrainMatch run_and_match_trial() {
         }
         return w;
     };
-    double best = 1e9;
-    uint32_t best_s = 0;
-    size_t compared = 0;
-    size_t within_1us = 0;
-    auto score = [&](uint32_t s) {
-        auto w = predict(s);
-        double worst = 0;
-        size_t n = 0, good = 0;
-        for (int ch = 0; ch < 9; ++ch)
-            for (const Pulse& pulse : log.pulses[ch]) {
-                size_t k = tick_of(pulse.rise_cycle);
-                if (k == SIZE_MAX || k < kb) continue;
-                const double err = std::fabs(pulse.width_us - w[k][ch]);
-                worst = std::max(worst, err);
-                good += err <= 1.0;
-                ++n;
-            }
-        if (worst < best) {
-            best = worst;
-            best_s = s;
-            compared = n;
-            within_1us = good;
-        }
+    struct Fit {
+        uint32_t s = 0;
+        unsigned phase = 0;
+        size_t n = 0, good = 0;   // pulses compared, within 1 us
+        double worst = 1e9, sum = 1e18;
+        // More pulses within 1 us first; then the smaller total error, which also counts the
+        // rounding steps a time error of a few us moves within that 1 us.
+        bool better_than(const Fit& o) const { return good != o.good ? good > o.good : sum < o.sum; }
     };
-    // Coarse (100 us), then fine (5 us) around the best: a fast servo moves ~3 us of pulse per
-    // millisecond, so the fine step keeps the prediction's own timing error below 0.02 us.
-    for (uint32_t s = s_from; s < t_us(k0); s += 100) score(s);
-    const uint32_t centre = best_s;
-    for (uint32_t s = centre > s_from + 150 ? centre - 150 : s_from; s < centre + 150; s += 5) score(s);
+    auto fit = [&](uint32_t s, unsigned phase) {
+        const auto w = predict(s, phase);
+        Fit f;
+        f.s = s;
+        f.phase = phase;
+        f.worst = 0;
+        f.sum = 0;
+        for (const ServoFrameSeen& fr : frames) {
+            if (fr.tick < kb) continue;
+            // The frame against its tick, or (see frames_of) the next one if that fits it better.
+            Fit one[2];
+            const int options = fr.or_next && fr.tick + 1 < w.size() ? 2 : 1;
+            for (int o = 0; o < options; ++o) {
+                one[o].worst = 0;
+                one[o].sum = 0;
+                for (const auto& [ch, width] : fr.pulses) {
+                    const double err = std::fabs(width - w[fr.tick + size_t(o)][size_t(ch)]);
+                    one[o].worst = std::max(one[o].worst, err);
+                    one[o].sum += err;
+                    one[o].good += err <= 1.0;
+                }
+            }
+            const Fit& b = options == 2 && one[1].better_than(one[0]) ? one[1] : one[0];
+            f.worst = std::max(f.worst, b.worst);
+            f.sum += b.sum;
+            f.good += b.good;
+            f.n += fr.pulses.size();
+        }
+        return f;
+    };
+    // Scored by the number of pulses within 1 us, which falls by about one pulse per 3 us on
+    // both sides of the true start. The worst error alone is no guide: a pulse or two near a
+    // rounding step make it 1.5 us everywhere but within ~10 us of the true start, and the
+    // earlier search (by the worst error, 100 us then 5 us steps around the best) kept the
+    // first of those ties, up to 350 us off: that was the "1 us defect", ~10 % of the pulses
+    // 1 us off in about one trial in three.
+    Fit best;
+    for (uint32_t s = s_from; s < t_us(k0, 0); s += 50) {   // coarse, 50 us
+        const Fit f = fit(s, 0);
+        if (f.better_than(best)) best = f;
+    }
+    const uint32_t coarse = best.s;
+    for (uint32_t s = coarse > s_from + 60 ? coarse - 60 : s_from; s <= coarse + 60; ++s) {   // 1 us
+        const Fit f = fit(s, 0);
+        if (f.better_than(best)) best = f;
+    }
+    const uint32_t fine = best.s;
+    for (uint32_t s = fine > s_from + 4 ? fine - 4 : s_from; s <= fine + 4; ++s)   // and the clock's phase
+        for (unsigned phase = 1; phase < 16; ++phase) {
+            const Fit f = fit(s, phase);
+            if (f.better_than(best)) best = f;
+        }
     if (std::getenv("GAITLAB_HIL_DEBUG")) {
-        auto w = predict(best_s);
-        for (int ch = 0; ch < 9; ++ch)
-        for (const Pulse& pulse : log.pulses[ch]) {
-            size_t k = tick_of(pulse.rise_cycle);
-            if (k == SIZE_MAX || k < 1) continue;
-            if (std::fabs(pulse.width_us - w[k][ch]) <= 1.0) continue;
-            std::printf("ch %d ", ch);
-            std::printf("rise %llu tick %zu (%llu us after it, cost %llu us) avr %.2f pred %u prev %u\n",
-                        (unsigned long long)pulse.rise_cycle, k,
-                        (unsigned long long)(pulse.rise_cycle - log.tick_rise[k]) / 16,
-                        (unsigned long long)(log.tick_fall[k] - log.tick_rise[k]) / 16, pulse.width_us, w[k][ch],
-                        w[k - 1][ch]);
+        // The pulses off by more than 1 us at the fit, with the tick they were compared against.
+        const auto w = predict(best.s, best.phase);
+        for (const ServoFrameSeen& fr : frames) {
+            if (fr.tick < kb + 1) continue;
+            for (const auto& [ch, width] : fr.pulses) {
+                if (std::fabs(width - w[fr.tick][size_t(ch)]) <= 1.0) continue;
+                std::printf("ch %d tick %zu (cost %llu us%s) avr %.2f pred %u prev %u\n", ch, fr.tick,
+                            (unsigned long long)(log.tick_fall[fr.tick] - log.tick_rise[fr.tick]) / 16,
+                            fr.or_next ? ", or the next" : "", width, w[fr.tick][size_t(ch)], w[fr.tick - 1][size_t(ch)]);
+            }
         }
     }
     TrainMatch m;
     m.completed = completed;
-    m.best = best;
-    m.compared = compared;
-    m.within_1us = within_1us;
-    m.start_offset_us = t_us(k0) - best_s;
+    m.best = best.worst;
+    m.compared = best.n;
+    m.within_1us = best.good;
+    m.start_offset_us = t_us(k0, best.phase) - best.s;
+    m.phase = best.phase;
     return m;
 }
 }  // namespace
 
 TEST_CASE("SET_GAIT and START_TRIAL produce the pulse trains the host-built firmware predicts") {
     if (!sim_only()) return;
-    // Known intermittent mismatch, open (docs/avr.md): in some runs about a tenth of the pulses
-    // come out 1 us off the prediction (a commanded-width difference of 1 us, not edge jitter; no
-    // trial start time explains it), in every fresh trial of that run. Up to three fresh trials
-    // try for the strict match (>= 97 % within 1 us); every attempt is reported. The test then
-    // fails only beyond the open defect: worst 1.5 us, >= 85 % within 1 us.
-    TrainMatch m = run_and_match_trial();
-    MESSAGE("attempt 1: worst width error " << m.best << " us, " << m.within_1us << " of " << m.compared
-            << " pulses within 1 us; START_TRIAL " << m.start_offset_us << " us before the first pulse frame's tick");
-    for (int attempt = 2; attempt <= 3 && !m.ok(); ++attempt) {
-        const TrainMatch next = run_and_match_trial();
-        MESSAGE("attempt " << attempt << ": worst width error " << next.best << " us, " << next.within_1us << " of "
-                << next.compared << " pulses within 1 us");
-        if (next.better_than(m)) m = next;   // the best attempt decides
+    // Every pulse of the trial carries the widths of the tick the firmware published last before
+    // its frame (timing within one tick) and matches the prediction within 1 us (the board's
+    // edges land within 0.5 us of the commanded width). Two fresh trials, and each must match:
+    // they start at different phases of the tick grid, so they sample the gait at different
+    // times. No retries: nothing here is expected to fail now and then.
+    for (int trial = 1; trial <= 2; ++trial) {
+        CAPTURE(trial);
+        const TrainMatch m = run_and_match_trial();
+        MESSAGE("trial " << trial << ": worst width error " << m.best << " us, " << m.within_1us << " of "
+                << m.compared << " pulses within 1 us; START_TRIAL " << m.start_offset_us
+                << " us before the first pulse frame's tick, clock phase " << m.phase);
+        CHECK(m.completed);
+        CHECK(m.compared >= 9 * 80);   // 2 x 790 ms of trial + the settle, one pulse per 20 ms frame
+        CHECK(m.within_1us == m.compared);
+        CHECK(m.best <= 1.0);
     }
-    if (!m.ok()) MESSAGE("strict match (>= 97 % of the pulses within 1 us) not reached: the open 1 us defect");
-    CHECK(m.completed);
-    CHECK(m.compared >= 9 * 80);   // 2 x 790 ms of trial + the settle, one pulse per 20 ms frame
-    CHECK(m.best <= 1.5);
-    CHECK(double(m.within_1us) >= 0.85 * double(m.compared));
 }
 
 TEST_CASE("the failsafe ends a trial and holds the servos still when the host goes silent") {
