@@ -57,18 +57,11 @@ void Firmware::begin() {
 
 void Firmware::update_uptime() {
     uint32_t now = board_.clock.micros();
-    uptime_rem_us_ += now - uptime_last_us_;
-    uptime_last_us_ = now;
-    // Usually called every tick or telemetry period (10..50 ms): a few subtractions instead of a
-    // 32-bit division.
-    if (uptime_rem_us_ >= 64000UL) {
-        uptime_ms_ += uptime_rem_us_ / 1000;
-        uptime_rem_us_ %= 1000;
-    }
-    while (uptime_rem_us_ >= 1000) {
-        uptime_rem_us_ -= 1000;
-        ++uptime_ms_;
-    }
+    // Whole milliseconds move from the microsecond clock into the uptime; the remainder stays
+    // in the difference (uptime_last_us_ advances by what was counted, not to now).
+    const uint32_t ms = (now - uptime_last_us_) / 1000;
+    uptime_ms_ += ms;
+    uptime_last_us_ += ms * 1000;
 }
 
 uint16_t Firmware::servo_pulse_us(uint8_t channel) const {

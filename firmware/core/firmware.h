@@ -150,8 +150,7 @@ private:
     // Uptime that does not wrap with micros() (which does every ~71 minutes).
     void update_uptime();
     uint32_t uptime_ms_ = 0;
-    uint32_t uptime_last_us_ = 0;
-    uint32_t uptime_rem_us_ = 0;
+    uint32_t uptime_last_us_ = 0;   // the microsecond the uptime counts up to
     uint8_t uptime_ticks_ = 0;   // ticks since the tick last brought the uptime up to date
 
     // The large members last: the scalars above stay within the AVR's short displacement

@@ -238,7 +238,7 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, f
 
 // cos of |cdeg| <= 9000 hundredths of a degree in Q30: Taylor to x^10 in Horner form (error
 // below 5e-7 at 90 deg, 1e-10 at the validators' 45 deg).
-uint32_t cos_cdeg_q30(uint16_t cdeg) {
+__attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     const uint32_t x = (static_cast<uint32_t>(cdeg) * 374807UL + 1) >> 1;  // rad, Q30 (pi / 18000 * 2^30)
     const uint32_t x2 = fm::mul_q30(x, x);
     // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))); every factor but the last
@@ -251,7 +251,7 @@ uint32_t cos_cdeg_q30(uint16_t cdeg) {
     return last < (1UL << 30) ? (1UL << 30) - last : 0;
 }
 
-uint32_t isqrt32(uint32_t v) {
+__attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
     uint32_t r = 0, bit = 1UL << 30;
     while (bit > v) bit >>= 2;
     while (bit) {
@@ -270,45 +270,57 @@ uint32_t isqrt32(uint32_t v) {
 // rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
 GeometryCache g_cache_q;
 
-__attribute__((noinline)) void rebuild_cache_q(GeometryCache& c, const FiveBarGeometryQ& g) {
+// v 2^k / div, rounded (v 2^k < 2^31 by the caller's bounds). Out of line: each variable shift
+// is a loop on the AVR.
+__attribute__((noinline)) uint32_t to_grid(uint32_t v, uint8_t k, uint8_t div) {
+    for (uint8_t i = k; i > 0; --i) v <<= 1;
+    return (v + div / 2) / div;
+}
+
+// A 16x16 product out of line: the cold path's five would cost ~30 bytes each inline.
+__attribute__((noinline)) uint32_t product16(uint16_t a, uint16_t b) { return fm::umul16(a, b); }
+
+// noclone: a copy specialised for the one global cache would store every field with 4-byte STS
+// instructions instead of 2-byte displacements from a pointer.
+__attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const FiveBarGeometryQ& g) {
     memset(c.key, 0, sizeof c.key);
     memcpy(c.key, &g, sizeof g);
     c.usable = false;
     const uint32_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
     const int16_t m = g.singularity_margin_cdeg;
     const uint16_t abs_m = static_cast<uint16_t>(m < 0 ? -m : m);
-    if (a == 0 || b == 0 || abs_m > 9000) return;
+    // Motors further apart than both legs' reach share no reachable foot: refused, which also
+    // keeps every scaled length below 2^16.
+    if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (a + b)) return;
     // The finest grid 2^-k mm on which a + b (>= the reach) still fits 30000 steps.
     uint8_t k = 0;
-    while (k < kMaxShift && a + b <= (3000000UL >> (k + 1))) ++k;
-    if (d >= (0x7FFFFFFFUL >> k)) return;
+    for (uint32_t room = 1500000UL; k < kMaxShift && a + b <= room; room >>= 1) ++k;
     c.shift = k;
-    const uint32_t aq = ((a << k) + 50) / 100;   // cmm -> Q_k mm, rounded
-    const uint32_t bq = ((b << k) + 50) / 100;
-    c.half_sep_q = static_cast<int32_t>(((d << k) + 100) / 200);
+    const uint16_t aq = static_cast<uint16_t>(to_grid(a, k, 100));   // cmm -> Q_k mm
+    const uint16_t bq = static_cast<uint16_t>(to_grid(b, k, 100));
+    c.half_sep_q = static_cast<int32_t>(to_grid(d, k, 200));
     // Law of cosines on the elbow angle in [margin, 180 - margin] (see rebuild_cache).
-    const uint32_t sum2 = aq * aq + bq * bq;
-    const uint32_t two_spread = fm::mul_q30((aq * bq) << 2, cos_cdeg_q30(abs_m));  // 2 (2 a b cos m)
-    c.max2 = sum2 + (two_spread >> 1);
-    c.min2 = sum2 - ((two_spread + 1) >> 1);
+    const uint32_t a2 = product16(aq, aq), b2 = product16(bq, bq);
+    const uint32_t two_spread = fm::mul_q30(product16(aq, bq) << 2, cos_cdeg_q30(abs_m));  // 2 (2 a b cos m)
+    c.max2 = a2 + b2 + (two_spread >> 1);
+    c.min2 = a2 + b2 - ((two_spread + 1) >> 1);
     c.reach_q = static_cast<int32_t>(isqrt32(c.max2));
-    c.k2 = static_cast<int32_t>(aq * aq) - static_cast<int32_t>(bq * bq);
-    c.abs_k2 = static_cast<uint32_t>(c.k2 < 0 ? -c.k2 : c.k2);
-    c.inner2 = aq > bq ? (aq - bq) * (aq - bq) : (bq - aq) * (bq - aq);
-    c.outer2 = (aq + bq) * (aq + bq);
-    const int32_t mq = static_cast<int32_t>(((static_cast<uint32_t>(abs_m) * 374807UL + 1) >> 1) + 512) >> 10;
+    c.k2 = static_cast<int32_t>(a2 - b2);
+    c.abs_k2 = a2 > b2 ? a2 - b2 : b2 - a2;
+    const uint16_t diff = aq > bq ? aq - bq : bq - aq;
+    c.inner2 = product16(diff, diff);
+    c.outer2 = product16(static_cast<uint16_t>(aq + bq), static_cast<uint16_t>(aq + bq));
+    const int32_t mq = static_cast<int32_t>((static_cast<uint32_t>(abs_m) * 374807UL + 1024) >> 11);  // Q20 rad (pi/18000 2^31)
     c.margin_q20 = m < 0 ? -mq : mq;
-    // |x| (Q8) beyond which the front motor is out of reach, |y| likewise (see solve); they also
-    // keep the conversion onto a finer grid from overflowing.
-    const uint32_t bx = static_cast<uint32_t>(c.reach_q + c.half_sep_q), by = static_cast<uint32_t>(c.reach_q);
-    if (k >= 8) {
-        c.bound_x_bits = (bx >> (k - 8)) + 1;
-        c.bound_y_bits = (by >> (k - 8)) + 1;
-    } else {
-        const uint8_t up = static_cast<uint8_t>(8 - k);
-        c.bound_x_bits = bx > (0x7FFFFFFFUL >> up) ? 0x7FFFFFFFUL : bx << up;
-        c.bound_y_bits = by << up;
+    // |x|, |y| in Q8 beyond which the front motor is out of reach (see solve); they also keep the
+    // conversion onto a finer grid from overflowing. bx < 2^17 (both terms <= 60000 steps).
+    uint32_t bx = static_cast<uint32_t>(c.reach_q + c.half_sep_q) << 8, by = static_cast<uint32_t>(c.reach_q) << 8;
+    for (uint8_t i = k; i > 0; --i) {
+        bx >>= 1;
+        by >>= 1;
     }
+    c.bound_x_bits = bx + 1;
+    c.bound_y_bits = by + 1;
     c.usable = true;
 }
 

@@ -62,23 +62,15 @@ uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m,
         if (p > c.max_us) p = c.max_us;
     } else {
         const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
-        // d * scale is the pulse offset in Q32 us; rounded to nearest (ties up, as round_into's
-        // + 0.5): off = floor((|d| |scale| + 2^31) / 2^32) for a positive product, and
-        // -floor((|d| |scale| + 2^31 - 1) / 2^32) for a negative one. The 64-bit magnitude is
-        // built from four 16x16 products (inline MULs on the AVR, no 64-bit library calls).
+        // d * scale is the pulse offset in Q32 us; its magnitude floor(|d s| / 2^30) in Q2 us
+        // (one 32x32 -> 64 product through four 16x16 ones, no 64-bit library code on the AVR),
+        // rounded to the nearest us, ties away from zero (the float map's ties go up: the two
+        // differ only where |d s| is exactly a half microsecond, negative).
         const bool neg = (d < 0) != (m.scale_q16 < 0);
         const uint32_t ad = static_cast<uint32_t>(d < 0 ? -d : d);                                // <= 2^30
         const uint32_t as = static_cast<uint32_t>(m.scale_q16 < 0 ? -m.scale_q16 : m.scale_q16);  // <= 2^30
-        const uint16_t dl = static_cast<uint16_t>(ad), dh = static_cast<uint16_t>(ad >> 16);
-        const uint16_t sl = static_cast<uint16_t>(as), sh = static_cast<uint16_t>(as >> 16);
-        const uint32_t ll = fm::umul16(dl, sl);
-        // |d s| = dh sh 2^32 + (dl sh + dh sl) 2^16 + dl sl, the middle sum < 2^31 (dh, sh <= 2^14).
-        const uint32_t mid = fm::umul16(dl, sh) + fm::umul16(dh, sl);
-        const uint32_t lo = ll + (mid << 16);
-        uint32_t hi = fm::umul16(dh, sh) + (mid >> 16) + (lo < ll ? 1u : 0u);
-        const uint32_t lo2 = lo + (neg ? 0x7FFFFFFFUL : 0x80000000UL);
-        hi += lo2 < lo ? 1u : 0u;
-        int32_t off = hi > 100000UL ? 100000L : static_cast<int32_t>(hi);   // far past any limit
+        const uint32_t q2 = fm::mul_q30(ad, as);
+        int32_t off = q2 > 400000UL ? 100000L : static_cast<int32_t>((q2 + 2) >> 2);   // far past any limit
         if (neg) off = -off;
         const int32_t v = static_cast<int32_t>(c.centre_us) + off;
         if (v < static_cast<int32_t>(c.min_us)) p = c.min_us;
