@@ -1,5 +1,7 @@
-// ATmega328P cycle/accuracy bench for the firmware core's IK (five_bar_ik), the control-tick pose
-// (gait_pose, 4 legs + back) and validate_gait on the paper's active gait (SPEC 3).
+// ATmega328P cycle/accuracy bench for the firmware core's IK (five_bar_ik_q, the integer
+// interface the firmware calls: Q8 mm in, Q16 rad out), the float gait_pose (4 legs + back; the
+// host's), the firmware's validate_gait on the paper's active gait (SPEC 3) and the tick's
+// integer pose.
 // Build and run on simavr with ./run.sh (avr-g++ builds this + the core sources, g++ builds the
 // libsimavr runner runner.cpp, which drives the jobs through the mailbox and checks accuracy
 // against a double-precision IK). Not part of the CMake build.
@@ -15,9 +17,8 @@
 #include "core/five_bar_ik.h"
 #include "core/gait_validation.h"
 #include "core/motion.h"
-#ifdef IK_BENCH_INTQ
 #include "core/servo_map.h"
-#endif
+#include "core/wire_convert.h"
 
 struct Box {
     uint8_t cmd;     // 0 quit, 1 ik, 2 gait_pose, 3 validate_gait, 4 empty (overhead),
@@ -36,13 +37,15 @@ int main() {
     const gl::Gait paper_active{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f},
                                 {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
     float ang[9] = {0};
-#ifdef IK_BENCH_INTQ
+    gl::FirmwareConfig fw;
+    gl::default_firmware_config(fw);
+    const gl::FiveBarGeometryQ leg_q = gl::leg_geometry(fw.geometry);
+    const gl::proto::GaitWire gait_w = gl::gait_to_wire(paper_active);
     gl::MotionPlanQ plan;
-    gl::prepare_motion_q(paper_active, cfg, plan);
+    gl::prepare_motion_q(gait_w, fw.geometry, plan);
     gl::ServoMapQ maps[9];
-    for (uint8_t ch = 0; ch < 9; ++ch) maps[ch] = gl::prepare_servo_map(cfg.servo[ch]);
+    for (uint8_t ch = 0; ch < 9; ++ch) maps[ch] = gl::prepare_servo_map(fw.servo[ch]);
     uint16_t us[9] = {0};
-#endif
     for (;;) {
         GPIOR0 = 3;
         const uint8_t cmd = g_box.cmd;
@@ -51,12 +54,17 @@ int main() {
         const int8_t dir = g_box.dir;
         uint8_t status = 0, param = 0;
         if (cmd == 1) {
-            float tf = 0.0f, tr = 0.0f;
+            // The runner's targets are on the 1/256 mm grid (whole or fractional mm steps of it).
+            const int32_t xq = static_cast<int32_t>(a * 256.0f + (a < 0 ? -0.5f : 0.5f));
+            const int32_t yq = static_cast<int32_t>(b * 256.0f + (b < 0 ? -0.5f : 0.5f));
+            int32_t xs = xq, ys = yq;
+            __asm__ volatile("" : "+r"(xs), "+r"(ys));   // converted before the timed call starts
+            int32_t tf = 0, tr = 0;
             GPIOR0 = 1;
-            status = static_cast<uint8_t>(gl::five_bar_ik(cfg.leg, a, b, tf, tr));
+            status = static_cast<uint8_t>(gl::five_bar_ik_q(leg_q, xs, ys, tf, tr));
             GPIOR0 = 2;
-            g_box.out[0] = tf;
-            g_box.out[1] = tr;
+            g_box.out[0] = static_cast<float>(tf) / 65536.0f;
+            g_box.out[1] = static_cast<float>(tr) / 65536.0f;
         } else if (cmd == 2) {
             GPIOR0 = 1;
             status = static_cast<uint8_t>(gl::gait_pose(paper_active, cfg, a, dir, ang));
@@ -64,11 +72,10 @@ int main() {
             for (uint8_t i = 0; i < 9; ++i) g_box.out[i] = ang[i];
         } else if (cmd == 3) {
             GPIOR0 = 1;
-            const gl::ParamCheck pc = gl::validate_gait(paper_active, cfg);
+            const gl::ParamCheck pc = gl::validate_gait(gait_w, fw.geometry);
             GPIOR0 = 2;
             status = pc.ok;
             param = pc.param_index;
-#ifdef IK_BENCH_INTQ
         } else if (cmd == 5) {
             const uint32_t t_us = static_cast<uint32_t>(a);
             GPIOR0 = 1;
@@ -76,17 +83,16 @@ int main() {
             const uint16_t cyc = gl::cycle_q16(plan.gait, t_us, done);
             for (uint8_t leg = 0; leg < 4; ++leg) {
                 int32_t q[2];
-                const gl::IkStatus st = gl::leg_pose_q(plan, cfg.leg, leg, cyc, dir, q[0], q[1]);
+                const gl::IkStatus st = gl::leg_pose_q(plan, leg_q, leg, cyc, dir, q[0], q[1]);
                 if (st != gl::IkStatus::ok) status = static_cast<uint8_t>(st);
                 for (uint8_t j = 0; j < 2; ++j) {
                     const uint8_t ch = static_cast<uint8_t>(2 * leg + j);
-                    us[ch] = gl::angle_q16_to_pulse_us(cfg.servo[ch], maps[ch], q[j]);
+                    us[ch] = gl::angle_q16_to_pulse_us(fw.servo[ch], maps[ch], q[j]);
                 }
             }
-            us[8] = gl::angle_q16_to_pulse_us(cfg.servo[8], maps[8], gl::back_pose_q(plan, cyc));
+            us[8] = gl::angle_q16_to_pulse_us(fw.servo[8], maps[8], gl::back_pose_q(plan, cyc));
             GPIOR0 = 2;
             for (uint8_t i = 0; i < 9; ++i) g_box.out[i] = us[i];
-#endif
         } else {
             GPIOR0 = 1;
             GPIOR0 = 2;

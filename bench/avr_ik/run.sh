@@ -1,6 +1,7 @@
 #!/bin/sh
 # ATmega328P bench of five_bar_ik / gait_pose / validate_gait on simavr (libsimavr runner).
-# Usage: bench/avr_ik/run.sh [git-rev] [grid_step_mm]   (default: the working tree, 1 mm grid)
+# Usage: bench/avr_ik/run.sh [git-rev] [grid_step_mm]   (default: the working tree, 1 mm grid;
+# revisions before the integer IK interface, 2026-12-15, need their own copy of this bench)
 # Needs avr-g++ (5.4), g++ and Debian's libsimavr-dev. Prints cycles, accuracy vs double, sizes.
 # AVR_OPT=-O2 overrides -Os; IK_BENCH_PROFILE=1 (and IK_BENCH_PCS=1) add a cycle profile of the IK.
 set -e
@@ -17,15 +18,14 @@ fi
 core="$src/firmware/core"
 extra=""
 [ -f "$core/fast_math.cpp" ] && extra="$core/fast_math.cpp"
-intq=""
-grep -q leg_pose_q "$core/motion.h" && intq="$core/servo_map.cpp" && CXXFLAGS_Q=-DIK_BENCH_INTQ
-avr-g++ -std=gnu++14 $CXXFLAGS_Q -mmcu=atmega328p ${AVR_OPT:--Os} -fno-exceptions -fno-rtti -Wall -Wextra \
+intq="$core/servo_map.cpp $core/wire_convert.cpp"
+avr-g++ -std=gnu++14 -mmcu=atmega328p ${AVR_OPT:--Os} -fno-exceptions -fno-rtti -Wall -Wextra \
   -ffunction-sections -fdata-sections -Wl,--gc-sections \
   -I "$src/firmware" -I "$src/shared" -o "$out/ik_bench.elf" "$here/ik_bench.cpp" \
   "$core/five_bar_ik.cpp" "$core/foot_path.cpp" "$core/gait_scheduler.cpp" \
   "$core/gait_validation.cpp" "$core/motion.cpp" "$core/defaults.cpp" $extra $intq -lm
 # The runner links the same core sources for the host: the integer tick pose must be bit-identical.
-g++ -std=gnu++14 $CXXFLAGS_Q -O2 -I "$src/firmware" -I "$src/shared" -o "$out/runner" "$here/runner.cpp" \
+g++ -std=gnu++14 -O2 -I "$src/firmware" -I "$src/shared" -o "$out/runner" "$here/runner.cpp" \
   "$core/five_bar_ik.cpp" "$core/foot_path.cpp" "$core/gait_scheduler.cpp" "$core/motion.cpp" \
   "$core/defaults.cpp" $extra $intq -lsimavr
 box=$(avr-nm "$out/ik_bench.elf" | awk '$3 == "g_box" {print $1}')

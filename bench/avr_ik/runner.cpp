@@ -6,11 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef IK_BENCH_INTQ
 #include "core/defaults.h"
 #include "core/motion.h"
 #include "core/servo_map.h"
-#endif
+#include "core/wire_convert.h"
 #include <simavr/sim_avr.h>
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
@@ -181,14 +180,14 @@ int main(int argc, char** argv) {
     printf("gait_pose: %llu ticks, cycles mean %.0f max %llu (%.2f%% of a 10 ms tick), %llu failed\n",
            (unsigned long long)p_n, double(p_sum) / p_n, (unsigned long long)p_max,
            100.0 * p_max / 160000.0, (unsigned long long)p_fail);
-#ifdef IK_BENCH_INTQ
     {
         // The firmware tick's integer pose (4 legs + back to pulses), and the same code built for
         // the host: every pulse must be identical (the HIL predictor relies on it).
-        const gl::RobotConfig cfg = gl::default_robot_config();
+        gl::FirmwareConfig fw;
+        gl::default_firmware_config(fw);
         const gl::Gait g{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
         gl::MotionPlanQ plan;
-        gl::prepare_motion_q(g, cfg, plan);
+        gl::prepare_motion_q(gl::gait_to_wire(g), fw.geometry, plan);
         uint64_t q_sum = 0, q_max = 0, q_n = 0, q_mism = 0;
         for (int dir = -1; dir <= 1; dir += 2)
             for (uint32_t t = 0; t < 2 * 790000u; t += 2500) {
@@ -201,11 +200,11 @@ int main(int argc, char** argv) {
                 uint16_t us[9];
                 for (uint8_t leg = 0; leg < 4; ++leg) {
                     int32_t q[2] = {0, 0};
-                    gl::leg_pose_q(plan, cfg.leg, leg, cyc, int8_t(dir), q[0], q[1]);
+                    gl::leg_pose_q(plan, gl::leg_geometry(fw.geometry), leg, cyc, int8_t(dir), q[0], q[1]);
                     for (int j = 0; j < 2; ++j)
-                        us[2 * leg + j] = gl::angle_q16_to_pulse_us(cfg.servo[2 * leg + j], gl::prepare_servo_map(cfg.servo[2 * leg + j]), q[j]);
+                        us[2 * leg + j] = gl::angle_q16_to_pulse_us(fw.servo[2 * leg + j], gl::prepare_servo_map(fw.servo[2 * leg + j]), q[j]);
                 }
-                us[8] = gl::angle_q16_to_pulse_us(cfg.servo[8], gl::prepare_servo_map(cfg.servo[8]), gl::back_pose_q(plan, cyc));
+                us[8] = gl::angle_q16_to_pulse_us(fw.servo[8], gl::prepare_servo_map(fw.servo[8]), gl::back_pose_q(plan, cyc));
                 for (int ch = 0; ch < 9; ++ch)
                     if (float(us[ch]) != r.out[ch]) {
                         if (q_mism < 10) printf("int pose mismatch t=%u dir %d ch %d: avr %.0f host %u\n", t, dir, ch, r.out[ch], us[ch]);
@@ -217,7 +216,6 @@ int main(int argc, char** argv) {
                (unsigned long long)q_n, double(q_sum) / q_n, (unsigned long long)q_max, double(q_sum) / q_n / 4,
                (unsigned long long)q_mism);
     }
-#endif
     const uint64_t v = run(Job{3, 0, 0, 0}, r) - overhead;
     if (g_prof) {
         FILE* f = fopen(syms, "r");

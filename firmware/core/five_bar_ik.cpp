@@ -173,7 +173,10 @@ inline int32_t q20_to_q16(int32_t v) { return v >= 0 ? (v + 8) >> 4 : -((8 - v) 
 
 // The whole solver on the cache's grid (xq, yq in Q_shift); with front_q20 = nullptr only the
 // status (everything but the crank angles: validate_gait checks hundreds of targets).
-IkStatus solve_fixed(const GeometryCache& c, int32_t xq, int32_t yq, int32_t* front_q20, int32_t* rear_q20) {
+// Inlined into its callers (on the AVR only the integer interface calls it): the call and a
+// second prologue/epilogue cost ~150 cycles per solve.
+__attribute__((always_inline)) inline IkStatus solve_fixed(const GeometryCache& c, int32_t xq, int32_t yq,
+                                                           int32_t* front_q20, int32_t* rear_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
     if (dxf > c.reach_q || dxf < -c.reach_q || yq > c.reach_q || yq < -c.reach_q)
@@ -326,13 +329,19 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const 
 
 const GeometryCache& geometry_cache_q(const FiveBarGeometryQ& g) {
     GeometryCache& c = g_cache_q;
-    if (memcmp(c.key, &g, sizeof g) != 0) rebuild_cache_q(c, g);
+    // The key's 8 bytes XORed and ORed without an early exit (memcmp's call and loop cost ~130
+    // cycles of each solve on the AVR).
+    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
+    const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
+    uint8_t differ = 0;
+    for (uint8_t i = 0; i < sizeof g; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
+    if (differ) rebuild_cache_q(c, g);
     return c;
 }
 
 // Q8 mm onto the cache's grid 2^-shift mm, |v| within the bounds; rounded half away from zero
 // when the grid is coarser (as the float interface's float_to_fixed rounds).
-inline int32_t q8_to_grid(int32_t v, uint8_t shift) {
+__attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     if (shift >= 8) {
         for (uint8_t i = static_cast<uint8_t>(shift - 8); i > 0; --i) v *= 2;
         return v;
@@ -350,7 +359,9 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
         y_q8 > static_cast<int32_t>(c.bound_y_bits) || y_q8 < -static_cast<int32_t>(c.bound_y_bits))
         return IkStatus::out_of_reach_front;
     int32_t front, rear;
-    const IkStatus st = solve_fixed(c, q8_to_grid(x_q8, c.shift), q8_to_grid(y_q8, c.shift),
+    // The default leg's grid is the foot path's own (shift 8): nothing to convert.
+    const bool same = c.shift == 8;
+    const IkStatus st = solve_fixed(c, same ? x_q8 : q8_to_grid(x_q8, c.shift), same ? y_q8 : q8_to_grid(y_q8, c.shift),
                                     front_q16 ? &front : nullptr, &rear);
     if (st == IkStatus::ok && front_q16) {
         *front_q16 = q20_to_q16(front);
