@@ -59,7 +59,7 @@ struct FuzzServos final : gl::hal::ServoOutputs {
     void set_pulse_us(uint8_t ch, uint16_t w) override {
         if (ch >= gl::hal::kServoCount) __builtin_trap();
         if (w == 0 || fw == nullptr) return;
-        const gl::ServoCalibration& c = fw->config().servo[ch];
+        const gl::proto::ServoCalWire& c = fw->config().servo[ch];
         if (c.min_us < 500 || c.max_us > 2500 || w < c.min_us || w > c.max_us) __builtin_trap();
     }
 };

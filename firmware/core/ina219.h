@@ -41,7 +41,7 @@ constexpr Calibration calibration_for(float shunt_ohm, float max_expected_a) {
     const float lsb_ma = lsb_a * 1000.0f;
     const float f = lsb_ma * 10.0f * 65536.0f;
     return Calibration{true, false, reg, lsb_ma,
-                       f < 4.0e9f ? static_cast<uint32_t>(f + 0.5f) : 0xFFFFFFFFUL};
+                       f < 4.0e9f ? static_cast<uint32_t>(f + 0.5f) : static_cast<uint32_t>(0xFFFFFFFFUL)};
 }
 // Ina219::raw_current_limit(ma) for a current LSB of lsb_ma (> 0), at compile time.
 constexpr int32_t raw_current_limit_for(float ma, float lsb_ma) {
