@@ -239,7 +239,9 @@ void firmware_trial() {
             phase = 1;   // idle window
             std::this_thread::sleep_for(1000ms);
             phase = 2;
-            c.set_link_config(500, 10);   // telemetry every tick: UART TX load
+            // Telemetry every tick: UART TX load. A profiled simulation runs slower than the wall
+            // clock the keep-alive follows, so the failsafe is long there.
+            c.set_link_config(o.profile_tick ? 10000 : 500, 10);
             proto::GaitWire g{};
             g.period_ms = 790;
             const uint16_t ph[5] = {5800, 1300, 1300, 2000, 800}, du[5] = {5600, 3000, 4300, 5200, 5000};

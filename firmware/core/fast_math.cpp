@@ -59,7 +59,8 @@ uint32_t mul_q30(uint32_t a, uint32_t b) {
     hi += t1 < lo ? 1u : 0u;
     lo = t1 + (m2 << 16);
     hi += lo < t1 ? 1u : 0u;
-    return (hi << 2) | (lo >> 30);
+    // lo >> 30 through its top byte: -Os compiles a 32-bit shift by 30 into a 30-step loop.
+    return (hi << 2) | static_cast<uint8_t>(static_cast<uint8_t>(lo >> 24) >> 6);
 }
 
 int32_t atan2_q20(int16_t y, int16_t x) {
