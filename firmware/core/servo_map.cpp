@@ -86,6 +86,10 @@ float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t
            (static_cast<float>(tick_period_us) * 1e-6f);
 }
 
+// Out of line (LTO too): inline, an array of limiters is initialised from a copy of its 8-byte
+// pattern, which avr-gcc keeps in RAM (72 bytes for the firmware's nine).
+__attribute__((noinline)) SlewLimiter::SlewLimiter() : position_us_(1500), credit_q8_(0), min_us_(500), max_us_(2500) {}
+
 void SlewLimiter::set_limits(uint16_t min_us, uint16_t max_us) {
     min_us_ = min_us;
     max_us_ = max_us < min_us ? min_us : max_us;

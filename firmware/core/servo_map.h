@@ -56,6 +56,7 @@ uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad);
 // set).
 class SlewLimiter {
 public:
+    SlewLimiter();
     void set_limits(uint16_t min_us, uint16_t max_us);
     void set_limits(const ServoCalibration& c) { set_limits(c.min_us, c.max_us); }
     // Jump to pulse_us (clamped) without limiting: only for a servo that is not yet powered.
@@ -69,10 +70,10 @@ public:
 
 private:
     uint16_t clamp(uint16_t us) const;
-    uint16_t position_us_ = 1500;
-    uint16_t credit_q8_ = 0;   // carried-over fraction, 1/256 us, at most 256 between steps
-    uint16_t min_us_ = 500;
-    uint16_t max_us_ = 2500;
+    uint16_t position_us_;
+    uint16_t credit_q8_;   // carried-over fraction, 1/256 us, at most 256 between steps
+    uint16_t min_us_;
+    uint16_t max_us_;
 };
 
 }  // namespace gl

@@ -10,6 +10,7 @@ namespace avr {
 
 namespace {
 ServoFrame g_frame;
+ServoSchedule g_schedule[3];   // .bss: see ServoFrame's last member
 
 // Busy-waits until TCNT1 has reached t (modulo 2^16). Each pass reads TCNT1 in a few cycles,
 // so the edge lands within half a microsecond of t.
@@ -120,7 +121,7 @@ void ServoFrame::publish() {
     // so it stays free while it is planned, even if the handler takes ready_ meanwhile.
     uint8_t b = 0;
     while (b == a || b == r) ++b;
-    build(width_us_, schedule_[b]);
+    build(width_us_, g_schedule[b]);
     dirty_ = false;
     compiler_barrier();         // the schedule is whole before it is offered
     ready_ = b;                 // single byte store: the handler sees all or nothing
@@ -167,7 +168,7 @@ void ServoFrame::on_compare() {
         OCR1A = (uint16_t)(base_ + kFrameCounts);
         return;
     }
-    const ServoSchedule& s = schedule_[active_];
+    const ServoSchedule& s = g_schedule[active_];
     const uint16_t t0 = (uint16_t)(base_ + kRiseCounts);
     uint8_t i = i_;
     while (i < s.edges) {

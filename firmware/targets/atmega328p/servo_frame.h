@@ -102,8 +102,8 @@ private:
     volatile uint32_t frame_start_us_ = 0;
     uint8_t phase_ = 0;
     uint8_t i_ = 0;
-    // Last: the scalars above stay within the AVR's 0..63 displacement from this.
-    ServoSchedule schedule_[3] = {};
+    // The three schedules live outside the object (servo_frame.cpp): the object has vtables,
+    // so it is initialised data, and 219 zero bytes in it would cost as much flash.
 };
 
 ServoFrame& servo_frame();
