@@ -22,7 +22,8 @@ float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t
 // record stands for (both round to the nearest us) with the same hard-limit clamping; they can
 // differ by 1 us only where the exact value lies within us_per_rad * 2^-17 (zero angle rounded
 // to Q16: 0.005 us for the MG90S scale) plus |angle - zero| * 2^-17 (the scale in Q16) plus
-// ~1e-3 us (the float's own rounding) of a half microsecond.
+// ~1e-3 us (the float's own rounding) of a half microsecond (and at an exact tie below the
+// centre, which the integer map rounds away from it).
 struct ServoMapQ {
     int32_t zero_q16;    // zero_cdeg in Q16 rad
     int32_t scale_q16;   // direction * us per rad in Q16 (scale_dus_per_rad * 65536 / 10)
@@ -55,6 +56,7 @@ uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad);
 // set).
 class SlewLimiter {
 public:
+    SlewLimiter();
     void set_limits(uint16_t min_us, uint16_t max_us);
     void set_limits(const ServoCalibration& c) { set_limits(c.min_us, c.max_us); }
     // Jump to pulse_us (clamped) without limiting: only for a servo that is not yet powered.
@@ -68,10 +70,10 @@ public:
 
 private:
     uint16_t clamp(uint16_t us) const;
-    uint16_t position_us_ = 1500;
-    uint16_t credit_q8_ = 0;   // carried-over fraction, 1/256 us, at most 256 between steps
-    uint16_t min_us_ = 500;
-    uint16_t max_us_ = 2500;
+    uint16_t position_us_;
+    uint16_t credit_q8_;   // carried-over fraction, 1/256 us, at most 256 between steps
+    uint16_t min_us_;
+    uint16_t max_us_;
 };
 
 }  // namespace gl
