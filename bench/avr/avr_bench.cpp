@@ -126,12 +126,20 @@ void bringup_jitter() {
         }
         std::this_thread::sleep_for(300ms);
         phase = 1;
+        // UART load: T after T, each sent once the previous answer (~19 bytes, 1.65 ms at
+        // 115200 baud) is complete. Sent on a wall-clock timer instead, a simulation running
+        // below ~0.83 x real time got commands faster than it could answer them: the monitor's
+        // poll never returned, the tick stopped and the watchdog reset the board mid-bench.
         auto end = std::chrono::steady_clock::now() + 3s;
         char buf[512];
         while (std::chrono::steady_clock::now() < end) {
             (void)!write(fd, "T\n", 2);
-            std::this_thread::sleep_for(2ms);
-            while (read(fd, buf, sizeof buf) > 0) {
+            std::string got;
+            const auto give_up = std::chrono::steady_clock::now() + 1s;
+            while (got.find('\n') == std::string::npos && std::chrono::steady_clock::now() < give_up) {
+                const ssize_t n = read(fd, buf, sizeof buf);
+                if (n > 0) got.append(buf, size_t(n));
+                else std::this_thread::sleep_for(200us);
             }
         }
         phase = 2;
