@@ -1,6 +1,6 @@
-// The quantities of SPEC.md as the firmware core holds them (SI-ish float units, see each field).
-// The wire format (shared/protocol) carries the same quantities in fixed point; the command
-// handler converts between the two and validates on the way in.
+// The quantities of SPEC.md in float units (see each field), as the host (trainer, twin, CLI) and
+// the float functions of the core use them. The firmware itself holds the same quantities in the
+// protocol's fixed-point wire records (core/firmware_config.h); core/wire_convert.h converts.
 #pragma once
 #include <stdint.h>
 #include "hal.h"

@@ -1,6 +1,7 @@
 // Message catalogue of the gaitlab serial protocol: type values, codes, one struct per payload
 // and its encode/decode. Units are fixed point (see each field and docs/protocol.md); the
-// firmware's command handler converts to and from the core's float types and validates ranges.
+// firmware holds and validates these records as they are (core/firmware_config.h); the host
+// converts its float quantities to and from them (core/wire_convert.h).
 //
 // encode(x, frame, seq) fills a whole Frame; it returns false only if the payload cannot fit.
 // decode(frame, x) checks the type and the exact payload length and returns false on mismatch;

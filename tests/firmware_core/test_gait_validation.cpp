@@ -7,6 +7,7 @@
 
 #include "core/defaults.h"
 #include "core/gait_validation.h"
+#include "core/wire_convert.h"
 
 using namespace gl;
 
@@ -205,4 +206,107 @@ TEST_CASE("servo calibration validation") {
     edge.centre_us = 500;
     edge.direction = -1;
     CHECK(validate_servo_calibration(edge));
+}
+
+// ---- The firmware's checks on the wire records ----------------------------------------------
+
+TEST_CASE("check_geometry names the offending GeometryWire field; unreachable poses as 5 with the IK's reason") {
+    FirmwareConfig fw;
+    default_firmware_config(fw);
+    const proto::GeometryWire d = fw.geometry;
+    CHECK(check_geometry(d).ok);
+    struct Case {
+        const char* what;
+        void (*mutate)(proto::GeometryWire&);
+        uint8_t param;
+        bool unreachable;
+    };
+    const Case cases[] = {
+        {"zero separation", [](proto::GeometryWire& g) { g.axis_separation_cmm = 0; }, 1, false},
+        {"zero crank", [](proto::GeometryWire& g) { g.crank_cmm = 0; }, 2, false},
+        {"zero distal", [](proto::GeometryWire& g) { g.distal_cmm = 0; }, 3, false},
+        {"margin 45 deg", [](proto::GeometryWire& g) { g.singularity_margin_cdeg = 4500; }, 4, false},
+        {"zero stance height", [](proto::GeometryWire& g) { g.stance_height_cmm = 0; }, 5, false},
+        {"swing as high as the stance", [](proto::GeometryWire& g) { g.swing_height_cmm = g.stance_height_cmm; }, 6, false},
+        {"back amplitude 90.01 deg", [](proto::GeometryWire& g) { g.back_amplitude_cdeg = 9001; }, 8, false},
+        {"slew 9 deg/s", [](proto::GeometryWire& g) { g.max_slew_deg_s = 9; }, 9, false},
+        {"slew 3001 deg/s", [](proto::GeometryWire& g) { g.max_slew_deg_s = 3001; }, 9, false},
+        {"stance 150 mm below the axes", [](proto::GeometryWire& g) { g.stance_height_cmm = 15000; }, 5, true},
+        {"x offset 60 mm", [](proto::GeometryWire& g) { g.x_offset_cmm = 6000; }, 5, true},
+        {"motors 250 mm apart", [](proto::GeometryWire& g) { g.axis_separation_cmm = 25000; }, 5, true},
+    };
+    for (const Case& c : cases) {
+        proto::GeometryWire g = d;
+        c.mutate(g);
+        const ParamCheck pc = check_geometry(g);
+        CAPTURE(c.what);
+        CHECK_FALSE(pc.ok);
+        CHECK(pc.param_index == c.param);
+        CHECK((pc.ik != IkStatus::ok) == c.unreachable);
+    }
+    // The edges that are still valid.
+    proto::GeometryWire g = d;
+    g.singularity_margin_cdeg = 4499;
+    g.back_amplitude_cdeg = 9000;
+    g.max_slew_deg_s = 10;
+    CHECK(check_geometry(g).ok);
+    g.max_slew_deg_s = 3000;
+    g.swing_height_cmm = 0;
+    CHECK(check_geometry(g).ok);
+}
+
+TEST_CASE("check_servo_calibration names the offending ServoCalWire field") {
+    FirmwareConfig fw;
+    default_firmware_config(fw);
+    const proto::ServoCalWire d = fw.servo[3];
+    CHECK(check_servo_calibration(d) == kParamNone);
+    auto first_bad = [&](auto mutate) {
+        proto::ServoCalWire c = d;
+        mutate(c);
+        return check_servo_calibration(c);
+    };
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.index = 9; }) == 0);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.min_us = 499; }) == 5);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.min_us = c.max_us; }) == 5);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.max_us = 2501; }) == 6);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.centre_us = 599; }) == 1);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.centre_us = 2401; }) == 1);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.direction = 0; }) == 2);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.scale_dus_per_rad = 0; }) == 3);
+    CHECK(first_bad([](proto::ServoCalWire& c) { c.min_us = 500; c.max_us = 2500; c.centre_us = 500; }) == kParamNone);
+}
+
+TEST_CASE("the firmware's validate_gait on wire records: ranges in 1/10000 and 0.01 mm, the same verdicts as the host's") {
+    FirmwareConfig fw;
+    default_firmware_config(fw);
+    const proto::GaitWire a = gait_to_wire(from_paper(kActive));
+    CHECK(validate_gait(a, fw.geometry).ok);
+    CHECK(validate_gait(gait_to_wire(from_paper(kPassive)), fw.geometry).ok);
+    proto::GaitWire g = a;
+    g.period_ms = 99;
+    CHECK(validate_gait(g, fw.geometry).param_index == kParamPeriod);
+    g = a;
+    g.phase[3] = 10000;
+    CHECK(validate_gait(g, fw.geometry).param_index == param_phase_index(3));
+    g = a;
+    g.duty[4] = 10001;
+    CHECK(validate_gait(g, fw.geometry).param_index == kParamBackDuty);
+    g = a;
+    g.stride_cmm = 6001;
+    CHECK(validate_gait(g, fw.geometry).param_index == kParamStride);
+    g.stride_cmm = 6000;
+    CHECK(validate_gait(g, fw.geometry).ok);
+    // A geometry whose stance line is at the edge of the workspace: the path fails, gene 12.
+    proto::GeometryWire low = fw.geometry;
+    low.stance_height_cmm = 10600;
+    low.swing_height_cmm = 500;
+    const ParamCheck pc = validate_gait(a, low);
+    CHECK_FALSE(pc.ok);
+    CHECK(pc.param_index == kParamPath);
+    CHECK(pc.ik != IkStatus::ok);
+    // The host's float validate_gait gives the same verdict for the same records.
+    RobotConfig host = from_firmware_config(fw);
+    host.path.stance_height_mm = 106.0f;
+    host.path.swing_height_mm = 5.0f;
+    CHECK(validate_gait(from_paper(kActive), host).param_index == kParamPath);
 }
