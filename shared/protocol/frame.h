@@ -39,12 +39,14 @@ size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap);
 class FrameDecoder {
 public:
     enum class Result : uint8_t { none, frame, error };
+    // The platform's natural unsigned: 32 bits on the host, 16 on the AVR (2 KB of RAM; the
+    // firmware keeps its own 16-bit frame counters for STATUS anyway).
     struct Stats {
-        uint32_t frames;         // good frames delivered
-        uint32_t crc_errors;     // well-formed COBS, wrong CRC
-        uint32_t cobs_errors;    // a COBS block ran past the delimiter
-        uint32_t length_errors;  // shorter than type + seq + crc
-        uint32_t overruns;       // longer than kMaxRawFrame: discarded up to the next delimiter
+        unsigned frames;         // good frames delivered
+        unsigned crc_errors;     // well-formed COBS, wrong CRC
+        unsigned cobs_errors;    // a COBS block ran past the delimiter
+        unsigned length_errors;  // shorter than type + seq + crc
+        unsigned overruns;       // longer than kMaxRawFrame: discarded up to the next delimiter
     };
 
     FrameDecoder() { reset(); }

@@ -67,16 +67,16 @@ namespace {
 // Adds a toggle at time t to the sorted schedule, sharing the write of an edge at the same time.
 void add_edge(ServoSchedule& out, uint16_t t, uint8_t d, uint8_t b) {
     uint8_t i = 0;
-    while (i < out.edges && out.edge[i].at < t) ++i;
-    if (i < out.edges && out.edge[i].at == t) {
+    const uint16_t b_bits = (uint16_t)((uint16_t)b << 13);
+    while (i < out.edges && out.edge[i].at() < t) ++i;
+    if (i < out.edges && out.edge[i].at() == t) {
         out.edge[i].toggle_d |= d;
-        out.edge[i].toggle_b |= b;
+        out.edge[i].at_b |= b_bits;
         return;
     }
     for (uint8_t j = out.edges; j > i; --j) out.edge[j] = out.edge[j - 1];
-    out.edge[i].at = t;
+    out.edge[i].at_b = (uint16_t)(t | b_bits);
     out.edge[i].toggle_d = d;
-    out.edge[i].toggle_b = b;
     ++out.edges;
 }
 
@@ -84,7 +84,7 @@ void add_edge(ServoSchedule& out, uint16_t t, uint8_t d, uint8_t b) {
 // The schedule is sorted by time: edges before t - gap are skipped, the scan stops at t + gap.
 bool slot_free(const ServoSchedule& s, uint16_t t) {
     for (uint8_t i = 0; i < s.edges; ++i) {
-        const uint16_t a = s.edge[i].at;
+        const uint16_t a = s.edge[i].at();
         if ((uint16_t)(a + kMinGapCounts) <= t) continue;   // far before (a + gap never wraps)
         if (a >= (uint16_t)(t + kMinGapCounts)) break;      // this and all later ones are far after
         if (a != t) return false;
@@ -174,13 +174,15 @@ void ServoFrame::on_compare() {
     while (i < s.edges) {
         // Spin onto the exact count; stay for the next edge only if it is too close to leave
         // (kMinGapCounts keeps distinct edges apart, so this is rare).
+        // Both masks unpacked before the wait: after it, only the two port writes.
         const ServoEdge& e = s.edge[i];
-        wait_until((uint16_t)(t0 + e.at));
-        PORTD ^= e.toggle_d;
-        PORTB ^= e.toggle_b;
+        const uint8_t d = e.toggle_d, b = e.toggle_b();
+        wait_until((uint16_t)(t0 + e.at()));
+        PORTD ^= d;
+        PORTB ^= b;
         ++i;
         if (i >= s.edges) break;
-        uint16_t wake = (uint16_t)(t0 + s.edge[i].at - kWakeLead);
+        uint16_t wake = (uint16_t)(t0 + s.edge[i].at() - kWakeLead);
         if ((int16_t)(wake - TCNT1) > 8) {
             i_ = i;
             OCR1A = wake;

@@ -49,13 +49,19 @@ constexpr uint16_t kMaxPulseUs = 2500;
 
 constexpr uint16_t kMinGapCounts = 48;         // 24 us between distinct edge times
 constexpr uint8_t kMaxEdges = 2 * hal::kServoCount;
+constexpr uint16_t kEdgeAtMask = 0x1FFF;
+static_assert(39 * kMinGapCounts + kMaxPulseUs * kCountsPerUs <= kEdgeAtMask, "an edge time fits 13 bits");
 
-// One port write: the pins to toggle at `at` counts after kRise. The handler owns the servo pins
-// and all are low at the frame start, so a toggle is a rise or a fall as planned.
+// One port write: the pins to toggle at a count after kRise. The handler owns the servo pins
+// and all are low at the frame start, so a toggle is a rise or a fall as planned. Three bytes
+// (the schedules are 3 x 18 edges of a 2 KB MCU's RAM): the time needs 13 bits (the last fall
+// comes at most 40 gaps + 2500 us = 6920 counts after kRise), the port B pins (PB0..PB2) ride in
+// the top three.
 struct ServoEdge {
-    uint16_t at;
-    uint8_t toggle_d;
-    uint8_t toggle_b;
+    uint16_t at_b;       // count after kRise (bits 0..12), PB0..PB2 toggles (bits 13..15)
+    uint8_t toggle_d;    // PD2..PD7 toggles
+    uint16_t at() const { return (uint16_t)(at_b & kEdgeAtMask); }
+    uint8_t toggle_b() const { return (uint8_t)((uint8_t)(at_b >> 8) >> 5); }
 };
 
 struct ServoSchedule {
