@@ -32,19 +32,22 @@ inline void start_peripherals(BoardParts& parts) {
 }
 
 // One pass of the loop: poll, and tick when the frame timer says so. The tick-busy pin (D12)
-// brackets the tick so its cost can be measured from outside; the watchdog is kicked only after a
-// completed tick, so a hung tick or a main loop that stopped ticking resets the board.
-template <class App>
+// brackets the tick so its cost can be measured from outside (a scope on a real board, the
+// simulated board in avr_bench); kMeter also counts it on the chip (tick_meter(), for a program
+// that can report it: the bring-up monitor's T; the firmware has no message for it and saves the
+// RAM). The watchdog is kicked only after a completed tick, so a hung tick or a main loop that
+// stopped ticking resets the board.
+template <bool kMeter = false, class App>
 inline void loop_once(App& app, BoardParts& parts) {
     app.poll();
     if (servo_frame().take_tick()) {
         PORTB |= _BV(kTickPinBit);
-        uint16_t t0 = TCNT1;
+        const uint16_t t0 = kMeter ? TCNT1 : 0;
         app.tick();
         servo_frame().publish();     // planning the frame is part of the tick's cost
-        uint16_t t1 = TCNT1;
+        const uint16_t t1 = kMeter ? TCNT1 : 0;
         PORTB &= (uint8_t)~_BV(kTickPinBit);
-        tick_meter().add((uint16_t)(t1 - t0));
+        if (kMeter) tick_meter().add((uint16_t)(t1 - t0));
         parts.system.watchdog_kick();
     }
 }

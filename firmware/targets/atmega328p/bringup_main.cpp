@@ -160,5 +160,5 @@ int main() {
     avr::start_peripherals(g_parts);
     BringUp app(g_parts);
     app.begin();
-    for (;;) avr::loop_once(app, g_parts);
+    for (;;) avr::loop_once<true>(app, g_parts);
 }
