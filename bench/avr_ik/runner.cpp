@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     // IK grid: every target in a box around the workspace (rejected ones timed separately).
     uint64_t ok_n = 0, ok_sum = 0, ok_max = 0, ok_min = ~0ull, rej_n = 0, rej_sum = 0, rej_max = 0;
     uint64_t mism = 0;
-    double worst = 0, wx = 0, wy = 0;
+    double worst = 0, wx = 0, wy = 0, mx = 0, my = 0;
     for (double y = -125.0; y <= 40.0; y += step) {
         for (double x = -80.0; x <= 80.0; x += step) {
             const float xf = static_cast<float>(x), yf = static_cast<float>(y);
@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
             if (r.status == 0) {
                 ++ok_n;
                 ok_sum += c;
-                ok_max = c > ok_max ? c : ok_max;
+                if (c > ok_max) { ok_max = c; mx = x; my = y; }
                 ok_min = c < ok_min ? c : ok_min;
                 if (st == 0) {
                     const double e = fmax(fabs(wrap(r.out[0] - tf)), fabs(wrap(r.out[1] - tr)));
@@ -161,8 +161,13 @@ int main(int argc, char** argv) {
             }
         }
     }
-    printf("ik ok: %llu calls, cycles mean %.0f min %llu max %llu\n", (unsigned long long)ok_n,
-           double(ok_sum) / ok_n, (unsigned long long)ok_min, (unsigned long long)ok_max);
+    printf("ik ok: %llu calls, cycles mean %.0f min %llu max %llu at (%.2f, %.2f)\n", (unsigned long long)ok_n,
+           double(ok_sum) / ok_n, (unsigned long long)ok_min, (unsigned long long)ok_max, mx, my);
+    // IK_BENCH_WORST=1: the profile covers only one more run of the slowest accepted target.
+    if (g_prof && getenv("IK_BENCH_WORST")) {
+        memset(g_prof, 0, 0x8000 * sizeof(uint64_t));
+        run(Job{1, static_cast<float>(mx), static_cast<float>(my), 0}, r);
+    }
     printf("ik rejected: %llu calls, cycles mean %.0f max %llu\n", (unsigned long long)rej_n,
            rej_n ? double(rej_sum) / rej_n : 0.0, (unsigned long long)rej_max);
     printf("ik max angle error vs double: %.6f deg at (%.2f, %.2f); status mismatches %llu\n",
@@ -238,6 +243,11 @@ int main(int argc, char** argv) {
             int k = -1;
             for (int i = 0; i < n; ++i) if (addrs[i] <= a && (k < 0 || addrs[i] > addrs[k])) k = i;
             if (k >= 0) per[k] += g_prof[a];
+        }
+        if (const char* dump = getenv("IK_BENCH_PCS_DUMP")) {  // "pc cycles" per instruction
+            FILE* d = fopen(dump, "w");
+            for (unsigned a = 0; d && a < 0x8000; ++a) if (g_prof[a]) fprintf(d, "%x %llu\n", a, (unsigned long long)g_prof[a]);
+            if (d) fclose(d);
         }
         if (getenv("IK_BENCH_PCS")) {
             for (int pass = 0; pass < 40; ++pass) {

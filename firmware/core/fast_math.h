@@ -75,7 +75,11 @@ __attribute__((always_inline)) inline uint16_t sqrt_of_product(uint32_t a, uint3
     uint16_t s = detail::interpolate<true>(detail::kSqrtTable,
                                            static_cast<uint16_t>(p16 & 0x7FFFu));  // sqrt(x), Q15
     if (k & 1) {  // sqrt(2 x) < 2 still fits Q15 in 16 bits
-        s = static_cast<uint16_t>((umul16(s, detail::kSqrt2Q15) + 0x4000u) >> 15);
+        // (s sqrt2 + 2^14) >> 15 from the high word and bit 15: -Os compiles a 32-bit shift by
+        // 15 into a 15-step loop.
+        const uint32_t r = umul16(s, detail::kSqrt2Q15) + 0x4000u;
+        s = static_cast<uint16_t>(static_cast<uint16_t>(r >> 16) * 2u +
+                                  (static_cast<uint16_t>(r) >> 15));
         --k;
     }
     exponent = static_cast<int8_t>(k / 2 - 15);  // k even: k / 2 exact for negative k too
