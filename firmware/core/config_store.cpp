@@ -35,7 +35,7 @@ constexpr uint16_t kCrcAt = kCalibrationAddr + kHeader + kBody;
 constexpr uint8_t kChunk = 16;
 
 // The record is written and read piece by piece (at most kChunk bytes on the stack at a time):
-// the whole record plus a RobotConfig copy would need ~300 bytes of a 2 KB MCU's stack, at boot,
+// the whole record plus a FirmwareConfig copy would need ~300 bytes of a 2 KB MCU's stack, at boot,
 // below the IK's own frames.
 class RecordWriter {
 public:

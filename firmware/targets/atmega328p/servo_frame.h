@@ -50,7 +50,7 @@ constexpr uint16_t kMaxPulseUs = 2500;
 constexpr uint16_t kMinGapCounts = 48;         // 24 us between distinct edge times
 constexpr uint8_t kMaxEdges = 2 * hal::kServoCount;
 constexpr uint16_t kEdgeAtMask = 0x1FFF;
-static_assert(39 * kMinGapCounts + kMaxPulseUs * kCountsPerUs <= kEdgeAtMask, "an edge time fits 13 bits");
+static_assert(40 * kMinGapCounts + kMaxPulseUs * kCountsPerUs <= kEdgeAtMask, "an edge time fits 13 bits (build() tries 40 offsets)");
 
 // One port write: the pins to toggle at a count after kRise. The handler owns the servo pins
 // and all are low at the frame start, so a toggle is a rise or a fall as planned. Three bytes
