@@ -103,16 +103,21 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
 }
 
-const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
-    GeometryCache& c = g_cache;
-    // Bitwise key, the XORed bytes ORed in a loop without an early exit (a float compare is a
-    // ~50-cycle call on the AVR; unrolled, the 16 bytes cost ~180 bytes of flash).
-    static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
-    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
+// The cache key against a geometry's first n bytes: the XORed bytes ORed in a loop without an
+// early exit (a float compare is a ~50-cycle call on the AVR, memcmp's call and loop ~130 cycles
+// of a solve; unrolled, 16 bytes cost ~180 bytes of flash).
+__attribute__((always_inline)) inline bool key_differs(const GeometryCache& c, const void* g, uint8_t n) {
+    const uint8_t* p = static_cast<const uint8_t*>(g);
     const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
     uint8_t differ = 0;
-    for (uint8_t i = 0; i < sizeof g; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
-    if (differ) rebuild_cache(c, g);
+    for (uint8_t i = 0; i < n; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
+    return differ != 0;
+}
+
+const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
+    GeometryCache& c = g_cache;
+    static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
+    if (key_differs(c, &g, sizeof g)) rebuild_cache(c, g);
     return c;
 }
 
@@ -329,13 +334,8 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const 
 
 const GeometryCache& geometry_cache_q(const FiveBarGeometryQ& g) {
     GeometryCache& c = g_cache_q;
-    // The key's 8 bytes XORed and ORed without an early exit (memcmp's call and loop cost ~130
-    // cycles of each solve on the AVR).
-    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
-    const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
-    uint8_t differ = 0;
-    for (uint8_t i = 0; i < sizeof g; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
-    if (differ) rebuild_cache_q(c, g);
+    static_assert(sizeof g <= sizeof c.key, "the integer geometry keys the cache");
+    if (key_differs(c, &g, sizeof g)) rebuild_cache_q(c, g);
     return c;
 }
 
