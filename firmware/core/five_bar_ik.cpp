@@ -223,7 +223,7 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const GeometryCache& 
 }
 
 // The float interface (the host's): the target onto the grid through the float's exponent.
-IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, float* theta_rear) {
+IkStatus solve(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear) {
     if (!finite(x) || !finite(y)) return IkStatus::not_finite;
     const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
     if (!c.usable) return IkStatus::not_finite;
@@ -233,11 +233,10 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float* theta_front, f
         (float_bits(y) & 0x7FFFFFFFUL) > c.bound_y_bits)
         return IkStatus::out_of_reach_front;
     int32_t front, rear;
-    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, c.exp_add), fm::float_to_fixed(y, c.exp_add),
-                                    theta_front ? &front : nullptr, &rear);
-    if (st == IkStatus::ok && theta_front) {
-        *theta_front = fm::fixed_to_float<20>(front);
-        *theta_rear = fm::fixed_to_float<20>(rear);
+    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, c.exp_add), fm::float_to_fixed(y, c.exp_add), &front, &rear);
+    if (st == IkStatus::ok) {
+        theta_front = fm::fixed_to_float<20>(front);
+        theta_rear = fm::fixed_to_float<20>(rear);
     }
     return st;
 }
@@ -374,11 +373,7 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
 
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
-    return solve(g, x, y, &theta_front, &theta_rear);  // written only once the target is accepted
-}
-
-IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y) {
-    return solve(g, x, y, nullptr, nullptr);
+    return solve(g, x, y, theta_front, theta_rear);  // written only once the target is accepted
 }
 
 IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,

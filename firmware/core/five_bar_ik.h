@@ -40,10 +40,6 @@ enum class IkStatus : uint8_t {
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear);
 
-// five_bar_ik's status without the angles (bit-identical decision, ~20 % cheaper): for
-// validators that only need to know whether a target is accepted.
-IkStatus five_bar_reach(const FiveBarGeometry& g, float x, float y);
-
 // ---- The integer interface (the firmware's: no float anywhere) ---------------------------------
 // The leg geometry in the wire's units (shared/protocol GeometryWire).
 struct FiveBarGeometryQ {
@@ -61,6 +57,8 @@ struct FiveBarGeometryQ {
 // a zero length or a margin beyond +-90 deg.
 IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
                        int32_t& rear_q16);
+// five_bar_ik_q's status without the angles (bit-identical decision, ~20 % cheaper): for the
+// validators, which only need to know whether a target is accepted.
 IkStatus five_bar_reach_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8);
 
 // Foot position for the given motor angles: the intersection of the two distal circles that lies

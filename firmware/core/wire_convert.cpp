@@ -72,7 +72,7 @@ proto::ServoCalWire servo_cal_to_wire(uint8_t index, const ServoCalibration& c) 
     return w;
 }
 
-void geometry_from_wire(const proto::GeometryWire& w, FiveBarGeometry& leg, FootPathConfig& path) {
+static void geometry_from_wire(const proto::GeometryWire& w, FiveBarGeometry& leg, FootPathConfig& path) {
     static_assert(kCmm == 100.0f, "hundredths() is the cmm conversion");
     leg.axis_separation_mm = hundredths(w.axis_separation_cmm);
     leg.crank_mm = hundredths(w.crank_cmm);

@@ -17,9 +17,6 @@ proto::ServoCalWire servo_cal_to_wire(uint8_t index, const ServoCalibration& c);
 
 // Geometry, foot path, robot id and slew limit: the RobotConfig fields that are not per servo.
 void geometry_from_wire(const proto::GeometryWire& w, RobotConfig& cfg);
-// Only the leg geometry and foot path of the wire record: lets a caller validate a new geometry
-// without copying a whole RobotConfig (173 bytes of a 2 KB MCU's stack).
-void geometry_from_wire(const proto::GeometryWire& w, FiveBarGeometry& leg, FootPathConfig& path);
 proto::GeometryWire geometry_to_wire(const RobotConfig& cfg);
 
 // The whole configuration as the firmware would hold it after the host sent it, and back.
