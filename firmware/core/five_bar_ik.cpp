@@ -243,10 +243,14 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float& theta_front, f
 
 // ---- The integer interface (the firmware's) ---------------------------------------------------
 
+// One hundredth of a degree in radians, Q31: round(pi / 18000 * 2^31); |cdeg| <= 9000 keeps the
+// product below 2^32.
+constexpr uint32_t kRadPerCdegQ31 = 374807UL;
+
 // cos of |cdeg| <= 9000 hundredths of a degree in Q30: Taylor to x^10 in Horner form (error
 // below 5e-7 at 90 deg, 1e-10 at the validators' 45 deg).
 __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
-    const uint32_t x = (static_cast<uint32_t>(cdeg) * 374807UL + 1) >> 1;  // rad, Q30 (pi / 18000 * 2^30)
+    const uint32_t x = (static_cast<uint32_t>(cdeg) * kRadPerCdegQ31 + 1) >> 1;  // rad, Q30
     const uint32_t x2 = fm::mul_q30(x, x);
     // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))); every factor but the last
     // stays in (0, 1].
@@ -317,7 +321,7 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const 
     const uint16_t diff = aq > bq ? aq - bq : bq - aq;
     c.inner2 = product16(diff, diff);
     c.outer2 = product16(static_cast<uint16_t>(aq + bq), static_cast<uint16_t>(aq + bq));
-    const int32_t mq = static_cast<int32_t>((static_cast<uint32_t>(abs_m) * 374807UL + 1024) >> 11);  // Q20 rad (pi/18000 2^31)
+    const int32_t mq = static_cast<int32_t>((static_cast<uint32_t>(abs_m) * kRadPerCdegQ31 + 1024) >> 11);  // Q20 rad
     c.margin_q20 = m < 0 ? -mq : mq;
     // |x|, |y| in Q8 beyond which the front motor is out of reach (see solve); they also keep the
     // conversion onto a finer grid from overflowing. bx < 2^17 (both terms <= 60000 steps).
