@@ -100,15 +100,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     fw.begin();
     uart.data = data;
     uart.left = size;
+    unsigned ticks = 0;
     while (uart.left > 0) {
         fw.poll();
         clock.now += gl::kTickPeriodUs;
-        fw.tick();
+        fw.tick(ticks++ % gl::kTicksPerServoFrame == 0);
     }
     // Let a started trial run for a while (and the failsafe fire).
     for (int i = 0; i < 120; ++i) {
         clock.now += gl::kTickPeriodUs;
-        fw.tick();
+        fw.tick(ticks++ % gl::kTicksPerServoFrame == 0);
     }
     return 0;
 }

@@ -42,7 +42,7 @@ void Firmware::begin() {
     servos_on_ = false;
     state_ = proto::DeviceState::idle;
 
-    sensor_ok_ = ina_.begin();
+    sensor_ok_ = ina_.begin() && ina_.start_sample();
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -206,7 +206,7 @@ void Firmware::power_servos() {
 }
 
 void Firmware::refresh_servo_maps() {
-    static_assert(kTickPeriodUs == 10000, "slew_step_q8(deg/s, scale) is per 10 ms tick");
+    static_assert(kServoFramePeriodUs == 20000, "slew_step_q8(deg/s, scale) is per 20 ms servo frame");
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
         const proto::ServoCalWire& c = cfg_.servo[ch];
         map_[ch] = prepare_servo_map(c);
@@ -285,14 +285,15 @@ void Firmware::sample_current() {
     if (!sensor_ok_) {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
-            sensor_ok_ = ina_.begin();
+            sensor_ok_ = ina_.begin() && ina_.start_sample();
         }
         return;
     }
+    // The sample started one tick ago (the bus did it in the background), then the next one.
     Ina219::RawSample s;
-    if (ina_.read_raw(s)) {
-        sample_ = s;
-    } else {
+    const bool took = ina_.take_sample(s) == hal::I2cStatus::ok;
+    if (took) sample_ = s;
+    if (!took || !ina_.start_sample()) {
         sensor_ok_ = false;
         sensor_retry_ = 0;
         send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
@@ -335,7 +336,7 @@ void Firmware::send_telemetry(uint32_t now_us) {
 
 // ---- The control tick --------------------------------------------------------------------------
 
-void Firmware::tick() {
+void Firmware::tick(bool frame_start) {
     // The tick's time first, before any bookkeeping: the pose is the gait at this instant, a
     // fixed few cycles after the tick starts. (Read after the once-a-second uptime update below,
     // every 100th tick came 40..200 us late on the AVR, up to 0.6 us of pulse on a fast servo,
@@ -367,19 +368,21 @@ void Firmware::tick() {
                 end_trial(proto::EndReason::completed);
             } else {
                 cycles_done_ = done;
-                // All four legs every tick. (Two legs per tick, alternating, saves ~8k cycles but
-                // makes the pulses depend on which tick a trial started on; the HIL prediction of
-                // the pulse trains then failed one run in four. See docs/avr.md.)
-                const IkStatus st = trial_pose(cyc);
-                if (st != IkStatus::ok) {
-                    send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
-                    end_trial(proto::EndReason::unreachable);
+                // All four legs at once, at the frame's own tick: every pulse of a frame comes
+                // from one instant of the gait, whichever tick the trial started on. (Two legs
+                // per tick, alternating, made the pulses depend on that parity.)
+                if (frame_start) {
+                    const IkStatus st = trial_pose(cyc);
+                    if (st != IkStatus::ok) {
+                        send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
+                        end_trial(proto::EndReason::unreachable);
+                    }
                 }
             }
         }
     }
     check_supply();
-    update_servos();
+    if (frame_start) update_servos();
     if (telemetry_ms_ && now - last_telemetry_us_ >= static_cast<uint32_t>(telemetry_ms_) * 1000UL)
         send_telemetry(now);
 }

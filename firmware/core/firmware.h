@@ -1,8 +1,9 @@
 // The whole firmware as one object. A target constructs it with its Board and calls
 //   begin() once at boot,
 //   poll()  as often as it can from the main loop (link input, commands, replies),
-//   tick()  every kTickPeriodUs from a timer flag (scheduler, IK, servo output, current sampling,
-//           failsafe, telemetry).
+//   tick(frame_start) every kTickPeriodUs from a timer flag: current sampling, failsafe, trial
+//           timing and telemetry on every tick; the motion (gait scheduler, IK, servo map, slew
+//           limiter, servo output) only on the tick that starts a servo frame (frame_start).
 // Nothing in here knows which board it runs on (ArduPilot's AP_HAL shape): the ATmega328P
 // target, the host emulator and the unit tests run this very code.
 //
@@ -25,6 +26,12 @@ namespace gl {
 
 constexpr uint32_t kTickHz = 100;
 constexpr uint32_t kTickPeriodUs = 1000000UL / kTickHz;
+// A servo takes one pulse width per 20 ms frame, so a pose computed between two frame starts
+// would never reach it: the motion runs once per frame, on the tick the target marks as the
+// frame's start (on the ATmega328P the tick raised at the frame start, 3 ms before the pulses
+// rise; the emulator and the tests mark every second tick). Half the tick's former cost.
+constexpr uint8_t kTicksPerServoFrame = static_cast<uint8_t>(kServoFramePeriodUs / kTickPeriodUs);
+static_assert(kServoFramePeriodUs % kTickPeriodUs == 0, "a servo frame is a whole number of ticks");
 
 constexpr uint16_t kFirmwareVersion = 0x0100;  // major << 8 | minor
 constexpr uint16_t kDefaultFailsafeMs = 500;
@@ -42,7 +49,7 @@ public:
 
     void begin();
     void poll();
-    void tick();
+    void tick(bool frame_start);
 
     // Read-only views for targets, the emulator and tests.
     proto::DeviceState state() const { return state_; }
@@ -166,7 +173,7 @@ private:
     int32_t target_q16_[hal::kServoCount];  // joint angles (Q16 rad); pulses follow the calibration
     uint16_t target_us_[hal::kServoCount];  // target_q16_ through the servo map
     ServoMapQ map_[hal::kServoCount];       // cfg_.servo prepared for the integer map
-    uint32_t slew_q8_[hal::kServoCount];    // slew limit per tick, 1/256 us
+    uint32_t slew_q8_[hal::kServoCount];    // slew limit per servo frame, 1/256 us
 };
 
 }  // namespace gl

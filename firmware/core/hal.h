@@ -32,17 +32,38 @@ protected:
     ~Uart() = default;
 };
 
-enum class I2cStatus : uint8_t { ok = 0, nack_address = 1, nack_data = 2, timeout = 3, bus_error = 4 };
+// busy: background reads (I2c::start_reads) are still on the bus.
+enum class I2cStatus : uint8_t { ok = 0, nack_address = 1, nack_data = 2, timeout = 3, bus_error = 4, busy = 5 };
 
-// I2C master. One combined transaction: write tx_len bytes, then (if rx_len > 0) a repeated
-// start and read rx_len bytes. Returns within a bounded time (the target enforces a timeout).
+// I2C master.
 class I2c {
 public:
+    // One combined transaction, waited for: write tx_len bytes, then (if rx_len > 0) a repeated
+    // start and read rx_len bytes. Returns within a bounded time (the target enforces a timeout).
     virtual I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
                                uint8_t* rx, size_t rx_len) = 0;
+    // Register reads in the background, so the control tick does not spend the bus time
+    // waiting (three INA219 registers take ~0.4 ms at 400 kHz, 6,000 cycles of a 16 MHz tick):
+    // for each i < n, one transaction that writes the register pointer regs[i] and reads `each`
+    // bytes into rx + i * each. regs and rx must stay untouched until reads_status() stops
+    // answering busy; it then gives ok or the first failure (the reads after it are not made).
+    // False (nothing started) while earlier reads are still running. A target whose bus does
+    // not run in the background (the emulator, the tests) makes the reads here, via transfer().
+    virtual bool start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_t each, uint8_t* rx);
+    virtual I2cStatus reads_status() { return reads_status_; }
+    // Gives up reads still running (a stuck bus): reads_status() is then timeout.
+    virtual void cancel_reads() {}
 protected:
     ~I2c() = default;
+    I2cStatus reads_status_ = I2cStatus::ok;
 };
+
+inline bool I2c::start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_t each, uint8_t* rx) {
+    reads_status_ = I2cStatus::ok;
+    for (uint8_t i = 0; i < n && reads_status_ == I2cStatus::ok; ++i, rx += each)
+        reads_status_ = transfer(addr7, regs + i, 1, rx, each);
+    return true;
+}
 
 constexpr uint8_t kServoCount = 9;  // 8 leg servos (leg order of SPEC 1, front motor first) + back
 

@@ -54,6 +54,31 @@ bool Ina219::read_raw(RawSample& out) {
     return true;
 }
 
+namespace {
+// start_sample()'s registers, in the order of sample_rx_.
+const uint8_t kSampleRegs[3] = {ina219::kRegBusVoltage, ina219::kRegCurrent, ina219::kRegPower};
+uint16_t be16(const uint8_t* p) { return static_cast<uint16_t>((p[0] << 8) | p[1]); }
+}  // namespace
+
+bool Ina219::start_sample() {
+    if (bus_.start_reads(addr_, kSampleRegs, 3, 2, sample_rx_)) return true;
+    status_ = hal::I2cStatus::busy;
+    return false;
+}
+
+hal::I2cStatus Ina219::take_sample(RawSample& out) {
+    status_ = bus_.reads_status();
+    if (status_ == hal::I2cStatus::busy) {
+        bus_.cancel_reads();
+        status_ = hal::I2cStatus::timeout;
+    }
+    if (status_ != hal::I2cStatus::ok) return status_;
+    out.bus = be16(sample_rx_);
+    out.current = static_cast<int16_t>(be16(sample_rx_ + 2));
+    out.power = be16(sample_rx_ + 4);
+    return status_;
+}
+
 Ina219::Sample Ina219::to_sample(const RawSample& r) const {
     using namespace ina219;
     Sample out;

@@ -95,6 +95,16 @@ public:
     // The same registers without the conversion (read() is this plus to_sample()).
     bool read_raw(RawSample& out);
     Sample to_sample(const RawSample& r) const;
+    // The same registers in the background, for the control tick: start_sample() puts the three
+    // reads on the bus and returns (false, with last_status(), if the bus is still busy or the
+    // reads cannot start); take_sample() gives them once the bus is done. The tick takes the
+    // sample it started one tick before and starts the next, so it never waits for the bus and
+    // a sample is one tick old when used. take_sample() is for a call well after the start
+    // (three reads take ~0.4 ms at 400 kHz): reads still on the bus then mean a stuck bus, and
+    // it gives them up (timeout). Any status but ok is the failure (also in last_status()) and
+    // leaves out untouched.
+    bool start_sample();
+    hal::I2cStatus take_sample(RawSample& out);
     // Current of a raw register value in 0.1 mA, truncated toward zero (as the float
     // current_ma * 10 converted to an integer), saturated to int16.
     int16_t current_dma(int16_t raw) const;
@@ -122,6 +132,7 @@ private:
     float current_lsb_ma_ = 0.0f;
     uint32_t current_dma_q16_ = 0;   // current_lsb_ma_ * 10 * 2^16, rounded
     uint16_t calibration_ = 0;
+    uint8_t sample_rx_[6] = {};      // start_sample()'s reads: bus voltage, current, power
 };
 
 }  // namespace gl

@@ -115,11 +115,11 @@ uint32_t slew_step_q8(float max_us_per_step) {
 }
 
 uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad) {
-    // deg/s pi/180 * us/rad (scale / 10) * 0.01 s * 256 = deg/s * scale * (pi 256 / 1.8e9) * 1e4,
+    // deg/s pi/180 * us/rad (scale / 10) * 0.02 s * 256 = deg/s * scale * pi 256 / 9e4,
     // the constant in Q30.
     const uint32_t p = static_cast<uint32_t>(max_slew_deg_s) * scale_dus_per_rad;  // < 2^32
     if (p == 0) return 0;
-    const uint32_t q = fm::mul_q30(p, 4797525UL);
+    const uint32_t q = fm::mul_q30(p, 9595049UL);
     return q ? q : 1;
 }
 

@@ -39,11 +39,16 @@ int32_t cdeg_to_q16(int32_t cdeg);
 constexpr int32_t kAngleNanQ16 = INT32_MIN;
 int32_t angle_rad_to_q16(float angle_rad);
 
+// The hobby servo's frame: one pulse every 20 ms, so a servo takes a new width 50 times a second
+// (the ATmega328P target's Timer1 frame, the emulator's servo model).
+constexpr uint32_t kServoFramePeriodUs = 20000;
+
 // slew_step_us in Q8 (1/256 us per tick), the argument of SlewLimiter::step_q8: rounded down,
 // at least 1 for any positive limit, saturated at 65535 us; 0 for a non-positive or non-finite
 // limit (holds the position).
 uint32_t slew_step_q8(float max_us_per_step);
-// The same limit in integers from the wire's units, per 10 ms control tick: the joint speed
+// The same limit in integers from the wire's units, per 20 ms servo frame (the slew limiter
+// steps once per frame, with the motion: kServoFramePeriodUs): the joint speed
 // limit (deg/s) through the calibration's scale (0.1 us/rad), floor in 1/256 us, at least 1 for
 // a positive limit, 0 (hold) for none.
 uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad);

@@ -92,12 +92,12 @@ public:
         : inner_(emu::make_real_firmware(b)), intervals_(intervals) {}
     void begin() override { inner_->begin(); }
     void poll() override { inner_->poll(); }
-    void tick() override {
+    void tick(bool frame_start) override {
         const auto now = Clock::now();
         if (have_last_) intervals_.push_back(std::chrono::duration<double, std::micro>(now - last_).count());
         last_ = now;
         have_last_ = true;
-        inner_->tick();
+        inner_->tick(frame_start);
     }
 private:
     std::unique_ptr<emu::FirmwareInstance> inner_;

@@ -71,7 +71,9 @@ void EmulatedBoard::loop_once(uint64_t now_us) {
     fw_->poll();
     ++polls_;
     if (now_us >= next_tick_us_) {
-        fw_->tick();
+        // A servo frame starts at every kTicksPerServoFrame-th tick of the board's timer, counting
+        // the ticks a realtime board dropped as a busy MCU would miss them.
+        fw_->tick((ticks_ + late_ticks_) % kTicksPerServoFrame == 0);
         ++ticks_;
         next_tick_us_ += kTickPeriodUs;
     }

@@ -18,7 +18,8 @@ public:
     virtual ~FirmwareInstance() = default;
     virtual void begin() = 0;  // once per boot
     virtual void poll() = 0;   // main loop
-    virtual void tick() = 0;   // every kTickPeriodUs
+    // Every kTickPeriodUs; frame_start on every kTicksPerServoFrame-th (gl::Firmware::tick).
+    virtual void tick(bool frame_start) = 0;
     // The real firmware object when this is one (for read-only inspection), else null.
     virtual const Firmware* real() const { return nullptr; }
 };

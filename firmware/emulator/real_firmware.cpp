@@ -12,7 +12,7 @@ public:
     explicit RealFirmware(const hal::Board& board) : fw_(board) {}
     void begin() override { fw_.begin(); }
     void poll() override { fw_.poll(); }
-    void tick() override { fw_.tick(); }
+    void tick(bool frame_start) override { fw_.tick(frame_start); }
     const Firmware* real() const override { return &fw_; }
 
 private:

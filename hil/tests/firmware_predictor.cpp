@@ -49,6 +49,6 @@ void FirmwarePredictor::command(const proto::Frame& f) {
     fw_->poll();
 }
 
-void FirmwarePredictor::tick() { fw_->tick(); }
+void FirmwarePredictor::tick(bool frame_start) { fw_->tick(frame_start); }
 
 }  // namespace gl::hil::test

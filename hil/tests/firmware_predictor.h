@@ -21,7 +21,7 @@ public:
     void set_time_us(uint32_t t) { clock_.now = t; }
     // Delivers a command frame and runs poll() (its reply is discarded).
     void command(const proto::Frame& f);
-    void tick();
+    void tick(bool frame_start);
     std::array<uint16_t, hal::kServoCount> widths() const { return servos_.width; }
     proto::DeviceState state() const { return fw_->state(); }
 

@@ -160,6 +160,19 @@ TrainMatch run_and_match_trial() {
     // and then comes 1 us off, which moves a fast servo's pulse across a rounding step often
     // enough to matter (a few pulses a trial).
     auto t_us = [&](size_t k, unsigned phase) { return uint32_t((log.tick_rise[k] + phase) / 16); };
+    // Which ticks start a servo frame (the firmware's motion ticks): the frames start every
+    // 20 ms (320,000 cycles: Timer1 counts the CPU clock) and the first pulse of a frame rises
+    // 3 ms after its start plus a shift of at most 960 us; a frame-start tick rises at most a
+    // few ms after its flag, a half-frame tick 10 ms later. Read from the cycles, not from the
+    // ticks' parity, which a tick lost to a long command (SET_GAIT) would flip.
+    constexpr uint64_t kFrameCycles = 320000, kHalfFrameCycles = kFrameCycles / 2;
+    // Up to 1 ms before that frame's start: its frame-start ticks rise 0..9 ms after it (they
+    // are at most a few ms late), its half-frame ticks 10..19 ms after it.
+    const uint64_t frame_origin = first_rise - 4 * 16000;
+    auto frame_tick = [&](size_t k) {
+        return (log.tick_rise[k] + 100 * kFrameCycles - frame_origin) % kFrameCycles < kHalfFrameCycles;
+    };
+    REQUIRE(frame_tick(k0));
 
     // START_TRIAL reached the board somewhere in the ~100 ms before (ticks are late while the
     // board is busy), at a time s of the same clock: replay the commands into the predictor
@@ -185,7 +198,7 @@ TrainMatch run_and_match_trial() {
             proto::Frame ping;
             proto::encode(proto::PingWire{0, {}}, ping, seq++);
             p.command(ping);
-            p.tick();
+            p.tick(frame_tick(k));
             w[k] = p.widths();
         }
         return w;

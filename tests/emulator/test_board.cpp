@@ -41,7 +41,7 @@ public:
         const size_t n = b_.uart.read(buf, sizeof buf);
         if (n) b_.uart.write(buf, n);
     }
-    void tick() override {
+    void tick(bool) override {
         if (s_.ticks++ == 0) s_.first_tick_us = b_.clock.micros();
         s_.last_tick_us = b_.clock.micros();
         if (s_.kick) b_.system.watchdog_kick();

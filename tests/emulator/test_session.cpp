@@ -140,7 +140,10 @@ TEST_CASE("session: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIAL, telemet
         ++telemetry;
         if (tw.state == static_cast<uint8_t>(proto::DeviceState::running_trial)) ++running;
         if (tw.servo_us[0] != 0) servos_moved = true;
-        CHECK(tw.bus_mv > 4800);
+        // The sag is 0.15 ohm times the current: 120 mA idle plus up to 258 mA per servo at full
+        // speed, which the shafts reach in bursts after each 20 ms frame's new command; all nine
+        // flat out at once would be 4.63 V. (Sampled at 100 Hz, between and right after frames.)
+        CHECK(tw.bus_mv > 4700);
         CHECK(tw.bus_mv < 5010);
     }
     CHECK(telemetry >= 28);  // every 50 ms over 1.58 s

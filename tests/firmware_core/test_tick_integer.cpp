@@ -319,13 +319,13 @@ TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding
     CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 0) <= 1000);
 }
 
-TEST_CASE("slew_step_q8 from the wire's deg/s and 0.1 us/rad: floor of the 10 ms limit in 1/256 us") {
+TEST_CASE("slew_step_q8 from the wire's deg/s and 0.1 us/rad: floor of the 20 ms servo frame's limit in 1/256 us") {
     std::mt19937 rng(7);
     std::uniform_int_distribution<int> speed(0, 65535), scale(0, 65535);
     for (int k = 0; k < 100000; ++k) {
         const uint16_t v = static_cast<uint16_t>(k < 3000 ? k : speed(rng));
         const uint16_t s = static_cast<uint16_t>(k < 3000 ? 6366 : scale(rng));
-        const double exact = v * kPi / 180.0 * (s / 10.0) * 0.01 * 256.0;
+        const double exact = v * kPi / 180.0 * (s / 10.0) * (kServoFramePeriodUs * 1e-6) * 256.0;
         const uint32_t got = slew_step_q8(v, s);
         CAPTURE(v);
         CAPTURE(s);
@@ -336,7 +336,7 @@ TEST_CASE("slew_step_q8 from the wire's deg/s and 0.1 us/rad: floor of the 10 ms
             CHECK(std::fabs(got - std::max(1.0, std::floor(exact))) <= 1.0 + exact * 2e-7);
         }
     }
-    CHECK(slew_step_q8(600, 6366) == 17066);   // MG90S default: 66.66 us per tick
+    CHECK(slew_step_q8(600, 6366) == 34132);   // MG90S default: 133.3 us per frame
     CHECK(slew_step_q8(1, 1) == 1);            // 0.0045 / 256 us: at least one
 }
 

@@ -40,10 +40,11 @@ inline void start_peripherals(BoardParts& parts) {
 template <bool kMeter = false, class App>
 inline void loop_once(App& app, BoardParts& parts) {
     app.poll();
-    if (servo_frame().take_tick()) {
+    const uint8_t flags = servo_frame().take_tick();
+    if (flags) {
         PORTB |= _BV(kTickPinBit);
         const uint16_t t0 = kMeter ? TCNT1 : 0;
-        app.tick();
+        app.tick((flags & kTickFrameStart) != 0);
         servo_frame().publish();     // planning the frame is part of the tick's cost
         const uint16_t t1 = kMeter ? TCNT1 : 0;
         PORTB &= (uint8_t)~_BV(kTickPinBit);

@@ -55,7 +55,7 @@ public:
         if (hang_) for (;;) {}
     }
 
-    void tick() {
+    void tick(bool) {
         if (sample_) read_ina219(nullptr);
     }
 

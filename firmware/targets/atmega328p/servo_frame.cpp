@@ -127,15 +127,20 @@ void ServoFrame::publish() {
     ready_ = b;                 // single byte store: the handler sees all or nothing
 }
 
-bool ServoFrame::take_tick() {
-    if (!tick_pending_) return false;
-    tick_pending_ = 0;
-    return true;
+uint8_t ServoFrame::take_tick() {
+    if (!tick_pending_) return 0;
+    uint8_t t;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {   // a frame-start flag raised between read and clear is not lost
+        t = tick_pending_;
+        tick_pending_ = 0;
+    }
+    return t;
 }
 
-void ServoFrame::raise_tick() {
+void ServoFrame::raise_tick(uint8_t flag) {
     if (tick_pending_) ++overruns_;
-    tick_pending_ = 1;
+    // Or'ed: a late frame-start tick still runs the motion when the half-frame one catches it up.
+    tick_pending_ = (uint8_t)(tick_pending_ | flag);
 }
 
 // Phases of the frame (phase_): 0 = waiting for the frame start, 1 = waiting for the rise slot,
@@ -146,7 +151,7 @@ void ServoFrame::on_compare() {
         // Frame start: no pin edge, the compare fired on the exact count.
         base_ = (uint16_t)(base_ + kFrameCounts);
         frame_start_us_ += kFrameCounts / kCountsPerUs;
-        raise_tick();
+        raise_tick(kTickFrameStart);
         phase_ = 1;
         OCR1A = (uint16_t)(base_ + kRiseCounts - kWakeLead);
         return;
@@ -163,7 +168,7 @@ void ServoFrame::on_compare() {
     case 2:
         break;
     default:
-        raise_tick();   // half frame
+        raise_tick(kTickMidFrame);   // half frame
         phase_ = 0;
         OCR1A = (uint16_t)(base_ + kFrameCounts);
         return;

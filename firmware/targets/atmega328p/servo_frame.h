@@ -47,6 +47,11 @@ constexpr uint16_t kWakeLead = 64;             // 32 us early wake-up before an 
 constexpr uint16_t kMinPulseUs = 500;          // hardware limits, whatever the calibration says
 constexpr uint16_t kMaxPulseUs = 2500;
 
+// take_tick()'s flags: the tick raised at the half frame, and the one at the frame start (the
+// core's motion tick: its widths go out at this frame's rise, kRiseCounts later).
+constexpr uint8_t kTickMidFrame = 1;
+constexpr uint8_t kTickFrameStart = 2;
+
 constexpr uint16_t kMinGapCounts = 48;         // 24 us between distinct edge times
 constexpr uint8_t kMaxEdges = 2 * hal::kServoCount;
 constexpr uint16_t kEdgeAtMask = 0x1FFF;
@@ -79,9 +84,10 @@ public:
     // take effect at the next rise (a newer publish replaces one not yet taken). The hand-over
     // is atomic at the end of the call (one byte store), however long planning takes.
     void publish();
-    // True once per tick period; clears the flag. overruns() counts ticks raised while the
-    // previous one was still pending (the control loop fell behind).
-    bool take_tick();
+    // Once per tick period: the tick's flags (kTickMidFrame, kTickFrameStart, or both when the
+    // control loop fell behind), 0 when none is pending; clears them. overruns() counts ticks
+    // raised while the previous one was still pending.
+    uint8_t take_tick();
     uint16_t overruns() const { return overruns_; }
     uint16_t width_us(uint8_t channel) const { return channel < hal::kServoCount ? width_us_[channel] : 0; }
 
@@ -92,7 +98,7 @@ public:
     // Plans the frame for these widths (0 = off); exposed for tests and benches.
     static void build(const uint16_t* widths, ServoSchedule& out);
 private:
-    void raise_tick();
+    void raise_tick(uint8_t flag);
 
     uint16_t width_us_[hal::kServoCount] = {};
     bool dirty_ = false;

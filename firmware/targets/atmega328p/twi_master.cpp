@@ -28,38 +28,70 @@ void TwiMaster::finish(hal::I2cStatus status) {
     busy_ = 0;
 }
 
-hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
-                                   uint8_t* rx, size_t rx_len) {
-    if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
+void TwiMaster::reset_unit() {
+    // Resetting the TWI unit releases SDA/SCL and forgets the transaction.
+    TWCR = 0;
+    busy_ = 0;
+    ++timeouts_;
+    TWCR = _BV(TWEN);
+}
+
+void TwiMaster::wait_for_stop() {
     // A stop from the previous transaction may still be on the bus.
-    uint32_t t0 = clock_.micros();
+    const uint32_t t0 = clock_.micros();
     while (TWCR & _BV(TWSTO)) {
         if (clock_.micros() - t0 > kTwiTimeoutUs) break;
     }
+}
+
+void TwiMaster::launch(uint8_t addr7, const uint8_t* tx, uint8_t tx_len, uint8_t* rx, uint8_t rx_len,
+                       uint8_t reads_left) {
+    wait_for_stop();
     addr_ = addr7;
     tx_ = tx;
     rx_ = rx;
-    tx_len_ = (uint8_t)tx_len;
-    rx_len_ = (uint8_t)rx_len;
+    tx_len_ = tx_len;
+    rx_len_ = rx_len;
+    reads_left_ = reads_left;
     tx_i_ = 0;
     rx_i_ = 0;
     status_ = hal::I2cStatus::ok;
     compiler_barrier();                 // the transaction is set up before the handler can run
     busy_ = 1;
     TWCR = kRun | _BV(TWSTA);
-    t0 = clock_.micros();
+}
+
+hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
+                                   uint8_t* rx, size_t rx_len) {
+    if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
+    if (busy_) return hal::I2cStatus::busy;   // background reads still running
+    launch(addr7, tx, (uint8_t)tx_len, rx, (uint8_t)rx_len, 0);
+    const uint32_t t0 = clock_.micros();
     while (busy_) {
         if (clock_.micros() - t0 > kTwiTimeoutUs) {
-            // Reset the TWI unit: it releases SDA/SCL and forgets the transaction.
-            TWCR = 0;
-            busy_ = 0;
-            ++timeouts_;
-            TWCR = _BV(TWEN);
+            reset_unit();
             return hal::I2cStatus::timeout;
         }
     }
-    compiler_barrier();                 // what the handler received is read after busy_ fell
+    return reads_status();
+}
+
+bool TwiMaster::start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_t each, uint8_t* rx) {
+    if (busy_ || n == 0 || each == 0) return false;
+    launch(addr7, regs, 1, rx, each, (uint8_t)(n - 1));   // the stop before is normally long over
+    return true;
+}
+
+hal::I2cStatus TwiMaster::reads_status() {
+    if (busy_) return hal::I2cStatus::busy;
+    compiler_barrier();                 // the handler's results are read after busy_ fell
     return status_;
+}
+
+void TwiMaster::cancel_reads() {
+    if (!busy_) return;
+    reset_unit();
+    status_ = hal::I2cStatus::timeout;
 }
 
 void TwiMaster::on_twi() {
@@ -104,7 +136,17 @@ void TwiMaster::on_twi() {
     case TW_MR_DATA_NACK:
         rx_[rx_i_] = TWDR;
         rx_i_ = (uint8_t)(rx_i_ + 1);
-        finish(hal::I2cStatus::ok);
+        if (reads_left_) {
+            // The next register read of start_reads(), after a repeated start.
+            reads_left_ = (uint8_t)(reads_left_ - 1);
+            tx_ = tx_ + 1;
+            rx_ = rx_ + rx_len_;
+            tx_i_ = 0;
+            rx_i_ = 0;
+            TWCR = kRun | _BV(TWSTA);
+        } else {
+            finish(hal::I2cStatus::ok);
+        }
         break;
     default:   // arbitration lost, bus error, unexpected state
         finish(hal::I2cStatus::bus_error);
