@@ -70,6 +70,26 @@ Stats tick_cost(const std::vector<Edge>& e, uint64_t from, uint64_t to) {
     return s;
 }
 
+// The same split into the ticks that start a servo frame (the motion ticks: a servo pulse rises
+// within 5 ms after them, 3 ms after the frame start) and the half-frame ones (the next rise is
+// ~13 ms away). Only meaningful while the servos are on.
+void tick_cost_by_kind(const std::vector<Edge>& e, uint64_t from, uint64_t to, Stats& frame, Stats& mid) {
+    std::vector<uint64_t> rises;
+    for (const Edge& x : e)
+        if (x.ch <= 8 && x.level) rises.push_back(x.cycle);
+    uint64_t rise = 0;
+    for (const Edge& x : e) {
+        if (x.ch != 9) continue;
+        if (x.level) {
+            rise = x.cycle;
+        } else if (rise >= from && rise < to) {
+            auto next = std::lower_bound(rises.begin(), rises.end(), rise);
+            const bool starts_frame = next != rises.end() && *next - rise < 16 * 5000;
+            (starts_frame ? frame : mid).add(double(x.cycle - rise));
+        }
+    }
+}
+
 void size_report(const char* name, const std::string& elf) {
     std::string cmd = std::string(GAITLAB_AVR_SIZE) + " -A " + elf;
     FILE* p = popen(cmd.c_str(), "r");
@@ -187,7 +207,10 @@ void bringup_jitter() {
 
 // AVR_BENCH_PROFILE=1: where the trial's tick cycles go, per function (self time, from
 // `avr-nm -n` of the firmware ELF), per tick of the trial window.
-void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<uint64_t>& to, size_t ticks) {
+// With `handlers_only`, only the interrupt handlers (__vector_*) and what they call are listed: the
+// outside-the-tick profile, whose rest is the main loop polling.
+void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<uint64_t>& to, size_t ticks,
+                         const char* title, bool handlers_only) {
     std::string nm = GAITLAB_AVR_SIZE;
     const size_t k = nm.rfind("size");
     if (k == std::string::npos) return;
@@ -218,21 +241,25 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
         per[it == syms.begin() ? std::string("?") : std::prev(it)->second] += c;
     }
     std::vector<std::pair<uint64_t, std::string>> v;
-    for (auto& x : per) v.emplace_back(x.second, x.first);
+    for (auto& x : per)
+        if (!handlers_only || x.first.rfind("__vector_", 0) == 0) v.emplace_back(x.second, x.first);
     std::sort(v.rbegin(), v.rend());
-    std::printf("  tick profile (self cycles per trial tick, %zu ticks):\n", ticks);
+    std::printf("  %s (self cycles per trial tick, %zu ticks):\n", title, ticks);
     for (size_t i = 0; i < v.size() && i < 40; ++i)
         std::printf("    %8.0f %5.1f %%  %s\n", double(v[i].first) / double(ticks ? ticks : 1), 100.0 * v[i].first / total,
                     v[i].second.c_str());
 }
 
-void firmware_trial() {
+// One trial of the paper's active gait with telemetry every telemetry_ms (the trainer's default is
+// 50 ms; 10 ms, every tick, is the link's heaviest load); the stack and the profile are printed
+// by the run with `full`.
+void firmware_trial(uint16_t telemetry_ms, bool full) {
     hil::SimBoardOptions o;
     o.elf = GAITLAB_AVR_FW_ELF;
     o.edges_path = "/tmp/gaitlab-avr-bench-fw-" + std::to_string(getpid()) + ".txt";
-    o.profile_tick = getenv("AVR_BENCH_PROFILE") != nullptr;
+    o.profile_tick = full && getenv("AVR_BENCH_PROFILE") != nullptr;
     hil::SimBoard board(o);
-    std::vector<uint64_t> prof_from, prof_to;
+    std::vector<uint64_t> prof_from, prof_to, out_from, out_to;
     std::atomic<int> phase{0};
     std::atomic<uint64_t> marks[4] = {};
     std::string failure;
@@ -247,9 +274,9 @@ void firmware_trial() {
             phase = 1;   // idle window
             std::this_thread::sleep_for(1000ms);
             phase = 2;
-            // Telemetry every tick: UART TX load. A profiled simulation runs slower than the wall
-            // clock the keep-alive follows, so the failsafe is long there.
-            c.set_link_config(o.profile_tick ? 10000 : 500, 10);
+            // A profiled simulation runs slower than the wall clock the keep-alive follows, so the
+            // failsafe is long there.
+            c.set_link_config(o.profile_tick ? 10000 : 500, telemetry_ms);
             proto::GaitWire g{};
             g.period_ms = 790;
             const uint16_t ph[5] = {5800, 1300, 1300, 2000, 800}, du[5] = {5600, 3000, 4300, 5200, 5000};
@@ -278,8 +305,8 @@ void firmware_trial() {
         if (p == 5 && !marks[3]) p = 4;   // the host went 4 -> 5 between two callbacks
         if (p >= 1 && p <= 4 && !marks[p - 1]) {
             marks[p - 1] = board.cycle();
-            if (p == 3) prof_from = board.tick_profile();
-            if (p == 4) prof_to = board.tick_profile();
+            if (p == 3) prof_from = board.tick_profile(), out_from = board.outside_tick_profile();
+            if (p == 4) prof_to = board.tick_profile(), out_to = board.outside_tick_profile();
         }
         if (phase == 5) board.stop();
     });
@@ -294,11 +321,20 @@ void firmware_trial() {
     Stats idle = tick_cost(e, marks[0], marks[1]);
     Stats trial = tick_cost(e, marks[2] + 16 * 20000, marks[3]);   // skip the first 20 ms
     const double tick_cycles = 160000.0;
-    std::printf("control tick of the real firmware (cycles at 16 MHz, tick = 160000 cycles):\n");
-    std::printf("  idle (INA219 sampling, telemetry 50 ms)    mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
-                idle.mean(), 100 * idle.mean() / tick_cycles, idle.max, 100 * idle.max / tick_cycles, idle.n);
-    std::printf("  trial (gait, IK x4, energy, telemetry)     mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu   (target <= 10 %%)\n",
-                trial.mean(), 100 * trial.mean() / tick_cycles, trial.max, 100 * trial.max / tick_cycles, trial.n);
+    if (full) {
+        std::printf("control tick of the real firmware (cycles at 16 MHz, tick = 160000 cycles):\n");
+        std::printf("  idle (INA219 sampling, telemetry 50 ms)             mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+                    idle.mean(), 100 * idle.mean() / tick_cycles, idle.max, 100 * idle.max / tick_cycles, idle.n);
+    }
+    std::printf("  trial, telemetry every %2u ms (gait, IK x4, energy) mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu   (target <= 10 %%)\n",
+                unsigned(telemetry_ms), trial.mean(), 100 * trial.mean() / tick_cycles, trial.max, 100 * trial.max / tick_cycles, trial.n);
+    Stats frame, mid;
+    tick_cost_by_kind(e, marks[2] + 16 * 20000, marks[3], frame, mid);
+    std::printf("      frame-start ticks (the motion)                 mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+                frame.mean(), 100 * frame.mean() / tick_cycles, frame.max, 100 * frame.max / tick_cycles, frame.n);
+    std::printf("      half-frame ticks                               mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+                mid.mean(), 100 * mid.mean() / tick_cycles, mid.max, 100 * mid.max / tick_cycles, mid.n);
+    if (!full) return;
     // Frame period spread during the trial: the first rise of each frame (its offset is 0).
     Stats per;
     uint64_t last_first = 0, last_any = 0;
@@ -316,7 +352,10 @@ void firmware_trial() {
     const hil::SimBoard::StackUse st = board.stack_use();
     std::printf("stack high-water mark (boot, SET_GAIT validation, trial): %d B used, %d B never touched\n",
                 st.used_bytes, st.free_bytes);
-    if (!prof_to.empty()) tick_profile_report(prof_from, prof_to, trial.n);
+    if (!prof_to.empty()) {
+        tick_profile_report(prof_from, prof_to, trial.n, "tick profile", false);
+        tick_profile_report(out_from, out_to, trial.n, "interrupt handlers between the ticks", true);
+    }
 }
 
 }  // namespace
@@ -329,7 +368,8 @@ int main() {
     std::printf("\n");
     bringup_jitter();
     std::printf("\n");
-    firmware_trial();
+    firmware_trial(50, true);
+    firmware_trial(10, false);
     std::printf("\nIK cycles per leg and angle error vs double: bench/avr_ik/run.sh\n");
     return 0;
 }

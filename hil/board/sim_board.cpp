@@ -124,12 +124,13 @@ bool SimBoard::run(double seconds, const std::function<void()>& every_ms) {
     uint64_t next_service = avr_->cycle;
     stop_ = false;
     if (opt_.profile_tick && profile_.empty()) profile_.assign(0x4000, 0);
+    if (opt_.profile_tick && outside_profile_.empty()) outside_profile_.assign(0x4000, 0);
     while (!stop_ && avr_->cycle < limit) {
         const uint32_t pc = avr_->pc;
         const uint64_t c0 = avr_->cycle;
         const bool in_tick = opt_.profile_tick && (avr_->data[0x25] & 0x10);   // PORTB, PB4
         int state = avr_run(avr_);
-        if (in_tick && pc / 2 < profile_.size()) profile_[pc / 2] += avr_->cycle - c0;
+        if (opt_.profile_tick && pc / 2 < profile_.size()) (in_tick ? profile_ : outside_profile_)[pc / 2] += avr_->cycle - c0;
         if (state == cpu_Done || state == cpu_Crashed) return state != cpu_Crashed;
         if (avr_->cycle < next_service) continue;
         next_service = avr_->cycle + kFcpu / 1000;

@@ -72,6 +72,8 @@ public:
     // With SimBoardOptions::profile_tick: cycles spent at each program word address (index =
     // byte address / 2) while the tick-busy pin (PB4) was high, since construction.
     const std::vector<uint64_t>& tick_profile() const { return profile_; }
+    // The same while the pin was low (the main loop's polling and the handlers between ticks).
+    const std::vector<uint64_t>& outside_tick_profile() const { return outside_profile_; }
 
 private:
     void load_eeprom();
@@ -86,6 +88,7 @@ private:
     std::unique_ptr<PinRecorder> pins_;
     bool stop_ = false;
     std::vector<uint64_t> profile_;
+    std::vector<uint64_t> outside_profile_;
 };
 
 }  // namespace gl::hil

@@ -2,6 +2,7 @@
 // commands, over-current fault, low battery, missing sensor; and a complete trial's energy.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <random>
 
 #include "board_fixture.h"
@@ -46,6 +47,34 @@ TEST_CASE("a complete trial runs 7 cycles and integrates charge and energy at th
     CHECK(v < 5.1);
     CHECK(b.of_type(proto::kTelemetry, from).size() > 100);
     CHECK(b.board.servos().commanded_us(0) != 0);  // holds the standing pose afterwards
+}
+
+TEST_CASE("a trial moves the servos once per 20 ms servo frame, on the frame's tick") {
+    Board b;
+    REQUIRE(is_ack(b.cmd(proto::LinkConfigWire{5000, 0})));   // no keep-alive needed, no telemetry
+    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
+    REQUIRE(is_ack(b.cmd(proto::StartTrialWire{2, 1})));
+    auto widths = [&] {
+        std::array<uint16_t, hal::kServoCount> w{};
+        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) w[ch] = b.board.servos().commanded_us(ch);
+        return w;
+    };
+    auto last = widths();
+    int frame_ticks = 0, frame_moves = 0, mid_moves = 0;
+    for (int i = 0; i < 120; ++i) {
+        const uint64_t ticks = b.board.ticks();
+        b.advance_ms(10);
+        REQUIRE(b.board.ticks() == ticks + 1);
+        const bool frame = ticks % kTicksPerServoFrame == 0;   // the emulator's frames start at even ticks
+        const auto w = widths();
+        frame_ticks += frame;
+        if (w != last) (frame ? frame_moves : mid_moves) += 1;
+        last = w;
+    }
+    CHECK(mid_moves == 0);
+    CHECK(frame_ticks == 60);
+    CHECK(frame_moves >= 55);   // the gait moves some servo at (almost) every frame
+    REQUIRE(b.of_type(proto::kTrialDone).empty());   // all of it inside the trial (2 x 790 ms)
 }
 
 TEST_CASE("failsafe: host silence during a trial stops the robot within one tick of the timeout") {

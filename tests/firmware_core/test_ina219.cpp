@@ -146,3 +146,94 @@ TEST_CASE("a chip reset (calibration cleared) is detected") {
     chip.reg[5] = 0;  // brown-out of the sensor
     CHECK_FALSE(ina.calibration_intact());
 }
+
+namespace {
+// The chip behind a bus that runs start_reads() in the background, as the AVR's TWI handler
+// does: the reads happen when the test says the bus is done (finish()), or never (a stuck bus).
+class BackgroundBus final : public hal::I2c {
+public:
+    FakeIna219 chip;
+    const uint8_t* regs = nullptr;
+    uint8_t n = 0, each = 0;
+    uint8_t* rx = nullptr;
+    bool running = false;
+    int cancels = 0;
+    hal::I2cStatus transfer(uint8_t a, const uint8_t* tx, size_t tl, uint8_t* r, size_t rl) override {
+        return running ? hal::I2cStatus::busy : chip.transfer(a, tx, tl, r, rl);
+    }
+    bool start_reads(uint8_t a, const uint8_t* rg, uint8_t k, uint8_t e, uint8_t* out) override {
+        if (running || a != 0x40) return false;
+        regs = rg, n = k, each = e, rx = out, running = true;
+        return true;
+    }
+    void finish() {
+        running = false;
+        hal::I2c& sync = chip;   // the synchronous default: the same reads through transfer()
+        sync.start_reads(0x40, regs, n, each, rx);
+        status = sync.reads_status();
+    }
+    hal::I2cStatus reads_status() override { return running ? hal::I2cStatus::busy : status; }
+    void cancel_reads() override {
+        ++cancels;
+        running = false;
+        status = hal::I2cStatus::timeout;
+    }
+    hal::I2cStatus status = hal::I2cStatus::ok;
+};
+}  // namespace
+
+TEST_CASE("background sampling: the three registers of read_raw, taken after the bus is done") {
+    BackgroundBus bus;
+    Ina219 ina(bus);
+    REQUIRE(ina.begin());
+    bus.chip.reg[2] = static_cast<uint16_t>((4980 / 4) << 3 | 2);   // bus voltage, CNVR
+    bus.chip.reg[3] = 1234;                                       // power
+    bus.chip.reg[4] = static_cast<uint16_t>(-2048);               // current
+    Ina219::RawSample want{};
+    REQUIRE(ina.read_raw(want));
+    const int before = bus.chip.transfers;
+    REQUIRE(ina.start_sample());
+    CHECK(bus.chip.transfers == before);   // nothing waited for on the bus
+    CHECK(bus.n == 3);
+    CHECK(bus.each == 2);
+    CHECK_FALSE(ina.start_sample());       // the bus is still busy with the first
+    CHECK(ina.last_status() == hal::I2cStatus::busy);
+    bus.finish();
+    CHECK(bus.chip.transfers == before + 3);
+    Ina219::RawSample got{1, 2, 3};
+    REQUIRE(ina.take_sample(got) == hal::I2cStatus::ok);
+    CHECK(got.bus == want.bus);
+    CHECK(got.bus_mv() == 4980);
+    CHECK(got.current == -2048);
+    CHECK(got.power == 1234);
+    // The synchronous default (the emulator's bus) gives the same.
+    FakeIna219 sync;
+    sync.reg[2] = bus.chip.reg[2], sync.reg[3] = 1234, sync.reg[4] = bus.chip.reg[4];
+    Ina219 ina2(sync);
+    REQUIRE(ina2.begin());
+    REQUIRE(ina2.start_sample());
+    Ina219::RawSample got2{};
+    REQUIRE(ina2.take_sample(got2) == hal::I2cStatus::ok);
+    CHECK(got2.bus == want.bus);
+    CHECK(got2.current == want.current);
+    CHECK(got2.power == want.power);
+}
+
+TEST_CASE("background sampling: a stuck bus is given up (timeout), a NACK is reported, the sample untouched") {
+    BackgroundBus bus;
+    Ina219 ina(bus);
+    REQUIRE(ina.begin());
+    REQUIRE(ina.start_sample());
+    Ina219::RawSample s{11, 22, 33};
+    CHECK(ina.take_sample(s) == hal::I2cStatus::timeout);   // still running when taken
+    CHECK(bus.cancels == 1);
+    CHECK(ina.last_status() == hal::I2cStatus::timeout);
+    CHECK(s.bus == 11);
+    CHECK(s.current == 22);
+    CHECK(s.power == 33);
+    REQUIRE(ina.start_sample());   // the bus is free again after the cancel
+    bus.chip.fail_with = hal::I2cStatus::nack_data;
+    bus.finish();
+    CHECK(ina.take_sample(s) == hal::I2cStatus::nack_data);
+    CHECK(s.bus == 11);
+}

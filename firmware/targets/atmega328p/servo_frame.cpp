@@ -64,50 +64,73 @@ void ServoFrame::set_pulse_us(uint8_t channel, uint16_t width_us) {
 }
 
 namespace {
-// Adds a toggle at time t to the sorted schedule, sharing the write of an edge at the same time.
-void add_edge(ServoSchedule& out, uint16_t t, uint8_t d, uint8_t b) {
-    uint8_t i = 0;
-    const uint16_t b_bits = (uint16_t)((uint16_t)b << 13);
-    while (i < out.edges && out.edge[i].at() < t) ++i;
-    if (i < out.edges && out.edge[i].at() == t) {
-        out.edge[i].toggle_d |= d;
-        out.edge[i].at_b |= b_bits;
-        return;
-    }
-    for (uint8_t j = out.edges; j > i; --j) out.edge[j] = out.edge[j - 1];
-    out.edge[i].at_b = (uint16_t)(t | b_bits);
-    out.edge[i].toggle_d = d;
-    ++out.edges;
-}
-
-// True when an edge at t could share a write or is at least kMinGapCounts from every edge.
-// The schedule is sorted by time: edges before t - gap are skipped, the scan stops at t + gap.
-bool slot_free(const ServoSchedule& s, uint16_t t) {
-    for (uint8_t i = 0; i < s.edges; ++i) {
-        const uint16_t a = s.edge[i].at();
-        if ((uint16_t)(a + kMinGapCounts) <= t) continue;   // far before (a + gap never wraps)
-        if (a >= (uint16_t)(t + kMinGapCounts)) break;      // this and all later ones are far after
-        if (a != t) return false;
-    }
-    return true;
-}
+constexpr uint8_t kMaxShift = hal::kServoCount - 1;   // build() moves a pulse by at most this many gaps
+static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs * kCountsPerUs,
+              "every rise comes at least a gap before the shortest pulse's fall");
 }  // namespace
 
+// The pulses are planned shortest first. Every rise is at a multiple of the gap (slot k), and
+// each fall either shares the latest fall's write or comes at least a gap after it; a pulse that
+// would end too close moves by whole gaps (its rise with it, so its width is untouched). Taken
+// in order of width, a pulse moves at most one gap further than the one before it, so the rises
+// stay within kMaxShift gaps (192 us), before the shortest possible fall (500 us): rises and
+// falls never meet, and the schedule is the rise slots in order, then the falls in order.
+// ~1,000 cycles for nine pulses (a search of every offset against every edge cost ~6,000).
 void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
-    out.edges = 0;
+    uint8_t order[hal::kServoCount];   // the pulsing channels, shortest first (insertion sort)
+    uint8_t n = 0;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        uint16_t w = widths[ch];
+        const uint16_t w = widths[ch];
         if (w == 0) continue;
-        uint16_t len = (uint16_t)(w * kCountsPerUs);   // rises and falls run the same code: no trim
-        // First offset (multiple of the gap) where both edges fit; 40 gaps = 960 us at most,
-        // so the last fall stays before 3 + 0.96 + 2.5 ms, far from the half-frame event.
-        uint16_t o = 0;
-        for (uint8_t k = 0; k < 40; ++k, o = (uint16_t)(o + kMinGapCounts))
-            if (slot_free(out, o) && slot_free(out, (uint16_t)(o + len))) break;
-        uint8_t d = servo_portd_bit(ch), b = servo_portb_bit(ch);
-        add_edge(out, o, d, b);
-        add_edge(out, (uint16_t)(o + len), d, b);
+        uint8_t i = n++;
+        while (i > 0 && widths[order[i - 1]] > w) {
+            order[i] = order[i - 1];
+            --i;
+        }
+        order[i] = ch;
     }
+    uint8_t rise_d[kMaxShift + 1] = {}, rise_b[kMaxShift + 1] = {};
+    uint8_t slots = 0;   // rise slots 0..slots-1 in use
+    uint16_t fall_at[hal::kServoCount];
+    uint8_t fall_d[hal::kServoCount], fall_b[hal::kServoCount];
+    uint8_t nf = 0;
+    for (uint8_t i = 0; i < n; ++i) {
+        const uint8_t ch = order[i];
+        uint16_t fall = (uint16_t)(widths[ch] * kCountsPerUs);   // rises and falls run the same code: no trim
+        const uint8_t d = servo_portd_bit(ch), b = servo_portb_bit(ch);
+        uint8_t k = 0;
+        if (nf) {
+            const uint16_t last = fall_at[nf - 1];
+            while (fall != last && fall < (uint16_t)(last + kMinGapCounts)) {
+                fall = (uint16_t)(fall + kMinGapCounts);
+                ++k;
+            }
+        }
+        rise_d[k] |= d;
+        rise_b[k] |= b;
+        if (k >= slots) slots = (uint8_t)(k + 1);
+        if (nf && fall == fall_at[nf - 1]) {
+            fall_d[nf - 1] |= d;
+            fall_b[nf - 1] |= b;
+        } else {
+            fall_at[nf] = fall;
+            fall_d[nf] = d;
+            fall_b[nf] = b;
+            ++nf;
+        }
+    }
+    uint8_t e = 0;
+    for (uint8_t k = 0; k < slots; ++k) {
+        if (!(rise_d[k] | rise_b[k])) continue;
+        out.edge[e].at_b = (uint16_t)(k * kMinGapCounts | (uint16_t)((uint16_t)rise_b[k] << 13));
+        out.edge[e].toggle_d = rise_d[k];
+        ++e;
+    }
+    for (uint8_t i = 0; i < nf; ++i, ++e) {
+        out.edge[e].at_b = (uint16_t)(fall_at[i] | (uint16_t)((uint16_t)fall_b[i] << 13));
+        out.edge[e].toggle_d = fall_d[i];
+    }
+    out.edges = e;
 }
 
 void ServoFrame::publish() {

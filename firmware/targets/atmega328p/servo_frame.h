@@ -14,9 +14,10 @@
 // together, so its width is untouched) by multiples of kMinGapCounts until every pair of
 // distinct edge times is at least that far apart; simultaneous edges share one port write.
 // Servos only care about the width, not where in the 20 ms frame the pulse sits.
-// kRise is 3 ms after the frame start, so the tick raised at offset 0 normally has computed and
-// published its servo widths before the pulses of the same frame begin: a pulse is never more
-// than one tick older than the command behind it.
+// kRise is 3 ms after the frame start, so the tick raised at offset 0 (the core's motion tick,
+// take_tick()'s kTickFrameStart) normally has computed and published its servo widths before the
+// pulses of the same frame begin: a pulse is normally 3 ms younger than the pose behind it, and
+// never more than one frame older.
 //
 // Jitter-free edges with plain GPIO: the compare interrupt is armed kWakeLead counts before an
 // edge, and the handler busy-waits on TCNT1 for the exact count before writing the port. Any other
@@ -55,12 +56,13 @@ constexpr uint8_t kTickFrameStart = 2;
 constexpr uint16_t kMinGapCounts = 48;         // 24 us between distinct edge times
 constexpr uint8_t kMaxEdges = 2 * hal::kServoCount;
 constexpr uint16_t kEdgeAtMask = 0x1FFF;
-static_assert(40 * kMinGapCounts + kMaxPulseUs * kCountsPerUs <= kEdgeAtMask, "an edge time fits 13 bits (build() tries 40 offsets)");
+static_assert((hal::kServoCount - 1) * kMinGapCounts + kMaxPulseUs * kCountsPerUs <= kEdgeAtMask,
+              "an edge time fits 13 bits (build() moves a pulse by at most 8 gaps)");
 
 // One port write: the pins to toggle at a count after kRise. The handler owns the servo pins
 // and all are low at the frame start, so a toggle is a rise or a fall as planned. Three bytes
 // (the schedules are 3 x 18 edges of a 2 KB MCU's RAM): the time needs 13 bits (the last fall
-// comes at most 40 gaps + 2500 us = 6920 counts after kRise), the port B pins (PB0..PB2) ride in
+// comes at most 8 gaps + 2500 us = 5384 counts after kRise), the port B pins (PB0..PB2) ride in
 // the top three.
 struct ServoEdge {
     uint16_t at_b;       // count after kRise (bits 0..12), PB0..PB2 toggles (bits 13..15)
