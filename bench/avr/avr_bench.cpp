@@ -232,14 +232,20 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
     pclose(p);
     std::map<std::string, uint64_t> per;
     uint64_t total = 0;
+    // AVR_BENCH_PROFILE_DUMP=file: the tick's cycles per program address too ("0x<addr> <cycles>"),
+    // for `avr-addr2line` when a function's self time needs its source lines.
+    const char* dump_path = handlers_only ? nullptr : getenv("AVR_BENCH_PROFILE_DUMP");
+    FILE* dump = dump_path ? std::fopen(dump_path, "w") : nullptr;
     for (size_t w = 0; w < to.size(); ++w) {
         const uint64_t c = to[w] - (w < from.size() ? from[w] : 0);
         if (!c) continue;
         total += c;
+        if (dump) std::fprintf(dump, "0x%lx %llu\n", (unsigned long)(w * 2), (unsigned long long)c);
         const unsigned long a = w * 2;
         auto it = std::upper_bound(syms.begin(), syms.end(), std::make_pair(a, std::string("\xff")));
         per[it == syms.begin() ? std::string("?") : std::prev(it)->second] += c;
     }
+    if (dump) std::fclose(dump);
     std::vector<std::pair<uint64_t, std::string>> v;
     for (auto& x : per)
         if (!handlers_only || x.first.rfind("__vector_", 0) == 0) v.emplace_back(x.second, x.first);

@@ -25,9 +25,9 @@ constexpr uint8_t kServoPortBMask = 0x07;  // PB0..PB2 = channels 6..8
 constexpr uint8_t kTickPinBit = PB4;
 constexpr uint8_t kLedPinBit = PB5;
 
-// Port D bit for channels 0..5 (D2..D7); port B bit for channels 6..8 (D8..D10).
-inline uint8_t servo_portd_bit(uint8_t ch) { return ch < 6 ? (uint8_t)(1u << (ch + 2)) : 0; }
-inline uint8_t servo_portb_bit(uint8_t ch) { return ch >= 6 && ch < 9 ? (uint8_t)(1u << (ch - 6)) : 0; }
+// The pins of a channel as one mask, PORTD's in the low byte and PORTB's in the high one: channel
+// c is bit c + 2 (PD2..PD7 for channels 0..5, then PB0..PB2 for 6..8).
+inline uint16_t servo_port_mask(uint8_t ch) { return ch < 9 ? (uint16_t)(1u << (ch + 2)) : 0; }
 
 }  // namespace avr
 }  // namespace gl

@@ -65,6 +65,13 @@ void ServoFrame::set_pulse_us(uint8_t channel, uint16_t width_us) {
 
 namespace {
 constexpr uint8_t kMaxShift = hal::kServoCount - 1;   // build() moves a pulse by at most this many gaps
+
+ServoEdge edge_at(uint16_t t, uint16_t mask) {
+    ServoEdge e;
+    e.at_b = (uint16_t)(t | (uint16_t)((mask >> 8) << 13));
+    e.toggle_d = (uint8_t)mask;
+    return e;
+}
 static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs * kCountsPerUs,
               "every rise comes at least a gap before the shortest pulse's fall");
 }  // namespace
@@ -89,47 +96,38 @@ void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
         }
         order[i] = ch;
     }
-    uint8_t rise_d[kMaxShift + 1] = {}, rise_b[kMaxShift + 1] = {};
+    // Toggles as one 16-bit mask per edge: PORTD in the low byte, PORTB in the high one
+    // (servo_port_mask).
+    uint16_t rise[kMaxShift + 1] = {};
     uint8_t slots = 0;   // rise slots 0..slots-1 in use
-    uint16_t fall_at[hal::kServoCount];
-    uint8_t fall_d[hal::kServoCount], fall_b[hal::kServoCount];
+    uint16_t fall_at[hal::kServoCount], fall[hal::kServoCount];
     uint8_t nf = 0;
     for (uint8_t i = 0; i < n; ++i) {
         const uint8_t ch = order[i];
-        uint16_t fall = (uint16_t)(widths[ch] * kCountsPerUs);   // rises and falls run the same code: no trim
-        const uint8_t d = servo_portd_bit(ch), b = servo_portb_bit(ch);
+        uint16_t t = (uint16_t)(widths[ch] * kCountsPerUs);   // rises and falls run the same code: no trim
+        const uint16_t m = servo_port_mask(ch);
         uint8_t k = 0;
         if (nf) {
             const uint16_t last = fall_at[nf - 1];
-            while (fall != last && fall < (uint16_t)(last + kMinGapCounts)) {
-                fall = (uint16_t)(fall + kMinGapCounts);
+            while (t != last && t < (uint16_t)(last + kMinGapCounts)) {
+                t = (uint16_t)(t + kMinGapCounts);
                 ++k;
             }
-        }
-        rise_d[k] |= d;
-        rise_b[k] |= b;
-        if (k >= slots) slots = (uint8_t)(k + 1);
-        if (nf && fall == fall_at[nf - 1]) {
-            fall_d[nf - 1] |= d;
-            fall_b[nf - 1] |= b;
+            if (t == last) --nf;   // shares the last fall's write
+            else fall[nf] = 0;
         } else {
-            fall_at[nf] = fall;
-            fall_d[nf] = d;
-            fall_b[nf] = b;
-            ++nf;
+            fall[0] = 0;
         }
+        fall_at[nf] = t;
+        fall[nf] |= m;
+        ++nf;
+        rise[k] |= m;
+        if (k >= slots) slots = (uint8_t)(k + 1);
     }
     uint8_t e = 0;
-    for (uint8_t k = 0; k < slots; ++k) {
-        if (!(rise_d[k] | rise_b[k])) continue;
-        out.edge[e].at_b = (uint16_t)(k * kMinGapCounts | (uint16_t)((uint16_t)rise_b[k] << 13));
-        out.edge[e].toggle_d = rise_d[k];
-        ++e;
-    }
-    for (uint8_t i = 0; i < nf; ++i, ++e) {
-        out.edge[e].at_b = (uint16_t)(fall_at[i] | (uint16_t)((uint16_t)fall_b[i] << 13));
-        out.edge[e].toggle_d = fall_d[i];
-    }
+    for (uint8_t k = 0; k < slots; ++k)
+        if (rise[k]) out.edge[e++] = edge_at((uint16_t)(k * kMinGapCounts), rise[k]);
+    for (uint8_t i = 0; i < nf; ++i) out.edge[e++] = edge_at(fall_at[i], fall[i]);
     out.edges = e;
 }
 
