@@ -103,6 +103,24 @@ uint16_t fraction_q16(uint32_t r, uint32_t d) {
     return q;
 }
 
+__attribute__((noinline)) uint16_t fraction16_q16(uint16_t r, uint32_t d) {
+    if (d > 0xFFFFu) return r;   // d = 65536
+    const uint16_t d16 = static_cast<uint16_t>(d);
+    uint16_t q = 0;
+    for (uint8_t i = 0; i < 16; ++i) {
+        // r < d <= 65535, so 2r has 17 bits: with the top bit out, 2r >= d, and the 16-bit
+        // difference is the right remainder.
+        const bool carry = (r & 0x8000u) != 0;
+        r = static_cast<uint16_t>(r << 1);
+        q = static_cast<uint16_t>(q << 1);
+        if (carry || r >= d16) {
+            r = static_cast<uint16_t>(r - d16);
+            q |= 1u;
+        }
+    }
+    return q;
+}
+
 uint16_t cycle_q16(const GaitQ& q, uint32_t t_us, uint16_t& cycles_done) {
     const uint32_t n = t_us / q.period_us;
     const uint32_t r = t_us % q.period_us;  // one divmod call with the /
@@ -115,10 +133,10 @@ PhaseQ leg_phase_q(const GaitQ& q, uint8_t i, uint16_t cyc_q16) {
     const uint16_t p = static_cast<uint16_t>(cyc_q16 - q.phase_q16[i]);
     if (p < q.duty_q16[i]) {
         s.stance = true;
-        s.progress_q16 = fraction_q16(p, q.duty_q16[i]);
+        s.progress_q16 = fraction16_q16(p, q.duty_q16[i]);
     } else {
         s.stance = false;
-        s.progress_q16 = fraction_q16(p - q.duty_q16[i], 65536UL - q.duty_q16[i]);
+        s.progress_q16 = fraction16_q16(static_cast<uint16_t>(p - q.duty_q16[i]), 65536UL - q.duty_q16[i]);
     }
     return s;
 }

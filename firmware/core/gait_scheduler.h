@@ -62,6 +62,8 @@ uint32_t sin2_pi_q16(uint16_t u);
 
 // floor(r 65536 / d) for r < d < 2^31 (16 steps of shift and subtract).
 uint16_t fraction_q16(uint32_t r, uint32_t d);
+// The same for r < d <= 65536 in 16-bit steps (half the AVR's cycles): the leg phases.
+uint16_t fraction16_q16(uint16_t r, uint32_t d);
 
 // back_bend_rad in Q16 rad from the prepared gait and the amplitude (Q16 rad).
 int32_t back_bend_q16(const GaitQ& q, uint32_t amplitude_q16, uint16_t cyc_q16);

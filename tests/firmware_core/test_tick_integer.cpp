@@ -61,6 +61,21 @@ TEST_CASE("fraction_q16 is floor(r 65536 / d)") {
     CHECK(fraction_q16(65535, 65536) == 65535);
 }
 
+TEST_CASE("fraction16_q16 is fraction_q16 for every r < d <= 65536 tried") {
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<uint32_t> dd(1, 65536);
+    for (int k = 0; k < 200000; ++k) {
+        // The edges (d = 1, 2, 65535, 65536; r = 0, d - 1, r with the top bit set), then random.
+        const uint32_t edge_d[6] = {1, 2, 32769, 65535, 65536, 40000};
+        const uint32_t d = k < 600 ? edge_d[k % 6] : dd(rng);
+        const uint32_t r = k < 600 ? (k / 6 % 3 == 0 ? 0 : k / 6 % 3 == 1 ? d - 1 : (d - 1) / 2 + (d - 1) % 2)
+                                   : std::uniform_int_distribution<uint32_t>(0, d - 1)(rng);
+        CAPTURE(r);
+        CAPTURE(d);
+        REQUIRE(fraction16_q16(static_cast<uint16_t>(r), d) == fraction_q16(r, d));
+    }
+}
+
 TEST_CASE("cycle_q16: frac(t/T) in Q16 and whole cycles, against double") {
     std::mt19937 rng(2);
     for (float T : {100.0f, 790.0f, 950.0f, 1234.0f, 5000.0f}) {
