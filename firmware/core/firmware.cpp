@@ -34,10 +34,8 @@ void Firmware::begin() {
     boot_counter_ = bump_boot_counter(board_.storage);
     reset_cause_ = board_.system.reset_cause();
 
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        slew_[ch].set_limits(cfg_.servo[ch].min_us, cfg_.servo[ch].max_us);
-        board_.servos.set_pulse_us(ch, 0);  // limp until told to hold a pose
-    }
+    // Limp until told to hold a pose (power_servos then starts the limiters at the targets).
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
     refresh_servo_maps();
     servos_on_ = false;
     state_ = proto::DeviceState::idle;

@@ -162,7 +162,9 @@ private:
     MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
     EnergyCounter energy_;
     proto::TrialDoneWire result_;
-    SlewLimiter slew_[hal::kServoCount];
+    // Without limits of their own: target_us_ is clamped by the servo map and a new calibration
+    // pulls the position in (cmd_set_servo_cal), so they stay inside cfg_.servo's.
+    SlewCore slew_[hal::kServoCount];
     int32_t target_q16_[hal::kServoCount];  // joint angles (Q16 rad); pulses follow the calibration
     uint16_t target_us_[hal::kServoCount];  // target_q16_ through the servo map
     ServoMapQ map_[hal::kServoCount];       // cfg_.servo prepared for the integer map

@@ -107,7 +107,7 @@ void Firmware::cmd_set_servo_cal(const proto::Frame& f) {
     const uint8_t bad = check_servo_calibration(w);
     if (bad != kParamNone) return nack(f.type, NackCode::bad_parameter, bad);
     cfg_.servo[w.index] = w;
-    slew_[w.index].set_limits(w.min_us, w.max_us);
+    slew_[w.index].clamp_to(w.min_us, w.max_us);   // validated: min < max
     refresh_servo_maps();
     ack(f.type);
 }

@@ -87,13 +87,13 @@ float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t
 }
 
 // Out of line (LTO too): inline, an array of limiters is initialised from a copy of its 8-byte
-// pattern, which avr-gcc keeps in RAM (72 bytes for the firmware's nine).
-__attribute__((noinline)) SlewLimiter::SlewLimiter() : position_us_(1500), credit_q8_(0), min_us_(500), max_us_(2500) {}
+// pattern, which avr-gcc keeps in RAM.
+__attribute__((noinline)) SlewLimiter::SlewLimiter() : min_us_(500), max_us_(2500) { SlewCore::reset(1500); }
 
 void SlewLimiter::set_limits(uint16_t min_us, uint16_t max_us) {
     min_us_ = min_us;
     max_us_ = max_us < min_us ? min_us : max_us;
-    position_us_ = clamp(position_us_);
+    clamp_to(min_us_, max_us_);
 }
 
 uint16_t SlewLimiter::clamp(uint16_t us) const {
@@ -102,9 +102,9 @@ uint16_t SlewLimiter::clamp(uint16_t us) const {
     return us;
 }
 
-void SlewLimiter::reset(uint16_t pulse_us) {
-    position_us_ = clamp(pulse_us);
-    credit_q8_ = 0;
+void SlewCore::clamp_to(uint16_t min_us, uint16_t max_us) {
+    if (position_us_ < min_us) position_us_ = min_us;
+    if (position_us_ > max_us) position_us_ = max_us;
 }
 
 uint32_t slew_step_q8(float max_us_per_step) {
@@ -127,8 +127,9 @@ uint16_t SlewLimiter::step(uint16_t target_us, float max_us_per_step) {
     return step_q8(target_us, slew_step_q8(max_us_per_step));
 }
 
-uint16_t SlewLimiter::step_q8(uint16_t target_us, uint32_t max_q8) {
-    const uint16_t target = clamp(target_us);
+// The position stays between where it was and the target, so a position and a target inside
+// the limits keep every output inside them without a clamp here.
+uint16_t SlewCore::step_q8(uint16_t target, uint32_t max_q8) {
     if (target == position_us_ || max_q8 == 0) {
         credit_q8_ = 0;  // holding: no credit builds up for a later jump
         return position_us_;
@@ -141,10 +142,7 @@ uint16_t SlewLimiter::step_q8(uint16_t target_us, uint32_t max_q8) {
     credit -= static_cast<uint32_t>(move) << 8;
     credit_q8_ = credit > 256 ? 256 : static_cast<uint16_t>(credit);  // no hoarding beyond one quantum
     position_us_ = target > position_us_ ? position_us_ + move : position_us_ - move;
-    position_us_ = clamp(position_us_);
     return position_us_;
 }
-
-uint16_t SlewLimiter::current() const { return position_us_; }
 
 }  // namespace gl

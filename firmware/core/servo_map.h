@@ -52,26 +52,52 @@ uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad);
 // tick, or 1 us (the pulse quantum) when the limit is below 1 us per tick. The unused fraction
 // carries over as credit (at most 1 us), so the average speed never exceeds the limit (over n
 // ticks at most n * max + 1 us), slow limits progress at exactly their rate, and faster ones at
-// between floor(max) and max. Every output is inside the limits (set_limits; [500, 2500] until
-// set).
-class SlewLimiter {
+// between floor(max) and max.
+//
+// SlewCore is the motion alone, without limits: the caller keeps every target and the position
+// inside the hard limits itself. The firmware does (its targets come out of the servo map,
+// clamped into the calibration's limits, and a new calibration pulls the position in with
+// clamp_to), which saves each of its nine channels a copy of limits cfg_.servo already holds.
+class SlewCore {
+public:
+    // Starts at 0 us: meaningless until reset() (a zero pattern, so an array of them needs no
+    // initialiser in RAM).
+    SlewCore() = default;
+    // Jump to pulse_us without limiting: only for a servo that is not yet powered.
+    void reset(uint16_t pulse_us) {
+        position_us_ = pulse_us;
+        credit_q8_ = 0;
+    }
+    // One tick towards target_us; max_q8_per_step = slew_step_q8(...), 1/256 us. 0 holds.
+    uint16_t step_q8(uint16_t target_us, uint32_t max_q8_per_step);
+    uint16_t current() const { return position_us_; }
+    // New limits (min <= max) pull the position in.
+    void clamp_to(uint16_t min_us, uint16_t max_us);
+
+private:
+    uint16_t position_us_ = 0;
+    uint16_t credit_q8_ = 0;   // carried-over fraction, 1/256 us, at most 256 between steps
+};
+
+// SlewCore with its own hard limits: every output is inside them (set_limits; [500, 2500] until
+// set), targets and resets are clamped.
+class SlewLimiter : public SlewCore {
 public:
     SlewLimiter();
     void set_limits(uint16_t min_us, uint16_t max_us);
     void set_limits(const ServoCalibration& c) { set_limits(c.min_us, c.max_us); }
     // Jump to pulse_us (clamped) without limiting: only for a servo that is not yet powered.
-    void reset(uint16_t pulse_us);
+    void reset(uint16_t pulse_us) { SlewCore::reset(clamp(pulse_us)); }
     // One tick towards target_us (clamped). A non-finite or negative step holds the position.
     uint16_t step(uint16_t target_us, float max_us_per_step);
     // Same as step(target_us, max_us_per_step) with max_us_per_step = slew_step_q8(...) / 256:
     // integer only (step() itself is this with the limit converted).
-    uint16_t step_q8(uint16_t target_us, uint32_t max_q8_per_step);
-    uint16_t current() const;
+    uint16_t step_q8(uint16_t target_us, uint32_t max_q8_per_step) {
+        return SlewCore::step_q8(clamp(target_us), max_q8_per_step);
+    }
 
 private:
     uint16_t clamp(uint16_t us) const;
-    uint16_t position_us_;
-    uint16_t credit_q8_;   // carried-over fraction, 1/256 us, at most 256 between steps
     uint16_t min_us_;
     uint16_t max_us_;
 };
