@@ -16,16 +16,14 @@ constexpr uint8_t kMaxShift = 20;
 
 // Everything that depends only on the geometry, in the fixed-point frame of the solver
 // (lengths Q_shift, squared lengths Q_2shift), recomputed only when the geometry changes (the
-// key is the geometry's 16 bytes). Lengths are rounded to the grid once, so the integer
+// key is the geometry's bytes). Lengths are rounded to the grid once, so the integer
 // identities of the solver hold exactly for the rounded geometry (exact for lengths that are
 // multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
-struct GeometryCache {
-    // The geometry's bytes. Zero at start (the cache lives in .bss): an all-zero geometry matches
-    // it and finds usable = false, which is what rebuilding it would give (no crank).
-    uint32_t key[4];
+// Zero at start (the caches live in .bss): an all-zero geometry matches the key and finds
+// usable = false, which is what rebuilding it would give (no crank).
+struct SolverCache {
     bool usable;                // the reach fits the fixed-point frame
     uint8_t shift;
-    uint32_t exp_add;           // fm::float_exp_add(shift)
     int32_t half_sep_q;         // d/2
     int32_t reach_q;            // floor(sqrt(max2)): larger |coordinate| is out of reach
     uint32_t min2, max2;        // shrunk annulus, squared
@@ -34,6 +32,16 @@ struct GeometryCache {
     uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
     int32_t margin_q20;         // singularity margin, Q20 radians
     uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| beyond: front out (float bits; Q8 in g_cache_q)
+};
+// The float interface's (the host's): keyed by the FiveBarGeometry's 16 bytes.
+struct GeometryCache : SolverCache {
+    uint32_t key[4];
+    uint32_t exp_add;           // fm::float_exp_add(shift)
+};
+// The integer interface's (the firmware's): keyed by the FiveBarGeometryQ's 8 bytes, no float
+// conversion (12 bytes of the AVR's RAM less than the float interface's).
+struct GeometryCacheQ : SolverCache {
+    uint16_t key[4];
 };
 GeometryCache g_cache;
 
@@ -106,9 +114,9 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
 // The cache key against a geometry's first n bytes: the XORed bytes ORed in a loop without an
 // early exit (a float compare is a ~50-cycle call on the AVR, memcmp's call and loop ~130 cycles
 // of a solve; unrolled, 16 bytes cost ~180 bytes of flash).
-__attribute__((always_inline)) inline bool key_differs(const GeometryCache& c, const void* g, uint8_t n) {
+__attribute__((always_inline)) inline bool key_differs(const void* key, const void* g, uint8_t n) {
     const uint8_t* p = static_cast<const uint8_t*>(g);
-    const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
+    const uint8_t* q = static_cast<const uint8_t*>(key);
     uint8_t differ = 0;
     for (uint8_t i = 0; i < n; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
     return differ != 0;
@@ -117,7 +125,7 @@ __attribute__((always_inline)) inline bool key_differs(const GeometryCache& c, c
 const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     GeometryCache& c = g_cache;
     static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
-    if (key_differs(c, &g, sizeof g)) rebuild_cache(c, g);
+    if (key_differs(c.key, &g, sizeof g)) rebuild_cache(c, g);
     return c;
 }
 
@@ -135,7 +143,7 @@ struct Triangle {
     int16_t s, a, b;
 };
 
-__attribute__((always_inline)) inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
+__attribute__((always_inline)) inline Triangle triangle(const SolverCache& c, uint32_t dist2) {
     int8_t se;
     const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S ~ sm 2^se
     // max(|A|, |B|) = d^2 + |a^2 - b^2| (< 2^31 - 2^16 for a usable geometry). Everything is
@@ -180,7 +188,7 @@ inline int32_t q20_to_q16(int32_t v) { return v >= 0 ? (v + 8) >> 4 : -((8 - v) 
 // status (everything but the crank angles: validate_gait checks hundreds of targets).
 // Inlined into its callers (on the AVR only the integer interface calls it): the call and a
 // second prologue/epilogue cost ~150 cycles per solve.
-__attribute__((always_inline)) inline IkStatus solve_fixed(const GeometryCache& c, int32_t xq, int32_t yq,
+__attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c, int32_t xq, int32_t yq,
                                                            int32_t* front_q20, int32_t* rear_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
@@ -279,7 +287,7 @@ __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
 
 // The cache of an integer geometry, in integers only: the same grid and the same quantities as
 // rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
-GeometryCache g_cache_q;
+GeometryCacheQ g_cache_q;
 
 // v 2^k / div, rounded (v 2^k < 2^31 by the caller's bounds). Out of line: each variable shift
 // is a loop on the AVR.
@@ -293,8 +301,7 @@ __attribute__((noinline)) uint32_t product16(uint16_t a, uint16_t b) { return fm
 
 // noclone: a copy specialised for the one global cache would store every field with 4-byte STS
 // instructions instead of 2-byte displacements from a pointer.
-__attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const FiveBarGeometryQ& g) {
-    memset(c.key, 0, sizeof c.key);
+__attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const FiveBarGeometryQ& g) {
     memcpy(c.key, &g, sizeof g);
     c.usable = false;
     const uint32_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
@@ -335,10 +342,10 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const 
     c.usable = true;
 }
 
-const GeometryCache& geometry_cache_q(const FiveBarGeometryQ& g) {
-    GeometryCache& c = g_cache_q;
-    static_assert(sizeof g <= sizeof c.key, "the integer geometry keys the cache");
-    if (key_differs(c, &g, sizeof g)) rebuild_cache_q(c, g);
+const GeometryCacheQ& geometry_cache_q(const FiveBarGeometryQ& g) {
+    GeometryCacheQ& c = g_cache_q;
+    static_assert(sizeof g == sizeof c.key, "the integer geometry keys the cache");
+    if (key_differs(c.key, &g, sizeof g)) rebuild_cache_q(c, g);
     return c;
 }
 
@@ -355,7 +362,7 @@ __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
 }
 
 IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
-    const GeometryCache& c = geometry_cache_q(g);
+    const GeometryCacheQ& c = geometry_cache_q(g);
     if (!c.usable) return IkStatus::not_finite;
     // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
     if (x_q8 > static_cast<int32_t>(c.bound_x_bits) || x_q8 < -static_cast<int32_t>(c.bound_x_bits) ||
