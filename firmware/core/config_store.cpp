@@ -10,7 +10,7 @@ constexpr uint8_t kHeader = 4;
 constexpr uint8_t kBody = proto::kGeometryWireSize + hal::kServoCount * proto::kServoCalWireSize;
 }  // namespace
 
-uint16_t bump_boot_counter(hal::Storage& s) {
+uint16_t bump_boot_counter(hal::StorageHandle s) {
     uint8_t b[4];
     uint16_t n = 0;
     if (s.read(kBootCounterAddr, b, 4)) {
@@ -39,7 +39,7 @@ constexpr uint8_t kChunk = 16;
 // below the IK's own frames.
 class RecordWriter {
 public:
-    explicit RecordWriter(hal::Storage& s) : s_(s) {}
+    explicit RecordWriter(hal::StorageHandle s) : s_(s) {}
     void put(const uint8_t* b, uint8_t n) {
         crc_ = proto::crc16_ccitt(b, n, crc_);
         ok_ = ok_ && s_.write(addr_, b, n) && read_back_matches(addr_, b, n);
@@ -60,20 +60,20 @@ private:
         }
         return true;
     }
-    hal::Storage& s_;
+    hal::StorageHandle s_;
     uint16_t addr_ = kCalibrationAddr;
     uint16_t crc_ = 0xFFFF;
     bool ok_ = true;
 };
 
-bool read_geometry(hal::Storage& s, proto::GeometryWire& g) {
+bool read_geometry(hal::StorageHandle s, proto::GeometryWire& g) {
     uint8_t b[proto::kGeometryWireSize];
     if (!s.read(kGeometryAt, b, sizeof b)) return false;
     proto::Reader r(b, sizeof b);
     return proto::read(r, g);
 }
 
-bool read_servo(hal::Storage& s, uint8_t i, proto::ServoCalWire& c) {
+bool read_servo(hal::StorageHandle s, uint8_t i, proto::ServoCalWire& c) {
     uint8_t b[proto::kServoCalWireSize];
     if (!s.read(static_cast<uint16_t>(kServoAt + i * proto::kServoCalWireSize), b, sizeof b)) return false;
     proto::Reader r(b, sizeof b);
@@ -81,7 +81,7 @@ bool read_servo(hal::Storage& s, uint8_t i, proto::ServoCalWire& c) {
 }
 }  // namespace
 
-bool save_calibration(hal::Storage& s, const FirmwareConfig& cfg) {
+bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
     RecordWriter out(s);
     uint8_t b[proto::kGeometryWireSize];  // the largest piece
     const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};
@@ -104,7 +104,7 @@ bool save_calibration(hal::Storage& s, const FirmwareConfig& cfg) {
     return out.ok();
 }
 
-LoadResult load_calibration(hal::Storage& s, FirmwareConfig& cfg) {
+LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
     // Blank check and CRC over the whole record, a chunk at a time.
     uint8_t b[kChunk];
     uint8_t head[kHeader] = {0, 0, 0, 0};

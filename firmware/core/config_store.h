@@ -18,13 +18,13 @@ constexpr uint8_t kCalibrationLayout = 1;
 
 // Reads the boot counter (0 if blank/corrupt), increments it, writes it back, returns the new
 // value.
-uint16_t bump_boot_counter(hal::Storage& s);
+uint16_t bump_boot_counter(hal::StorageHandle s);
 
 enum class LoadResult : uint8_t { ok, blank, corrupt, invalid };
 // Loads the calibration record into cfg. On anything but ok, cfg is left untouched (the record
 // is checked whole before any of it is applied; only a storage device failing between the check
 // and the apply, reported as corrupt, could leave cfg part-written).
-LoadResult load_calibration(hal::Storage& s, FirmwareConfig& cfg);
-bool save_calibration(hal::Storage& s, const FirmwareConfig& cfg);
+LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg);
+bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg);
 
 }  // namespace gl

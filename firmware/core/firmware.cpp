@@ -130,10 +130,7 @@ void Firmware::send(const proto::Frame& f) {
     size_t n = proto::encode_frame(f, buf, sizeof buf);
     // Never block the control loop on a full queue: a dropped reply is recovered by the host's
     // retransmission (answered from last_reply_ or afresh), a dropped telemetry frame by the next one.
-    if (n == 0 || board_.uart.write_space() < n) {
-        ++tx_dropped_;
-        return;
-    }
+    if (n == 0 || board_.uart.write_space() < n) return;
     board_.uart.write(buf, n);
 }
 

@@ -145,7 +145,6 @@ private:
     uint16_t telemetry_ms_ = kDefaultTelemetryMs;
     uint16_t rx_ok_ = 0;
     uint16_t rx_bad_ = 0;
-    uint16_t tx_dropped_ = 0;
 
     // Uptime that does not wrap with micros() (which does every ~71 minutes).
     void update_uptime();

@@ -77,7 +77,21 @@ protected:
     ~System() = default;
 };
 
-// Everything a target hands to the firmware core.
+}  // namespace hal
+}  // namespace gl
+
+#if defined(GAITLAB_BOUND_BOARD)
+// The target binds its board at compile time (the ATmega328P, see its CMakeLists): its
+// bound_board.h defines hal::Board with the same members, whose calls go straight to the
+// target's drivers (no vtables, which avr-gcc keeps in RAM, and a plain call at every site),
+// and the two handles below.
+#include "bound_board.h"
+#else
+namespace gl {
+namespace hal {
+
+// Everything a target hands to the firmware core (the host emulator, the unit tests, the fuzzer:
+// implementations chosen at run time).
 struct Board {
     Clock& clock;
     Uart& uart;
@@ -86,6 +100,10 @@ struct Board {
     Storage& storage;
     System& system;
 };
+// How a driver holds its bus and a function takes the storage (bound boards: an empty value).
+using I2cHandle = I2c&;
+using StorageHandle = Storage&;
 
 }  // namespace hal
 }  // namespace gl
+#endif

@@ -6,7 +6,7 @@
 
 namespace gl {
 
-Ina219::Ina219(hal::I2c& bus, uint8_t addr) : bus_(bus), addr_(addr) {}
+Ina219::Ina219(hal::I2cHandle bus, uint8_t addr) : bus_(bus), addr_(addr) {}
 
 bool Ina219::write_reg(uint8_t reg, uint16_t value) {
     const uint8_t tx[3] = {reg, static_cast<uint8_t>(value >> 8), static_cast<uint8_t>(value)};

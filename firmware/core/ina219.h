@@ -75,7 +75,7 @@ public:
         bool overflow() const { return (bus & ina219::kBusOverflowBit) != 0; }
     };
 
-    explicit Ina219(hal::I2c& bus, uint8_t addr = 0x40);
+    explicit Ina219(hal::I2cHandle bus, uint8_t addr = 0x40);
 
     // Writes the configuration and the calibration trunc(0.04096 / (current_lsb * r_shunt)),
     // current_lsb = max_expected / 32768, and reads both back. False on an I2C error, a
@@ -116,7 +116,7 @@ private:
     bool write_reg(uint8_t reg, uint16_t value);
     bool read_reg(uint8_t reg, uint16_t& value);
 
-    hal::I2c& bus_;
+    hal::I2cHandle bus_;
     uint8_t addr_;
     hal::I2cStatus status_ = hal::I2cStatus::ok;
     float current_lsb_ma_ = 0.0f;

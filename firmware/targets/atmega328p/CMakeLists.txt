@@ -6,8 +6,13 @@ set(GAITLAB_RAM_BUDGET 1024 CACHE STRING "static RAM budget in bytes (half the c
 # simulated board can still run an oversized image (the chip has 32 KB / 2 KB) and only warns.
 option(GAITLAB_ENFORCE_BUDGET "fail the build when an image exceeds the flash/RAM budget" ON)
 
+# The board is bound at compile time (bound_board.h): core/hal.h takes its hal::Board from here,
+# for the core and this layer alike (one definition for the whole image).
+target_compile_definitions(gaitlab_fw_flags INTERFACE GAITLAB_BOUND_BOARD)
+target_include_directories(gaitlab_fw_flags INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_library(gaitlab_avr_target STATIC
-  servo_frame.cpp usart.cpp twi_master.cpp eeprom_storage.cpp system.cpp cxx_support.cpp)
+  servo_frame.cpp usart.cpp twi_master.cpp eeprom_storage.cpp system.cpp bound_board.cpp cxx_support.cpp)
 target_include_directories(gaitlab_avr_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                      ${PROJECT_SOURCE_DIR}/firmware/core)
 target_link_libraries(gaitlab_avr_target PUBLIC gaitlab_fw_flags)

@@ -5,7 +5,7 @@
 namespace gl {
 namespace avr {
 
-uint16_t EepromStorage::size() const { return (uint16_t)(E2END + 1); }
+uint16_t EepromStorage::size() { return (uint16_t)(E2END + 1); }
 
 bool EepromStorage::read(uint16_t addr, uint8_t* buf, uint16_t n) {
     if (addr > size() || n > size() - addr) return false;

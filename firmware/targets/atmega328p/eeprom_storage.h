@@ -7,11 +7,13 @@
 namespace gl {
 namespace avr {
 
-class EepromStorage final : public hal::Storage {
+// hal::Storage's calls, bound at compile time (core/hal.h, bound_board.h): static, the chip has
+// one EEPROM and the object no state.
+class EepromStorage {
 public:
-    uint16_t size() const override;
-    bool read(uint16_t addr, uint8_t* buf, uint16_t n) override;
-    bool write(uint16_t addr, const uint8_t* buf, uint16_t n) override;
+    static uint16_t size();
+    static bool read(uint16_t addr, uint8_t* buf, uint16_t n);
+    static bool write(uint16_t addr, const uint8_t* buf, uint16_t n);
 };
 
 }  // namespace avr

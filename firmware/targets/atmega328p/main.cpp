@@ -4,6 +4,11 @@
 #include "board_loop.h"
 #include "core/firmware.h"
 
+// The receive ring (usart.h) holds the longest command whole: SET_GAIT, COBS-encoded, delimiter.
+static_assert(gl::avr::kUartRxSize - 1 >= gl::proto::cobs_max_encoded(gl::proto::kFrameHeaderSize + gl::proto::kGaitWireSize +
+                                                                    gl::proto::kFrameCrcSize) + 1,
+              "a command frame fits the receive ring");
+
 namespace {
 gl::avr::BoardParts g_parts;
 gl::Firmware g_firmware(g_parts.board);   // after g_parts in this file: constructed after it

@@ -39,9 +39,9 @@ hal::ResetCause reset_cause_from_mcusr(uint8_t mcusr) {
 
 void AvrSystem::begin() { wdt_enable(WDTO_1S); }
 
-hal::ResetCause AvrSystem::reset_cause() const { return reset_cause_from_mcusr(g_mcusr); }
+hal::ResetCause AvrSystem::reset_cause() { return reset_cause_from_mcusr(g_mcusr); }
 
-uint8_t AvrSystem::reset_flags() const { return g_mcusr; }
+uint8_t AvrSystem::reset_flags() { return g_mcusr; }
 
 void AvrSystem::watchdog_kick() { wdt_reset(); }
 

@@ -14,12 +14,14 @@ namespace avr {
 // Fill byte of the free RAM painted at boot (see system.cpp): a stack high-water mark.
 constexpr uint8_t kStackPaint = 0xC5;
 
-class AvrSystem final : public hal::System {
+// hal::System's calls, bound at compile time (core/hal.h, bound_board.h): static, the state is
+// the chip's.
+class AvrSystem {
 public:
-    void begin();                               // starts the watchdog (1 s)
-    hal::ResetCause reset_cause() const override;
-    void watchdog_kick() override;
-    uint8_t reset_flags() const;                // raw MCUSR bits captured at boot
+    static void begin();                        // starts the watchdog (1 s)
+    static hal::ResetCause reset_cause();
+    static void watchdog_kick();
+    static uint8_t reset_flags();               // raw MCUSR bits captured at boot
 };
 
 // Maps MCUSR bits to a cause; the strongest evidence wins (a watchdog or brown-out reset also

@@ -9,7 +9,7 @@ namespace gl {
 namespace avr {
 
 namespace {
-TwiMaster g_twi(servo_frame());
+TwiMaster g_twi;
 constexpr uint8_t kRun = _BV(TWINT) | _BV(TWEN) | _BV(TWIE);
 }  // namespace
 
@@ -32,9 +32,9 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
                                    uint8_t* rx, size_t rx_len) {
     if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
     // A stop from the previous transaction may still be on the bus.
-    uint32_t t0 = clock_.micros();
+    uint32_t t0 = servo_frame().micros();
     while (TWCR & _BV(TWSTO)) {
-        if (clock_.micros() - t0 > kTwiTimeoutUs) break;
+        if (servo_frame().micros() - t0 > kTwiTimeoutUs) break;
     }
     addr_ = addr7;
     tx_ = tx;
@@ -47,13 +47,12 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
     compiler_barrier();                 // the transaction is set up before the handler can run
     busy_ = 1;
     TWCR = kRun | _BV(TWSTA);
-    t0 = clock_.micros();
+    t0 = servo_frame().micros();
     while (busy_) {
-        if (clock_.micros() - t0 > kTwiTimeoutUs) {
+        if (servo_frame().micros() - t0 > kTwiTimeoutUs) {
             // Reset the TWI unit: it releases SDA/SCL and forgets the transaction.
             TWCR = 0;
             busy_ = 0;
-            ++timeouts_;
             TWCR = _BV(TWEN);
             return hal::I2cStatus::timeout;
         }

@@ -15,20 +15,19 @@ namespace avr {
 constexpr uint32_t kTwiHz = 400000;
 constexpr uint32_t kTwiTimeoutUs = 2000;
 
-class TwiMaster final : public hal::I2c {
+class TwiMaster {
 public:
-    explicit TwiMaster(const hal::Clock& clock) : clock_(clock) {}
     void begin();
+    // hal::I2c's call (bound at compile time: core/hal.h, bound_board.h). Times out on
+    // servo_frame().micros().
     hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
-                            uint8_t* rx, size_t rx_len) override;
-    uint16_t timeouts() const { return timeouts_; }
+                            uint8_t* rx, size_t rx_len);
 
     void on_twi();   // TWI handler body
 
 private:
     void finish(hal::I2cStatus status);
 
-    const hal::Clock& clock_;
     const uint8_t* tx_ = nullptr;
     uint8_t* rx_ = nullptr;
     uint8_t addr_ = 0;
@@ -37,7 +36,6 @@ private:
     volatile uint8_t busy_ = 0;
     uint8_t addr_phase_ = 0;       // the address byte is on the bus
     volatile hal::I2cStatus status_ = hal::I2cStatus::ok;
-    uint16_t timeouts_ = 0;
 };
 
 TwiMaster& twi_master();

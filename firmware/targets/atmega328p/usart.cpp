@@ -8,8 +8,10 @@ namespace avr {
 
 namespace {
 Usart0 g_usart;
-constexpr uint8_t kRxMask = kUartRxSize - 1;
 constexpr uint8_t kTxMask = kUartTxSize - 1;
+static_assert((kUartTxSize & kTxMask) == 0, "the transmit ring wraps with a mask");
+
+inline uint8_t rx_next(uint8_t i) { return (uint8_t)(i + 1 == kUartRxSize ? 0 : i + 1); }
 }  // namespace
 
 Usart0& usart0() { return g_usart; }
@@ -28,7 +30,7 @@ size_t Usart0::read(uint8_t* buf, size_t max) {
     compiler_barrier();                 // the bytes up to head are read after head
     while (n < max && tail != head) {
         buf[n++] = rx_[tail];
-        tail = (uint8_t)((tail + 1) & kRxMask);
+        tail = rx_next(tail);
     }
     compiler_barrier();                 // ...and before their slots are handed back
     rx_tail_ = tail;
@@ -64,11 +66,8 @@ void Usart0::on_rx() {
     // HIL pulse-train test, and the failsafe ended it).
     uint8_t c = UDR0;
     uint8_t head = rx_head_;
-    uint8_t next = (uint8_t)((head + 1) & kRxMask);
-    if (next == rx_tail_) {
-        ++rx_overruns_;
-        return;
-    }
+    uint8_t next = rx_next(head);
+    if (next == rx_tail_) return;       // full: the byte is lost (the frame's CRC tells)
     rx_[head] = c;
     compiler_barrier();
     rx_head_ = next;

@@ -1,7 +1,8 @@
 // USART0 at 115200 baud (U2X, UBRR 16: 117647 baud, +2.1 %, the rate every Arduino bootloader and
-// USB bridge uses), 8N1, with interrupt-driven 64-byte ring buffers (63 usable bytes each). In:
-// the host sends one command at a time and poll() runs far more often than the 5.5 ms the ring
-// takes to fill. Out: the largest frame the firmware sends (TELEMETRY, ~44 bytes encoded) fits
+// USB bridge uses), 8N1, with interrupt-driven ring buffers. In: 48 bytes (47 usable): the host
+// sends one command at a time (its link client serialises them, keep-alive PINGs included), the
+// longest is SET_GAIT at 30 bytes on the wire (main.cpp checks it), and poll() runs far more
+// often than the 4 ms the ring takes to fill (a trial tick is at most ~3.6 ms). Out: 64 bytes. the largest frame the firmware sends (TELEMETRY, ~44 bytes encoded) fits
 // whole; the firmware drops a frame it cannot queue whole, and the host's retransmission
 // recovers a dropped reply. 128 bytes out would be kinder, but the chip's 2 KB of RAM is already
 // short for the core's stack (see the AVR notes in docs).
@@ -15,16 +16,16 @@ namespace gl {
 namespace avr {
 
 constexpr uint32_t kBaud = 115200;
-constexpr uint8_t kUartRxSize = 64;    // powers of two: indices wrap with a mask
-constexpr uint8_t kUartTxSize = 64;
+constexpr uint8_t kUartRxSize = 48;    // wraps with a compare (16 bytes of RAM less than 64)
+constexpr uint8_t kUartTxSize = 64;    // a power of two: wraps with a mask
 
-class Usart0 final : public hal::Uart {
+class Usart0 {
 public:
     void begin();
-    size_t read(uint8_t* buf, size_t max) override;
-    size_t write(const uint8_t* buf, size_t n) override;
-    size_t write_space() const override;
-    uint16_t rx_overruns() const { return rx_overruns_; }
+    // hal::Uart's calls (bound at compile time: core/hal.h, bound_board.h).
+    size_t read(uint8_t* buf, size_t max);
+    size_t write(const uint8_t* buf, size_t n);
+    size_t write_space() const;
 
     void on_rx();     // USART_RX handler body
     void on_udre();   // USART_UDRE handler body
@@ -32,7 +33,6 @@ public:
 private:
     volatile uint8_t rx_head_ = 0, rx_tail_ = 0;   // head written by the handler, tail by read()
     volatile uint8_t tx_head_ = 0, tx_tail_ = 0;   // head written by write(), tail by the handler
-    volatile uint16_t rx_overruns_ = 0;            // bytes lost because the ring was full
     // The rings last: the indices above stay within the AVR's 0..63 displacement from this.
     uint8_t rx_[kUartRxSize];
     uint8_t tx_[kUartTxSize];
