@@ -18,16 +18,9 @@ constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
 }  // namespace
 
-Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        target_q16_[ch] = 0;
-        target_us_[ch] = 1500;
-    }
-    sample_ = Ina219::RawSample{0, 0, 0};
-    result_ = proto::TrialDoneWire{0, 0, 0, 0, 0, 0};
-}
-
 void Firmware::begin() {
+    failsafe_ms_ = kDefaultFailsafeMs;
+    telemetry_ms_ = kDefaultTelemetryMs;
     default_firmware_config(cfg_);
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;

@@ -38,7 +38,9 @@ constexpr uint8_t kSensorRetryTicks = 100;     // re-probe a missing INA219 once
 
 class Firmware {
 public:
-    explicit Firmware(const hal::Board& board);
+    // Every member zero: constexpr, so that the MCU's static firmware object is .bss, not start-up
+    // code; begin() sets what starts non-zero.
+    explicit constexpr Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {}
 
     void begin();
     void poll();
@@ -113,7 +115,7 @@ private:
     void remember_reply(const proto::Frame& command, const proto::Frame& reply);
     static bool read_only(uint8_t command_type);
 
-    bool cal_defaults_ = true;
+    bool cal_defaults_ = false;   // set by begin()
     uint16_t boot_counter_ = 0;
     hal::ResetCause reset_cause_ = hal::ResetCause::unknown;
 
@@ -124,7 +126,7 @@ private:
     // Trial
     uint32_t trial_start_us_ = 0;
     uint16_t trial_cycles_ = 0;
-    int8_t trial_dir_ = 1;
+    int8_t trial_dir_ = 0;        // set by START_TRIAL before any pose
     uint16_t cycles_done_ = 0;
     bool have_result_ = false;
 
@@ -132,7 +134,7 @@ private:
     bool servos_on_ = false;
 
     // Sensor and supply
-    Ina219::RawSample sample_;
+    Ina219::RawSample sample_{};
     bool sensor_ok_ = false;
     uint8_t sensor_retry_ = 0;
     uint8_t over_current_ticks_ = 0;
@@ -141,8 +143,8 @@ private:
     // Link timing
     uint32_t last_rx_us_ = 0;
     uint32_t last_telemetry_us_ = 0;
-    uint16_t failsafe_ms_ = kDefaultFailsafeMs;
-    uint16_t telemetry_ms_ = kDefaultTelemetryMs;
+    uint16_t failsafe_ms_ = 0;    // begin(): kDefaultFailsafeMs
+    uint16_t telemetry_ms_ = 0;   // begin(): kDefaultTelemetryMs
     uint16_t rx_ok_ = 0;
     uint16_t rx_bad_ = 0;
 
@@ -156,18 +158,18 @@ private:
     // (Y/Z + 0..63) from `this`, which keeps every access to them one instruction.
     proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
     ReplyCache last_reply_{};
-    FirmwareConfig cfg_;
-    proto::GaitWire gait_;          // valid while gait_valid_
-    MotionPlanQ plan_;              // gait_ and cfg_ prepared for the tick (at trial start)
+    FirmwareConfig cfg_{};
+    proto::GaitWire gait_{};        // valid while gait_valid_
+    MotionPlanQ plan_{};            // gait_ and cfg_ prepared for the tick (at trial start)
     EnergyCounter energy_;
-    proto::TrialDoneWire result_;
+    proto::TrialDoneWire result_{};
     // Without limits of their own: target_us_ is clamped by the servo map and a new calibration
     // pulls the position in (cmd_set_servo_cal), so they stay inside cfg_.servo's.
-    SlewCore slew_[hal::kServoCount];
-    int32_t target_q16_[hal::kServoCount];  // joint angles (Q16 rad); pulses follow the calibration
-    uint16_t target_us_[hal::kServoCount];  // target_q16_ through the servo map
-    ServoMapQ map_[hal::kServoCount];       // cfg_.servo prepared for the integer map
-    uint32_t slew_q8_[hal::kServoCount];    // slew limit per tick, 1/256 us
+    SlewCore slew_[hal::kServoCount]{};
+    int32_t target_q16_[hal::kServoCount]{};  // joint angles (Q16 rad); pulses follow the calibration
+    uint16_t target_us_[hal::kServoCount]{};  // target_q16_ through the servo map
+    ServoMapQ map_[hal::kServoCount]{};     // cfg_.servo prepared for the integer map
+    uint32_t slew_q8_[hal::kServoCount]{};    // slew limit per tick, 1/256 us
 };
 
 }  // namespace gl

@@ -6,17 +6,15 @@
 
 namespace gl {
 
-Ina219::Ina219(hal::I2cHandle bus, uint8_t addr) : bus_(bus), addr_(addr) {}
-
 bool Ina219::write_reg(uint8_t reg, uint16_t value) {
     const uint8_t tx[3] = {reg, static_cast<uint8_t>(value >> 8), static_cast<uint8_t>(value)};
-    status_ = bus_.transfer(addr_, tx, 3, nullptr, 0);
+    status_ = bus_.transfer(address(), tx, 3, nullptr, 0);
     return status_ == hal::I2cStatus::ok;
 }
 
 bool Ina219::read_reg(uint8_t reg, uint16_t& value) {
     uint8_t rx[2] = {0, 0};
-    status_ = bus_.transfer(addr_, &reg, 1, rx, 2);
+    status_ = bus_.transfer(address(), &reg, 1, rx, 2);
     if (status_ != hal::I2cStatus::ok) return false;
     value = static_cast<uint16_t>((rx[0] << 8) | rx[1]);
     return true;

@@ -75,7 +75,11 @@ public:
         bool overflow() const { return (bus & ina219::kBusOverflowBit) != 0; }
     };
 
-    explicit Ina219(hal::I2cHandle bus, uint8_t addr = 0x40);
+    static constexpr uint8_t kDefaultAddress = 0x40;   // A0 = A1 = GND
+    // constexpr, and all zero bytes for the default address: a firmware object holding one can
+    // be a static without start-up code (.bss).
+    explicit constexpr Ina219(hal::I2cHandle bus, uint8_t addr = kDefaultAddress)
+        : bus_(bus), addr_xor_(static_cast<uint8_t>(addr ^ kDefaultAddress)) {}
 
     // Writes the configuration and the calibration trunc(0.04096 / (current_lsb * r_shunt)),
     // current_lsb = max_expected / 32768, and reads both back. False on an I2C error, a
@@ -117,7 +121,8 @@ private:
     bool read_reg(uint8_t reg, uint16_t& value);
 
     hal::I2cHandle bus_;
-    uint8_t addr_;
+    uint8_t address() const { return static_cast<uint8_t>(addr_xor_ ^ kDefaultAddress); }
+    uint8_t addr_xor_;   // the 7-bit address XOR kDefaultAddress (0 for the usual chip)
     hal::I2cStatus status_ = hal::I2cStatus::ok;
     float current_lsb_ma_ = 0.0f;
     uint32_t current_dma_q16_ = 0;   // current_lsb_ma_ * 10 * 2^16, rounded

@@ -49,7 +49,10 @@ public:
         unsigned overruns;       // longer than kMaxRawFrame: discarded up to the next delimiter
     };
 
-    FrameDecoder() { reset(); }
+    // What reset() leaves; constexpr, so that a static decoder (the MCU's) is zero bytes in .bss
+    // rather than start-up code.
+    constexpr FrameDecoder()
+        : frame_{}, tail_{}, raw_len_(0), block_left_(0), block_code_(0), receiving_(false), overrun_(false), stats_{} {}
 
     // Feeds one byte. Returns Result::frame when this byte is the delimiter of a good frame (then
     // frame() holds it until the next push), Result::error when it is the delimiter of a bad one

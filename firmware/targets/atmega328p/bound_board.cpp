@@ -12,12 +12,12 @@ namespace gl {
 namespace hal {
 
 // Never read (the functions are static); defined for the odr all the same.
-BoundClock Board::clock;
-BoundUart Board::uart;
-BoundI2c Board::i2c;
-BoundServos Board::servos;
-BoundStorage Board::storage;
-BoundSystem Board::system;
+constexpr BoundClock Board::clock;
+constexpr BoundUart Board::uart;
+constexpr BoundI2c Board::i2c;
+constexpr BoundServos Board::servos;
+constexpr BoundStorage Board::storage;
+constexpr BoundSystem Board::system;
 
 uint32_t BoundClock::micros() { return avr::servo_frame().micros(); }
 

@@ -40,12 +40,13 @@ struct BoundSystem {
 };
 
 struct Board {
-    static BoundClock clock;
-    static BoundUart uart;
-    static BoundI2c i2c;
-    static BoundServos servos;
-    static BoundStorage storage;
-    static BoundSystem system;
+    // constexpr: a copy (Ina219's bus) is a constant, the firmware object stays constexpr.
+    static constexpr BoundClock clock{};
+    static constexpr BoundUart uart{};
+    static constexpr BoundI2c i2c{};
+    static constexpr BoundServos servos{};
+    static constexpr BoundStorage storage{};
+    static constexpr BoundSystem system{};
 
     Board() = default;
     // board_loop.h hands the drivers over as it would to the run-time Board; they are bound

@@ -11,7 +11,10 @@ static_assert(gl::avr::kUartRxSize - 1 >= gl::proto::cobs_max_encoded(gl::proto:
 
 namespace {
 gl::avr::BoardParts g_parts;
-gl::Firmware g_firmware(g_parts.board);   // after g_parts in this file: constructed after it
+// The board is bound at compile time (bound_board.h): any hal::Board names the same drivers, and
+// a constant one keeps the firmware object a constant too (all zero: .bss, no start-up code).
+constexpr gl::hal::Board kBoard{};
+gl::Firmware g_firmware(kBoard);
 }  // namespace
 
 int main() {

@@ -31,8 +31,10 @@ public:
     void on_udre();   // USART_UDRE handler body
 
 private:
-    volatile uint8_t rx_head_ = 0, rx_tail_ = 0;   // head written by the handler, tail by read()
-    volatile uint8_t tx_head_ = 0, tx_tail_ = 0;   // head written by write(), tail by the handler
+    // No initialisers: the one object is a static, zero before main() (an initialiser of these
+    // volatile members would make it start-up code).
+    volatile uint8_t rx_head_, rx_tail_;   // head written by the handler, tail by read()
+    volatile uint8_t tx_head_, tx_tail_;   // head written by write(), tail by the handler
     // The rings last: the indices above stay within the AVR's 0..63 displacement from this.
     uint8_t rx_[kUartRxSize];
     uint8_t tx_[kUartTxSize];
