@@ -154,6 +154,52 @@ static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
                   sizeof(PingWire::echo) == kPingMaxEcho && sizeof(PingAckWire::echo) == kPingMaxEcho,
               "GL_ECHO: the echo bytes follow their length byte");
 
+#if defined(__AVR__)
+// On the AVR a wire struct is its own wire image: no padding (alignment 1), little-endian, the
+// fields in wire order (the tables' order, checked above against the struct's offsets; the sizes
+// below). So a layout boils down to the number of fixed bytes and whether the echo follows, and
+// a body is copied in one piece: the table walk costs ~700 bytes of the 16 KB image.
+// One difference from the walk: a body that does not fit a Writer, or is not all there in a
+// Reader, is not written or stored at all (the walk stops after the fields that fit). The
+// firmware's buffers always hold a whole body.
+// The number of fixed bytes (bits 0..6), kEcho when a length byte and up to kPingMaxEcho bytes
+// follow them. A scalar: an immediate at every use (a struct of two bytes was kept in RAM).
+using Layout = uint8_t;
+constexpr Layout kEcho = 0x80;
+constexpr bool has_echo(const Field* t) { return *t != kEnd && (width_of(*t) == 0 || has_echo(t + 1)); }
+constexpr Layout flat(const Field* t) { return static_cast<Layout>(fixed_size(t) | (has_echo(t) ? kEcho : 0)); }
+constexpr uint8_t fixed_of(Layout t) { return t & static_cast<uint8_t>(~kEcho); }
+#define GL_LAYOUT(T, table)                                                                          \
+    flat(table);                                                                                  \
+    static_assert(sizeof(T) == fixed_size(table) + (has_echo(table) ? 1 + kPingMaxEcho : 0), \
+                  #T ": the struct is not its wire image")
+
+void write_fields(Writer& w, const void* x, Layout t) {
+    const uint8_t* p = static_cast<const uint8_t*>(x);
+    w.bytes(p, fixed_of(t));
+    if (!(t & kEcho)) return;
+    p += fixed_of(t);
+    if (*p > kPingMaxEcho) return w.fail();   // longer than the protocol allows
+    w.bytes(p + 1, *p);
+}
+
+bool read_fields(Reader& r, void* x, Layout t) {
+    uint8_t* p = static_cast<uint8_t*>(x);
+    if (!r.bytes(p, fixed_of(t))) return false;
+    if (!(t & kEcho)) return true;
+    const size_t n = r.remaining();
+    if (n > kPingMaxEcho) return false;
+    p += fixed_of(t);
+    *p = static_cast<uint8_t>(n);
+    return r.bytes(p + 1, n);
+}
+
+uint8_t min_body(Layout t) { return fixed_of(t); }
+uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEcho ? kPingMaxEcho : 0)); }
+#else
+using Layout = const Field*;
+#define GL_LAYOUT(T, table) table
+
 // Writes x's fields as t lists them. A Writer that runs out of room stops at the element that
 // does not fit (and stays failed), exactly where the Writer calls of the hand-written code did;
 // the echo is one all-or-nothing write, as before.
@@ -200,6 +246,38 @@ bool read_fields(Reader& r, void* x, const Field* t) {
     }
 }
 
+// The body length range of a layout: the fixed fields, plus at most the echo's maximum.
+uint8_t body_len(const Field* t, bool longest) {
+    uint8_t n = 0;
+    for (;; ++t) {
+        const Field e = entry(t);
+        if (e == kEnd) return n;
+        const uint8_t fixed = static_cast<uint8_t>(width_of(e) * count_of(e));
+        n = static_cast<uint8_t>(n + (fixed != 0 || !longest ? fixed : count_of(e)));  // an echo has width 0
+    }
+}
+uint8_t min_body(Layout t) { return body_len(t, false); }
+uint8_t max_body(Layout t) { return body_len(t, true); }
+#endif
+
+// Each wire struct's layout in the form the platform walks.
+constexpr Layout kGaitBody = GL_LAYOUT(GaitWire, kGaitLayout);
+constexpr Layout kServoCalBody = GL_LAYOUT(ServoCalWire, kServoCalLayout);
+constexpr Layout kServoIndexBody = GL_LAYOUT(ServoIndexWire, kServoIndexLayout);
+constexpr Layout kGeometryBody = GL_LAYOUT(GeometryWire, kGeometryLayout);
+constexpr Layout kLinkConfigBody = GL_LAYOUT(LinkConfigWire, kLinkConfigLayout);
+constexpr Layout kHoldPoseBody = GL_LAYOUT(HoldPoseWire, kHoldPoseLayout);
+constexpr Layout kStartTrialBody = GL_LAYOUT(StartTrialWire, kStartTrialLayout);
+constexpr Layout kStatusBody = GL_LAYOUT(StatusWire, kStatusLayout);
+constexpr Layout kPingBody = GL_LAYOUT(PingWire, kPingLayout);
+constexpr Layout kPingAckBody = GL_LAYOUT(PingAckWire, kPingAckLayout);
+constexpr Layout kHelloBody = GL_LAYOUT(HelloBody, kHelloLayout);
+constexpr Layout kTelemetryBody = GL_LAYOUT(TelemetryWire, kTelemetryLayout);
+constexpr Layout kTrialDoneBody = GL_LAYOUT(TrialDoneWire, kTrialDoneLayout);
+constexpr Layout kEventBody = GL_LAYOUT(EventWire, kEventLayout);
+constexpr Layout kNackBody = GL_LAYOUT(NackWire, kNackLayout);
+#undef GL_LAYOUT
+
 // ---- Catalogue: which frame carries which layout ------------------------------------------------
 //
 // One record per message that has a body, in flash too, so that every encode/decode overload is
@@ -208,7 +286,7 @@ bool read_fields(Reader& r, void* x, const Field* t) {
 struct Message {
     uint8_t type;
     uint8_t acked;
-    const Field* layout;
+    Layout layout;
 };
 
 #if defined(__AVR__)
@@ -222,27 +300,27 @@ Message load(const Message* m) { return *m; }
 #endif
 
 // Commands and device messages.
-constexpr Message kPingMsg GL_PROTO_FLASH = {kPing, 0, kPingLayout};
-constexpr Message kSetGaitMsg GL_PROTO_FLASH = {kSetGait, 0, kGaitLayout};
-constexpr Message kSetServoCalMsg GL_PROTO_FLASH = {kSetServoCal, 0, kServoCalLayout};
-constexpr Message kGetServoCalMsg GL_PROTO_FLASH = {kGetServoCal, 0, kServoIndexLayout};
-constexpr Message kSetGeometryMsg GL_PROTO_FLASH = {kSetGeometry, 0, kGeometryLayout};
-constexpr Message kSetLinkConfigMsg GL_PROTO_FLASH = {kSetLinkConfig, 0, kLinkConfigLayout};
-constexpr Message kHoldPoseMsg GL_PROTO_FLASH = {kHoldPose, 0, kHoldPoseLayout};
-constexpr Message kStartTrialMsg GL_PROTO_FLASH = {kStartTrial, 0, kStartTrialLayout};
-constexpr Message kHelloMsg GL_PROTO_FLASH = {kHello, 0, kHelloLayout};
-constexpr Message kTelemetryMsg GL_PROTO_FLASH = {kTelemetry, 0, kTelemetryLayout};
-constexpr Message kTrialDoneMsg GL_PROTO_FLASH = {kTrialDone, 0, kTrialDoneLayout};
-constexpr Message kEventMsg GL_PROTO_FLASH = {kEvent, 0, kEventLayout};
-constexpr Message kNackMsg GL_PROTO_FLASH = {kNack, 0, kNackLayout};
+constexpr Message kPingMsg GL_PROTO_FLASH = {kPing, 0, kPingBody};
+constexpr Message kSetGaitMsg GL_PROTO_FLASH = {kSetGait, 0, kGaitBody};
+constexpr Message kSetServoCalMsg GL_PROTO_FLASH = {kSetServoCal, 0, kServoCalBody};
+constexpr Message kGetServoCalMsg GL_PROTO_FLASH = {kGetServoCal, 0, kServoIndexBody};
+constexpr Message kSetGeometryMsg GL_PROTO_FLASH = {kSetGeometry, 0, kGeometryBody};
+constexpr Message kSetLinkConfigMsg GL_PROTO_FLASH = {kSetLinkConfig, 0, kLinkConfigBody};
+constexpr Message kHoldPoseMsg GL_PROTO_FLASH = {kHoldPose, 0, kHoldPoseBody};
+constexpr Message kStartTrialMsg GL_PROTO_FLASH = {kStartTrial, 0, kStartTrialBody};
+constexpr Message kHelloMsg GL_PROTO_FLASH = {kHello, 0, kHelloBody};
+constexpr Message kTelemetryMsg GL_PROTO_FLASH = {kTelemetry, 0, kTelemetryBody};
+constexpr Message kTrialDoneMsg GL_PROTO_FLASH = {kTrialDone, 0, kTrialDoneBody};
+constexpr Message kEventMsg GL_PROTO_FLASH = {kEvent, 0, kEventBody};
+constexpr Message kNackMsg GL_PROTO_FLASH = {kNack, 0, kNackBody};
 // Typed ACK bodies.
-constexpr Message kHelloAck GL_PROTO_FLASH = {kAck, kHelloRequest, kHelloLayout};
-constexpr Message kPingAck GL_PROTO_FLASH = {kAck, kPing, kPingAckLayout};
-constexpr Message kGetGaitAck GL_PROTO_FLASH = {kAck, kGetGait, kGaitLayout};
-constexpr Message kGetServoCalAck GL_PROTO_FLASH = {kAck, kGetServoCal, kServoCalLayout};
-constexpr Message kGetGeometryAck GL_PROTO_FLASH = {kAck, kGetGeometry, kGeometryLayout};
-constexpr Message kGetStatusAck GL_PROTO_FLASH = {kAck, kGetStatus, kStatusLayout};
-constexpr Message kGetTrialResultAck GL_PROTO_FLASH = {kAck, kGetTrialResult, kTrialDoneLayout};
+constexpr Message kHelloAck GL_PROTO_FLASH = {kAck, kHelloRequest, kHelloBody};
+constexpr Message kPingAck GL_PROTO_FLASH = {kAck, kPing, kPingAckBody};
+constexpr Message kGetGaitAck GL_PROTO_FLASH = {kAck, kGetGait, kGaitBody};
+constexpr Message kGetServoCalAck GL_PROTO_FLASH = {kAck, kGetServoCal, kServoCalBody};
+constexpr Message kGetGeometryAck GL_PROTO_FLASH = {kAck, kGetGeometry, kGeometryBody};
+constexpr Message kGetStatusAck GL_PROTO_FLASH = {kAck, kGetStatus, kStatusBody};
+constexpr Message kGetTrialResultAck GL_PROTO_FLASH = {kAck, kGetTrialResult, kTrialDoneBody};
 
 // The body starts at payload[at]: 0, or 1 after an ACK's acked type.
 bool encode_message(const void* x, Frame& f, uint8_t seq, const Message* msg) {
@@ -263,18 +341,9 @@ bool decode_message(const Frame& f, void* x, const Message* msg) {
     const Message m = load(msg);
     const uint8_t at = m.type == kAck ? 1 : 0;
     if (f.type != m.type || f.len < at || (at != 0 && f.payload[0] != m.acked)) return false;
-    uint8_t min_len = 0;
-    uint8_t max_len = 0;
-    for (const Field* t = m.layout;; ++t) {
-        const Field e = entry(t);
-        if (e == kEnd) break;
-        const uint8_t n = static_cast<uint8_t>(width_of(e) * count_of(e));
-        min_len = static_cast<uint8_t>(min_len + n);  // an echo (width 0) adds nothing here
-        max_len = static_cast<uint8_t>(max_len + (n != 0 ? n : count_of(e)));
-    }
-    const uint8_t body_len = static_cast<uint8_t>(f.len - at);
-    if (body_len < min_len || body_len > max_len) return false;
-    Reader r(f.payload + at, body_len);
+    const uint8_t len = static_cast<uint8_t>(f.len - at);
+    if (len < min_body(m.layout) || len > max_body(m.layout)) return false;
+    Reader r(f.payload + at, len);
     return read_fields(r, x, m.layout) && r.at_end();
 }
 
@@ -282,37 +351,37 @@ bool decode_message(const Frame& f, void* x, const Message* msg) {
 
 // ---- Field (de)serialisation ------------------------------------------------------------------
 
-void write(Writer& w, const GaitWire& x) { write_fields(w, &x, kGaitLayout); }
-void write(Writer& w, const ServoCalWire& x) { write_fields(w, &x, kServoCalLayout); }
-void write(Writer& w, const ServoIndexWire& x) { write_fields(w, &x, kServoIndexLayout); }
-void write(Writer& w, const GeometryWire& x) { write_fields(w, &x, kGeometryLayout); }
-void write(Writer& w, const LinkConfigWire& x) { write_fields(w, &x, kLinkConfigLayout); }
-void write(Writer& w, const HoldPoseWire& x) { write_fields(w, &x, kHoldPoseLayout); }
-void write(Writer& w, const StartTrialWire& x) { write_fields(w, &x, kStartTrialLayout); }
-void write(Writer& w, const StatusWire& x) { write_fields(w, &x, kStatusLayout); }
-void write(Writer& w, const PingWire& x) { write_fields(w, &x, kPingLayout); }
-void write(Writer& w, const PingAckWire& x) { write_fields(w, &x, kPingAckLayout); }
-void write(Writer& w, const HelloBody& x) { write_fields(w, &x, kHelloLayout); }
-void write(Writer& w, const TelemetryWire& x) { write_fields(w, &x, kTelemetryLayout); }
-void write(Writer& w, const TrialDoneWire& x) { write_fields(w, &x, kTrialDoneLayout); }
-void write(Writer& w, const EventWire& x) { write_fields(w, &x, kEventLayout); }
-void write(Writer& w, const NackWire& x) { write_fields(w, &x, kNackLayout); }
+void write(Writer& w, const GaitWire& x) { write_fields(w, &x, kGaitBody); }
+void write(Writer& w, const ServoCalWire& x) { write_fields(w, &x, kServoCalBody); }
+void write(Writer& w, const ServoIndexWire& x) { write_fields(w, &x, kServoIndexBody); }
+void write(Writer& w, const GeometryWire& x) { write_fields(w, &x, kGeometryBody); }
+void write(Writer& w, const LinkConfigWire& x) { write_fields(w, &x, kLinkConfigBody); }
+void write(Writer& w, const HoldPoseWire& x) { write_fields(w, &x, kHoldPoseBody); }
+void write(Writer& w, const StartTrialWire& x) { write_fields(w, &x, kStartTrialBody); }
+void write(Writer& w, const StatusWire& x) { write_fields(w, &x, kStatusBody); }
+void write(Writer& w, const PingWire& x) { write_fields(w, &x, kPingBody); }
+void write(Writer& w, const PingAckWire& x) { write_fields(w, &x, kPingAckBody); }
+void write(Writer& w, const HelloBody& x) { write_fields(w, &x, kHelloBody); }
+void write(Writer& w, const TelemetryWire& x) { write_fields(w, &x, kTelemetryBody); }
+void write(Writer& w, const TrialDoneWire& x) { write_fields(w, &x, kTrialDoneBody); }
+void write(Writer& w, const EventWire& x) { write_fields(w, &x, kEventBody); }
+void write(Writer& w, const NackWire& x) { write_fields(w, &x, kNackBody); }
 
-bool read(Reader& r, GaitWire& x) { return read_fields(r, &x, kGaitLayout); }
-bool read(Reader& r, ServoCalWire& x) { return read_fields(r, &x, kServoCalLayout); }
-bool read(Reader& r, ServoIndexWire& x) { return read_fields(r, &x, kServoIndexLayout); }
-bool read(Reader& r, GeometryWire& x) { return read_fields(r, &x, kGeometryLayout); }
-bool read(Reader& r, LinkConfigWire& x) { return read_fields(r, &x, kLinkConfigLayout); }
-bool read(Reader& r, HoldPoseWire& x) { return read_fields(r, &x, kHoldPoseLayout); }
-bool read(Reader& r, StartTrialWire& x) { return read_fields(r, &x, kStartTrialLayout); }
-bool read(Reader& r, StatusWire& x) { return read_fields(r, &x, kStatusLayout); }
-bool read(Reader& r, PingWire& x) { return read_fields(r, &x, kPingLayout); }
-bool read(Reader& r, PingAckWire& x) { return read_fields(r, &x, kPingAckLayout); }
-bool read(Reader& r, HelloBody& x) { return read_fields(r, &x, kHelloLayout); }
-bool read(Reader& r, TelemetryWire& x) { return read_fields(r, &x, kTelemetryLayout); }
-bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, &x, kTrialDoneLayout); }
-bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventLayout); }
-bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackLayout); }
+bool read(Reader& r, GaitWire& x) { return read_fields(r, &x, kGaitBody); }
+bool read(Reader& r, ServoCalWire& x) { return read_fields(r, &x, kServoCalBody); }
+bool read(Reader& r, ServoIndexWire& x) { return read_fields(r, &x, kServoIndexBody); }
+bool read(Reader& r, GeometryWire& x) { return read_fields(r, &x, kGeometryBody); }
+bool read(Reader& r, LinkConfigWire& x) { return read_fields(r, &x, kLinkConfigBody); }
+bool read(Reader& r, HoldPoseWire& x) { return read_fields(r, &x, kHoldPoseBody); }
+bool read(Reader& r, StartTrialWire& x) { return read_fields(r, &x, kStartTrialBody); }
+bool read(Reader& r, StatusWire& x) { return read_fields(r, &x, kStatusBody); }
+bool read(Reader& r, PingWire& x) { return read_fields(r, &x, kPingBody); }
+bool read(Reader& r, PingAckWire& x) { return read_fields(r, &x, kPingAckBody); }
+bool read(Reader& r, HelloBody& x) { return read_fields(r, &x, kHelloBody); }
+bool read(Reader& r, TelemetryWire& x) { return read_fields(r, &x, kTelemetryBody); }
+bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, &x, kTrialDoneBody); }
+bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventBody); }
+bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackBody); }
 
 // ---- Whole messages -------------------------------------------------------------------------
 
