@@ -65,14 +65,13 @@ private:
     void ack_body(uint8_t type, const uint8_t* body, uint8_t len);
     void nack(uint8_t type, proto::NackCode code, uint8_t param = proto::kParamNone);
 
-    // Commands
-    void cmd_set_gait(const proto::Frame& f);
-    void cmd_set_servo_cal(const proto::Frame& f);
-    void cmd_get_servo_cal(const proto::Frame& f);
-    void cmd_set_geometry(const proto::Frame& f);
-    void cmd_set_link_config(const proto::Frame& f);
-    void cmd_hold_pose(const proto::Frame& f);
-    void cmd_start_trial(const proto::Frame& f);
+    // Commands (execute has decoded the body and checked the state: see firmware_commands.cpp)
+    void cmd_set_gait(const proto::GaitWire& w);
+    void cmd_set_servo_cal(const proto::ServoCalWire& w);
+    void cmd_set_geometry(const proto::GeometryWire& w);
+    void cmd_set_link_config(const proto::LinkConfigWire& w);
+    void cmd_hold_pose(const proto::HoldPoseWire& w);
+    void cmd_start_trial(const proto::StartTrialWire& w);
 
     // Motion
     // Every foot at the standing point, the back flat, into the targets; false (targets

@@ -14,47 +14,56 @@ namespace gl {
 using proto::NackCode;
 using State = proto::DeviceState;
 
+namespace {
+// The state checks every command shares, after the length and before its own: refused while a
+// fault is active (fault_active, checked first) or while a trial runs (wrong_state).
+bool refused_in_fault(uint8_t t) { return t == proto::kHoldPose || t == proto::kStartTrial; }
+bool refused_in_trial(uint8_t t) {
+    return t == proto::kSetGait || t == proto::kSetServoCal || t == proto::kSetGeometry || t == proto::kSaveCalibration ||
+           refused_in_fault(t);
+}
+}  // namespace
+
 void Firmware::execute(const proto::Frame& f) {
     const uint8_t t = f.type;
-    // The commands without a body (proto::decode_empty): a frame with one is refused first.
-    static_assert(proto::kStop + 1 == proto::kGetStatus && proto::kGetStatus + 1 == proto::kGetTrialResult &&
-                      proto::kGetTrialResult + 1 == proto::kClearFault, "kStop .. kClearFault are consecutive");
-    const bool no_body = t == proto::kHelloRequest || t == proto::kGetGait || t == proto::kGetGeometry ||
-                         t == proto::kSaveCalibration || (t >= proto::kStop && t <= proto::kClearFault);
-    if (no_body && f.len != 0) return nack(t, NackCode::bad_length);
+    if (!proto::is_command(t)) return nack(t, NackCode::unknown_type);
+    proto::CommandBody b;
+    if (!proto::decode_command(f, b)) return nack(t, NackCode::bad_length);
+    if (state_ == State::fault && refused_in_fault(t)) return nack(t, NackCode::fault_active);
+    if (state_ == State::running_trial && refused_in_trial(t)) return nack(t, NackCode::wrong_state);
     switch (t) {
     case proto::kHelloRequest:
         proto::encode_ack(hello_body(), *reply_, f.seq);
         return;
     case proto::kPing: {
-        proto::PingWire p;
-        if (!proto::decode(f, p)) return nack(t, NackCode::bad_length);
         proto::PingAckWire a;
         a.uptime_ms = uptime_ms_;
-        a.len = p.len;
-        memcpy(a.echo, p.echo, p.len);
+        a.len = b.ping.len;
+        memcpy(a.echo, b.ping.echo, b.ping.len);
         proto::encode_ack(a, *reply_, f.seq);
         return;
     }
-    case proto::kSetGait: return cmd_set_gait(f);
+    case proto::kSetGait: return cmd_set_gait(b.gait);
     case proto::kGetGait:
         if (!gait_valid_) return nack(t, NackCode::no_result);
         proto::encode_ack(gait_, *reply_, f.seq);
         return;
-    case proto::kSetServoCal: return cmd_set_servo_cal(f);
-    case proto::kGetServoCal: return cmd_get_servo_cal(f);
-    case proto::kSetGeometry: return cmd_set_geometry(f);
+    case proto::kSetServoCal: return cmd_set_servo_cal(b.servo_cal);
+    case proto::kGetServoCal:
+        if (b.servo_index.index >= hal::kServoCount) return nack(t, NackCode::bad_parameter, 0);
+        proto::encode_ack(cfg_.servo[b.servo_index.index], *reply_, f.seq);
+        return;
+    case proto::kSetGeometry: return cmd_set_geometry(b.geometry);
     case proto::kGetGeometry:
         proto::encode_ack(cfg_.geometry, *reply_, f.seq);
         return;
     case proto::kSaveCalibration:
-        if (state_ == State::running_trial) return nack(t, NackCode::wrong_state);
         if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
         cal_defaults_ = false;
         return ack(t);
-    case proto::kSetLinkConfig: return cmd_set_link_config(f);
-    case proto::kHoldPose: return cmd_hold_pose(f);
-    case proto::kStartTrial: return cmd_start_trial(f);
+    case proto::kSetLinkConfig: return cmd_set_link_config(b.link_config);
+    case proto::kHoldPose: return cmd_hold_pose(b.hold_pose);
+    case proto::kStartTrial: return cmd_start_trial(b.start_trial);
     case proto::kStop:
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
         return ack(t);
@@ -78,78 +87,59 @@ void Firmware::execute(const proto::Frame& f) {
             fault_event_ = static_cast<proto::EventCode>(0);
         }
         return ack(t);
-    default:
-        return nack(t, NackCode::unknown_type);
     }
 }
 
-void Firmware::cmd_set_gait(const proto::Frame& f) {
-    proto::GaitWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
-    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+void Firmware::cmd_set_gait(const proto::GaitWire& w) {
+    const uint8_t t = proto::kSetGait;
     const ParamCheck pc = validate_gait(w, cfg_.geometry);
     if (!pc.ok) {
         bool path = pc.param_index == kParamPath;
         send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
                    pc.param_index, static_cast<uint16_t>(pc.ik));
-        return nack(f.type, path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
+        return nack(t, path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     }
     gait_ = w;
     gait_valid_ = true;
-    ack(f.type);
+    ack(t);
 }
 
 // Field indices in ServoCalWire order, for NACK param_index.
-void Firmware::cmd_set_servo_cal(const proto::Frame& f) {
-    proto::ServoCalWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
-    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+void Firmware::cmd_set_servo_cal(const proto::ServoCalWire& w) {
+    const uint8_t t = proto::kSetServoCal;
     const uint8_t bad = check_servo_calibration(w);
-    if (bad != kParamNone) return nack(f.type, NackCode::bad_parameter, bad);
+    if (bad != kParamNone) return nack(t, NackCode::bad_parameter, bad);
     cfg_.servo[w.index] = w;
     slew_[w.index].clamp_to(w.min_us, w.max_us);   // validated: min < max
     refresh_servo_maps();
-    ack(f.type);
-}
-
-void Firmware::cmd_get_servo_cal(const proto::Frame& f) {
-    proto::ServoIndexWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
-    if (w.index >= hal::kServoCount) return nack(f.type, NackCode::bad_parameter, 0);
-    proto::encode_ack(cfg_.servo[w.index], *reply_, f.seq);
+    ack(t);
 }
 
 // Field indices in GeometryWire order, for NACK param_index.
-void Firmware::cmd_set_geometry(const proto::Frame& f) {
-    proto::GeometryWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
-    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+void Firmware::cmd_set_geometry(const proto::GeometryWire& w) {
+    const uint8_t t = proto::kSetGeometry;
     // Checked on the record alone, so cfg_ is untouched on a refusal.
     const ParamCheck pc = check_geometry(w);
-    if (!pc.ok) return nack(f.type, pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
+    if (!pc.ok) return nack(t, pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     cfg_.geometry = w;
     refresh_servo_maps();   // the slew limit is part of the geometry record
     if (gait_valid_ && !validate_gait(gait_, cfg_.geometry).ok) gait_valid_ = false;
-    ack(f.type);
+    ack(t);
 }
 
-void Firmware::cmd_set_link_config(const proto::Frame& f) {
-    proto::LinkConfigWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
+void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
+    const uint8_t t = proto::kSetLinkConfig;
     uint16_t fs = w.failsafe_timeout_ms ? w.failsafe_timeout_ms : kDefaultFailsafeMs;
-    if (fs < 50 || fs > 10000) return nack(f.type, NackCode::bad_parameter, 0);
+    if (fs < 50 || fs > 10000) return nack(t, NackCode::bad_parameter, 0);
     if (w.telemetry_period_ms != 0 && (w.telemetry_period_ms < 10 || w.telemetry_period_ms > 10000))
-        return nack(f.type, NackCode::bad_parameter, 1);
+        return nack(t, NackCode::bad_parameter, 1);
     failsafe_ms_ = fs;
     telemetry_ms_ = w.telemetry_period_ms;
-    ack(f.type);
+    ack(t);
 }
 
-void Firmware::cmd_hold_pose(const proto::Frame& f) {
-    proto::HoldPoseWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
-    if (state_ == State::fault) return nack(f.type, NackCode::fault_active);
-    if (state_ == State::running_trial) return nack(f.type, NackCode::wrong_state);
+void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
+    const uint8_t t = proto::kHoldPose;
     int32_t angles_q16[hal::kServoCount];
     if (w.mode == proto::kHoldFootTargets) {
         // Each leg's IK once: five_bar_ik_q writes the angles only for an accepted target.
@@ -157,30 +147,28 @@ void Firmware::cmd_hold_pose(const proto::Frame& f) {
         for (uint8_t i = 0; i < kLegCount; ++i) {
             if (five_bar_ik_q(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
                               angles_q16[2 * i + 1]) != IkStatus::ok)
-                return nack(f.type, NackCode::unreachable, i);  // param = leg index
+                return nack(t, NackCode::unreachable, i);  // param = leg index
         }
         angles_q16[kBackServo] = cdeg_to_q16(w.value[8]);
     } else if (w.mode == proto::kHoldServoAngles) {
         // Raw joint angles for calibration: the servo map still clamps into the hard limits.
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
     } else {
-        return nack(f.type, NackCode::bad_parameter, 0);
+        return nack(t, NackCode::bad_parameter, 0);
     }
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angles_q16[ch]);
     power_servos();
     state_ = State::holding_pose;
-    ack(f.type);
+    ack(t);
 }
 
-void Firmware::cmd_start_trial(const proto::Frame& f) {
-    proto::StartTrialWire w;
-    if (!proto::decode(f, w)) return nack(f.type, NackCode::bad_length);
-    if (state_ == State::fault) return nack(f.type, NackCode::fault_active);
-    if (state_ == State::running_trial || !gait_valid_) return nack(f.type, NackCode::wrong_state);
-    if (w.cycles < 1 || w.cycles > 1000) return nack(f.type, NackCode::bad_parameter, 0);
-    if (w.direction != 1 && w.direction != -1) return nack(f.type, NackCode::bad_parameter, 1);
+void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
+    const uint8_t t = proto::kStartTrial;
+    if (!gait_valid_) return nack(t, NackCode::wrong_state);
+    if (w.cycles < 1 || w.cycles > 1000) return nack(t, NackCode::bad_parameter, 0);
+    if (w.direction != 1 && w.direction != -1) return nack(t, NackCode::bad_parameter, 1);
     // The tick's integer plan of the gait; the pose at t = 0 (all four legs) must be reachable.
-    if (!prepare_motion_q(gait_, cfg_.geometry, plan_)) return nack(f.type, NackCode::wrong_state);
+    if (!prepare_motion_q(gait_, cfg_.geometry, plan_)) return nack(t, NackCode::wrong_state);
     const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
     int32_t saved_q16[hal::kServoCount];
@@ -188,7 +176,7 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     if (trial_pose(0) != IkStatus::ok) {
         trial_dir_ = prev_dir;
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, saved_q16[ch]);
-        return nack(f.type, NackCode::unreachable, kParamPath);
+        return nack(t, NackCode::unreachable, kParamPath);
     }
     trial_cycles_ = w.cycles;
     trial_start_us_ = board_.clock.micros();
@@ -206,7 +194,7 @@ void Firmware::cmd_start_trial(const proto::Frame& f) {
     energy_.reset_q8(begun ? kCharge : 0, begun ? kEnergy : 0);
     power_servos();
     state_ = State::running_trial;
-    ack(f.type);
+    ack(t);
 }
 
 }  // namespace gl

@@ -56,9 +56,9 @@ struct Shape<U[N]> {
 
 #if defined(__AVR__)
 // In flash, or every table would be copied into the 2 KB of RAM at start-up (as in
-// firmware/core/avr_port.h, which the protocol library does not depend on).
+// firmware/core/avr_port.h, which the protocol library does not depend on). The AVR reads only
+// the catalogue at run time; the layout tables, only at compile time (see Layout below).
 #define GL_PROTO_FLASH PROGMEM
-Field entry(const Field* p) { return pgm_read_word(p); }
 #else
 #define GL_PROTO_FLASH
 Field entry(const Field* p) { return *p; }
@@ -91,6 +91,7 @@ constexpr Field kServoCalLayout[] GL_PROTO_FLASH = {
     GL_FIELD(ServoCalWire, zero_cdeg), GL_FIELD(ServoCalWire, min_us),
     GL_FIELD(ServoCalWire, max_us), kEnd};
 constexpr Field kServoIndexLayout[] GL_PROTO_FLASH = {GL_FIELD(ServoIndexWire, index), kEnd};
+constexpr Field kNoLayout[] GL_PROTO_FLASH = {kEnd};   // the commands without a body
 constexpr Field kGeometryLayout[] GL_PROTO_FLASH = {
     GL_FIELD(GeometryWire, robot_id), GL_FIELD(GeometryWire, axis_separation_cmm),
     GL_FIELD(GeometryWire, crank_cmm), GL_FIELD(GeometryWire, distal_cmm),
@@ -167,10 +168,10 @@ static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
 using Layout = uint8_t;
 constexpr Layout kEcho = 0x80;
 constexpr bool has_echo(const Field* t) { return *t != kEnd && (width_of(*t) == 0 || has_echo(t + 1)); }
-constexpr Layout flat(const Field* t) { return static_cast<Layout>(fixed_size(t) | (has_echo(t) ? kEcho : 0)); }
+constexpr Layout as_layout(const Field* t) { return static_cast<Layout>(fixed_size(t) | (has_echo(t) ? kEcho : 0)); }
 constexpr uint8_t fixed_of(Layout t) { return t & static_cast<uint8_t>(~kEcho); }
 #define GL_LAYOUT(T, table)                                                                          \
-    flat(table);                                                                                  \
+    as_layout(table);                                                                             \
     static_assert(sizeof(T) == fixed_size(table) + (has_echo(table) ? 1 + kPingMaxEcho : 0), \
                   #T ": the struct is not its wire image")
 
@@ -198,6 +199,7 @@ uint8_t min_body(Layout t) { return fixed_of(t); }
 uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEcho ? kPingMaxEcho : 0)); }
 #else
 using Layout = const Field*;
+constexpr Layout as_layout(const Field* t) { return t; }
 #define GL_LAYOUT(T, table) table
 
 // Writes x's fields as t lists them. A Writer that runs out of room stops at the element that
@@ -261,6 +263,7 @@ uint8_t max_body(Layout t) { return body_len(t, true); }
 #endif
 
 // Each wire struct's layout in the form the platform walks.
+constexpr Layout kNoBody = as_layout(kNoLayout);
 constexpr Layout kGaitBody = GL_LAYOUT(GaitWire, kGaitLayout);
 constexpr Layout kServoCalBody = GL_LAYOUT(ServoCalWire, kServoCalLayout);
 constexpr Layout kServoIndexBody = GL_LAYOUT(ServoIndexWire, kServoIndexLayout);
@@ -299,15 +302,32 @@ Message load(const Message* m) {
 Message load(const Message* m) { return *m; }
 #endif
 
-// Commands and device messages.
-constexpr Message kPingMsg GL_PROTO_FLASH = {kPing, 0, kPingBody};
-constexpr Message kSetGaitMsg GL_PROTO_FLASH = {kSetGait, 0, kGaitBody};
-constexpr Message kSetServoCalMsg GL_PROTO_FLASH = {kSetServoCal, 0, kServoCalBody};
-constexpr Message kGetServoCalMsg GL_PROTO_FLASH = {kGetServoCal, 0, kServoIndexBody};
-constexpr Message kSetGeometryMsg GL_PROTO_FLASH = {kSetGeometry, 0, kGeometryBody};
-constexpr Message kSetLinkConfigMsg GL_PROTO_FLASH = {kSetLinkConfig, 0, kLinkConfigBody};
-constexpr Message kHoldPoseMsg GL_PROTO_FLASH = {kHoldPose, 0, kHoldPoseBody};
-constexpr Message kStartTrialMsg GL_PROTO_FLASH = {kStartTrial, 0, kStartTrialBody};
+// The commands: the one list is_command and decode_command look a type up in.
+constexpr Message kCommands[] GL_PROTO_FLASH = {
+    {kHelloRequest, 0, kNoBody},   {kPing, 0, kPingBody},
+    {kSetGait, 0, kGaitBody},       {kGetGait, 0, kNoBody},
+    {kSetServoCal, 0, kServoCalBody}, {kGetServoCal, 0, kServoIndexBody},
+    {kSetGeometry, 0, kGeometryBody}, {kGetGeometry, 0, kNoBody},
+    {kSaveCalibration, 0, kNoBody}, {kSetLinkConfig, 0, kLinkConfigBody},
+    {kHoldPose, 0, kHoldPoseBody},  {kStartTrial, 0, kStartTrialBody},
+    {kStop, 0, kNoBody},            {kGetStatus, 0, kNoBody},
+    {kGetTrialResult, 0, kNoBody},  {kClearFault, 0, kNoBody},
+};
+constexpr uint8_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
+// A command's record, at compile time (for the typed encode/decode overloads below).
+constexpr const Message* command(uint8_t type, uint8_t i = 0) {
+    return i == kCommandCount ? nullptr : kCommands[i].type == type ? &kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
+}
+constexpr const Message* kPingMsg = command(kPing);
+constexpr const Message* kSetGaitMsg = command(kSetGait);
+constexpr const Message* kSetServoCalMsg = command(kSetServoCal);
+constexpr const Message* kGetServoCalMsg = command(kGetServoCal);
+constexpr const Message* kSetGeometryMsg = command(kSetGeometry);
+constexpr const Message* kSetLinkConfigMsg = command(kSetLinkConfig);
+constexpr const Message* kHoldPoseMsg = command(kHoldPose);
+constexpr const Message* kStartTrialMsg = command(kStartTrial);
+
+// Device messages.
 constexpr Message kHelloMsg GL_PROTO_FLASH = {kHello, 0, kHelloBody};
 constexpr Message kTelemetryMsg GL_PROTO_FLASH = {kTelemetry, 0, kTelemetryBody};
 constexpr Message kTrialDoneMsg GL_PROTO_FLASH = {kTrialDone, 0, kTrialDoneBody};
@@ -385,16 +405,20 @@ bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackBody); }
 
 // ---- Whole messages -------------------------------------------------------------------------
 
-bool is_command(uint8_t type) {
-    switch (type) {
-        case kHelloRequest: case kPing: case kSetGait: case kGetGait: case kSetServoCal:
-        case kGetServoCal: case kSetGeometry: case kGetGeometry: case kSaveCalibration:
-        case kSetLinkConfig: case kHoldPose: case kStartTrial: case kStop: case kGetStatus:
-        case kGetTrialResult: case kClearFault:
-            return true;
-        default:
-            return false;
-    }
+namespace {
+// The record of a command type at run time; null for anything else.
+const Message* find_command(uint8_t type) {
+    for (const Message* m = kCommands; m != kCommands + kCommandCount; ++m)
+        if (load(m).type == type) return m;
+    return nullptr;
+}
+}  // namespace
+
+bool is_command(uint8_t type) { return find_command(type) != nullptr; }
+
+bool decode_command(const Frame& f, CommandBody& body) {
+    const Message* m = find_command(f.type);
+    return m != nullptr && decode_message(f, &body, m);
 }
 
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
@@ -406,17 +430,17 @@ bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
 bool decode_empty(const Frame& f, uint8_t type) { return f.type == type && f.len == 0; }
 
 bool encode(const HelloRequest&, Frame& f, uint8_t seq) { return encode_empty(kHelloRequest, f, seq); }
-bool encode(const PingWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kPingMsg); }
-bool encode(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetGaitMsg); }
+bool encode(const PingWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kPingMsg); }
+bool encode(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kSetGaitMsg); }
 bool encode(const GetGait&, Frame& f, uint8_t seq) { return encode_empty(kGetGait, f, seq); }
-bool encode(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetServoCalMsg); }
-bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetServoCalMsg); }
-bool encode(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetGeometryMsg); }
+bool encode(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kSetServoCalMsg); }
+bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetServoCalMsg); }
+bool encode(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kSetGeometryMsg); }
 bool encode(const GetGeometry&, Frame& f, uint8_t seq) { return encode_empty(kGetGeometry, f, seq); }
 bool encode(const SaveCalibration&, Frame& f, uint8_t seq) { return encode_empty(kSaveCalibration, f, seq); }
-bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kSetLinkConfigMsg); }
-bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHoldPoseMsg); }
-bool encode(const StartTrialWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kStartTrialMsg); }
+bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kSetLinkConfigMsg); }
+bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kHoldPoseMsg); }
+bool encode(const StartTrialWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kStartTrialMsg); }
 bool encode(const Stop&, Frame& f, uint8_t seq) { return encode_empty(kStop, f, seq); }
 bool encode(const GetStatus&, Frame& f, uint8_t seq) { return encode_empty(kGetStatus, f, seq); }
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq) { return encode_empty(kGetTrialResult, f, seq); }
@@ -428,17 +452,17 @@ bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_message(&
 bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kNackMsg); }
 
 bool decode(const Frame& f, HelloRequest&) { return decode_empty(f, kHelloRequest); }
-bool decode(const Frame& f, PingWire& x) { return decode_message(f, &x, &kPingMsg); }
-bool decode(const Frame& f, GaitWire& x) { return decode_message(f, &x, &kSetGaitMsg); }
+bool decode(const Frame& f, PingWire& x) { return decode_message(f, &x, kPingMsg); }
+bool decode(const Frame& f, GaitWire& x) { return decode_message(f, &x, kSetGaitMsg); }
 bool decode(const Frame& f, GetGait&) { return decode_empty(f, kGetGait); }
-bool decode(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, &kSetServoCalMsg); }
-bool decode(const Frame& f, ServoIndexWire& x) { return decode_message(f, &x, &kGetServoCalMsg); }
-bool decode(const Frame& f, GeometryWire& x) { return decode_message(f, &x, &kSetGeometryMsg); }
+bool decode(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, kSetServoCalMsg); }
+bool decode(const Frame& f, ServoIndexWire& x) { return decode_message(f, &x, kGetServoCalMsg); }
+bool decode(const Frame& f, GeometryWire& x) { return decode_message(f, &x, kSetGeometryMsg); }
 bool decode(const Frame& f, GetGeometry&) { return decode_empty(f, kGetGeometry); }
 bool decode(const Frame& f, SaveCalibration&) { return decode_empty(f, kSaveCalibration); }
-bool decode(const Frame& f, LinkConfigWire& x) { return decode_message(f, &x, &kSetLinkConfigMsg); }
-bool decode(const Frame& f, HoldPoseWire& x) { return decode_message(f, &x, &kHoldPoseMsg); }
-bool decode(const Frame& f, StartTrialWire& x) { return decode_message(f, &x, &kStartTrialMsg); }
+bool decode(const Frame& f, LinkConfigWire& x) { return decode_message(f, &x, kSetLinkConfigMsg); }
+bool decode(const Frame& f, HoldPoseWire& x) { return decode_message(f, &x, kHoldPoseMsg); }
+bool decode(const Frame& f, StartTrialWire& x) { return decode_message(f, &x, kStartTrialMsg); }
 bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }

@@ -348,6 +348,23 @@ bool decode(const Frame& f, TrialDoneWire& x);
 bool decode(const Frame& f, EventWire& x);
 bool decode(const Frame& f, NackWire& x);
 
+// The body of any command, for a receiver that decodes before it dispatches: the member that
+// f.type names (none for the commands without a body).
+union CommandBody {
+    PingWire ping;
+    GaitWire gait;
+    ServoCalWire servo_cal;
+    ServoIndexWire servo_index;
+    GeometryWire geometry;
+    LinkConfigWire link_config;
+    HoldPoseWire hold_pose;
+    StartTrialWire start_trial;
+};
+// The command f into that member of body, as decode(f, member) does (for a command without a
+// body, decode_empty(f, f.type)). False, body untouched, when f is not a command or its length is
+// not the command's.
+bool decode_command(const Frame& f, CommandBody& body);
+
 // Any command without payload (e.g. kStop): true when f is that type with an empty payload.
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq);
 bool decode_empty(const Frame& f, uint8_t type);
