@@ -9,22 +9,38 @@ namespace gl {
 namespace proto {
 
 static_assert(offsetof(Frame, seq) == 1, "the decoder's CRC covers type and seq as one piece");
+// FrameDecoder::at(): the decoded bytes are frame_'s bytes but len, then tail_. All members are
+// bytes, so nothing pads them apart (checked on the decoder's own layout in at()).
+static_assert(offsetof(Frame, len) == kFrameHeaderSize && offsetof(Frame, payload) == kFrameHeaderSize + 1 &&
+                  sizeof(Frame) == kFrameHeaderSize + 1 + kMaxPayload,
+              "decoded byte i >= 2 is at offset i + 1 of a Frame");
 
+// COBS in place: the raw frame is written one byte into out, then every zero becomes the
+// distance to the next zero (or the end), the first one going into out[0]. A frame is shorter
+// than a full 254-byte block, so this is exactly cobs_encode's output and no block closes on its
+// own; no copy of the raw frame is needed.
+static_assert(kMaxRawFrame < 254, "a raw frame never fills a COBS block");
 size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap) {
     if (f.len > kMaxPayload) return 0;
-    uint8_t raw[kMaxRawFrame];
-    raw[0] = f.type;
-    raw[1] = f.seq;
-    memcpy(raw + kFrameHeaderSize, f.payload, f.len);
-    const size_t body = kFrameHeaderSize + f.len;
-    const uint16_t crc = crc16_ccitt(raw, body);
-    raw[body] = static_cast<uint8_t>(crc & 0xFF);
-    raw[body + 1] = static_cast<uint8_t>(crc >> 8);
-    if (out_cap < 1) return 0;
-    const size_t n = cobs_encode(raw, body + kFrameCrcSize, out, out_cap - 1);
-    if (n == 0) return 0;
-    out[n] = 0x00;
-    return n + 1;
+    const size_t raw = kFrameHeaderSize + f.len + kFrameCrcSize;
+    if (out_cap < raw + 2) return 0;   // COBS adds one byte to a block this short, then the delimiter
+    uint8_t* p = out + 1;
+    memcpy(p, &f.type, kFrameHeaderSize);   // type and seq, the Frame's first two bytes
+    memcpy(p + kFrameHeaderSize, f.payload, f.len);
+    const uint16_t crc = crc16_ccitt(p, kFrameHeaderSize + f.len);
+    uint8_t* end = p + kFrameHeaderSize + f.len;
+    *end++ = static_cast<uint8_t>(crc & 0xFF);
+    *end++ = static_cast<uint8_t>(crc >> 8);
+    uint8_t* code = out;
+    for (; p != end; ++p) {
+        if (*p == 0) {
+            *code = static_cast<uint8_t>(p - code);
+            code = p;
+        }
+    }
+    *code = static_cast<uint8_t>(end - code);
+    *end = 0x00;
+    return raw + 2;
 }
 
 void FrameDecoder::reset() {
@@ -40,28 +56,18 @@ void FrameDecoder::discard_partial() {
     overrun_ = false;
 }
 
+uint8_t* FrameDecoder::at(uint8_t i) {
+    static_assert(offsetof(FrameDecoder, tail_) == offsetof(FrameDecoder, frame_) + sizeof(Frame),
+                  "tail_ continues frame_'s payload");
+    return reinterpret_cast<uint8_t*>(this) + offsetof(FrameDecoder, frame_) + (i < kFrameHeaderSize ? i : i + 1);
+}
+
 void FrameDecoder::append(uint8_t b) {
     if (raw_len_ >= kMaxRawFrame) {
         overrun_ = true;
         return;
     }
-    const uint8_t i = raw_len_++;
-    if (i == 0) {
-        frame_.type = b;
-    } else if (i == 1) {
-        frame_.seq = b;
-    } else if (i - kFrameHeaderSize < kMaxPayload) {
-        frame_.payload[i - kFrameHeaderSize] = b;
-    } else {
-        tail_[i - kFrameHeaderSize - kMaxPayload] = b;
-    }
-}
-
-uint8_t FrameDecoder::at(uint8_t i) const {
-    if (i == 0) return frame_.type;
-    if (i == 1) return frame_.seq;
-    if (i - kFrameHeaderSize < kMaxPayload) return frame_.payload[i - kFrameHeaderSize];
-    return tail_[i - kFrameHeaderSize - kMaxPayload];
+    *at(raw_len_++) = b;
 }
 
 FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
@@ -91,8 +97,8 @@ FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
         ++stats_.length_errors;
     } else {
         const uint8_t len = static_cast<uint8_t>(raw_len_ - kFrameHeaderSize - kFrameCrcSize);
-        const uint16_t got = static_cast<uint16_t>(at(static_cast<uint8_t>(raw_len_ - 2)) |
-                                                   (at(static_cast<uint8_t>(raw_len_ - 1)) << 8));
+        const uint8_t* c = at(static_cast<uint8_t>(raw_len_ - kFrameCrcSize));
+        const uint16_t got = static_cast<uint16_t>(c[0] | (c[1] << 8));
         // type and seq are the Frame's first two bytes; the payload follows its len field.
         const uint16_t crc = crc16_ccitt(frame_.payload, len, crc16_ccitt(&frame_.type, kFrameHeaderSize));
         if (crc != got) {

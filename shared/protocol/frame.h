@@ -75,10 +75,13 @@ public:
 
 private:
     void append(uint8_t b);
-    uint8_t at(uint8_t i) const;  // decoded byte i of the current frame
+    // Where decoded byte i of the current frame goes: type and seq are frame_'s first two bytes,
+    // the payload (and the CRC after it, in tail_ for a longest frame) follows frame_.len.
+    // (Addressed as this object's bytes: the CRC of a longest frame lies beyond frame_.)
+    uint8_t* at(uint8_t i);
 
     Frame frame_;            // decoded bytes 0, 1 and 2.. (type, seq, payload); len set when whole
-    uint8_t tail_[kFrameCrcSize];  // decoded bytes beyond a full payload (the CRC of a longest frame)
+    uint8_t tail_[kFrameCrcSize];  // right after frame_: decoded bytes beyond a full payload
     uint8_t raw_len_;        // decoded bytes so far
     uint8_t block_left_;     // data bytes still expected in the current COBS block
     uint8_t block_code_;     // code byte of the current block (0 before the first)
