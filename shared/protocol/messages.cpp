@@ -173,7 +173,9 @@ constexpr uint8_t fixed_of(Layout t) { return t & static_cast<uint8_t>(~kEcho); 
 #define GL_LAYOUT(T, table)                                                                          \
     as_layout(table);                                                                             \
     static_assert(sizeof(T) == fixed_size(table) + (has_echo(table) ? 1 + kPingMaxEcho : 0), \
-                  #T ": the struct is not its wire image")
+                  #T ": the struct is not its wire image");                                   \
+    static_assert(fixed_size(table) + (has_echo(table) ? kPingMaxEcho : 0) <= kMaxAckBody,     \
+                  #T ": the body fits any frame, an ACK's included")
 
 void write_fields(Writer& w, const void* x, Layout t) {
     const uint8_t* p = static_cast<const uint8_t*>(x);
@@ -197,6 +199,30 @@ bool read_fields(Reader& r, void* x, Layout t) {
 
 uint8_t min_body(Layout t) { return fixed_of(t); }
 uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEcho ? kPingMaxEcho : 0)); }
+
+// A frame's body straight from and into the struct (the frame always has room: the
+// static_assert in GL_LAYOUT). Same results as the Writer / Reader forms on the host's side.
+bool put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t, uint8_t& len) {
+    const uint8_t* p = static_cast<const uint8_t*>(x);
+    uint8_t n = fixed_of(t);
+    memcpy(out, p, n);
+    len = n;
+    if (!(t & kEcho)) return true;
+    const uint8_t echo = p[n];
+    if (echo > kPingMaxEcho) return false;   // longer than the protocol allows
+    memcpy(out + n, p + n + 1, echo);
+    len = static_cast<uint8_t>(n + echo);
+    return true;
+}
+// len within [min_body(t), max_body(t)] (checked by the caller).
+void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
+    uint8_t* p = static_cast<uint8_t*>(x);
+    const uint8_t n = fixed_of(t);
+    memcpy(p, in, n);
+    if (!(t & kEcho)) return;
+    p[n] = static_cast<uint8_t>(len - n);
+    memcpy(p + n + 1, in + n, len - n);
+}
 #else
 using Layout = const Field*;
 constexpr Layout as_layout(const Field* t) { return t; }
@@ -260,6 +286,17 @@ uint8_t body_len(const Field* t, bool longest) {
 }
 uint8_t min_body(Layout t) { return body_len(t, false); }
 uint8_t max_body(Layout t) { return body_len(t, true); }
+
+bool put_body(uint8_t* out, uint8_t cap, const void* x, Layout t, uint8_t& len) {
+    Writer w(out, cap);
+    write_fields(w, x, t);
+    len = static_cast<uint8_t>(w.size());
+    return w.ok();
+}
+void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
+    Reader r(in, len);
+    read_fields(r, x, t);   // cannot fail: the length is within the layout's range
+}
 #endif
 
 // Each wire struct's layout in the form the platform walks.
@@ -349,10 +386,10 @@ bool encode_message(const void* x, Frame& f, uint8_t seq, const Message* msg) {
     f.type = m.type;
     f.seq = seq;
     if (at != 0) f.payload[0] = m.acked;
-    Writer w(f.payload + at, kMaxPayload - at);
-    write_fields(w, x, m.layout);
-    f.len = static_cast<uint8_t>(at + w.size());
-    return w.ok();
+    uint8_t len;
+    const bool ok = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, m.layout, len);
+    f.len = static_cast<uint8_t>(at + len);
+    return ok;
 }
 
 // The body length must be exactly the fixed fields' (plus at most the echo's maximum), checked
@@ -363,8 +400,8 @@ bool decode_message(const Frame& f, void* x, const Message* msg) {
     if (f.type != m.type || f.len < at || (at != 0 && f.payload[0] != m.acked)) return false;
     const uint8_t len = static_cast<uint8_t>(f.len - at);
     if (len < min_body(m.layout) || len > max_body(m.layout)) return false;
-    Reader r(f.payload + at, len);
-    return read_fields(r, x, m.layout) && r.at_end();
+    get_body(f.payload + at, len, x, m.layout);
+    return true;
 }
 
 }  // namespace
