@@ -4,6 +4,8 @@
 #include "protocol/crc16.h"
 #include "protocol/messages.h"
 
+#include <string.h>
+
 namespace gl {
 namespace {
 constexpr uint8_t kHeader = 4;
@@ -31,18 +33,21 @@ uint16_t bump_boot_counter(hal::StorageHandle s) {
 namespace {
 constexpr uint16_t kGeometryAt = kCalibrationAddr + kHeader;
 constexpr uint16_t kServoAt = kGeometryAt + proto::kGeometryWireSize;
-constexpr uint16_t kCrcAt = kCalibrationAddr + kHeader + kBody;
-constexpr uint8_t kChunk = 16;
+constexpr uint8_t kCrc = 2;
+constexpr uint8_t kLargestPiece = proto::kGeometryWireSize;
+static_assert(kLargestPiece >= proto::kServoCalWireSize && kLargestPiece >= kHeader, "the geometry is the largest piece");
 
-// The record is written and read piece by piece (at most kChunk bytes on the stack at a time):
-// the whole record plus a FirmwareConfig copy would need ~300 bytes of a 2 KB MCU's stack, at boot,
-// below the IK's own frames.
+uint16_t servo_at(uint8_t i) { return static_cast<uint16_t>(kServoAt + i * proto::kServoCalWireSize); }
+
+// The record is written and read piece by piece (header, the wire records, the CRC: at most
+// kLargestPiece bytes on the stack at a time): the whole record plus a FirmwareConfig copy would
+// need ~300 bytes of a 2 KB MCU's stack, at boot, below the IK's own frames.
 class RecordWriter {
 public:
     explicit RecordWriter(hal::StorageHandle s) : s_(s) {}
     void put(const uint8_t* b, uint8_t n) {
         crc_ = proto::crc16_ccitt(b, n, crc_);
-        ok_ = ok_ && s_.write(addr_, b, n) && read_back_matches(addr_, b, n);
+        ok_ = ok_ && s_.write(addr_, b, n) && read_back_matches(b, n);
         addr_ = static_cast<uint16_t>(addr_ + n);
     }
     uint16_t crc() const { return crc_; }
@@ -50,15 +55,9 @@ public:
 
 private:
     // A worn or absent EEPROM must not report success.
-    bool read_back_matches(uint16_t addr, const uint8_t* b, uint8_t n) {
-        uint8_t check[kChunk];
-        for (uint8_t done = 0; done < n; done = static_cast<uint8_t>(done + kChunk)) {
-            const uint8_t k = static_cast<uint8_t>(n - done < kChunk ? n - done : kChunk);
-            if (!s_.read(static_cast<uint16_t>(addr + done), check, k)) return false;
-            for (uint8_t i = 0; i < k; ++i)
-                if (check[i] != b[done + i]) return false;
-        }
-        return true;
+    bool read_back_matches(const uint8_t* b, uint8_t n) {
+        uint8_t check[kLargestPiece];
+        return s_.read(addr_, check, n) && memcmp(check, b, n) == 0;
     }
     hal::StorageHandle s_;
     uint16_t addr_ = kCalibrationAddr;
@@ -66,73 +65,71 @@ private:
     bool ok_ = true;
 };
 
-bool read_geometry(hal::StorageHandle s, proto::GeometryWire& g) {
-    uint8_t b[proto::kGeometryWireSize];
-    if (!s.read(kGeometryAt, b, sizeof b)) return false;
-    proto::Reader r(b, sizeof b);
-    return proto::read(r, g);
-}
-
+// Servo i of the record, as stored (its index checked).
 bool read_servo(hal::StorageHandle s, uint8_t i, proto::ServoCalWire& c) {
     uint8_t b[proto::kServoCalWireSize];
-    if (!s.read(static_cast<uint16_t>(kServoAt + i * proto::kServoCalWireSize), b, sizeof b)) return false;
-    proto::Reader r(b, sizeof b);
-    return proto::read(r, c) && c.index == i;
+    if (!s.read(servo_at(i), b, sizeof b)) return false;
+    proto::from_wire(b, c);
+    return c.index == i;
 }
 }  // namespace
 
 bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
     RecordWriter out(s);
-    uint8_t b[proto::kGeometryWireSize];  // the largest piece
+    uint8_t b[kLargestPiece];
     const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};
     out.put(head, kHeader);
-    {
-        proto::Writer w(b, sizeof b);
-        proto::write(w, cfg.geometry);
-        if (!w.ok()) return false;
-        out.put(b, static_cast<uint8_t>(w.size()));
-    }
+    proto::to_wire(cfg.geometry, b);
+    out.put(b, proto::kGeometryWireSize);
     for (uint8_t i = 0; i < hal::kServoCount; ++i) {
-        proto::Writer w(b, sizeof b);
-        proto::write(w, cfg.servo[i]);
-        if (!w.ok()) return false;
-        out.put(b, static_cast<uint8_t>(w.size()));
+        proto::to_wire(cfg.servo[i], b);
+        out.put(b, proto::kServoCalWireSize);
     }
     const uint16_t crc = out.crc();
-    const uint8_t tail[2] = {static_cast<uint8_t>(crc), static_cast<uint8_t>(crc >> 8)};
-    out.put(tail, 2);
+    const uint8_t tail[kCrc] = {static_cast<uint8_t>(crc), static_cast<uint8_t>(crc >> 8)};
+    out.put(tail, kCrc);
     return out.ok();
 }
 
 LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
-    // Blank check and CRC over the whole record, a chunk at a time.
-    uint8_t b[kChunk];
-    uint8_t head[kHeader] = {0, 0, 0, 0};
-    bool blank = true;
+    // First pass, piece by piece (0 the header, 1 the geometry, 2.. the servos, the CRC last):
+    // the blank test and the CRC over the whole record, and each record's check without touching
+    // cfg. The first failing record is reported only once the record as a whole has passed
+    // (blank, then header, then CRC).
+    constexpr uint8_t kCrcPiece = 2 + hal::kServoCount;
+    uint8_t b[kLargestPiece];
+    uint16_t addr = kCalibrationAddr;
     uint16_t crc = 0xFFFF;
-    for (uint8_t off = 0; off < kHeader + kBody; off = static_cast<uint8_t>(off + kChunk)) {
-        const uint8_t n = static_cast<uint8_t>(kHeader + kBody - off < kChunk ? kHeader + kBody - off : kChunk);
-        if (!s.read(static_cast<uint16_t>(kCalibrationAddr + off), b, n)) return LoadResult::blank;
-        for (uint8_t i = 0; i < n; ++i) blank = blank && b[i] == 0xFF;
-        if (off == 0)
-            for (uint8_t i = 0; i < kHeader; ++i) head[i] = b[i];
-        crc = proto::crc16_ccitt(b, n, crc);
-    }
-    if (!s.read(kCrcAt, b, 2)) return LoadResult::blank;
-    if (blank && b[0] == 0xFF && b[1] == 0xFF) return LoadResult::blank;
-    if (head[0] != 'G' || head[1] != 'L' || head[2] != kCalibrationLayout || head[3] != kBody)
-        return LoadResult::corrupt;
-    if (crc != static_cast<uint16_t>(b[0] | (b[1] << 8))) return LoadResult::corrupt;
-
-    // First pass: decode and validate everything without touching cfg.
+    bool blank = true;
+    bool header_ok = false;
+    LoadResult first = LoadResult::ok;
     proto::GeometryWire g;
-    if (!read_geometry(s, g)) return LoadResult::corrupt;
-    if (!check_geometry(g).ok) return LoadResult::invalid;
-    proto::ServoCalWire c;
-    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
-        if (!read_servo(s, i, c)) return LoadResult::corrupt;
-        if (check_servo_calibration(c) != kParamNone) return LoadResult::invalid;
+    for (uint8_t piece = 0; piece <= kCrcPiece; ++piece) {
+        const uint8_t n = piece == 0 ? kHeader
+                          : piece == 1 ? proto::kGeometryWireSize
+                          : piece == kCrcPiece ? kCrc : proto::kServoCalWireSize;
+        if (!s.read(addr, b, n)) return LoadResult::blank;
+        addr = static_cast<uint16_t>(addr + n);
+        for (uint8_t i = 0; i < n; ++i) blank = blank && b[i] == 0xFF;
+        if (piece == kCrcPiece) break;   // b holds the stored CRC
+        crc = proto::crc16_ccitt(b, n, crc);
+        if (piece == 0) {
+            header_ok = b[0] == 'G' && b[1] == 'L' && b[2] == kCalibrationLayout && b[3] == kBody;
+        } else if (first == LoadResult::ok) {
+            if (piece == 1) {
+                proto::from_wire(b, g);
+                if (!check_geometry(g).ok) first = LoadResult::invalid;
+            } else {
+                proto::ServoCalWire c;
+                proto::from_wire(b, c);
+                if (c.index != piece - 2) first = LoadResult::corrupt;
+                else if (check_servo_calibration(c) != kParamNone) first = LoadResult::invalid;
+            }
+        }
     }
+    if (blank) return LoadResult::blank;
+    if (!header_ok || crc != static_cast<uint16_t>(b[0] | (b[1] << 8))) return LoadResult::corrupt;
+    if (first != LoadResult::ok) return first;
     // Second pass: the record is whole and valid; apply it.
     for (uint8_t i = 0; i < hal::kServoCount; ++i)
         if (!read_servo(s, i, cfg.servo[i])) return LoadResult::corrupt;  // storage failed in between

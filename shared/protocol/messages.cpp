@@ -440,6 +440,17 @@ bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, &x, kTrialDoneBod
 bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventBody); }
 bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackBody); }
 
+void to_wire(const GeometryWire& x, uint8_t* out) {
+    uint8_t len;
+    put_body(out, kGeometryWireSize, &x, kGeometryBody, len);
+}
+void to_wire(const ServoCalWire& x, uint8_t* out) {
+    uint8_t len;
+    put_body(out, kServoCalWireSize, &x, kServoCalBody, len);
+}
+void from_wire(const uint8_t* in, GeometryWire& x) { get_body(in, kGeometryWireSize, &x, kGeometryBody); }
+void from_wire(const uint8_t* in, ServoCalWire& x) { get_body(in, kServoCalWireSize, &x, kServoCalBody); }
+
 // ---- Whole messages -------------------------------------------------------------------------
 
 namespace {

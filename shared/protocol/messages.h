@@ -301,6 +301,13 @@ bool read(Reader& r, TrialDoneWire& x);
 bool read(Reader& r, EventWire& x);
 bool read(Reader& r, NackWire& x);
 
+// The wire bytes of a record on their own, without a Writer or Reader (the EEPROM calibration
+// record is made of them): exactly kGeometryWireSize / kServoCalWireSize bytes.
+void to_wire(const GeometryWire& x, uint8_t* out);
+void to_wire(const ServoCalWire& x, uint8_t* out);
+void from_wire(const uint8_t* in, GeometryWire& x);
+void from_wire(const uint8_t* in, ServoCalWire& x);
+
 // ---- Whole messages ------------------------------------------------------------------------
 // Commands (host -> device).
 bool encode(const HelloRequest&, Frame& f, uint8_t seq);
