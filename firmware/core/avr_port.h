@@ -19,6 +19,7 @@ namespace gl {
 // n bytes of a GL_FLASH object into RAM.
 inline void flash_copy(void* dst, const void* src, size_t n) { memcpy_P(dst, src, n); }
 inline uint16_t flash_read_u16(const uint16_t* p) { return pgm_read_word(p); }
+inline uint8_t flash_read_u8(const uint8_t* p) { return pgm_read_byte(p); }
 // Two consecutive entries in one Z+ sequence (one address setup instead of two).
 __attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first,
                                                               uint16_t& second) {
@@ -53,6 +54,7 @@ __attribute__((always_inline)) inline uint32_t mul_u16(uint16_t a, uint16_t b) {
 namespace gl {
 inline void flash_copy(void* dst, const void* src, size_t n) { memcpy(dst, src, n); }
 inline uint16_t flash_read_u16(const uint16_t* p) { return *p; }
+inline uint8_t flash_read_u8(const uint8_t* p) { return *p; }
 inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first, uint16_t& second) {
     first = p[0];
     second = p[1];

@@ -260,14 +260,15 @@ constexpr uint32_t kRadPerCdegQ31 = 374807UL;
 __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     const uint32_t x = (static_cast<uint32_t>(cdeg) * kRadPerCdegQ31 + 1) >> 1;  // rad, Q30
     const uint32_t x2 = fm::mul_q30(x, x);
-    // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))); every factor but the last
-    // stays in (0, 1].
-    uint32_t t = (1UL << 30) - x2 / 90;
-    t = (1UL << 30) - fm::mul_q30(x2, t) / 56;
-    t = (1UL << 30) - fm::mul_q30(x2, t) / 30;
-    t = (1UL << 30) - fm::mul_q30(x2, t) / 12;
-    const uint32_t last = fm::mul_q30(x2, t) / 2;
-    return last < (1UL << 30) ? (1UL << 30) - last : 0;
+    // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))), innermost first: t starts at
+    // 1 (x^2 t = x^2 exactly), every factor but the last stays in (0, 1], the last saturates at 0.
+    static const uint8_t kDivisors[] GL_FLASH = {90, 56, 30, 12, 2};
+    uint32_t t = 1UL << 30;
+    for (uint8_t i = 0; i < sizeof kDivisors; ++i) {
+        const uint32_t v = fm::mul_q30(x2, t) / flash_read_u8(&kDivisors[i]);
+        t = v < (1UL << 30) ? (1UL << 30) - v : 0;
+    }
+    return t;
 }
 
 __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
