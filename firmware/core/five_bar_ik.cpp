@@ -352,14 +352,17 @@ const GeometryCacheQ& geometry_cache_q(const FiveBarGeometryQ& g) {
 
 // Q8 mm onto the cache's grid 2^-shift mm, |v| within the bounds; rounded half away from zero
 // when the grid is coarser (as the float interface's float_to_fixed rounds).
+// Coarser: half away from zero with flooring shifts only. For v >= 0 that is
+// (v + 2^(d-1)) >> d = ((v >> (d-1)) + 1) >> 1; for v < 0, -((2^(d-1) - v) >> d) =
+// ceil((v - 2^(d-1)) / 2^d) = (v - 1 + 2^(d-1)) >> d, the same with v - 1.
 __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     if (shift >= 8) {
         for (uint8_t i = static_cast<uint8_t>(shift - 8); i > 0; --i) v *= 2;
         return v;
     }
-    const uint8_t down = static_cast<uint8_t>(8 - shift);
-    const int32_t half = 1L << (down - 1);
-    return v >= 0 ? (v + half) >> down : -((half - v) >> down);
+    if (v < 0) --v;
+    for (uint8_t i = static_cast<uint8_t>(7 - shift); i > 0; --i) v >>= 1;
+    return (v + 1) >> 1;
 }
 
 IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
