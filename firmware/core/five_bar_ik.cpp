@@ -182,7 +182,11 @@ __attribute__((noinline)) int32_t wrap_pi(int32_t a) {
 }
 
 // Q20 -> Q16 rad, rounded half away from zero (what angle_rad_to_q16 gives the float angle).
-inline int32_t q20_to_q16(int32_t v) { return v >= 0 ? (v + 8) >> 4 : -((8 - v) >> 4); }
+// For v < 0, -((8 - v) >> 4) = ceil((v - 8) / 16) = (v + 7) >> 4 (flooring shift): one shift.
+inline int32_t q20_to_q16(int32_t v) {
+    if (v < 0) --v;
+    return (v + 8) >> 4;
+}
 
 // The whole solver on the cache's grid (xq, yq in Q_shift); with front_q20 = nullptr only the
 // status (everything but the crank angles: validate_gait checks hundreds of targets).
