@@ -86,15 +86,16 @@ FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
         return Result::none;
     }
 
-    // Delimiter: judge what arrived since the previous one.
+    // Delimiter: judge what arrived since the previous one; exactly one counter says how it went.
     if (!receiving_) return Result::none;  // empty frame: an idle line or a flush byte
     Result result = Result::error;
+    unsigned* count;
     if (overrun_) {
-        ++stats_.overruns;
+        count = &stats_.overruns;
     } else if (block_left_ != 0) {
-        ++stats_.cobs_errors;  // the last block promised more bytes than arrived
+        count = &stats_.cobs_errors;  // the last block promised more bytes than arrived
     } else if (raw_len_ < kMinRawFrame) {
-        ++stats_.length_errors;
+        count = &stats_.length_errors;
     } else {
         const uint8_t len = static_cast<uint8_t>(raw_len_ - kFrameHeaderSize - kFrameCrcSize);
         const uint8_t* c = at(static_cast<uint8_t>(raw_len_ - kFrameCrcSize));
@@ -102,13 +103,14 @@ FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
         // type and seq are the Frame's first two bytes; the payload follows its len field.
         const uint16_t crc = crc16_ccitt(frame_.payload, len, crc16_ccitt(&frame_.type, kFrameHeaderSize));
         if (crc != got) {
-            ++stats_.crc_errors;
+            count = &stats_.crc_errors;
         } else {
             frame_.len = len;
-            ++stats_.frames;
+            count = &stats_.frames;
             result = Result::frame;
         }
     }
+    ++*count;
     discard_partial();
     return result;
 }
