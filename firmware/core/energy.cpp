@@ -35,9 +35,9 @@ void EnergyCounter::Sum::add_q8(int32_t v) {
     const int32_t carry = f >> 8;
     frac = static_cast<uint8_t>(f);
     const int32_t inc = w + carry;
-    if (inc > 0 && whole > 0x7FFFFFFFL - inc) whole = 0x7FFFFFFFL;
-    else if (inc < 0 && whole < (-0x7FFFFFFFL - 1) - inc) whole = -0x7FFFFFFFL - 1;
-    else whole += inc;
+    // Saturating: on overflow the sum sticks at the end of the range inc points to (the
+    // overflow flag of the one addition, where two range tests cost 32-bit constants).
+    if (__builtin_add_overflow(whole, inc, &whole)) whole = inc > 0 ? 0x7FFFFFFFL : -0x7FFFFFFFL - 1;
 }
 
 int32_t EnergyCounter::Sum::units() const {
