@@ -133,7 +133,8 @@ void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value)
     if (proto::encode(e, f, tx_seq_++)) send(f);
 }
 
-proto::HelloBody Firmware::hello_body() const {
+// Out of line: HELLO at boot and the HELLO_REQUEST ACK would each inline a copy.
+__attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
     proto::HelloBody h;
     h.proto_major = proto::kProtocolMajor;
     h.proto_minor = proto::kProtocolMinor;
