@@ -17,14 +17,9 @@ struct FirmwareConfig {
     proto::ServoCalWire servo[hal::kServoCount];  // servo[i].index == i
 };
 
-// The leg of a geometry record, as the IK takes it (the margin is validated to < 45 deg).
-inline FiveBarGeometryQ leg_geometry(const proto::GeometryWire& g) {
-    FiveBarGeometryQ leg;
-    leg.axis_separation_cmm = g.axis_separation_cmm;
-    leg.crank_cmm = g.crank_cmm;
-    leg.distal_cmm = g.distal_cmm;
-    leg.singularity_margin_cdeg = static_cast<int16_t>(g.singularity_margin_cdeg > 9000 ? 9001 : g.singularity_margin_cdeg);
-    return leg;
-}
+// The leg of a geometry record, as the IK takes it (the margin is validated to < 45 deg; one
+// beyond 90 deg becomes 90.01 deg, which the IK refuses). In five_bar_ik.cpp, out of line: the
+// firmware takes it in five places.
+FiveBarGeometryQ leg_geometry(const proto::GeometryWire& g);
 
 }  // namespace gl

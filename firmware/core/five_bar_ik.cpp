@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/fast_math.h"
+#include "core/firmware_config.h"
 
 namespace gl {
 namespace {
@@ -393,6 +394,15 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
     return solve(g, x, y, theta_front, theta_rear);  // written only once the target is accepted
+}
+
+__attribute__((noinline)) FiveBarGeometryQ leg_geometry(const proto::GeometryWire& g) {
+    FiveBarGeometryQ leg;
+    leg.axis_separation_cmm = g.axis_separation_cmm;
+    leg.crank_cmm = g.crank_cmm;
+    leg.distal_cmm = g.distal_cmm;
+    leg.singularity_margin_cdeg = static_cast<int16_t>(g.singularity_margin_cdeg > 9000 ? 9001 : g.singularity_margin_cdeg);
+    return leg;
 }
 
 IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
