@@ -64,6 +64,7 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
 void TwiMaster::on_twi() {
     const uint8_t after_address = addr_phase_;   // this status answers the address byte
     addr_phase_ = 0;
+    hal::I2cStatus done;   // how the transaction ended, if this status ends it
     switch (TW_STATUS) {
     case TW_START:
     case TW_REP_START:
@@ -77,38 +78,41 @@ void TwiMaster::on_twi() {
             TWDR = tx_[tx_i_];
             tx_i_ = (uint8_t)(tx_i_ + 1);
             TWCR = kRun;
-        } else if (rx_len_) {
-            TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
-        } else {
-            finish(hal::I2cStatus::ok);
+            return;
         }
+        if (rx_len_) {
+            TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
+            return;
+        }
+        done = hal::I2cStatus::ok;
         break;
     case TW_MT_SLA_NACK:
     case TW_MR_SLA_NACK:
-        finish(hal::I2cStatus::nack_address);
+        done = hal::I2cStatus::nack_address;
         break;
     case TW_MT_DATA_NACK:
         // simavr reports the address byte of a write with the data status codes; a NACK right
         // after the address is an address NACK whatever the code says.
-        finish(after_address ? hal::I2cStatus::nack_address : hal::I2cStatus::nack_data);
+        done = after_address ? hal::I2cStatus::nack_address : hal::I2cStatus::nack_data;
         break;
     case TW_MR_SLA_ACK:
         TWCR = rx_len_ > 1 ? (uint8_t)(kRun | _BV(TWEA)) : kRun;   // NACK the last byte
-        break;
+        return;
     case TW_MR_DATA_ACK:
         rx_[rx_i_] = TWDR;
         rx_i_ = (uint8_t)(rx_i_ + 1);
         TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
-        break;
+        return;
     case TW_MR_DATA_NACK:
         rx_[rx_i_] = TWDR;
         rx_i_ = (uint8_t)(rx_i_ + 1);
-        finish(hal::I2cStatus::ok);
+        done = hal::I2cStatus::ok;
         break;
     default:   // arbitration lost, bus error, unexpected state
-        finish(hal::I2cStatus::bus_error);
+        done = hal::I2cStatus::bus_error;
         break;
     }
+    finish(done);   // one copy for every way a transaction ends
 }
 
 }  // namespace avr
