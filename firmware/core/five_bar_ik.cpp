@@ -310,15 +310,15 @@ __attribute__((noinline)) uint32_t product16(uint16_t a, uint16_t b) { return fm
 __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const FiveBarGeometryQ& g) {
     memcpy(c.key, &g, sizeof g);
     c.usable = false;
-    const uint32_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
+    const uint16_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
     const int16_t m = g.singularity_margin_cdeg;
     const uint16_t abs_m = static_cast<uint16_t>(m < 0 ? -m : m);
     // Motors further apart than both legs' reach share no reachable foot: refused, which also
     // keeps every scaled length below 2^16.
-    if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (a + b)) return;
+    if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (static_cast<uint32_t>(a) + b)) return;
     // The finest grid 2^-k mm on which a + b (>= the reach) still fits 30000 steps.
     uint8_t k = 0;
-    for (uint32_t room = 1500000UL; k < kMaxShift && a + b <= room; room >>= 1) ++k;
+    for (uint32_t room = 1500000UL; k < kMaxShift && static_cast<uint32_t>(a) + b <= room; room >>= 1) ++k;
     c.shift = k;
     const uint16_t aq = static_cast<uint16_t>(to_grid(a, k, 100));   // cmm -> Q_k mm
     const uint16_t bq = static_cast<uint16_t>(to_grid(b, k, 100));

@@ -17,7 +17,8 @@ constexpr gl::hal::Board kBoard{};
 gl::Firmware g_firmware(kBoard);
 }  // namespace
 
-int main() {
+// OS_main: main never returns, so it saves none of the registers it uses.
+__attribute__((OS_main)) int main() {
     gl::avr::start_peripherals(g_parts);
     g_firmware.begin();
     for (;;) gl::avr::loop_once(g_firmware, g_parts);
