@@ -47,12 +47,18 @@ int32_t cmm_to_q8(int32_t cmm) {
     return cmm < 0 ? -q : q;
 }
 
-int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty) {
+namespace {
+// swing_end_tangent_q8 for the stride already in Q8 (l <= 167772).
+int32_t tangent_q8(uint32_t l, uint16_t duty) {
     // As swing_end_tangent_mm: -L (1 - psi) / psi, limited to 2 L (also for psi = 0).
-    const uint32_t l = static_cast<uint32_t>(cmm_to_q8(stride_cmm));   // <= 167772
     const uint16_t rest = duty < 10000 ? static_cast<uint16_t>(10000 - duty) : 0;
     if (rest >= 2UL * duty) return -static_cast<int32_t>(2 * l);
     return -static_cast<int32_t>((l * rest + duty / 2) / duty);          // < 2^31
+}
+}  // namespace
+
+int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty) {
+    return tangent_q8(static_cast<uint32_t>(cmm_to_q8(stride_cmm)), duty);
 }
 
 void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
@@ -60,7 +66,7 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
     out.stance_y_q8 = -cmm_to_q8(geo.stance_height_cmm);
     out.swing_h_q8 = cmm_to_q8(geo.swing_height_cmm);
     out.stride_q8 = cmm_to_q8(g.stride_cmm);
-    for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = swing_end_tangent_q8(g.stride_cmm, g.duty[i]);
+    for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = tangent_q8(static_cast<uint32_t>(out.stride_q8), g.duty[i]);
 }
 
 namespace {
