@@ -35,22 +35,19 @@ IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint
     IkStatus backward = IkStatus::ok;
     constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
     PhaseQ ph;
-    // Stance: s = 0 .. 1 (s = 1 as the swing start below). A leg that is never in stance
+    // Stance (segment 0): s = 0 .. 1 (s = 1 as the swing start). A leg that is never in stance
     // (psi = 0) only visits the two ends, where its swing starts and stops.
-    ph.stance = true;
-    const uint8_t stance_n = duty > 0 ? kPathSamplesPerSegment : 1;
-    for (uint8_t k = 0; k < stance_n; ++k) {
-        ph.progress_q16 = static_cast<uint16_t>(k * kStep);
-        const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
-        if (st != IkStatus::ok) return st;
-    }
-    // Swing: s = 0 (the stance end) always; the interior unless the leg never swings (psi = 1).
-    ph.stance = false;
-    const uint8_t swing_n = duty < 10000 ? kPathSamplesPerSegment : 1;
-    for (uint8_t k = 0; k < swing_n; ++k) {
-        ph.progress_q16 = static_cast<uint16_t>(k * kStep);
-        const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
-        if (st != IkStatus::ok) return st;
+    // Swing (segment 1): s = 0 (the stance end) always; the interior unless the leg never swings
+    // (psi = 1).
+    for (uint8_t segment = 0; segment < 2; ++segment) {
+        ph.stance = segment == 0;
+        const bool visited = ph.stance ? duty > 0 : duty < 10000;
+        const uint8_t n = visited ? kPathSamplesPerSegment : 1;
+        for (uint8_t k = 0; k < n; ++k) {
+            ph.progress_q16 = static_cast<uint16_t>(k * kStep);
+            const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
+            if (st != IkStatus::ok) return st;
+        }
     }
     return backward;
 }
