@@ -276,19 +276,17 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     return t;
 }
 
+// floor(sqrt(v)) by Newton's iteration from 0xFFFF (at least floor(sqrt(v)) for any 32-bit v):
+// the iterates fall to floor(sqrt(v)) and stop there. A few library divisions on the cold
+// geometry path, in a third of the bit-by-bit loop's code.
 __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
-    uint32_t r = 0, bit = 1UL << 30;
-    while (bit > v) bit >>= 2;
-    while (bit) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
+    if (v == 0) return 0;
+    uint32_t x = 0xFFFFu;
+    for (;;) {
+        const uint32_t y = (x + v / x) >> 1;
+        if (y >= x) return x;
+        x = y;
     }
-    return r;
 }
 
 // The cache of an integer geometry, in integers only: the same grid and the same quantities as
