@@ -50,12 +50,9 @@ void EnergyCounter::reset(float current_lsb_ma, float dt_s) {
 }
 
 void EnergyCounter::reset_q8(uint16_t charge_factor_q8, uint16_t energy_factor_q8) {
-    charge_ = Sum();
-    energy_ = Sum();
+    *this = EnergyCounter();   // every total and count zero, in one clearing loop
     charge_factor_q8_ = charge_factor_q8;
     energy_factor_q8_ = energy_factor_q8;
-    samples_ = 0;
-    rejected_ = 0;
 }
 
 void EnergyCounter::add(const Ina219::RawSample& s) {

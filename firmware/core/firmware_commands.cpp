@@ -140,21 +140,20 @@ void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
 
 void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
     const uint8_t t = proto::kHoldPose;
+    if (w.mode != proto::kHoldFootTargets && w.mode != proto::kHoldServoAngles) return nack(t, NackCode::bad_parameter, 0);
+    // Every value as a joint angle: the servo angles mode (raw joint angles for calibration: the
+    // servo map still clamps into the hard limits), and the back in both.
     int32_t angles_q16[hal::kServoCount];
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
     if (w.mode == proto::kHoldFootTargets) {
-        // Each leg's IK once: five_bar_ik_q writes the angles only for an accepted target.
+        // The legs' foot targets instead, each leg's IK once: five_bar_ik_q writes the angles only
+        // for an accepted target.
         const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
         for (uint8_t i = 0; i < kLegCount; ++i) {
             if (five_bar_ik_q(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
                               angles_q16[2 * i + 1]) != IkStatus::ok)
                 return nack(t, NackCode::unreachable, i);  // param = leg index
         }
-        angles_q16[kBackServo] = cdeg_to_q16(w.value[8]);
-    } else if (w.mode == proto::kHoldServoAngles) {
-        // Raw joint angles for calibration: the servo map still clamps into the hard limits.
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
-    } else {
-        return nack(t, NackCode::bad_parameter, 0);
     }
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angles_q16[ch]);
     power_servos();
