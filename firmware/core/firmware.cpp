@@ -278,10 +278,8 @@ void Firmware::sample_current() {
         }
         return;
     }
-    Ina219::RawSample s;
-    if (ina_.read_raw(s)) {
-        sample_ = s;
-    } else {
+    // read_raw writes the sample only once all three registers are in: a failed read keeps the last.
+    if (!ina_.read_raw(sample_)) {
         sensor_ok_ = false;
         sensor_retry_ = 0;
         send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
