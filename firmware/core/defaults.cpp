@@ -39,21 +39,26 @@ const RobotConfig kDefaults GL_FLASH = {
 };
 #undef GL_DEFAULT_SERVO
 
-// centre, direction, scale (0.1 us/rad), zero (0.01 deg), limits; the index in front.
-#define GL_FRONT_SERVO(i) {i, 1500, 1, 6366, -4634, 600, 2400}
-#define GL_REAR_SERVO(i) {i, 1500, 1, 6366, -13366, 600, 2400}
-const FirmwareConfig kFirmwareDefaults GL_FLASH = {
-    // robot id; separation, crank, distal (0.01 mm), margin (0.01 deg); stance height, swing
-    // height, x offset (0.01 mm), back amplitude (0.01 deg); slew limit (deg/s)
-    {1, 3500, 4200, 6800, 500, 8000, 1500, 0, 2000, 600},
-    {GL_FRONT_SERVO(0), GL_REAR_SERVO(1), GL_FRONT_SERVO(2), GL_REAR_SERVO(3), GL_FRONT_SERVO(4),
-     GL_REAR_SERVO(5), GL_FRONT_SERVO(6), GL_REAR_SERVO(7), {8, 1500, 1, 6366, 0, 600, 2400}},
-};
-#undef GL_FRONT_SERVO
-#undef GL_REAR_SERVO
+// robot id; separation, crank, distal (0.01 mm), margin (0.01 deg); stance height, swing height,
+// x offset (0.01 mm), back amplitude (0.01 deg); slew limit (deg/s)
+const proto::GeometryWire kDefaultGeometry GL_FLASH = {1, 3500, 4200, 6800, 500, 8000, 1500, 0, 2000, 600};
+// Every servo's calibration but its index and zero: centre, direction, scale (0.1 us/rad),
+// limits. The zeros (0.01 deg): the standing pose's front and rear joint angles, the back flat.
+const proto::ServoCalWire kDefaultServo GL_FLASH = {0, 1500, 1, 6366, 0, 600, 2400};
+constexpr int16_t kFrontZeroCdeg = -4634;
+constexpr int16_t kRearZeroCdeg = -13366;
 }  // namespace
 
-void default_firmware_config(FirmwareConfig& cfg) { flash_copy(&cfg, &kFirmwareDefaults, sizeof cfg); }
+// One servo record copied nine times: a table of all nine cost 26 bytes of flash more.
+void default_firmware_config(FirmwareConfig& cfg) {
+    flash_copy(&cfg.geometry, &kDefaultGeometry, sizeof cfg.geometry);
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) {
+        proto::ServoCalWire& c = cfg.servo[i];
+        flash_copy(&c, &kDefaultServo, sizeof c);
+        c.index = i;
+        c.zero_cdeg = i == kBackServo ? 0 : (i & 1) ? kRearZeroCdeg : kFrontZeroCdeg;   // leg i / 2: front 2i, rear 2i + 1
+    }
+}
 
 void default_robot_config(RobotConfig& cfg) {
     flash_copy(&cfg, &kDefaults, sizeof cfg);

@@ -15,8 +15,8 @@ RobotConfig default_robot_config();
 // The same, written in place (the firmware's boot: no RobotConfig temporary on the stack).
 void default_robot_config(RobotConfig& cfg);
 
-// The same defaults as the firmware holds them (wire units: 0.01 mm, 0.01 deg, 0.1 us/rad), a
-// constant in flash: each leg servo's zero is the standing pose's joint angle rounded to
+// The same defaults as the firmware holds them (wire units: 0.01 mm, 0.01 deg, 0.1 us/rad), from
+// constants in flash: each leg servo's zero is the standing pose's joint angle rounded to
 // 0.01 deg (-46.34 deg front, -133.66 deg rear; tests check them against the IK), the scale
 // 636.6 us/rad.
 void default_firmware_config(FirmwareConfig& cfg);
