@@ -84,14 +84,14 @@ bool Firmware::read_only(uint8_t t) {
            t == proto::kGetTrialResult;
 }
 
+// The reply carries the command's seq (ack() and nack() take it from the command).
+static_assert(offsetof(proto::Frame, type) == 0 && offsetof(proto::Frame, seq) == 1 && offsetof(proto::Frame, len) == 2,
+              "ReplyCache::reply holds a Frame's type, seq, len and payload in that order");
 void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& reply) {
     ReplyCache& c = last_reply_;
     c.command_type = command.type;
-    c.command_seq = command.seq;
-    c.reply_type = reply.type;
     c.valid = reply.len <= kReplyCacheBody && !read_only(command.type);
-    c.len = c.valid ? reply.len : 0;
-    memcpy(c.payload, reply.payload, c.len);
+    if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
 }
 
 void Firmware::handle_frame(const proto::Frame& f) {
@@ -101,11 +101,8 @@ void Firmware::handle_frame(const proto::Frame& f) {
     proto::Frame reply;
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
     const ReplyCache& c = last_reply_;
-    if (c.valid && f.seq == c.command_seq && f.type == c.command_type) {
-        reply.type = c.reply_type;
-        reply.seq = c.command_seq;
-        reply.len = c.len;
-        memcpy(reply.payload, c.payload, c.len);
+    if (c.valid && f.seq == c.reply[offsetof(proto::Frame, seq)] && f.type == c.command_type) {
+        memcpy(&reply, c.reply, offsetof(proto::Frame, payload) + c.reply[offsetof(proto::Frame, len)]);
         send(reply);
         return;
     }

@@ -10,6 +10,7 @@
 // standing pose after a trial) -> running_trial (START_TRIAL) -> back to holding_pose when the
 // trial ends for any reason; fault (over-current) switches the servos off until CLEAR_FAULT.
 #pragma once
+#include <stddef.h>
 #include <stdint.h>
 
 #include "core/energy.h"
@@ -105,11 +106,10 @@ private:
     static constexpr uint8_t kReplyCacheBody = 1 + proto::kServoCalWireSize;
     struct ReplyCache {
         uint8_t command_type;   // what was answered
-        uint8_t command_seq;
-        uint8_t reply_type;     // ACK or NACK
-        uint8_t len;            // payload length
-        uint8_t payload[kReplyCacheBody];
-        bool valid;             // a reply of a state-changing command is in payload
+        bool valid;             // a reply of a state-changing command is in reply
+        // The reply as a Frame's first bytes: type (ACK or NACK), seq (the command's), len and
+        // the payload, so that it is kept and restored with one copy each.
+        uint8_t reply[offsetof(proto::Frame, payload) + kReplyCacheBody];
     };
     void remember_reply(const proto::Frame& command, const proto::Frame& reply);
     static bool read_only(uint8_t command_type);
