@@ -71,7 +71,8 @@ public:
         uint16_t bus;      // bus voltage register: (mV / 4) << 3 | CNVR << 1 | OVF
         int16_t current;   // current register, current_lsb_ma() per unit
         uint16_t power;    // power register, 20 * current_lsb_ma() mW per unit
-        uint16_t bus_mv() const { return static_cast<uint16_t>((bus >> 3) * 4u); }
+        // (bus >> 3) * 4 mV: the same bits as one shift and a mask.
+        uint16_t bus_mv() const { return static_cast<uint16_t>((bus >> 1) & 0xFFFCu); }
         bool overflow() const { return (bus & ina219::kBusOverflowBit) != 0; }
     };
 
