@@ -35,9 +35,9 @@ void EnergyCounter::Sum::add_q8(int32_t v) {
     const int32_t carry = f >> 8;
     frac = static_cast<uint8_t>(f);
     const int32_t inc = w + carry;
-    if (inc > 0 && whole > 0x7FFFFFFFL - inc) whole = 0x7FFFFFFFL;
-    else if (inc < 0 && whole < (-0x7FFFFFFFL - 1) - inc) whole = -0x7FFFFFFFL - 1;
-    else whole += inc;
+    // Saturating: on overflow the sum sticks at the end of the range inc points to (the
+    // overflow flag of the one addition, where two range tests cost 32-bit constants).
+    if (__builtin_add_overflow(whole, inc, &whole)) whole = inc > 0 ? 0x7FFFFFFFL : -0x7FFFFFFFL - 1;
 }
 
 int32_t EnergyCounter::Sum::units() const {
@@ -50,12 +50,9 @@ void EnergyCounter::reset(float current_lsb_ma, float dt_s) {
 }
 
 void EnergyCounter::reset_q8(uint16_t charge_factor_q8, uint16_t energy_factor_q8) {
-    charge_ = Sum();
-    energy_ = Sum();
+    *this = EnergyCounter();   // every total and count zero, in one clearing loop
     charge_factor_q8_ = charge_factor_q8;
     energy_factor_q8_ = energy_factor_q8;
-    samples_ = 0;
-    rejected_ = 0;
 }
 
 void EnergyCounter::add(const Ina219::RawSample& s) {

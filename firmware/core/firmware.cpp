@@ -18,26 +18,17 @@ constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
 }  // namespace
 
-Firmware::Firmware(const hal::Board& board) : board_(board), ina_(board.i2c) {
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        target_q16_[ch] = 0;
-        target_us_[ch] = 1500;
-    }
-    sample_ = Ina219::RawSample{0, 0, 0};
-    result_ = proto::TrialDoneWire{0, 0, 0, 0, 0, 0};
-}
-
 void Firmware::begin() {
+    failsafe_ms_ = kDefaultFailsafeMs;
+    telemetry_ms_ = kDefaultTelemetryMs;
     default_firmware_config(cfg_);
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;
     boot_counter_ = bump_boot_counter(board_.storage);
     reset_cause_ = board_.system.reset_cause();
 
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        slew_[ch].set_limits(cfg_.servo[ch].min_us, cfg_.servo[ch].max_us);
-        board_.servos.set_pulse_us(ch, 0);  // limp until told to hold a pose
-    }
+    // Limp until told to hold a pose (power_servos then starts the limiters at the targets).
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
     refresh_servo_maps();
     servos_on_ = false;
     state_ = proto::DeviceState::idle;
@@ -93,14 +84,14 @@ bool Firmware::read_only(uint8_t t) {
            t == proto::kGetTrialResult;
 }
 
+// The reply carries the command's seq (ack() and nack() take it from the command).
+static_assert(offsetof(proto::Frame, type) == 0 && offsetof(proto::Frame, seq) == 1 && offsetof(proto::Frame, len) == 2,
+              "ReplyCache::reply holds a Frame's type, seq, len and payload in that order");
 void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& reply) {
     ReplyCache& c = last_reply_;
     c.command_type = command.type;
-    c.command_seq = command.seq;
-    c.reply_type = reply.type;
     c.valid = reply.len <= kReplyCacheBody && !read_only(command.type);
-    c.len = c.valid ? reply.len : 0;
-    memcpy(c.payload, reply.payload, c.len);
+    if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
 }
 
 void Firmware::handle_frame(const proto::Frame& f) {
@@ -110,11 +101,8 @@ void Firmware::handle_frame(const proto::Frame& f) {
     proto::Frame reply;
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
     const ReplyCache& c = last_reply_;
-    if (c.valid && f.seq == c.command_seq && f.type == c.command_type) {
-        reply.type = c.reply_type;
-        reply.seq = c.command_seq;
-        reply.len = c.len;
-        memcpy(reply.payload, c.payload, c.len);
+    if (c.valid && f.seq == c.reply[offsetof(proto::Frame, seq)] && f.type == c.command_type) {
+        memcpy(&reply, c.reply, offsetof(proto::Frame, payload) + c.reply[offsetof(proto::Frame, len)]);
         send(reply);
         return;
     }
@@ -132,10 +120,7 @@ void Firmware::send(const proto::Frame& f) {
     size_t n = proto::encode_frame(f, buf, sizeof buf);
     // Never block the control loop on a full queue: a dropped reply is recovered by the host's
     // retransmission (answered from last_reply_ or afresh), a dropped telemetry frame by the next one.
-    if (n == 0 || board_.uart.write_space() < n) {
-        ++tx_dropped_;
-        return;
-    }
+    if (n == 0 || board_.uart.write_space() < n) return;
     board_.uart.write(buf, n);
 }
 
@@ -145,7 +130,8 @@ void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value)
     if (proto::encode(e, f, tx_seq_++)) send(f);
 }
 
-proto::HelloBody Firmware::hello_body() const {
+// Out of line: HELLO at boot and the HELLO_REQUEST ACK would each inline a copy.
+__attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
     proto::HelloBody h;
     h.proto_major = proto::kProtocolMajor;
     h.proto_minor = proto::kProtocolMinor;
@@ -289,11 +275,9 @@ void Firmware::sample_current() {
         }
         return;
     }
-    // The sample started one tick ago (the bus did it in the background), then the next one.
-    Ina219::RawSample s;
-    const bool took = ina_.take_sample(s) == hal::I2cStatus::ok;
-    if (took) sample_ = s;
-    if (!took || !ina_.start_sample()) {
+    // The sample started one tick ago (the bus read it in the background; take_sample writes
+    // sample_ only once all three registers are in, so a failed read keeps the last), then the next.
+    if (ina_.take_sample(sample_) != hal::I2cStatus::ok || !ina_.start_sample()) {
         sensor_ok_ = false;
         sensor_retry_ = 0;
         send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "core/fast_math.h"
+#include "core/firmware_config.h"
 
 namespace gl {
 namespace {
@@ -16,16 +17,14 @@ constexpr uint8_t kMaxShift = 20;
 
 // Everything that depends only on the geometry, in the fixed-point frame of the solver
 // (lengths Q_shift, squared lengths Q_2shift), recomputed only when the geometry changes (the
-// key is the geometry's 16 bytes). Lengths are rounded to the grid once, so the integer
+// key is the geometry's bytes). Lengths are rounded to the grid once, so the integer
 // identities of the solver hold exactly for the rounded geometry (exact for lengths that are
 // multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
-struct GeometryCache {
-    // The geometry's bytes. Zero at start (the cache lives in .bss): an all-zero geometry matches
-    // it and finds usable = false, which is what rebuilding it would give (no crank).
-    uint32_t key[4];
+// Zero at start (the caches live in .bss): an all-zero geometry matches the key and finds
+// usable = false, which is what rebuilding it would give (no crank).
+struct SolverCache {
     bool usable;                // the reach fits the fixed-point frame
     uint8_t shift;
-    uint32_t exp_add;           // fm::float_exp_add(shift)
     int32_t half_sep_q;         // d/2
     int32_t reach_q;            // floor(sqrt(max2)): larger |coordinate| is out of reach
     uint32_t min2, max2;        // shrunk annulus, squared
@@ -34,6 +33,16 @@ struct GeometryCache {
     uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
     int32_t margin_q20;         // singularity margin, Q20 radians
     uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| beyond: front out (float bits; Q8 in g_cache_q)
+};
+// The float interface's (the host's): keyed by the FiveBarGeometry's 16 bytes.
+struct GeometryCache : SolverCache {
+    uint32_t key[4];
+    uint32_t exp_add;           // fm::float_exp_add(shift)
+};
+// The integer interface's (the firmware's): keyed by the FiveBarGeometryQ's 8 bytes, no float
+// conversion (12 bytes of the AVR's RAM less than the float interface's).
+struct GeometryCacheQ : SolverCache {
+    uint16_t key[4];
 };
 GeometryCache g_cache;
 
@@ -106,9 +115,9 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
 // The cache key against a geometry's first n bytes: the XORed bytes ORed in a loop without an
 // early exit (a float compare is a ~50-cycle call on the AVR, memcmp's call and loop ~130 cycles
 // of a solve; unrolled, 16 bytes cost ~180 bytes of flash).
-__attribute__((always_inline)) inline bool key_differs(const GeometryCache& c, const void* g, uint8_t n) {
+__attribute__((always_inline)) inline bool key_differs(const void* key, const void* g, uint8_t n) {
     const uint8_t* p = static_cast<const uint8_t*>(g);
-    const uint8_t* q = reinterpret_cast<const uint8_t*>(c.key);
+    const uint8_t* q = static_cast<const uint8_t*>(key);
     uint8_t differ = 0;
     for (uint8_t i = 0; i < n; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
     return differ != 0;
@@ -117,7 +126,7 @@ __attribute__((always_inline)) inline bool key_differs(const GeometryCache& c, c
 const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
     GeometryCache& c = g_cache;
     static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
-    if (key_differs(c, &g, sizeof g)) rebuild_cache(c, g);
+    if (key_differs(c.key, &g, sizeof g)) rebuild_cache(c, g);
     return c;
 }
 
@@ -135,7 +144,7 @@ struct Triangle {
     int16_t s, a, b;
 };
 
-__attribute__((always_inline)) inline Triangle triangle(const GeometryCache& c, uint32_t dist2) {
+__attribute__((always_inline)) inline Triangle triangle(const SolverCache& c, uint32_t dist2) {
     int8_t se;
     const uint16_t sm = fm::sqrt_of_product(dist2 - c.inner2, c.outer2 - dist2, se);  // S ~ sm 2^se
     // max(|A|, |B|) = d^2 + |a^2 - b^2| (< 2^31 - 2^16 for a usable geometry). Everything is
@@ -174,13 +183,17 @@ __attribute__((noinline)) int32_t wrap_pi(int32_t a) {
 }
 
 // Q20 -> Q16 rad, rounded half away from zero (what angle_rad_to_q16 gives the float angle).
-inline int32_t q20_to_q16(int32_t v) { return v >= 0 ? (v + 8) >> 4 : -((8 - v) >> 4); }
+// For v < 0, -((8 - v) >> 4) = ceil((v - 8) / 16) = (v + 7) >> 4 (flooring shift): one shift.
+inline int32_t q20_to_q16(int32_t v) {
+    if (v < 0) --v;
+    return (v + 8) >> 4;
+}
 
 // The whole solver on the cache's grid (xq, yq in Q_shift); with front_q20 = nullptr only the
 // status (everything but the crank angles: validate_gait checks hundreds of targets).
 // Inlined into its callers (on the AVR only the integer interface calls it): the call and a
 // second prologue/epilogue cost ~150 cycles per solve.
-__attribute__((always_inline)) inline IkStatus solve_fixed(const GeometryCache& c, int32_t xq, int32_t yq,
+__attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c, int32_t xq, int32_t yq,
                                                            int32_t* front_q20, int32_t* rear_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
@@ -252,34 +265,33 @@ constexpr uint32_t kRadPerCdegQ31 = 374807UL;
 __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     const uint32_t x = (static_cast<uint32_t>(cdeg) * kRadPerCdegQ31 + 1) >> 1;  // rad, Q30
     const uint32_t x2 = fm::mul_q30(x, x);
-    // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))); every factor but the last
-    // stays in (0, 1].
-    uint32_t t = (1UL << 30) - x2 / 90;
-    t = (1UL << 30) - fm::mul_q30(x2, t) / 56;
-    t = (1UL << 30) - fm::mul_q30(x2, t) / 30;
-    t = (1UL << 30) - fm::mul_q30(x2, t) / 12;
-    const uint32_t last = fm::mul_q30(x2, t) / 2;
-    return last < (1UL << 30) ? (1UL << 30) - last : 0;
+    // 1 - x^2/2 (1 - x^2/12 (1 - x^2/30 (1 - x^2/56 (1 - x^2/90)))), innermost first: t starts at
+    // 1 (x^2 t = x^2 exactly), every factor but the last stays in (0, 1], the last saturates at 0.
+    static const uint8_t kDivisors[] GL_FLASH = {90, 56, 30, 12, 2};
+    uint32_t t = 1UL << 30;
+    for (uint8_t i = 0; i < sizeof kDivisors; ++i) {
+        const uint32_t v = fm::mul_q30(x2, t) / flash_read_u8(&kDivisors[i]);
+        t = v < (1UL << 30) ? (1UL << 30) - v : 0;
+    }
+    return t;
 }
 
+// floor(sqrt(v)) by Newton's iteration from 0xFFFF (at least floor(sqrt(v)) for any 32-bit v):
+// the iterates fall to floor(sqrt(v)) and stop there. A few library divisions on the cold
+// geometry path, in a third of the bit-by-bit loop's code.
 __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
-    uint32_t r = 0, bit = 1UL << 30;
-    while (bit > v) bit >>= 2;
-    while (bit) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
+    if (v == 0) return 0;
+    uint32_t x = 0xFFFFu;
+    for (;;) {
+        const uint32_t y = (x + v / x) >> 1;
+        if (y >= x) return x;
+        x = y;
     }
-    return r;
 }
 
 // The cache of an integer geometry, in integers only: the same grid and the same quantities as
 // rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
-GeometryCache g_cache_q;
+GeometryCacheQ g_cache_q;
 
 // v 2^k / div, rounded (v 2^k < 2^31 by the caller's bounds). Out of line: each variable shift
 // is a loop on the AVR.
@@ -293,19 +305,18 @@ __attribute__((noinline)) uint32_t product16(uint16_t a, uint16_t b) { return fm
 
 // noclone: a copy specialised for the one global cache would store every field with 4-byte STS
 // instructions instead of 2-byte displacements from a pointer.
-__attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const FiveBarGeometryQ& g) {
-    memset(c.key, 0, sizeof c.key);
+__attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const FiveBarGeometryQ& g) {
     memcpy(c.key, &g, sizeof g);
     c.usable = false;
-    const uint32_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
+    const uint16_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
     const int16_t m = g.singularity_margin_cdeg;
     const uint16_t abs_m = static_cast<uint16_t>(m < 0 ? -m : m);
     // Motors further apart than both legs' reach share no reachable foot: refused, which also
     // keeps every scaled length below 2^16.
-    if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (a + b)) return;
+    if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (static_cast<uint32_t>(a) + b)) return;
     // The finest grid 2^-k mm on which a + b (>= the reach) still fits 30000 steps.
     uint8_t k = 0;
-    for (uint32_t room = 1500000UL; k < kMaxShift && a + b <= room; room >>= 1) ++k;
+    for (uint32_t room = 1500000UL; k < kMaxShift && static_cast<uint32_t>(a) + b <= room; room >>= 1) ++k;
     c.shift = k;
     const uint16_t aq = static_cast<uint16_t>(to_grid(a, k, 100));   // cmm -> Q_k mm
     const uint16_t bq = static_cast<uint16_t>(to_grid(b, k, 100));
@@ -335,27 +346,30 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCache& c, const 
     c.usable = true;
 }
 
-const GeometryCache& geometry_cache_q(const FiveBarGeometryQ& g) {
-    GeometryCache& c = g_cache_q;
-    static_assert(sizeof g <= sizeof c.key, "the integer geometry keys the cache");
-    if (key_differs(c, &g, sizeof g)) rebuild_cache_q(c, g);
+const GeometryCacheQ& geometry_cache_q(const FiveBarGeometryQ& g) {
+    GeometryCacheQ& c = g_cache_q;
+    static_assert(sizeof g == sizeof c.key, "the integer geometry keys the cache");
+    if (key_differs(c.key, &g, sizeof g)) rebuild_cache_q(c, g);
     return c;
 }
 
 // Q8 mm onto the cache's grid 2^-shift mm, |v| within the bounds; rounded half away from zero
 // when the grid is coarser (as the float interface's float_to_fixed rounds).
+// Coarser: half away from zero with flooring shifts only. For v >= 0 that is
+// (v + 2^(d-1)) >> d = ((v >> (d-1)) + 1) >> 1; for v < 0, -((2^(d-1) - v) >> d) =
+// ceil((v - 2^(d-1)) / 2^d) = (v - 1 + 2^(d-1)) >> d, the same with v - 1.
 __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     if (shift >= 8) {
         for (uint8_t i = static_cast<uint8_t>(shift - 8); i > 0; --i) v *= 2;
         return v;
     }
-    const uint8_t down = static_cast<uint8_t>(8 - shift);
-    const int32_t half = 1L << (down - 1);
-    return v >= 0 ? (v + half) >> down : -((half - v) >> down);
+    if (v < 0) --v;
+    for (uint8_t i = static_cast<uint8_t>(7 - shift); i > 0; --i) v >>= 1;
+    return (v + 1) >> 1;
 }
 
 IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
-    const GeometryCache& c = geometry_cache_q(g);
+    const GeometryCacheQ& c = geometry_cache_q(g);
     if (!c.usable) return IkStatus::not_finite;
     // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
     if (x_q8 > static_cast<int32_t>(c.bound_x_bits) || x_q8 < -static_cast<int32_t>(c.bound_x_bits) ||
@@ -378,6 +392,15 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
     return solve(g, x, y, theta_front, theta_rear);  // written only once the target is accepted
+}
+
+__attribute__((noinline)) FiveBarGeometryQ leg_geometry(const proto::GeometryWire& g) {
+    FiveBarGeometryQ leg;
+    leg.axis_separation_cmm = g.axis_separation_cmm;
+    leg.crank_cmm = g.crank_cmm;
+    leg.distal_cmm = g.distal_cmm;
+    leg.singularity_margin_cdeg = static_cast<int16_t>(g.singularity_margin_cdeg > 9000 ? 9001 : g.singularity_margin_cdeg);
+    return leg;
 }
 
 IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,

@@ -6,17 +6,15 @@
 
 namespace gl {
 
-Ina219::Ina219(hal::I2c& bus, uint8_t addr) : bus_(bus), addr_(addr) {}
-
 bool Ina219::write_reg(uint8_t reg, uint16_t value) {
     const uint8_t tx[3] = {reg, static_cast<uint8_t>(value >> 8), static_cast<uint8_t>(value)};
-    status_ = bus_.transfer(addr_, tx, 3, nullptr, 0);
+    status_ = bus_.transfer(address(), tx, 3, nullptr, 0);
     return status_ == hal::I2cStatus::ok;
 }
 
 bool Ina219::read_reg(uint8_t reg, uint16_t& value) {
     uint8_t rx[2] = {0, 0};
-    status_ = bus_.transfer(addr_, &reg, 1, rx, 2);
+    status_ = bus_.transfer(address(), &reg, 1, rx, 2);
     if (status_ != hal::I2cStatus::ok) return false;
     value = static_cast<uint16_t>((rx[0] << 8) | rx[1]);
     return true;
@@ -61,7 +59,7 @@ uint16_t be16(const uint8_t* p) { return static_cast<uint16_t>((p[0] << 8) | p[1
 }  // namespace
 
 bool Ina219::start_sample() {
-    if (bus_.start_reads(addr_, kSampleRegs, 3, 2, sample_rx_)) return true;
+    if (bus_.start_reads(address(), kSampleRegs, 3, 2, sample_rx_)) return true;
     status_ = hal::I2cStatus::busy;
     return false;
 }
@@ -101,10 +99,13 @@ int16_t Ina219::current_dma(int16_t raw) const {
     // (exact for the default 3.2 A range: 64000) or, for coarser LSBs, Q8.
     const bool fine = current_dma_q16_ <= 0xFFFFu;
     const uint16_t f = static_cast<uint16_t>(fine ? current_dma_q16_ : (current_dma_q16_ >> 8) > 0xFFFFu ? 0xFFFFu : current_dma_q16_ >> 8);
-    const uint16_t mag = static_cast<uint16_t>(raw < 0 ? -static_cast<int32_t>(raw) : raw);
-    const uint32_t v = fm::umul16(mag, f) >> (fine ? 16 : 8);
-    const uint32_t q = v > 32767u ? (raw < 0 ? 32768u : 32767u) : v;
-    return raw < 0 ? static_cast<int16_t>(-static_cast<int32_t>(q)) : static_cast<int16_t>(q);
+    const bool neg = raw < 0;
+    const uint16_t mag = static_cast<uint16_t>(neg ? -static_cast<int32_t>(raw) : raw);
+    uint32_t v = fm::umul16(mag, f);
+    v = fine ? v >> 16 : v >> 8;   // two whole-byte shifts (a variable one is a loop on the AVR)
+    const uint16_t limit = neg ? 32768u : 32767u;   // int16's range
+    const uint16_t q = v > limit ? limit : static_cast<uint16_t>(v);
+    return static_cast<int16_t>(neg ? -static_cast<int32_t>(q) : q);
 }
 
 int32_t Ina219::raw_current_limit(float ma) const {

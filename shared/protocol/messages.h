@@ -301,6 +301,13 @@ bool read(Reader& r, TrialDoneWire& x);
 bool read(Reader& r, EventWire& x);
 bool read(Reader& r, NackWire& x);
 
+// The wire bytes of a record on their own, without a Writer or Reader (the EEPROM calibration
+// record is made of them): exactly kGeometryWireSize / kServoCalWireSize bytes.
+void to_wire(const GeometryWire& x, uint8_t* out);
+void to_wire(const ServoCalWire& x, uint8_t* out);
+void from_wire(const uint8_t* in, GeometryWire& x);
+void from_wire(const uint8_t* in, ServoCalWire& x);
+
 // ---- Whole messages ------------------------------------------------------------------------
 // Commands (host -> device).
 bool encode(const HelloRequest&, Frame& f, uint8_t seq);
@@ -347,6 +354,23 @@ bool decode(const Frame& f, TelemetryWire& x);
 bool decode(const Frame& f, TrialDoneWire& x);
 bool decode(const Frame& f, EventWire& x);
 bool decode(const Frame& f, NackWire& x);
+
+// The body of any command, for a receiver that decodes before it dispatches: the member that
+// f.type names (none for the commands without a body).
+union CommandBody {
+    PingWire ping;
+    GaitWire gait;
+    ServoCalWire servo_cal;
+    ServoIndexWire servo_index;
+    GeometryWire geometry;
+    LinkConfigWire link_config;
+    HoldPoseWire hold_pose;
+    StartTrialWire start_trial;
+};
+// The command f into that member of body, as decode(f, member) does (for a command without a
+// body, decode_empty(f, f.type)). False, body untouched, when f is not a command or its length is
+// not the command's.
+bool decode_command(const Frame& f, CommandBody& body);
 
 // Any command without payload (e.g. kStop): true when f is that type with an empty payload.
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq);

@@ -9,7 +9,7 @@ namespace gl {
 namespace avr {
 
 namespace {
-TwiMaster g_twi(servo_frame());
+TwiMaster g_twi;
 constexpr uint8_t kRun = _BV(TWINT) | _BV(TWEN) | _BV(TWIE);
 }  // namespace
 
@@ -32,15 +32,14 @@ void TwiMaster::reset_unit() {
     // Resetting the TWI unit releases SDA/SCL and forgets the transaction.
     TWCR = 0;
     busy_ = 0;
-    ++timeouts_;
     TWCR = _BV(TWEN);
 }
 
 void TwiMaster::wait_for_stop() {
     // A stop from the previous transaction may still be on the bus.
-    const uint32_t t0 = clock_.micros();
+    const uint32_t t0 = servo_frame().micros();
     while (TWCR & _BV(TWSTO)) {
-        if (clock_.micros() - t0 > kTwiTimeoutUs) break;
+        if (servo_frame().micros() - t0 > kTwiTimeoutUs) break;
     }
 }
 
@@ -66,9 +65,9 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
     if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
     if (busy_) return hal::I2cStatus::busy;   // background reads still running
     launch(addr7, tx, (uint8_t)tx_len, rx, (uint8_t)rx_len, 0);
-    const uint32_t t0 = clock_.micros();
+    const uint32_t t0 = servo_frame().micros();
     while (busy_) {
-        if (clock_.micros() - t0 > kTwiTimeoutUs) {
+        if (servo_frame().micros() - t0 > kTwiTimeoutUs) {
             reset_unit();
             return hal::I2cStatus::timeout;
         }
@@ -97,6 +96,7 @@ void TwiMaster::cancel_reads() {
 void TwiMaster::on_twi() {
     const uint8_t after_address = addr_phase_;   // this status answers the address byte
     addr_phase_ = 0;
+    hal::I2cStatus done;   // how the transaction ended, if this status ends it
     switch (TW_STATUS) {
     case TW_START:
     case TW_REP_START:
@@ -110,29 +110,31 @@ void TwiMaster::on_twi() {
             TWDR = tx_[tx_i_];
             tx_i_ = (uint8_t)(tx_i_ + 1);
             TWCR = kRun;
-        } else if (rx_len_) {
-            TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
-        } else {
-            finish(hal::I2cStatus::ok);
+            return;
         }
+        if (rx_len_) {
+            TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
+            return;
+        }
+        done = hal::I2cStatus::ok;
         break;
     case TW_MT_SLA_NACK:
     case TW_MR_SLA_NACK:
-        finish(hal::I2cStatus::nack_address);
+        done = hal::I2cStatus::nack_address;
         break;
     case TW_MT_DATA_NACK:
         // simavr reports the address byte of a write with the data status codes; a NACK right
         // after the address is an address NACK whatever the code says.
-        finish(after_address ? hal::I2cStatus::nack_address : hal::I2cStatus::nack_data);
+        done = after_address ? hal::I2cStatus::nack_address : hal::I2cStatus::nack_data;
         break;
     case TW_MR_SLA_ACK:
         TWCR = rx_len_ > 1 ? (uint8_t)(kRun | _BV(TWEA)) : kRun;   // NACK the last byte
-        break;
+        return;
     case TW_MR_DATA_ACK:
         rx_[rx_i_] = TWDR;
         rx_i_ = (uint8_t)(rx_i_ + 1);
         TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
-        break;
+        return;
     case TW_MR_DATA_NACK:
         rx_[rx_i_] = TWDR;
         rx_i_ = (uint8_t)(rx_i_ + 1);
@@ -144,14 +146,15 @@ void TwiMaster::on_twi() {
             tx_i_ = 0;
             rx_i_ = 0;
             TWCR = kRun | _BV(TWSTA);
-        } else {
-            finish(hal::I2cStatus::ok);
+            return;
         }
+        done = hal::I2cStatus::ok;
         break;
     default:   // arbitration lost, bus error, unexpected state
-        finish(hal::I2cStatus::bus_error);
+        done = hal::I2cStatus::bus_error;
         break;
     }
+    finish(done);   // one copy for every way a transaction ends
 }
 
 }  // namespace avr

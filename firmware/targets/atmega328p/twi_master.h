@@ -18,16 +18,16 @@ namespace avr {
 constexpr uint32_t kTwiHz = 400000;
 constexpr uint32_t kTwiTimeoutUs = 2000;
 
-class TwiMaster final : public hal::I2c {
+class TwiMaster {
 public:
-    explicit TwiMaster(const hal::Clock& clock) : clock_(clock) {}
     void begin();
+    // hal::I2c's call (bound at compile time: core/hal.h, bound_board.h). Times out on
+    // servo_frame().micros().
     hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
-                            uint8_t* rx, size_t rx_len) override;
-    bool start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_t each, uint8_t* rx) override;
-    hal::I2cStatus reads_status() override;
-    void cancel_reads() override;
-    uint16_t timeouts() const { return timeouts_; }
+                            uint8_t* rx, size_t rx_len);
+    bool start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_t each, uint8_t* rx);
+    hal::I2cStatus reads_status();
+    void cancel_reads();
 
     void on_twi();   // TWI handler body
 
@@ -38,7 +38,6 @@ private:
     void launch(uint8_t addr7, const uint8_t* tx, uint8_t tx_len, uint8_t* rx, uint8_t rx_len, uint8_t reads_left);
     void reset_unit();
 
-    const hal::Clock& clock_;
     const uint8_t* tx_ = nullptr;
     uint8_t* rx_ = nullptr;
     uint8_t addr_ = 0;
@@ -48,7 +47,6 @@ private:
     volatile uint8_t busy_ = 0;
     uint8_t addr_phase_ = 0;       // the address byte is on the bus
     volatile hal::I2cStatus status_ = hal::I2cStatus::ok;
-    uint16_t timeouts_ = 0;
 };
 
 TwiMaster& twi_master();
