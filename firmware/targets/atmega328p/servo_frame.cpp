@@ -141,11 +141,11 @@ void ServoFrame::publish() {
     // The buffer neither playing nor waiting. The handler only ever switches active_ to ready_,
     // so it stays free while it is planned, even if the handler takes ready_ meanwhile.
     uint8_t b = 0;
-    while (b == a || b == r) ++b;
+    while (b == a || b + 1 == r) ++b;
     build(width_us_, g_schedule[b]);
     dirty_ = false;
     compiler_barrier();         // the schedule is whole before it is offered
-    ready_ = b;                 // single byte store: the handler sees all or nothing
+    ready_ = (uint8_t)(b + 1);  // single byte store: the handler sees all or nothing
 }
 
 uint8_t ServoFrame::take_tick() {
@@ -180,7 +180,7 @@ void ServoFrame::on_compare() {
         // The double-buffer swap happens only here: all servo pins are low, and the tick raised
         // at the frame start (3 ms ago) has normally published this frame's widths.
         if (ready_ != kNoSchedule) {
-            active_ = ready_;
+            active_ = (uint8_t)(ready_ - 1);
             ready_ = kNoSchedule;
         }
         i_ = 0;

@@ -76,11 +76,13 @@ struct ServoSchedule {
     ServoEdge edge[kMaxEdges];
 };
 
-class ServoFrame final : public hal::Clock, public hal::ServoOutputs {
+// The board's hal::Clock and hal::ServoOutputs, bound at compile time (bound_board.h): no virtual
+// calls, and an object of zeros (.bss, no start-up copy).
+class ServoFrame {
 public:
     void begin();                                        // configure Timer1 and the pins
-    uint32_t micros() const override;
-    void set_pulse_us(uint8_t channel, uint16_t width_us) override;
+    uint32_t micros() const;
+    void set_pulse_us(uint8_t channel, uint16_t width_us);
 
     // Main loop, after each tick: hands the widths set since the last call to the timer; they
     // take effect at the next rise (a newer publish replaces one not yet taken). The hand-over
@@ -104,9 +106,9 @@ private:
 
     uint16_t width_us_[hal::kServoCount] = {};
     bool dirty_ = false;
-    // Triple buffer: the handler plays schedule_[active_]; ready_ is the newest complete one not
-    // yet taken (kNoSchedule if none); publish() plans into the third, which neither touches.
-    static constexpr uint8_t kNoSchedule = 0xFF;
+    // Triple buffer: the handler plays schedule_[active_]; ready_ is 1 + the newest complete one
+    // not yet taken (kNoSchedule if none); publish() plans into the third, which neither touches.
+    static constexpr uint8_t kNoSchedule = 0;
     volatile uint8_t active_ = 0;
     volatile uint8_t ready_ = kNoSchedule;
     volatile uint8_t tick_pending_ = 0;
@@ -116,8 +118,7 @@ private:
     volatile uint32_t frame_start_us_ = 0;
     uint8_t phase_ = 0;
     uint8_t i_ = 0;
-    // The three schedules live outside the object (servo_frame.cpp): the object has vtables,
-    // so it is initialised data, and 219 zero bytes in it would cost as much flash.
+    // The three schedules live outside the object (servo_frame.cpp), in .bss as well.
 };
 
 ServoFrame& servo_frame();
