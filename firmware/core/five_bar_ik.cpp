@@ -368,13 +368,15 @@ __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     return (v + 1) >> 1;
 }
 
+// |v| <= b for b < 2^31 in one unsigned compare: v + b lands in [0, 2b] exactly then (wrapping
+// far above it otherwise).
+inline bool within(int32_t v, uint32_t b) { return static_cast<uint32_t>(v) + b <= 2 * b; }
+
 IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
     const GeometryCacheQ& c = geometry_cache_q(g);
     if (!c.usable) return IkStatus::not_finite;
     // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
-    if (x_q8 > static_cast<int32_t>(c.bound_x_bits) || x_q8 < -static_cast<int32_t>(c.bound_x_bits) ||
-        y_q8 > static_cast<int32_t>(c.bound_y_bits) || y_q8 < -static_cast<int32_t>(c.bound_y_bits))
-        return IkStatus::out_of_reach_front;
+    if (!within(x_q8, c.bound_x_bits) || !within(y_q8, c.bound_y_bits)) return IkStatus::out_of_reach_front;
     int32_t front, rear;
     // The default leg's grid is the foot path's own (shift 8): nothing to convert.
     const bool same = c.shift == 8;
