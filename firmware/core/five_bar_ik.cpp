@@ -168,6 +168,10 @@ __attribute__((always_inline)) inline Triangle triangle(const SolverCache& c, ui
     return t;
 }
 
+// |v| <= b for b < 2^31 in one unsigned compare: v + b lands in [0, 2b] exactly then (wrapping
+// far above it otherwise).
+inline bool within(int32_t v, uint32_t b) { return static_cast<uint32_t>(v) + b <= 2 * b; }
+
 // v^2 as an unsigned product (the signed one costs a correction call more on the AVR).
 __attribute__((always_inline)) inline uint32_t square(int16_t v) {
     const uint16_t m = static_cast<uint16_t>(v < 0 ? -v : v);
@@ -197,14 +201,14 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c,
                                                            int32_t* front_q20, int32_t* rear_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
-    if (dxf > c.reach_q || dxf < -c.reach_q || yq > c.reach_q || yq < -c.reach_q)
-        return IkStatus::out_of_reach_front;
+    const uint32_t reach = static_cast<uint32_t>(c.reach_q);   // >= 0
+    if (!within(dxf, reach) || !within(yq, reach)) return IkStatus::out_of_reach_front;
     const int16_t uy = static_cast<int16_t>(yq);
     const int16_t uxf = static_cast<int16_t>(dxf);
     const uint32_t y2 = square(uy);
     const uint32_t df2 = square(uxf) + y2;
     if (!(df2 >= c.min2 && df2 <= c.max2)) return IkStatus::out_of_reach_front;
-    if (dxr > c.reach_q || dxr < -c.reach_q) return IkStatus::out_of_reach_rear;
+    if (!within(dxr, reach)) return IkStatus::out_of_reach_rear;
     const int16_t uxr = static_cast<int16_t>(dxr);
     const uint32_t dr2 = square(uxr) + y2;
     if (!(dr2 >= c.min2 && dr2 <= c.max2)) return IkStatus::out_of_reach_rear;
@@ -367,10 +371,6 @@ __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     for (uint8_t i = static_cast<uint8_t>(7 - shift); i > 0; --i) v >>= 1;
     return (v + 1) >> 1;
 }
-
-// |v| <= b for b < 2^31 in one unsigned compare: v + b lands in [0, 2b] exactly then (wrapping
-// far above it otherwise).
-inline bool within(int32_t v, uint32_t b) { return static_cast<uint32_t>(v) + b <= 2 * b; }
 
 IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
     const GeometryCacheQ& c = geometry_cache_q(g);
