@@ -1,8 +1,10 @@
 // Hardware abstraction for the firmware core.
 //
 // The core never touches a register: every target (ATmega328P, the host emulator, the unit
-// tests) implements these small interfaces, in the style of ArduPilot's AP_HAL. All calls are
-// non-blocking or bounded in time, so a missing peripheral can never hang the control loop.
+// tests) provides these small interfaces, in the style of ArduPilot's AP_HAL: the host ones as
+// implementations chosen at run time, the ATmega328P bound at compile time (hal::Board at the
+// end of this file). All calls are non-blocking or bounded in time, so a missing peripheral can
+// never hang the control loop.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
