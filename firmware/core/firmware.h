@@ -107,10 +107,11 @@ private:
     uint8_t tx_seq_ = 0;
 
     // The last reply, resent when the host retransmits a command (same seq and type) instead of
-    // running it again. Only the short replies of commands that change state are kept (at most
-    // SET_SERVO_CAL's echo); a longer reply comes from a read-only command (HELLO_REQUEST, PING,
-    // GET_*), which is simply answered afresh. Saves a 51-byte Frame of the 2 KB MCU's RAM.
-    static constexpr uint8_t kReplyCacheBody = 1 + proto::kServoCalWireSize;
+    // running it again. Only the replies of commands that change state are kept: an ACK without a
+    // body (the acked type alone) or a NACK, 3 bytes at most; a longer reply comes from a
+    // read-only command (HELLO_REQUEST, PING, GET_*), which is simply answered afresh. Saves a
+    // 51-byte Frame of the 2 KB MCU's RAM.
+    static constexpr uint8_t kReplyCacheBody = proto::kNackWireSize;
     struct ReplyCache {
         uint8_t command_type;   // what was answered
         bool valid;             // a reply of a state-changing command is in reply

@@ -125,7 +125,7 @@ TEST_CASE("a repeated command (same seq) is answered again but not executed twic
     CHECK(is_ack(b.request(start, uint8_t{91})));  // not NACK wrong_state: not re-executed
 }
 
-TEST_CASE("a repeated SET_SERVO_CAL gets its echo again; a repeated read-only command is answered afresh") {
+TEST_CASE("a repeated SET_SERVO_CAL gets its ACK again, a repeated read-only command is answered afresh") {
     Board b;
     proto::ServoCalWire cal{};
     cal.index = 2;
@@ -139,12 +139,23 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its echo again; a repeated read-only co
     REQUIRE(proto::encode(cal, set, 0));
     const proto::Frame first = b.request(set, uint8_t{40});
     REQUIRE(is_ack(first));
-    REQUIRE(first.len == 1 + proto::kServoCalWireSize);   // the longest reply that is kept
+    REQUIRE(first.len == 1);   // the acked type, no body (docs/protocol.md)
     const proto::Frame again = b.request(set, uint8_t{40});
     CHECK(again.type == first.type);
     CHECK(again.seq == 40);
     CHECK(again.len == first.len);
     CHECK(memcmp(again.payload, first.payload, first.len) == 0);
+    // A NACK, the longest reply that is kept (3 bytes), comes back whole, not truncated to the
+    // cache.
+    cal.min_us = 2400;   // above max_us
+    REQUIRE(proto::encode(cal, set, 0));
+    const proto::Frame refused = b.request(set, uint8_t{43});
+    REQUIRE(refused.type == proto::kNack);
+    REQUIRE(refused.len == proto::kNackWireSize);
+    const proto::Frame refused_again = b.request(set, uint8_t{43});
+    CHECK(refused_again.type == proto::kNack);
+    CHECK(refused_again.len == refused.len);
+    CHECK(memcmp(refused_again.payload, refused.payload, refused.len) == 0);
 
     // GET_STATUS carries the uptime: a retransmission is run again, so it reports a later one.
     proto::Frame status;
@@ -170,7 +181,7 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its echo again; a repeated read-only co
     CHECK(memcmp(g1.payload, g2.payload, g1.len) == 0);
 }
 
-TEST_CASE("START_TRIAL needs a gait and valid arguments; HOLD_POSE names the unreachable leg") {
+TEST_CASE("START_TRIAL needs a gait and valid arguments, HOLD_POSE names the unreachable leg") {
     Board b;
     CHECK(nack_of(b.cmd(proto::StartTrialWire{7, 1})).code == static_cast<uint8_t>(proto::NackCode::wrong_state));
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));

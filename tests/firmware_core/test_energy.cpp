@@ -31,7 +31,7 @@ TEST_CASE("ramp input: rectangle sums match the closed form") {
     CHECK(e.samples() == 0);
 }
 
-TEST_CASE("negative current reduces the charge; bad samples are left out and counted") {
+TEST_CASE("negative current reduces the charge, bad samples are left out and counted") {
     EnergyIntegrator e;
     e.add(Ina219::Sample{5000.0f, 100.0f, 500.0f, false}, 0.01f);
     e.add(Ina219::Sample{5000.0f, -40.0f, 200.0f, false}, 0.01f);

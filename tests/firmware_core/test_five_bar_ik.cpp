@@ -63,7 +63,7 @@ Reference reference_ik(double x, double y, double margin_deg = 5.0, double b = 6
 
 }  // namespace
 
-TEST_CASE("IK angles within 2e-4 rad of double precision; statuses agree away from the edges") {
+TEST_CASE("IK angles within 2e-4 rad of double precision, statuses agree away from the edges") {
     const FiveBarGeometry g = default_leg();
     double worst = 0.0, worst_x = 0.0, worst_y = 0.0;
     int solved = 0, edge_disagreements = 0;

@@ -210,7 +210,7 @@ TEST_CASE("servo calibration validation") {
 
 // ---- The firmware's checks on the wire records ----------------------------------------------
 
-TEST_CASE("check_geometry names the offending GeometryWire field; unreachable poses as 5 with the IK's reason") {
+TEST_CASE("check_geometry names the offending GeometryWire field, unreachable poses as 5 with the IK's reason") {
     FirmwareConfig fw;
     default_firmware_config(fw);
     const proto::GeometryWire d = fw.geometry;

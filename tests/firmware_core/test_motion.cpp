@@ -71,7 +71,7 @@ TEST_CASE("gait_pose: every leg's angles reproduce its foot target through FK") 
     }
 }
 
-TEST_CASE("foot_pose: the standing pose is all centre pulses; a failing leg is left untouched") {
+TEST_CASE("foot_pose: the standing pose is all centre pulses, a failing leg is left untouched") {
     const RobotConfig cfg = default_robot_config();
     FootTarget feet[kLegCount] = {{0, -80}, {0, -80}, {0, -80}, {0, -80}};
     float angles[hal::kServoCount];

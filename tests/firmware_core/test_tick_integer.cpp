@@ -228,7 +228,7 @@ TEST_CASE("swing_end_tangent_q8 is swing_end_tangent_mm in Q8") {
     }
 }
 
-TEST_CASE("back_pose_q follows back_bend_rad; flat back for psi_b = 0") {
+TEST_CASE("back_pose_q follows back_bend_rad, flat back for psi_b = 0") {
     RobotConfig cfg = default_robot_config();
     cfg.path.back_amplitude_deg = 30.0f;
     Gait g = paper_active();

@@ -95,7 +95,7 @@ TEST_CASE("a noisy circle arc keeps Lpath within 2 % of the true arc (no corner 
     }
 }
 
-TEST_CASE("invalid samples are skipped; too many or too long a gap invalidates the track") {
+TEST_CASE("invalid samples are skipped, too many or too long a gap invalidates the track") {
     FitnessConfig cfg;
     Track t = make_track(10, 30, 0, 1, [](double s) { return std::pair{10 * s, 0.0}; });
     for (std::size_t i = 50; i < 60; ++i) { t[i].valid = false; t[i].x_mm = 9999; }  // 1/3 s lost

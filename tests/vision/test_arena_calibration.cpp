@@ -53,7 +53,7 @@ static ArenaCalibration calibrated(const VirtualCamera& cam_in, VirtualCamera& c
     return calibrate_arena(tags, cam.arena(), in);
 }
 
-TEST_CASE("camera pose and floor mapping match the ground truth; parallax is corrected") {
+TEST_CASE("camera pose and floor mapping match the ground truth, parallax is corrected") {
     ArenaSpec a = ArenaSpec::default_arena();
     VirtualCameraConfig vc;
     VirtualCamera cam(a, vc);
