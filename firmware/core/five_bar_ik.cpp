@@ -377,7 +377,7 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
     if (!c.usable) return IkStatus::not_finite;
     // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
     if (!within(x_q8, c.bound_x_bits) || !within(y_q8, c.bound_y_bits)) return IkStatus::out_of_reach_front;
-    int32_t front, rear;
+    int32_t front, rear = 0;   // written with front (the initialiser quiets a false -Wmaybe-uninitialized)
     // The default leg's grid is the foot path's own (shift 8): nothing to convert.
     const bool same = c.shift == 8;
     const IkStatus st = solve_fixed(c, same ? x_q8 : q8_to_grid(x_q8, c.shift), same ? y_q8 : q8_to_grid(y_q8, c.shift),
