@@ -51,16 +51,14 @@ __attribute__((always_inline)) inline uint32_t atan_of_ratio(uint16_t n, uint16_
 uint32_t mul_q30(uint32_t a, uint32_t b) {
     const uint16_t ah = static_cast<uint16_t>(a >> 16), al = static_cast<uint16_t>(a);
     const uint16_t bh = static_cast<uint16_t>(b >> 16), bl = static_cast<uint16_t>(b);
-    // The 64-bit product as two words, exactly, then shifted: floor(a b / 2^30).
-    const uint32_t m1 = umul16(ah, bl), m2 = umul16(al, bh);
-    uint32_t lo = umul16(al, bl);
-    uint32_t hi = umul16(ah, bh) + (m1 >> 16) + (m2 >> 16);
-    const uint32_t t1 = lo + (m1 << 16);
-    hi += t1 < lo ? 1u : 0u;
-    lo = t1 + (m2 << 16);
-    hi += lo < t1 ? 1u : 0u;
-    // lo >> 30 through its top byte: -Os compiles a 32-bit shift by 30 into a 30-step loop.
-    return (hi << 2) | static_cast<uint8_t>(static_cast<uint8_t>(lo >> 24) >> 6);
+    // The 64-bit product from four 16 x 16 ones: the middle column (bits 16..31) summed in 32
+    // bits takes the carries into the top word without a compare; a 32-bit shift by 16 is free
+    // on the AVR (a register choice).
+    const uint32_t p1 = umul16(al, bh), p2 = umul16(ah, bl);
+    const uint32_t mid = (umul16(al, bl) >> 16) + static_cast<uint16_t>(p1) + static_cast<uint16_t>(p2);
+    const uint32_t hi = umul16(ah, bh) + (p1 >> 16) + (p2 >> 16) + (mid >> 16);
+    // floor(a b / 2^30) = hi << 2 | bits 30, 31 of the product (the top two of mid's low word).
+    return (hi << 2) | static_cast<uint8_t>(static_cast<uint8_t>(static_cast<uint16_t>(mid) >> 8) >> 6);
 }
 
 int32_t atan2_q20(int16_t y, int16_t x) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <random>
 
 #include "core/fast_math.h"
 
@@ -129,4 +130,25 @@ TEST_CASE("float_to_fixed rounds to nearest and fixed_to_float scales back exact
     CHECK(fm::fixed_to_float<20>(-fm::kHalfPiQ20) == doctest::Approx(-M_PI / 2).epsilon(1e-6));
     CHECK(fm::fixed_to_float<16>(3) == 3.0f / 65536.0f);
     CHECK(fm::fixed_to_float<16>(0) == 0.0f);
+}
+
+TEST_CASE("mul_q30 is floor(a b / 2^30) for products below 2^62") {
+    std::mt19937_64 rng(11);
+    auto check = [](uint32_t a, uint32_t b) {
+        const unsigned __int128 p = static_cast<unsigned __int128>(a) * b;
+        if (p >> 62) return;   // outside the documented range
+        CAPTURE(a);
+        CAPTURE(b);
+        REQUIRE(fm::mul_q30(a, b) == static_cast<uint32_t>(p >> 30));
+    };
+    // Carries out of the middle column: all-ones halves, and the powers of two around 2^16, 2^30.
+    const uint32_t edges[] = {0u, 1u, 0xFFFFu, 0x10000u, 0x1FFFFu, 0x3FFFFFFFu, 0x40000000u, 0x7FFFFFFFu,
+                              0xFFFF0000u, 0xFFFFFFFFu, 0x12345678u};
+    for (uint32_t a : edges)
+        for (uint32_t b : edges) check(a, b);
+    for (int k = 0; k < 300000; ++k) {
+        // Random magnitudes: a uniform 64-bit draw shifted down by a random 0..31 for each.
+        const uint64_t r = rng();
+        check(static_cast<uint32_t>(r) >> (r >> 59), static_cast<uint32_t>(r >> 32) >> ((r >> 54) & 31));
+    }
 }
