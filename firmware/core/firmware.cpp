@@ -345,13 +345,23 @@ void Firmware::tick(bool frame_start) {
             end_trial(proto::EndReason::failsafe);
         } else {
             energy_.add(sample_);
-            uint16_t done = 0;
-            const uint16_t cyc = cycle_q16(plan_.gait, now - trial_start_us_, done);
+            // cycle_q16 of the time since the trial start, without its 32-bit division (~600
+            // cycles a tick): the time since the current cycle began, which a tick (far shorter
+            // than a period) carries over a cycle boundary at most once.
+            const uint32_t period = plan_.gait.period_us;
+            uint32_t in_cycle = now - cycle_start_us_;
+            uint16_t done = cycles_done_;
+            while (in_cycle >= period) {
+                in_cycle -= period;
+                cycle_start_us_ += period;
+                ++done;
+            }
             if (done >= trial_cycles_) {
                 cycles_done_ = trial_cycles_;
                 end_trial(proto::EndReason::completed);
             } else {
                 cycles_done_ = done;
+                const uint16_t cyc = fraction_q16(in_cycle, period);
                 // All four legs at once, at the frame's own tick: every pulse of a frame comes
                 // from one instant of the gait, whichever tick the trial started on. (Two legs
                 // per tick, alternating, made the pulses depend on that parity.)

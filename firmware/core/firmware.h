@@ -132,6 +132,7 @@ private:
 
     // Trial
     uint32_t trial_start_us_ = 0;
+    uint32_t cycle_start_us_ = 0;   // start of the gait cycle now running (trial start + done periods)
     uint16_t trial_cycles_ = 0;
     int8_t trial_dir_ = 0;        // set by START_TRIAL before any pose
     uint16_t cycles_done_ = 0;

@@ -179,6 +179,7 @@ void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
     }
     trial_cycles_ = w.cycles;
     trial_start_us_ = board_.clock.micros();
+    cycle_start_us_ = trial_start_us_;
     last_rx_us_ = trial_start_us_;
     cycles_done_ = 0;
     low_battery_ticks_ = 0;

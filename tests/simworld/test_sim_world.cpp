@@ -23,7 +23,8 @@ double wall_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 TEST_CASE("the pty speaks HELLO to gl::link::Client (the real firmware on the board)") {
-    simworld::SimWorld w(fast_options(false));
+    const simworld::SimWorldOptions o = fast_options(false);
+    simworld::SimWorld w(o);
     w.start();
     auto c = connect(w);
     const proto::HelloBody h = c->hello();
@@ -31,7 +32,10 @@ TEST_CASE("the pty speaks HELLO to gl::link::Client (the real firmware on the bo
     CHECK(h.fw_version == kFirmwareVersion);
     CHECK((h.flags & proto::kHelloFlagCurrentSensorOk) != 0);
     const uint32_t up = c->ping();
-    CHECK(up <= static_cast<uint32_t>(w.time_s() * 1000) + 1);
+    // The reply leaves the board during a step and the world publishes its clock after the
+    // step's physics, so the uptime may be up to one step ahead of time_s() (seen on a loaded
+    // machine: 15 ms against 14).
+    CHECK(up <= static_cast<uint32_t>(w.time_s() * 1000 + o.timestep_s * 1000) + 1);
     CHECK(w.error().empty());
 }
 
