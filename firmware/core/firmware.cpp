@@ -250,7 +250,7 @@ void Firmware::enter_fault(proto::EventCode why) {
     fault_event_ = why;
     servos_on_ = false;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
-    send_event(why, 0, static_cast<uint16_t>(ina_.current_dma(sample_.current) / 10));
+    send_event(why, 0, static_cast<uint16_t>(current_dma() / 10));
 }
 
 void Firmware::update_servos() {
@@ -302,12 +302,18 @@ void Firmware::check_supply() {
 }
 
 
+// begin() always programs the default calibration (ina_.begin() sets its factor before it talks
+// to the chip), and nothing reads a current before begin().
+__attribute__((noinline)) int16_t Firmware::current_dma() const {
+    return ina219::current_dma(sample_.current, ina219::kDefaultCalibration.dma_q16);
+}
+
 void Firmware::send_telemetry(uint32_t now_us) {
     update_uptime();
     proto::TelemetryWire t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
-    t.current_dma = ina_.current_dma(sample_.current);
+    t.current_dma = current_dma();
     t.bus_mv = sample_.bus_mv();
     t.charge_uas = energy_.charge_uas();
     t.energy_uj = energy_.energy_uj();

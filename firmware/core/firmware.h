@@ -100,6 +100,9 @@ private:
     void sample_current();
     void check_supply();
     void send_telemetry(uint32_t now_us);
+    // The last sample's current in 0.1 mA (ina_.current_dma of it; begin() has programmed the
+    // default calibration, so its factor is a constant here).
+    int16_t current_dma() const;
 
     hal::Board board_;
     Ina219 ina_;

@@ -94,19 +94,7 @@ bool Ina219::read(Sample& out) {
     return true;
 }
 
-int16_t Ina219::current_dma(int16_t raw) const {
-    // raw * lsb * 10, truncated toward zero like a float -> int conversion; the factor in Q16
-    // (exact for the default 3.2 A range: 64000) or, for coarser LSBs, Q8.
-    const bool fine = current_dma_q16_ <= 0xFFFFu;
-    const uint16_t f = static_cast<uint16_t>(fine ? current_dma_q16_ : (current_dma_q16_ >> 8) > 0xFFFFu ? 0xFFFFu : current_dma_q16_ >> 8);
-    const bool neg = raw < 0;
-    const uint16_t mag = static_cast<uint16_t>(neg ? -static_cast<int32_t>(raw) : raw);
-    uint32_t v = fm::umul16(mag, f);
-    v = fine ? v >> 16 : v >> 8;   // two whole-byte shifts (a variable one is a loop on the AVR)
-    const uint16_t limit = neg ? 32768u : 32767u;   // int16's range
-    const uint16_t q = v > limit ? limit : static_cast<uint16_t>(v);
-    return static_cast<int16_t>(neg ? -static_cast<int32_t>(q) : q);
-}
+int16_t Ina219::current_dma(int16_t raw) const { return ina219::current_dma(raw, current_dma_q16_); }
 
 int32_t Ina219::raw_current_limit(float ma) const {
     if (!(current_lsb_ma_ > 0.0f)) return 0x7FFFFFFFL;

@@ -3,6 +3,7 @@
 // Registers are 16-bit big-endian. Write: [reg, msb, lsb]; read: write [reg], then read 2 bytes.
 #pragma once
 #include <stdint.h>
+#include "core/fast_math.h"
 #include "core/hal.h"
 
 namespace gl {
@@ -51,6 +52,22 @@ constexpr int32_t raw_current_limit_for(float ma, float lsb_ma) {
     // floor: truncation, one down for a negative non-integer (|q| < 2^31 here)
     return static_cast<float>(static_cast<int32_t>(q)) > q ? static_cast<int32_t>(q) - 1
                                                            : static_cast<int32_t>(q);
+}
+// Current of a raw register value in 0.1 mA for the factor dma_q16 (current LSB * 10 * 2^16),
+// truncated toward zero (as the float current_ma * 10 converted to an integer), saturated to
+// int16. Inline, so that a factor known at compile time (the firmware's default calibration)
+// folds the choice of precision away.
+inline int16_t current_dma(int16_t raw, uint32_t dma_q16) {
+    // The factor in Q16 (exact for the default 3.2 A range: 64000) or, for coarser LSBs, Q8.
+    const bool fine = dma_q16 <= 0xFFFFu;
+    const uint16_t f = static_cast<uint16_t>(fine ? dma_q16 : (dma_q16 >> 8) > 0xFFFFu ? 0xFFFFu : dma_q16 >> 8);
+    const bool neg = raw < 0;
+    const uint16_t mag = static_cast<uint16_t>(neg ? -static_cast<int32_t>(raw) : raw);
+    uint32_t v = fm::umul16(mag, f);
+    v = fine ? v >> 16 : v >> 8;   // two whole-byte shifts (a variable one is a loop on the AVR)
+    const uint16_t limit = neg ? 32768u : 32767u;   // int16's range
+    const uint16_t q = v > limit ? limit : static_cast<uint16_t>(v);
+    return static_cast<int16_t>(neg ? -static_cast<int32_t>(q) : q);
 }
 constexpr float kDefaultShuntOhm = 0.1f;
 constexpr float kDefaultMaxExpectedA = 3.2f;
