@@ -62,7 +62,8 @@ uint8_t* FrameDecoder::at(uint8_t i) {
     return reinterpret_cast<uint8_t*>(this) + offsetof(FrameDecoder, frame_) + (i < kFrameHeaderSize ? i : i + 1);
 }
 
-void FrameDecoder::append(uint8_t b) {
+// Out of line: push() has two calls.
+__attribute__((noinline)) void FrameDecoder::append(uint8_t b) {
     if (raw_len_ >= kMaxRawFrame) {
         overrun_ = true;
         return;
