@@ -5,6 +5,9 @@
 #include "core/foot_path.h"
 #include "core/wire_convert.h"
 
+#include <stddef.h>
+#include <string.h>
+
 namespace gl {
 namespace {
 
@@ -77,15 +80,39 @@ ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& ge
     return pass();
 }
 
+namespace {
+// check_geometry's field ranges, [lo, hi] per GeometryWire field 1..9 in wire order: a loop over
+// a flash table instead of nine compare-and-fail sequences. The swing height (6) is bounded by
+// the stance height instead (checked before it, so stance - 1 >= 0); the x offset (7) takes any
+// value (as uint16_t, the whole range).
+constexpr uint8_t kGeometryFirstChecked = 1;   // robot_id (0) takes any value
+constexpr uint8_t kGeometryFields = 10;
+constexpr uint8_t kSwingField = 6;
+const uint16_t kGeometryRange[2 * (kGeometryFields - kGeometryFirstChecked)] GL_FLASH = {
+    1, 0xFFFF,   // 1 axis separation: not zero
+    1, 0xFFFF,   // 2 crank
+    1, 0xFFFF,   // 3 distal
+    0, 4499,     // 4 singularity margin below 45 deg
+    1, 0xFFFF,   // 5 stance height: not zero
+    0, 0,        // 6 swing height: below the stance height (bound set in the loop)
+    0, 0xFFFF,   // 7 x offset: any
+    0, 9000,     // 8 back amplitude at most 90 deg
+    10, 3000,    // 9 slew limit in [10, 3000] deg/s
+};
+static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(proto::GeometryWire, swing_height_cmm) == 2 * kSwingField &&
+                  offsetof(proto::GeometryWire, singularity_margin_cdeg) == 8 && offsetof(proto::GeometryWire, max_slew_deg_s) == 18,
+              "GeometryWire is ten 16-bit fields in wire order");
+}  // namespace
+
 ParamCheck check_geometry(const proto::GeometryWire& g) {
-    if (g.axis_separation_cmm == 0) return fail(1);
-    if (g.crank_cmm == 0) return fail(2);
-    if (g.distal_cmm == 0) return fail(3);
-    if (g.singularity_margin_cdeg >= 4500) return fail(4);
-    if (g.stance_height_cmm == 0) return fail(5);
-    if (g.swing_height_cmm >= g.stance_height_cmm) return fail(6);
-    if (g.back_amplitude_cdeg > 9000) return fail(8);
-    if (g.max_slew_deg_s < 10 || g.max_slew_deg_s > 3000) return fail(9);
+    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
+    for (uint8_t i = kGeometryFirstChecked; i < kGeometryFields; ++i) {
+        uint16_t v, lo, hi;
+        memcpy(&v, p + 2 * i, sizeof v);
+        flash_read_u16_pair(&kGeometryRange[2 * (i - kGeometryFirstChecked)], lo, hi);
+        if (i == kSwingField) hi = static_cast<uint16_t>(g.stance_height_cmm - 1);
+        if (v < lo || v > hi) return fail(i);
+    }
     const FiveBarGeometryQ leg = leg_geometry(g);
     const int32_t x = cmm_to_q8(g.x_offset_cmm);
     const int32_t stance_y = -cmm_to_q8(g.stance_height_cmm);
