@@ -74,7 +74,9 @@ bool read_servo(hal::StorageHandle s, uint8_t i, proto::ServoCalWire& c) {
 }
 }  // namespace
 
-bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
+// Out of line: inlined into the command handler, its buffers pushed the handler's frame further
+// past the AVR's 63-byte displacement (every access beyond it costs an add and a subtract).
+__attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
     RecordWriter out(s);
     uint8_t b[kLargestPiece];
     const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};

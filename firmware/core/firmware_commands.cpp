@@ -138,7 +138,8 @@ void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
     ack(t);
 }
 
-void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
+// Out of line: its 36-byte angle array in execute()'s frame made the frame's far accesses dearer.
+__attribute__((noinline)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
     const uint8_t t = proto::kHoldPose;
     if (w.mode != proto::kHoldFootTargets && w.mode != proto::kHoldServoAngles) return nack(t, NackCode::bad_parameter, 0);
     // Every value as a joint angle: the servo angles mode (raw joint angles for calibration: the
