@@ -72,6 +72,11 @@ ServoEdge edge_at(uint16_t t, uint16_t mask) {
     e.toggle_d = (uint8_t)mask;
     return e;
 }
+// The toggles of mask into an edge already planned (a shared write).
+__attribute__((noinline)) void add_toggles(ServoEdge& e, uint16_t mask) {
+    e.at_b = (uint16_t)(e.at_b | (uint16_t)((mask >> 8) << 13));
+    e.toggle_d = (uint8_t)(e.toggle_d | (uint8_t)mask);
+}
 static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs * kCountsPerUs,
               "every rise comes at least a gap before the shortest pulse's fall");
 }  // namespace
@@ -82,8 +87,11 @@ static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs
 // in order of width, a pulse moves at most one gap further than the one before it, so the rises
 // stay within kMaxShift gaps (192 us), before the shortest possible fall (500 us): rises and
 // falls never meet, and the schedule is the rise slots in order, then the falls in order.
+// The same bound keeps the rise slots in use contiguous (a pulse opens at most the next one), so
+// the rises go straight into out.edge[k]; the falls are planned above every rise slot, from
+// out.edge[kFallsAt], and moved down behind the rises at the end (no separate mask arrays).
 // ~1,000 cycles for nine pulses (a search of every offset against every edge cost ~6,000).
-void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
+__attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
     uint8_t order[hal::kServoCount];   // the pulsing channels, shortest first (insertion sort)
     uint8_t n = 0;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
@@ -96,39 +104,34 @@ void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
         }
         order[i] = ch;
     }
-    // Toggles as one 16-bit mask per edge: PORTD in the low byte, PORTB in the high one
-    // (servo_port_mask).
-    uint16_t rise[kMaxShift + 1] = {};
+    constexpr uint8_t kFallsAt = kMaxShift + 1;
+    static_assert(kFallsAt + hal::kServoCount <= kMaxEdges, "the falls fit above every rise slot");
+    ServoEdge* const fall = out.edge + kFallsAt;
     uint8_t slots = 0;   // rise slots 0..slots-1 in use
-    uint16_t fall_at[hal::kServoCount], fall[hal::kServoCount];
     uint8_t nf = 0;
     for (uint8_t i = 0; i < n; ++i) {
         const uint8_t ch = order[i];
         uint16_t t = (uint16_t)(widths[ch] * kCountsPerUs);   // rises and falls run the same code: no trim
         const uint16_t m = servo_port_mask(ch);
         uint8_t k = 0;
+        uint16_t rise_at = 0;
+        bool shared = false;
         if (nf) {
-            const uint16_t last = fall_at[nf - 1];
+            const uint16_t last = fall[nf - 1].at();
             while (t != last && t < (uint16_t)(last + kMinGapCounts)) {
                 t = (uint16_t)(t + kMinGapCounts);
+                rise_at = (uint16_t)(rise_at + kMinGapCounts);
                 ++k;
             }
-            if (t == last) --nf;   // shares the last fall's write
-            else fall[nf] = 0;
-        } else {
-            fall[0] = 0;
+            shared = t == last;
         }
-        fall_at[nf] = t;
-        fall[nf] |= m;
-        ++nf;
-        rise[k] |= m;
-        if (k >= slots) slots = (uint8_t)(k + 1);
+        if (shared) add_toggles(fall[nf - 1], m);   // shares the last fall's write
+        else fall[nf++] = edge_at(t, m);
+        if (k == slots) out.edge[slots++] = edge_at(rise_at, m);
+        else add_toggles(out.edge[k], m);
     }
-    uint8_t e = 0;
-    for (uint8_t k = 0; k < slots; ++k)
-        if (rise[k]) out.edge[e++] = edge_at((uint16_t)(k * kMinGapCounts), rise[k]);
-    for (uint8_t i = 0; i < nf; ++i) out.edge[e++] = edge_at(fall_at[i], fall[i]);
-    out.edges = e;
+    for (uint8_t i = 0; i < nf; ++i) out.edge[slots + i] = fall[i];   // down: never overtakes the source
+    out.edges = (uint8_t)(slots + nf);
 }
 
 void ServoFrame::publish() {
