@@ -197,21 +197,25 @@ void ServoFrame::on_compare() {
         OCR1A = (uint16_t)(base_ + kFrameCounts);
         return;
     }
+    // Walked with a pointer (and its index alongside, for the next wake-up): indexing the
+    // schedule anew per edge cost a multiply per access and ~80 bytes of the handler.
     const ServoSchedule& s = g_schedule[active_];
     const uint16_t t0 = (uint16_t)(base_ + kRiseCounts);
     uint8_t i = i_;
-    while (i < s.edges) {
+    const ServoEdge* e = s.edge + i;
+    const uint8_t n = s.edges;
+    while (i < n) {
         // Spin onto the exact count; stay for the next edge only if it is too close to leave
         // (kMinGapCounts keeps distinct edges apart, so this is rare).
         // Both masks unpacked before the wait: after it, only the two port writes.
-        const ServoEdge& e = s.edge[i];
-        const uint8_t d = e.toggle_d, b = e.toggle_b();
-        wait_until((uint16_t)(t0 + e.at()));
+        const uint8_t d = e->toggle_d, b = e->toggle_b();
+        wait_until((uint16_t)(t0 + e->at()));
         PORTD ^= d;
         PORTB ^= b;
         ++i;
-        if (i >= s.edges) break;
-        uint16_t wake = (uint16_t)(t0 + s.edge[i].at() - kWakeLead);
+        ++e;
+        if (i >= n) break;
+        uint16_t wake = (uint16_t)(t0 + e->at() - kWakeLead);
         if ((int16_t)(wake - TCNT1) > 8) {
             i_ = i;
             OCR1A = wake;
