@@ -161,7 +161,8 @@ uint8_t ServoFrame::take_tick() {
     return t;
 }
 
-void ServoFrame::raise_tick(uint8_t flag) {
+// Out of line: the handler raises a tick in two places, neither next to a pin edge.
+__attribute__((noinline)) void ServoFrame::raise_tick(uint8_t flag) {
     if (tick_pending_) ++overruns_;
     // Or'ed: a late frame-start tick still runs the motion when the half-frame one catches it up.
     tick_pending_ = (uint8_t)(tick_pending_ | flag);
