@@ -162,4 +162,10 @@ void TwiMaster::on_twi() {
 
 // The handler runs a few dozen cycles with interrupts off (TWINT stays set until it is written,
 // so it cannot re-enable them earlier); servo edges tolerate that because they wake 32 us early.
-ISR(TWI_vect) { gl::avr::twi_master().on_twi(); }
+// The object's address hidden from the optimiser: its members are then reached from a pointer
+// register in 2-byte loads and stores instead of 4-byte absolute ones.
+ISR(TWI_vect) {
+    gl::avr::TwiMaster* t = &gl::avr::twi_master();
+    __asm__("" : "+e"(t));
+    t->on_twi();
+}
