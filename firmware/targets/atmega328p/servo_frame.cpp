@@ -230,4 +230,8 @@ void ServoFrame::on_compare() {
 }  // namespace avr
 }  // namespace gl
 
-ISR(TIMER1_COMPA_vect) { gl::avr::servo_frame().on_compare(); }
+ISR(TIMER1_COMPA_vect) {
+    gl::avr::ServoFrame* f = &gl::avr::servo_frame();
+    __asm__("" : "+e"(f));
+    f->on_compare();
+}
