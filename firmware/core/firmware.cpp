@@ -94,7 +94,9 @@ void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& r
     if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
 }
 
-void Firmware::handle_frame(const proto::Frame& f) {
+// noclone: a copy specialised to the MCU's one firmware object reached every member by a 4-byte
+// absolute address; through `this` most are a 2-byte displacement.
+__attribute__((noclone)) void Firmware::handle_frame(const proto::Frame& f) {
     ++rx_ok_;
     last_rx_us_ = board_.clock.micros();
     update_uptime();
