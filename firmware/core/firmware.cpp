@@ -149,7 +149,7 @@ __attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
     return h;
 }
 
-void Firmware::send_hello() {
+__attribute__((noclone)) void Firmware::send_hello() {
     proto::Frame f;
     if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
 }
@@ -306,7 +306,8 @@ void Firmware::check_supply() {
 
 // begin() always programs the default calibration (ina_.begin() sets its factor before it talks
 // to the chip), and nothing reads a current before begin().
-__attribute__((noinline)) int16_t Firmware::current_dma() const {
+// noclone (here and at send_hello): see handle_frame.
+__attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
     return ina219::current_dma(sample_.current, ina219::kDefaultCalibration.dma_q16);
 }
 
