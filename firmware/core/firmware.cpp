@@ -16,6 +16,15 @@ namespace {
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
+// x / 10, truncated toward zero, without a 16-bit division (the over-current event was the
+// image's only one: 78 bytes of library): |x| * 52429 >> 19 is floor(|x| / 10) for every
+// |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
+int16_t div10(int16_t x) {
+    const bool neg = x < 0;
+    const uint16_t m = static_cast<uint16_t>(neg ? -static_cast<int32_t>(x) : x);
+    const uint16_t q = static_cast<uint16_t>((static_cast<uint32_t>(m) * 52429UL) >> 19);
+    return static_cast<int16_t>(neg ? -static_cast<int32_t>(q) : q);
+}
 }  // namespace
 
 void Firmware::begin() {
@@ -252,7 +261,7 @@ void Firmware::enter_fault(proto::EventCode why) {
     fault_event_ = why;
     servos_on_ = false;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
-    send_event(why, 0, static_cast<uint16_t>(current_dma() / 10));
+    send_event(why, 0, static_cast<uint16_t>(div10(current_dma())));
 }
 
 void Firmware::update_servos() {
