@@ -54,10 +54,14 @@ public:
     bool ok() const { return ok_; }
 
 private:
-    // A worn or absent EEPROM must not report success.
+    // A worn or absent EEPROM must not report success. (A loop: memcmp was the image's only
+    // use of the library routine.)
     bool read_back_matches(const uint8_t* b, uint8_t n) {
         uint8_t check[kLargestPiece];
-        return s_.read(addr_, check, n) && memcmp(check, b, n) == 0;
+        if (!s_.read(addr_, check, n)) return false;
+        for (uint8_t i = 0; i < n; ++i)
+            if (check[i] != b[i]) return false;
+        return true;
     }
     hal::StorageHandle s_;
     uint16_t addr_ = kCalibrationAddr;
