@@ -4,8 +4,6 @@
 #include "protocol/crc16.h"
 #include "protocol/messages.h"
 
-#include <string.h>
-
 namespace gl {
 namespace {
 constexpr uint8_t kHeader = 4;
