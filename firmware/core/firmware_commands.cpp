@@ -22,6 +22,11 @@ bool refused_in_trial(uint8_t t) {
     return t == proto::kSetGait || t == proto::kSetServoCal || t == proto::kSetGeometry || t == proto::kSaveCalibration ||
            refused_in_fault(t);
 }
+// The switch below on the command types themselves (0x01..0x25, sixteen of them) compiled to a
+// 37-entry jump table; this folds them onto 1..21 (bits 0..2, and bits 4..5 as 3..4), a table
+// of 21. Distinct for the sixteen commands (a clash would be a duplicate case label), and only
+// applied to a type is_command() accepted.
+constexpr uint8_t case_of(uint8_t t) { return static_cast<uint8_t>((t & 0x07u) | ((t >> 1) & 0x18u)); }
 }  // namespace
 
 void Firmware::execute(const proto::Frame& f) {
@@ -31,11 +36,11 @@ void Firmware::execute(const proto::Frame& f) {
     if (!proto::decode_command(f, b)) return nack(t, NackCode::bad_length);
     if (state_ == State::fault && refused_in_fault(t)) return nack(t, NackCode::fault_active);
     if (state_ == State::running_trial && refused_in_trial(t)) return nack(t, NackCode::wrong_state);
-    switch (t) {
-    case proto::kHelloRequest:
+    switch (case_of(t)) {
+    case case_of(proto::kHelloRequest):
         proto::encode_ack(hello_body(), *reply_, f.seq);
         return;
-    case proto::kPing: {
+    case case_of(proto::kPing): {
         proto::PingAckWire a;
         a.uptime_ms = uptime_ms_;
         a.len = b.ping.len;
@@ -43,31 +48,31 @@ void Firmware::execute(const proto::Frame& f) {
         proto::encode_ack(a, *reply_, f.seq);
         return;
     }
-    case proto::kSetGait: return cmd_set_gait(b.gait);
-    case proto::kGetGait:
+    case case_of(proto::kSetGait): return cmd_set_gait(b.gait);
+    case case_of(proto::kGetGait):
         if (!gait_valid_) return nack(t, NackCode::no_result);
         proto::encode_ack(gait_, *reply_, f.seq);
         return;
-    case proto::kSetServoCal: return cmd_set_servo_cal(b.servo_cal);
-    case proto::kGetServoCal:
+    case case_of(proto::kSetServoCal): return cmd_set_servo_cal(b.servo_cal);
+    case case_of(proto::kGetServoCal):
         if (b.servo_index.index >= hal::kServoCount) return nack(t, NackCode::bad_parameter, 0);
         proto::encode_ack(cfg_.servo[b.servo_index.index], *reply_, f.seq);
         return;
-    case proto::kSetGeometry: return cmd_set_geometry(b.geometry);
-    case proto::kGetGeometry:
+    case case_of(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
+    case case_of(proto::kGetGeometry):
         proto::encode_ack(cfg_.geometry, *reply_, f.seq);
         return;
-    case proto::kSaveCalibration:
+    case case_of(proto::kSaveCalibration):
         if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
         cal_defaults_ = false;
         return ack(t);
-    case proto::kSetLinkConfig: return cmd_set_link_config(b.link_config);
-    case proto::kHoldPose: return cmd_hold_pose(b.hold_pose);
-    case proto::kStartTrial: return cmd_start_trial(b.start_trial);
-    case proto::kStop:
+    case case_of(proto::kSetLinkConfig): return cmd_set_link_config(b.link_config);
+    case case_of(proto::kHoldPose): return cmd_hold_pose(b.hold_pose);
+    case case_of(proto::kStartTrial): return cmd_start_trial(b.start_trial);
+    case case_of(proto::kStop):
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
         return ack(t);
-    case proto::kGetStatus: {
+    case case_of(proto::kGetStatus): {
         proto::StatusWire s;
         s.state = static_cast<uint8_t>(state_);
         s.fault_event = static_cast<uint8_t>(fault_event_);
@@ -77,11 +82,11 @@ void Firmware::execute(const proto::Frame& f) {
         proto::encode_ack(s, *reply_, f.seq);
         return;
     }
-    case proto::kGetTrialResult:
+    case case_of(proto::kGetTrialResult):
         if (!have_result_) return nack(t, NackCode::no_result);
         proto::encode_ack(result_, *reply_, f.seq);
         return;
-    case proto::kClearFault:
+    case case_of(proto::kClearFault):
         if (state_ == State::fault) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose
             fault_event_ = static_cast<proto::EventCode>(0);
