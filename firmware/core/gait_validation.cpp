@@ -18,8 +18,17 @@ __attribute__((noinline)) bool in_closed(float v, float lo, float hi) { return v
 __attribute__((noinline)) bool in_half_open(float v, float lo, float hi) { return v >= lo && v < hi; }
 __attribute__((noinline)) bool positive_finite(float v) { return v > 0.0f && finite(v); }
 
-ParamCheck pass() { return ParamCheck{true, kParamNone, IkStatus::ok}; }
-ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return ParamCheck{false, param, ik}; }
+// A verdict from its fields (pass: ok, no parameter, no IK reason). Built in registers: a
+// constant ParamCheck literal was kept in initialised data (RAM) and loaded from there.
+ParamCheck verdict(bool ok, uint8_t param, IkStatus ik) {
+    ParamCheck c;
+    c.ok = ok;
+    c.param_index = param;
+    c.ik = ik;
+    return c;
+}
+ParamCheck pass() { return verdict(true, kParamNone, IkStatus::ok); }
+ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return verdict(false, param, ik); }
 
 // The IK's verdict on a path point walking forward and, mirrored about x_offset, backward:
 // the integer foot path the control tick plays (foot_target_q), five_bar_reach_q (the IK without
