@@ -81,8 +81,13 @@ bool read_servo(hal::StorageHandle s, uint8_t i, proto::ServoCalWire& c) {
 __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
     RecordWriter out(s);
     uint8_t b[kLargestPiece];
-    const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};
-    out.put(head, kHeader);
+    // The header in the piece buffer, byte by byte: a constant array was kept in initialised
+    // data (RAM) and copied from there.
+    b[0] = 'G';
+    b[1] = 'L';
+    b[2] = kCalibrationLayout;
+    b[3] = kBody;
+    out.put(b, kHeader);
     proto::to_wire(cfg.geometry, b);
     out.put(b, proto::kGeometryWireSize);
     for (uint8_t i = 0; i < hal::kServoCount; ++i) {
@@ -90,8 +95,9 @@ __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const Firm
         out.put(b, proto::kServoCalWireSize);
     }
     const uint16_t crc = out.crc();
-    const uint8_t tail[kCrc] = {static_cast<uint8_t>(crc), static_cast<uint8_t>(crc >> 8)};
-    out.put(tail, kCrc);
+    b[0] = static_cast<uint8_t>(crc);
+    b[1] = static_cast<uint8_t>(crc >> 8);
+    out.put(b, kCrc);
     return out.ok();
 }
 
