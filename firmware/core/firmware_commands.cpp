@@ -25,15 +25,16 @@ bool refused_in_trial(uint8_t t) {
 // The switch below on the command types themselves (0x01..0x25, sixteen of them) compiled to a
 // 37-entry jump table; this folds them onto 1..21 (bits 0..2, and bits 4..5 as 3..4), a table
 // of 21. Distinct for the sixteen commands (a clash would be a duplicate case label), and only
-// applied to a type is_command() accepted.
+// applied to a type decode_command_status() found among the commands.
 constexpr uint8_t case_of(uint8_t t) { return static_cast<uint8_t>((t & 0x07u) | ((t >> 1) & 0x18u)); }
 }  // namespace
 
 void Firmware::execute(const proto::Frame& f) {
     const uint8_t t = f.type;
-    if (!proto::is_command(t)) return nack(t, NackCode::unknown_type);
     proto::CommandBody b;
-    if (!proto::decode_command(f, b)) return nack(t, NackCode::bad_length);
+    const proto::CommandDecode d = proto::decode_command_status(f, b);
+    if (d == proto::CommandDecode::not_command) return nack(t, NackCode::unknown_type);
+    if (d == proto::CommandDecode::bad_length) return nack(t, NackCode::bad_length);
     if (state_ == State::fault && refused_in_fault(t)) return nack(t, NackCode::fault_active);
     if (state_ == State::running_trial && refused_in_trial(t)) return nack(t, NackCode::wrong_state);
     switch (case_of(t)) {

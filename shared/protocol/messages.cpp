@@ -465,8 +465,13 @@ const Message* find_command(uint8_t type) {
 bool is_command(uint8_t type) { return find_command(type) != nullptr; }
 
 bool decode_command(const Frame& f, CommandBody& body) {
+    return decode_command_status(f, body) == CommandDecode::decoded;
+}
+
+CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
     const Message* m = find_command(f.type);
-    return m != nullptr && decode_message(f, &body, m);
+    if (m == nullptr) return CommandDecode::not_command;
+    return decode_message(f, &body, m) ? CommandDecode::decoded : CommandDecode::bad_length;
 }
 
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {

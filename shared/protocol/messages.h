@@ -371,6 +371,11 @@ union CommandBody {
 // body, decode_empty(f, f.type)). False, body untouched, when f is not a command or its length is
 // not the command's.
 bool decode_command(const Frame& f, CommandBody& body);
+// is_command and decode_command in one look-up of the type, for a receiver that answers the two
+// failures differently: not_command (body untouched), bad_length (a command whose length is not
+// its own; body untouched) or decoded.
+enum class CommandDecode : uint8_t { decoded, bad_length, not_command };
+CommandDecode decode_command_status(const Frame& f, CommandBody& body);
 
 // Any command without payload (e.g. kStop): true when f is that type with an empty payload.
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq);
