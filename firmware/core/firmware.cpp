@@ -42,7 +42,7 @@ void Firmware::begin() {
     servos_on_ = false;
     state_ = proto::DeviceState::idle;
 
-    sensor_ok_ = ina_.begin() && ina_.start_sample();
+    probe_sensor();
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -278,11 +278,14 @@ void Firmware::update_servos() {
 
 // ---- Sensing ---------------------------------------------------------------------------------
 
+// Out of line: boot and the once-a-second retry of a missing sensor.
+__attribute__((noinline)) void Firmware::probe_sensor() { sensor_ok_ = ina_.begin() && ina_.start_sample(); }
+
 void Firmware::sample_current() {
     if (!sensor_ok_) {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
-            sensor_ok_ = ina_.begin() && ina_.start_sample();
+            probe_sensor();
         }
         return;
     }

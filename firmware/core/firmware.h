@@ -97,6 +97,7 @@ private:
     void update_servos();
 
     // Sensing
+    void probe_sensor();          // (re)programs the INA219 and starts its first sample
     void sample_current();
     void check_supply();
     void send_telemetry(uint32_t now_us);
