@@ -62,7 +62,7 @@ void EnergyCounter::add(const Ina219::RawSample& s) {
     }
     charge_.add_q8(static_cast<int32_t>(s.current) * static_cast<int32_t>(charge_factor_q8_));
     // The power register is unsigned: its product can exceed 2^31, so it goes in two halves.
-    const uint32_t p = fm::umul16(s.power, energy_factor_q8_);
+    const uint32_t p = static_cast<uint32_t>(s.power) * energy_factor_q8_;
     const int32_t half = static_cast<int32_t>(p >> 1);
     energy_.add_q8(half);
     energy_.add_q8(half + static_cast<int32_t>(p & 1u));
