@@ -1,6 +1,5 @@
 #include "core/energy.h"
 
-#include "core/fast_math.h"
 
 namespace gl {
 namespace {

@@ -3,7 +3,6 @@
 // Registers are 16-bit big-endian. Write: [reg, msb, lsb]; read: write [reg], then read 2 bytes.
 #pragma once
 #include <stdint.h>
-#include "core/fast_math.h"
 #include "core/hal.h"
 
 namespace gl {
@@ -63,7 +62,7 @@ inline int16_t current_dma(int16_t raw, uint32_t dma_q16) {
     const uint16_t f = static_cast<uint16_t>(fine ? dma_q16 : (dma_q16 >> 8) > 0xFFFFu ? 0xFFFFu : dma_q16 >> 8);
     const bool neg = raw < 0;
     const uint16_t mag = static_cast<uint16_t>(neg ? -static_cast<int32_t>(raw) : raw);
-    uint32_t v = fm::umul16(mag, f);
+    uint32_t v = static_cast<uint32_t>(mag) * f;
     v = fine ? v >> 16 : v >> 8;   // two whole-byte shifts (a variable one is a loop on the AVR)
     const uint16_t limit = neg ? 32768u : 32767u;   // int16's range
     const uint16_t q = v > limit ? limit : static_cast<uint16_t>(v);
