@@ -325,7 +325,14 @@ __attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
 
 void Firmware::send_telemetry(uint32_t now_us) {
     update_uptime();
-    proto::TelemetryWire t;
+    // The record first and the frame after it, in one object: the record's fields then sit
+    // within the AVR's 63-byte displacement of the frame pointer (behind the 51-byte frame,
+    // every store to them cost an add and a subtract more).
+    struct {
+        proto::TelemetryWire t;
+        proto::Frame f;
+    } m;
+    proto::TelemetryWire& t = m.t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
     t.current_dma = current_dma();
@@ -334,8 +341,7 @@ void Firmware::send_telemetry(uint32_t now_us) {
     t.energy_uj = energy_.energy_uj();
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
-    proto::Frame f;
-    if (proto::encode(t, f, tx_seq_++)) send(f);
+    if (proto::encode(t, m.f, tx_seq_++)) send(m.f);
     last_telemetry_us_ = now_us;
 }
 
