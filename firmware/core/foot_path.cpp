@@ -90,9 +90,10 @@ FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t dir
         dx = half - mul_q16(L, s);
     } else {
         // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s), all factors in Q16.
-        const uint32_t s2 = (static_cast<uint32_t>(s) * s) >> 16;
-        const uint32_t s3 = (s2 * s) >> 16;
-        const uint32_t h = 3 * s2 - 2 * s3;                 // in [0, 65536]
+        const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);   // s < 1: fits
+        const uint16_t s3 = static_cast<uint16_t>((static_cast<uint32_t>(s2) * s) >> 16);
+        // 3 s^2 - 2 s^3 as s^2 + 2 (s^2 - s^3) (s3 <= s2): shifts and adds, no product by 3.
+        const uint32_t h = s2 + 2 * static_cast<uint32_t>(s2 - s3);   // in [0, 65536]
         const uint32_t a = s ? (static_cast<uint32_t>(s) * static_cast<uint16_t>(65536UL - s)) >> 16 : 0;  // s (1 - s)
         const int32_t b = 65536L - 2L * static_cast<int32_t>(s);   // 1 - 2s, Q16, in (-65536, 65536]
         const int32_t g = (static_cast<int32_t>(a) * b) >> 16;     // s (1 - s)(1 - 2s), |g| < 6400
