@@ -70,6 +70,15 @@ string(APPEND _gl_avr_opt " -fno-strict-aliasing")
 # (0 B); EEPROM records and wire messages are serialised field by field, never by memcpy of a
 # struct, so no stored or transmitted layout depends on enum size.
 string(APPEND _gl_avr_opt " -fshort-enums")
+# Outgoing stack arguments stored into the frame instead of pushed and popped around each call
+# (2026-12-15, third session: -14 B flash).
+string(APPEND _gl_avr_opt " -maccumulate-args")
+# The second CSE pass after the loop optimisers mostly trades registers for re-loads the AVR
+# then spills (-34 B flash with the flag above).
+string(APPEND _gl_avr_opt " -fno-rerun-cse-after-loop")
+# Shrink-wrapping duplicates register saves onto the paths that need them; with the shared
+# prologues (-mcall-prologues) one save per function is smaller (-22 B flash).
+string(APPEND _gl_avr_opt " -fno-shrink-wrap")
 # For experiments: appended after the flags above, so "-fgcse" or "-fno-lto" undoes one of them.
 set(GAITLAB_AVR_EXTRA_FLAGS "" CACHE STRING "extra avr-gcc flags, compile and link (experiments)")
 if(GAITLAB_AVR_EXTRA_FLAGS)
