@@ -73,16 +73,14 @@ uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
 
 void Firmware::poll() {
     board_.system.watchdog_kick();
-    uint8_t buf[32];
-    size_t n;
-    while ((n = board_.uart.read(buf, sizeof buf)) > 0) {
-        for (size_t i = 0; i < n; ++i) {
-            proto::FrameDecoder::Result r = decoder_.push(buf[i]);
-            if (r == proto::FrameDecoder::Result::frame) {
-                handle_frame(decoder_.frame());
-            } else if (r == proto::FrameDecoder::Result::error) {
-                ++rx_bad_;
-            }
+    // A byte at a time: no buffer and no second loop (the ring is read where it is).
+    uint8_t byte;
+    while (board_.uart.read(&byte, 1) > 0) {
+        proto::FrameDecoder::Result r = decoder_.push(byte);
+        if (r == proto::FrameDecoder::Result::frame) {
+            handle_frame(decoder_.frame());
+        } else if (r == proto::FrameDecoder::Result::error) {
+            ++rx_bad_;
         }
     }
 }
