@@ -97,7 +97,8 @@ void TwiMaster::on_twi() {
     const uint8_t after_address = addr_phase_;   // this status answers the address byte
     addr_phase_ = 0;
     hal::I2cStatus done;   // how the transaction ended, if this status ends it
-    switch (TW_STATUS) {
+    const uint8_t status = TW_STATUS;
+    switch (status) {
     case TW_START:
     case TW_REP_START:
         TWDR = (uint8_t)((addr_ << 1) | (tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
@@ -131,13 +132,14 @@ void TwiMaster::on_twi() {
         TWCR = rx_len_ > 1 ? (uint8_t)(kRun | _BV(TWEA)) : kRun;   // NACK the last byte
         return;
     case TW_MR_DATA_ACK:
-        rx_[rx_i_] = TWDR;
-        rx_i_ = (uint8_t)(rx_i_ + 1);
-        TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
-        return;
     case TW_MR_DATA_NACK:
+        // One copy of the byte's store for both (the NACKed byte is a read's last).
         rx_[rx_i_] = TWDR;
         rx_i_ = (uint8_t)(rx_i_ + 1);
+        if (status == TW_MR_DATA_ACK) {
+            TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
+            return;
+        }
         if (reads_left_) {
             // The next register read of start_reads(), after a repeated start.
             reads_left_ = (uint8_t)(reads_left_ - 1);
