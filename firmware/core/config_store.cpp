@@ -4,8 +4,6 @@
 #include "protocol/crc16.h"
 #include "protocol/messages.h"
 
-#include <string.h>
-
 namespace gl {
 namespace {
 constexpr uint8_t kHeader = 4;
@@ -54,10 +52,14 @@ public:
     bool ok() const { return ok_; }
 
 private:
-    // A worn or absent EEPROM must not report success.
+    // A worn or absent EEPROM must not report success. (A loop: memcmp was the image's only
+    // use of the library routine.)
     bool read_back_matches(const uint8_t* b, uint8_t n) {
         uint8_t check[kLargestPiece];
-        return s_.read(addr_, check, n) && memcmp(check, b, n) == 0;
+        if (!s_.read(addr_, check, n)) return false;
+        for (uint8_t i = 0; i < n; ++i)
+            if (check[i] != b[i]) return false;
+        return true;
     }
     hal::StorageHandle s_;
     uint16_t addr_ = kCalibrationAddr;
@@ -74,11 +76,18 @@ bool read_servo(hal::StorageHandle s, uint8_t i, proto::ServoCalWire& c) {
 }
 }  // namespace
 
-bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
+// Out of line: inlined into the command handler, its buffers pushed the handler's frame further
+// past the AVR's 63-byte displacement (every access beyond it costs an add and a subtract).
+__attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
     RecordWriter out(s);
     uint8_t b[kLargestPiece];
-    const uint8_t head[kHeader] = {'G', 'L', kCalibrationLayout, kBody};
-    out.put(head, kHeader);
+    // The header in the piece buffer, byte by byte: a constant array was kept in initialised
+    // data (RAM) and copied from there.
+    b[0] = 'G';
+    b[1] = 'L';
+    b[2] = kCalibrationLayout;
+    b[3] = kBody;
+    out.put(b, kHeader);
     proto::to_wire(cfg.geometry, b);
     out.put(b, proto::kGeometryWireSize);
     for (uint8_t i = 0; i < hal::kServoCount; ++i) {
@@ -86,8 +95,9 @@ bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg) {
         out.put(b, proto::kServoCalWireSize);
     }
     const uint16_t crc = out.crc();
-    const uint8_t tail[kCrc] = {static_cast<uint8_t>(crc), static_cast<uint8_t>(crc >> 8)};
-    out.put(tail, kCrc);
+    b[0] = static_cast<uint8_t>(crc);
+    b[1] = static_cast<uint8_t>(crc >> 8);
+    out.put(b, kCrc);
     return out.ok();
 }
 

@@ -16,6 +16,15 @@ namespace {
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
+// x / 10, truncated toward zero, without a 16-bit division (the over-current event was the
+// image's only one: 78 bytes of library): |x| * 52429 >> 19 is floor(|x| / 10) for every
+// |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
+int16_t div10(int16_t x) {
+    const bool neg = x < 0;
+    const uint16_t m = static_cast<uint16_t>(neg ? -static_cast<int32_t>(x) : x);
+    const uint16_t q = static_cast<uint16_t>((static_cast<uint32_t>(m) * 52429UL) >> 19);
+    return static_cast<int16_t>(neg ? -static_cast<int32_t>(q) : q);
+}
 }  // namespace
 
 void Firmware::begin() {
@@ -33,7 +42,7 @@ void Firmware::begin() {
     servos_on_ = false;
     state_ = proto::DeviceState::idle;
 
-    sensor_ok_ = ina_.begin() && ina_.start_sample();
+    probe_sensor();
     uint32_t now = board_.clock.micros();
     uptime_last_us_ = now;
     last_rx_us_ = now;
@@ -64,16 +73,14 @@ uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
 
 void Firmware::poll() {
     board_.system.watchdog_kick();
-    uint8_t buf[32];
-    size_t n;
-    while ((n = board_.uart.read(buf, sizeof buf)) > 0) {
-        for (size_t i = 0; i < n; ++i) {
-            proto::FrameDecoder::Result r = decoder_.push(buf[i]);
-            if (r == proto::FrameDecoder::Result::frame) {
-                handle_frame(decoder_.frame());
-            } else if (r == proto::FrameDecoder::Result::error) {
-                ++rx_bad_;
-            }
+    // A byte at a time: no buffer and no second loop (the ring is read where it is).
+    uint8_t byte;
+    while (board_.uart.read(&byte, 1) > 0) {
+        proto::FrameDecoder::Result r = decoder_.push(byte);
+        if (r == proto::FrameDecoder::Result::frame) {
+            handle_frame(decoder_.frame());
+        } else if (r == proto::FrameDecoder::Result::error) {
+            ++rx_bad_;
         }
     }
 }
@@ -94,7 +101,9 @@ void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& r
     if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
 }
 
-void Firmware::handle_frame(const proto::Frame& f) {
+// noclone: a copy specialised to the MCU's one firmware object reached every member by a 4-byte
+// absolute address; through `this` most are a 2-byte displacement.
+__attribute__((noclone)) void Firmware::handle_frame(const proto::Frame& f) {
     ++rx_ok_;
     last_rx_us_ = board_.clock.micros();
     update_uptime();
@@ -147,7 +156,7 @@ __attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
     return h;
 }
 
-void Firmware::send_hello() {
+__attribute__((noclone)) void Firmware::send_hello() {
     proto::Frame f;
     if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
 }
@@ -250,7 +259,7 @@ void Firmware::enter_fault(proto::EventCode why) {
     fault_event_ = why;
     servos_on_ = false;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
-    send_event(why, 0, static_cast<uint16_t>(ina_.current_dma(sample_.current) / 10));
+    send_event(why, 0, static_cast<uint16_t>(div10(current_dma())));
 }
 
 void Firmware::update_servos() {
@@ -267,11 +276,14 @@ void Firmware::update_servos() {
 
 // ---- Sensing ---------------------------------------------------------------------------------
 
+// Out of line: boot and the once-a-second retry of a missing sensor.
+__attribute__((noinline)) void Firmware::probe_sensor() { sensor_ok_ = ina_.begin() && ina_.start_sample(); }
+
 void Firmware::sample_current() {
     if (!sensor_ok_) {
         if (++sensor_retry_ >= kSensorRetryTicks) {
             sensor_retry_ = 0;
-            sensor_ok_ = ina_.begin() && ina_.start_sample();
+            probe_sensor();
         }
         return;
     }
@@ -302,19 +314,32 @@ void Firmware::check_supply() {
 }
 
 
+// begin() always programs the default calibration (ina_.begin() sets its factor before it talks
+// to the chip), and nothing reads a current before begin().
+// noclone (here and at send_hello): see handle_frame.
+__attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
+    return ina219::current_dma(sample_.current, ina219::kDefaultCalibration.dma_q16);
+}
+
 void Firmware::send_telemetry(uint32_t now_us) {
     update_uptime();
-    proto::TelemetryWire t;
+    // The record first and the frame after it, in one object: the record's fields then sit
+    // within the AVR's 63-byte displacement of the frame pointer (behind the 51-byte frame,
+    // every store to them cost an add and a subtract more).
+    struct {
+        proto::TelemetryWire t;
+        proto::Frame f;
+    } m;
+    proto::TelemetryWire& t = m.t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
-    t.current_dma = ina_.current_dma(sample_.current);
+    t.current_dma = current_dma();
     t.bus_mv = sample_.bus_mv();
     t.charge_uas = energy_.charge_uas();
     t.energy_uj = energy_.energy_uj();
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
-    proto::Frame f;
-    if (proto::encode(t, f, tx_seq_++)) send(f);
+    if (proto::encode(t, m.f, tx_seq_++)) send(m.f);
     last_telemetry_us_ = now_us;
 }
 
