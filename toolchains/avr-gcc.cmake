@@ -67,8 +67,9 @@ string(APPEND _gl_avr_opt " -fno-tree-switch-conversion")
 # Defensive (byte/word punning in drivers and serialisers); costs +-20 B flash.
 string(APPEND _gl_avr_opt " -fno-strict-aliasing")
 # Enums without a fixed underlying type take 1 byte. Every firmware enum is ": uint8_t" today
-# (0 B); EEPROM records and wire messages are serialised field by field, never by memcpy of a
-# struct, so no stored or transmitted layout depends on enum size.
+# (0 B). No stored or transmitted layout depends on enum size: EEPROM records are serialised
+# field by field, and the wire structs the AVR copies as their wire image hold fixed-width
+# integers only (static_asserts in shared/protocol/messages.cpp check each struct's size).
 string(APPEND _gl_avr_opt " -fshort-enums")
 # Outgoing stack arguments stored into the frame instead of pushed and popped around each call
 # (2026-12-15, third session: -14 B flash).
