@@ -13,7 +13,8 @@ namespace gl {
 // clamped; +-inf gives the limit on that side.
 uint16_t angle_to_pulse_us(const ServoCalibration& c, float angle_rad);
 
-// Pulse change allowed per control tick for a joint speed limit: deg/s -> us per tick.
+// Pulse change allowed per slew step of tick_period_us for a joint speed limit: deg/s -> us per
+// step (the firmware steps once per servo frame, kServoFramePeriodUs).
 float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t tick_period_us);
 
 // Integer form of the servo map (the firmware's; no float anywhere): joint angles in Q16
@@ -43,7 +44,7 @@ int32_t angle_rad_to_q16(float angle_rad);
 // (the ATmega328P target's Timer1 frame, the emulator's servo model).
 constexpr uint32_t kServoFramePeriodUs = 20000;
 
-// slew_step_us in Q8 (1/256 us per tick), the argument of SlewLimiter::step_q8: rounded down,
+// slew_step_us in Q8 (1/256 us per step), the argument of SlewLimiter::step_q8: rounded down,
 // at least 1 for any positive limit, saturated at 65535 us; 0 for a non-positive or non-finite
 // limit (holds the position).
 uint32_t slew_step_q8(float max_us_per_step);
@@ -54,9 +55,9 @@ uint32_t slew_step_q8(float max_us_per_step);
 uint32_t slew_step_q8(uint16_t max_slew_deg_s, uint16_t scale_dus_per_rad);
 
 // Moves a pulse towards its target in whole microseconds: at most floor(max_us_per_step) per
-// tick, or 1 us (the pulse quantum) when the limit is below 1 us per tick. The unused fraction
+// step, or 1 us (the pulse quantum) when the limit is below 1 us per step. The unused fraction
 // carries over as credit (at most 1 us), so the average speed never exceeds the limit (over n
-// ticks at most n * max + 1 us), slow limits progress at exactly their rate, and faster ones at
+// steps at most n * max + 1 us), slow limits progress at exactly their rate, and faster ones at
 // between floor(max) and max.
 //
 // SlewCore is the motion alone, without limits: the caller keeps every target and the position

@@ -3,7 +3,8 @@
 // in-process by the physics twin and the trainer (over a MemoryTransport, in stepped time).
 //
 // Stepped clock: advance_us() runs the main loop every poll_interval_us and every tick() that
-// falls due, in virtual time, as fast as the host can. Realtime clock: run_realtime() does the
+// falls due (every kTicksPerServoFrame-th one starting a servo frame, as on the board), in
+// virtual time, as fast as the host can. Realtime clock: run_realtime() does the
 // same against the wall clock until told to stop.
 //
 // Threads: the board is not locked. While run_realtime() runs on one thread, other threads talk
