@@ -110,6 +110,31 @@ TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial end
     CHECK(has_event(rig.client->take_events(), proto::EventCode::sensor_missing));
 }
 
+TEST_CASE("an INA219 that goes silent during a trial ends it, the background reads report the NACK") {
+    if (!real_board_port().empty()) {
+        MESSAGE("skipped on the real board: needs the simulated sensor knob");
+        return;
+    }
+    // The tick takes the registers it put on the bus a tick before (the TWI handler chains the
+    // reads): a sensor that stops answering fails the next take, the trial ends, the EVENT
+    // carries the I2C status (1: address NACK).
+    Rig rig("present");
+    REQUIRE((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) != 0);
+    rig.client->set_gait(gl::proto::paper_active_gait_wire());
+    rig.client->set_keepalive(true);
+    rig.client->start_trial(20, 1);
+    std::this_thread::sleep_for(300ms);
+    rig.sim->control("ina219 absent");
+    auto done = rig.client->wait_trial_done(2s);
+    REQUIRE(done.has_value());
+    CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::sensor_missing));
+    CHECK(done->samples >= 20);   // it was sampling at 100 Hz until then
+    bool nack_event = false;
+    for (const auto& e : rig.client->take_events())
+        if (e.code == static_cast<uint8_t>(proto::EventCode::sensor_missing)) nack_event = nack_event || e.value == 1;
+    CHECK(nack_event);
+}
+
 TEST_CASE("a corrupt EEPROM falls back to the defaults and HELLO says so") {
     if (!real_board_port().empty()) {
         MESSAGE("skipped on the real board: needs the simulated EEPROM image");
