@@ -386,12 +386,11 @@ void Firmware::tick(bool frame_start) {
                 end_trial(proto::EndReason::completed);
             } else {
                 cycles_done_ = done;
-                const uint16_t cyc = fraction_q16(in_cycle, period);
                 // All four legs at once, at the frame's own tick: every pulse of a frame comes
                 // from one instant of the gait, whichever tick the trial started on. (Two legs
                 // per tick, alternating, made the pulses depend on that parity.)
                 if (frame_start) {
-                    const IkStatus st = trial_pose(cyc);
+                    const IkStatus st = trial_pose(fraction_q16(in_cycle, period));
                     if (st != IkStatus::ok) {
                         send_event(proto::EventCode::unreachable_target, proto::kParamPath, static_cast<uint16_t>(st));
                         end_trial(proto::EndReason::unreachable);

@@ -6,6 +6,11 @@
 
 namespace gl {
 
+namespace {
+// A register as the chip sends it: big-endian.
+uint16_t be16(const uint8_t* p) { return static_cast<uint16_t>((p[0] << 8) | p[1]); }
+}  // namespace
+
 bool Ina219::write_reg(uint8_t reg, uint16_t value) {
     const uint8_t tx[3] = {reg, static_cast<uint8_t>(value >> 8), static_cast<uint8_t>(value)};
     status_ = bus_.transfer(address(), tx, 3, nullptr, 0);
@@ -16,7 +21,7 @@ bool Ina219::read_reg(uint8_t reg, uint16_t& value) {
     uint8_t rx[2] = {0, 0};
     status_ = bus_.transfer(address(), &reg, 1, rx, 2);
     if (status_ != hal::I2cStatus::ok) return false;
-    value = static_cast<uint16_t>((rx[0] << 8) | rx[1]);
+    value = be16(rx);
     return true;
 }
 
@@ -55,7 +60,6 @@ bool Ina219::read_raw(RawSample& out) {
 namespace {
 // start_sample()'s registers, in the order of sample_rx_.
 const uint8_t kSampleRegs[3] = {ina219::kRegBusVoltage, ina219::kRegCurrent, ina219::kRegPower};
-uint16_t be16(const uint8_t* p) { return static_cast<uint16_t>((p[0] << 8) | p[1]); }
 }  // namespace
 
 bool Ina219::start_sample() {
