@@ -48,35 +48,35 @@ int32_t cdeg_to_q16(int32_t cdeg) {
 ServoMapQ prepare_servo_map(const proto::ServoCalWire& c) {
     ServoMapQ m;
     m.zero_q16 = cdeg_to_q16(c.zero_cdeg);
-    // 0.1 us/rad -> us/rad in Q16: * 65536 / 10 = * 32768 / 5, rounded (< 2^31).
-    const int32_t k = static_cast<int32_t>((static_cast<uint32_t>(c.scale_dus_per_rad) * 32768UL + 2) / 5);
-    m.scale_q16 = c.direction < 0 ? -k : k;
     return m;
 }
 
 uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
-    uint16_t p;
-    if (angle_q16 == kAngleNanQ16) {
-        p = c.centre_us;
-        if (p < c.min_us) p = c.min_us;
-        if (p > c.max_us) p = c.max_us;
-    } else {
+    int32_t v = c.centre_us;   // NaN: the centre
+    if (angle_q16 != kAngleNanQ16) {
         const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
-        // d * scale is the pulse offset in Q32 us; its magnitude floor(|d s| / 2^30) in Q2 us
-        // (one 32x32 -> 64 product through four 16x16 ones, no 64-bit library code on the AVR),
-        // rounded to the nearest us, ties away from zero (the float map's ties go up: the two
-        // differ only where |d s| is exactly a half microsecond, negative).
-        const bool neg = (d < 0) != (m.scale_q16 < 0);
-        const uint32_t ad = static_cast<uint32_t>(d < 0 ? -d : d);                                // <= 2^30
-        const uint32_t as = static_cast<uint32_t>(m.scale_q16 < 0 ? -m.scale_q16 : m.scale_q16);  // <= 2^30
-        const uint32_t q2 = fm::mul_q30(ad, as);
-        int32_t off = q2 > 400000UL ? 100000L : static_cast<int32_t>((q2 + 2) >> 2);   // far past any limit
-        if (neg) off = -off;
-        const int32_t v = static_cast<int32_t>(c.centre_us) + off;
-        if (v < static_cast<int32_t>(c.min_us)) p = c.min_us;
-        else if (v > static_cast<int32_t>(c.max_us)) p = c.max_us;
-        else p = static_cast<uint16_t>(v);
+        const uint32_t ad = static_cast<uint32_t>(d < 0 ? -d : d);   // < 2^30
+        // |d| scale / 655360 (Q16 rad times 0.1 us/rad), rounded half away from zero (the float
+        // map's ties go up: the two differ only at an exact half microsecond, negative). The
+        // product from two 16x16 ones (a 32-bit shift by 16 is a register move on the AVR); from
+        // 2^31 on (3,276 us) it is past every limit.
+        const uint16_t k = c.scale_dus_per_rad;
+        const uint32_t hi = fm::umul16(static_cast<uint16_t>(ad >> 16), k);   // < 2^30
+        const uint32_t lo = fm::umul16(static_cast<uint16_t>(ad), k);
+        const uint32_t p = lo + (hi << 16);
+        int16_t off = 0x7FFF;   // past the limits from any centre
+        if (hi < 0x8000u && p >= lo && p < 0x80000000UL) {
+            // round(p / 655360) = floor(floor((p + 327680) / 2^16) / 10); x < 2^16, where
+            // x * 52429 >> 19 is floor(x / 10) exactly (52429 = 2^19 / 10 rounded up).
+            const uint16_t x = static_cast<uint16_t>((p + 327680UL) >> 16);
+            off = static_cast<int16_t>(static_cast<uint16_t>(fm::umul16(x, 52429u) >> 16) >> 3);
+        }
+        v = (d < 0) != (c.direction < 0) ? v - off : v + off;
     }
+    uint16_t p;
+    if (v < static_cast<int32_t>(c.min_us)) p = c.min_us;
+    else if (v > static_cast<int32_t>(c.max_us)) p = c.max_us;
+    else p = static_cast<uint16_t>(v);
     if (p > c.max_us) p = c.max_us;  // a corrupt calibration with min > max
     return p;
 }

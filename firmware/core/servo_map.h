@@ -20,14 +20,13 @@ float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t
 // Integer form of the servo map (the firmware's; no float anywhere): joint angles in Q16
 // radians (1/65536 rad), the calibration's wire record prepared once by prepare_servo_map.
 // angle_q16_to_pulse_us gives angle_to_pulse_us of the same angle and the calibration the wire
-// record stands for (both round to the nearest us) with the same hard-limit clamping; they can
-// differ by 1 us only where the exact value lies within us_per_rad * 2^-17 (zero angle rounded
-// to Q16: 0.005 us for the MG90S scale) plus |angle - zero| * 2^-17 (the scale in Q16) plus
-// ~1e-3 us (the float's own rounding) of a half microsecond (and at an exact tie below the
-// centre, which the integer map rounds away from it).
+// record stands for (both round to the nearest us) with the same hard-limit clamping: the offset
+// is the exact rational |angle - zero| * scale_dus_per_rad / (10 * 65536), so they can differ by
+// 1 us only where the exact value lies within us_per_rad * 2^-17 (the zero angle rounded to Q16:
+// 0.005 us for the MG90S scale) plus ~1e-3 us (the float's own rounding) of a half microsecond
+// (and at an exact tie below the centre, which the integer map rounds away from it).
 struct ServoMapQ {
     int32_t zero_q16;    // zero_cdeg in Q16 rad
-    int32_t scale_q16;   // direction * us per rad in Q16 (scale_dus_per_rad * 65536 / 10)
 };
 ServoMapQ prepare_servo_map(const proto::ServoCalWire& c);
 // c: the calibration m was prepared from (centre and hard limits are read from it).
