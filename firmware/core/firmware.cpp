@@ -73,6 +73,13 @@ uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
 
 void Firmware::poll() {
     board_.system.watchdog_kick();
+    // The telemetry the last tick found due, before any command can change what it reports: the
+    // encoding and the CRC are link work (~1,500 AVR cycles a frame), kept out of the control
+    // tick like every reply.
+    if (telemetry_due_) {
+        telemetry_due_ = false;
+        send_telemetry();
+    }
     // A byte at a time: no buffer and no second loop (the ring is read where it is).
     uint8_t byte;
     while (board_.uart.read(&byte, 1) > 0) {
@@ -321,7 +328,7 @@ __attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
     return ina219::current_dma(sample_.current, ina219::kDefaultCalibration.dma_q16);
 }
 
-void Firmware::send_telemetry(uint32_t now_us) {
+void Firmware::send_telemetry() {
     update_uptime();
     // The record first and the frame after it, in one object: the record's fields then sit
     // within the AVR's 63-byte displacement of the frame pointer (behind the 51-byte frame,
@@ -340,7 +347,6 @@ void Firmware::send_telemetry(uint32_t now_us) {
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
     if (proto::encode(t, m.f, tx_seq_++)) send(m.f);
-    last_telemetry_us_ = now_us;
 }
 
 // ---- The control tick --------------------------------------------------------------------------
@@ -401,8 +407,10 @@ void Firmware::tick(bool frame_start) {
     }
     check_supply();
     if (frame_start) update_servos();
-    if (telemetry_ms_ && now - last_telemetry_us_ >= static_cast<uint32_t>(telemetry_ms_) * 1000UL)
-        send_telemetry(now);
+    if (telemetry_ms_ && now - last_telemetry_us_ >= static_cast<uint32_t>(telemetry_ms_) * 1000UL) {
+        last_telemetry_us_ = now;
+        telemetry_due_ = true;   // sent by the next poll()
+    }
 }
 
 }  // namespace gl

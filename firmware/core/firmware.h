@@ -1,9 +1,11 @@
 // The whole firmware as one object. A target constructs it with its Board and calls
 //   begin() once at boot,
-//   poll()  as often as it can from the main loop (link input, commands, replies),
+//   poll()  as often as it can from the main loop (link input, commands, replies, and the
+//           telemetry frames the tick found due),
 //   tick(frame_start) every kTickPeriodUs from a timer flag: current sampling, failsafe, trial
-//           timing and telemetry on every tick; the motion (gait scheduler, IK, servo map, slew
-//           limiter, servo output) only on the tick that starts a servo frame (frame_start).
+//           timing and the telemetry schedule on every tick; the motion (gait scheduler, IK,
+//           servo map, slew limiter, servo output) only on the tick that starts a servo frame
+//           (frame_start).
 // Nothing in here knows which board it runs on (ArduPilot's AP_HAL shape): the ATmega328P
 // target, the host emulator and the unit tests run this very code.
 //
@@ -100,7 +102,7 @@ private:
     void probe_sensor();          // (re)programs the INA219 and starts its first sample
     void sample_current();
     void check_supply();
-    void send_telemetry(uint32_t now_us);
+    void send_telemetry();
     // The last sample's current in 0.1 mA (ina_.current_dma of it; begin() has programmed the
     // default calibration, so its factor is a constant here).
     int16_t current_dma() const;
@@ -155,6 +157,7 @@ private:
     // Link timing
     uint32_t last_rx_us_ = 0;
     uint32_t last_telemetry_us_ = 0;
+    bool telemetry_due_ = false;  // a tick found the period over; poll() sends it
     uint16_t failsafe_ms_ = 0;    // begin(): kDefaultFailsafeMs
     uint16_t telemetry_ms_ = 0;   // begin(): kDefaultTelemetryMs
     uint16_t rx_ok_ = 0;
