@@ -210,7 +210,7 @@ void bringup_jitter() {
 // With `handlers_only`, only the interrupt handlers (__vector_*) and what they call are listed: the
 // outside-the-tick profile, whose rest is the main loop polling.
 void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<uint64_t>& to, size_t ticks,
-                         const char* title, bool handlers_only) {
+                         const char* title, bool handlers_only, bool dump_ok = false) {
     std::string nm = GAITLAB_AVR_SIZE;
     const size_t k = nm.rfind("size");
     if (k == std::string::npos) return;
@@ -359,8 +359,11 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
     std::printf("stack high-water mark (boot, SET_GAIT validation, trial): %d B used, %d B never touched\n",
                 st.used_bytes, st.free_bytes);
     if (!prof_to.empty()) {
-        tick_profile_report(prof_from, prof_to, trial.n, "tick profile", false);
+        tick_profile_report(prof_from, prof_to, trial.n, "tick profile", false, true);
         tick_profile_report(out_from, out_to, trial.n, "interrupt handlers between the ticks", true);
+        // The main loop's work between the ticks (the telemetry frames the tick found due, replies)
+        // next to its idle polling: what the CPU does outside the control tick.
+        tick_profile_report(out_from, out_to, trial.n, "everything between the ticks (main loop: telemetry, polling; handlers)", false);
     }
 }
 
