@@ -1,5 +1,7 @@
 #include "core/energy.h"
 
+#include "core/fast_math.h"
+
 
 namespace gl {
 namespace {
@@ -27,7 +29,8 @@ void EnergyIntegrator::add(const Ina219::Sample& s, float dt_s) {
     bump(samples_);
 }
 
-void EnergyCounter::Sum::add_q8(int32_t v) {
+// Out of line: the charge and the energy each add one sample per tick.
+__attribute__((noinline)) void EnergyCounter::Sum::add_q8(int32_t v) {
     // v within +-2^31: split into whole units (floor) and the fraction, then saturate.
     const int32_t w = v >> 8;  // arithmetic shift: floor
     const uint16_t f = static_cast<uint16_t>(frac + (v & 0xFF));
@@ -44,14 +47,11 @@ int32_t EnergyCounter::Sum::units() const {
     return whole < 0 && frac ? whole + 1 : whole;
 }
 
-void EnergyCounter::reset(float current_lsb_ma, float dt_s) {
-    reset_q8(charge_factor_q8(current_lsb_ma, dt_s), energy_factor_q8(current_lsb_ma, dt_s));
-}
+void EnergyCounter::reset(float current_lsb_ma, float dt_s) { reset_q8(charge_factor_q8(current_lsb_ma, dt_s)); }
 
-void EnergyCounter::reset_q8(uint16_t charge_factor_q8, uint16_t energy_factor_q8) {
+void EnergyCounter::reset_q8(uint16_t charge_factor_q8) {
     *this = EnergyCounter();   // every total and count zero, in one clearing loop
     charge_factor_q8_ = charge_factor_q8;
-    energy_factor_q8_ = energy_factor_q8;
 }
 
 void EnergyCounter::add(const Ina219::RawSample& s) {
@@ -60,11 +60,9 @@ void EnergyCounter::add(const Ina219::RawSample& s) {
         return;
     }
     charge_.add_q8(static_cast<int32_t>(s.current) * static_cast<int32_t>(charge_factor_q8_));
-    // The power register is unsigned: its product can exceed 2^31, so it goes in two halves.
-    const uint32_t p = static_cast<uint32_t>(s.power) * energy_factor_q8_;
-    const int32_t half = static_cast<int32_t>(p >> 1);
-    energy_.add_q8(half);
-    energy_.add_q8(half + static_cast<int32_t>(p & 1u));
+    // |I| V < 2^15 * 2^13: one 16x16 product (the bus register's voltage is its top 13 bits).
+    const uint16_t i = static_cast<uint16_t>(s.current < 0 ? -static_cast<int32_t>(s.current) : s.current);
+    energy_.add_q8(static_cast<int32_t>(fm::umul16(i, static_cast<uint16_t>(s.bus >> 3))));
     bump(samples_);
 }
 

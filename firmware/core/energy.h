@@ -24,17 +24,22 @@ private:
     uint16_t rejected_ = 0;
 };
 
-// The same integration on the INA219's raw registers, in integers (the firmware's tick path):
-// each sample adds raw * factor with the factors current_lsb * dt and 20 current_lsb * dt in
-// Q8 uAs / uJ, rounded once at reset (exact for the firmware's 3.2 A / 0.1 ohm calibration,
-// where they are 250 and 5000; otherwise within 1/512 of a unit per sample). Overflowed samples
-// are rejected. The totals in uAs / uJ are truncated toward zero and saturated to int32, as the
-// float integrator's charge_mas() * 1000 and energy_mj() * 1000 converted to integers.
+// The same integration on the INA219's raw registers, in integers (the firmware's tick path).
+// Charge: each sample adds raw current * current_lsb * dt in Q8 uAs (the factor rounded once at
+// reset; exact for the firmware's 3.2 A / 0.1 ohm calibration, where it is 250, otherwise within
+// 1/512 uAs per sample). Energy: SPEC 4's V*I, each sample adds |raw current| * raw bus voltage
+// (the quantity of the chip's power register, without reading it: one register read less per
+// sample) in units of 4 current_lsb dt uJ (lsb_ma mA * 4 mV * dt s). That unit is exactly
+// 1/256 uJ for the firmware's calibration at 10 ms, so energy_uj() is the sum over 256: the one
+// calibration this counter measures energy for (energy_scale_q16 == 65536; the firmware asserts
+// it at compile time). Overflowed samples are rejected. The totals in uAs / uJ are truncated
+// toward zero and saturated to int32, as the float integrator's charge_mas() * 1000 and
+// energy_mj() * 1000 converted to integers.
 class EnergyCounter {
 public:
     // One factor: units_per_raw in Q8, rounded, saturated to [0, 65535] (0 for NaN).
     static constexpr uint16_t factor_q8(float units_per_raw) {
-        // |raw| * factor stays below 2^31 (current), 2^32 (power)
+        // |raw| * factor stays below 2^31
         return !(units_per_raw * 256.0f > 0.0f) ? 0
                : units_per_raw * 256.0f >= 65535.0f ? 65535
                : static_cast<uint16_t>(units_per_raw * 256.0f + 0.5f);
@@ -42,16 +47,18 @@ public:
     static constexpr uint16_t charge_factor_q8(float current_lsb_ma, float dt_s) {
         return factor_q8(current_lsb_ma * dt_s * 1000.0f);
     }
-    static constexpr uint16_t energy_factor_q8(float current_lsb_ma, float dt_s) {
-        return factor_q8(20.0f * current_lsb_ma * dt_s * 1000.0f);
+    // uJ per 256 units of |raw current| * raw bus voltage (4 lsb_ma dt uJ per unit), Q16: 65536
+    // for the calibration energy_uj() is exact for.
+    static constexpr float energy_scale_q16(float current_lsb_ma, float dt_s) {
+        return 1024.0f * current_lsb_ma * dt_s * 65536.0f;
     }
-    // reset_q8(charge_factor_q8(current_lsb_ma, dt_s), energy_factor_q8(current_lsb_ma, dt_s)).
+    // reset_q8(charge_factor_q8(current_lsb_ma, dt_s)).
     void reset(float current_lsb_ma, float dt_s);
-    // Zero totals, the given factors (the firmware's are constants).
-    void reset_q8(uint16_t charge_factor_q8, uint16_t energy_factor_q8);
+    // Zero totals, the given charge factor (the firmware's is a constant).
+    void reset_q8(uint16_t charge_factor_q8);
     void add(const Ina219::RawSample& s);
     int32_t charge_uas() const { return charge_.units(); }
-    int32_t energy_uj() const { return energy_.units(); }
+    int32_t energy_uj() const { return energy_.units(); }   // >= 0
     uint16_t samples() const { return samples_; }
     uint16_t rejected() const { return rejected_; }
 
@@ -67,7 +74,6 @@ private:
     Sum charge_;
     Sum energy_;
     uint16_t charge_factor_q8_ = 0;
-    uint16_t energy_factor_q8_ = 0;
     uint16_t samples_ = 0;
     uint16_t rejected_ = 0;
 };

@@ -295,7 +295,7 @@ void Firmware::sample_current() {
         return;
     }
     // The sample started one tick ago (the bus read it in the background; take_sample writes
-    // sample_ only once all three registers are in, so a failed read keeps the last), then the next.
+    // sample_ only once both registers are in, so a failed read keeps the last), then the next.
     if (ina_.take_sample(sample_) != hal::I2cStatus::ok || !ina_.start_sample()) {
         sensor_ok_ = false;
         sensor_retry_ = 0;

@@ -195,10 +195,11 @@ void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
     // sets the calibration register value), 0 before.
     constexpr float kDtS = kTickPeriodUs * 1e-6f;
     constexpr uint16_t kCharge = EnergyCounter::charge_factor_q8(ina219::kDefaultCalibration.lsb_ma, kDtS);
-    constexpr uint16_t kEnergy = EnergyCounter::energy_factor_q8(ina219::kDefaultCalibration.lsb_ma, kDtS);
-    static_assert(kCharge == 250 && kEnergy == 5000, "the 3.2 A / 0.1 ohm factors (core/energy.h)");
+    constexpr float kEnergyScale = EnergyCounter::energy_scale_q16(ina219::kDefaultCalibration.lsb_ma, kDtS);
+    static_assert(kCharge == 250 && kEnergyScale > 65535.5f && kEnergyScale < 65536.5f,
+                  "the 3.2 A / 0.1 ohm factors: 250 and one unit per 1/256 uJ (core/energy.h)");
     const bool begun = ina_.calibration() != 0;
-    energy_.reset_q8(begun ? kCharge : 0, begun ? kEnergy : 0);
+    energy_.reset_q8(begun ? kCharge : 0);
     power_servos();
     state_ = State::running_trial;
     ack(t);

@@ -45,7 +45,7 @@ public:
     virtual I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
                                uint8_t* rx, size_t rx_len) = 0;
     // Register reads in the background, so the control tick does not spend the bus time
-    // waiting (three INA219 registers take ~0.4 ms at 400 kHz, 6,000 cycles of a 16 MHz tick):
+    // waiting (two INA219 registers take ~0.3 ms at 400 kHz, 4,000 cycles of a 16 MHz tick):
     // for each i < n, one transaction that writes the register pointer regs[i] and reads `each`
     // bytes into rx + i * each. regs and rx must stay untouched until reads_status() stops
     // answering busy; it then gives ok or the first failure (the reads after it are not made).

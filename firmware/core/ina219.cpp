@@ -47,23 +47,20 @@ bool Ina219::program(uint16_t reg, float lsb_ma, uint32_t dma_q16) {
 
 bool Ina219::read_raw(RawSample& out) {
     using namespace ina219;
-    uint16_t bus = 0, current = 0, power = 0;
-    if (!read_reg(kRegBusVoltage, bus) || !read_reg(kRegCurrent, current) ||
-        !read_reg(kRegPower, power))
-        return false;
+    uint16_t bus = 0, current = 0;
+    if (!read_reg(kRegBusVoltage, bus) || !read_reg(kRegCurrent, current)) return false;
     out.bus = bus;
     out.current = static_cast<int16_t>(current);
-    out.power = power;
     return true;
 }
 
 namespace {
 // start_sample()'s registers, in the order of sample_rx_.
-const uint8_t kSampleRegs[3] = {ina219::kRegBusVoltage, ina219::kRegCurrent, ina219::kRegPower};
+const uint8_t kSampleRegs[2] = {ina219::kRegBusVoltage, ina219::kRegCurrent};
 }  // namespace
 
 bool Ina219::start_sample() {
-    if (bus_.start_reads(address(), kSampleRegs, 3, 2, sample_rx_)) return true;
+    if (bus_.start_reads(address(), kSampleRegs, 2, 2, sample_rx_)) return true;
     status_ = hal::I2cStatus::busy;
     return false;
 }
@@ -77,7 +74,6 @@ hal::I2cStatus Ina219::take_sample(RawSample& out) {
     if (status_ != hal::I2cStatus::ok) return status_;
     out.bus = be16(sample_rx_);
     out.current = static_cast<int16_t>(be16(sample_rx_ + 2));
-    out.power = be16(sample_rx_ + 4);
     return status_;
 }
 
@@ -86,7 +82,7 @@ Ina219::Sample Ina219::to_sample(const RawSample& r) const {
     Sample out;
     out.bus_mv = static_cast<float>(r.bus >> 3) * kBusLsbMv;
     out.current_ma = static_cast<float>(r.current) * current_lsb_ma_;
-    out.power_mw = static_cast<float>(r.power) * (20.0f * current_lsb_ma_);
+    out.power_mw = fabsf(out.current_ma) * out.bus_mv * 1e-3f;
     out.overflow = r.overflow();
     return out;
 }

@@ -79,14 +79,15 @@ public:
     struct Sample {
         float bus_mv;      // bus voltage (load side of the shunt)
         float current_ma;  // signed: negative when current flows backwards through the shunt
-        float power_mw;    // the chip's power register (bus V * current)
+        float power_mw;    // bus V * |current|: the power register's quantity, computed (not read)
         bool overflow;     // OVF: current and power are not valid
     };
-    // The three registers as read (for integer processing without float arithmetic).
+    // The two registers as read (for integer processing without float arithmetic). The power
+    // register is not read: its quantity, bus V * |current|, is the product of these two
+    // (SPEC 4's V*I), and a third read would cost the bus and the tick a third more.
     struct RawSample {
         uint16_t bus;      // bus voltage register: (mV / 4) << 3 | CNVR << 1 | OVF
         int16_t current;   // current register, current_lsb_ma() per unit
-        uint16_t power;    // power register, 20 * current_lsb_ma() mW per unit
         // (bus >> 3) * 4 mV: the same bits as one shift and a mask.
         uint16_t bus_mv() const { return static_cast<uint16_t>((bus >> 1) & 0xFFFCu); }
         bool overflow() const { return (bus & ina219::kBusOverflowBit) != 0; }
@@ -110,18 +111,18 @@ public:
                        ina219::kDefaultCalibration.dma_q16);
     }
 
-    // Reads bus voltage, current and power. False on any I2C error (see last_status()); the
-    // sample is then untouched.
+    // Reads bus voltage and current (power as their product). False on any I2C error (see
+    // last_status()); the sample is then untouched.
     bool read(Sample& out);
     // The same registers without the conversion (read() is this plus to_sample()).
     bool read_raw(RawSample& out);
     Sample to_sample(const RawSample& r) const;
-    // The same registers in the background, for the control tick: start_sample() puts the three
+    // The same registers in the background, for the control tick: start_sample() puts the two
     // reads on the bus and returns (false, with last_status(), if the bus is still busy or the
     // reads cannot start); take_sample() gives them once the bus is done. The tick takes the
     // sample it started one tick before and starts the next, so it never waits for the bus and
     // a sample is one tick old when used. take_sample() is for a call well after the start
-    // (three reads take ~0.4 ms at 400 kHz): reads still on the bus then mean a stuck bus, and
+    // (two reads take ~0.3 ms at 400 kHz): reads still on the bus then mean a stuck bus, and
     // it gives them up (timeout). Any status but ok is the failure (also in last_status()) and
     // leaves out untouched.
     bool start_sample();
@@ -154,7 +155,7 @@ private:
     float current_lsb_ma_ = 0.0f;
     uint32_t current_dma_q16_ = 0;   // current_lsb_ma_ * 10 * 2^16, rounded
     uint16_t calibration_ = 0;
-    uint8_t sample_rx_[6] = {};      // start_sample()'s reads: bus voltage, current, power
+    uint8_t sample_rx_[4] = {};      // start_sample()'s reads: bus voltage, current
 };
 
 }  // namespace gl

@@ -96,12 +96,14 @@ TEST_CASE("read converts known register values") {
     REQUIRE(ina.begin());
     chip.reg[2] = static_cast<uint16_t>((3000u << 3) | 0x2);  // 12.000 V, CNVR set, no OVF
     chip.reg[4] = 10240;                                      // 10240 * 97.66 uA = 1000 mA
-    chip.reg[3] = 600;                                        // 600 * 1.953 mW = 1171.9 mW
+    chip.reg[3] = 600;                                        // the power register: not read
     Ina219::Sample s{};
+    const int before = chip.transfers;
     REQUIRE(ina.read(s));
+    CHECK(chip.transfers == before + 2);                      // bus voltage and current only
     CHECK(s.bus_mv == doctest::Approx(12000.0));
     CHECK(s.current_ma == doctest::Approx(1000.0));
-    CHECK(s.power_mw == doctest::Approx(600 * 20 * 3200.0 / 32768.0));
+    CHECK(s.power_mw == doctest::Approx(12.0 * 1000.0));      // V * |I|
     CHECK_FALSE(s.overflow);
 
     chip.reg[4] = 0xFC00;  // -1024 counts: current flowing backwards
@@ -109,6 +111,7 @@ TEST_CASE("read converts known register values") {
     REQUIRE(ina.read(s));
     CHECK(s.current_ma == doctest::Approx(-100.0));
     CHECK(s.bus_mv == doctest::Approx(4.0));
+    CHECK(s.power_mw == doctest::Approx(0.004 * 100.0));      // |I|: the power register is unsigned
     CHECK(s.overflow);
 
     chip.reg[2] = 0xFFF8;  // full scale 8191 * 4 mV
@@ -117,7 +120,7 @@ TEST_CASE("read converts known register values") {
     REQUIRE(ina.read(s));
     CHECK(s.bus_mv == doctest::Approx(32764.0));
     CHECK(s.current_ma == doctest::Approx(-3200.0));
-    CHECK(s.power_mw == doctest::Approx(65535 * 20 * 3200.0 / 32768.0));
+    CHECK(s.power_mw == doctest::Approx(32.764 * 3200.0));
 }
 
 TEST_CASE("read returns false on NACK and keeps the sample and the status") {
@@ -182,33 +185,31 @@ public:
 };
 }  // namespace
 
-TEST_CASE("background sampling: the three registers of read_raw, taken after the bus is done") {
+TEST_CASE("background sampling: the two registers of read_raw, taken after the bus is done") {
     BackgroundBus bus;
     Ina219 ina(bus);
     REQUIRE(ina.begin());
     bus.chip.reg[2] = static_cast<uint16_t>((4980 / 4) << 3 | 2);   // bus voltage, CNVR
-    bus.chip.reg[3] = 1234;                                       // power
     bus.chip.reg[4] = static_cast<uint16_t>(-2048);               // current
     Ina219::RawSample want{};
     REQUIRE(ina.read_raw(want));
     const int before = bus.chip.transfers;
     REQUIRE(ina.start_sample());
     CHECK(bus.chip.transfers == before);   // nothing waited for on the bus
-    CHECK(bus.n == 3);
+    CHECK(bus.n == 2);
     CHECK(bus.each == 2);
     CHECK_FALSE(ina.start_sample());       // the bus is still busy with the first
     CHECK(ina.last_status() == hal::I2cStatus::busy);
     bus.finish();
-    CHECK(bus.chip.transfers == before + 3);
-    Ina219::RawSample got{1, 2, 3};
+    CHECK(bus.chip.transfers == before + 2);
+    Ina219::RawSample got{1, 2};
     REQUIRE(ina.take_sample(got) == hal::I2cStatus::ok);
     CHECK(got.bus == want.bus);
     CHECK(got.bus_mv() == 4980);
     CHECK(got.current == -2048);
-    CHECK(got.power == 1234);
     // The synchronous default (the emulator's bus) gives the same.
     FakeIna219 sync;
-    sync.reg[2] = bus.chip.reg[2], sync.reg[3] = 1234, sync.reg[4] = bus.chip.reg[4];
+    sync.reg[2] = bus.chip.reg[2], sync.reg[4] = bus.chip.reg[4];
     Ina219 ina2(sync);
     REQUIRE(ina2.begin());
     REQUIRE(ina2.start_sample());
@@ -216,7 +217,6 @@ TEST_CASE("background sampling: the three registers of read_raw, taken after the
     REQUIRE(ina2.take_sample(got2) == hal::I2cStatus::ok);
     CHECK(got2.bus == want.bus);
     CHECK(got2.current == want.current);
-    CHECK(got2.power == want.power);
 }
 
 TEST_CASE("background sampling: a stuck bus is given up (timeout), a NACK is reported, the sample untouched") {
@@ -224,13 +224,12 @@ TEST_CASE("background sampling: a stuck bus is given up (timeout), a NACK is rep
     Ina219 ina(bus);
     REQUIRE(ina.begin());
     REQUIRE(ina.start_sample());
-    Ina219::RawSample s{11, 22, 33};
+    Ina219::RawSample s{11, 22};
     CHECK(ina.take_sample(s) == hal::I2cStatus::timeout);   // still running when taken
     CHECK(bus.cancels == 1);
     CHECK(ina.last_status() == hal::I2cStatus::timeout);
     CHECK(s.bus == 11);
     CHECK(s.current == 22);
-    CHECK(s.power == 33);
     REQUIRE(ina.start_sample());   // the bus is free again after the cancel
     bus.chip.fail_with = hal::I2cStatus::nack_data;
     bus.finish();

@@ -384,21 +384,21 @@ TEST_CASE("EnergyCounter: the SPEC 4 sums of the raw registers, exact for the 3.
     EnergyCounter e;
     e.reset(ina.current_lsb_ma(), 0.01f);
     std::mt19937 rng(7);
-    std::uniform_int_distribution<int> cur(-32768, 32767), pw(0, 65535);
+    std::uniform_int_distribution<int> cur(-32768, 32767), bus_v(0, 8191);
     double charge = 0, energy = 0;   // exact in double: sums of multiples of 2^-10
     int rejected = 0;
     for (int k = 0; k < 60000; ++k) {
         Ina219::RawSample s;
         s.current = static_cast<int16_t>(k < 30000 ? cur(rng) / 8 : cur(rng));
-        s.power = static_cast<uint16_t>(pw(rng));
-        s.bus = static_cast<uint16_t>((1250 << 3) | (k % 97 == 0 ? 1 : 0));
+        const int v = k < 20000 ? 1250 : bus_v(rng);   // 5 V, then any bus voltage
+        s.bus = static_cast<uint16_t>((v << 3) | (k % 97 == 0 ? 1 : 0));
         e.add(s);
         if (s.overflow()) {
             ++rejected;
             continue;
         }
         charge += s.current * lsb * 0.01 * 1000.0;
-        energy += s.power * 20.0 * lsb * 0.01 * 1000.0;
+        energy += std::abs(s.current) * lsb * (v * 4.0 * 1e-3) * 0.01 * 1000.0;   // |I| mA * V * s
         if (k % 1000 == 0 || k == 59999) {
             CAPTURE(k);
             CHECK(e.charge_uas() == static_cast<int32_t>(std::trunc(charge)));
@@ -409,12 +409,13 @@ TEST_CASE("EnergyCounter: the SPEC 4 sums of the raw registers, exact for the 3.
     CHECK(e.rejected() == rejected);
     // Negative totals truncate toward zero, like the float integrator's conversion.
     e.reset(ina.current_lsb_ma(), 0.01f);
-    e.add(Ina219::RawSample{1250 << 3, -1, 0});
+    e.add(Ina219::RawSample{1250 << 3, -1});
     CHECK(e.charge_uas() == 0);   // -0.9765625 uAs
-    e.add(Ina219::RawSample{1250 << 3, -2, 0});
+    e.add(Ina219::RawSample{1250 << 3, -2});
     CHECK(e.charge_uas() == -2);  // -2.9296875 uAs
+    CHECK(e.energy_uj() == 14);   // |I| V: (1 + 2) * 1250 / 256 = 14.6 uJ, energy never falls
     // Saturation instead of wrapping.
-    for (int k = 0; k < 40000; ++k) e.add(Ina219::RawSample{1250 << 3, 32767, 65535});
+    for (int k = 0; k < 40000; ++k) e.add(Ina219::RawSample{8191 << 3, 32767});
     CHECK(e.energy_uj() == 2147483647);
     CHECK(e.charge_uas() == static_cast<int32_t>(std::trunc((32767.0 * 40000 - 3) * 0.9765625)));
     // The float integrator on the same samples agrees (within its float rounding).
@@ -423,7 +424,7 @@ TEST_CASE("EnergyCounter: the SPEC 4 sums of the raw registers, exact for the 3.
     f.reset();
     c.reset(ina.current_lsb_ma(), 0.01f);
     for (int k = 0; k < 300; ++k) {
-        const Ina219::RawSample s{static_cast<uint16_t>(1250 << 3), static_cast<int16_t>(2000 + k), static_cast<uint16_t>(4000 + k)};
+        const Ina219::RawSample s{static_cast<uint16_t>((1250 + k) << 3), static_cast<int16_t>(2000 + k)};
         f.add(ina.to_sample(s), 0.01f);
         c.add(s);
     }
@@ -436,7 +437,7 @@ TEST_CASE("Ina219 raw conversions: current_dma and the over-current limit match 
     Ina219 ina(bus);
     REQUIRE(ina.begin());
     for (int raw = -32768; raw <= 32767; ++raw) {
-        const Ina219::Sample s = ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw), 0});
+        const Ina219::Sample s = ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw)});
         const float dma = s.current_ma * 10.0f;
         const int want = dma > 32767.0f ? 32767 : dma < -32768.0f ? -32768 : static_cast<int>(dma);
         REQUIRE(ina.current_dma(static_cast<int16_t>(raw)) == want);
@@ -444,9 +445,9 @@ TEST_CASE("Ina219 raw conversions: current_dma and the over-current limit match 
     const int32_t lim = ina.raw_current_limit(3000.0f);
     CHECK(lim == 30720);
     for (int raw = 30000; raw <= 32767; ++raw)
-        CHECK((raw > lim) == (ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw), 0}).current_ma > 3000.0f));
-    CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0, 0}.bus_mv() == 4300);
-    CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0, 0}.overflow());
+        CHECK((raw > lim) == (ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw)}).current_ma > 3000.0f));
+    CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0}.bus_mv() == 4300);
+    CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0}.overflow());
     Ina219 none(bus);   // never begun: no limit
     CHECK(none.raw_current_limit(3000.0f) == 0x7FFFFFFF);
 }
