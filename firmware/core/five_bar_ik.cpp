@@ -32,6 +32,7 @@ struct SolverCache {
     uint32_t abs_k2;            // |a^2 - b^2|
     uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
     int32_t margin_q20;         // singularity margin, Q20 radians
+    int32_t span_q20;           // pi - 2 margin: the accepted foot angles' extent
     uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| beyond: front out (float bits; Q8 in g_cache_q)
 };
 // The float interface's (the host's): keyed by the FiveBarGeometry's 16 bytes.
@@ -107,6 +108,7 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.inner2 = static_cast<uint32_t>((aq - bq) * (aq - bq));
     c.outer2 = static_cast<uint32_t>((aq + bq) * (aq + bq));
     c.margin_q20 = scaled(m, 1048576.0f, 0.5f);
+    c.span_q20 = fm::kPiQ20 - 2 * c.margin_q20;
     c.bound_x_bits = float_bits(reach + 0.5f * g.axis_separation_mm);
     c.bound_y_bits = float_bits(reach);
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
@@ -178,8 +180,8 @@ __attribute__((always_inline)) inline uint32_t square(int16_t v) {
     return fm::umul16(m, m);
 }
 
-// Angle into [-pi, pi] (one turn at most off: sums of two or three angles within [-pi, pi]).
-// Out of line: four call sites with 32-bit constants cost ~150 bytes of flash inlined.
+// Angle into [-pi, pi] (one turn at most off: sums of two angles within [-pi, pi]).
+// Out of line: 32-bit constants inline cost flash at every call site.
 __attribute__((noinline)) int32_t wrap_pi(int32_t a) {
     if (a > fm::kPiQ20) return a - fm::kTwoPiQ20;
     if (a < -fm::kPiQ20) return a + fm::kTwoPiQ20;
@@ -193,12 +195,13 @@ inline int32_t q20_to_q16(int32_t v) {
     return (v + 8) >> 4;
 }
 
-// The whole solver on the cache's grid (xq, yq in Q_shift); with front_q20 = nullptr only the
-// status (everything but the crank angles: validate_gait checks hundreds of targets).
+// The whole solver on the cache's grid (xq, yq in Q_shift): the motor angles into theta_q20
+// (front, rear; Q20, within one turn of [-pi, pi]: wrap_pi them), or with theta_q20 = nullptr
+// only the status (everything but the crank angles: validate_gait checks hundreds of targets).
 // Inlined into its callers (on the AVR only the integer interface calls it): the call and a
 // second prologue/epilogue cost ~150 cycles per solve.
 __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c, int32_t xq, int32_t yq,
-                                                           int32_t* front_q20, int32_t* rear_q20) {
+                                                           int32_t* theta_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
     const uint32_t reach = static_cast<uint32_t>(c.reach_q);   // >= 0
@@ -213,29 +216,30 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c,
     const uint32_t dr2 = square(uxr) + y2;
     if (!(dr2 >= c.min2 && dr2 <= c.max2)) return IkStatus::out_of_reach_rear;
 
-    const int32_t phi_f = fm::atan2_q20(uy, uxf);
-    const int32_t phi_r = fm::atan2_q20(uy, uxr);
-    // One inlined copy of the triangle for both motors (a loop, not two expansions: flash).
-    Triangle tri[2];
-    const uint32_t dist2[2] = {df2, dr2};
-    for (uint8_t i = 0; i < 2; ++i) tri[i] = triangle(c, dist2[i]);
-    const Triangle& f = tri[0];
-    const Triangle& r = tri[1];
+    // Per motor, one inlined copy for both (a loop, not two expansions: flash): the direction phi
+    // of u, its triangle, the angle beta at the foot and, for the angles, alpha at the motor.
     // Signed angle from the front distal link to the rear one at the foot: (phi_r - pi + beta_r)
-    // - (phi_f + pi - beta_f). In (0, pi) the foot hangs below the elbows; 0 or pi are the two
-    // collinear cases (folded onto each other or stretched into one line).
-    // Accepted: sin(foot) >= sin(margin), i.e. foot in [margin, pi - margin] (which wraps
-    // around +-pi for a negative margin).
-    const int32_t foot =
-        wrap_pi(wrap_pi(phi_r - phi_f) + fm::atan2_q20(f.s, f.b) + fm::atan2_q20(r.s, r.b));
-    const int32_t m = c.margin_q20;
-    if (m >= 0 ? !(foot >= m && foot <= fm::kPiQ20 - m) : !(foot >= m || foot <= -fm::kPiQ20 - m))
-        return IkStatus::near_singularity;
-
-    if (front_q20) {
-        *front_q20 = wrap_pi(phi_f + fm::atan2_q20(f.s, f.a));
-        *rear_q20 = wrap_pi(phi_r - fm::atan2_q20(r.s, r.a));
+    // - (phi_f + pi - beta_f) = phi_r - phi_f + beta_f + beta_r, in [-pi, 3 pi] (u_f and u_r
+    // share y, so phi_r - phi_f is within [-pi, pi]; each beta in [0, pi]). In (0, pi) the foot
+    // hangs below the elbows; 0 or pi are the two collinear cases (folded onto each other or
+    // stretched into one line).
+    const int32_t phi[2] = {fm::atan2_q20(uy, uxf), fm::atan2_q20(uy, uxr)};
+    const uint32_t dist2[2] = {df2, dr2};
+    int32_t foot = phi[1] - phi[0] - c.margin_q20;
+    for (uint8_t i = 0; i < 2; ++i) {
+        const Triangle t = triangle(c, dist2[i]);
+        foot += fm::atan2_q20(t.s, t.b);
+        if (theta_q20) {
+            const int32_t alpha = fm::atan2_q20(t.s, t.a);
+            theta_q20[i] = phi[i] + (i == 0 ? alpha : -alpha);   // elbow at phi + alpha (front), phi - alpha (rear)
+        }
     }
+    // Accepted: sin(foot) >= sin(margin), i.e. foot in [margin, pi - margin] (which wraps around
+    // +-pi for a negative margin): foot - margin, taken into [0, 2 pi) (one turn from
+    // [-3 pi / 2, 7 pi / 2]), at most pi - 2 margin.
+    if (foot < 0) foot += fm::kTwoPiQ20;
+    else if (foot >= fm::kTwoPiQ20) foot -= fm::kTwoPiQ20;
+    if (foot > c.span_q20) return IkStatus::near_singularity;
     return IkStatus::ok;
 }
 
@@ -249,11 +253,11 @@ IkStatus solve(const FiveBarGeometry& g, float x, float y, float& theta_front, f
     if ((float_bits(x) & 0x7FFFFFFFUL) > c.bound_x_bits ||
         (float_bits(y) & 0x7FFFFFFFUL) > c.bound_y_bits)
         return IkStatus::out_of_reach_front;
-    int32_t front, rear;
-    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, c.exp_add), fm::float_to_fixed(y, c.exp_add), &front, &rear);
+    int32_t theta[2];
+    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, c.exp_add), fm::float_to_fixed(y, c.exp_add), theta);
     if (st == IkStatus::ok) {
-        theta_front = fm::fixed_to_float<20>(front);
-        theta_rear = fm::fixed_to_float<20>(rear);
+        theta_front = fm::fixed_to_float<20>(wrap_pi(theta[0]));
+        theta_rear = fm::fixed_to_float<20>(wrap_pi(theta[1]));
     }
     return st;
 }
@@ -338,6 +342,7 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
     c.outer2 = product16(static_cast<uint16_t>(aq + bq), static_cast<uint16_t>(aq + bq));
     const int32_t mq = static_cast<int32_t>((static_cast<uint32_t>(abs_m) * kRadPerCdegQ31 + 1024) >> 11);  // Q20 rad
     c.margin_q20 = m < 0 ? -mq : mq;
+    c.span_q20 = fm::kPiQ20 - 2 * c.margin_q20;
     // |x|, |y| in Q8 beyond which the front motor is out of reach (see solve); they also keep the
     // conversion onto a finer grid from overflowing. bx < 2^17 (both terms <= 60000 steps).
     uint32_t bx = static_cast<uint32_t>(c.reach_q + c.half_sep_q) << 8, by = static_cast<uint32_t>(c.reach_q) << 8;
@@ -377,14 +382,14 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
     if (!c.usable) return IkStatus::not_finite;
     // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
     if (!within(x_q8, c.bound_x_bits) || !within(y_q8, c.bound_y_bits)) return IkStatus::out_of_reach_front;
-    int32_t front, rear = 0;   // written with front (the initialiser quiets a false -Wmaybe-uninitialized)
+    int32_t theta[2];
     // The default leg's grid is the foot path's own (shift 8): nothing to convert.
     const bool same = c.shift == 8;
     const IkStatus st = solve_fixed(c, same ? x_q8 : q8_to_grid(x_q8, c.shift), same ? y_q8 : q8_to_grid(y_q8, c.shift),
-                                    front_q16 ? &front : nullptr, &rear);
+                                    front_q16 ? theta : nullptr);
     if (st == IkStatus::ok && front_q16) {
-        *front_q16 = q20_to_q16(front);
-        *rear_q16 = q20_to_q16(rear);
+        int32_t* const out[2] = {front_q16, rear_q16};
+        for (uint8_t i = 0; i < 2; ++i) *out[i] = q20_to_q16(wrap_pi(theta[i]));
     }
     return st;
 }
