@@ -21,9 +21,8 @@ constexpr uint8_t kCalibrationLayout = 1;
 uint16_t bump_boot_counter(hal::StorageHandle s);
 
 enum class LoadResult : uint8_t { ok, blank, corrupt, invalid };
-// Loads the calibration record into cfg. On anything but ok, cfg is left untouched (the record
-// is checked whole before any of it is applied; only a storage device failing between the check
-// and the apply, reported as corrupt, could leave cfg part-written).
+// Loads the calibration record into cfg, read and checked in one pass. On anything but ok, cfg
+// holds whatever part of the record was read: the caller puts its defaults in (Firmware::begin).
 LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg);
 bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg);
 

@@ -30,9 +30,10 @@ int16_t div10(int16_t x) {
 void Firmware::begin() {
     failsafe_ms_ = kDefaultFailsafeMs;
     telemetry_ms_ = kDefaultTelemetryMs;
-    default_firmware_config(cfg_);
+    // The stored calibration, or (blank, corrupt or invalid: cfg_ then holds part of it) the defaults.
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;
+    if (cal_defaults_) default_firmware_config(cfg_);
     boot_counter_ = bump_boot_counter(board_.storage);
     reset_cause_ = board_.system.reset_cause();
 
