@@ -95,34 +95,31 @@ bool Firmware::read_only(uint8_t t) {
 // The reply carries the command's seq (ack() and nack() take it from the command).
 static_assert(offsetof(proto::Frame, type) == 0 && offsetof(proto::Frame, seq) == 1 && offsetof(proto::Frame, len) == 2,
               "ReplyCache::reply holds a Frame's type, seq, len and payload in that order");
-void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& reply) {
+void Firmware::remember_reply(uint8_t command_type, const proto::Frame& reply) {
     ReplyCache& c = last_reply_;
-    c.command_type = command.type;
-    c.valid = reply.len <= kReplyCacheBody && !read_only(command.type);
+    c.command_type = command_type;
+    c.valid = reply.len <= kReplyCacheBody && !read_only(command_type);
     if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
 }
 
 // noclone: a copy specialised to the MCU's one firmware object reached every member by a 4-byte
 // absolute address; through `this` most are a 2-byte displacement.
-__attribute__((noclone)) void Firmware::handle_frame(const proto::Frame& f) {
+// The reply goes into the command's own frame (the decoder's, untouched until the next byte is
+// pushed): no second Frame on the stack, and the seq is the command's already.
+__attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
     ++rx_ok_;
     last_rx_us_ = board_.clock.micros();
     update_uptime();
-    proto::Frame reply;
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
     const ReplyCache& c = last_reply_;
     if (c.valid && f.seq == c.reply[offsetof(proto::Frame, seq)] && f.type == c.command_type) {
-        memcpy(&reply, c.reply, offsetof(proto::Frame, payload) + c.reply[offsetof(proto::Frame, len)]);
-        send(reply);
-        return;
+        memcpy(&f, c.reply, offsetof(proto::Frame, payload) + c.reply[offsetof(proto::Frame, len)]);
+    } else {
+        const uint8_t type = f.type;
+        execute(f);   // every command gets its ACK or NACK (execute reads the command first)
+        remember_reply(type, f);
     }
-    reply.type = proto::kNack;
-    reply.len = 0;
-    reply_ = &reply;
-    execute(f);
-    reply_ = nullptr;
-    remember_reply(f, reply);
-    send(reply);
+    send(f);
 }
 
 void Firmware::send(const proto::Frame& f) {
@@ -162,14 +159,14 @@ __attribute__((noclone)) void Firmware::send_hello() {
     if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
 }
 
-void Firmware::ack(uint8_t type) { proto::encode_ack(type, nullptr, 0, *reply_, decoder_.frame().seq); }
-
-void Firmware::ack_body(uint8_t type, const uint8_t* body, uint8_t len) {
-    proto::encode_ack(type, body, len, *reply_, decoder_.frame().seq);
+void Firmware::ack(uint8_t type) {
+    proto::Frame& f = decoder_.frame();
+    proto::encode_ack(type, nullptr, 0, f, f.seq);
 }
 
 void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
-    proto::encode_nack(type, code, param, *reply_, decoder_.frame().seq);
+    proto::Frame& f = decoder_.frame();
+    proto::encode_nack(type, code, param, f, f.seq);
 }
 
 // ---- Motion ----------------------------------------------------------------------------------

@@ -63,14 +63,15 @@ public:
 
 private:
     // Link
-    void handle_frame(const proto::Frame& f);
-    void execute(const proto::Frame& f);   // fills reply_
+    // f is the decoder's frame: the command, then its reply, built in place.
+    void handle_frame(proto::Frame& f);
+    void execute(proto::Frame& f);   // decodes the command in f, then writes the reply into f
     void send(const proto::Frame& f);
     void send_event(proto::EventCode code, uint8_t detail, uint16_t value);
     void send_hello();
     proto::HelloBody hello_body() const;
+    // The reply to the command being executed (in the decoder's frame, with the command's seq).
     void ack(uint8_t type);
-    void ack_body(uint8_t type, const uint8_t* body, uint8_t len);
     void nack(uint8_t type, proto::NackCode code, uint8_t param = proto::kParamNone);
 
     // Commands (execute has decoded the body and checked the state: see firmware_commands.cpp)
@@ -107,7 +108,6 @@ private:
 
     hal::Board board_;
     Ina219 ina_;
-    proto::Frame* reply_ = nullptr;  // the reply being built (on handle_frame's stack)
     uint8_t tx_seq_ = 0;
 
     // The last reply, resent when the host retransmits a command (same seq and type) instead of
@@ -123,7 +123,7 @@ private:
         // the payload, so that it is kept and restored with one copy each.
         uint8_t reply[offsetof(proto::Frame, payload) + kReplyCacheBody];
     };
-    void remember_reply(const proto::Frame& command, const proto::Frame& reply);
+    void remember_reply(uint8_t command_type, const proto::Frame& reply);
     static bool read_only(uint8_t command_type);
 
     bool cal_defaults_ = false;   // set by begin()

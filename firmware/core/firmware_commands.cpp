@@ -29,7 +29,7 @@ bool refused_in_trial(uint8_t t) {
 constexpr uint8_t case_of(uint8_t t) { return static_cast<uint8_t>((t & 0x07u) | ((t >> 1) & 0x18u)); }
 }  // namespace
 
-void Firmware::execute(const proto::Frame& f) {
+void Firmware::execute(proto::Frame& f) {
     const uint8_t t = f.type;
     proto::CommandBody b;
     const proto::CommandDecode d = proto::decode_command_status(f, b);
@@ -39,29 +39,29 @@ void Firmware::execute(const proto::Frame& f) {
     if (state_ == State::running_trial && refused_in_trial(t)) return nack(t, NackCode::wrong_state);
     switch (case_of(t)) {
     case case_of(proto::kHelloRequest):
-        proto::encode_ack(hello_body(), *reply_, f.seq);
+        proto::encode_ack(hello_body(), f, f.seq);
         return;
     case case_of(proto::kPing): {
         proto::PingAckWire a;
         a.uptime_ms = uptime_ms_;
         a.len = b.ping.len;
         memcpy(a.echo, b.ping.echo, b.ping.len);
-        proto::encode_ack(a, *reply_, f.seq);
+        proto::encode_ack(a, f, f.seq);
         return;
     }
     case case_of(proto::kSetGait): return cmd_set_gait(b.gait);
     case case_of(proto::kGetGait):
         if (!gait_valid_) return nack(t, NackCode::no_result);
-        proto::encode_ack(gait_, *reply_, f.seq);
+        proto::encode_ack(gait_, f, f.seq);
         return;
     case case_of(proto::kSetServoCal): return cmd_set_servo_cal(b.servo_cal);
     case case_of(proto::kGetServoCal):
         if (b.servo_index.index >= hal::kServoCount) return nack(t, NackCode::bad_parameter, 0);
-        proto::encode_ack(cfg_.servo[b.servo_index.index], *reply_, f.seq);
+        proto::encode_ack(cfg_.servo[b.servo_index.index], f, f.seq);
         return;
     case case_of(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
     case case_of(proto::kGetGeometry):
-        proto::encode_ack(cfg_.geometry, *reply_, f.seq);
+        proto::encode_ack(cfg_.geometry, f, f.seq);
         return;
     case case_of(proto::kSaveCalibration):
         if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
@@ -80,12 +80,12 @@ void Firmware::execute(const proto::Frame& f) {
         s.uptime_ms = uptime_ms_;
         s.rx_frames_ok = rx_ok_;
         s.rx_frames_bad = rx_bad_;
-        proto::encode_ack(s, *reply_, f.seq);
+        proto::encode_ack(s, f, f.seq);
         return;
     }
     case case_of(proto::kGetTrialResult):
         if (!have_result_) return nack(t, NackCode::no_result);
-        proto::encode_ack(result_, *reply_, f.seq);
+        proto::encode_ack(result_, f, f.seq);
         return;
     case case_of(proto::kClearFault):
         if (state_ == State::fault) {

@@ -65,6 +65,9 @@ public:
     Result push(uint8_t byte, Frame& out);
     // The last good frame; valid after push() returned Result::frame, until the next push.
     const Frame& frame() const { return frame_; }
+    // The same frame, writable: a receiver may build its reply in it once it has read the
+    // command (the next push starts overwriting it).
+    Frame& frame() { return frame_; }
 
     const Stats& stats() const { return stats_; }
 
