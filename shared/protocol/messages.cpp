@@ -320,87 +320,99 @@ constexpr Layout kNackBody = GL_LAYOUT(NackWire, kNackLayout);
 
 // ---- Catalogue: which frame carries which layout ------------------------------------------------
 //
-// One record per message that has a body, in flash too, so that every encode/decode overload is
-// a single jump into the two cores below with one pointer more (the overloads are the public
-// API). type is the frame type; an ACK body has type kAck and the acked command in acked.
+// One record per message that has a body, so that every encode/decode overload is a single jump
+// into the two cores below with one argument more (the overloads are the public API): the frame
+// type; for an ACK body, type kAck and the acked command; the layout.
+#if defined(__AVR__)
+// On the AVR a record is one 16-bit immediate at every use (no record in flash to load, none
+// kept in RAM): the low byte is the frame type, or the acked command of an ACK body; the high
+// byte the layout, with kAckBit set for an ACK body (a layout's fixed size stays below it).
+using Message = uint16_t;
+constexpr Layout kAckBit = 0x40;
+static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed size (GL_LAYOUT: <= kMaxAckBody) leaves kAckBit clear");
+constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
+    return static_cast<Message>(type == kAck ? acked | (layout | kAckBit) << 8 : type | layout << 8);
+}
+constexpr uint8_t type_of(Message m) { return (m >> 8) & kAckBit ? kAck : static_cast<uint8_t>(m); }
+constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
+constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
+Message load(const Message* m) { return pgm_read_word(m); }
+#else
 struct Message {
     uint8_t type;
     uint8_t acked;
     Layout layout;
 };
-
-#if defined(__AVR__)
-Message load(const Message* m) {
-    Message r;
-    memcpy_P(&r, m, sizeof r);
-    return r;
-}
-#else
+constexpr Message message(uint8_t type, uint8_t acked, Layout layout) { return {type, acked, layout}; }
+constexpr uint8_t type_of(Message m) { return m.type; }
+constexpr uint8_t acked_of(Message m) { return m.acked; }
+constexpr Layout layout_of(Message m) { return m.layout; }
 Message load(const Message* m) { return *m; }
 #endif
 
 // The commands: the one list is_command and decode_command look a type up in.
 constexpr Message kCommands[] GL_PROTO_FLASH = {
-    {kHelloRequest, 0, kNoBody},   {kPing, 0, kPingBody},
-    {kSetGait, 0, kGaitBody},       {kGetGait, 0, kNoBody},
-    {kSetServoCal, 0, kServoCalBody}, {kGetServoCal, 0, kServoIndexBody},
-    {kSetGeometry, 0, kGeometryBody}, {kGetGeometry, 0, kNoBody},
-    {kSaveCalibration, 0, kNoBody}, {kSetLinkConfig, 0, kLinkConfigBody},
-    {kHoldPose, 0, kHoldPoseBody},  {kStartTrial, 0, kStartTrialBody},
-    {kStop, 0, kNoBody},            {kGetStatus, 0, kNoBody},
-    {kGetTrialResult, 0, kNoBody},  {kClearFault, 0, kNoBody},
+    message(kHelloRequest, 0, kNoBody),   message(kPing, 0, kPingBody),
+    message(kSetGait, 0, kGaitBody),       message(kGetGait, 0, kNoBody),
+    message(kSetServoCal, 0, kServoCalBody), message(kGetServoCal, 0, kServoIndexBody),
+    message(kSetGeometry, 0, kGeometryBody), message(kGetGeometry, 0, kNoBody),
+    message(kSaveCalibration, 0, kNoBody), message(kSetLinkConfig, 0, kLinkConfigBody),
+    message(kHoldPose, 0, kHoldPoseBody),  message(kStartTrial, 0, kStartTrialBody),
+    message(kStop, 0, kNoBody),            message(kGetStatus, 0, kNoBody),
+    message(kGetTrialResult, 0, kNoBody),  message(kClearFault, 0, kNoBody),
 };
 constexpr uint8_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
 // A command's record, at compile time (for the typed encode/decode overloads below).
-constexpr const Message* command(uint8_t type, uint8_t i = 0) {
-    return i == kCommandCount ? nullptr : kCommands[i].type == type ? &kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
+constexpr Message command(uint8_t type, uint8_t i = 0) {
+    return type_of(kCommands[i]) == type ? kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
 }
-constexpr const Message* kPingMsg = command(kPing);
-constexpr const Message* kSetGaitMsg = command(kSetGait);
-constexpr const Message* kSetServoCalMsg = command(kSetServoCal);
-constexpr const Message* kGetServoCalMsg = command(kGetServoCal);
-constexpr const Message* kSetGeometryMsg = command(kSetGeometry);
-constexpr const Message* kSetLinkConfigMsg = command(kSetLinkConfig);
-constexpr const Message* kHoldPoseMsg = command(kHoldPose);
-constexpr const Message* kStartTrialMsg = command(kStartTrial);
+constexpr Message kPingMsg = command(kPing);
+constexpr Message kSetGaitMsg = command(kSetGait);
+constexpr Message kSetServoCalMsg = command(kSetServoCal);
+constexpr Message kGetServoCalMsg = command(kGetServoCal);
+constexpr Message kSetGeometryMsg = command(kSetGeometry);
+constexpr Message kSetLinkConfigMsg = command(kSetLinkConfig);
+constexpr Message kHoldPoseMsg = command(kHoldPose);
+constexpr Message kStartTrialMsg = command(kStartTrial);
 
 // Device messages.
-constexpr Message kHelloMsg GL_PROTO_FLASH = {kHello, 0, kHelloBody};
-constexpr Message kTelemetryMsg GL_PROTO_FLASH = {kTelemetry, 0, kTelemetryBody};
-constexpr Message kTrialDoneMsg GL_PROTO_FLASH = {kTrialDone, 0, kTrialDoneBody};
-constexpr Message kEventMsg GL_PROTO_FLASH = {kEvent, 0, kEventBody};
-constexpr Message kNackMsg GL_PROTO_FLASH = {kNack, 0, kNackBody};
+constexpr Message kHelloMsg = message(kHello, 0, kHelloBody);
+constexpr Message kTelemetryMsg = message(kTelemetry, 0, kTelemetryBody);
+constexpr Message kTrialDoneMsg = message(kTrialDone, 0, kTrialDoneBody);
+constexpr Message kEventMsg = message(kEvent, 0, kEventBody);
+constexpr Message kNackMsg = message(kNack, 0, kNackBody);
 // Typed ACK bodies.
-constexpr Message kHelloAck GL_PROTO_FLASH = {kAck, kHelloRequest, kHelloBody};
-constexpr Message kPingAck GL_PROTO_FLASH = {kAck, kPing, kPingAckBody};
-constexpr Message kGetGaitAck GL_PROTO_FLASH = {kAck, kGetGait, kGaitBody};
-constexpr Message kGetServoCalAck GL_PROTO_FLASH = {kAck, kGetServoCal, kServoCalBody};
-constexpr Message kGetGeometryAck GL_PROTO_FLASH = {kAck, kGetGeometry, kGeometryBody};
-constexpr Message kGetStatusAck GL_PROTO_FLASH = {kAck, kGetStatus, kStatusBody};
-constexpr Message kGetTrialResultAck GL_PROTO_FLASH = {kAck, kGetTrialResult, kTrialDoneBody};
+constexpr Message kHelloAck = message(kAck, kHelloRequest, kHelloBody);
+constexpr Message kPingAck = message(kAck, kPing, kPingAckBody);
+constexpr Message kGetGaitAck = message(kAck, kGetGait, kGaitBody);
+constexpr Message kGetServoCalAck = message(kAck, kGetServoCal, kServoCalBody);
+constexpr Message kGetGeometryAck = message(kAck, kGetGeometry, kGeometryBody);
+constexpr Message kGetStatusAck = message(kAck, kGetStatus, kStatusBody);
+constexpr Message kGetTrialResultAck = message(kAck, kGetTrialResult, kTrialDoneBody);
 
 // The body starts at payload[at]: 0, or 1 after an ACK's acked type.
-bool encode_message(const void* x, Frame& f, uint8_t seq, const Message* msg) {
-    const Message m = load(msg);
-    const uint8_t at = m.type == kAck ? 1 : 0;
-    f.type = m.type;
+bool encode_message(const void* x, Frame& f, uint8_t seq, Message m) {
+    const uint8_t type = type_of(m);
+    const uint8_t at = type == kAck ? 1 : 0;
+    f.type = type;
     f.seq = seq;
-    if (at != 0) f.payload[0] = m.acked;
+    if (at != 0) f.payload[0] = acked_of(m);
     uint8_t len;
-    const bool ok = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, m.layout, len);
+    const bool ok = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, layout_of(m), len);
     f.len = static_cast<uint8_t>(at + len);
     return ok;
 }
 
 // The body length must be exactly the fixed fields' (plus at most the echo's maximum), checked
 // before any field is read, so a read cannot fail halfway and x is left untouched on failure.
-bool decode_message(const Frame& f, void* x, const Message* msg) {
-    const Message m = load(msg);
-    const uint8_t at = m.type == kAck ? 1 : 0;
-    if (f.type != m.type || f.len < at || (at != 0 && f.payload[0] != m.acked)) return false;
+bool decode_message(const Frame& f, void* x, Message m) {
+    const uint8_t type = type_of(m);
+    const uint8_t at = type == kAck ? 1 : 0;
+    if (f.type != type || f.len < at || (at != 0 && f.payload[0] != acked_of(m))) return false;
     const uint8_t len = static_cast<uint8_t>(f.len - at);
-    if (len < min_body(m.layout) || len > max_body(m.layout)) return false;
-    get_body(f.payload + at, len, x, m.layout);
+    const Layout t = layout_of(m);
+    if (len < min_body(t) || len > max_body(t)) return false;
+    get_body(f.payload + at, len, x, t);
     return true;
 }
 
@@ -457,7 +469,7 @@ namespace {
 // The record of a command type at run time; null for anything else.
 const Message* find_command(uint8_t type) {
     for (const Message* m = kCommands; m != kCommands + kCommandCount; ++m)
-        if (load(m).type == type) return m;
+        if (type_of(load(m)) == type) return m;
     return nullptr;
 }
 }  // namespace
@@ -471,7 +483,7 @@ bool decode_command(const Frame& f, CommandBody& body) {
 CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
     const Message* m = find_command(f.type);
     if (m == nullptr) return CommandDecode::not_command;
-    return decode_message(f, &body, m) ? CommandDecode::decoded : CommandDecode::bad_length;
+    return decode_message(f, &body, load(m)) ? CommandDecode::decoded : CommandDecode::bad_length;
 }
 
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
@@ -498,11 +510,11 @@ bool encode(const Stop&, Frame& f, uint8_t seq) { return encode_empty(kStop, f, 
 bool encode(const GetStatus&, Frame& f, uint8_t seq) { return encode_empty(kGetStatus, f, seq); }
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq) { return encode_empty(kGetTrialResult, f, seq); }
 bool encode(const ClearFault&, Frame& f, uint8_t seq) { return encode_empty(kClearFault, f, seq); }
-bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHelloMsg); }
-bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kTelemetryMsg); }
-bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kTrialDoneMsg); }
-bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kEventMsg); }
-bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kNackMsg); }
+bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kHelloMsg); }
+bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kTelemetryMsg); }
+bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kTrialDoneMsg); }
+bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kEventMsg); }
+bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kNackMsg); }
 
 bool decode(const Frame& f, HelloRequest&) { return decode_empty(f, kHelloRequest); }
 bool decode(const Frame& f, PingWire& x) { return decode_message(f, &x, kPingMsg); }
@@ -520,11 +532,11 @@ bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }
 bool decode(const Frame& f, ClearFault&) { return decode_empty(f, kClearFault); }
-bool decode(const Frame& f, HelloBody& x) { return decode_message(f, &x, &kHelloMsg); }
-bool decode(const Frame& f, TelemetryWire& x) { return decode_message(f, &x, &kTelemetryMsg); }
-bool decode(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, &kTrialDoneMsg); }
-bool decode(const Frame& f, EventWire& x) { return decode_message(f, &x, &kEventMsg); }
-bool decode(const Frame& f, NackWire& x) { return decode_message(f, &x, &kNackMsg); }
+bool decode(const Frame& f, HelloBody& x) { return decode_message(f, &x, kHelloMsg); }
+bool decode(const Frame& f, TelemetryWire& x) { return decode_message(f, &x, kTelemetryMsg); }
+bool decode(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, kTrialDoneMsg); }
+bool decode(const Frame& f, EventWire& x) { return decode_message(f, &x, kEventMsg); }
+bool decode(const Frame& f, NackWire& x) { return decode_message(f, &x, kNackMsg); }
 
 // ---- ACK ------------------------------------------------------------------------------------
 
@@ -546,20 +558,20 @@ bool decode_ack(const Frame& f, uint8_t& acked_type, const uint8_t*& body, uint8
     return true;
 }
 
-bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHelloAck); }
-bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kPingAck); }
-bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetGaitAck); }
-bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetServoCalAck); }
-bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetGeometryAck); }
-bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetStatusAck); }
-bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetTrialResultAck); }
-bool decode_ack(const Frame& f, HelloBody& x) { return decode_message(f, &x, &kHelloAck); }
-bool decode_ack(const Frame& f, PingAckWire& x) { return decode_message(f, &x, &kPingAck); }
-bool decode_ack(const Frame& f, GaitWire& x) { return decode_message(f, &x, &kGetGaitAck); }
-bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, &kGetServoCalAck); }
-bool decode_ack(const Frame& f, GeometryWire& x) { return decode_message(f, &x, &kGetGeometryAck); }
-bool decode_ack(const Frame& f, StatusWire& x) { return decode_message(f, &x, &kGetStatusAck); }
-bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, &kGetTrialResultAck); }
+bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kHelloAck); }
+bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kPingAck); }
+bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetGaitAck); }
+bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetServoCalAck); }
+bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetGeometryAck); }
+bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetStatusAck); }
+bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetTrialResultAck); }
+bool decode_ack(const Frame& f, HelloBody& x) { return decode_message(f, &x, kHelloAck); }
+bool decode_ack(const Frame& f, PingAckWire& x) { return decode_message(f, &x, kPingAck); }
+bool decode_ack(const Frame& f, GaitWire& x) { return decode_message(f, &x, kGetGaitAck); }
+bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, kGetServoCalAck); }
+bool decode_ack(const Frame& f, GeometryWire& x) { return decode_message(f, &x, kGetGeometryAck); }
+bool decode_ack(const Frame& f, StatusWire& x) { return decode_message(f, &x, kGetStatusAck); }
+bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, kGetTrialResultAck); }
 
 }  // namespace proto
 }  // namespace gl
