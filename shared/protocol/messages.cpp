@@ -202,26 +202,35 @@ uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEch
 
 // A frame's body straight from and into the struct (the frame always has room: the
 // static_assert in GL_LAYOUT). Same results as the Writer / Reader forms on the host's side.
+// One byte loop each, stepping over the echo's length byte in the struct: leaf functions without
+// the two memcpy calls, their argument set-up and the registers they make the routine save. A
+// body without an echo has exactly n bytes, so the step is never reached.
 bool put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t, uint8_t& len) {
     const uint8_t* p = static_cast<const uint8_t*>(x);
-    uint8_t n = fixed_of(t);
-    memcpy(out, p, n);
-    len = n;
-    if (!(t & kEcho)) return true;
-    const uint8_t echo = p[n];
-    if (echo > kPingMaxEcho) return false;   // longer than the protocol allows
-    memcpy(out + n, p + n + 1, echo);
-    len = static_cast<uint8_t>(n + echo);
-    return true;
+    const uint8_t n = fixed_of(t);
+    uint8_t end = n;
+    bool ok = true;
+    if (t & kEcho) {
+        const uint8_t echo = p[n];
+        if (echo <= kPingMaxEcho) end = static_cast<uint8_t>(n + echo);
+        else ok = false;   // longer than the protocol allows: the fixed fields only
+    }
+    for (uint8_t i = 0; i < end; ++i) {
+        if (i == n) ++p;
+        *out++ = *p++;
+    }
+    len = end;
+    return ok;
 }
 // len within [min_body(t), max_body(t)] (checked by the caller).
 void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
     uint8_t* p = static_cast<uint8_t*>(x);
     const uint8_t n = fixed_of(t);
-    memcpy(p, in, n);
-    if (!(t & kEcho)) return;
-    p[n] = static_cast<uint8_t>(len - n);
-    memcpy(p + n + 1, in + n, len - n);
+    if (t & kEcho) p[n] = static_cast<uint8_t>(len - n);
+    for (uint8_t i = 0; i < len; ++i) {
+        if (i == n) ++p;
+        *p++ = *in++;
+    }
 }
 #else
 using Layout = const Field*;
