@@ -155,6 +155,11 @@ static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
                   sizeof(PingWire::echo) == kPingMaxEcho && sizeof(PingAckWire::echo) == kPingMaxEcho,
               "GL_ECHO: the echo bytes follow their length byte");
 
+// put_body's result: the body's length, with this bit set when it could not be written whole (a
+// body is at most kMaxPayload bytes, below it).
+constexpr uint8_t kBodyFailed = 0x80;
+static_assert(kMaxPayload < kBodyFailed, "a body's length leaves kBodyFailed clear");
+
 #if defined(__AVR__)
 // On the AVR a wire struct is its own wire image: no padding (alignment 1), little-endian, the
 // fields in wire order (the tables' order, checked above against the struct's offsets; the sizes
@@ -205,22 +210,21 @@ uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEch
 // One byte loop each, stepping over the echo's length byte in the struct: leaf functions without
 // the two memcpy calls, their argument set-up and the registers they make the routine save. A
 // body without an echo has exactly n bytes, so the step is never reached.
-bool put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t, uint8_t& len) {
+uint8_t put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t) {
     const uint8_t* p = static_cast<const uint8_t*>(x);
     const uint8_t n = fixed_of(t);
     uint8_t end = n;
-    bool ok = true;
+    uint8_t failed = 0;
     if (t & kEcho) {
         const uint8_t echo = p[n];
         if (echo <= kPingMaxEcho) end = static_cast<uint8_t>(n + echo);
-        else ok = false;   // longer than the protocol allows: the fixed fields only
+        else failed = kBodyFailed;   // longer than the protocol allows: the fixed fields only
     }
     for (uint8_t i = 0; i < end; ++i) {
         if (i == n) ++p;
         *out++ = *p++;
     }
-    len = end;
-    return ok;
+    return static_cast<uint8_t>(end | failed);
 }
 // len within [min_body(t), max_body(t)] (checked by the caller).
 void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
@@ -296,11 +300,10 @@ uint8_t body_len(const Field* t, bool longest) {
 uint8_t min_body(Layout t) { return body_len(t, false); }
 uint8_t max_body(Layout t) { return body_len(t, true); }
 
-bool put_body(uint8_t* out, uint8_t cap, const void* x, Layout t, uint8_t& len) {
+uint8_t put_body(uint8_t* out, uint8_t cap, const void* x, Layout t) {
     Writer w(out, cap);
     write_fields(w, x, t);
-    len = static_cast<uint8_t>(w.size());
-    return w.ok();
+    return static_cast<uint8_t>(w.size() | (w.ok() ? 0 : kBodyFailed));
 }
 void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
     Reader r(in, len);
@@ -342,7 +345,8 @@ static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed
 constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
     return static_cast<Message>(type == kAck ? acked | (layout | kAckBit) << 8 : type | layout << 8);
 }
-constexpr uint8_t type_of(Message m) { return (m >> 8) & kAckBit ? kAck : static_cast<uint8_t>(m); }
+constexpr bool is_ack(Message m) { return (m >> 8) & kAckBit; }
+constexpr uint8_t type_of(Message m) { return is_ack(m) ? kAck : static_cast<uint8_t>(m); }
 constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
 constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
 Message load(const Message* m) { return pgm_read_word(m); }
@@ -353,6 +357,7 @@ struct Message {
     Layout layout;
 };
 constexpr Message message(uint8_t type, uint8_t acked, Layout layout) { return {type, acked, layout}; }
+constexpr bool is_ack(Message m) { return m.type == kAck; }
 constexpr uint8_t type_of(Message m) { return m.type; }
 constexpr uint8_t acked_of(Message m) { return m.acked; }
 constexpr Layout layout_of(Message m) { return m.layout; }
@@ -401,23 +406,20 @@ constexpr Message kGetTrialResultAck = message(kAck, kGetTrialResult, kTrialDone
 
 // The body starts at payload[at]: 0, or 1 after an ACK's acked type.
 bool encode_message(const void* x, Frame& f, uint8_t seq, Message m) {
-    const uint8_t type = type_of(m);
-    const uint8_t at = type == kAck ? 1 : 0;
-    f.type = type;
+    const uint8_t at = is_ack(m) ? 1 : 0;
+    f.type = type_of(m);
     f.seq = seq;
     if (at != 0) f.payload[0] = acked_of(m);
-    uint8_t len;
-    const bool ok = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, layout_of(m), len);
-    f.len = static_cast<uint8_t>(at + len);
-    return ok;
+    const uint8_t r = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, layout_of(m));
+    f.len = static_cast<uint8_t>(at + (r & ~kBodyFailed));
+    return !(r & kBodyFailed);
 }
 
 // The body length must be exactly the fixed fields' (plus at most the echo's maximum), checked
 // before any field is read, so a read cannot fail halfway and x is left untouched on failure.
 bool decode_message(const Frame& f, void* x, Message m) {
-    const uint8_t type = type_of(m);
-    const uint8_t at = type == kAck ? 1 : 0;
-    if (f.type != type || f.len < at || (at != 0 && f.payload[0] != acked_of(m))) return false;
+    const uint8_t at = is_ack(m) ? 1 : 0;
+    if (f.type != type_of(m) || f.len < at || (at != 0 && f.payload[0] != acked_of(m))) return false;
     const uint8_t len = static_cast<uint8_t>(f.len - at);
     const Layout t = layout_of(m);
     if (len < min_body(t) || len > max_body(t)) return false;
@@ -462,12 +464,10 @@ bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventBody); }
 bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackBody); }
 
 void to_wire(const GeometryWire& x, uint8_t* out) {
-    uint8_t len;
-    put_body(out, kGeometryWireSize, &x, kGeometryBody, len);
+    put_body(out, kGeometryWireSize, &x, kGeometryBody);
 }
 void to_wire(const ServoCalWire& x, uint8_t* out) {
-    uint8_t len;
-    put_body(out, kServoCalWireSize, &x, kServoCalBody, len);
+    put_body(out, kServoCalWireSize, &x, kServoCalBody);
 }
 void from_wire(const uint8_t* in, GeometryWire& x) { get_body(in, kGeometryWireSize, &x, kGeometryBody); }
 void from_wire(const uint8_t* in, ServoCalWire& x) { get_body(in, kServoCalWireSize, &x, kServoCalBody); }
