@@ -489,10 +489,18 @@ bool decode_command(const Frame& f, CommandBody& body) {
     return decode_command_status(f, body) == CommandDecode::decoded;
 }
 
+// decode_message's steps for a command's record (never an ACK body: the body starts the payload),
+// in the look-up loop itself.
 CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
-    const Message* m = find_command(f.type);
-    if (m == nullptr) return CommandDecode::not_command;
-    return decode_message(f, &body, load(m)) ? CommandDecode::decoded : CommandDecode::bad_length;
+    for (const Message* p = kCommands; p != kCommands + kCommandCount; ++p) {
+        const Message m = load(p);
+        if (type_of(m) != f.type) continue;
+        const Layout t = layout_of(m);
+        if (f.len < min_body(t) || f.len > max_body(t)) return CommandDecode::bad_length;
+        get_body(f.payload, f.len, &body, t);
+        return CommandDecode::decoded;
+    }
+    return CommandDecode::not_command;
 }
 
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
