@@ -159,14 +159,14 @@ __attribute__((noclone)) void Firmware::send_hello() {
     if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
 }
 
-void Firmware::ack(uint8_t type) {
+void Firmware::ack() {
     proto::Frame& f = decoder_.frame();
-    proto::encode_ack(type, nullptr, 0, f, f.seq);
+    proto::encode_ack(f.type, nullptr, 0, f, f.seq);
 }
 
-void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
+void Firmware::nack(proto::NackCode code, uint8_t param) {
     proto::Frame& f = decoder_.frame();
-    proto::encode_nack(type, code, param, f, f.seq);
+    proto::encode_nack(f.type, code, param, f, f.seq);
 }
 
 // ---- Motion ----------------------------------------------------------------------------------

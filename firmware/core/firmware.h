@@ -70,9 +70,10 @@ private:
     void send_event(proto::EventCode code, uint8_t detail, uint16_t value);
     void send_hello();
     proto::HelloBody hello_body() const;
-    // The reply to the command being executed (in the decoder's frame, with the command's seq).
-    void ack(uint8_t type);
-    void nack(uint8_t type, proto::NackCode code, uint8_t param = proto::kParamNone);
+    // The reply to the command being executed, written over it in the decoder's frame: its type
+    // (the acked type) and seq are read from there first.
+    void ack();
+    void nack(proto::NackCode code, uint8_t param = proto::kParamNone);
 
     // Commands (execute has decoded the body and checked the state: see firmware_commands.cpp)
     void cmd_set_gait(const proto::GaitWire& w);

@@ -33,10 +33,10 @@ void Firmware::execute(proto::Frame& f) {
     const uint8_t t = f.type;
     proto::CommandBody b;
     const proto::CommandDecode d = proto::decode_command_status(f, b);
-    if (d == proto::CommandDecode::not_command) return nack(t, NackCode::unknown_type);
-    if (d == proto::CommandDecode::bad_length) return nack(t, NackCode::bad_length);
-    if (state_ == State::fault && refused_in_fault(t)) return nack(t, NackCode::fault_active);
-    if (state_ == State::running_trial && refused_in_trial(t)) return nack(t, NackCode::wrong_state);
+    if (d == proto::CommandDecode::not_command) return nack(NackCode::unknown_type);
+    if (d == proto::CommandDecode::bad_length) return nack(NackCode::bad_length);
+    if (state_ == State::fault && refused_in_fault(t)) return nack(NackCode::fault_active);
+    if (state_ == State::running_trial && refused_in_trial(t)) return nack(NackCode::wrong_state);
     switch (case_of(t)) {
     case case_of(proto::kHelloRequest):
         proto::encode_ack(hello_body(), f, f.seq);
@@ -51,12 +51,12 @@ void Firmware::execute(proto::Frame& f) {
     }
     case case_of(proto::kSetGait): return cmd_set_gait(b.gait);
     case case_of(proto::kGetGait):
-        if (!gait_valid_) return nack(t, NackCode::no_result);
+        if (!gait_valid_) return nack(NackCode::no_result);
         proto::encode_ack(gait_, f, f.seq);
         return;
     case case_of(proto::kSetServoCal): return cmd_set_servo_cal(b.servo_cal);
     case case_of(proto::kGetServoCal):
-        if (b.servo_index.index >= hal::kServoCount) return nack(t, NackCode::bad_parameter, 0);
+        if (b.servo_index.index >= hal::kServoCount) return nack(NackCode::bad_parameter, 0);
         proto::encode_ack(cfg_.servo[b.servo_index.index], f, f.seq);
         return;
     case case_of(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
@@ -64,15 +64,15 @@ void Firmware::execute(proto::Frame& f) {
         proto::encode_ack(cfg_.geometry, f, f.seq);
         return;
     case case_of(proto::kSaveCalibration):
-        if (!save_calibration(board_.storage, cfg_)) return nack(t, NackCode::storage_failed);
+        if (!save_calibration(board_.storage, cfg_)) return nack(NackCode::storage_failed);
         cal_defaults_ = false;
-        return ack(t);
+        return ack();
     case case_of(proto::kSetLinkConfig): return cmd_set_link_config(b.link_config);
     case case_of(proto::kHoldPose): return cmd_hold_pose(b.hold_pose);
     case case_of(proto::kStartTrial): return cmd_start_trial(b.start_trial);
     case case_of(proto::kStop):
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
-        return ack(t);
+        return ack();
     case case_of(proto::kGetStatus): {
         proto::StatusWire s;
         s.state = static_cast<uint8_t>(state_);
@@ -84,7 +84,7 @@ void Firmware::execute(proto::Frame& f) {
         return;
     }
     case case_of(proto::kGetTrialResult):
-        if (!have_result_) return nack(t, NackCode::no_result);
+        if (!have_result_) return nack(NackCode::no_result);
         proto::encode_ack(result_, f, f.seq);
         return;
     case case_of(proto::kClearFault):
@@ -92,62 +92,57 @@ void Firmware::execute(proto::Frame& f) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose
             fault_event_ = static_cast<proto::EventCode>(0);
         }
-        return ack(t);
+        return ack();
     }
 }
 
 void Firmware::cmd_set_gait(const proto::GaitWire& w) {
-    const uint8_t t = proto::kSetGait;
     const ParamCheck pc = validate_gait(w, cfg_.geometry);
     if (!pc.ok) {
         bool path = pc.param_index == kParamPath;
         send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
                    pc.param_index, static_cast<uint16_t>(pc.ik));
-        return nack(t, path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
+        return nack(path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     }
     gait_ = w;
     gait_valid_ = true;
-    ack(t);
+    ack();
 }
 
 // Field indices in ServoCalWire order, for NACK param_index.
 void Firmware::cmd_set_servo_cal(const proto::ServoCalWire& w) {
-    const uint8_t t = proto::kSetServoCal;
     const uint8_t bad = check_servo_calibration(w);
-    if (bad != kParamNone) return nack(t, NackCode::bad_parameter, bad);
+    if (bad != kParamNone) return nack(NackCode::bad_parameter, bad);
     cfg_.servo[w.index] = w;
     slew_[w.index].clamp_to(w.min_us, w.max_us);   // validated: min < max
     refresh_servo_maps();
-    ack(t);
+    ack();
 }
 
 // Field indices in GeometryWire order, for NACK param_index.
 void Firmware::cmd_set_geometry(const proto::GeometryWire& w) {
-    const uint8_t t = proto::kSetGeometry;
     // Checked on the record alone, so cfg_ is untouched on a refusal.
     const ParamCheck pc = check_geometry(w);
-    if (!pc.ok) return nack(t, pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
+    if (!pc.ok) return nack(pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     cfg_.geometry = w;
     refresh_servo_maps();   // the slew limit is part of the geometry record
     if (gait_valid_ && !validate_gait(gait_, cfg_.geometry).ok) gait_valid_ = false;
-    ack(t);
+    ack();
 }
 
 void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
-    const uint8_t t = proto::kSetLinkConfig;
     uint16_t fs = w.failsafe_timeout_ms ? w.failsafe_timeout_ms : kDefaultFailsafeMs;
-    if (fs < 50 || fs > 10000) return nack(t, NackCode::bad_parameter, 0);
+    if (fs < 50 || fs > 10000) return nack(NackCode::bad_parameter, 0);
     if (w.telemetry_period_ms != 0 && (w.telemetry_period_ms < 10 || w.telemetry_period_ms > 10000))
-        return nack(t, NackCode::bad_parameter, 1);
+        return nack(NackCode::bad_parameter, 1);
     failsafe_ms_ = fs;
     telemetry_ms_ = w.telemetry_period_ms;
-    ack(t);
+    ack();
 }
 
 // Out of line: its 36-byte angle array in execute()'s frame made the frame's far accesses dearer.
 __attribute__((noinline)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
-    const uint8_t t = proto::kHoldPose;
-    if (w.mode != proto::kHoldFootTargets && w.mode != proto::kHoldServoAngles) return nack(t, NackCode::bad_parameter, 0);
+    if (w.mode != proto::kHoldFootTargets && w.mode != proto::kHoldServoAngles) return nack(NackCode::bad_parameter, 0);
     // Every value as a joint angle: the servo angles mode (raw joint angles for calibration: the
     // servo map still clamps into the hard limits), and the back in both.
     int32_t angles_q16[hal::kServoCount];
@@ -159,22 +154,21 @@ __attribute__((noinline)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire
         for (uint8_t i = 0; i < kLegCount; ++i) {
             if (five_bar_ik_q(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
                               angles_q16[2 * i + 1]) != IkStatus::ok)
-                return nack(t, NackCode::unreachable, i);  // param = leg index
+                return nack(NackCode::unreachable, i);  // param = leg index
         }
     }
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angles_q16[ch]);
     power_servos();
     state_ = State::holding_pose;
-    ack(t);
+    ack();
 }
 
 void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
-    const uint8_t t = proto::kStartTrial;
-    if (!gait_valid_) return nack(t, NackCode::wrong_state);
-    if (w.cycles < 1 || w.cycles > 1000) return nack(t, NackCode::bad_parameter, 0);
-    if (w.direction != 1 && w.direction != -1) return nack(t, NackCode::bad_parameter, 1);
+    if (!gait_valid_) return nack(NackCode::wrong_state);
+    if (w.cycles < 1 || w.cycles > 1000) return nack(NackCode::bad_parameter, 0);
+    if (w.direction != 1 && w.direction != -1) return nack(NackCode::bad_parameter, 1);
     // The tick's integer plan of the gait; the pose at t = 0 (all four legs) must be reachable.
-    if (!prepare_motion_q(gait_, cfg_.geometry, plan_)) return nack(t, NackCode::wrong_state);
+    if (!prepare_motion_q(gait_, cfg_.geometry, plan_)) return nack(NackCode::wrong_state);
     const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
     int32_t saved_q16[hal::kServoCount];
@@ -182,7 +176,7 @@ void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
     if (trial_pose(0) != IkStatus::ok) {
         trial_dir_ = prev_dir;
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, saved_q16[ch]);
-        return nack(t, NackCode::unreachable, kParamPath);
+        return nack(NackCode::unreachable, kParamPath);
     }
     trial_cycles_ = w.cycles;
     trial_start_us_ = board_.clock.micros();
@@ -201,7 +195,7 @@ void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
     energy_.reset_q8(begun ? kCharge : 0, begun ? kEnergy : 0);
     power_servos();
     state_ = State::running_trial;
-    ack(t);
+    ack();
 }
 
 }  // namespace gl
