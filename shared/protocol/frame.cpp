@@ -62,8 +62,10 @@ uint8_t* FrameDecoder::at(uint8_t i) {
     return reinterpret_cast<uint8_t*>(this) + offsetof(FrameDecoder, frame_) + (i < kFrameHeaderSize ? i : i + 1);
 }
 
-// Out of line: push() has two calls.
-__attribute__((noinline)) void FrameDecoder::append(uint8_t b) {
+// Out of line: push() has two calls. noclone (here and at push): a copy specialised to the MCU's
+// one decoder reached every member by a 4-byte absolute address; through `this` they are a
+// 2-byte displacement.
+__attribute__((noinline, noclone)) void FrameDecoder::append(uint8_t b) {
     if (raw_len_ >= kMaxRawFrame) {
         overrun_ = true;
         return;
@@ -71,7 +73,8 @@ __attribute__((noinline)) void FrameDecoder::append(uint8_t b) {
     *at(raw_len_++) = b;
 }
 
-FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
+// Out of line too: inlined into the firmware's poll loop, every member access was an absolute one.
+__attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
         receiving_ = true;
         if (overrun_) return Result::none;  // skipping to the next delimiter
