@@ -140,8 +140,9 @@ void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
     ack();
 }
 
-// Out of line: its 36-byte angle array in execute()'s frame made the frame's far accesses dearer.
-__attribute__((noinline)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
+// Out of line: its 36-byte angle array in execute()'s frame made the frame's far accesses dearer;
+// noclone: members through this (see handle_frame).
+__attribute__((noinline, noclone)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
     if (w.mode != proto::kHoldFootTargets && w.mode != proto::kHoldServoAngles) return nack(NackCode::bad_parameter, 0);
     // Every value as a joint angle: the servo angles mode (raw joint angles for calibration: the
     // servo map still clamps into the hard limits), and the back in both.
