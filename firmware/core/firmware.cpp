@@ -131,10 +131,15 @@ void Firmware::send(const proto::Frame& f) {
     board_.uart.write(buf, n);
 }
 
-void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value) {
-    proto::EventWire e{static_cast<uint8_t>(code), detail, value};
+// The one Frame of every unsolicited message (on this routine's stack only).
+void Firmware::send_message(proto::Outgoing m) {
     proto::Frame f;
-    if (proto::encode(e, f, tx_seq_++)) send(f);
+    if (proto::encode(m, f, tx_seq_++)) send(f);
+}
+
+void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value) {
+    const proto::EventWire e{static_cast<uint8_t>(code), detail, value};
+    send_message(proto::outgoing(e));
 }
 
 // Out of line: HELLO at boot and the HELLO_REQUEST ACK would each inline a copy.
@@ -155,13 +160,18 @@ __attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
 }
 
 __attribute__((noclone)) void Firmware::send_hello() {
-    proto::Frame f;
-    if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
+    send_message(proto::outgoing(hello_body()));
 }
 
 void Firmware::ack() {
     proto::Frame& f = decoder_.frame();
     proto::encode_ack(f.type, nullptr, 0, f, f.seq);
+}
+
+// Out of line: the one call of every GET_* (and HELLO_REQUEST, PING) reply.
+__attribute__((noinline)) void Firmware::reply(proto::Outgoing body) {
+    proto::Frame& f = decoder_.frame();
+    proto::encode(body, f, f.seq);
 }
 
 void Firmware::nack(proto::NackCode code, uint8_t param) {
@@ -246,8 +256,7 @@ void Firmware::end_trial(proto::EndReason reason) {
     result_.end_reason = static_cast<uint8_t>(reason);
     result_.samples = energy_.samples();
     have_result_ = true;
-    proto::Frame f;
-    if (proto::encode(result_, f, tx_seq_++)) send(f);
+    send_message(proto::outgoing(result_));
     enter_safe_pose();
 }
 
@@ -321,14 +330,9 @@ __attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
 
 void Firmware::send_telemetry(uint32_t now_us) {
     update_uptime();
-    // The record first and the frame after it, in one object: the record's fields then sit
-    // within the AVR's 63-byte displacement of the frame pointer (behind the 51-byte frame,
-    // every store to them cost an add and a subtract more).
-    struct {
-        proto::TelemetryWire t;
-        proto::Frame f;
-    } m;
-    proto::TelemetryWire& t = m.t;
+    // The record alone on this stack (the frame is send_message's): its fields within the AVR's
+    // 63-byte displacement of the frame pointer.
+    proto::TelemetryWire t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
     t.current_dma = current_dma();
@@ -337,7 +341,7 @@ void Firmware::send_telemetry(uint32_t now_us) {
     t.energy_uj = energy_.energy_uj();
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
-    if (proto::encode(t, m.f, tx_seq_++)) send(m.f);
+    send_message(proto::outgoing(t));
     last_telemetry_us_ = now_us;
 }
 

@@ -67,12 +67,14 @@ private:
     void handle_frame(proto::Frame& f);
     void execute(proto::Frame& f);   // decodes the command in f, then writes the reply into f
     void send(const proto::Frame& f);
+    void send_message(proto::Outgoing m);   // an unsolicited message (proto::outgoing), next tx seq
     void send_event(proto::EventCode code, uint8_t detail, uint16_t value);
     void send_hello();
     proto::HelloBody hello_body() const;
     // The reply to the command being executed, written over it in the decoder's frame: its type
     // (the acked type) and seq are read from there first.
     void ack();
+    void reply(proto::Outgoing body);   // an ACK with a body (proto::outgoing_ack)
     void nack(proto::NackCode code, uint8_t param = proto::kParamNone);
 
     // Commands (execute has decoded the body and checked the state: see firmware_commands.cpp)

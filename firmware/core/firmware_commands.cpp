@@ -39,30 +39,25 @@ void Firmware::execute(proto::Frame& f) {
     if (state_ == State::running_trial && refused_in_trial(t)) return nack(NackCode::wrong_state);
     switch (case_of(t)) {
     case case_of(proto::kHelloRequest):
-        proto::encode_ack(hello_body(), f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(hello_body()));
     case case_of(proto::kPing): {
         proto::PingAckWire a;
         a.uptime_ms = uptime_ms_;
         a.len = b.ping.len;
         memcpy(a.echo, b.ping.echo, b.ping.len);
-        proto::encode_ack(a, f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(a));
     }
     case case_of(proto::kSetGait): return cmd_set_gait(b.gait);
     case case_of(proto::kGetGait):
         if (!gait_valid_) return nack(NackCode::no_result);
-        proto::encode_ack(gait_, f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(gait_));
     case case_of(proto::kSetServoCal): return cmd_set_servo_cal(b.servo_cal);
     case case_of(proto::kGetServoCal):
         if (b.servo_index.index >= hal::kServoCount) return nack(NackCode::bad_parameter, 0);
-        proto::encode_ack(cfg_.servo[b.servo_index.index], f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(cfg_.servo[b.servo_index.index]));
     case case_of(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
     case case_of(proto::kGetGeometry):
-        proto::encode_ack(cfg_.geometry, f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(cfg_.geometry));
     case case_of(proto::kSaveCalibration):
         if (!save_calibration(board_.storage, cfg_)) return nack(NackCode::storage_failed);
         cal_defaults_ = false;
@@ -80,13 +75,11 @@ void Firmware::execute(proto::Frame& f) {
         s.uptime_ms = uptime_ms_;
         s.rx_frames_ok = rx_ok_;
         s.rx_frames_bad = rx_bad_;
-        proto::encode_ack(s, f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(s));
     }
     case case_of(proto::kGetTrialResult):
         if (!have_result_) return nack(NackCode::no_result);
-        proto::encode_ack(result_, f, f.seq);
-        return;
+        return reply(proto::outgoing_ack(result_));
     case case_of(proto::kClearFault):
         if (state_ == State::fault) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose

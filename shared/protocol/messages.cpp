@@ -339,7 +339,8 @@ constexpr Layout kNackBody = GL_LAYOUT(NackWire, kNackLayout);
 // On the AVR a record is one 16-bit immediate at every use (no record in flash to load, none
 // kept in RAM): the low byte is the frame type, or the acked command of an ACK body; the high
 // byte the layout, with kAckBit set for an ACK body (a layout's fixed size stays below it).
-using Message = uint16_t;
+using Message = detail::MessageRecord;
+static_assert(sizeof(Message) == 2, "a record is one 16-bit immediate");
 constexpr Layout kAckBit = 0x40;
 static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed size (GL_LAYOUT: <= kMaxAckBody) leaves kAckBit clear");
 constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
@@ -351,11 +352,7 @@ constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
 constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
 Message load(const Message* m) { return pgm_read_word(m); }
 #else
-struct Message {
-    uint8_t type;
-    uint8_t acked;
-    Layout layout;
-};
+using Message = detail::MessageRecord;   // the layout: a Layout
 constexpr Message message(uint8_t type, uint8_t acked, Layout layout) { return {type, acked, layout}; }
 constexpr bool is_ack(Message m) { return m.type == kAck; }
 constexpr uint8_t type_of(Message m) { return m.type; }
@@ -404,16 +401,23 @@ constexpr Message kGetGeometryAck = message(kAck, kGetGeometry, kGeometryBody);
 constexpr Message kGetStatusAck = message(kAck, kGetStatus, kStatusBody);
 constexpr Message kGetTrialResultAck = message(kAck, kGetTrialResult, kTrialDoneBody);
 
-// The body starts at payload[at]: 0, or 1 after an ACK's acked type.
-bool encode_message(const void* x, Frame& f, uint8_t seq, Message m) {
+}  // namespace
+
+// Every message with a body is encoded here (the typed overloads below pass their record): the
+// body starts at payload[at], 0, or 1 after an ACK's acked type.
+bool encode(Outgoing o, Frame& f, uint8_t seq) {
+    const Message m = o.record;
     const uint8_t at = is_ack(m) ? 1 : 0;
     f.type = type_of(m);
     f.seq = seq;
     if (at != 0) f.payload[0] = acked_of(m);
-    const uint8_t r = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, layout_of(m));
+    const uint8_t r = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), o.body, layout_of(m));
     f.len = static_cast<uint8_t>(at + (r & ~kBodyFailed));
     return !(r & kBodyFailed);
 }
+
+namespace {
+bool encode_message(const void* x, Frame& f, uint8_t seq, Message m) { return encode(Outgoing{x, m}, f, seq); }
 
 // The body length must be exactly the fixed fields' (plus at most the echo's maximum), checked
 // before any field is read, so a read cannot fail halfway and x is left untouched on failure.
@@ -582,6 +586,17 @@ bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_me
 bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetGeometryAck); }
 bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetStatusAck); }
 bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetTrialResultAck); }
+Outgoing outgoing(const HelloBody& x) { return {&x, kHelloMsg}; }
+Outgoing outgoing(const TelemetryWire& x) { return {&x, kTelemetryMsg}; }
+Outgoing outgoing(const TrialDoneWire& x) { return {&x, kTrialDoneMsg}; }
+Outgoing outgoing(const EventWire& x) { return {&x, kEventMsg}; }
+Outgoing outgoing_ack(const HelloBody& x) { return {&x, kHelloAck}; }
+Outgoing outgoing_ack(const PingAckWire& x) { return {&x, kPingAck}; }
+Outgoing outgoing_ack(const GaitWire& x) { return {&x, kGetGaitAck}; }
+Outgoing outgoing_ack(const ServoCalWire& x) { return {&x, kGetServoCalAck}; }
+Outgoing outgoing_ack(const GeometryWire& x) { return {&x, kGetGeometryAck}; }
+Outgoing outgoing_ack(const StatusWire& x) { return {&x, kGetStatusAck}; }
+Outgoing outgoing_ack(const TrialDoneWire& x) { return {&x, kGetTrialResultAck}; }
 bool decode_ack(const Frame& f, HelloBody& x) { return decode_message(f, &x, kHelloAck); }
 bool decode_ack(const Frame& f, PingAckWire& x) { return decode_message(f, &x, kPingAck); }
 bool decode_ack(const Frame& f, GaitWire& x) { return decode_message(f, &x, kGetGaitAck); }

@@ -407,6 +407,40 @@ bool decode_ack(const Frame& f, GeometryWire& x);
 bool decode_ack(const Frame& f, StatusWire& x);
 bool decode_ack(const Frame& f, TrialDoneWire& x);
 
+// ---- One encode call for several messages ---------------------------------------------------
+// A body together with the record of the message that carries it, for a sender that encodes
+// several kinds through one call (the firmware answers every GET_* through one routine, and sends
+// its own messages through another). Made only by outgoing() and outgoing_ack(), so a body always
+// goes out as its own message: encode(outgoing(x), f, seq) is encode(x, f, seq), and
+// encode(outgoing_ack(x), f, seq) is encode_ack(x, f, seq).
+namespace detail {
+#if defined(__AVR__)
+using MessageRecord = uint16_t;   // an immediate (messages.cpp)
+#else
+struct MessageRecord {
+    uint8_t type;
+    uint8_t acked;
+    const uint16_t* layout;
+};
+#endif
+}  // namespace detail
+struct Outgoing {
+    const void* body;
+    detail::MessageRecord record;
+};
+Outgoing outgoing(const HelloBody& x);       // HELLO
+Outgoing outgoing(const TelemetryWire& x);   // TELEMETRY
+Outgoing outgoing(const TrialDoneWire& x);   // TRIAL_DONE
+Outgoing outgoing(const EventWire& x);       // EVENT
+Outgoing outgoing_ack(const HelloBody& x);
+Outgoing outgoing_ack(const PingAckWire& x);
+Outgoing outgoing_ack(const GaitWire& x);
+Outgoing outgoing_ack(const ServoCalWire& x);
+Outgoing outgoing_ack(const GeometryWire& x);
+Outgoing outgoing_ack(const StatusWire& x);
+Outgoing outgoing_ack(const TrialDoneWire& x);
+bool encode(Outgoing m, Frame& f, uint8_t seq);
+
 // Builds the NACK answering a command.
 inline bool encode_nack(uint8_t acked_type, NackCode code, uint8_t param_index, Frame& f,
                         uint8_t seq) {
