@@ -101,10 +101,11 @@ LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
             proto::from_wire(b, cfg.geometry);
             if (!check_geometry(cfg.geometry).ok) first = LoadResult::invalid;
         } else {
-            proto::ServoCalWire& c = cfg.servo[piece - 2];
+            const uint8_t i = static_cast<uint8_t>(piece - 2);
+            proto::ServoCalWire& c = cfg.servo[i];
             proto::from_wire(b, c);
             if (first != LoadResult::ok) continue;
-            if (c.index != piece - 2) first = LoadResult::corrupt;
+            if (c.index != i) first = LoadResult::corrupt;
             else if (check_servo_calibration(c) != kParamNone) first = LoadResult::invalid;
         }
     }
