@@ -22,53 +22,50 @@ bool refused_in_trial(uint8_t t) {
     return t == proto::kSetGait || t == proto::kSetServoCal || t == proto::kSetGeometry || t == proto::kSaveCalibration ||
            refused_in_fault(t);
 }
-// The switch below on the command types themselves (0x01..0x25, sixteen of them) compiled to a
-// 37-entry jump table; this folds them onto 1..21 (bits 0..2, and bits 4..5 as 3..4), a table
-// of 21. Distinct for the sixteen commands (a clash would be a duplicate case label), and only
-// applied to a type decode_command_status() found among the commands.
-constexpr uint8_t case_of(uint8_t t) { return static_cast<uint8_t>((t & 0x07u) | ((t >> 1) & 0x18u)); }
 }  // namespace
 
 void Firmware::execute(proto::Frame& f) {
     const uint8_t t = f.type;
     proto::CommandBody b;
-    const proto::CommandDecode d = proto::decode_command_status(f, b);
-    if (d == proto::CommandDecode::not_command) return nack(NackCode::unknown_type);
-    if (d == proto::CommandDecode::bad_length) return nack(NackCode::bad_length);
+    // The command's place in the catalogue, a dense value for the switch (its 16 cases one jump
+    // table of 16, where the command types themselves, 0x01..0x25, made one of 37).
+    const uint8_t i = proto::decode_command_index(f, b);
+    if (i == proto::kNotCommand) return nack(NackCode::unknown_type);
+    if (i == proto::kBadLength) return nack(NackCode::bad_length);
     if (state_ == State::fault && refused_in_fault(t)) return nack(NackCode::fault_active);
     if (state_ == State::running_trial && refused_in_trial(t)) return nack(NackCode::wrong_state);
-    switch (case_of(t)) {
-    case case_of(proto::kHelloRequest):
+    switch (i) {
+    case proto::command_index(proto::kHelloRequest):
         return reply(proto::outgoing_ack(hello_body()));
-    case case_of(proto::kPing): {
+    case proto::command_index(proto::kPing): {
         proto::PingAckWire a;
         a.uptime_ms = uptime_ms_;
         a.len = b.ping.len;
         memcpy(a.echo, b.ping.echo, b.ping.len);
         return reply(proto::outgoing_ack(a));
     }
-    case case_of(proto::kSetGait): return cmd_set_gait(b.gait);
-    case case_of(proto::kGetGait):
+    case proto::command_index(proto::kSetGait): return cmd_set_gait(b.gait);
+    case proto::command_index(proto::kGetGait):
         if (!gait_valid_) return nack(NackCode::no_result);
         return reply(proto::outgoing_ack(gait_));
-    case case_of(proto::kSetServoCal): return cmd_set_servo_cal(b.servo_cal);
-    case case_of(proto::kGetServoCal):
+    case proto::command_index(proto::kSetServoCal): return cmd_set_servo_cal(b.servo_cal);
+    case proto::command_index(proto::kGetServoCal):
         if (b.servo_index.index >= hal::kServoCount) return nack(NackCode::bad_parameter, 0);
         return reply(proto::outgoing_ack(cfg_.servo[b.servo_index.index]));
-    case case_of(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
-    case case_of(proto::kGetGeometry):
+    case proto::command_index(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
+    case proto::command_index(proto::kGetGeometry):
         return reply(proto::outgoing_ack(cfg_.geometry));
-    case case_of(proto::kSaveCalibration):
+    case proto::command_index(proto::kSaveCalibration):
         if (!save_calibration(board_.storage, cfg_)) return nack(NackCode::storage_failed);
         cal_defaults_ = false;
         return ack();
-    case case_of(proto::kSetLinkConfig): return cmd_set_link_config(b.link_config);
-    case case_of(proto::kHoldPose): return cmd_hold_pose(b.hold_pose);
-    case case_of(proto::kStartTrial): return cmd_start_trial(b.start_trial);
-    case case_of(proto::kStop):
+    case proto::command_index(proto::kSetLinkConfig): return cmd_set_link_config(b.link_config);
+    case proto::command_index(proto::kHoldPose): return cmd_hold_pose(b.hold_pose);
+    case proto::command_index(proto::kStartTrial): return cmd_start_trial(b.start_trial);
+    case proto::command_index(proto::kStop):
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
         return ack();
-    case case_of(proto::kGetStatus): {
+    case proto::command_index(proto::kGetStatus): {
         proto::StatusWire s;
         s.state = static_cast<uint8_t>(state_);
         s.fault_event = static_cast<uint8_t>(fault_event_);
@@ -77,10 +74,10 @@ void Firmware::execute(proto::Frame& f) {
         s.rx_frames_bad = rx_bad_;
         return reply(proto::outgoing_ack(s));
     }
-    case case_of(proto::kGetTrialResult):
+    case proto::command_index(proto::kGetTrialResult):
         if (!have_result_) return nack(NackCode::no_result);
         return reply(proto::outgoing_ack(result_));
-    case case_of(proto::kClearFault):
+    case proto::command_index(proto::kClearFault):
         if (state_ == State::fault) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose
             fault_event_ = static_cast<proto::EventCode>(0);

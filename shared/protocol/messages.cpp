@@ -372,7 +372,11 @@ constexpr Message kCommands[] GL_PROTO_FLASH = {
     message(kStop, 0, kNoBody),            message(kGetStatus, 0, kNoBody),
     message(kGetTrialResult, 0, kNoBody),  message(kClearFault, 0, kNoBody),
 };
-constexpr uint8_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
+static_assert(sizeof kCommands / sizeof kCommands[0] == kCommandCount, "a record per command type");
+constexpr bool in_catalogue_order(uint8_t i = 0) {
+    return i == kCommandCount || (type_of(kCommands[i]) == kCommandTypes[i] && in_catalogue_order(static_cast<uint8_t>(i + 1)));
+}
+static_assert(in_catalogue_order(), "kCommands lists the commands in kCommandTypes' order");
 // A command's record, at compile time (for the typed encode/decode overloads below).
 constexpr Message command(uint8_t type, uint8_t i = 0) {
     return type_of(kCommands[i]) == type ? kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
@@ -493,18 +497,23 @@ bool decode_command(const Frame& f, CommandBody& body) {
     return decode_command_status(f, body) == CommandDecode::decoded;
 }
 
+CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
+    const uint8_t i = decode_command_index(f, body);
+    return i == kNotCommand ? CommandDecode::not_command : i == kBadLength ? CommandDecode::bad_length : CommandDecode::decoded;
+}
+
 // decode_message's steps for a command's record (never an ACK body: the body starts the payload),
 // in the look-up loop itself.
-CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
-    for (const Message* p = kCommands; p != kCommands + kCommandCount; ++p) {
-        const Message m = load(p);
+uint8_t decode_command_index(const Frame& f, CommandBody& body) {
+    for (uint8_t i = 0; i != kCommandCount; ++i) {
+        const Message m = load(&kCommands[i]);
         if (type_of(m) != f.type) continue;
         const Layout t = layout_of(m);
-        if (f.len < min_body(t) || f.len > max_body(t)) return CommandDecode::bad_length;
+        if (f.len < min_body(t) || f.len > max_body(t)) return kBadLength;
         get_body(f.payload, f.len, &body, t);
-        return CommandDecode::decoded;
+        return i;
     }
-    return CommandDecode::not_command;
+    return kNotCommand;
 }
 
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {

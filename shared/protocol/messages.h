@@ -376,6 +376,20 @@ bool decode_command(const Frame& f, CommandBody& body);
 // its own; body untouched) or decoded.
 enum class CommandDecode : uint8_t { decoded, bad_length, not_command };
 CommandDecode decode_command_status(const Frame& f, CommandBody& body);
+// The same with the command's place among the commands (kCommandTypes, the catalogue's order) for
+// decoded, a dense value a receiver can switch on: command_index(f.type); else kBadLength or
+// kNotCommand.
+constexpr uint8_t kCommandTypes[] = {kHelloRequest, kPing,       kSetGait,         kGetGait,
+                                     kSetServoCal,  kGetServoCal, kSetGeometry,    kGetGeometry,
+                                     kSaveCalibration, kSetLinkConfig, kHoldPose,  kStartTrial,
+                                     kStop,         kGetStatus,  kGetTrialResult,  kClearFault};
+constexpr uint8_t kCommandCount = sizeof kCommandTypes / sizeof kCommandTypes[0];
+constexpr uint8_t kBadLength = 0xFE;
+constexpr uint8_t kNotCommand = 0xFF;
+constexpr uint8_t command_index(uint8_t type, uint8_t i = 0) {
+    return i == kCommandCount ? kNotCommand : kCommandTypes[i] == type ? i : command_index(type, static_cast<uint8_t>(i + 1));
+}
+uint8_t decode_command_index(const Frame& f, CommandBody& body);
 
 // Any command without payload (e.g. kStop): true when f is that type with an empty payload.
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq);
