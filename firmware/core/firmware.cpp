@@ -99,7 +99,7 @@ void Firmware::remember_reply(uint8_t command_type, const proto::Frame& reply) {
     ReplyCache& c = last_reply_;
     c.command_type = command_type;
     c.valid = reply.len <= kReplyCacheBody && !read_only(command_type);
-    if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
+    if (c.valid) memcpy(c.reply, &reply, sizeof c.reply);   // len <= kReplyCacheBody: all of it
 }
 
 // noclone: a copy specialised to the MCU's one firmware object reached every member by a 4-byte
@@ -113,7 +113,7 @@ __attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
     const ReplyCache& c = last_reply_;
     if (c.valid && f.seq == c.reply[offsetof(proto::Frame, seq)] && f.type == c.command_type) {
-        memcpy(&f, c.reply, offsetof(proto::Frame, payload) + c.reply[offsetof(proto::Frame, len)]);
+        memcpy(&f, c.reply, sizeof c.reply);   // the payload bytes beyond its len are not sent
     } else {
         const uint8_t type = f.type;
         execute(f);   // every command gets its ACK or NACK (execute reads the command first)
