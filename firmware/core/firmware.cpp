@@ -78,11 +78,7 @@ void Firmware::poll() {
     uint8_t byte;
     while (board_.uart.read(&byte, 1) > 0) {
         proto::FrameDecoder::Result r = decoder_.push(byte);
-        if (r == proto::FrameDecoder::Result::frame) {
-            handle_frame(decoder_.frame());
-        } else if (r == proto::FrameDecoder::Result::error) {
-            ++rx_bad_;
-        }
+        if (r == proto::FrameDecoder::Result::frame) handle_frame(decoder_.frame());
     }
 }
 
@@ -107,7 +103,6 @@ void Firmware::remember_reply(uint8_t command_type, const proto::Frame& reply) {
 // The reply goes into the command's own frame (the decoder's, untouched until the next byte is
 // pushed): no second Frame on the stack, and the seq is the command's already.
 __attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
-    ++rx_ok_;
     last_rx_us_ = board_.clock.micros();
     update_uptime();
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.

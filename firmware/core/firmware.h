@@ -160,8 +160,6 @@ private:
     uint32_t last_telemetry_us_ = 0;
     uint16_t failsafe_ms_ = 0;    // begin(): kDefaultFailsafeMs
     uint16_t telemetry_ms_ = 0;   // begin(): kDefaultTelemetryMs
-    uint16_t rx_ok_ = 0;
-    uint16_t rx_bad_ = 0;
 
     // Uptime that does not wrap with micros() (which does every ~71 minutes).
     void update_uptime();

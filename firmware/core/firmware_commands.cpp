@@ -70,8 +70,9 @@ void Firmware::execute(proto::Frame& f) {
         s.state = static_cast<uint8_t>(state_);
         s.fault_event = static_cast<uint8_t>(fault_event_);
         s.uptime_ms = uptime_ms_;
-        s.rx_frames_ok = rx_ok_;
-        s.rx_frames_bad = rx_bad_;
+        const proto::FrameDecoder::Stats& st = decoder_.stats();
+        s.rx_frames_ok = static_cast<uint16_t>(st.frames);
+        s.rx_frames_bad = static_cast<uint16_t>(st.crc_errors + st.cobs_errors + st.length_errors + st.overruns);
         return reply(proto::outgoing_ack(s));
     }
     case proto::command_index(proto::kGetTrialResult):
