@@ -169,7 +169,9 @@ __attribute__((noinline)) void Firmware::reply(proto::Outgoing body) {
     proto::encode(body, f, f.seq);
 }
 
-void Firmware::nack(proto::NackCode code, uint8_t param) {
+// Out of line: ~25 call sites (encode_nack is a few stores now, which the compiler would copy
+// into each).
+__attribute__((noinline)) void Firmware::nack(proto::NackCode code, uint8_t param) {
     proto::Frame& f = decoder_.frame();
     proto::encode_nack(f.type, code, param, f, f.seq);
 }

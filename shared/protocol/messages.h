@@ -455,14 +455,18 @@ Outgoing outgoing_ack(const StatusWire& x);
 Outgoing outgoing_ack(const TrialDoneWire& x);
 bool encode(Outgoing m, Frame& f, uint8_t seq);
 
-// Builds the NACK answering a command.
+// Builds the NACK answering a command: encode(NackWire{acked_type, code, param_index}, f, seq),
+// its three bytes written straight into the frame.
 inline bool encode_nack(uint8_t acked_type, NackCode code, uint8_t param_index, Frame& f,
                         uint8_t seq) {
-    NackWire n;
-    n.acked_type = acked_type;
-    n.code = static_cast<uint8_t>(code);
-    n.param_index = param_index;
-    return encode(n, f, seq);
+    static_assert(kNackWireSize == 3, "acked_type, code, param_index");
+    f.type = kNack;
+    f.seq = seq;
+    f.payload[0] = acked_type;
+    f.payload[1] = static_cast<uint8_t>(code);
+    f.payload[2] = param_index;
+    f.len = kNackWireSize;
+    return true;
 }
 
 // ---- Names for logs ("?" for values not defined here) ----------------------------------------
