@@ -509,7 +509,9 @@ uint8_t decode_command_index(const Frame& f, CommandBody& body) {
         const Message m = load(&kCommands[i]);
         if (type_of(m) != f.type) continue;
         const Layout t = layout_of(m);
-        if (f.len < min_body(t) || f.len > max_body(t)) return kBadLength;
+        // min_body(t) <= f.len <= max_body(t) in one unsigned compare (a shorter body wraps).
+        const uint8_t lo = min_body(t);
+        if (static_cast<uint8_t>(f.len - lo) > static_cast<uint8_t>(max_body(t) - lo)) return kBadLength;
         get_body(f.payload, f.len, &body, t);
         return i;
     }
