@@ -349,6 +349,7 @@ constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
 constexpr bool is_ack(Message m) { return (m >> 8) & kAckBit; }
 constexpr uint8_t type_of(Message m) { return is_ack(m) ? kAck : static_cast<uint8_t>(m); }
 constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
+constexpr uint8_t command_type_of(Message m) { return static_cast<uint8_t>(m); }   // never an ACK body
 constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
 Message load(const Message* m) { return pgm_read_word(m); }
 #else
@@ -357,6 +358,7 @@ constexpr Message message(uint8_t type, uint8_t acked, Layout layout) { return {
 constexpr bool is_ack(Message m) { return m.type == kAck; }
 constexpr uint8_t type_of(Message m) { return m.type; }
 constexpr uint8_t acked_of(Message m) { return m.acked; }
+constexpr uint8_t command_type_of(Message m) { return m.type; }
 constexpr Layout layout_of(Message m) { return m.layout; }
 Message load(const Message* m) { return *m; }
 #endif
@@ -377,6 +379,11 @@ constexpr bool in_catalogue_order(uint8_t i = 0) {
     return i == kCommandCount || (type_of(kCommands[i]) == kCommandTypes[i] && in_catalogue_order(static_cast<uint8_t>(i + 1)));
 }
 static_assert(in_catalogue_order(), "kCommands lists the commands in kCommandTypes' order");
+constexpr bool no_ack_body(uint8_t i = 0) {
+    return i == kCommandCount || (!is_ack(kCommands[i]) && command_type_of(kCommands[i]) == type_of(kCommands[i]) &&
+                                  no_ack_body(static_cast<uint8_t>(i + 1)));
+}
+static_assert(no_ack_body(), "a command's record is never an ACK body's (command_type_of)");
 // A command's record, at compile time (for the typed encode/decode overloads below).
 constexpr Message command(uint8_t type, uint8_t i = 0) {
     return type_of(kCommands[i]) == type ? kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
@@ -507,7 +514,7 @@ CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
 uint8_t decode_command_index(const Frame& f, CommandBody& body) {
     for (uint8_t i = 0; i != kCommandCount; ++i) {
         const Message m = load(&kCommands[i]);
-        if (type_of(m) != f.type) continue;
+        if (command_type_of(m) != f.type) continue;
         const Layout t = layout_of(m);
         // min_body(t) <= f.len <= max_body(t) in one unsigned compare (a shorter body wraps).
         const uint8_t lo = min_body(t);
