@@ -30,9 +30,10 @@ int16_t div10(int16_t x) {
 void Firmware::begin() {
     failsafe_ms_ = kDefaultFailsafeMs;
     telemetry_ms_ = kDefaultTelemetryMs;
-    default_firmware_config(cfg_);
+    // The stored calibration, or (blank, corrupt or invalid: cfg_ then holds part of it) the defaults.
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;
+    if (cal_defaults_) default_firmware_config(cfg_);
     boot_counter_ = bump_boot_counter(board_.storage);
     reset_cause_ = board_.system.reset_cause();
 
@@ -84,11 +85,7 @@ void Firmware::poll() {
     uint8_t byte;
     while (board_.uart.read(&byte, 1) > 0) {
         proto::FrameDecoder::Result r = decoder_.push(byte);
-        if (r == proto::FrameDecoder::Result::frame) {
-            handle_frame(decoder_.frame());
-        } else if (r == proto::FrameDecoder::Result::error) {
-            ++rx_bad_;
-        }
+        if (r == proto::FrameDecoder::Result::frame) handle_frame(decoder_.frame());
     }
 }
 
@@ -101,34 +98,30 @@ bool Firmware::read_only(uint8_t t) {
 // The reply carries the command's seq (ack() and nack() take it from the command).
 static_assert(offsetof(proto::Frame, type) == 0 && offsetof(proto::Frame, seq) == 1 && offsetof(proto::Frame, len) == 2,
               "ReplyCache::reply holds a Frame's type, seq, len and payload in that order");
-void Firmware::remember_reply(const proto::Frame& command, const proto::Frame& reply) {
+void Firmware::remember_reply(uint8_t command_type, const proto::Frame& reply) {
     ReplyCache& c = last_reply_;
-    c.command_type = command.type;
-    c.valid = reply.len <= kReplyCacheBody && !read_only(command.type);
-    if (c.valid) memcpy(c.reply, &reply, offsetof(proto::Frame, payload) + reply.len);
+    c.command_type = command_type;
+    c.valid = reply.len <= kReplyCacheBody && !read_only(command_type);
+    if (c.valid) memcpy(c.reply, &reply, sizeof c.reply);   // len <= kReplyCacheBody: all of it
 }
 
 // noclone: a copy specialised to the MCU's one firmware object reached every member by a 4-byte
 // absolute address; through `this` most are a 2-byte displacement.
-__attribute__((noclone)) void Firmware::handle_frame(const proto::Frame& f) {
-    ++rx_ok_;
+// The reply goes into the command's own frame (the decoder's, untouched until the next byte is
+// pushed): no second Frame on the stack, and the seq is the command's already.
+__attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
     last_rx_us_ = board_.clock.micros();
     update_uptime();
-    proto::Frame reply;
     // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
     const ReplyCache& c = last_reply_;
     if (c.valid && f.seq == c.reply[offsetof(proto::Frame, seq)] && f.type == c.command_type) {
-        memcpy(&reply, c.reply, offsetof(proto::Frame, payload) + c.reply[offsetof(proto::Frame, len)]);
-        send(reply);
-        return;
+        memcpy(&f, c.reply, sizeof c.reply);   // the payload bytes beyond its len are not sent
+    } else {
+        const uint8_t type = f.type;
+        execute(f);   // every command gets its ACK or NACK (execute reads the command first)
+        remember_reply(type, f);
     }
-    reply.type = proto::kNack;
-    reply.len = 0;
-    reply_ = &reply;
-    execute(f);
-    reply_ = nullptr;
-    remember_reply(f, reply);
-    send(reply);
+    send(f);
 }
 
 void Firmware::send(const proto::Frame& f) {
@@ -140,10 +133,15 @@ void Firmware::send(const proto::Frame& f) {
     board_.uart.write(buf, n);
 }
 
-void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value) {
-    proto::EventWire e{static_cast<uint8_t>(code), detail, value};
+// The one Frame of every unsolicited message (on this routine's stack only).
+void Firmware::send_message(proto::Outgoing m) {
     proto::Frame f;
-    if (proto::encode(e, f, tx_seq_++)) send(f);
+    if (proto::encode(m, f, tx_seq_++)) send(f);
+}
+
+void Firmware::send_event(proto::EventCode code, uint8_t detail, uint16_t value) {
+    const proto::EventWire e{static_cast<uint8_t>(code), detail, value};
+    send_message(proto::outgoing(e));
 }
 
 // Out of line: HELLO at boot and the HELLO_REQUEST ACK would each inline a copy.
@@ -164,18 +162,25 @@ __attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
 }
 
 __attribute__((noclone)) void Firmware::send_hello() {
-    proto::Frame f;
-    if (proto::encode(hello_body(), f, tx_seq_++)) send(f);
+    send_message(proto::outgoing(hello_body()));
 }
 
-void Firmware::ack(uint8_t type) { proto::encode_ack(type, nullptr, 0, *reply_, decoder_.frame().seq); }
-
-void Firmware::ack_body(uint8_t type, const uint8_t* body, uint8_t len) {
-    proto::encode_ack(type, body, len, *reply_, decoder_.frame().seq);
+void Firmware::ack() {
+    proto::Frame& f = decoder_.frame();
+    proto::encode_ack(f.type, nullptr, 0, f, f.seq);
 }
 
-void Firmware::nack(uint8_t type, proto::NackCode code, uint8_t param) {
-    proto::encode_nack(type, code, param, *reply_, decoder_.frame().seq);
+// Out of line: the one call of every GET_* (and HELLO_REQUEST, PING) reply.
+__attribute__((noinline)) void Firmware::reply(proto::Outgoing body) {
+    proto::Frame& f = decoder_.frame();
+    proto::encode(body, f, f.seq);
+}
+
+// Out of line: ~25 call sites (encode_nack is a few stores now, which the compiler would copy
+// into each).
+__attribute__((noinline)) void Firmware::nack(proto::NackCode code, uint8_t param) {
+    proto::Frame& f = decoder_.frame();
+    proto::encode_nack(f.type, code, param, f, f.seq);
 }
 
 // ---- Motion ----------------------------------------------------------------------------------
@@ -255,8 +260,7 @@ void Firmware::end_trial(proto::EndReason reason) {
     result_.end_reason = static_cast<uint8_t>(reason);
     result_.samples = energy_.samples();
     have_result_ = true;
-    proto::Frame f;
-    if (proto::encode(result_, f, tx_seq_++)) send(f);
+    send_message(proto::outgoing(result_));
     enter_safe_pose();
 }
 
@@ -330,14 +334,9 @@ __attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
 
 void Firmware::send_telemetry() {
     update_uptime();
-    // The record first and the frame after it, in one object: the record's fields then sit
-    // within the AVR's 63-byte displacement of the frame pointer (behind the 51-byte frame,
-    // every store to them cost an add and a subtract more).
-    struct {
-        proto::TelemetryWire t;
-        proto::Frame f;
-    } m;
-    proto::TelemetryWire& t = m.t;
+    // The record alone on this stack (the frame is send_message's): its fields within the AVR's
+    // 63-byte displacement of the frame pointer.
+    proto::TelemetryWire t;
     t.t_ms = uptime_ms_;
     t.state = static_cast<uint8_t>(state_);
     t.current_dma = current_dma();
@@ -346,7 +345,7 @@ void Firmware::send_telemetry() {
     t.energy_uj = energy_.energy_uj();
     t.cycles_done = cycles_done_;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) t.servo_us[ch] = servo_pulse_us(ch);
-    if (proto::encode(t, m.f, tx_seq_++)) send(m.f);
+    send_message(proto::outgoing(t));
 }
 
 // ---- The control tick --------------------------------------------------------------------------

@@ -65,15 +65,19 @@ public:
 
 private:
     // Link
-    void handle_frame(const proto::Frame& f);
-    void execute(const proto::Frame& f);   // fills reply_
+    // f is the decoder's frame: the command, then its reply, built in place.
+    void handle_frame(proto::Frame& f);
+    void execute(proto::Frame& f);   // decodes the command in f, then writes the reply into f
     void send(const proto::Frame& f);
+    void send_message(proto::Outgoing m);   // an unsolicited message (proto::outgoing), next tx seq
     void send_event(proto::EventCode code, uint8_t detail, uint16_t value);
     void send_hello();
     proto::HelloBody hello_body() const;
-    void ack(uint8_t type);
-    void ack_body(uint8_t type, const uint8_t* body, uint8_t len);
-    void nack(uint8_t type, proto::NackCode code, uint8_t param = proto::kParamNone);
+    // The reply to the command being executed, written over it in the decoder's frame: its type
+    // (the acked type) and seq are read from there first.
+    void ack();
+    void reply(proto::Outgoing body);   // an ACK with a body (proto::outgoing_ack)
+    void nack(proto::NackCode code, uint8_t param = proto::kParamNone);
 
     // Commands (execute has decoded the body and checked the state: see firmware_commands.cpp)
     void cmd_set_gait(const proto::GaitWire& w);
@@ -109,7 +113,6 @@ private:
 
     hal::Board board_;
     Ina219 ina_;
-    proto::Frame* reply_ = nullptr;  // the reply being built (on handle_frame's stack)
     uint8_t tx_seq_ = 0;
 
     // The last reply, resent when the host retransmits a command (same seq and type) instead of
@@ -125,7 +128,7 @@ private:
         // the payload, so that it is kept and restored with one copy each.
         uint8_t reply[offsetof(proto::Frame, payload) + kReplyCacheBody];
     };
-    void remember_reply(const proto::Frame& command, const proto::Frame& reply);
+    void remember_reply(uint8_t command_type, const proto::Frame& reply);
     static bool read_only(uint8_t command_type);
 
     bool cal_defaults_ = false;   // set by begin()
@@ -160,8 +163,6 @@ private:
     bool telemetry_due_ = false;  // a tick found the period over; poll() sends it
     uint16_t failsafe_ms_ = 0;    // begin(): kDefaultFailsafeMs
     uint16_t telemetry_ms_ = 0;   // begin(): kDefaultTelemetryMs
-    uint16_t rx_ok_ = 0;
-    uint16_t rx_bad_ = 0;
 
     // Uptime that does not wrap with micros() (which does every ~71 minutes).
     void update_uptime();

@@ -155,6 +155,11 @@ static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
                   sizeof(PingWire::echo) == kPingMaxEcho && sizeof(PingAckWire::echo) == kPingMaxEcho,
               "GL_ECHO: the echo bytes follow their length byte");
 
+// put_body's result: the body's length, with this bit set when it could not be written whole (a
+// body is at most kMaxPayload bytes, below it).
+constexpr uint8_t kBodyFailed = 0x80;
+static_assert(kMaxPayload < kBodyFailed, "a body's length leaves kBodyFailed clear");
+
 #if defined(__AVR__)
 // On the AVR a wire struct is its own wire image: no padding (alignment 1), little-endian, the
 // fields in wire order (the tables' order, checked above against the struct's offsets; the sizes
@@ -202,26 +207,34 @@ uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEch
 
 // A frame's body straight from and into the struct (the frame always has room: the
 // static_assert in GL_LAYOUT). Same results as the Writer / Reader forms on the host's side.
-bool put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t, uint8_t& len) {
+// One byte loop each, stepping over the echo's length byte in the struct: leaf functions without
+// the two memcpy calls, their argument set-up and the registers they make the routine save. A
+// body without an echo has exactly n bytes, so the step is never reached.
+uint8_t put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t) {
     const uint8_t* p = static_cast<const uint8_t*>(x);
-    uint8_t n = fixed_of(t);
-    memcpy(out, p, n);
-    len = n;
-    if (!(t & kEcho)) return true;
-    const uint8_t echo = p[n];
-    if (echo > kPingMaxEcho) return false;   // longer than the protocol allows
-    memcpy(out + n, p + n + 1, echo);
-    len = static_cast<uint8_t>(n + echo);
-    return true;
+    const uint8_t n = fixed_of(t);
+    uint8_t end = n;
+    uint8_t failed = 0;
+    if (t & kEcho) {
+        const uint8_t echo = p[n];
+        if (echo <= kPingMaxEcho) end = static_cast<uint8_t>(n + echo);
+        else failed = kBodyFailed;   // longer than the protocol allows: the fixed fields only
+    }
+    for (uint8_t i = 0; i < end; ++i) {
+        if (i == n) ++p;
+        *out++ = *p++;
+    }
+    return static_cast<uint8_t>(end | failed);
 }
 // len within [min_body(t), max_body(t)] (checked by the caller).
 void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
     uint8_t* p = static_cast<uint8_t*>(x);
     const uint8_t n = fixed_of(t);
-    memcpy(p, in, n);
-    if (!(t & kEcho)) return;
-    p[n] = static_cast<uint8_t>(len - n);
-    memcpy(p + n + 1, in + n, len - n);
+    if (t & kEcho) p[n] = static_cast<uint8_t>(len - n);
+    for (uint8_t i = 0; i < len; ++i) {
+        if (i == n) ++p;
+        *p++ = *in++;
+    }
 }
 #else
 using Layout = const Field*;
@@ -287,11 +300,10 @@ uint8_t body_len(const Field* t, bool longest) {
 uint8_t min_body(Layout t) { return body_len(t, false); }
 uint8_t max_body(Layout t) { return body_len(t, true); }
 
-bool put_body(uint8_t* out, uint8_t cap, const void* x, Layout t, uint8_t& len) {
+uint8_t put_body(uint8_t* out, uint8_t cap, const void* x, Layout t) {
     Writer w(out, cap);
     write_fields(w, x, t);
-    len = static_cast<uint8_t>(w.size());
-    return w.ok();
+    return static_cast<uint8_t>(w.size() | (w.ok() ? 0 : kBodyFailed));
 }
 void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
     Reader r(in, len);
@@ -320,87 +332,113 @@ constexpr Layout kNackBody = GL_LAYOUT(NackWire, kNackLayout);
 
 // ---- Catalogue: which frame carries which layout ------------------------------------------------
 //
-// One record per message that has a body, in flash too, so that every encode/decode overload is
-// a single jump into the two cores below with one pointer more (the overloads are the public
-// API). type is the frame type; an ACK body has type kAck and the acked command in acked.
-struct Message {
-    uint8_t type;
-    uint8_t acked;
-    Layout layout;
-};
-
+// One record per message that has a body, so that every encode/decode overload is a single jump
+// into the two cores below with one argument more (the overloads are the public API): the frame
+// type; for an ACK body, type kAck and the acked command; the layout.
 #if defined(__AVR__)
-Message load(const Message* m) {
-    Message r;
-    memcpy_P(&r, m, sizeof r);
-    return r;
+// On the AVR a record is one 16-bit immediate at every use (no record in flash to load, none
+// kept in RAM): the low byte is the frame type, or the acked command of an ACK body; the high
+// byte the layout, with kAckBit set for an ACK body (a layout's fixed size stays below it).
+using Message = detail::MessageRecord;
+static_assert(sizeof(Message) == 2, "a record is one 16-bit immediate");
+constexpr Layout kAckBit = 0x40;
+static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed size (GL_LAYOUT: <= kMaxAckBody) leaves kAckBit clear");
+constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
+    return static_cast<Message>(type == kAck ? acked | (layout | kAckBit) << 8 : type | layout << 8);
 }
+constexpr bool is_ack(Message m) { return (m >> 8) & kAckBit; }
+constexpr uint8_t type_of(Message m) { return is_ack(m) ? kAck : static_cast<uint8_t>(m); }
+constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
+constexpr uint8_t command_type_of(Message m) { return static_cast<uint8_t>(m); }   // never an ACK body
+constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
+Message load(const Message* m) { return pgm_read_word(m); }
 #else
+using Message = detail::MessageRecord;   // the layout: a Layout
+constexpr Message message(uint8_t type, uint8_t acked, Layout layout) { return {type, acked, layout}; }
+constexpr bool is_ack(Message m) { return m.type == kAck; }
+constexpr uint8_t type_of(Message m) { return m.type; }
+constexpr uint8_t acked_of(Message m) { return m.acked; }
+constexpr uint8_t command_type_of(Message m) { return m.type; }
+constexpr Layout layout_of(Message m) { return m.layout; }
 Message load(const Message* m) { return *m; }
 #endif
 
 // The commands: the one list is_command and decode_command look a type up in.
 constexpr Message kCommands[] GL_PROTO_FLASH = {
-    {kHelloRequest, 0, kNoBody},   {kPing, 0, kPingBody},
-    {kSetGait, 0, kGaitBody},       {kGetGait, 0, kNoBody},
-    {kSetServoCal, 0, kServoCalBody}, {kGetServoCal, 0, kServoIndexBody},
-    {kSetGeometry, 0, kGeometryBody}, {kGetGeometry, 0, kNoBody},
-    {kSaveCalibration, 0, kNoBody}, {kSetLinkConfig, 0, kLinkConfigBody},
-    {kHoldPose, 0, kHoldPoseBody},  {kStartTrial, 0, kStartTrialBody},
-    {kStop, 0, kNoBody},            {kGetStatus, 0, kNoBody},
-    {kGetTrialResult, 0, kNoBody},  {kClearFault, 0, kNoBody},
+    message(kHelloRequest, 0, kNoBody),   message(kPing, 0, kPingBody),
+    message(kSetGait, 0, kGaitBody),       message(kGetGait, 0, kNoBody),
+    message(kSetServoCal, 0, kServoCalBody), message(kGetServoCal, 0, kServoIndexBody),
+    message(kSetGeometry, 0, kGeometryBody), message(kGetGeometry, 0, kNoBody),
+    message(kSaveCalibration, 0, kNoBody), message(kSetLinkConfig, 0, kLinkConfigBody),
+    message(kHoldPose, 0, kHoldPoseBody),  message(kStartTrial, 0, kStartTrialBody),
+    message(kStop, 0, kNoBody),            message(kGetStatus, 0, kNoBody),
+    message(kGetTrialResult, 0, kNoBody),  message(kClearFault, 0, kNoBody),
 };
-constexpr uint8_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
-// A command's record, at compile time (for the typed encode/decode overloads below).
-constexpr const Message* command(uint8_t type, uint8_t i = 0) {
-    return i == kCommandCount ? nullptr : kCommands[i].type == type ? &kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
+static_assert(sizeof kCommands / sizeof kCommands[0] == kCommandCount, "a record per command type");
+constexpr bool in_catalogue_order(uint8_t i = 0) {
+    return i == kCommandCount || (type_of(kCommands[i]) == kCommandTypes[i] && in_catalogue_order(static_cast<uint8_t>(i + 1)));
 }
-constexpr const Message* kPingMsg = command(kPing);
-constexpr const Message* kSetGaitMsg = command(kSetGait);
-constexpr const Message* kSetServoCalMsg = command(kSetServoCal);
-constexpr const Message* kGetServoCalMsg = command(kGetServoCal);
-constexpr const Message* kSetGeometryMsg = command(kSetGeometry);
-constexpr const Message* kSetLinkConfigMsg = command(kSetLinkConfig);
-constexpr const Message* kHoldPoseMsg = command(kHoldPose);
-constexpr const Message* kStartTrialMsg = command(kStartTrial);
+static_assert(in_catalogue_order(), "kCommands lists the commands in kCommandTypes' order");
+constexpr bool no_ack_body(uint8_t i = 0) {
+    return i == kCommandCount || (!is_ack(kCommands[i]) && command_type_of(kCommands[i]) == type_of(kCommands[i]) &&
+                                  no_ack_body(static_cast<uint8_t>(i + 1)));
+}
+static_assert(no_ack_body(), "a command's record is never an ACK body's (command_type_of)");
+// A command's record, at compile time (for the typed encode/decode overloads below).
+constexpr Message command(uint8_t type, uint8_t i = 0) {
+    return type_of(kCommands[i]) == type ? kCommands[i] : command(type, static_cast<uint8_t>(i + 1));
+}
+constexpr Message kPingMsg = command(kPing);
+constexpr Message kSetGaitMsg = command(kSetGait);
+constexpr Message kSetServoCalMsg = command(kSetServoCal);
+constexpr Message kGetServoCalMsg = command(kGetServoCal);
+constexpr Message kSetGeometryMsg = command(kSetGeometry);
+constexpr Message kSetLinkConfigMsg = command(kSetLinkConfig);
+constexpr Message kHoldPoseMsg = command(kHoldPose);
+constexpr Message kStartTrialMsg = command(kStartTrial);
 
 // Device messages.
-constexpr Message kHelloMsg GL_PROTO_FLASH = {kHello, 0, kHelloBody};
-constexpr Message kTelemetryMsg GL_PROTO_FLASH = {kTelemetry, 0, kTelemetryBody};
-constexpr Message kTrialDoneMsg GL_PROTO_FLASH = {kTrialDone, 0, kTrialDoneBody};
-constexpr Message kEventMsg GL_PROTO_FLASH = {kEvent, 0, kEventBody};
-constexpr Message kNackMsg GL_PROTO_FLASH = {kNack, 0, kNackBody};
+constexpr Message kHelloMsg = message(kHello, 0, kHelloBody);
+constexpr Message kTelemetryMsg = message(kTelemetry, 0, kTelemetryBody);
+constexpr Message kTrialDoneMsg = message(kTrialDone, 0, kTrialDoneBody);
+constexpr Message kEventMsg = message(kEvent, 0, kEventBody);
+constexpr Message kNackMsg = message(kNack, 0, kNackBody);
 // Typed ACK bodies.
-constexpr Message kHelloAck GL_PROTO_FLASH = {kAck, kHelloRequest, kHelloBody};
-constexpr Message kPingAck GL_PROTO_FLASH = {kAck, kPing, kPingAckBody};
-constexpr Message kGetGaitAck GL_PROTO_FLASH = {kAck, kGetGait, kGaitBody};
-constexpr Message kGetServoCalAck GL_PROTO_FLASH = {kAck, kGetServoCal, kServoCalBody};
-constexpr Message kGetGeometryAck GL_PROTO_FLASH = {kAck, kGetGeometry, kGeometryBody};
-constexpr Message kGetStatusAck GL_PROTO_FLASH = {kAck, kGetStatus, kStatusBody};
-constexpr Message kGetTrialResultAck GL_PROTO_FLASH = {kAck, kGetTrialResult, kTrialDoneBody};
+constexpr Message kHelloAck = message(kAck, kHelloRequest, kHelloBody);
+constexpr Message kPingAck = message(kAck, kPing, kPingAckBody);
+constexpr Message kGetGaitAck = message(kAck, kGetGait, kGaitBody);
+constexpr Message kGetServoCalAck = message(kAck, kGetServoCal, kServoCalBody);
+constexpr Message kGetGeometryAck = message(kAck, kGetGeometry, kGeometryBody);
+constexpr Message kGetStatusAck = message(kAck, kGetStatus, kStatusBody);
+constexpr Message kGetTrialResultAck = message(kAck, kGetTrialResult, kTrialDoneBody);
 
-// The body starts at payload[at]: 0, or 1 after an ACK's acked type.
-bool encode_message(const void* x, Frame& f, uint8_t seq, const Message* msg) {
-    const Message m = load(msg);
-    const uint8_t at = m.type == kAck ? 1 : 0;
-    f.type = m.type;
+}  // namespace
+
+// Every message with a body is encoded here (the typed overloads below pass their record): the
+// body starts at payload[at], 0, or 1 after an ACK's acked type.
+bool encode(Outgoing o, Frame& f, uint8_t seq) {
+    const Message m = o.record;
+    const uint8_t at = is_ack(m) ? 1 : 0;
+    f.type = type_of(m);
     f.seq = seq;
-    if (at != 0) f.payload[0] = m.acked;
-    uint8_t len;
-    const bool ok = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), x, m.layout, len);
-    f.len = static_cast<uint8_t>(at + len);
-    return ok;
+    if (at != 0) f.payload[0] = acked_of(m);
+    const uint8_t r = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), o.body, layout_of(m));
+    f.len = static_cast<uint8_t>(at + (r & ~kBodyFailed));
+    return !(r & kBodyFailed);
 }
+
+namespace {
+bool encode_message(const void* x, Frame& f, uint8_t seq, Message m) { return encode(Outgoing{x, m}, f, seq); }
 
 // The body length must be exactly the fixed fields' (plus at most the echo's maximum), checked
 // before any field is read, so a read cannot fail halfway and x is left untouched on failure.
-bool decode_message(const Frame& f, void* x, const Message* msg) {
-    const Message m = load(msg);
-    const uint8_t at = m.type == kAck ? 1 : 0;
-    if (f.type != m.type || f.len < at || (at != 0 && f.payload[0] != m.acked)) return false;
+bool decode_message(const Frame& f, void* x, Message m) {
+    const uint8_t at = is_ack(m) ? 1 : 0;
+    if (f.type != type_of(m) || f.len < at || (at != 0 && f.payload[0] != acked_of(m))) return false;
     const uint8_t len = static_cast<uint8_t>(f.len - at);
-    if (len < min_body(m.layout) || len > max_body(m.layout)) return false;
-    get_body(f.payload + at, len, x, m.layout);
+    const Layout t = layout_of(m);
+    if (len < min_body(t) || len > max_body(t)) return false;
+    get_body(f.payload + at, len, x, t);
     return true;
 }
 
@@ -441,12 +479,10 @@ bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventBody); }
 bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackBody); }
 
 void to_wire(const GeometryWire& x, uint8_t* out) {
-    uint8_t len;
-    put_body(out, kGeometryWireSize, &x, kGeometryBody, len);
+    put_body(out, kGeometryWireSize, &x, kGeometryBody);
 }
 void to_wire(const ServoCalWire& x, uint8_t* out) {
-    uint8_t len;
-    put_body(out, kServoCalWireSize, &x, kServoCalBody, len);
+    put_body(out, kServoCalWireSize, &x, kServoCalBody);
 }
 void from_wire(const uint8_t* in, GeometryWire& x) { get_body(in, kGeometryWireSize, &x, kGeometryBody); }
 void from_wire(const uint8_t* in, ServoCalWire& x) { get_body(in, kServoCalWireSize, &x, kServoCalBody); }
@@ -457,7 +493,7 @@ namespace {
 // The record of a command type at run time; null for anything else.
 const Message* find_command(uint8_t type) {
     for (const Message* m = kCommands; m != kCommands + kCommandCount; ++m)
-        if (load(m).type == type) return m;
+        if (type_of(load(m)) == type) return m;
     return nullptr;
 }
 }  // namespace
@@ -469,9 +505,24 @@ bool decode_command(const Frame& f, CommandBody& body) {
 }
 
 CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
-    const Message* m = find_command(f.type);
-    if (m == nullptr) return CommandDecode::not_command;
-    return decode_message(f, &body, m) ? CommandDecode::decoded : CommandDecode::bad_length;
+    const uint8_t i = decode_command_index(f, body);
+    return i == kNotCommand ? CommandDecode::not_command : i == kBadLength ? CommandDecode::bad_length : CommandDecode::decoded;
+}
+
+// decode_message's steps for a command's record (never an ACK body: the body starts the payload),
+// in the look-up loop itself.
+uint8_t decode_command_index(const Frame& f, CommandBody& body) {
+    for (uint8_t i = 0; i != kCommandCount; ++i) {
+        const Message m = load(&kCommands[i]);
+        if (command_type_of(m) != f.type) continue;
+        const Layout t = layout_of(m);
+        // min_body(t) <= f.len <= max_body(t) in one unsigned compare (a shorter body wraps).
+        const uint8_t lo = min_body(t);
+        if (static_cast<uint8_t>(f.len - lo) > static_cast<uint8_t>(max_body(t) - lo)) return kBadLength;
+        get_body(f.payload, f.len, &body, t);
+        return i;
+    }
+    return kNotCommand;
 }
 
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq) {
@@ -498,11 +549,11 @@ bool encode(const Stop&, Frame& f, uint8_t seq) { return encode_empty(kStop, f, 
 bool encode(const GetStatus&, Frame& f, uint8_t seq) { return encode_empty(kGetStatus, f, seq); }
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq) { return encode_empty(kGetTrialResult, f, seq); }
 bool encode(const ClearFault&, Frame& f, uint8_t seq) { return encode_empty(kClearFault, f, seq); }
-bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHelloMsg); }
-bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kTelemetryMsg); }
-bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kTrialDoneMsg); }
-bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kEventMsg); }
-bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kNackMsg); }
+bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kHelloMsg); }
+bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kTelemetryMsg); }
+bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kTrialDoneMsg); }
+bool encode(const EventWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kEventMsg); }
+bool encode(const NackWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kNackMsg); }
 
 bool decode(const Frame& f, HelloRequest&) { return decode_empty(f, kHelloRequest); }
 bool decode(const Frame& f, PingWire& x) { return decode_message(f, &x, kPingMsg); }
@@ -520,11 +571,11 @@ bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }
 bool decode(const Frame& f, ClearFault&) { return decode_empty(f, kClearFault); }
-bool decode(const Frame& f, HelloBody& x) { return decode_message(f, &x, &kHelloMsg); }
-bool decode(const Frame& f, TelemetryWire& x) { return decode_message(f, &x, &kTelemetryMsg); }
-bool decode(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, &kTrialDoneMsg); }
-bool decode(const Frame& f, EventWire& x) { return decode_message(f, &x, &kEventMsg); }
-bool decode(const Frame& f, NackWire& x) { return decode_message(f, &x, &kNackMsg); }
+bool decode(const Frame& f, HelloBody& x) { return decode_message(f, &x, kHelloMsg); }
+bool decode(const Frame& f, TelemetryWire& x) { return decode_message(f, &x, kTelemetryMsg); }
+bool decode(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, kTrialDoneMsg); }
+bool decode(const Frame& f, EventWire& x) { return decode_message(f, &x, kEventMsg); }
+bool decode(const Frame& f, NackWire& x) { return decode_message(f, &x, kNackMsg); }
 
 // ---- ACK ------------------------------------------------------------------------------------
 
@@ -546,20 +597,31 @@ bool decode_ack(const Frame& f, uint8_t& acked_type, const uint8_t*& body, uint8
     return true;
 }
 
-bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kHelloAck); }
-bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kPingAck); }
-bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetGaitAck); }
-bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetServoCalAck); }
-bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetGeometryAck); }
-bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetStatusAck); }
-bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, &kGetTrialResultAck); }
-bool decode_ack(const Frame& f, HelloBody& x) { return decode_message(f, &x, &kHelloAck); }
-bool decode_ack(const Frame& f, PingAckWire& x) { return decode_message(f, &x, &kPingAck); }
-bool decode_ack(const Frame& f, GaitWire& x) { return decode_message(f, &x, &kGetGaitAck); }
-bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, &kGetServoCalAck); }
-bool decode_ack(const Frame& f, GeometryWire& x) { return decode_message(f, &x, &kGetGeometryAck); }
-bool decode_ack(const Frame& f, StatusWire& x) { return decode_message(f, &x, &kGetStatusAck); }
-bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, &kGetTrialResultAck); }
+bool encode_ack(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kHelloAck); }
+bool encode_ack(const PingAckWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kPingAck); }
+bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetGaitAck); }
+bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetServoCalAck); }
+bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetGeometryAck); }
+bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetStatusAck); }
+bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetTrialResultAck); }
+Outgoing outgoing(const HelloBody& x) { return {&x, kHelloMsg}; }
+Outgoing outgoing(const TelemetryWire& x) { return {&x, kTelemetryMsg}; }
+Outgoing outgoing(const TrialDoneWire& x) { return {&x, kTrialDoneMsg}; }
+Outgoing outgoing(const EventWire& x) { return {&x, kEventMsg}; }
+Outgoing outgoing_ack(const HelloBody& x) { return {&x, kHelloAck}; }
+Outgoing outgoing_ack(const PingAckWire& x) { return {&x, kPingAck}; }
+Outgoing outgoing_ack(const GaitWire& x) { return {&x, kGetGaitAck}; }
+Outgoing outgoing_ack(const ServoCalWire& x) { return {&x, kGetServoCalAck}; }
+Outgoing outgoing_ack(const GeometryWire& x) { return {&x, kGetGeometryAck}; }
+Outgoing outgoing_ack(const StatusWire& x) { return {&x, kGetStatusAck}; }
+Outgoing outgoing_ack(const TrialDoneWire& x) { return {&x, kGetTrialResultAck}; }
+bool decode_ack(const Frame& f, HelloBody& x) { return decode_message(f, &x, kHelloAck); }
+bool decode_ack(const Frame& f, PingAckWire& x) { return decode_message(f, &x, kPingAck); }
+bool decode_ack(const Frame& f, GaitWire& x) { return decode_message(f, &x, kGetGaitAck); }
+bool decode_ack(const Frame& f, ServoCalWire& x) { return decode_message(f, &x, kGetServoCalAck); }
+bool decode_ack(const Frame& f, GeometryWire& x) { return decode_message(f, &x, kGetGeometryAck); }
+bool decode_ack(const Frame& f, StatusWire& x) { return decode_message(f, &x, kGetStatusAck); }
+bool decode_ack(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, kGetTrialResultAck); }
 
 }  // namespace proto
 }  // namespace gl

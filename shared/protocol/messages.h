@@ -376,6 +376,20 @@ bool decode_command(const Frame& f, CommandBody& body);
 // its own; body untouched) or decoded.
 enum class CommandDecode : uint8_t { decoded, bad_length, not_command };
 CommandDecode decode_command_status(const Frame& f, CommandBody& body);
+// The same with the command's place among the commands (kCommandTypes, the catalogue's order) for
+// decoded, a dense value a receiver can switch on: command_index(f.type); else kBadLength or
+// kNotCommand.
+constexpr uint8_t kCommandTypes[] = {kHelloRequest, kPing,       kSetGait,         kGetGait,
+                                     kSetServoCal,  kGetServoCal, kSetGeometry,    kGetGeometry,
+                                     kSaveCalibration, kSetLinkConfig, kHoldPose,  kStartTrial,
+                                     kStop,         kGetStatus,  kGetTrialResult,  kClearFault};
+constexpr uint8_t kCommandCount = sizeof kCommandTypes / sizeof kCommandTypes[0];
+constexpr uint8_t kBadLength = 0xFE;
+constexpr uint8_t kNotCommand = 0xFF;
+constexpr uint8_t command_index(uint8_t type, uint8_t i = 0) {
+    return i == kCommandCount ? kNotCommand : kCommandTypes[i] == type ? i : command_index(type, static_cast<uint8_t>(i + 1));
+}
+uint8_t decode_command_index(const Frame& f, CommandBody& body);
 
 // Any command without payload (e.g. kStop): true when f is that type with an empty payload.
 bool encode_empty(uint8_t type, Frame& f, uint8_t seq);
@@ -407,14 +421,52 @@ bool decode_ack(const Frame& f, GeometryWire& x);
 bool decode_ack(const Frame& f, StatusWire& x);
 bool decode_ack(const Frame& f, TrialDoneWire& x);
 
-// Builds the NACK answering a command.
+// ---- One encode call for several messages ---------------------------------------------------
+// A body together with the record of the message that carries it, for a sender that encodes
+// several kinds through one call (the firmware answers every GET_* through one routine, and sends
+// its own messages through another). Made only by outgoing() and outgoing_ack(), so a body always
+// goes out as its own message: encode(outgoing(x), f, seq) is encode(x, f, seq), and
+// encode(outgoing_ack(x), f, seq) is encode_ack(x, f, seq).
+namespace detail {
+#if defined(__AVR__)
+using MessageRecord = uint16_t;   // an immediate (messages.cpp)
+#else
+struct MessageRecord {
+    uint8_t type;
+    uint8_t acked;
+    const uint16_t* layout;
+};
+#endif
+}  // namespace detail
+struct Outgoing {
+    const void* body;
+    detail::MessageRecord record;
+};
+Outgoing outgoing(const HelloBody& x);       // HELLO
+Outgoing outgoing(const TelemetryWire& x);   // TELEMETRY
+Outgoing outgoing(const TrialDoneWire& x);   // TRIAL_DONE
+Outgoing outgoing(const EventWire& x);       // EVENT
+Outgoing outgoing_ack(const HelloBody& x);
+Outgoing outgoing_ack(const PingAckWire& x);
+Outgoing outgoing_ack(const GaitWire& x);
+Outgoing outgoing_ack(const ServoCalWire& x);
+Outgoing outgoing_ack(const GeometryWire& x);
+Outgoing outgoing_ack(const StatusWire& x);
+Outgoing outgoing_ack(const TrialDoneWire& x);
+bool encode(Outgoing m, Frame& f, uint8_t seq);
+
+// Builds the NACK answering a command: encode(NackWire{acked_type, code, param_index}, f, seq),
+// its three bytes written straight into the frame.
 inline bool encode_nack(uint8_t acked_type, NackCode code, uint8_t param_index, Frame& f,
                         uint8_t seq) {
-    NackWire n;
-    n.acked_type = acked_type;
-    n.code = static_cast<uint8_t>(code);
-    n.param_index = param_index;
-    return encode(n, f, seq);
+    static_assert(kNackWireSize == 3, "acked_type, code, param_index");
+    f.type = kNack;
+    f.seq = seq;
+    f.payload[0] = acked_type;
+    f.payload[1] = static_cast<uint8_t>(code);
+    f.payload[2] = param_index;
+    f.len = kNackWireSize;
+    return true;
 }
 
 // ---- Names for logs ("?" for values not defined here) ----------------------------------------
