@@ -66,16 +66,27 @@ void ServoFrame::set_pulse_us(uint8_t channel, uint16_t width_us) {
 namespace {
 constexpr uint8_t kMaxShift = hal::kServoCount - 1;   // build() moves a pulse by at most this many gaps
 
-ServoEdge edge_at(uint16_t t, uint16_t mask) {
+// A channel's toggles as an edge stores them: hb = the port B pins in at_b's top three bits
+// (bits 5..7 of its high byte), d = the port D pins. Unpacked once per pulse.
+struct Toggles {
+    uint8_t hb, d;
+};
+Toggles toggles_of(uint16_t mask) {
+    Toggles m;
+    m.hb = (uint8_t)((uint8_t)(mask >> 8) << 5);
+    m.d = (uint8_t)mask;
+    return m;
+}
+ServoEdge edge_at(uint16_t t, Toggles m) {
     ServoEdge e;
-    e.at_b = (uint16_t)(t | (uint16_t)((mask >> 8) << 13));
-    e.toggle_d = (uint8_t)mask;
+    e.at_b = (uint16_t)(t | (uint16_t)(m.hb << 8));
+    e.toggle_d = m.d;
     return e;
 }
-// The toggles of mask into an edge already planned (a shared write).
-__attribute__((noinline)) void add_toggles(ServoEdge& e, uint16_t mask) {
-    e.at_b = (uint16_t)(e.at_b | (uint16_t)((mask >> 8) << 13));
-    e.toggle_d = (uint8_t)(e.toggle_d | (uint8_t)mask);
+// The toggles into an edge already planned (a shared write).
+__attribute__((noinline)) void add_toggles(ServoEdge& e, Toggles m) {
+    e.at_b = (uint16_t)(e.at_b | (uint16_t)(m.hb << 8));
+    e.toggle_d = (uint8_t)(e.toggle_d | m.d);
 }
 static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs * kCountsPerUs,
               "every rise comes at least a gap before the shortest pulse's fall");
@@ -97,41 +108,49 @@ __attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSc
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
         const uint16_t w = widths[ch];
         if (w == 0) continue;
-        uint8_t i = n++;
-        while (i > 0 && widths[order[i - 1]] > w) {
-            order[i] = order[i - 1];
-            --i;
+        uint8_t* p = order + n++;
+        while (p != order && widths[p[-1]] > w) {
+            *p = p[-1];
+            --p;
         }
-        order[i] = ch;
+        *p = ch;
     }
     constexpr uint8_t kFallsAt = kMaxShift + 1;
     static_assert(kFallsAt + hal::kServoCount <= kMaxEdges, "the falls fit above every rise slot");
     ServoEdge* const fall = out.edge + kFallsAt;
-    uint8_t slots = 0;   // rise slots 0..slots-1 in use
-    uint8_t nf = 0;
-    for (uint8_t i = 0; i < n; ++i) {
-        const uint8_t ch = order[i];
+    ServoEdge* end = fall;          // one past the latest fall
+    ServoEdge* rises = out.edge;    // one past the rise slots in use
+    uint8_t n_edges = 0;
+    for (const uint8_t* o = order; o != order + n; ++o) {
+        const uint8_t ch = *o;
         uint16_t t = (uint16_t)(widths[ch] * kCountsPerUs);   // rises and falls run the same code: no trim
-        const uint16_t m = servo_port_mask(ch);
-        uint8_t k = 0;
+        const Toggles m = toggles_of(servo_port_mask(ch));
+        ServoEdge* slot = out.edge;   // the rise slot: one further per gap the pulse moves
         uint16_t rise_at = 0;
         bool shared = false;
-        if (nf) {
-            const uint16_t last = fall[nf - 1].at();
+        if (end != fall) {
+            const uint16_t last = end[-1].at();
             while (t != last && t < (uint16_t)(last + kMinGapCounts)) {
                 t = (uint16_t)(t + kMinGapCounts);
                 rise_at = (uint16_t)(rise_at + kMinGapCounts);
-                ++k;
+                ++slot;
             }
             shared = t == last;
         }
-        if (shared) add_toggles(fall[nf - 1], m);   // shares the last fall's write
-        else fall[nf++] = edge_at(t, m);
-        if (k == slots) out.edge[slots++] = edge_at(rise_at, m);
-        else add_toggles(out.edge[k], m);
+        if (shared) add_toggles(end[-1], m);   // shares the last fall's write
+        else {
+            *end++ = edge_at(t, m);
+            ++n_edges;
+        }
+        if (slot == rises) {
+            *rises++ = edge_at(rise_at, m);
+            ++n_edges;
+        } else {
+            add_toggles(*slot, m);
+        }
     }
-    for (uint8_t i = 0; i < nf; ++i) out.edge[slots + i] = fall[i];   // down: never overtakes the source
-    out.edges = (uint8_t)(slots + nf);
+    for (const ServoEdge* p = fall; p != end;) *rises++ = *p++;   // down: never overtakes the source
+    out.edges = n_edges;
 }
 
 void ServoFrame::publish() {
