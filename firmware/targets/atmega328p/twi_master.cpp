@@ -101,18 +101,20 @@ void TwiMaster::on_twi() {
     switch (status) {
     case TW_START:
     case TW_REP_START:
-        TWDR = (uint8_t)((addr_ << 1) | (tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
+        TWDR = (uint8_t)((uint8_t)(addr_ << 1) | (uint8_t)(tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
         TWCR = kRun;
         addr_phase_ = 1;
         return;
     case TW_MT_SLA_ACK:
-    case TW_MT_DATA_ACK:
-        if (tx_i_ < tx_len_) {
-            TWDR = tx_[tx_i_];
-            tx_i_ = (uint8_t)(tx_i_ + 1);
+    case TW_MT_DATA_ACK: {
+        const uint8_t i = tx_i_;   // read once (only this handler moves it while busy_)
+        if (i < tx_len_) {
+            TWDR = tx_[i];
+            tx_i_ = (uint8_t)(i + 1);
             TWCR = kRun;
             return;
         }
+    }
         if (rx_len_) {
             TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
             return;
@@ -134,11 +136,15 @@ void TwiMaster::on_twi() {
     case TW_MR_DATA_ACK:
     case TW_MR_DATA_NACK:
         // One copy of the byte's store for both (the NACKed byte is a read's last).
-        rx_[rx_i_] = TWDR;
-        rx_i_ = (uint8_t)(rx_i_ + 1);
-        if (status == TW_MR_DATA_ACK) {
-            TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
-            return;
+        {
+            const uint8_t i = rx_i_;   // read once, as tx_i_
+            rx_[i] = TWDR;
+            rx_i_ = (uint8_t)(i + 1);
+            if (status == TW_MR_DATA_ACK) {
+                // i + 2 <= rx_len_ <= 255: no 8-bit wrap.
+                TWCR = (uint8_t)(i + 2) < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
+                return;
+            }
         }
         if (reads_left_) {
             // The next register read of start_reads(), after a repeated start.
