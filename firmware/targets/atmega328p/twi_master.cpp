@@ -35,12 +35,21 @@ void TwiMaster::reset_unit() {
     TWCR = _BV(TWEN);
 }
 
+namespace {
+// Spins while (v & mask) != 0, for at most kTwiTimeoutUs: true when it gave up. One copy of the
+// timed wait for the stop and for a transfer.
+__attribute__((noinline)) bool wait_while(volatile uint8_t& v, uint8_t mask) {
+    const uint32_t t0 = servo_frame().micros();
+    while (v & mask) {
+        if (servo_frame().micros() - t0 > kTwiTimeoutUs) return true;
+    }
+    return false;
+}
+}  // namespace
+
 void TwiMaster::wait_for_stop() {
     // A stop from the previous transaction may still be on the bus.
-    const uint32_t t0 = servo_frame().micros();
-    while (TWCR & _BV(TWSTO)) {
-        if (servo_frame().micros() - t0 > kTwiTimeoutUs) break;
-    }
+    wait_while(TWCR, _BV(TWSTO));
 }
 
 void TwiMaster::launch(uint8_t addr7, const uint8_t* tx, uint8_t tx_len, uint8_t* rx, uint8_t rx_len,
@@ -65,12 +74,9 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
     if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
     if (busy_) return hal::I2cStatus::busy;   // background reads still running
     launch(addr7, tx, (uint8_t)tx_len, rx, (uint8_t)rx_len, 0);
-    const uint32_t t0 = servo_frame().micros();
-    while (busy_) {
-        if (servo_frame().micros() - t0 > kTwiTimeoutUs) {
-            reset_unit();
-            return hal::I2cStatus::timeout;
-        }
+    if (wait_while(busy_, 0xFF)) {
+        reset_unit();
+        return hal::I2cStatus::timeout;
     }
     return reads_status();
 }
