@@ -84,22 +84,30 @@ FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t dir
     const int32_t L = p.stride_q8;
     const int32_t half = L >> 1;   // L >= 0 (validated); a shift, not a library division
     const uint16_t s = ph.progress_q16;
-    int32_t dx;
     int32_t y = p.stance_y_q8;
-    if (ph.stance) {
-        dx = half - mul_q16(L, s);
-    } else {
-        // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s), all factors in Q16.
+    // dx = half - L f for the stance (f = s); for the swing
+    // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = bend - (half - L f), f = 3s^2 - 2s^3:
+    // one product by L for both.
+    uint32_t f = s;
+    int32_t bend = 0;
+    if (!ph.stance) {
+        // All factors in Q16.
         const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);   // s < 1: fits
         const uint16_t s3 = static_cast<uint16_t>((static_cast<uint32_t>(s2) * s) >> 16);
         // 3 s^2 - 2 s^3 as s^2 + 2 (s^2 - s^3) (s3 <= s2): shifts and adds, no product by 3.
-        const uint32_t h = s2 + 2 * static_cast<uint32_t>(s2 - s3);   // in [0, 65536]
-        const uint32_t a = s ? (static_cast<uint32_t>(s) * static_cast<uint16_t>(65536UL - s)) >> 16 : 0;  // s (1 - s)
-        const int32_t b = 65536L - 2L * static_cast<int32_t>(s);   // 1 - 2s, Q16, in (-65536, 65536]
-        const int32_t g = (static_cast<int32_t>(a) * b) >> 16;     // s (1 - s)(1 - 2s), |g| < 6400
-        dx = -half + mul_q16(L, h) + ((p.tangent_q8[leg] * g) >> 16);
+        f = s2 + 2 * static_cast<uint32_t>(s2 - s3);   // in [0, 65536]
+        // s (1 - s) (the 16-bit 1 - s is 0 for s = 0, where the product is 0 anyway), doubled:
+        // at most 2^15.
+        const uint16_t a2 = static_cast<uint16_t>(static_cast<uint16_t>((static_cast<uint32_t>(s) * static_cast<uint16_t>(-s)) >> 16) << 1);
+        // (1 - 2s) / 2 = 1/2 - s in Q16, in [-32767, 32767] for s > 0 (s = 0 wraps, times a2 = 0).
+        const int16_t c = static_cast<int16_t>(static_cast<uint16_t>(0x8000u - s));
+        // g = s (1 - s)(1 - 2s), |g| < 6400: a 16x16 product, its high word.
+        const int16_t g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
+        bend = (p.tangent_q8[leg] * g) >> 16;
         y += mul_q16(p.swing_h_q8, sin2_pi_q16(s));
     }
+    const int32_t d = half - mul_q16(L, f);
+    const int32_t dx = ph.stance ? d : bend - d;
     FootTargetQ t;
     t.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
     t.y_q8 = y;
