@@ -41,9 +41,10 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
 }
 
 int32_t cmm_to_q8(int32_t cmm) {
-    // 256 / 100 = 64 / 25; |cmm| < 2^25 (the wire's fields are 16-bit).
+    // (256 m + 48) / 100 = (64 m + 12) / 25, the product by 256 a byte move where 64 is a
+    // six-step shift loop; |cmm| < 2^23 (the wire's fields are 16-bit).
     const uint32_t m = static_cast<uint32_t>(cmm < 0 ? -cmm : cmm);
-    const int32_t q = static_cast<int32_t>((m * 64 + 12) / 25);
+    const int32_t q = static_cast<int32_t>((m * 256 + 48) / 100);
     return cmm < 0 ? -q : q;
 }
 
