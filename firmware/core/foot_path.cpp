@@ -62,10 +62,14 @@ int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty) {
     return tangent_q8(static_cast<uint32_t>(cmm_to_q8(stride_cmm)), duty);
 }
 
-void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
+__attribute__((noinline)) void prepare_path_frame_q(const proto::GeometryWire& geo, FootPathQ& out) {
     out.x_offset_q8 = cmm_to_q8(geo.x_offset_cmm);
     out.stance_y_q8 = -cmm_to_q8(geo.stance_height_cmm);
     out.swing_h_q8 = cmm_to_q8(geo.swing_height_cmm);
+}
+
+void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
+    prepare_path_frame_q(geo, out);
     out.stride_q8 = cmm_to_q8(g.stride_cmm);
     for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = tangent_q8(static_cast<uint32_t>(out.stride_q8), g.duty[i]);
 }

@@ -54,6 +54,9 @@ int32_t cmm_to_q8(int32_t cmm);
 // swing_end_tangent_mm in Q8 for the wire's stride (0.01 mm) and duty (1/10000).
 int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty);
 void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out);
+// The part of prepare_foot_path_q that depends on the geometry alone: x_offset_q8, stance_y_q8
+// and swing_h_q8 (the other fields untouched).
+void prepare_path_frame_q(const proto::GeometryWire& geo, FootPathQ& out);
 FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction);
 
 }  // namespace gl

@@ -124,10 +124,10 @@ ParamCheck check_geometry(const proto::GeometryWire& g) {
         if (v < lo || v > hi) return fail(i);
     }
     const FiveBarGeometryQ leg = leg_geometry(g);
-    const int32_t x = cmm_to_q8(g.x_offset_cmm);
-    const int32_t stance_y = -cmm_to_q8(g.stance_height_cmm);
-    IkStatus st = five_bar_reach_q(leg, x, stance_y);
-    if (st == IkStatus::ok) st = five_bar_reach_q(leg, x, stance_y + cmm_to_q8(g.swing_height_cmm));
+    FootPathQ fp;   // the standing foot and the swing apex in the foot path's own units
+    prepare_path_frame_q(g, fp);
+    IkStatus st = five_bar_reach_q(leg, fp.x_offset_q8, fp.stance_y_q8);
+    if (st == IkStatus::ok) st = five_bar_reach_q(leg, fp.x_offset_q8, fp.stance_y_q8 + fp.swing_h_q8);
     return st == IkStatus::ok ? pass() : fail(5, st);
 }
 
