@@ -64,15 +64,15 @@ namespace {
 
 
 
-// sin^2(pi i / 128), i = 0..64, Q15, and entry 64 once more: sin2_pi_q16 reads every value with
-// the one after it (at u = 1/2 the second is multiplied by a zero fraction).
-const uint16_t kSin2Q15[66] GL_FLASH = {
-    0, 20, 79, 177, 315, 491, 705, 958, 1247, 1573, 1935,
+// sin^2(pi i / 128), i = 0..32, Q15, after a leading pad entry. The second quarter period is the
+// first one mirrored: sin^2(pi/2 - x) = 1 - sin^2(x), which the rounded entries meet exactly
+// (entry 64 - i of the whole quarter is 2^15 - entry i), so sin2_pi_q16 reads a pair of this
+// half table for either quarter (the pad is the pair's first entry for u = 1/2, where the
+// fraction is zero).
+const uint16_t kSin2Q15[34] GL_FLASH = {
+    0, 0, 20, 79, 177, 315, 491, 705, 958, 1247, 1573, 1935,
     2331, 2761, 3224, 3719, 4244, 4799, 5381, 5990, 6624, 7282, 7961,
-    8661, 9379, 10114, 10864, 11628, 12403, 13188, 13980, 14778, 15580, 16384,
-    17188, 17990, 18788, 19580, 20365, 21140, 21904, 22654, 23389, 24107, 24807,
-    25486, 26144, 26778, 27387, 27969, 28524, 29049, 29544, 30007, 30437, 30833,
-    31195, 31521, 31810, 32063, 32277, 32453, 32591, 32689, 32748, 32768, 32768};
+    8661, 9379, 10114, 10864, 11628, 12403, 13188, 13980, 14778, 15580, 16384};
 
 }  // namespace
 
@@ -149,10 +149,15 @@ uint32_t sin2_pi_q16(uint16_t u) {
     const uint16_t v = u <= 32768u ? u : static_cast<uint16_t>(-u);  // sin^2(pi s) = sin^2(pi (1 - s))
     const uint8_t k = static_cast<uint8_t>(v >> 9);                  // 0..64
     const uint16_t f = v & 511u;
-    uint16_t a, b;
-    flash_read_u16_pair(&kSin2Q15[k], a, b);
-    // The table rises, so b - a >= 0: a 16x16 product.
-    return (static_cast<uint32_t>(a) << 1) + ((static_cast<uint32_t>(static_cast<uint16_t>(b - a)) * f) >> 8);
+    // Entries k, k + 1 of the quarter: the half table's pair at k + 1, or for k >= 32 the
+    // mirror of its pair at 64 - k (lo = 2^15 - entry k + 1, hi = 2^15 - entry k).
+    const bool upper = k >= 32;
+    uint16_t lo, hi;
+    const uint8_t i = upper ? static_cast<uint8_t>(64 - k) : static_cast<uint8_t>(k + 1);
+    flash_read_u16_pair(&kSin2Q15[i], lo, hi);
+    const uint16_t half = upper ? static_cast<uint16_t>(0x8000u - hi) : lo;   // entry k, Q15
+    // The table rises, so hi - lo >= 0: a 16x16 product (the same step either way).
+    return (static_cast<uint32_t>(half) << 1) + ((static_cast<uint32_t>(static_cast<uint16_t>(hi - lo)) * f) >> 8);
 }
 
 int32_t back_bend_q16(const GaitQ& q, uint32_t amplitude_q16, uint16_t cyc_q16) {

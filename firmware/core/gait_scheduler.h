@@ -56,8 +56,8 @@ struct PhaseQ {
 // leg_phase at the cycle phase cyc (index 0..3 legs, 4 = the back's q/psi_b as stance).
 PhaseQ leg_phase_q(const GaitQ& q, uint8_t index, uint16_t cyc_q16);
 
-// sin^2(pi s) for s = u / 65536 in [0, 1], Q16 (0 .. 65536): a 65-entry table over a quarter
-// period, linearly interpolated; within 2e-4 of the exact value.
+// sin^2(pi s) for s = u / 65536 in [0, 1], Q16 (0 .. 65536): a 33-entry table over an eighth
+// period (mirrored for the next), linearly interpolated; within 2e-4 of the exact value.
 uint32_t sin2_pi_q16(uint16_t u);
 
 // floor(r 65536 / d) for r < d < 2^31 (16 steps of shift and subtract).
