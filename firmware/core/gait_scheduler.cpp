@@ -81,14 +81,14 @@ __attribute__((noinline)) uint32_t ten_thousandths_to_q16(uint16_t v) { return (
 
 bool prepare_gait_q(const proto::GaitWire& g, GaitQ& out) {
     if (g.period_ms < 100 || g.period_ms > 5000) return false;
-    GaitQ q;
-    q.period_us = static_cast<uint32_t>(g.period_ms) * 1000UL;
-    for (uint8_t i = 0; i < 5; ++i) {
+    // Checked whole before out is written (no copy of the prepared gait through the stack).
+    for (uint8_t i = 0; i < 5; ++i)
         if (g.phase[i] > 9999 || g.duty[i] > 10000) return false;
-        q.phase_q16[i] = static_cast<uint16_t>(ten_thousandths_to_q16(g.phase[i]));  // 9999 -> 65529
-        q.duty_q16[i] = ten_thousandths_to_q16(g.duty[i]);
+    out.period_us = static_cast<uint32_t>(g.period_ms) * 1000UL;
+    for (uint8_t i = 0; i < 5; ++i) {
+        out.phase_q16[i] = static_cast<uint16_t>(ten_thousandths_to_q16(g.phase[i]));  // 9999 -> 65529
+        out.duty_q16[i] = ten_thousandths_to_q16(g.duty[i]);
     }
-    out = q;
     return true;
 }
 
