@@ -297,11 +297,12 @@ __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
 // rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
 GeometryCacheQ g_cache_q;
 
-// v 2^k / 100, rounded (v 2^k < 2^31 by the caller's bounds): cmm onto the grid. Out of line:
-// each variable shift is a loop on the AVR.
-__attribute__((noinline)) uint32_t to_grid(uint32_t v, uint8_t k) {
+// v 2^k / 100, rounded: cmm onto the grid, below 2^16 for every length rebuild_cache_q converts
+// (the grid fits a + b, which bounds d / 2 too, in 30000 steps). Out of line: each variable
+// shift is a loop on the AVR.
+__attribute__((noinline)) uint16_t to_grid(uint32_t v, uint8_t k) {
     for (uint8_t i = k; i > 0; --i) v <<= 1;
-    return (v + 50) / 100;
+    return static_cast<uint16_t>((v + 50) / 100);
 }
 
 // A 16x16 product out of line: the cold path's five would cost ~30 bytes each inline.
@@ -322,10 +323,10 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
     uint8_t k = 0;
     for (uint32_t room = 1500000UL; k < kMaxShift && static_cast<uint32_t>(a) + b <= room; room >>= 1) ++k;
     c.shift = k;
-    const uint16_t aq = static_cast<uint16_t>(to_grid(a, k));   // cmm -> Q_k mm
-    const uint16_t bq = static_cast<uint16_t>(to_grid(b, k));
+    const uint16_t aq = to_grid(a, k);   // cmm -> Q_k mm
+    const uint16_t bq = to_grid(b, k);
     // d/2: (d 2^k + 100) / 200 = (d 2^(k-1) + 50) / 100, and k >= 1 (a + b <= 131070 < 1500000).
-    c.half_sep_q = static_cast<int32_t>(to_grid(d, static_cast<uint8_t>(k - 1)));
+    c.half_sep_q = to_grid(d, static_cast<uint8_t>(k - 1));
     // Law of cosines on the elbow angle in [margin, 180 - margin] (see rebuild_cache).
     const uint32_t a2 = product16(aq, aq), b2 = product16(bq, bq);
     const uint32_t two_spread = fm::mul_q30(product16(aq, bq) << 2, cos_cdeg_q30(abs_m));  // 2 (2 a b cos m)
