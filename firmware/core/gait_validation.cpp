@@ -47,20 +47,19 @@ IkStatus check_point(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uin
 IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, uint16_t duty) {
     IkStatus backward = IkStatus::ok;
     constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
+    static_assert((kPathSamplesPerSegment & (kPathSamplesPerSegment - 1)) == 0, "k's low bits are the sample");
     PhaseQ ph;
-    // Stance (segment 0): s = 0 .. 1 (s = 1 as the swing start). A leg that is never in stance
+    // Stance (k < 32): s = 0 .. 1 (s = 1 as the swing start). A leg that is never in stance
     // (psi = 0) only visits the two ends, where its swing starts and stops.
-    // Swing (segment 1): s = 0 (the stance end) always; the interior unless the leg never swings
-    // (psi = 1).
-    for (uint8_t segment = 0; segment < 2; ++segment) {
-        ph.stance = segment == 0;
-        const bool visited = ph.stance ? duty > 0 : duty < 10000;
-        const uint8_t n = visited ? kPathSamplesPerSegment : 1;
-        for (uint8_t k = 0; k < n; ++k) {
-            ph.progress_q16 = static_cast<uint16_t>(k * kStep);
-            const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
-            if (st != IkStatus::ok) return st;
-        }
+    // Swing (k >= 32): s = 0 (the stance end) always; the interior unless the leg never swings
+    // (psi = 1). One loop over both, in that order.
+    for (uint8_t k = 0; k < 2 * kPathSamplesPerSegment; ++k) {
+        ph.stance = k < kPathSamplesPerSegment;
+        const uint8_t j = static_cast<uint8_t>(k & (kPathSamplesPerSegment - 1));
+        if (j != 0 && (ph.stance ? duty == 0 : duty >= 10000)) continue;   // a segment never visited
+        ph.progress_q16 = static_cast<uint16_t>(j * kStep);
+        const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
+        if (st != IkStatus::ok) return st;
     }
     return backward;
 }
