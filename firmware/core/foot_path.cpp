@@ -85,16 +85,15 @@ __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
 }
 }  // namespace
 
-FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction) {
-    const int32_t L = p.stride_q8;
-    const int32_t half = L >> 1;   // L >= 0 (validated); a shift, not a library division
+void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out) {
     const uint16_t s = ph.progress_q16;
-    int32_t y = p.stance_y_q8;
-    // dx = half - L f for the stance (f = s); for the swing
-    // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = bend - (half - L f), f = 3s^2 - 2s^3:
-    // one product by L for both.
+    // dx = L/2 - L f for the stance (f = s); for the swing
+    // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = bend - (L/2 - L f), f = 3s^2 - 2s^3:
+    // one product by L for both. The path's fields are read where they are used (fewer values
+    // kept across the calls).
     uint32_t f = s;
     int32_t bend = 0;
+    int32_t lift = 0;
     if (!ph.stance) {
         // All factors in Q16.
         const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);   // s < 1: fits
@@ -109,14 +108,13 @@ FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t dir
         // g = s (1 - s)(1 - 2s), |g| < 6400: a 16x16 product, its high word.
         const int16_t g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
         bend = (p.tangent_q8[leg] * g) >> 16;
-        y += mul_q16(p.swing_h_q8, sin2_pi_q16(s));
+        lift = mul_q16(p.swing_h_q8, sin2_pi_q16(s));
     }
-    const int32_t d = half - mul_q16(L, f);
+    const int32_t L = p.stride_q8;
+    const int32_t d = (L >> 1) - mul_q16(L, f);   // L >= 0 (validated): a shift, not a library division
     const int32_t dx = ph.stance ? d : bend - d;
-    FootTargetQ t;
-    t.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
-    t.y_q8 = y;
-    return t;
+    out.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
+    out.y_q8 = p.stance_y_q8 + lift;
 }
 
 }  // namespace gl

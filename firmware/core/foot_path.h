@@ -57,6 +57,13 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
 // The part of prepare_foot_path_q that depends on the geometry alone: x_offset_q8, stance_y_q8
 // and swing_h_q8 (the other fields untouched).
 void prepare_path_frame_q(const proto::GeometryWire& geo, FootPathQ& out);
-FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction);
+// The firmware's form writes the target through out: an 8-byte struct returned in registers
+// goes through the stack on both sides on the AVR.
+void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out);
+inline FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction) {
+    FootTargetQ t;
+    foot_target_q(p, leg, ph, direction, t);
+    return t;
+}
 
 }  // namespace gl

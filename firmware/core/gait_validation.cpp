@@ -35,7 +35,8 @@ ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return verdict(fals
 // the angles) for the two targets. foot_target_q's backward x is x_offset - dx where the forward
 // one is x_offset + dx: 2 x_offset - forward x, exactly (one foot path evaluation for both).
 IkStatus check_point(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, PhaseQ ph, IkStatus& backward) {
-    const FootTargetQ fwd = foot_target_q(path, leg, ph, +1);
+    FootTargetQ fwd;
+    foot_target_q(path, leg, ph, +1, fwd);
     if (backward == IkStatus::ok) backward = five_bar_reach_q(leg_geo, 2 * path.x_offset_q8 - fwd.x_q8, fwd.y_q8);
     return five_bar_reach_q(leg_geo, fwd.x_q8, fwd.y_q8);
 }

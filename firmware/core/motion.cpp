@@ -42,7 +42,8 @@ bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, 
 
 IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometryQ& leg_geometry, uint8_t leg, uint16_t cyc_q16,
                     int8_t direction, int32_t& front_q16, int32_t& rear_q16) {
-    const FootTargetQ t = foot_target_q(m.path, leg, leg_phase_q(m.gait, leg, cyc_q16), direction);
+    FootTargetQ t;
+    foot_target_q(m.path, leg, leg_phase_q(m.gait, leg, cyc_q16), direction, t);
     return five_bar_ik_q(leg_geometry, t.x_q8, t.y_q8, front_q16, rear_q16);
 }
 
