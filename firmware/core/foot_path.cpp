@@ -77,11 +77,14 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
 namespace {
 // (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: a split into 16-bit
 // halves (a = hi 2^16 + lo, lo unsigned), each half times b.
+// b = 65536 gives a itself; otherwise both halves are 16x16 products (the high one signed,
+// hi = floor(a / 2^16) in [-256, 256)).
 __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
-    const int32_t hi = a >> 16;                             // arithmetic shift: floor
-    const uint16_t lo = static_cast<uint16_t>(a & 0xFFFF);
-    const uint32_t lo_b = b > 0xFFFFu ? (static_cast<uint32_t>(lo) << 16) : fm::umul16(lo, static_cast<uint16_t>(b));
-    return hi * static_cast<int32_t>(b) + static_cast<int32_t>(lo_b >> 16);
+    if (b > 0xFFFFu) return a;
+    const uint16_t b16 = static_cast<uint16_t>(b);
+    const int16_t hi = static_cast<int16_t>(a >> 16);       // arithmetic shift: floor
+    return static_cast<int32_t>(hi) * static_cast<int32_t>(b16) +
+           static_cast<int32_t>(fm::umul16(static_cast<uint16_t>(a), b16) >> 16);
 }
 }  // namespace
 
