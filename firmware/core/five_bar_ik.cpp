@@ -283,13 +283,14 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
 // floor(sqrt(v)) by Newton's iteration from 0xFFFF (at least floor(sqrt(v)) for any 32-bit v):
 // the iterates fall to floor(sqrt(v)) and stop there. A few library divisions on the cold
 // geometry path, in a third of the bit-by-bit loop's code.
+// The iterate stays 16-bit (it only falls from 0xFFFF); its successor is compared in 32 bits.
 __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
     if (v == 0) return 0;
-    uint32_t x = 0xFFFFu;
+    uint16_t x = 0xFFFFu;
     for (;;) {
         const uint32_t y = (x + v / x) >> 1;
         if (y >= x) return x;
-        x = y;
+        x = static_cast<uint16_t>(y);
     }
 }
 
