@@ -163,7 +163,7 @@ void ServoFrame::publish() {
     // The buffer neither playing nor waiting. The handler only ever switches active_ to ready_,
     // so it stays free while it is planned, even if the handler takes ready_ meanwhile.
     uint8_t b = 0;
-    while (b == a || b + 1 == r) ++b;
+    while (b == a || (uint8_t)(b + 1) == r) ++b;
     build(width_us_, g_schedule[b]);
     dirty_ = false;
     compiler_barrier();         // the schedule is whole before it is offered
