@@ -306,8 +306,9 @@ __attribute__((noinline)) uint16_t to_grid(uint32_t v, uint8_t k) {
     return static_cast<uint16_t>((v + 50) / 100);
 }
 
-// A 16x16 product out of line: the cold path's five would cost ~30 bytes each inline.
-__attribute__((noinline)) uint32_t product16(uint16_t a, uint16_t b) { return fm::umul16(a, b); }
+// A 16x16 product in plain C: the library's __umulhisi3 (the cold path's five would cost ~30
+// bytes each inline).
+inline uint32_t product16(uint16_t a, uint16_t b) { return static_cast<uint32_t>(a) * b; }
 
 // noclone: a copy specialised for the one global cache would store every field with 4-byte STS
 // instructions instead of 2-byte displacements from a pointer.
