@@ -30,23 +30,16 @@ ParamCheck verdict(bool ok, uint8_t param, IkStatus ik) {
 ParamCheck pass() { return verdict(true, kParamNone, IkStatus::ok); }
 ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return verdict(false, param, ik); }
 
-// The IK's verdict on a path point walking forward and, mirrored about x_offset, backward:
-// the integer foot path the control tick plays (foot_target_q), five_bar_reach_q (the IK without
-// the angles) for the two targets. foot_target_q's backward x is x_offset - dx where the forward
-// one is x_offset + dx: 2 x_offset - forward x, exactly (one foot path evaluation for both).
-IkStatus check_point(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, PhaseQ ph, IkStatus& backward) {
-    FootTargetQ fwd;
-    foot_target_q(path, leg, ph, +1, fwd);
-    if (backward == IkStatus::ok) backward = five_bar_reach_q(leg_geo, 2 * path.x_offset_q8 - fwd.x_q8, fwd.y_q8);
-    return five_bar_reach_q(leg_geo, fwd.x_q8, fwd.y_q8);
-}
-
 // IK status of the first unreachable point of one leg's path walking forward, else of the
-// first one walking backward (ok when all reachable). Progress k / kPathSamplesPerSegment in
-// Q16; the stance end s = 1 is the same point as the swing start s = 0 (and the swing end the
-// stance start), which the Q16 progress (< 1) reaches that way.
+// first one walking backward (ok when all reachable): the integer foot path the control tick
+// plays (foot_target_q) through five_bar_reach_q (the IK without the angles), forward over the
+// whole path first, then backward, which returns what checking both at every point would.
+// Walking backward the target is the forward one mirrored about x_offset: foot_target_q's
+// x_offset - dx where the forward one is x_offset + dx, i.e. 2 x_offset - forward x, exactly.
+// Progress k / kPathSamplesPerSegment in Q16; the stance end s = 1 is the same point as the
+// swing start s = 0 (and the swing end the stance start), which the Q16 progress (< 1) reaches
+// that way.
 IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, uint16_t duty) {
-    IkStatus backward = IkStatus::ok;
     constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
     static_assert((kPathSamplesPerSegment & (kPathSamplesPerSegment - 1)) == 0, "k's low bits are the sample");
     PhaseQ ph;
@@ -54,15 +47,20 @@ IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint
     // (psi = 0) only visits the two ends, where its swing starts and stops.
     // Swing (k >= 32): s = 0 (the stance end) always; the interior unless the leg never swings
     // (psi = 1). One loop over both, in that order.
-    for (uint8_t k = 0; k < 2 * kPathSamplesPerSegment; ++k) {
-        ph.stance = k < kPathSamplesPerSegment;
-        const uint8_t j = static_cast<uint8_t>(k & (kPathSamplesPerSegment - 1));
-        if (j != 0 && (ph.stance ? duty == 0 : duty >= 10000)) continue;   // a segment never visited
-        ph.progress_q16 = static_cast<uint16_t>(j * kStep);
-        const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
-        if (st != IkStatus::ok) return st;
+    for (uint8_t backward = 0; backward < 2; ++backward) {
+        for (uint8_t k = 0; k < 2 * kPathSamplesPerSegment; ++k) {
+            ph.stance = k < kPathSamplesPerSegment;
+            const uint8_t j = static_cast<uint8_t>(k & (kPathSamplesPerSegment - 1));
+            if (j != 0 && (ph.stance ? duty == 0 : duty >= 10000)) continue;   // a segment never visited
+            ph.progress_q16 = static_cast<uint16_t>(j * kStep);
+            FootTargetQ t;
+            foot_target_q(path, leg, ph, +1, t);
+            const int32_t x = backward ? 2 * path.x_offset_q8 - t.x_q8 : t.x_q8;
+            const IkStatus st = five_bar_reach_q(leg_geo, x, t.y_q8);
+            if (st != IkStatus::ok) return st;
+        }
     }
-    return backward;
+    return IkStatus::ok;
 }
 
 }  // namespace
