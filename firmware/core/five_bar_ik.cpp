@@ -274,8 +274,11 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     static const uint8_t kDivisors[] GL_FLASH = {90, 56, 30, 12, 2};
     uint32_t t = 1UL << 30;
     for (uint8_t i = 0; i < sizeof kDivisors; ++i) {
+        // v <= (pi/2)^2 / 2 < 2^31 (x2 <= (pi/2)^2, t <= 1, divisor >= 2): 1 - v's sign bit tells
+        // the saturation.
         const uint32_t v = fm::mul_q30(x2, t) / flash_read_u8(&kDivisors[i]);
-        t = v < (1UL << 30) ? (1UL << 30) - v : 0;
+        const int32_t r = static_cast<int32_t>((1UL << 30) - v);
+        t = r < 0 ? 0 : static_cast<uint32_t>(r);
     }
     return t;
 }
