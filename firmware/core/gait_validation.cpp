@@ -134,7 +134,7 @@ uint8_t check_servo_calibration(const proto::ServoCalWire& c) {
     if (c.min_us < 500 || c.min_us >= c.max_us) return 5;
     if (c.max_us > 2500) return 6;
     if (c.centre_us < c.min_us || c.centre_us > c.max_us) return 1;
-    if (c.direction != 1 && c.direction != -1) return 2;
+    if (static_cast<uint8_t>(static_cast<uint8_t>(c.direction) + 1) & 0xFDu) return 2;   // +1 / -1: 2 / 0
     if (c.scale_dus_per_rad == 0) return 3;
     return kParamNone;
 }
