@@ -79,9 +79,9 @@ ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& ge
     prepare_foot_path_q(geo, g, path);
     const FiveBarGeometryQ leg_geo = leg_geometry(geo);
     for (uint8_t i = 0; i < kLegCount; ++i) {
-        bool seen = false;
-        for (uint8_t j = 0; j < i; ++j) seen = seen || g.duty[j] == g.duty[i];
-        if (seen) continue;
+        uint8_t j = 0;
+        while (g.duty[j] != g.duty[i]) ++j;   // the first leg with this duty (j = i at the latest)
+        if (j != i) continue;
         const IkStatus st = check_path(leg_geo, path, i, g.duty[i]);
         if (st != IkStatus::ok) return fail(kParamPath, st);
     }
