@@ -96,16 +96,17 @@ namespace {
 constexpr uint8_t kGeometryFirstChecked = 1;   // robot_id (0) takes any value
 constexpr uint8_t kGeometryFields = 10;
 constexpr uint8_t kSwingField = 6;
+// Stored as lo and hi - lo: v in [lo, hi] is v - lo <= hi - lo in 16-bit arithmetic, one compare.
 const uint16_t kGeometryRange[2 * (kGeometryFields - kGeometryFirstChecked)] GL_FLASH = {
-    1, 0xFFFF,   // 1 axis separation: not zero
-    1, 0xFFFF,   // 2 crank
-    1, 0xFFFF,   // 3 distal
+    1, 0xFFFE,   // 1 axis separation: not zero
+    1, 0xFFFE,   // 2 crank
+    1, 0xFFFE,   // 3 distal
     0, 4499,     // 4 singularity margin below 45 deg
-    1, 0xFFFF,   // 5 stance height: not zero
+    1, 0xFFFE,   // 5 stance height: not zero
     0, 0,        // 6 swing height: below the stance height (bound set in the loop)
     0, 0xFFFF,   // 7 x offset: any
     0, 9000,     // 8 back amplitude at most 90 deg
-    10, 3000,    // 9 slew limit in [10, 3000] deg/s
+    10, 2990,    // 9 slew limit in [10, 3000] deg/s
 };
 static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(proto::GeometryWire, swing_height_cmm) == 2 * kSwingField &&
                   offsetof(proto::GeometryWire, singularity_margin_cdeg) == 8 && offsetof(proto::GeometryWire, max_slew_deg_s) == 18,
@@ -115,11 +116,11 @@ static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(pro
 ParamCheck check_geometry(const proto::GeometryWire& g) {
     const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
     for (uint8_t i = kGeometryFirstChecked; i < kGeometryFields; ++i) {
-        uint16_t v, lo, hi;
+        uint16_t v, lo, span;
         memcpy(&v, p + 2 * i, sizeof v);
-        flash_read_u16_pair(&kGeometryRange[2 * (i - kGeometryFirstChecked)], lo, hi);
-        if (i == kSwingField) hi = static_cast<uint16_t>(g.stance_height_cmm - 1);
-        if (v < lo || v > hi) return fail(i);
+        flash_read_u16_pair(&kGeometryRange[2 * (i - kGeometryFirstChecked)], lo, span);
+        if (i == kSwingField) span = static_cast<uint16_t>(g.stance_height_cmm - 1);   // lo = 0
+        if (static_cast<uint16_t>(v - lo) > span) return fail(i);
     }
     const FiveBarGeometryQ leg = leg_geometry(g);
     FootPathQ fp;   // the standing foot and the swing apex in the foot path's own units
