@@ -94,10 +94,11 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
     // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = bend - (L/2 - L f), f = 3s^2 - 2s^3:
     // one product by L for both. The path's fields are read where they are used (fewer values
     // kept across the calls).
+    out.y_q8 = p.stance_y_q8;
     uint32_t f = s;
     int32_t bend = 0;
-    int32_t lift = 0;
     if (!ph.stance) {
+        out.y_q8 += mul_q16(p.swing_h_q8, sin2_pi_q16(s));   // first: nothing else is live yet
         // All factors in Q16.
         const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);   // s < 1: fits
         const uint16_t s3 = static_cast<uint16_t>((static_cast<uint32_t>(s2) * s) >> 16);
@@ -111,13 +112,11 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
         // g = s (1 - s)(1 - 2s), |g| < 6400: a 16x16 product, its high word.
         const int16_t g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
         bend = (p.tangent_q8[leg] * g) >> 16;
-        lift = mul_q16(p.swing_h_q8, sin2_pi_q16(s));
     }
     const int32_t L = p.stride_q8;
     const int32_t d = (L >> 1) - mul_q16(L, f);   // L >= 0 (validated): a shift, not a library division
     const int32_t dx = ph.stance ? d : bend - d;
     out.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
-    out.y_q8 = p.stance_y_q8 + lift;
 }
 
 }  // namespace gl
