@@ -91,12 +91,12 @@ __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
 void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out) {
     const uint16_t s = ph.progress_q16;
     // dx = L/2 - L f for the stance (f = s); for the swing
-    // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = bend - (L/2 - L f), f = 3s^2 - 2s^3:
+    // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = m g - (L/2 - L f), f = 3s^2 - 2s^3:
     // one product by L for both. The path's fields are read where they are used (fewer values
     // kept across the calls).
     out.y_q8 = p.stance_y_q8;
     uint32_t f = s;
-    int32_t bend = 0;
+    int16_t g = 0;
     if (!ph.stance) {
         out.y_q8 += mul_q16(p.swing_h_q8, sin2_pi_q16(s));   // first: nothing else is live yet
         // All factors in Q16.
@@ -110,12 +110,11 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
         // (1 - 2s) / 2 = 1/2 - s in Q16, in [-32767, 32767] for s > 0 (s = 0 wraps, times a2 = 0).
         const int16_t c = static_cast<int16_t>(static_cast<uint16_t>(0x8000u - s));
         // g = s (1 - s)(1 - 2s), |g| < 6400: a 16x16 product, its high word.
-        const int16_t g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
-        bend = (p.tangent_q8[leg] * g) >> 16;
+        g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
     }
     const int32_t L = p.stride_q8;
-    const int32_t d = (L >> 1) - mul_q16(L, f);   // L >= 0 (validated): a shift, not a library division
-    const int32_t dx = ph.stance ? d : bend - d;
+    int32_t dx = (L >> 1) - mul_q16(L, f);   // L >= 0 (validated): a shift, not a library division
+    if (!ph.stance) dx = ((p.tangent_q8[leg] * g) >> 16) - dx;
     out.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
 }
 
