@@ -278,8 +278,11 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     static const uint8_t kDivisors[] GL_FLASH = {90, 56, 30, 12, 2};
     uint32_t t = 1UL << 30;
     for (uint8_t i = 0; i < sizeof kDivisors; ++i) {
+        // v <= (pi/2)^2 / 2 < 2^31 (x2 <= (pi/2)^2, t <= 1, divisor >= 2): 1 - v's sign bit tells
+        // the saturation.
         const uint32_t v = fm::mul_q30(x2, t) / flash_read_u8(&kDivisors[i]);
-        t = v < (1UL << 30) ? (1UL << 30) - v : 0;
+        const int32_t r = static_cast<int32_t>((1UL << 30) - v);
+        t = r < 0 ? 0 : static_cast<uint32_t>(r);
     }
     return t;
 }
@@ -287,13 +290,14 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
 // floor(sqrt(v)) by Newton's iteration from 0xFFFF (at least floor(sqrt(v)) for any 32-bit v):
 // the iterates fall to floor(sqrt(v)) and stop there. A few library divisions on the cold
 // geometry path, in a third of the bit-by-bit loop's code.
+// The iterate stays 16-bit (it only falls from 0xFFFF); its successor is compared in 32 bits.
 __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
     if (v == 0) return 0;
-    uint32_t x = 0xFFFFu;
+    uint16_t x = 0xFFFFu;
     for (;;) {
         const uint32_t y = (x + v / x) >> 1;
         if (y >= x) return x;
-        x = y;
+        x = static_cast<uint16_t>(y);
     }
 }
 
@@ -301,15 +305,17 @@ __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
 // rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
 GeometryCacheQ g_cache_q;
 
-// v 2^k / div, rounded (v 2^k < 2^31 by the caller's bounds). Out of line: each variable shift
-// is a loop on the AVR.
-__attribute__((noinline)) uint32_t to_grid(uint32_t v, uint8_t k, uint8_t div) {
+// v 2^k / 100, rounded: cmm onto the grid, below 2^16 for every length rebuild_cache_q converts
+// (the grid fits a + b, which bounds d / 2 too, in 30000 steps). Out of line: each variable
+// shift is a loop on the AVR.
+__attribute__((noinline)) uint16_t to_grid(uint32_t v, uint8_t k) {
     for (uint8_t i = k; i > 0; --i) v <<= 1;
-    return (v + div / 2) / div;
+    return static_cast<uint16_t>((v + 50) / 100);
 }
 
-// A 16x16 product out of line: the cold path's five would cost ~30 bytes each inline.
-__attribute__((noinline)) uint32_t product16(uint16_t a, uint16_t b) { return fm::umul16(a, b); }
+// A 16x16 product in plain C: the library's __umulhisi3 (the cold path's five would cost ~30
+// bytes each inline).
+inline uint32_t product16(uint16_t a, uint16_t b) { return static_cast<uint32_t>(a) * b; }
 
 // noclone: a copy specialised for the one global cache would store every field with 4-byte STS
 // instructions instead of 2-byte displacements from a pointer.
@@ -326,9 +332,10 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
     uint8_t k = 0;
     for (uint32_t room = 1500000UL; k < kMaxShift && static_cast<uint32_t>(a) + b <= room; room >>= 1) ++k;
     c.shift = k;
-    const uint16_t aq = static_cast<uint16_t>(to_grid(a, k, 100));   // cmm -> Q_k mm
-    const uint16_t bq = static_cast<uint16_t>(to_grid(b, k, 100));
-    c.half_sep_q = static_cast<int32_t>(to_grid(d, k, 200));
+    const uint16_t aq = to_grid(a, k);   // cmm -> Q_k mm
+    const uint16_t bq = to_grid(b, k);
+    // d/2: (d 2^k + 100) / 200 = (d 2^(k-1) + 50) / 100, and k >= 1 (a + b <= 131070 < 1500000).
+    c.half_sep_q = to_grid(d, static_cast<uint8_t>(k - 1));
     // Law of cosines on the elbow angle in [margin, 180 - margin] (see rebuild_cache).
     const uint32_t a2 = product16(aq, aq), b2 = product16(bq, bq);
     const uint32_t two_spread = fm::mul_q30(product16(aq, bq) << 2, cos_cdeg_q30(abs_m));  // 2 (2 a b cos m)

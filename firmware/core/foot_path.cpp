@@ -41,9 +41,10 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
 }
 
 int32_t cmm_to_q8(int32_t cmm) {
-    // 256 / 100 = 64 / 25; |cmm| < 2^25 (the wire's fields are 16-bit).
+    // (256 m + 48) / 100 = (64 m + 12) / 25, the product by 256 a byte move where 64 is a
+    // six-step shift loop; |cmm| < 2^23 (the wire's fields are 16-bit).
     const uint32_t m = static_cast<uint32_t>(cmm < 0 ? -cmm : cmm);
-    const int32_t q = static_cast<int32_t>((m * 64 + 12) / 25);
+    const int32_t q = static_cast<int32_t>((m * 256 + 48) / 100);
     return cmm < 0 ? -q : q;
 }
 
@@ -52,7 +53,7 @@ namespace {
 int32_t tangent_q8(uint32_t l, uint16_t duty) {
     // As swing_end_tangent_mm: -L (1 - psi) / psi, limited to 2 L (also for psi = 0).
     const uint16_t rest = duty < 10000 ? static_cast<uint16_t>(10000 - duty) : 0;
-    if (rest >= 2UL * duty) return -static_cast<int32_t>(2 * l);
+    if (duty <= (rest >> 1)) return -static_cast<int32_t>(2 * l);   // rest >= 2 duty, in 16 bits
     return -static_cast<int32_t>((l * rest + duty / 2) / duty);          // < 2^31
 }
 }  // namespace
@@ -61,10 +62,14 @@ int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty) {
     return tangent_q8(static_cast<uint32_t>(cmm_to_q8(stride_cmm)), duty);
 }
 
-void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
+__attribute__((noinline)) void prepare_path_frame_q(const proto::GeometryWire& geo, FootPathQ& out) {
     out.x_offset_q8 = cmm_to_q8(geo.x_offset_cmm);
     out.stance_y_q8 = -cmm_to_q8(geo.stance_height_cmm);
     out.swing_h_q8 = cmm_to_q8(geo.swing_height_cmm);
+}
+
+void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
+    prepare_path_frame_q(geo, out);
     out.stride_q8 = cmm_to_q8(g.stride_cmm);
     for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = tangent_q8(static_cast<uint32_t>(out.stride_q8), g.duty[i]);
 }
@@ -72,38 +77,45 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
 namespace {
 // (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: a split into 16-bit
 // halves (a = hi 2^16 + lo, lo unsigned), each half times b.
+// b = 65536 gives a itself; otherwise both halves are 16x16 products (the high one signed,
+// hi = floor(a / 2^16) in [-256, 256)).
 __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
-    const int32_t hi = a >> 16;                             // arithmetic shift: floor
-    const uint16_t lo = static_cast<uint16_t>(a & 0xFFFF);
-    const uint32_t lo_b = b > 0xFFFFu ? (static_cast<uint32_t>(lo) << 16) : fm::umul16(lo, static_cast<uint16_t>(b));
-    return hi * static_cast<int32_t>(b) + static_cast<int32_t>(lo_b >> 16);
+    if (b > 0xFFFFu) return a;
+    const uint16_t b16 = static_cast<uint16_t>(b);
+    const int16_t hi = static_cast<int16_t>(a >> 16);       // arithmetic shift: floor
+    return static_cast<int32_t>(hi) * static_cast<int32_t>(b16) +
+           static_cast<int32_t>(fm::umul16(static_cast<uint16_t>(a), b16) >> 16);
 }
 }  // namespace
 
-FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction) {
-    const int32_t L = p.stride_q8;
-    const int32_t half = L >> 1;   // L >= 0 (validated); a shift, not a library division
+void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out) {
     const uint16_t s = ph.progress_q16;
-    int32_t dx;
-    int32_t y = p.stance_y_q8;
-    if (ph.stance) {
-        dx = half - mul_q16(L, s);
-    } else {
-        // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s), all factors in Q16.
+    // dx = L/2 - L f for the stance (f = s); for the swing
+    // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = m g - (L/2 - L f), f = 3s^2 - 2s^3:
+    // one product by L for both. The path's fields are read where they are used (fewer values
+    // kept across the calls).
+    out.y_q8 = p.stance_y_q8;
+    uint32_t f = s;
+    int16_t g = 0;
+    if (!ph.stance) {
+        out.y_q8 += mul_q16(p.swing_h_q8, sin2_pi_q16(s));   // first: nothing else is live yet
+        // All factors in Q16.
         const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);   // s < 1: fits
         const uint16_t s3 = static_cast<uint16_t>((static_cast<uint32_t>(s2) * s) >> 16);
         // 3 s^2 - 2 s^3 as s^2 + 2 (s^2 - s^3) (s3 <= s2): shifts and adds, no product by 3.
-        const uint32_t h = s2 + 2 * static_cast<uint32_t>(s2 - s3);   // in [0, 65536]
-        const uint32_t a = s ? (static_cast<uint32_t>(s) * static_cast<uint16_t>(65536UL - s)) >> 16 : 0;  // s (1 - s)
-        const int32_t b = 65536L - 2L * static_cast<int32_t>(s);   // 1 - 2s, Q16, in (-65536, 65536]
-        const int32_t g = (static_cast<int32_t>(a) * b) >> 16;     // s (1 - s)(1 - 2s), |g| < 6400
-        dx = -half + mul_q16(L, h) + ((p.tangent_q8[leg] * g) >> 16);
-        y += mul_q16(p.swing_h_q8, sin2_pi_q16(s));
+        f = s2 + 2 * static_cast<uint32_t>(s2 - s3);   // in [0, 65536]
+        // s (1 - s) (the 16-bit 1 - s is 0 for s = 0, where the product is 0 anyway), doubled:
+        // at most 2^15.
+        const uint16_t a2 = static_cast<uint16_t>(static_cast<uint16_t>((static_cast<uint32_t>(s) * static_cast<uint16_t>(-s)) >> 16) << 1);
+        // (1 - 2s) / 2 = 1/2 - s in Q16, in [-32767, 32767] for s > 0 (s = 0 wraps, times a2 = 0).
+        const int16_t c = static_cast<int16_t>(static_cast<uint16_t>(0x8000u - s));
+        // g = s (1 - s)(1 - 2s), |g| < 6400: a 16x16 product, its high word.
+        g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
     }
-    FootTargetQ t;
-    t.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
-    t.y_q8 = y;
-    return t;
+    const int32_t L = p.stride_q8;
+    int32_t dx = (L >> 1) - mul_q16(L, f);   // L >= 0 (validated): a shift, not a library division
+    if (!ph.stance) dx = ((p.tangent_q8[leg] * g) >> 16) - dx;
+    out.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
 }
 
 }  // namespace gl

@@ -30,38 +30,37 @@ ParamCheck verdict(bool ok, uint8_t param, IkStatus ik) {
 ParamCheck pass() { return verdict(true, kParamNone, IkStatus::ok); }
 ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return verdict(false, param, ik); }
 
-// The IK's verdict on a path point walking forward and, mirrored about x_offset, backward:
-// the integer foot path the control tick plays (foot_target_q), five_bar_reach_q (the IK without
-// the angles) for the two targets.
-IkStatus check_point(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, PhaseQ ph, IkStatus& backward) {
-    const FootTargetQ fwd = foot_target_q(path, leg, ph, +1);
-    if (backward == IkStatus::ok) backward = five_bar_reach_q(leg_geo, foot_target_q(path, leg, ph, -1).x_q8, fwd.y_q8);
-    return five_bar_reach_q(leg_geo, fwd.x_q8, fwd.y_q8);
-}
-
 // IK status of the first unreachable point of one leg's path walking forward, else of the
-// first one walking backward (ok when all reachable). Progress k / kPathSamplesPerSegment in
-// Q16; the stance end s = 1 is the same point as the swing start s = 0 (and the swing end the
-// stance start), which the Q16 progress (< 1) reaches that way.
+// first one walking backward (ok when all reachable): the integer foot path the control tick
+// plays (foot_target_q) through five_bar_reach_q (the IK without the angles), forward over the
+// whole path first, then backward, which returns what checking both at every point would.
+// Walking backward the target is the forward one mirrored about x_offset: foot_target_q's
+// x_offset - dx where the forward one is x_offset + dx, i.e. 2 x_offset - forward x, exactly.
+// Progress k / kPathSamplesPerSegment in Q16; the stance end s = 1 is the same point as the
+// swing start s = 0 (and the swing end the stance start), which the Q16 progress (< 1) reaches
+// that way.
 IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, uint16_t duty) {
-    IkStatus backward = IkStatus::ok;
     constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
+    static_assert((kPathSamplesPerSegment & (kPathSamplesPerSegment - 1)) == 0, "k's low bits are the sample");
     PhaseQ ph;
-    // Stance (segment 0): s = 0 .. 1 (s = 1 as the swing start). A leg that is never in stance
+    // Stance (k < 32): s = 0 .. 1 (s = 1 as the swing start). A leg that is never in stance
     // (psi = 0) only visits the two ends, where its swing starts and stops.
-    // Swing (segment 1): s = 0 (the stance end) always; the interior unless the leg never swings
-    // (psi = 1).
-    for (uint8_t segment = 0; segment < 2; ++segment) {
-        ph.stance = segment == 0;
-        const bool visited = ph.stance ? duty > 0 : duty < 10000;
-        const uint8_t n = visited ? kPathSamplesPerSegment : 1;
-        for (uint8_t k = 0; k < n; ++k) {
-            ph.progress_q16 = static_cast<uint16_t>(k * kStep);
-            const IkStatus st = check_point(leg_geo, path, leg, ph, backward);
+    // Swing (k >= 32): s = 0 (the stance end) always; the interior unless the leg never swings
+    // (psi = 1). One loop over both, in that order.
+    for (uint8_t backward = 0; backward < 2; ++backward) {
+        for (uint8_t k = 0; k < 2 * kPathSamplesPerSegment; ++k) {
+            ph.stance = k < kPathSamplesPerSegment;
+            const uint8_t j = static_cast<uint8_t>(k & (kPathSamplesPerSegment - 1));
+            if (j != 0 && (ph.stance ? duty == 0 : duty >= 10000)) continue;   // a segment never visited
+            ph.progress_q16 = static_cast<uint16_t>(j * kStep);
+            FootTargetQ t;
+            foot_target_q(path, leg, ph, +1, t);
+            const int32_t x = backward ? 2 * path.x_offset_q8 - t.x_q8 : t.x_q8;
+            const IkStatus st = five_bar_reach_q(leg_geo, x, t.y_q8);
             if (st != IkStatus::ok) return st;
         }
     }
-    return backward;
+    return IkStatus::ok;
 }
 
 }  // namespace
@@ -80,9 +79,9 @@ ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& ge
     prepare_foot_path_q(geo, g, path);
     const FiveBarGeometryQ leg_geo = leg_geometry(geo);
     for (uint8_t i = 0; i < kLegCount; ++i) {
-        bool seen = false;
-        for (uint8_t j = 0; j < i; ++j) seen = seen || g.duty[j] == g.duty[i];
-        if (seen) continue;
+        uint8_t j = 0;
+        while (g.duty[j] != g.duty[i]) ++j;   // the first leg with this duty (j = i at the latest)
+        if (j != i) continue;
         const IkStatus st = check_path(leg_geo, path, i, g.duty[i]);
         if (st != IkStatus::ok) return fail(kParamPath, st);
     }
@@ -97,16 +96,17 @@ namespace {
 constexpr uint8_t kGeometryFirstChecked = 1;   // robot_id (0) takes any value
 constexpr uint8_t kGeometryFields = 10;
 constexpr uint8_t kSwingField = 6;
+// Stored as lo and hi - lo: v in [lo, hi] is v - lo <= hi - lo in 16-bit arithmetic, one compare.
 const uint16_t kGeometryRange[2 * (kGeometryFields - kGeometryFirstChecked)] GL_FLASH = {
-    1, 0xFFFF,   // 1 axis separation: not zero
-    1, 0xFFFF,   // 2 crank
-    1, 0xFFFF,   // 3 distal
+    1, 0xFFFE,   // 1 axis separation: not zero
+    1, 0xFFFE,   // 2 crank
+    1, 0xFFFE,   // 3 distal
     0, 4499,     // 4 singularity margin below 45 deg
-    1, 0xFFFF,   // 5 stance height: not zero
+    1, 0xFFFE,   // 5 stance height: not zero
     0, 0,        // 6 swing height: below the stance height (bound set in the loop)
     0, 0xFFFF,   // 7 x offset: any
     0, 9000,     // 8 back amplitude at most 90 deg
-    10, 3000,    // 9 slew limit in [10, 3000] deg/s
+    10, 2990,    // 9 slew limit in [10, 3000] deg/s
 };
 static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(proto::GeometryWire, swing_height_cmm) == 2 * kSwingField &&
                   offsetof(proto::GeometryWire, singularity_margin_cdeg) == 8 && offsetof(proto::GeometryWire, max_slew_deg_s) == 18,
@@ -116,17 +116,17 @@ static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(pro
 ParamCheck check_geometry(const proto::GeometryWire& g) {
     const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
     for (uint8_t i = kGeometryFirstChecked; i < kGeometryFields; ++i) {
-        uint16_t v, lo, hi;
+        uint16_t v, lo, span;
         memcpy(&v, p + 2 * i, sizeof v);
-        flash_read_u16_pair(&kGeometryRange[2 * (i - kGeometryFirstChecked)], lo, hi);
-        if (i == kSwingField) hi = static_cast<uint16_t>(g.stance_height_cmm - 1);
-        if (v < lo || v > hi) return fail(i);
+        flash_read_u16_pair(&kGeometryRange[2 * (i - kGeometryFirstChecked)], lo, span);
+        if (i == kSwingField) span = static_cast<uint16_t>(g.stance_height_cmm - 1);   // lo = 0
+        if (static_cast<uint16_t>(v - lo) > span) return fail(i);
     }
     const FiveBarGeometryQ leg = leg_geometry(g);
-    const int32_t x = cmm_to_q8(g.x_offset_cmm);
-    const int32_t stance_y = -cmm_to_q8(g.stance_height_cmm);
-    IkStatus st = five_bar_reach_q(leg, x, stance_y);
-    if (st == IkStatus::ok) st = five_bar_reach_q(leg, x, stance_y + cmm_to_q8(g.swing_height_cmm));
+    FootPathQ fp;   // the standing foot and the swing apex in the foot path's own units
+    prepare_path_frame_q(g, fp);
+    IkStatus st = five_bar_reach_q(leg, fp.x_offset_q8, fp.stance_y_q8);
+    if (st == IkStatus::ok) st = five_bar_reach_q(leg, fp.x_offset_q8, fp.stance_y_q8 + fp.swing_h_q8);
     return st == IkStatus::ok ? pass() : fail(5, st);
 }
 
@@ -135,7 +135,7 @@ uint8_t check_servo_calibration(const proto::ServoCalWire& c) {
     if (c.min_us < 500 || c.min_us >= c.max_us) return 5;
     if (c.max_us > 2500) return 6;
     if (c.centre_us < c.min_us || c.centre_us > c.max_us) return 1;
-    if (c.direction != 1 && c.direction != -1) return 2;
+    if (static_cast<uint8_t>(static_cast<uint8_t>(c.direction) + 1) & 0xFDu) return 2;   // +1 / -1: 2 / 0
     if (c.scale_dus_per_rad == 0) return 3;
     return kParamNone;
 }

@@ -35,12 +35,21 @@ void TwiMaster::reset_unit() {
     TWCR = _BV(TWEN);
 }
 
+namespace {
+// Spins while (v & mask) != 0, for at most kTwiTimeoutUs: true when it gave up. One copy of the
+// timed wait for the stop and for a transfer.
+__attribute__((noinline)) bool wait_while(volatile uint8_t& v, uint8_t mask) {
+    const uint32_t t0 = servo_frame().micros();
+    while (v & mask) {
+        if (servo_frame().micros() - t0 > kTwiTimeoutUs) return true;
+    }
+    return false;
+}
+}  // namespace
+
 void TwiMaster::wait_for_stop() {
     // A stop from the previous transaction may still be on the bus.
-    const uint32_t t0 = servo_frame().micros();
-    while (TWCR & _BV(TWSTO)) {
-        if (servo_frame().micros() - t0 > kTwiTimeoutUs) break;
-    }
+    wait_while(TWCR, _BV(TWSTO));
 }
 
 void TwiMaster::launch(uint8_t addr7, const uint8_t* tx, uint8_t tx_len, uint8_t* rx, uint8_t rx_len,
@@ -65,12 +74,9 @@ hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_l
     if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
     if (busy_) return hal::I2cStatus::busy;   // background reads still running
     launch(addr7, tx, (uint8_t)tx_len, rx, (uint8_t)rx_len, 0);
-    const uint32_t t0 = servo_frame().micros();
-    while (busy_) {
-        if (servo_frame().micros() - t0 > kTwiTimeoutUs) {
-            reset_unit();
-            return hal::I2cStatus::timeout;
-        }
+    if (wait_while(busy_, 0xFF)) {
+        reset_unit();
+        return hal::I2cStatus::timeout;
     }
     return reads_status();
 }
@@ -101,18 +107,20 @@ void TwiMaster::on_twi() {
     switch (status) {
     case TW_START:
     case TW_REP_START:
-        TWDR = (uint8_t)((addr_ << 1) | (tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
+        TWDR = (uint8_t)((uint8_t)(addr_ << 1) | (uint8_t)(tx_i_ < tx_len_ ? TW_WRITE : TW_READ));
         TWCR = kRun;
         addr_phase_ = 1;
         return;
     case TW_MT_SLA_ACK:
-    case TW_MT_DATA_ACK:
-        if (tx_i_ < tx_len_) {
-            TWDR = tx_[tx_i_];
-            tx_i_ = (uint8_t)(tx_i_ + 1);
+    case TW_MT_DATA_ACK: {
+        const uint8_t i = tx_i_;   // read once (only this handler moves it while busy_)
+        if (i < tx_len_) {
+            TWDR = tx_[i];
+            tx_i_ = (uint8_t)(i + 1);
             TWCR = kRun;
             return;
         }
+    }
         if (rx_len_) {
             TWCR = kRun | _BV(TWSTA);   // repeated start into the read phase
             return;
@@ -134,11 +142,15 @@ void TwiMaster::on_twi() {
     case TW_MR_DATA_ACK:
     case TW_MR_DATA_NACK:
         // One copy of the byte's store for both (the NACKed byte is a read's last).
-        rx_[rx_i_] = TWDR;
-        rx_i_ = (uint8_t)(rx_i_ + 1);
-        if (status == TW_MR_DATA_ACK) {
-            TWCR = rx_i_ + 1 < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
-            return;
+        {
+            const uint8_t i = rx_i_;   // read once, as tx_i_
+            rx_[i] = TWDR;
+            rx_i_ = (uint8_t)(i + 1);
+            if (status == TW_MR_DATA_ACK) {
+                // i + 2 <= rx_len_ <= 255: no 8-bit wrap.
+                TWCR = (uint8_t)(i + 2) < rx_len_ ? (uint8_t)(kRun | _BV(TWEA)) : kRun;
+                return;
+            }
         }
         if (reads_left_) {
             // The next register read of start_reads(), after a repeated start.
