@@ -52,7 +52,7 @@ ServoMapQ prepare_servo_map(const proto::ServoCalWire& c) {
 }
 
 uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
-    int32_t v = c.centre_us;   // NaN: the centre
+    uint16_t p = c.centre_us;   // NaN: the centre
     if (angle_q16 != kAngleNanQ16) {
         const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
         const uint32_t ad = static_cast<uint32_t>(d < 0 ? -d : d);   // < 2^30
@@ -63,21 +63,21 @@ uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m,
         const uint16_t k = c.scale_dus_per_rad;
         const uint32_t hi = fm::umul16(static_cast<uint16_t>(ad >> 16), k);   // < 2^30
         const uint32_t lo = fm::umul16(static_cast<uint16_t>(ad), k);
-        const uint32_t p = lo + (hi << 16);
-        int16_t off = 0x7FFF;   // past the limits from any centre
-        if (hi < 0x8000u && p >= lo && p < 0x80000000UL) {
-            // round(p / 655360) = floor(floor((p + 327680) / 2^16) / 10); x < 2^16, where
+        const uint32_t q = lo + (hi << 16);
+        uint16_t off = 0xFFFFu;   // past the limits from any centre
+        if (hi < 0x8000u && q >= lo && q < 0x80000000UL) {
+            // round(q / 655360) = floor(floor((q + 327680) / 2^16) / 10); x < 2^16, where
             // x * 52429 >> 19 is floor(x / 10) exactly (52429 = 2^19 / 10 rounded up).
-            const uint16_t x = static_cast<uint16_t>((p + 327680UL) >> 16);
-            off = static_cast<int16_t>(static_cast<uint16_t>(fm::umul16(x, 52429u) >> 16) >> 3);
+            const uint16_t x = static_cast<uint16_t>((q + 327680UL) >> 16);
+            off = static_cast<uint16_t>(static_cast<uint16_t>(fm::umul16(x, 52429u) >> 16) >> 3);
         }
-        v = (d < 0) != (c.direction < 0) ? v - off : v + off;
+        // centre -+ off saturated to the 16-bit range, which the limits lie in: the clamp below
+        // then gives what the exact sum would.
+        if ((d < 0) != (c.direction < 0)) p = off < p ? static_cast<uint16_t>(p - off) : 0;
+        else p = off < static_cast<uint16_t>(0xFFFFu - p) ? static_cast<uint16_t>(p + off) : 0xFFFFu;
     }
-    uint16_t p;
-    if (v < static_cast<int32_t>(c.min_us)) p = c.min_us;
-    else if (v > static_cast<int32_t>(c.max_us)) p = c.max_us;
-    else p = static_cast<uint16_t>(v);
-    if (p > c.max_us) p = c.max_us;  // a corrupt calibration with min > max
+    if (p < c.min_us) p = c.min_us;
+    if (p > c.max_us) p = c.max_us;   // last: a corrupt calibration with min > max never exceeds max
     return p;
 }
 
