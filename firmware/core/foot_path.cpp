@@ -41,11 +41,13 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
 }
 
 int32_t cmm_to_q8(int32_t cmm) {
-    // (256 m + 48) / 100 = (64 m + 12) / 25, the product by 256 a byte move where 64 is a
-    // six-step shift loop; |cmm| < 2^23 (the wire's fields are 16-bit).
-    const uint32_t m = static_cast<uint32_t>(cmm < 0 ? -cmm : cmm);
-    const int32_t q = static_cast<int32_t>((m * 256 + 48) / 100);
-    return cmm < 0 ? -q : q;
+    // 2.56 cmm rounded half away from zero as one unsigned division: (256 cmm + 48) / 100 for
+    // cmm >= 0, and for cmm < 0 -floor((256 |cmm| + 48) / 100) = floor((256 cmm + 51) / 100),
+    // both shifted by 2^20 hundreds to stay positive; |cmm| < 2^18 (the wire's fields are 16-bit).
+    // No sign handling around the division (it kept the whole argument across the call).
+    constexpr uint32_t kOffset = 100UL << 20;
+    const uint32_t n = static_cast<uint32_t>(cmm) * 256 + kOffset + (cmm < 0 ? 51 : 48);
+    return static_cast<int32_t>(n / 100) - static_cast<int32_t>(1UL << 20);
 }
 
 namespace {

@@ -49,7 +49,7 @@ struct FootTargetQ {
     int32_t x_q8;
     int32_t y_q8;
 };
-// The wire's 0.01 mm -> Q8 mm, rounded half away from zero.
+// The wire's 0.01 mm -> Q8 mm, rounded half away from zero (|cmm| < 2^18: any 16-bit wire field).
 int32_t cmm_to_q8(int32_t cmm);
 // swing_end_tangent_mm in Q8 for the wire's stride (0.01 mm) and duty (1/10000).
 int32_t swing_end_tangent_q8(uint16_t stride_cmm, uint16_t duty);
