@@ -71,7 +71,8 @@ void TwiMaster::launch(uint8_t addr7, const uint8_t* tx, uint8_t tx_len, uint8_t
 
 hal::I2cStatus TwiMaster::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
                                    uint8_t* rx, size_t rx_len) {
-    if (tx_len > 255 || rx_len > 255 || (tx_len == 0 && rx_len == 0)) return hal::I2cStatus::bus_error;
+    // Either length above 255 or both zero: their OR outside [1, 255].
+    if ((size_t)((tx_len | rx_len) - 1) > 254) return hal::I2cStatus::bus_error;
     if (busy_) return hal::I2cStatus::busy;   // background reads still running
     launch(addr7, tx, (uint8_t)tx_len, rx, (uint8_t)rx_len, 0);
     if (wait_while(busy_, 0xFF)) {
