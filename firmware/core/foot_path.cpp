@@ -77,10 +77,9 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
 }
 
 namespace {
-// (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: a split into 16-bit
-// halves (a = hi 2^16 + lo, lo unsigned), each half times b.
-// b = 65536 gives a itself; otherwise both halves are 16x16 products (the high one signed,
-// hi = floor(a / 2^16) in [-256, 256)).
+// (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: b = 65536 gives a
+// itself; otherwise a is split into 16-bit halves (a = hi 2^16 + lo, lo unsigned, hi =
+// floor(a / 2^16) in [-256, 256)), each half times b.
 __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
     if (b > 0xFFFFu) return a;
     const uint16_t b16 = static_cast<uint16_t>(b);
@@ -95,7 +94,7 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
     // dx = L/2 - L f for the stance (f = s); for the swing
     // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = m g - (L/2 - L f), f = 3s^2 - 2s^3:
     // one product by L for both. The path's fields are read where they are used (fewer values
-    // kept across the calls).
+    // kept across the calls; out is never part of p).
     out.y_q8 = p.stance_y_q8;
     uint32_t f = s;
     int16_t g = 0;
