@@ -325,8 +325,9 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
     // keeps every scaled length below 2^16.
     if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (static_cast<uint32_t>(a) + b)) return;
     // The finest grid 2^-k mm on which a + b (>= the reach) still fits 30000 steps.
+    // (a + b <= 1500000 >> j is (a + b) 2^j <= 1500000 for integers.)
     uint8_t k = 0;
-    for (uint32_t room = 1500000UL; k < kMaxShift && static_cast<uint32_t>(a) + b <= room; room >>= 1) ++k;
+    for (uint32_t v = static_cast<uint32_t>(a) + b; k < kMaxShift && v <= 1500000UL; v <<= 1) ++k;
     c.shift = k;
     const uint16_t aq = to_grid(a, k);   // cmm -> Q_k mm
     const uint16_t bq = to_grid(b, k);
