@@ -67,9 +67,16 @@ IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint
 
 ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo) {
     if (g.period_ms < 100 || g.period_ms > 5000) return fail(kParamPeriod);
-    for (uint8_t i = 0; i <= kBackIndex; ++i) {
-        if (g.phase[i] > 9999) return fail(static_cast<uint8_t>(1 + 2 * i));
-        if (g.duty[i] > 10000) return fail(static_cast<uint8_t>(2 + 2 * i));
+    // phi_i and psi_i are genes 1 + 2i and 2 + 2i; duty[i] lies 5 fields after phase[i].
+    static_assert(offsetof(proto::GaitWire, duty) == offsetof(proto::GaitWire, phase) + 2 * (kBackIndex + 1),
+                  "duty[] follows phase[]");
+    const uint8_t* p = reinterpret_cast<const uint8_t*>(&g) + offsetof(proto::GaitWire, phase);
+    for (uint8_t gene = 1; gene < kParamStride; gene = static_cast<uint8_t>(gene + 2), p += 2) {
+        uint16_t phi, psi;
+        memcpy(&phi, p, sizeof phi);
+        memcpy(&psi, p + sizeof g.phase, sizeof psi);
+        if (phi > 9999) return fail(gene);
+        if (psi > 10000) return fail(static_cast<uint8_t>(gene + 1));
     }
     if (g.stride_cmm > 6000) return fail(kParamStride);
 
