@@ -202,9 +202,12 @@ void ServoFrame::on_compare() {
     case 1:
         // The double-buffer swap happens only here: all servo pins are low, and the tick raised
         // at the frame start (3 ms ago) has normally published this frame's widths.
-        if (ready_ != kNoSchedule) {
-            active_ = (uint8_t)(ready_ - 1);
-            ready_ = kNoSchedule;
+        {
+            const uint8_t r = ready_;   // read once: only publish() sets it, never while this runs
+            if (r != kNoSchedule) {
+                active_ = (uint8_t)(r - 1);
+                ready_ = kNoSchedule;
+            }
         }
         i_ = 0;
         phase_ = 2;
