@@ -55,8 +55,9 @@ namespace {
 int32_t tangent_q8(uint32_t l, uint16_t duty) {
     // As swing_end_tangent_mm: -L (1 - psi) / psi, limited to 2 L (also for psi = 0).
     const uint16_t rest = duty < 10000 ? static_cast<uint16_t>(10000 - duty) : 0;
-    if (duty <= (rest >> 1)) return -static_cast<int32_t>(2 * l);   // rest >= 2 duty, in 16 bits
-    return -static_cast<int32_t>((l * rest + duty / 2) / duty);          // < 2^31
+    // rest >= 2 duty (in 16 bits): the limit; one negation for both.
+    const uint32_t m = duty <= (rest >> 1) ? 2 * l : (l * rest + duty / 2) / duty;   // < 2^31
+    return -static_cast<int32_t>(m);
 }
 }  // namespace
 
