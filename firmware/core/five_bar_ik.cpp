@@ -372,11 +372,11 @@ const GeometryCacheQ& geometry_cache_q(const FiveBarGeometryQ& g) {
 // ceil((v - 2^(d-1)) / 2^d) = (v - 1 + 2^(d-1)) >> d, the same with v - 1.
 __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     if (shift >= 8) {
-        for (uint8_t i = static_cast<uint8_t>(shift - 8); i > 0; --i) v *= 2;
+        for (uint8_t i = shift; i > 8; --i) v *= 2;
         return v;
     }
     if (v < 0) --v;
-    for (uint8_t i = static_cast<uint8_t>(7 - shift); i > 0; --i) v >>= 1;
+    for (uint8_t i = shift; i < 7; ++i) v >>= 1;
     return (v + 1) >> 1;
 }
 
