@@ -329,8 +329,9 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
     // keeps every scaled length below 2^16.
     if (a == 0 || b == 0 || abs_m > 9000 || d > 2 * (static_cast<uint32_t>(a) + b)) return;
     // The finest grid 2^-k mm on which a + b (>= the reach) still fits 30000 steps.
+    // (a + b <= 1500000 >> j is (a + b) 2^j <= 1500000 for integers.)
     uint8_t k = 0;
-    for (uint32_t room = 1500000UL; k < kMaxShift && static_cast<uint32_t>(a) + b <= room; room >>= 1) ++k;
+    for (uint32_t v = static_cast<uint32_t>(a) + b; k < kMaxShift && v <= 1500000UL; v <<= 1) ++k;
     c.shift = k;
     const uint16_t aq = to_grid(a, k);   // cmm -> Q_k mm
     const uint16_t bq = to_grid(b, k);
@@ -376,11 +377,11 @@ const GeometryCacheQ& geometry_cache_q(const FiveBarGeometryQ& g) {
 // ceil((v - 2^(d-1)) / 2^d) = (v - 1 + 2^(d-1)) >> d, the same with v - 1.
 __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     if (shift >= 8) {
-        for (uint8_t i = static_cast<uint8_t>(shift - 8); i > 0; --i) v *= 2;
+        for (uint8_t i = shift; i > 8; --i) v *= 2;
         return v;
     }
     if (v < 0) --v;
-    for (uint8_t i = static_cast<uint8_t>(7 - shift); i > 0; --i) v >>= 1;
+    for (uint8_t i = shift; i < 7; ++i) v >>= 1;
     return (v + 1) >> 1;
 }
 

@@ -41,11 +41,13 @@ FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, P
 }
 
 int32_t cmm_to_q8(int32_t cmm) {
-    // (256 m + 48) / 100 = (64 m + 12) / 25, the product by 256 a byte move where 64 is a
-    // six-step shift loop; |cmm| < 2^23 (the wire's fields are 16-bit).
-    const uint32_t m = static_cast<uint32_t>(cmm < 0 ? -cmm : cmm);
-    const int32_t q = static_cast<int32_t>((m * 256 + 48) / 100);
-    return cmm < 0 ? -q : q;
+    // 2.56 cmm rounded half away from zero as one unsigned division: (256 cmm + 48) / 100 for
+    // cmm >= 0, and for cmm < 0 -floor((256 |cmm| + 48) / 100) = floor((256 cmm + 51) / 100),
+    // both shifted by 2^20 hundreds to stay positive; |cmm| < 2^18 (the wire's fields are 16-bit).
+    // No sign handling around the division (it kept the whole argument across the call).
+    constexpr uint32_t kOffset = 100UL << 20;
+    const uint32_t n = static_cast<uint32_t>(cmm) * 256 + kOffset + (cmm < 0 ? 51 : 48);
+    return static_cast<int32_t>(n / 100) - static_cast<int32_t>(1UL << 20);
 }
 
 namespace {
@@ -53,8 +55,9 @@ namespace {
 int32_t tangent_q8(uint32_t l, uint16_t duty) {
     // As swing_end_tangent_mm: -L (1 - psi) / psi, limited to 2 L (also for psi = 0).
     const uint16_t rest = duty < 10000 ? static_cast<uint16_t>(10000 - duty) : 0;
-    if (duty <= (rest >> 1)) return -static_cast<int32_t>(2 * l);   // rest >= 2 duty, in 16 bits
-    return -static_cast<int32_t>((l * rest + duty / 2) / duty);          // < 2^31
+    // rest >= 2 duty (in 16 bits): the limit; one negation for both.
+    const uint32_t m = duty <= (rest >> 1) ? 2 * l : (l * rest + duty / 2) / duty;   // < 2^31
+    return -static_cast<int32_t>(m);
 }
 }  // namespace
 
@@ -75,10 +78,9 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
 }
 
 namespace {
-// (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: a split into 16-bit
-// halves (a = hi 2^16 + lo, lo unsigned), each half times b.
-// b = 65536 gives a itself; otherwise both halves are 16x16 products (the high one signed,
-// hi = floor(a / 2^16) in [-256, 256)).
+// (a * b) >> 16 for |a| < 2^24 and 0 <= b <= 65536, without a 64-bit product: b = 65536 gives a
+// itself; otherwise a is split into 16-bit halves (a = hi 2^16 + lo, lo unsigned, hi =
+// floor(a / 2^16) in [-256, 256)), each half times b.
 __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
     if (b > 0xFFFFu) return a;
     const uint16_t b16 = static_cast<uint16_t>(b);
@@ -93,7 +95,7 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
     // dx = L/2 - L f for the stance (f = s); for the swing
     // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = m g - (L/2 - L f), f = 3s^2 - 2s^3:
     // one product by L for both. The path's fields are read where they are used (fewer values
-    // kept across the calls).
+    // kept across the calls; out is never part of p).
     out.y_q8 = p.stance_y_q8;
     uint32_t f = s;
     int16_t g = 0;
