@@ -164,7 +164,7 @@ void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
     const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
     int32_t saved_q16[hal::kServoCount];
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) saved_q16[ch] = target_q16_[ch];
+    memcpy(saved_q16, target_q16_, sizeof saved_q16);
     if (trial_pose(0) != IkStatus::ok) {
         trial_dir_ = prev_dir;
         for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, saved_q16[ch]);
