@@ -32,13 +32,15 @@ size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap) {
     *end++ = static_cast<uint8_t>(crc & 0xFF);
     *end++ = static_cast<uint8_t>(crc >> 8);
     uint8_t* code = out;
-    for (; p != end; ++p) {
+    uint8_t dist = 1;   // p - code, kept as a byte (a frame is far shorter than 255)
+    for (uint8_t i = static_cast<uint8_t>(raw); i != 0; --i, ++p, ++dist) {
         if (*p == 0) {
-            *code = static_cast<uint8_t>(p - code);
+            *code = dist;
             code = p;
+            dist = 0;
         }
     }
-    *code = static_cast<uint8_t>(end - code);
+    *code = dist;
     *end = 0x00;
     return raw + 2;
 }
