@@ -85,14 +85,14 @@ LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
     uint8_t b[kLargestPiece];
     uint16_t addr = kCalibrationAddr;
     uint16_t crc = 0xFFFF;
-    bool blank = true;
+    uint8_t all = 0xFF;   // the AND of every byte: 0xFF while all are erased cells
     bool header_ok = false;
     LoadResult first = LoadResult::ok;
     for (uint8_t piece = 0; piece <= kCrcPiece; ++piece) {
         const uint8_t n = piece_size(piece);
         if (!s.read(addr, b, n)) return LoadResult::blank;
         addr = static_cast<uint16_t>(addr + n);
-        for (uint8_t i = 0; i < n; ++i) blank = blank && b[i] == 0xFF;
+        for (uint8_t i = 0; i < n; ++i) all &= b[i];
         if (piece == kCrcPiece) break;   // b holds the stored CRC
         crc = proto::crc16_ccitt(b, n, crc);
         if (piece == 0) {
@@ -109,7 +109,7 @@ LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
             else if (check_servo_calibration(c) != kParamNone) first = LoadResult::invalid;
         }
     }
-    if (blank) return LoadResult::blank;
+    if (all == 0xFF) return LoadResult::blank;
     if (!header_ok || crc != static_cast<uint16_t>(b[0] | (b[1] << 8))) return LoadResult::corrupt;
     return first;
 }
