@@ -72,7 +72,11 @@ __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const Firm
         crc = proto::crc16_ccitt(b, n, crc);
         // (A loop, not memcmp: it was the image's only use of the library routine.)
         ok = ok && s.write(addr, b, n) && s.read(addr, check, n);
-        for (uint8_t i = 0; i < n; ++i) ok = ok && check[i] == b[i];
+        if (ok) {
+            uint8_t diff = 0;   // the OR of every byte's difference: 0 when all match
+            for (uint8_t i = 0; i < n; ++i) diff |= static_cast<uint8_t>(check[i] ^ b[i]);
+            ok = diff == 0;
+        }
         addr = static_cast<uint16_t>(addr + n);
     }
     return ok;
