@@ -64,10 +64,9 @@ uint8_t* FrameDecoder::at(uint8_t i) {
     return reinterpret_cast<uint8_t*>(this) + offsetof(FrameDecoder, frame_) + (i < kFrameHeaderSize ? i : i + 1);
 }
 
-// Out of line: push() has two calls. noclone (here and at push): a copy specialised to the MCU's
-// one decoder reached every member by a 4-byte absolute address; through `this` they are a
-// 2-byte displacement.
-__attribute__((noinline, noclone)) void FrameDecoder::append(uint8_t b) {
+// push()'s one call (both kinds of decoded byte, a block's implied zero and a data byte, go
+// through it).
+void FrameDecoder::append(uint8_t b) {
     if (raw_len_ >= kMaxRawFrame) {
         overrun_ = true;
         return;
@@ -75,20 +74,25 @@ __attribute__((noinline, noclone)) void FrameDecoder::append(uint8_t b) {
     *at(raw_len_++) = b;
 }
 
-// Out of line too: inlined into the firmware's poll loop, every member access was an absolute one.
+// Out of line and not cloned: inlined into the firmware's poll loop (or specialised to the MCU's
+// one decoder), every member access was a 4-byte absolute address; through `this` they are a
+// 2-byte displacement.
 __attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
         receiving_ = true;
         if (overrun_) return Result::none;  // skipping to the next delimiter
+        uint8_t data = byte;
         if (block_left_ == 0) {
             // A code byte. The previous block, unless it was full, stood for a zero.
-            if (block_code_ != 0 && block_code_ != 0xFF) append(0x00);
+            const bool zero = block_code_ != 0 && block_code_ != 0xFF;
             block_code_ = byte;
             block_left_ = static_cast<uint8_t>(byte - 1);
+            if (!zero) return Result::none;
+            data = 0x00;
         } else {
-            append(byte);
             --block_left_;
         }
+        append(data);   // one call site
         return Result::none;
     }
 
