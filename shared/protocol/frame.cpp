@@ -54,7 +54,6 @@ void FrameDecoder::discard_partial() {
     raw_len_ = 0;
     block_left_ = 0;
     block_code_ = 0;
-    receiving_ = false;
     overrun_ = false;
 }
 
@@ -79,7 +78,6 @@ void FrameDecoder::append(uint8_t b) {
 // 2-byte displacement.
 __attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
-        receiving_ = true;
         if (overrun_) return Result::none;  // skipping to the next delimiter
         uint8_t data = byte;
         if (block_left_ == 0) {
@@ -97,7 +95,7 @@ __attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8
     }
 
     // Delimiter: judge what arrived since the previous one; exactly one counter says how it went.
-    if (!receiving_) return Result::none;  // empty frame: an idle line or a flush byte
+    if (block_code_ == 0) return Result::none;  // empty frame: an idle line or a flush byte
     Result result = Result::error;
     unsigned* count;
     if (overrun_) {

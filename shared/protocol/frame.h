@@ -52,7 +52,7 @@ public:
     // What reset() leaves; constexpr, so that a static decoder (the MCU's) is zero bytes in .bss
     // rather than start-up code.
     constexpr FrameDecoder()
-        : frame_{}, tail_{}, raw_len_(0), block_left_(0), block_code_(0), receiving_(false), overrun_(false), stats_{} {}
+        : frame_{}, tail_{}, raw_len_(0), block_left_(0), block_code_(0), overrun_(false), stats_{} {}
 
     // Feeds one byte. Returns Result::frame when this byte is the delimiter of a good frame (then
     // frame() holds it until the next push), Result::error when it is the delimiter of a bad one
@@ -87,8 +87,9 @@ private:
     uint8_t tail_[kFrameCrcSize];  // right after frame_: decoded bytes beyond a full payload
     uint8_t raw_len_;        // decoded bytes so far
     uint8_t block_left_;     // data bytes still expected in the current COBS block
-    uint8_t block_code_;     // code byte of the current block (0 before the first)
-    bool receiving_;         // at least one byte since the last delimiter
+    // Code byte of the current block, 0 before the first: non-zero from the first byte after a
+    // delimiter on (that byte is a code byte), so it also says whether any byte arrived.
+    uint8_t block_code_;
     bool overrun_;
     Stats stats_;
 };
