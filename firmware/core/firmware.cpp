@@ -33,7 +33,7 @@ void Firmware::begin() {
     // The stored calibration, or (blank, corrupt or invalid: cfg_ then holds part of it) the defaults.
     LoadResult loaded = load_calibration(board_.storage, cfg_);
     cal_defaults_ = loaded != LoadResult::ok;
-    if (cal_defaults_) default_firmware_config(cfg_);
+    if (loaded != LoadResult::ok) default_firmware_config(cfg_);
     boot_counter_ = bump_boot_counter(board_.storage);
     reset_cause_ = board_.system.reset_cause();
 
@@ -51,7 +51,7 @@ void Firmware::begin() {
 
     send_hello();
     if (reset_cause_ == hal::ResetCause::watchdog) send_event(proto::EventCode::watchdog_reset, 0, 0);
-    if (cal_defaults_) send_event(proto::EventCode::storage_defaults, static_cast<uint8_t>(loaded), 0);
+    if (loaded != LoadResult::ok) send_event(proto::EventCode::storage_defaults, static_cast<uint8_t>(loaded), 0);
     if (!sensor_ok_)
         send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
 }
