@@ -35,7 +35,8 @@ void Firmware::begin() {
     cal_defaults_ = loaded != LoadResult::ok;
     if (loaded != LoadResult::ok) default_firmware_config(cfg_);
     boot_counter_ = bump_boot_counter(board_.storage);
-    reset_cause_ = board_.system.reset_cause();
+    const hal::ResetCause cause = board_.system.reset_cause();
+    reset_cause_ = cause;
 
     // Limp until told to hold a pose (power_servos then starts the limiters at the targets).
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
@@ -50,7 +51,7 @@ void Firmware::begin() {
     last_telemetry_us_ = now;
 
     send_hello();
-    if (reset_cause_ == hal::ResetCause::watchdog) send_event(proto::EventCode::watchdog_reset, 0, 0);
+    if (cause == hal::ResetCause::watchdog) send_event(proto::EventCode::watchdog_reset, 0, 0);
     if (loaded != LoadResult::ok) send_event(proto::EventCode::storage_defaults, static_cast<uint8_t>(loaded), 0);
     if (!sensor_ok_)
         send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
