@@ -2,7 +2,6 @@
 
 #include "core/fast_math.h"
 
-
 namespace gl {
 namespace {
 inline bool finite(float v) { return v - v == 0.0f; }

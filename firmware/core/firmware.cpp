@@ -76,7 +76,7 @@ uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
 void Firmware::poll() {
     board_.system.watchdog_kick();
     // The telemetry the last tick found due, before any command can change what it reports: the
-    // encoding and the CRC are link work (~1,500 AVR cycles a frame), kept out of the control
+    // encoding and the CRC are link work (~3,700 AVR cycles a frame), kept out of the control
     // tick like every reply.
     if (telemetry_due_) {
         telemetry_due_ = false;

@@ -60,7 +60,8 @@ const uint8_t kSampleRegs[2] = {ina219::kRegBusVoltage, ina219::kRegCurrent};
 }  // namespace
 
 bool Ina219::start_sample() {
-    if (bus_.start_reads(address(), kSampleRegs, 2, 2, sample_rx_)) return true;
+    static_assert(sizeof sample_rx_ == 2 * sizeof kSampleRegs, "two bytes per register read");
+    if (bus_.start_reads(address(), kSampleRegs, sizeof kSampleRegs, 2, sample_rx_)) return true;
     status_ = hal::I2cStatus::busy;
     return false;
 }
