@@ -208,9 +208,11 @@ void bringup_jitter() {
 // AVR_BENCH_PROFILE=1: where the trial's tick cycles go, per function (self time, from
 // `avr-nm -n` of the firmware ELF), per tick of the trial window.
 // With `handlers_only`, only the interrupt handlers (__vector_*) and what they call are listed: the
-// outside-the-tick profile, whose rest is the main loop polling.
+// outside-the-tick profile, whose rest is the main loop polling. With `dump`, the per-address
+// cycles go to AVR_BENCH_PROFILE_DUMP as well (the tick's profile only: the others would
+// overwrite it).
 void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<uint64_t>& to, size_t ticks,
-                         const char* title, bool handlers_only, bool dump_ok = false) {
+                         const char* title, bool handlers_only, bool write_dump) {
     std::string nm = GAITLAB_AVR_SIZE;
     const size_t k = nm.rfind("size");
     if (k == std::string::npos) return;
@@ -226,6 +228,9 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
         if (std::sscanf(line, "%lx %c %n", &a, &type, &off) >= 2 && (type == 'T' || type == 't' || type == 'W' || type == 'w') && a < 0x8000) {
             std::string name(line + off);
             while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
+            // The linker's RAM constants (__stack = 0x8ff, __heap_end) look like weak code
+            // symbols: as such they took over the self time of whatever code follows 0x8ff.
+            if (name == "__stack" || name == "__heap_end") continue;
             syms.emplace_back(a, name);
         }
     }
@@ -234,7 +239,7 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
     uint64_t total = 0;
     // AVR_BENCH_PROFILE_DUMP=file: the tick's cycles per program address too ("0x<addr> <cycles>"),
     // for `avr-addr2line` when a function's self time needs its source lines.
-    const char* dump_path = handlers_only ? nullptr : getenv("AVR_BENCH_PROFILE_DUMP");
+    const char* dump_path = write_dump ? getenv("AVR_BENCH_PROFILE_DUMP") : nullptr;
     FILE* dump = dump_path ? std::fopen(dump_path, "w") : nullptr;
     for (size_t w = 0; w < to.size(); ++w) {
         const uint64_t c = to[w] - (w < from.size() ? from[w] : 0);
@@ -360,10 +365,10 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
                 st.used_bytes, st.free_bytes);
     if (!prof_to.empty()) {
         tick_profile_report(prof_from, prof_to, trial.n, "tick profile", false, true);
-        tick_profile_report(out_from, out_to, trial.n, "interrupt handlers between the ticks", true);
+        tick_profile_report(out_from, out_to, trial.n, "interrupt handlers between the ticks", true, false);
         // The main loop's work between the ticks (the telemetry frames the tick found due, replies)
         // next to its idle polling: what the CPU does outside the control tick.
-        tick_profile_report(out_from, out_to, trial.n, "everything between the ticks (main loop: telemetry, polling; handlers)", false);
+        tick_profile_report(out_from, out_to, trial.n, "everything between the ticks (main loop: telemetry, polling; handlers)", false, false);
     }
 }
 
