@@ -66,8 +66,7 @@ doctest_discover_tests(test_hil TEST_PREFIX "hil: " PROPERTIES LABELS hil RUN_SE
 # The flash and RAM budget of the firmware image (the `avr` preset fails its build over budget;
 # the nested build above only warns, so that the suite still runs an image that grew): the same
 # check as a test, so CI fails when the image no longer fits.
-set(GAITLAB_FLASH_BUDGET 16384 CACHE STRING "flash budget in bytes (half the chip)")
-set(GAITLAB_RAM_BUDGET 1024 CACHE STRING "static RAM budget in bytes (half the chip)")
+include(${PROJECT_SOURCE_DIR}/firmware/targets/atmega328p/budget.cmake)
 add_test(NAME "hil: the firmware image fits its flash and RAM budget"
   COMMAND ${CMAKE_COMMAND} -DSIZE=${GAITLAB_AVR_SIZE_TOOL} -DELF=${GAITLAB_AVR_FW_ELF}
           -DFLASH_MAX=${GAITLAB_FLASH_BUDGET} -DRAM_MAX=${GAITLAB_RAM_BUDGET} -DENFORCE=ON

@@ -1,7 +1,6 @@
 # ATmega328P target layer and firmware images (configured only with GAITLAB_TARGET=avr, through
 # toolchains/avr-gcc.cmake). Each image gets an .elf, a .hex, a size report and a budget check.
-set(GAITLAB_FLASH_BUDGET 16384 CACHE STRING "flash budget in bytes (half the chip)")
-set(GAITLAB_RAM_BUDGET 1024 CACHE STRING "static RAM budget in bytes (half the chip)")
+include(${CMAKE_CURRENT_LIST_DIR}/budget.cmake)
 # ON: an image over budget fails the build (the `avr` preset). The HIL build turns it off so the
 # simulated board can still run an oversized image (the chip has 32 KB / 2 KB) and only warns.
 option(GAITLAB_ENFORCE_BUDGET "fail the build when an image exceeds the flash/RAM budget" ON)
