@@ -1,7 +1,8 @@
 // avr_bench: figures of the ATmega328P firmware, measured on the simulated board (simavr counts
 // every cycle). Prints:
 //  - control tick cost (cycles, worst and mean, and % of the 10 ms tick) of the real firmware,
-//    idle and while running a trial of the paper's active-back gait with telemetry every tick;
+//    idle and while running a trial of the paper's active-back gait with telemetry every 50 ms
+//    (the trainer's) and every 10 ms (every tick);
 //  - servo edge jitter under UART + I2C load (bring-up image: fixed widths, the UART answering a
 //    line every ~2 ms, the INA219 read every tick), and the frame period spread of the real
 //    firmware during the trial;
@@ -147,9 +148,9 @@ void bringup_jitter() {
         std::this_thread::sleep_for(300ms);
         phase = 1;
         // UART load: T after T, each sent once the previous answer (~19 bytes, 1.65 ms at
-        // 115200 baud) is complete. Sent on a wall-clock timer instead, a simulation running
-        // below ~0.83 x real time got commands faster than it could answer them: the monitor's
-        // poll never returned, the tick stopped and the watchdog reset the board mid-bench.
+        // 115200 baud) is complete. On a wall-clock timer, a simulation running below ~0.83 x
+        // real time would get commands faster than it can answer them: the monitor's poll would
+        // never return, the tick would stop and the watchdog would reset the board mid-bench.
         auto end = std::chrono::steady_clock::now() + 3s;
         char buf[512];
         while (std::chrono::steady_clock::now() < end) {
@@ -229,7 +230,7 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
             std::string name(line + off);
             while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
             // The linker's RAM constants (__stack = 0x8ff, __heap_end) look like weak code
-            // symbols: as such they took over the self time of whatever code follows 0x8ff.
+            // symbols: taken as such, they would take over the self time of the code after 0x8ff.
             if (name == "__stack" || name == "__heap_end") continue;
             syms.emplace_back(a, name);
         }

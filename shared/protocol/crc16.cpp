@@ -8,8 +8,8 @@ namespace proto {
 // bit steps of one byte fold into three shifts of x = (crc >> 8) ^ byte, x ^= x >> 4
 // (~4x fewer cycles than the bitwise loop on the AVR; the telemetry frame is CRC'd every time).
 // The new crc (crc << 8) ^ (x << 12) ^ (x << 5) ^ x is put together a byte at a time: high byte
-// crc_lo ^ (x << 4) ^ (x >> 3), low byte (x << 5) ^ x, all 8-bit shifts (the 16-bit x << 5 was
-// a five-step loop on the AVR). Equal for every crc and byte (checked over all 2^24 pairs).
+// crc_lo ^ (x << 4) ^ (x >> 3), low byte (x << 5) ^ x, all 8-bit shifts (a 16-bit x << 5 is a
+// five-step loop on the AVR). Equal for every crc and byte (checked over all 2^24 pairs).
 uint16_t crc16_ccitt(const uint8_t* data, size_t n, uint16_t crc) {
     uint8_t hi = static_cast<uint8_t>(crc >> 8);
     uint8_t lo = static_cast<uint8_t>(crc);

@@ -1,6 +1,5 @@
-// Golden bytes: every message and ACK body of samples::all_frames() as the field-by-field
-// encoders produced it (recorded before messages.cpp became table-driven), and fingerprints of
-// what write()/read() do with a buffer too short at every length. A change here is a change of
+// Golden bytes: every message and ACK body of samples::all_frames() as fixed byte strings, and
+// fingerprints of what write()/read() do with a buffer too short at every length. A change here is a change of
 // the wire format or of what a caller sees, never a refactoring detail.
 #include <doctest/doctest.h>
 #include <stdio.h>
