@@ -36,7 +36,7 @@ add_library(gaitlab_hil_board STATIC
   board/servo_load_model.cpp board/sim_board.cpp
   ${PROJECT_SOURCE_DIR}/firmware/emulator/ina219_model.cpp)   # the shared INA219 register model
 target_include_directories(gaitlab_hil_board PUBLIC board ${PROJECT_SOURCE_DIR}/firmware/emulator)
-target_link_libraries(gaitlab_hil_board PUBLIC gaitlab_simavr util)
+target_link_libraries(gaitlab_hil_board PUBLIC gaitlab_simavr gaitlab_flash util)
 
 add_executable(gaitlab-hil-board board/main.cpp)
 target_link_libraries(gaitlab-hil-board PRIVATE gaitlab_hil_board CLI11::CLI11)

@@ -4,7 +4,13 @@
 //    pulses (ServoLoadModel), switchable present / absent / NACKing at run time,
 //  - every servo and tick-pin edge recorded with its cycle (PinRecorder),
 //  - EEPROM contents optionally loaded from / saved to a file (survives board restarts),
-//  - external and power-on resets on request (the reset flags set as the chip would).
+//  - external and power-on resets on request (the reset flags set as the chip would),
+//  - optionally a real Arduino bootloader in the boot section: the reset vector where the high
+//    fuse's BOOTRST and BOOTSZ put it, SPM writes into the boot section refused as the Arduino lock
+//    bits (0x0F) do, and an external reset each time a program opens the pty (the Uno's DTR
+//    auto-reset), so avrdude flashes it as a real board,
+//  - optionally a UART that stops answering after N bytes from the host (a board losing power
+//    or its cable halfway through a flash).
 // The simulation is throttled to real time (or a multiple) so host-side timeouts mean the same
 // as on the real board.
 #pragma once
@@ -27,8 +33,14 @@ namespace gl::hil {
 enum class SensorMode { present, absent, nack };
 SensorMode parse_sensor_mode(const std::string& s);   // throws on anything else
 
+struct SpmGuard;
+
 struct SimBoardOptions {
-    std::string elf;
+    std::string elf;               // application image; optional with a bootloader (blank flash)
+    std::string bootloader_hex;    // start in this bootloader (Intel HEX) as a board fused for it
+    uint8_t high_fuse = 0xDE;      // with a bootloader: BOOTSZ1:0 + BOOTRST (Uno 0xDE, Nano 0xDA)
+    bool auto_reset = false;       // external reset whenever the pty's slave side is opened
+    uint64_t uart_stop_after = 0;  // stop answering after this many bytes from the host (0 = never)
     std::string pty_link;          // optional symlink to the pty slave
     std::string edges_path;        // optional edge log
     std::string eeprom_path;       // optional EEPROM image (1024 bytes)
@@ -53,11 +65,20 @@ public:
     void set_sensor(SensorMode m);
     void save_eeprom();
     uint64_t cycle() const;
+    uint32_t pc() const;
     double sim_seconds() const;
     const PinRecorder& pins() const { return *pins_; }
     PinRecorder& pins() { return *pins_; }
     const emu::Ina219Model& sensor() const { return ina_; }
     const UartPtyBridge& uart() const { return *pty_; }
+    // With a bootloader: where the reset vector points, SPM page writes and erases done, and
+    // those refused because they aimed at the boot section.
+    uint32_t boot_start() const { return boot_start_; }
+    uint64_t spm_pages_written() const;
+    uint64_t spm_refused() const;
+    uint64_t resets() const { return resets_; }
+    // Byte-wise CRC-32 of the application flash (0 .. boot start), to compare with an image.
+    uint32_t app_flash_crc() const;
     const Ina219TwiSlave& twi() const { return *twi_; }
 
     // Stack high-water mark from the RAM the firmware paints at boot (gl::avr::kStackPaint):
@@ -77,6 +98,7 @@ public:
 
 private:
     void load_eeprom();
+    void load_bootloader();
 
     SimBoardOptions opt_;
     avr_t* avr_ = nullptr;
@@ -87,6 +109,9 @@ private:
     std::unique_ptr<UartPtyBridge> pty_;
     std::unique_ptr<PinRecorder> pins_;
     bool stop_ = false;
+    uint32_t boot_start_ = 0;
+    uint64_t resets_ = 0;
+    std::unique_ptr<SpmGuard> spm_;
     std::vector<uint64_t> profile_;
     std::vector<uint64_t> outside_profile_;
 };

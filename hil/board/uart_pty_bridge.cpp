@@ -2,6 +2,7 @@
 
 #include <avr_uart.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <pty.h>
 #include <sim_avr.h>
 #include <sim_io.h>
@@ -21,7 +22,8 @@ const char* kIrqNames[2] = {"8<pty.in", "8>pty.out"};
 enum { kIn = 0, kOut = 1 };
 }  // namespace
 
-UartPtyBridge::UartPtyBridge(avr_t* avr, const std::string& symlink_path) : avr_(avr) {
+UartPtyBridge::UartPtyBridge(avr_t* avr, const std::string& symlink_path, bool watch_open, uint64_t stop_after)
+    : avr_(avr), watch_open_(watch_open), stop_after_(stop_after) {
     char name[256];
     if (openpty(&master_, &slave_keep_, name, nullptr, nullptr) != 0)
         throw std::runtime_error(std::string("openpty failed: ") + std::strerror(errno));
@@ -59,6 +61,11 @@ UartPtyBridge::UartPtyBridge(avr_t* avr, const std::string& symlink_path) : avr_
     avr_connect_irq(irq_ + kOut, dst);
     avr_irq_register_notify(xon, &UartPtyBridge::on_xon, this);
     avr_irq_register_notify(xoff, &UartPtyBridge::on_xoff, this);
+    if (watch_open_) {
+        close(slave_keep_);   // the port's settings stay with the pty while the master is open
+        slave_keep_ = -1;
+        slave_open_ = false;
+    }
 }
 
 UartPtyBridge::~UartPtyBridge() {
@@ -70,6 +77,7 @@ UartPtyBridge::~UartPtyBridge() {
 void UartPtyBridge::on_output(avr_irq_t*, uint32_t value, void* self) {
     auto* b = static_cast<UartPtyBridge*>(self);
     uint8_t c = static_cast<uint8_t>(value);
+    if (b->stopped_ || !b->slave_open_) return;
     // The pty buffer (~4 KB) only fills if nobody reads: then the byte is lost, as on a wire.
     if (write(b->master_, &c, 1) == 1) ++b->to_host_;
 }
@@ -83,15 +91,31 @@ void UartPtyBridge::on_xon(avr_irq_t*, uint32_t, void* self) {
 void UartPtyBridge::on_xoff(avr_irq_t*, uint32_t, void* self) { static_cast<UartPtyBridge*>(self)->xon_ = false; }
 
 void UartPtyBridge::feed() {
-    while (xon_ && !pending_.empty()) {
+    while (xon_ && !pending_.empty() && !stopped_) {
         uint8_t c = pending_.front();
         pending_.pop_front();
         ++from_host_;
         avr_raise_irq(irq_ + kOut, c);
+        if (stop_after_ && from_host_ >= stop_after_) stopped_ = true;
     }
+    if (stopped_) pending_.clear();
 }
 
 void UartPtyBridge::service() {
+    if (watch_open_) {
+        pollfd p{master_, POLLIN, 0};
+        poll(&p, 1, 0);
+        const bool open_now = !(p.revents & POLLHUP);
+        if (open_now && !slave_open_) {
+            slave_open_ = true;
+            ++opens_;
+            pending_.clear();
+            if (on_open_) on_open_();
+        } else if (!open_now && slave_open_) {
+            slave_open_ = false;
+            pending_.clear();
+        }
+    }
     uint8_t buf[256];
     for (;;) {
         ssize_t n = read(master_, buf, sizeof buf);

@@ -1,178 +1,104 @@
-// gaitlab flash --port PORT [--hex FILE] [--baud 115200|57600] [--avrdude PATH] [--no-wait]
+// gaitlab flash --port PORT [--board uno|nano|nano-old] [--hex FILE] [--baud 115200|57600]
+//               [--avrdude PATH] [--stall-timeout S] [--timeout S] [--no-wait]
 //
-// Flashes the robot firmware through the Arduino bootloader with avrdude (-c arduino: optiboot on
-// the Uno and new Nanos at 115200 baud, the old Nano bootloader at 57600), then waits for the new
-// firmware's HELLO. avrdude checks the device signature (ATmega328P: 1E 95 0F; no -F, so a wrong
-// chip stops it) and verifies the flash after writing (no -V). The HEX file is checked first
-// (record syntax, checksums, size) so a bad file fails here with its line number, not halfway
-// through a flash. avrdude runs without a shell: the arguments go to execvp as they are.
-#include <sys/wait.h>
+// Flashes the robot firmware through the board's Arduino bootloader with avrdude (-c arduino),
+// then waits for the new firmware's HELLO. The HEX file is read and checked first (every record,
+// and the size against what the board's bootloader leaves), so a bad file fails here with its
+// line, not halfway through a flash. avrdude checks the signature (no -F) and verifies after
+// writing (no -V); it runs without a shell under a stall and an overall time limit, and its
+// output is read as it comes (host/flash/avrdude_log.h) to say how far it got when it fails.
 #include <unistd.h>
 
-#include <array>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "command.h"
+#include "flash/avrdude_log.h"
+#include "flash/avrdude_run.h"
+#include "flash/boards.h"
+#include "flash/intel_hex.h"
 #include "link/client.h"
 
 namespace {
 
-constexpr size_t kAtmega328pAppFlash = 32768 - 512;   // optiboot keeps the top 512 bytes
+namespace fs = std::filesystem;
+namespace fl = gl::flash;
 
-// Intel HEX check: every record well formed with a valid checksum, one end record, the data
-// within the application flash. Returns the number of data bytes.
-size_t check_hex(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read HEX file " + path);
-    std::string line;
-    size_t lineno = 0, bytes = 0, top = 0;
-    uint32_t base = 0;
-    bool end = false;
-    auto fail = [&](const std::string& why) {
-        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": " + why);
-    };
-    while (std::getline(in, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.empty()) continue;
-        if (end) fail("data after the end-of-file record");
-        if (line[0] != ':' || line.size() < 11 || (line.size() - 1) % 2) fail("not an Intel HEX record");
-        std::vector<uint8_t> rec;
-        for (size_t i = 1; i < line.size(); i += 2) {
-            unsigned v = 0;
-            if (std::sscanf(line.c_str() + i, "%2x", &v) != 1 || !isxdigit(line[i]) || !isxdigit(line[i + 1]))
-                fail("bad hex digits");
-            rec.push_back(static_cast<uint8_t>(v));
-        }
-        uint8_t sum = 0;
-        for (uint8_t b : rec) sum = static_cast<uint8_t>(sum + b);
-        if (sum != 0) fail("checksum mismatch");
-        const size_t len = rec[0];
-        if (rec.size() != len + 5) fail("length field says " + std::to_string(len) + " data bytes");
-        const uint32_t addr = (uint32_t(rec[1]) << 8) | rec[2];
-        switch (rec[3]) {
-        case 0x00:
-            bytes += len;
-            top = std::max<size_t>(top, base + addr + len);
-            break;
-        case 0x01:
-            end = true;
-            break;
-        case 0x02:
-            base = ((uint32_t(rec[4]) << 8) | rec[5]) << 4;
-            break;
-        case 0x04:
-            base = ((uint32_t(rec[4]) << 8) | rec[5]) << 16;
-            break;
-        case 0x03:
-        case 0x05:
-            break;   // start address records: ignored by the bootloader
-        default:
-            fail("unknown record type " + std::to_string(rec[3]));
-        }
-    }
-    if (!end) throw std::runtime_error(path + ": no end-of-file record (truncated file?)");
-    if (bytes == 0) throw std::runtime_error(path + ": no data records");
-    if (top > kAtmega328pAppFlash)
-        throw std::runtime_error(path + ": image reaches byte " + std::to_string(top) +
-                                 ", beyond the ATmega328P's " + std::to_string(kAtmega328pAppFlash) +
-                                 " bytes of application flash");
-    return bytes;
+constexpr const char* kImage = "gaitlab_fw.hex";
+
+// Where the firmware image is found without --hex: first the host build's own nested AVR build,
+// next to this program (build/host/bin/gaitlab -> build/host/avr-firmware/firmware/), then the
+// avr preset's build seen from the current directory (build/avr/firmware/).
+std::vector<fs::path> default_hex_candidates() {
+    std::vector<fs::path> c;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) c.push_back(exe.parent_path().parent_path() / "avr-firmware" / "firmware" / kImage);
+    c.push_back(fs::path("build") / "avr" / "firmware" / kImage);
+    return c;
 }
 
-struct RunResult {
-    int status;
-    std::string output;
-};
-
-// Runs argv[0] (found on PATH) with these exact arguments, collecting stdout + stderr.
-RunResult run_program(const std::vector<std::string>& args) {
-    int pipefd[2];
-    if (pipe(pipefd) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-    pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-    if (pid == 0) {
-        dup2(pipefd[1], STDOUT_FILENO);
-        dup2(pipefd[1], STDERR_FILENO);
-        close(pipefd[0]);
-        close(pipefd[1]);
-        std::vector<char*> argv;
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execvp(argv[0], argv.data());
-        std::fprintf(stderr, "cannot run %s: %s\n", argv[0], std::strerror(errno));
-        _exit(127);
-    }
-    close(pipefd[1]);
-    RunResult r{0, ""};
-    char buf[512];
-    ssize_t n;
-    while ((n = read(pipefd[0], buf, sizeof buf)) > 0) {
-        r.output.append(buf, size_t(n));
-        std::fwrite(buf, 1, size_t(n), stderr);   // avrdude's progress, as the user expects it
-    }
-    close(pipefd[0]);
-    int st = 0;
-    waitpid(pid, &st, 0);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-    return r;
-}
-
-std::string last_lines(const std::string& s, size_t n) {
-    std::vector<std::string> lines;
-    size_t from = 0;
-    while (from < s.size()) {
-        size_t nl = s.find('\n', from);
-        if (nl == std::string::npos) nl = s.size();
-        if (nl > from) lines.push_back(s.substr(from, nl - from));
-        from = nl + 1;
-    }
-    std::string out;
-    for (size_t i = lines.size() > n ? lines.size() - n : 0; i < lines.size(); ++i) out += (out.empty() ? "" : " | ") + lines[i];
-    return out;
+std::string default_hex() {
+    const auto c = default_hex_candidates();
+    for (const auto& p : c)
+        if (fs::exists(p)) return p.lexically_normal().string();
+    std::string looked;
+    for (const auto& p : c) looked += (looked.empty() ? "" : ", ") + p.lexically_normal().string();
+    throw std::runtime_error("no firmware image (looked for " + looked +
+                             "): build it with `cmake --preset avr && cmake --build build/avr` (gives "
+                             "build/avr/firmware/gaitlab_fw.hex), or `cmake --build build/host --target "
+                             "gaitlab_avr_firmware` (gives build/host/avr-firmware/firmware/gaitlab_fw.hex), or "
+                             "pass --hex FILE");
 }
 
 struct FlashOptions {
     std::string port;
-    std::string hex = std::string(GAITLAB_SOURCE_DIR) + "/build/avr/firmware/gaitlab_fw.hex";
-    unsigned baud = 115200;
+    std::string hex;
+    std::string board = std::string(fl::default_board().name);
+    unsigned baud = 0;   // 0: the board's
     std::string avrdude = "avrdude";
     bool no_wait = false;
     int hello_timeout_ms = 5000;
+    double stall_s = 30;
+    double total_s = 180;
 };
 
 void flash(const FlashOptions& o) {
-    if (o.baud != 115200 && o.baud != 57600)
+    const fl::Board* board = fl::find_board(o.board);
+    if (!board) throw std::invalid_argument("--board " + o.board + ": not one of " + fl::board_names());
+    if (o.baud != 0 && o.baud != 115200 && o.baud != 57600)
         throw std::invalid_argument("--baud " + std::to_string(o.baud) +
                                     ": the Arduino bootloaders talk at 115200 (optiboot: Uno, new Nano) or "
                                     "57600 (old Nano bootloader)");
-    const size_t bytes = check_hex(o.hex);
-    std::fprintf(stderr, "gaitlab flash: %s (%zu bytes) -> %s at %u baud\n", o.hex.c_str(), bytes, o.port.c_str(), o.baud);
+    if (o.stall_s <= 0 || o.total_s <= 0) throw std::invalid_argument("--stall-timeout and --timeout must be positive");
+    const unsigned baud = o.baud ? o.baud : board->baud;
+    const std::string hex = o.hex.empty() ? default_hex() : o.hex;
+
+    const fl::HexImage img = fl::read_intel_hex(hex);
+    if (img.data_bytes() == 0) throw std::runtime_error(hex + ": no data records");
+    if (img.end() > board->app_bytes)
+        throw std::runtime_error(hex + ": the image reaches byte " + std::to_string(img.end()) + ", beyond the " +
+                                 std::to_string(board->app_bytes) + " B that the " + std::string(board->description) +
+                                 "'s bootloader leaves (" + std::string(board->bootloader) + "); is --board " +
+                                 std::string(board->name) + " right?");
+    std::fprintf(stderr, "gaitlab flash: %s (%zu bytes) -> %s, %s, %u baud\n", hex.c_str(), img.data_bytes(),
+                 o.port.c_str(), std::string(board->description).c_str(), baud);
+
     // -D: the bootloader erases page by page itself (a chip erase is not available through it).
     const std::vector<std::string> args = {o.avrdude, "-p", "atmega328p", "-c", "arduino", "-P", o.port,
-                                           "-b", std::to_string(o.baud), "-D", "-U", "flash:w:" + o.hex + ":i"};
-    RunResult r = run_program(args);
-    if (r.status != 0) {
-        std::string hint;
-        if (r.output.find("not in sync") != std::string::npos || r.output.find("not responding") != std::string::npos)
-            hint = " (no bootloader answer: wrong port, or try --baud " + std::string(o.baud == 115200 ? "57600" : "115200") + ")";
-        else if (r.output.find("signature") != std::string::npos)
-            hint = " (device signature is not an ATmega328P's)";
-        throw std::runtime_error("avrdude failed with status " + std::to_string(r.status) + hint + ": " +
-                                 last_lines(r.output, 3));
-    }
-    if (r.output.find("0x1e950f") == std::string::npos)
-        throw std::runtime_error("avrdude succeeded but did not report the ATmega328P signature 0x1e950f");
-    if (r.output.find("verified") == std::string::npos)
-        throw std::runtime_error("avrdude did not report a verified flash");
-    std::fprintf(stderr, "gaitlab flash: written and verified; waiting for HELLO\n");
+                                           "-b", std::to_string(baud), "-D", "-U", "flash:w:" + hex + ":i"};
+    fl::AvrdudeLog log;
+    const fl::RunEnd end = fl::run_avrdude(args, {o.stall_s, o.total_s}, log, [](std::string_view s) {
+        std::fwrite(s.data(), 1, s.size(), stderr);   // avrdude's progress, as the user expects it
+    });
+    const fl::Verdict v = fl::judge(log, end, fl::FlashTarget{o.port, board, baud, o.avrdude});
+    if (!v.ok) throw std::runtime_error(v.message());
+    std::fprintf(stderr, "gaitlab flash: written and verified in %.1f s%s\n", end.seconds,
+                 o.no_wait ? "" : "; waiting for HELLO");
     if (o.no_wait) return;
     gl::link::ClientOptions co;
     co.port = o.port;
@@ -189,10 +115,17 @@ gl::cli::CommandRegistrar reg("flash", [](CLI::App& app) {
     auto o = std::make_shared<FlashOptions>();
     auto* sub = app.add_subcommand("flash", "flash the robot firmware through the Arduino bootloader (avrdude), then wait for HELLO");
     sub->add_option("--port", o->port, "serial port of the board (e.g. /dev/ttyACM0)")->required();
-    sub->add_option("--hex", o->hex, "Intel HEX image (default: build/avr/firmware/gaitlab_fw.hex)");
-    sub->add_option("--baud", o->baud, "bootloader baud rate: 115200 (optiboot, Uno) or 57600 (old Nano)");
-    sub->add_option("--avrdude", o->avrdude, "avrdude program to run");
-    sub->add_option("--hello-timeout-ms", o->hello_timeout_ms, "how long to wait for the new firmware's HELLO");
+    sub->add_option("--board", o->board,
+                    "the board and its bootloader, which set the baud rate and the largest image:\n" + fl::boards_help())
+        ->capture_default_str();
+    sub->add_option("--hex", o->hex,
+                    "Intel HEX image (default: the host build's copy, avr-firmware/firmware/gaitlab_fw.hex next to "
+                    "this program's bin/, else build/avr/firmware/gaitlab_fw.hex under the current directory)");
+    sub->add_option("--baud", o->baud, "override the board's bootloader baud rate: 115200 (optiboot) or 57600 (old Nano)");
+    sub->add_option("--avrdude", o->avrdude, "avrdude program to run")->capture_default_str();
+    sub->add_option("--stall-timeout", o->stall_s, "stop avrdude after this many seconds without progress")->capture_default_str();
+    sub->add_option("--timeout", o->total_s, "stop avrdude after this many seconds in all")->capture_default_str();
+    sub->add_option("--hello-timeout-ms", o->hello_timeout_ms, "how long to wait for the new firmware's HELLO")->capture_default_str();
     sub->add_flag("--no-wait", o->no_wait, "do not wait for HELLO after flashing");
     sub->callback([o] { flash(*o); });
 });
