@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdio>
 #include <fstream>
+#include <string_view>
 
 namespace gl::flash {
 
@@ -98,7 +99,8 @@ HexImage parse_intel_hex(std::istream& in, const std::string& name) {
         const uint8_t* data = rec.data() + 4;
         auto need_len = [&](size_t n) {
             if (len != n)
-                fail(std::string("an ") + type_name(type) + " record carries " + std::to_string(n) + " data bytes, this one " +
+                fail(std::string(std::string_view("aeiou").find(type_name(type)[0]) != std::string_view::npos ? "an " : "a ") +
+                     type_name(type) + " record carries " + std::to_string(n) + " data bytes, this one " +
                      std::to_string(len));
         };
         switch (type) {
