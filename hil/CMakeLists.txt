@@ -48,12 +48,15 @@ file(GLOB hil_test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cp
 add_executable(test_hil ${hil_test_srcs} ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
 # The suite talks to the board through the host's own link code, and predicts the pulse trains
 # with the firmware core built for the host.
-target_link_libraries(test_hil PRIVATE doctest::doctest gaitlab_link gaitlab_fw_core gaitlab_hil_board)
+target_link_libraries(test_hil PRIVATE doctest::doctest gaitlab_link gaitlab_fw_core gaitlab_hil_board gaitlab_flash)
 target_compile_definitions(test_hil PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BINARY_DIR="${PROJECT_BINARY_DIR}"
   GAITLAB_HIL_BOARD_EXE="$<TARGET_FILE:gaitlab-hil-board>"
   GAITLAB_AVR_FW_ELF="${GAITLAB_AVR_FW_ELF}"
-  GAITLAB_AVR_BRINGUP_ELF="${GAITLAB_AVR_BRINGUP_ELF}")
+  GAITLAB_AVR_BRINGUP_ELF="${GAITLAB_AVR_BRINGUP_ELF}"
+  # The real Arduino bootloaders (Debian's arduino-core-avr); the tests that need one skip
+  # without it.
+  GAITLAB_ARDUINO_BOOTLOADERS="/usr/share/arduino/hardware/arduino/avr/bootloaders")
 add_dependencies(test_hil gaitlab-hil-board gaitlab_avr_firmware)
 # `gaitlab flash` is tested end to end when the CLI is part of this build.
 if(TARGET gaitlab)

@@ -34,8 +34,12 @@ SimulatedBoard::SimulatedBoard(const BoardConfig& cfg) {
     edges_path_ = temp_path("edges") + ".txt";
     int in[2], out[2];
     if (pipe(in) != 0 || pipe(out) != 0) throw std::runtime_error("pipe failed");
-    std::vector<std::string> args = {GAITLAB_HIL_BOARD_EXE, "--elf", cfg.elf, "--edges", edges_path_,
+    std::vector<std::string> args = {GAITLAB_HIL_BOARD_EXE, "--edges", edges_path_,
                                      "--ina219", cfg.ina219, "--speed", std::to_string(cfg.speed)};
+    if (!cfg.elf.empty()) args.insert(args.end(), {"--elf", cfg.elf});
+    if (!cfg.bootloader.empty()) args.insert(args.end(), {"--bootloader", cfg.bootloader, "--high-fuse", cfg.high_fuse});
+    if (cfg.auto_reset) args.push_back("--auto-reset");
+    if (cfg.uart_stop_after) args.insert(args.end(), {"--uart-stop-after", std::to_string(cfg.uart_stop_after)});
     if (!cfg.eeprom_path.empty()) {
         args.push_back("--eeprom");
         args.push_back(cfg.eeprom_path);
@@ -60,7 +64,7 @@ SimulatedBoard::SimulatedBoard(const BoardConfig& cfg) {
     signal(SIGPIPE, SIG_IGN);
     for (;;) {
         std::string l = read_line(10s);
-        if (l.empty()) throw std::runtime_error("the simulated board did not start: " + cfg.elf);
+        if (l.empty()) throw std::runtime_error("the simulated board did not start: " + cfg.elf + " " + cfg.bootloader);
         if (l.rfind("PTY ", 0) == 0) pty_ = l.substr(4);
         if (l == "READY") break;
     }

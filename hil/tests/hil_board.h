@@ -20,6 +20,10 @@ struct BoardConfig {
     std::string ina219 = "present";      // present | absent | nack
     std::string eeprom_path;             // optional EEPROM image kept across restarts
     double speed = 1.0;                  // simulated seconds per wall second
+    std::string bootloader;              // start in this bootloader (Intel HEX); elf may then be empty
+    std::string high_fuse = "0xDE";      // with a bootloader: BOOTRST + boot section size
+    bool auto_reset = false;             // reset whenever a program opens the pty (the Uno's DTR)
+    uint64_t uart_stop_after = 0;        // the board stops answering after this many bytes from the host
 };
 
 class SimulatedBoard {
