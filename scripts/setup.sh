@@ -19,6 +19,7 @@ PACKAGES=(
   gcc-avr avr-libc binutils-avr  # firmware for the ATmega328P
   simavr libsimavr-dev libsimavrparts1   # hardware-in-the-loop simulation of the real firmware binary
   avrdude                # flashing the board
+  arduino-core-avr       # the real Arduino bootloaders the HIL suite flashes the simulated board through
   clang libclang-rt-14-dev  # libFuzzer target for the frame parser + command handler
 )
 
