@@ -7,7 +7,8 @@
 // With watch_open the bridge keeps no slave descriptor of its own: the master then reports
 // POLLHUP while no program has the port open, and on_open runs when that ends (a program opened
 // the port), as the DTR line of an Uno's USB serial chip resets the board. The board's output
-// is dropped while the port is closed, as that chip does.
+// is dropped while the port is closed, as that chip does. The state is polled once per service()
+// call, so a close and a reopen within one period are seen as no change.
 // With stop_after > 0 the board stops answering once that many bytes came from the host: later
 // bytes in either direction are dropped.
 #pragma once
