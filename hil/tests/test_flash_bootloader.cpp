@@ -9,6 +9,7 @@
 #include <boost/crc.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -40,7 +41,7 @@ Run run(const std::string& cmd) {
     return r;
 }
 
-bool have_avrdude() { return std::system("avrdude -? > /dev/null 2>&1") != 127 * 256 && std::system("command -v avrdude > /dev/null") == 0; }
+bool have_avrdude() { return std::system("command -v avrdude > /dev/null 2>&1") == 0; }
 
 const std::string kHex = std::string(GAITLAB_AVR_FW_ELF).substr(0, std::string(GAITLAB_AVR_FW_ELF).size() - 4) + ".hex";
 

@@ -7,7 +7,6 @@
 // line, not halfway through a flash. avrdude checks the signature (no -F) and verifies after
 // writing (no -V); it runs without a shell under a stall and an overall time limit, and its
 // output is read as it comes (host/flash/avrdude_log.h) to say how far it got when it fails.
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
