@@ -16,9 +16,9 @@ namespace {
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
-// x / 10, truncated toward zero, without a 16-bit division (the over-current event was the
-// image's only one: 78 bytes of library): |x| * 52429 >> 19 is floor(|x| / 10) for every
-// |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
+// x / 10, truncated toward zero, without a 16-bit division (the over-current event's mA would
+// be its only one, and link the library's 78-byte routine): |x| * 52429 >> 19 is floor(|x| / 10)
+// for every |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
 int16_t div10(int16_t x) {
     const bool neg = x < 0;
     const uint16_t m = static_cast<uint16_t>(neg ? -static_cast<int32_t>(x) : x);
@@ -39,10 +39,8 @@ void Firmware::begin() {
     reset_cause_ = cause;
 
     // Limp until told to hold a pose (power_servos then starts the limiters at the targets).
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
     refresh_servo_maps();
-    servos_on_ = false;
-    state_ = proto::DeviceState::idle;
+    go_limp(proto::DeviceState::idle);
 
     probe_sensor();
     uint32_t now = board_.clock.micros();
@@ -96,31 +94,36 @@ bool Firmware::read_only(uint8_t t) {
            t == proto::kGetTrialResult;
 }
 
-// The reply carries the command's seq (ack() and nack() take it from the command).
+// The kept reply is an ACK or a NACK of the command: its seq is the command's (ack() and nack()
+// take it from the command) and its first payload byte the acked type.
 static_assert(offsetof(proto::Frame, type) == 0 && offsetof(proto::Frame, seq) == 1 && offsetof(proto::Frame, len) == 2,
-              "ReplyCache::reply holds a Frame's type, seq, len and payload in that order");
-void Firmware::remember_reply(uint8_t command_type, const proto::Frame& reply) {
-    ReplyCache& c = last_reply_;
-    c.command_type = command_type;
-    c.valid = reply.len <= kReplyCacheBody && !read_only(command_type);
-    if (c.valid) memcpy(c.reply, &reply, sizeof c.reply);   // len <= kReplyCacheBody: all of it
-}
+              "LastCommand::reply holds a Frame's type, seq, len and payload in that order");
+constexpr uint8_t kKeptSeq = offsetof(proto::Frame, seq);
+constexpr uint8_t kKeptAckedType = offsetof(proto::Frame, payload);
 
-// noclone: a copy specialised to the MCU's one firmware object reached every member by a 4-byte
-// absolute address; through `this` most are a 2-byte displacement.
+// noclone: a copy specialised to the MCU's one firmware object would reach every member by a
+// 4-byte absolute address; through `this` most are a 2-byte displacement.
 // The reply goes into the command's own frame (the decoder's, untouched until the next byte is
 // pushed): no second Frame on the stack, and the seq is the command's already.
 __attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
+    // Every good frame is link activity for the failsafe, a retransmission too.
     last_rx_us_ = board_.clock.micros();
     update_uptime();
-    // A retransmitted command (same seq and type as the last one) is answered again, not re-run.
-    const ReplyCache& c = last_reply_;
-    if (c.valid && f.seq == c.reply[offsetof(proto::Frame, seq)] && f.type == c.command_type) {
-        memcpy(&f, c.reply, sizeof c.reply);   // the payload bytes beyond its len are not sent
+    LastCommand& c = last_command_;
+    const uint16_t crc = decoder_.crc();   // before the reply is built over the frame
+    if (c.reply[0] != 0 && f.seq == c.reply[kKeptSeq] && f.type == c.reply[kKeptAckedType] && f.len == c.len &&
+        crc == c.crc) {
+        // A state-changing command retransmitted: its reply again, byte for byte (the payload
+        // bytes beyond the kept len are not sent).
+        memcpy(&f, c.reply, sizeof c.reply);
     } else {
+        // A new command, or a read-only one again (answered afresh from the current state).
+        c.len = f.len;
+        c.crc = crc;
         const uint8_t type = f.type;
         execute(f);   // every command gets its ACK or NACK (execute reads the command first)
-        remember_reply(type, f);
+        if (f.len <= kReplyCacheBody && !read_only(type)) memcpy(c.reply, &f, sizeof c.reply);
+        else c.reply[0] = 0;
     }
     send(f);
 }
@@ -246,10 +249,15 @@ void Firmware::enter_safe_pose() {
         state_ = proto::DeviceState::holding_pose;
     } else {
         // Geometry without a reachable standing pose: going limp is the only safe choice.
-        servos_on_ = false;
-        for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
-        state_ = proto::DeviceState::idle;
+        go_limp(proto::DeviceState::idle);
     }
+}
+
+// Out of line: boot, STOP, a fault and a geometry without a standing pose.
+__attribute__((noinline)) void Firmware::go_limp(proto::DeviceState s) {
+    servos_on_ = false;
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
+    state_ = s;
 }
 
 void Firmware::end_trial(proto::EndReason reason) {
@@ -267,10 +275,8 @@ void Firmware::end_trial(proto::EndReason reason) {
 
 void Firmware::enter_fault(proto::EventCode why) {
     if (state_ == proto::DeviceState::running_trial) end_trial(proto::EndReason::over_current);
-    state_ = proto::DeviceState::fault;
+    go_limp(proto::DeviceState::fault);
     fault_event_ = why;
-    servos_on_ = false;
-    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) board_.servos.set_pulse_us(ch, 0);
     send_event(why, 0, static_cast<uint16_t>(div10(current_dma())));
 }
 
@@ -354,9 +360,8 @@ void Firmware::send_telemetry() {
 void Firmware::tick(bool frame_start) {
     // The tick's time first, before any bookkeeping: the pose is the gait at this instant, a
     // fixed few cycles after the tick starts. (Read after the once-a-second uptime update below,
-    // every 100th tick came 40..200 us late on the AVR, up to 0.6 us of pulse on a fast servo,
-    // and the HIL prediction of the pulse trains, which times the ticks by their start, missed
-    // those by 1 us.)
+    // every 100th tick's time would be 40..200 us late on the AVR, up to 0.6 us of pulse on a
+    // fast servo, and the HIL prediction of the pulse trains times the ticks by their start.)
     const uint32_t now = board_.clock.micros();
     board_.system.watchdog_kick();
     // The uptime is brought up to date where it is read (frames, telemetry) and once a second
@@ -393,8 +398,7 @@ void Firmware::tick(bool frame_start) {
             } else {
                 cycles_done_ = done;
                 // All four legs at once, at the frame's own tick: every pulse of a frame comes
-                // from one instant of the gait, whichever tick the trial started on. (Two legs
-                // per tick, alternating, made the pulses depend on that parity.)
+                // from one instant of the gait, whichever tick the trial started on.
                 if (frame_start) {
                     const IkStatus st = trial_pose(fraction_q16(in_cycle, period));
                     if (st != IkStatus::ok) {

@@ -9,9 +9,15 @@
 // Nothing in here knows which board it runs on (ArduPilot's AP_HAL shape): the ATmega328P
 // target, the host emulator and the unit tests run this very code.
 //
-// States (proto::DeviceState): idle (servos limp) -> holding_pose (HOLD_POSE, or the safe
-// standing pose after a trial) -> running_trial (START_TRIAL) -> back to holding_pose when the
-// trial ends for any reason; fault (over-current) switches the servos off until CLEAR_FAULT.
+// States (proto::DeviceState; docs/protocol.md section 3.4 has every command in every state):
+//   idle           servos limp: at boot, after STOP from a held pose, after CLEAR_FAULT;
+//   holding_pose   HOLD_POSE's pose, or the safe standing pose a trial ends into, whatever ended
+//                  it (every foot at (x_offset, -stance_height), the back flat: a robot is not
+//                  dropped limp mid-stride);
+//   running_trial  START_TRIAL until the trial ends;
+//   fault          over-current (in any state): servos off until CLEAR_FAULT, which leaves idle.
+// STOP ends a trial into the standing pose and releases a held pose (servos off, idle), so two
+// STOPs always leave the robot idle and limp; in idle and fault it changes nothing.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -32,7 +38,7 @@ constexpr uint32_t kTickPeriodUs = 1000000UL / kTickHz;
 // A servo takes one pulse width per 20 ms frame, so a pose computed between two frame starts
 // would never reach it: the motion runs once per frame, on the tick the target marks as the
 // frame's start (on the ATmega328P the tick raised at the frame start, 3 ms before the pulses
-// rise; the emulator and the tests mark every second tick). Half the tick's former cost.
+// rise; the emulator and the tests mark every second tick).
 constexpr uint8_t kTicksPerServoFrame = static_cast<uint8_t>(kServoFramePeriodUs / kTickPeriodUs);
 static_assert(kServoFramePeriodUs % kTickPeriodUs == 0, "a servo frame is a whole number of ticks");
 
@@ -98,6 +104,7 @@ private:
     // (the failing leg keeps its previous targets).
     IkStatus trial_pose(uint16_t cyc_q16);
     void enter_safe_pose();
+    void go_limp(proto::DeviceState s);   // every pulse off, then state s
     void end_trial(proto::EndReason reason);
     void enter_fault(proto::EventCode why);
     void update_servos();
@@ -115,20 +122,22 @@ private:
     Ina219 ina_;
     uint8_t tx_seq_ = 0;
 
-    // The last reply, resent when the host retransmits a command (same seq and type) instead of
-    // running it again. Only the replies of commands that change state are kept: an ACK without a
-    // body (the acked type alone) or a NACK, 3 bytes at most; a longer reply comes from a
-    // read-only command (HELLO_REQUEST, PING, GET_*), which is simply answered afresh. Saves a
-    // 51-byte Frame of the 2 KB MCU's RAM.
+    // The last executed command, so that its retransmission (the identical frame: same type,
+    // seq, payload length and CRC, the CRC standing for the payload) is not executed again. A
+    // state-changing command's reply is kept and sent again as it was: an ACK without a body
+    // (the acked type alone) or a NACK, 3 bytes at most. A read-only command (HELLO_REQUEST,
+    // PING, GET_*) changes nothing when it runs, so its retransmission is answered afresh from
+    // the current state, and its longer reply needs no room in the 2 KB MCU's RAM.
     static constexpr uint8_t kReplyCacheBody = proto::kNackWireSize;
-    struct ReplyCache {
-        uint8_t command_type;   // what was answered
-        bool valid;             // a reply of a state-changing command is in reply
-        // The reply as a Frame's first bytes: type (ACK or NACK), seq (the command's), len and
-        // the payload, so that it is kept and restored with one copy each.
+    struct LastCommand {
+        uint8_t len;     // the command's payload length
+        uint16_t crc;    // the command's CRC
+        // The kept reply as a Frame's first bytes: type (ACK or NACK; 0 = none kept: at boot and
+        // after a read-only command), seq, len and the payload, kept and restored with one copy
+        // each. It names the command too: its seq is the command's and its first payload byte
+        // the acked type.
         uint8_t reply[offsetof(proto::Frame, payload) + kReplyCacheBody];
     };
-    void remember_reply(uint8_t command_type, const proto::Frame& reply);
     static bool read_only(uint8_t command_type);
 
     bool cal_defaults_ = false;   // set by begin()
@@ -173,7 +182,7 @@ private:
     // The large members last: the scalars above stay within the AVR's short displacement
     // (Y/Z + 0..63) from `this`, which keeps every access to them one instruction.
     proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
-    ReplyCache last_reply_{};
+    LastCommand last_command_{};
     FirmwareConfig cfg_{};
     proto::GaitWire gait_{};        // valid while gait_valid_
     MotionPlanQ plan_{};            // gait_ and cfg_ prepared for the tick (at trial start)

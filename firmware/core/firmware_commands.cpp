@@ -27,8 +27,8 @@ bool refused_in_trial(uint8_t t) {
 void Firmware::execute(proto::Frame& f) {
     const uint8_t t = f.type;
     proto::CommandBody b;
-    // The command's place in the catalogue, a dense value for the switch (its 16 cases one jump
-    // table of 16, where the command types themselves, 0x01..0x25, made one of 37).
+    // The command's place in the catalogue, a dense value for the switch: its 16 cases are one
+    // jump table of 16 entries (the command types themselves span 37 values, 0x01..0x25).
     const uint8_t i = proto::decode_command_index(f, b);
     if (i == proto::kNotCommand) return nack(NackCode::unknown_type);
     if (i == proto::kBadLength) return nack(NackCode::bad_length);
@@ -63,7 +63,11 @@ void Firmware::execute(proto::Frame& f) {
     case proto::command_index(proto::kHoldPose): return cmd_hold_pose(b.hold_pose);
     case proto::command_index(proto::kStartTrial): return cmd_start_trial(b.start_trial);
     case proto::command_index(proto::kStop):
+        // A trial ends into the standing pose (a robot is not dropped mid-stride), a held pose
+        // releases the servos: two STOPs always leave the robot idle and limp. Idle and fault
+        // (servos off already) stay as they are.
         if (state_ == State::running_trial) end_trial(proto::EndReason::stopped_by_host);
+        else if (state_ == State::holding_pose) go_limp(State::idle);
         return ack();
     case proto::command_index(proto::kGetStatus): {
         proto::StatusWire s;
@@ -131,23 +135,32 @@ void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
     ack();
 }
 
-// Out of line: its 36-byte angle array in execute()'s frame made the frame's far accesses dearer;
-// noclone: members through this (see handle_frame).
+// Out of line: its 36-byte angle array would sit in execute()'s frame, beyond the AVR's 63-byte
+// displacement for the frame's other variables; noclone: members through this (see handle_frame).
+// A pose is accepted only when every servo can take it unclamped: the NACK names the HoldPoseWire
+// field (0 mode, 1 + k value[k]; a foot target by its x, 1 + 2i) and nothing changes.
 __attribute__((noinline, noclone)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
-    if (w.mode != proto::kHoldFootTargets && w.mode != proto::kHoldServoAngles) return nack(NackCode::bad_parameter, 0);
-    // Every value as a joint angle: the servo angles mode (raw joint angles for calibration: the
-    // servo map still clamps into the hard limits), and the back in both.
+    const bool feet = w.mode == proto::kHoldFootTargets;
+    if (!feet && w.mode != proto::kHoldServoAngles) return nack(NackCode::bad_parameter, 0);
+    // Every value as a joint angle (the servo angles mode, and the back in both); in the foot
+    // targets mode each leg's IK overwrites its two.
     int32_t angles_q16[hal::kServoCount];
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
-    if (w.mode == proto::kHoldFootTargets) {
-        // The legs' foot targets instead, each leg's IK once: five_bar_ik_q writes the angles only
-        // for an accepted target.
-        const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
-        for (uint8_t i = 0; i < kLegCount; ++i) {
-            if (five_bar_ik_q(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
-                              angles_q16[2 * i + 1]) != IkStatus::ok)
-                return nack(NackCode::unreachable, i);  // param = leg index
+    const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
+        uint8_t field = static_cast<uint8_t>(ch + 1);   // value[ch]
+        if (feet && ch < kBackServo) {
+            field = ch | 1;   // leg ch / 2's x: value[ch & ~1]
+            // The leg's IK at its front motor's channel: five_bar_ik_q writes the angles only for
+            // an accepted target.
+            if ((ch & 1) == 0 && five_bar_ik_q(leg, cmm_to_q8(w.value[ch]), cmm_to_q8(w.value[ch + 1]), angles_q16[ch],
+                                               angles_q16[ch + 1]) != IkStatus::ok)
+                return nack(NackCode::unreachable, field);
         }
+        // The servo map's own pulse, before its clamp: at a limit is accepted, beyond it is not.
+        const proto::ServoCalWire& c = cfg_.servo[ch];
+        const uint16_t p = angle_q16_to_unclamped_us(c, map_[ch], angles_q16[ch]);
+        if (p < c.min_us || p > c.max_us) return nack(NackCode::bad_parameter, field);
     }
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) set_target_q16(ch, angles_q16[ch]);
     power_servos();

@@ -51,7 +51,7 @@ ServoMapQ prepare_servo_map(const proto::ServoCalWire& c) {
     return m;
 }
 
-uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
+uint16_t angle_q16_to_unclamped_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
     uint16_t p = c.centre_us;   // NaN: the centre
     if (angle_q16 != kAngleNanQ16) {
         const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
@@ -71,11 +71,16 @@ uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m,
             const uint16_t x = static_cast<uint16_t>((q + 327680UL) >> 16);
             off = static_cast<uint16_t>(static_cast<uint16_t>(fm::umul16(x, 52429u) >> 16) >> 3);
         }
-        // centre -+ off saturated to the 16-bit range, which the limits lie in: the clamp below
-        // then gives what the exact sum would.
+        // centre -+ off saturated to the 16-bit range, which the limits lie in: clamping it, or
+        // comparing it with the limits, then gives what the exact sum would.
         if ((d < 0) != (c.direction < 0)) p = off < p ? static_cast<uint16_t>(p - off) : 0;
         else p = off < static_cast<uint16_t>(0xFFFFu - p) ? static_cast<uint16_t>(p + off) : 0xFFFFu;
     }
+    return p;
+}
+
+uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
+    uint16_t p = angle_q16_to_unclamped_us(c, m, angle_q16);
     if (p < c.min_us) p = c.min_us;
     if (p > c.max_us) p = c.max_us;   // last: a corrupt calibration with min > max never exceeds max
     return p;

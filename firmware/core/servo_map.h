@@ -31,6 +31,11 @@ struct ServoMapQ {
 ServoMapQ prepare_servo_map(const proto::ServoCalWire& c);
 // c: the calibration m was prepared from (centre and hard limits are read from it).
 uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16);
+// The same pulse before the clamp into [min_us, max_us]: centre_us -+ the rounded offset,
+// saturated to 0..65535 (a range that holds every limit, so angle_q16_to_pulse_us is this
+// clamped). An angle is within the servo's limits exactly when this lies in [min_us, max_us]:
+// HOLD_POSE refuses the others, so that a pose it accepts is driven unclamped.
+uint16_t angle_q16_to_unclamped_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16);
 // The wire's 0.01 deg -> Q16 rad, rounded (|cdeg| <= 32768).
 int32_t cdeg_to_q16(int32_t cdeg);
 // Float radians -> Q16 (round to nearest), saturated to +-2^29 (8192 rad); NaN gives the sentinel

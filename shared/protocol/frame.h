@@ -68,6 +68,11 @@ public:
     // The same frame, writable: a receiver may build its reply in it once it has read the
     // command (the next push starts overwriting it).
     Frame& frame() { return frame_; }
+    // The CRC the last good frame arrived with (it follows the payload in the buffer): with
+    // type, seq and len it tells a retransmission of a frame from a new one without a copy of
+    // the payload. Valid after push() returned Result::frame, until the next push or until a
+    // reply built in frame() overwrites it.
+    uint16_t crc() const;
 
     const Stats& stats() const { return stats_; }
 

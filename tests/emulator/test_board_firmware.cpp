@@ -65,10 +65,15 @@ TEST_CASE("in-process: two boards in one process are independent") {
     CHECK((ha.flags & proto::kHelloFlagCurrentSensorOk) != 0);
     CHECK((hb.flags & proto::kHelloFlagCurrentSensorOk) == 0);
 
-    // A pose on board a moves only a's servos.
+    // A pose on board a moves only a's servos: every joint 10 deg from the default calibration's
+    // zero (the standing pose), well inside its limits.
     proto::HoldPoseWire pose{};
     pose.mode = proto::kHoldServoAngles;
-    for (auto& v : pose.value) v = 9000;  // 90 deg
+    for (uint8_t leg = 0; leg < 4; ++leg) {
+        pose.value[2 * leg] = -4634 + 1000;       // front motor
+        pose.value[2 * leg + 1] = -13366 + 1000;  // rear motor
+    }
+    pose.value[8] = 1000;  // back
     proto::Frame cmd, reply;
     REQUIRE(proto::encode(pose, cmd, ca.next_seq()));
     REQUIRE(ca.command(cmd, &reply));

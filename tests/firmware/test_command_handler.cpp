@@ -1,4 +1,4 @@
-// The command handler: replies, parameter validation naming the parameter, repeats not
+// The command handler: replies, parameter validation naming the parameter, retransmissions not
 // re-executed, state rules, calibration persistence.
 #include <doctest/doctest.h>
 
@@ -93,7 +93,7 @@ TEST_CASE("a gait whose foot path leaves the workspace is refused as unreachable
     CHECK(n.param_index == proto::kParamPath);
 }
 
-TEST_CASE("a repeated command (same seq) is answered again but not executed twice") {
+TEST_CASE("a retransmitted command (the identical frame) is answered again but not executed twice") {
     Board b;
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     proto::Frame start;
@@ -181,7 +181,7 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its ACK again, a repeated read-only com
     CHECK(memcmp(g1.payload, g2.payload, g1.len) == 0);
 }
 
-TEST_CASE("START_TRIAL needs a gait and valid arguments, HOLD_POSE names the unreachable leg") {
+TEST_CASE("START_TRIAL needs a gait and valid arguments, HOLD_POSE names the unreachable leg's x field") {
     Board b;
     CHECK(nack_of(b.cmd(proto::StartTrialWire{7, 1})).code == static_cast<uint8_t>(proto::NackCode::wrong_state));
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
@@ -197,10 +197,10 @@ TEST_CASE("START_TRIAL needs a gait and valid arguments, HOLD_POSE names the unr
         p.value[2 * leg + 1] = -8000;
     }
     CHECK(is_ack(b.cmd(p)));
-    p.value[2 * 2 + 1] = -20000;  // leg 3 (RH) 200 mm down: out of reach
+    p.value[2 * 2 + 1] = -20000;  // leg 2 (RH) 200 mm down: out of reach
     auto n = nack_of(b.cmd(p));
     CHECK(n.code == static_cast<uint8_t>(proto::NackCode::unreachable));
-    CHECK(n.param_index == 2);
+    CHECK(n.param_index == 1 + 2 * 2);   // HoldPoseWire field value[4], leg 2's x
 }
 
 TEST_CASE("bad lengths and unknown types are NACKed, garbage is survived") {

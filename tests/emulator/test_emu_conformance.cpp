@@ -1,0 +1,202 @@
+// The gaitlab-emu program (stepped clock, behind its pty) against docs/protocol.md: a resent
+// command is not executed twice, a reused seq with another body is executed, HOLD_POSE refuses
+// what it would clamp naming the field, STOP ends a trial into the standing pose and releases a
+// held pose. Everything is observed as a client sees it: replies, GET_STATUS and TELEMETRY.
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <functional>
+
+#include "emu_process.h"
+#include "pty_helpers.h"
+#include "session_client.h"
+
+using namespace gl;
+using emu_test::EmuProcess;
+
+namespace {
+
+constexpr uint8_t kIdle = static_cast<uint8_t>(proto::DeviceState::idle);
+constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
+
+// One gaitlab-emu --stepped process and a client on its pty. Board time moves only while the
+// client waits (5 ms steps), so nothing here depends on the wall clock.
+struct Emu {
+    EmuProcess emu{{"--stepped"}};
+    int fd = -1;
+    emu_test::SessionClient c;
+
+    Emu()
+        : c([this](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
+            [this] { return emu_test::read_available(fd, 20); }, [this](uint64_t us) { emu.step(us); }) {
+        REQUIRE(emu.started());
+        const std::string path = emu.read_line();
+        REQUIRE(path.rfind("/dev/pts/", 0) == 0);
+        fd = emu_test::open_serial(path);
+        REQUIRE(fd >= 0);
+        REQUIRE(c.wait_type(proto::kHello, 200000));
+        // No failsafe to race and no telemetry until a test asks for it.
+        REQUIRE(is_ack(send(encoded(proto::LinkConfigWire{10000, 0}), 1)));
+    }
+    ~Emu() {
+        if (fd >= 0) ::close(fd);
+        emu.stop();
+    }
+
+    template <class M>
+    static proto::Frame encoded(const M& m) {
+        proto::Frame f;
+        REQUIRE(proto::encode(m, f, 0));
+        return f;
+    }
+    static proto::Frame empty(uint8_t type) {
+        proto::Frame f;
+        REQUIRE(proto::encode_empty(type, f, 0));
+        return f;
+    }
+    static bool is_ack(const proto::Frame& f) { return f.type == proto::kAck; }
+
+    // f with this seq, sent, and its ACK or NACK.
+    proto::Frame send(proto::Frame f, uint8_t seq) {
+        f.seq = seq;
+        proto::Frame reply{};
+        REQUIRE_MESSAGE(c.command(f, &reply, 2000000), "no reply to " << proto::type_name(f.type) << " seq " << int(seq));
+        return reply;
+    }
+    proto::StatusWire status(uint8_t seq) {
+        proto::StatusWire s{};
+        REQUIRE(proto::decode_ack(send(empty(proto::kGetStatus), seq), s));
+        return s;
+    }
+    // The next TELEMETRY frame that satisfies pred (board time moves while waiting).
+    proto::TelemetryWire telemetry(const std::function<bool(const proto::TelemetryWire&)>& pred, uint64_t max_us = 3000000) {
+        proto::TelemetryWire got{};
+        const bool ok = c.wait_for(
+            [&](const proto::Frame& f) {
+                proto::TelemetryWire t{};
+                if (f.type != proto::kTelemetry || !proto::decode(f, t) || !pred(t)) return false;
+                got = t;
+                return true;
+            },
+            max_us);
+        REQUIRE_MESSAGE(ok, "no such TELEMETRY within " << max_us / 1000 << " ms of board time");
+        return got;
+    }
+};
+
+bool same_frame(const proto::Frame& a, const proto::Frame& b) {
+    return a.type == b.type && a.seq == b.seq && a.len == b.len && std::memcmp(a.payload, b.payload, a.len) == 0;
+}
+
+bool all_off(const proto::TelemetryWire& t) {
+    for (uint16_t w : t.servo_us)
+        if (w != 0) return false;
+    return true;
+}
+bool all_on(const proto::TelemetryWire& t) {
+    for (uint16_t w : t.servo_us)
+        if (w == 0) return false;
+    return true;
+}
+
+proto::HoldPoseWire angles(int16_t back_cdeg) {
+    // The default calibration's zeros (the standing pose), the back as given.
+    proto::HoldPoseWire p{};
+    p.mode = proto::kHoldServoAngles;
+    for (uint8_t leg = 0; leg < 4; ++leg) {
+        p.value[2 * leg] = -4634;
+        p.value[2 * leg + 1] = -13366;
+    }
+    p.value[8] = back_cdeg;
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("gaitlab-emu: a resent STOP is answered again and not executed, the next STOP releases the servos") {
+    Emu e;
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(gl::proto::paper_active_gait_wire()), 2)));
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{20, 1}), 3)));
+    e.c.step(300000);
+    const proto::Frame stop = Emu::empty(proto::kStop);
+    e.c.frames().clear();
+    const proto::Frame first = e.send(stop, 4);
+    REQUIRE(Emu::is_ack(first));
+    // TRIAL_DONE goes out before the STOP's ACK.
+    int done = 0;
+    for (const proto::Frame& f : e.c.frames()) {
+        proto::TrialDoneWire t{};
+        if (f.type != proto::kTrialDone) continue;
+        ++done;
+        REQUIRE(proto::decode(f, t));
+        CHECK(t.end_reason == static_cast<uint8_t>(proto::EndReason::stopped_by_host));
+    }
+    CHECK(done == 1);
+    // The retransmission: the same bytes back, and still standing (executed, it would release).
+    CHECK(same_frame(e.send(stop, 4), first));
+    CHECK(e.status(5).state == kHolding);
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 6)));
+    const proto::TelemetryWire standing = e.telemetry([](const proto::TelemetryWire& w) { return w.state == kHolding; });
+    CHECK(all_on(standing));
+    // A new STOP: idle, every pulse off.
+    REQUIRE(Emu::is_ack(e.send(stop, 7)));
+    CHECK(e.status(8).state == kIdle);
+    CHECK(all_off(e.telemetry([](const proto::TelemetryWire& w) { return w.state == kIdle; })));
+}
+
+TEST_CASE("gaitlab-emu: HOLD_POSE accepts a pulse at a limit, refuses one past it naming the field") {
+    Emu e;
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 2)));
+    // The back servo: 81.04 deg is 2400 us (its max) exactly, 81.05 deg 2401 us.
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(8104)), 3)));
+    const proto::TelemetryWire at_limit = e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 2400; });
+    CHECK(at_limit.state == kHolding);
+    uint8_t seq = 4;
+    for (int16_t v : {int16_t{8105}, int16_t{20000}, int16_t{-8105}}) {
+        CAPTURE(v);
+        const proto::Frame r = e.send(Emu::encoded(angles(v)), seq++);
+        REQUIRE(r.type == proto::kNack);
+        proto::NackWire n{};
+        REQUIRE(proto::decode(r, n));
+        CHECK(n.code == static_cast<uint8_t>(proto::NackCode::bad_parameter));
+        CHECK(n.param_index == 9);   // value[8]
+    }
+    // Leg 2's foot 200 mm down: unreachable, named by its x field.
+    proto::HoldPoseWire feet{};
+    feet.mode = proto::kHoldFootTargets;
+    for (uint8_t leg = 0; leg < 4; ++leg) proto::hold_foot_y(feet, leg) = -8000;
+    proto::hold_foot_y(feet, 2) = -20000;
+    proto::NackWire n{};
+    REQUIRE(proto::decode(e.send(Emu::encoded(feet), seq++), n));
+    CHECK(n.code == static_cast<uint8_t>(proto::NackCode::unreachable));
+    CHECK(n.param_index == 5);
+    // Nothing of the refused poses reached the servos: the back still at 2400 us.
+    CHECK(e.telemetry([](const proto::TelemetryWire&) { return true; }).servo_us[8] == 2400);
+    // STOP from the held pose: idle, every pulse off.
+    REQUIRE(Emu::is_ack(e.send(Emu::empty(proto::kStop), seq++)));
+    CHECK(all_off(e.telemetry([](const proto::TelemetryWire& w) { return w.state == kIdle; })));
+}
+
+TEST_CASE("gaitlab-emu: a command that reuses the seq with another body is executed") {
+    Emu e;
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 2)));
+    // HOLD_POSE seq 9 with the back at 0, then (a restarted host) seq 9 with the back at 10 deg:
+    // 1500 us, then 1500 + round(0.17453 rad x 636.6 us/rad) = 1611 us.
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(0)), 9)));
+    e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 1500; });
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(1000)), 9)));
+    e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 1611; });
+    // PING seq 10 twice with other echo bytes: the second echo is the new body.
+    proto::PingWire p{};
+    p.len = 1;
+    p.echo[0] = 0x11;
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(p), 10)));
+    p.len = 2;
+    p.echo[0] = 0x22;
+    p.echo[1] = 0x33;
+    proto::PingAckWire a{};
+    REQUIRE(proto::decode_ack(e.send(Emu::encoded(p), 10), a));
+    CHECK(a.len == 2);
+    CHECK(a.echo[0] == 0x22);
+    CHECK(a.echo[1] == 0x33);
+}
