@@ -149,7 +149,14 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
 void LinkTrialRobot::stop() noexcept {
     try {
         keepalive_off();
-        if (client_.connected()) client_.stop();
+        // STOP ends a running trial into the standing pose; while the robot holds a pose, STOP
+        // releases its servos (docs/protocol.md 3.4), and the next start pose would then switch
+        // them on at full speed from wherever the robot slumped. So STOP only while a trial runs.
+        // (A trial ending between the two commands leaves the STOP to release the standing pose;
+        // the next hold_start_pose stands the robot up again.)
+        if (client_.connected() &&
+            client_.status().state == static_cast<uint8_t>(proto::DeviceState::running_trial))
+            client_.stop();
     } catch (...) {
     }
 }

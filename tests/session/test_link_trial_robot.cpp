@@ -1,0 +1,41 @@
+// LinkTrialRobot (the trainer's robot over the serial link) against the real firmware in
+// gaitlab-emu: what its stop() leaves the robot doing.
+#include <doctest/doctest.h>
+
+#include "core/defaults.h"
+#include "emu_process.h"
+#include "protocol/paper_gaits.h"
+#include "session/link_trial_robot.h"
+
+using namespace gl;
+using namespace std::chrono_literals;
+
+TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standing, a held start pose too") {
+    emu_test::EmuProcess emu({});   // real time: the link client waits for replies on the wall clock
+    REQUIRE(emu.started());
+    const std::string path = emu.read_line();
+    REQUIRE(!path.empty());
+    link::ClientOptions o;
+    o.port = path;
+    link::Client client(o);
+    client.connect();
+    session::LinkTrialRobotOptions ro;
+    ro.sleep = [](double) {};   // no settling: only the states matter here
+    session::LinkTrialRobot robot(client, default_robot_config(), ro);
+    const auto state = [&] { return client.status().state; };
+    constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
+
+    robot.hold_start_pose(0);
+    REQUIRE(state() == kHolding);
+    robot.stop();   // the cleanup after a failed trial: nothing runs, the robot keeps standing
+    CHECK(state() == kHolding);
+
+    client.set_gait(gl::proto::paper_active_gait_wire());
+    robot.start_trial(20, 1);
+    REQUIRE(state() == static_cast<uint8_t>(proto::DeviceState::running_trial));
+    robot.stop();
+    const auto done = client.wait_trial_done(2s);
+    REQUIRE(done.has_value());
+    CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::stopped_by_host));
+    CHECK(state() == kHolding);
+}
