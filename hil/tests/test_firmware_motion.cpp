@@ -104,6 +104,25 @@ std::vector<ServoFrameSeen> frames_of(const EdgeLog& log) {
     return frames;
 }
 
+// Returns once the simulated board's clock has moved on by ms (16 MHz cycles).
+void wait_sim_ms(SimulatedBoard& sim, uint64_t ms) {
+    const uint64_t until = sim.stat("cycle") + ms * 16000;
+    while (sim.stat("cycle") < until) {
+    }
+}
+
+// The pulse the firmware's integer servo map gives a joint angle (docs/protocol.md, ServoCalWire),
+// before the clamp into the limits.
+int64_t doc_pulse(int64_t cdeg, const proto::ServoCalWire& c) {
+    const auto q16 = [](int64_t v) {
+        const int64_t m = ((((v < 0 ? -v : v) * 47975245) >> 21) + 1) >> 1;
+        return v < 0 ? -m : m;
+    };
+    const int64_t d = q16(cdeg) - q16(c.zero_cdeg);
+    const int64_t off = ((d < 0 ? -d : d) * c.scale_dus_per_rad + 327680) / 655360;
+    return ((d < 0) != (c.direction < 0)) ? c.centre_us - off : c.centre_us + off;
+}
+
 std::array<proto::ServoCalWire, 9> read_cals(link::Client& c) {
     std::array<proto::ServoCalWire, 9> cal{};
     for (uint8_t ch = 0; ch < 9; ++ch) {
@@ -353,13 +372,26 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
             ++nacked;
         }
     };
-    // Joint angles far outside every servo's range, hold them.
+    // Joint angles far outside every servo's range: refused (HOLD_POSE never clamps).
     for (int16_t a : {int16_t(-32768), int16_t(-18000), int16_t(18000), int16_t(32767)}) {
         proto::HoldPoseWire hp{};
         hp.mode = proto::kHoldServoAngles;
         for (auto& v : hp.value) v = a;
-        attempt([&] { rig.client->hold_pose(hp); });
-        std::this_thread::sleep_for(200ms);
+        CHECK_THROWS_AS(rig.client->hold_pose(hp), link::NackError);
+    }
+    // Every servo at the last angle on each side that its limits take: held, pulses at the limits.
+    for (int side : {1, -1}) {
+        proto::HoldPoseWire hp{};
+        hp.mode = proto::kHoldServoAngles;
+        for (uint8_t ch = 0; ch < 9; ++ch) {
+            int32_t a = cal[ch].zero_cdeg;
+            const int64_t limit = side > 0 ? cal[ch].max_us : cal[ch].min_us;
+            const int step = side * cal[ch].direction;   // the way the pulse moves towards that limit
+            while (std::abs(a + step) <= 32767 && side * (doc_pulse(a + step, cal[ch]) - limit) <= 0) a += step;
+            hp.value[ch] = static_cast<int16_t>(a);
+        }
+        rig.client->hold_pose(hp);
+        wait_sim_ms(*rig.sim, 400);
     }
     // Random poses in both modes, random gaits, out-of-range calibrations.
     for (int i = 0; i < 25; ++i) {
@@ -379,7 +411,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
         c.min_us = static_cast<uint16_t>(rng() % 500);       // below the 500 us hardware floor
         c.max_us = static_cast<uint16_t>(2500 + rng() % 4000);
         attempt([&] { rig.client->command(c); });
-        std::this_thread::sleep_for(20ms);
+        wait_sim_ms(*rig.sim, 20);
     }
     CHECK(nacked >= 25);
     // A real trial on top, then let it settle.
