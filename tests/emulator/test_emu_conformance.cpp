@@ -1,13 +1,17 @@
 // The gaitlab-emu program (stepped clock, behind its pty) against docs/protocol.md: a resent
 // command is not executed twice, a reused seq with another body is executed, HOLD_POSE refuses
 // what it would clamp naming the field, STOP ends a trial into the standing pose and releases a
-// held pose. Everything is observed as a client sees it: replies, GET_STATUS and TELEMETRY.
+// held pose; the document's state table walked (three of its four columns), SET_LINK_CONFIG's
+// ranges and the default telemetry period. Everything is observed as a client sees it: replies,
+// GET_STATUS and TELEMETRY.
 #include <doctest/doctest.h>
 
 #include <cstring>
 #include <functional>
 
+#include "core/defaults.h"
 #include "emu_process.h"
+#include "protocol_doc.h"
 #include "pty_helpers.h"
 #include "session_client.h"
 
@@ -18,6 +22,7 @@ namespace {
 
 constexpr uint8_t kIdle = static_cast<uint8_t>(proto::DeviceState::idle);
 constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
+constexpr uint8_t kRunning = static_cast<uint8_t>(proto::DeviceState::running_trial);
 
 // One gaitlab-emu --stepped process and a client on its pty. Board time moves only while the
 // client waits (5 ms steps), so nothing here depends on the wall clock.
@@ -199,4 +204,121 @@ TEST_CASE("gaitlab-emu: a command that reuses the seq with another body is execu
     CHECK(a.len == 2);
     CHECK(a.echo[0] == 0x22);
     CHECK(a.echo[1] == 0x33);
+}
+
+namespace {
+
+proto::HoldPoseWire standing_feet() {
+    proto::HoldPoseWire p{};
+    p.mode = proto::kHoldFootTargets;
+    for (uint8_t leg = 0; leg < 4; ++leg) proto::hold_foot_y(p, leg) = -8000;
+    return p;
+}
+
+// A command of type t that is ACKed where the state lets it run (a gait set, a result present).
+proto::Frame valid_command(uint8_t t) {
+    FirmwareConfig cfg{};
+    default_firmware_config(cfg);
+    switch (t) {
+    case proto::kPing: return Emu::encoded(proto::PingWire{});
+    case proto::kSetGait: return Emu::encoded(gl::proto::paper_active_gait_wire());
+    case proto::kSetServoCal: return Emu::encoded(cfg.servo[3]);
+    case proto::kGetServoCal: return Emu::encoded(proto::ServoIndexWire{3});
+    case proto::kSetGeometry: return Emu::encoded(cfg.geometry);
+    case proto::kSetLinkConfig: return Emu::encoded(proto::LinkConfigWire{10000, 0});
+    case proto::kHoldPose: return Emu::encoded(standing_feet());
+    case proto::kStartTrial: return Emu::encoded(proto::StartTrialWire{1, 1});
+    default: return Emu::empty(t);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("gaitlab-emu: the idle, holding_pose and running_trial columns of docs/protocol.md's state table") {
+    // (The fault column needs a current the program cannot be told to draw: the firmware suite
+    // walks it on the emulated board.)
+    const std::vector<test::StateRule> rules = test::read_state_table();
+    REQUIRE(rules.size() == proto::kCommandCount + 1);
+    Emu e;
+    uint8_t seq = 2;
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(gl::proto::paper_active_gait_wire()), seq++)));
+    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{1, 1}), seq++)));
+    REQUIRE(e.c.wait_type(proto::kTrialDone, 2000000));   // a result to fetch, the robot standing
+    const auto enter = [&](uint8_t s) {
+        uint8_t now = e.status(seq++).state;
+        if (now == kRunning || (s == kIdle && now == kHolding)) {
+            REQUIRE(Emu::is_ack(e.send(Emu::empty(proto::kStop), seq++)));
+            now = e.status(seq++).state;
+        }
+        if (s == kIdle && now == kHolding) REQUIRE(Emu::is_ack(e.send(Emu::empty(proto::kStop), seq++)));
+        if (s == kHolding && now != kHolding) REQUIRE(Emu::is_ack(e.send(Emu::encoded(standing_feet()), seq++)));
+        if (s == kRunning) REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{50, 1}), seq++)));
+        REQUIRE(e.status(seq++).state == s);
+    };
+    for (uint8_t s : {kIdle, kHolding, kRunning}) {
+        for (const test::StateRule& r : rules) {
+            if (r.without_gait) continue;   // the board has a gait here (the firmware suite checks that row)
+            CAPTURE(proto::state_name(s));
+            CAPTURE(proto::type_name(r.type));
+            enter(s);
+            const proto::Frame reply = e.send(valid_command(r.type), seq++);
+            if (!r.refused[s]) {
+                CHECK(Emu::is_ack(reply));
+                continue;
+            }
+            REQUIRE(reply.type == proto::kNack);
+            proto::NackWire n{};
+            REQUIRE(proto::decode(reply, n));
+            CHECK(n.code == *r.refused[s]);
+            CHECK(n.param_index == proto::kParamNone);
+            CHECK(e.status(seq++).state == s);
+        }
+    }
+}
+
+TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 ms from boot, GET_GAIT no_result") {
+    EmuProcess emu({"--stepped"});
+    REQUIRE(emu.started());
+    const std::string path = emu.read_line();
+    const int fd = emu_test::open_serial(path);
+    REQUIRE(fd >= 0);
+    emu_test::SessionClient c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
+                              [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
+    // The first second of board time: the default period.
+    std::vector<uint32_t> t_ms;
+    REQUIRE(c.wait_for(
+        [&](const proto::Frame& f) {
+            proto::TelemetryWire t{};
+            if (f.type != proto::kTelemetry || !proto::decode(f, t)) return false;
+            t_ms.push_back(t.t_ms);
+            return t.t_ms >= 1000;
+        },
+        1500000));
+    CHECK(t_ms.size() == 20);   // 50, 100, ..., 1000 ms
+    for (size_t i = 1; i < t_ms.size(); ++i) CHECK(t_ms[i] - t_ms[i - 1] == 50);
+    proto::Frame r;
+    struct Case {
+        uint16_t failsafe, telemetry;
+        uint8_t param;
+    };
+    uint8_t seq = 1;
+    for (const Case& k : {Case{49, 50, 0}, Case{10001, 50, 0}, Case{500, 9, 1}, Case{500, 10001, 1}}) {
+        CAPTURE(k.failsafe);
+        CAPTURE(k.telemetry);
+        proto::Frame f = Emu::encoded(proto::LinkConfigWire{k.failsafe, k.telemetry});
+        f.seq = seq++;
+        REQUIRE(c.command(f, &r, 2000000));
+        proto::NackWire n{};
+        REQUIRE(proto::decode(r, n));
+        CHECK(n.code == static_cast<uint8_t>(proto::NackCode::bad_parameter));
+        CHECK(n.param_index == k.param);
+    }
+    proto::Frame g = Emu::empty(proto::kGetGait);
+    g.seq = seq++;
+    REQUIRE(c.command(g, &r, 2000000));
+    proto::NackWire n{};
+    REQUIRE(proto::decode(r, n));
+    CHECK(n.code == static_cast<uint8_t>(proto::NackCode::no_result));
+    ::close(fd);
+    emu.stop();
 }
