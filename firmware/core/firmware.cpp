@@ -122,7 +122,7 @@ __attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
         c.crc = crc;
         const uint8_t type = f.type;
         execute(f);   // every command gets its ACK or NACK (execute reads the command first)
-        if (f.len <= kReplyCacheBody && !read_only(type)) memcpy(c.reply, &f, sizeof c.reply);
+        if (f.len <= kKeptReplyBody && !read_only(type)) memcpy(c.reply, &f, sizeof c.reply);
         else c.reply[0] = 0;
     }
     send(f);
@@ -132,7 +132,7 @@ void Firmware::send(const proto::Frame& f) {
     uint8_t buf[proto::kMaxEncodedFrame];
     size_t n = proto::encode_frame(f, buf, sizeof buf);
     // Never block the control loop on a full queue: a dropped reply is recovered by the host's
-    // retransmission (answered from last_reply_ or afresh), a dropped telemetry frame by the next one.
+    // retransmission (answered with the kept reply or afresh), a dropped telemetry frame by the next one.
     if (n == 0 || board_.uart.write_space() < n) return;
     board_.uart.write(buf, n);
 }

@@ -128,7 +128,7 @@ private:
     // (the acked type alone) or a NACK, 3 bytes at most. A read-only command (HELLO_REQUEST,
     // PING, GET_*) changes nothing when it runs, so its retransmission is answered afresh from
     // the current state, and its longer reply needs no room in the 2 KB MCU's RAM.
-    static constexpr uint8_t kReplyCacheBody = proto::kNackWireSize;
+    static constexpr uint8_t kKeptReplyBody = proto::kNackWireSize;
     struct LastCommand {
         uint8_t len;     // the command's payload length
         uint16_t crc;    // the command's CRC
@@ -136,7 +136,7 @@ private:
         // after a read-only command), seq, len and the payload, kept and restored with one copy
         // each. It names the command too: its seq is the command's and its first payload byte
         // the acked type.
-        uint8_t reply[offsetof(proto::Frame, payload) + kReplyCacheBody];
+        uint8_t reply[offsetof(proto::Frame, payload) + kKeptReplyBody];
     };
     static bool read_only(uint8_t command_type);
 
