@@ -2,7 +2,7 @@
 // reopened DIR: the SessionRunner over the given robot and pose stream, DIR/trials.csv
 // exported at the end (also when the run throws), DIR/report.html written unless disabled.
 // `gaitlab experiment` runs each of its sub-sessions through this; `gaitlab train` may switch
-// to it. The robot and pose stream are interfaces, so tests drive it with trainer::SimWorld.
+// to it. The robot and pose stream are interfaces, so tests drive it with trainer::AnalyticRobot.
 #pragma once
 #include <functional>
 #include <string>

@@ -1,4 +1,4 @@
-// Helpers of the report suite: scratch dirs, small sim sessions, HTML table parsing.
+// Helpers of the report suite: scratch dirs, small sessions on the analytic robot, HTML table parsing.
 #pragma once
 #include <unistd.h>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "config/session_file.h"
 #include "trainer/journal.h"
 #include "trainer/session_runner.h"
-#include "trainer/sim_robot.h"
+#include "trainer/analytic_robot.h"
 
 namespace rt {
 
@@ -41,17 +41,17 @@ struct StopAfter : gl::trainer::ProgressReporter {
     }
 };
 
-// Runs a session into dir/journal.sqlite with the analytic sim; stop_after > 0 stops early.
-inline gl::trainer::SessionSummary run_sim_session(const std::string& dir, const std::string& text, int fail_one_in = 0,
+// Runs a session into dir/journal.sqlite with the analytic robot; stop_after > 0 stops early.
+inline gl::trainer::SessionSummary run_analytic_session(const std::string& dir, const std::string& text, int fail_one_in = 0,
                                                    int stop_after = 0) {
     using namespace gl::trainer;
     Journal j = Journal::create(dir + "/journal.sqlite", text, "test.toml");
     auto cfg = gl::config::load_session_text(j.session_text(), j.session_source());
-    SimOptions opt;
+    AnalyticRobotOptions opt;
     opt.fail_one_in = fail_one_in;
-    SimWorld sim(opt);
+    AnalyticRobot robot(opt);
     StopAfter progress;
-    SessionRunner runner(cfg, sim, sim, j, progress);
+    SessionRunner runner(cfg, robot, robot, j, progress);
     progress.runner = &runner;
     progress.n = stop_after;
     return runner.run();

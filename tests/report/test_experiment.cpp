@@ -12,24 +12,24 @@ using gl::trainer::Journal;
 namespace {
 bool close(double a, double b) { return std::fabs(a - b) <= 1e-5 * std::max(std::fabs(a), std::fabs(b)) + 1e-12; }
 
-struct SimTrialWorld : TrialWorld {
-    gl::trainer::SimWorld sim;
-    gl::trainer::TrialRobot& robot() override { return sim; }
-    gl::vision::PoseStream& poses() override { return sim; }
+struct AnalyticTrialWorld : TrialWorld {
+    gl::trainer::AnalyticRobot model;
+    gl::trainer::TrialRobot& robot() override { return model; }
+    gl::vision::PoseStream& poses() override { return model; }
 };
 }  // namespace
 
 TEST_CASE("experiment: run_session runs a session dir to its end, state goes absent -> incomplete -> complete") {
     const std::string dir = rt::scratch("run-session") + "/active-seed1";
     CHECK(session_state(dir) == SessionState::absent);
-    gl::trainer::SimWorld sim;
+    gl::trainer::AnalyticRobot robot;
     {
         auto sd = gl::trainer::create_session_dir_from_text(dir, rt::small_session(2, 1), "test.toml");
         rt::StopAfter stop;
         stop.n = 4;
         SessionRunOptions opt;
         opt.on_runner = [&](gl::trainer::SessionRunner* r) { stop.runner = r; };
-        auto res = run_session(sd, sim, sim, stop, opt);
+        auto res = run_session(sd, robot, robot, stop, opt);
         CHECK(!res.summary.complete);
         CHECK(stop.runner == nullptr);
         CHECK(rt::fs::exists(res.csv_path));
@@ -39,7 +39,7 @@ TEST_CASE("experiment: run_session runs a session dir to its end, state goes abs
     {
         auto sd = gl::trainer::resume_session_dir(dir);
         gl::trainer::ProgressReporter quiet;
-        auto res = run_session(sd, sim, sim, quiet);
+        auto res = run_session(sd, robot, robot, quiet);
         CHECK(res.summary.complete);
         CHECK(res.summary.valid_trials == 10 * 2);
     }
@@ -62,7 +62,7 @@ TEST_CASE("experiment: comparison of active and passive arms over seeds matches 
                          out + "/" + (passive ? "passive" : "active") + "-seed" + std::to_string(seed)};
             rt::fs::create_directories(s.dir);
             // passive seed 2 is cut short after generation 1 (a partial sub-session)
-            rt::run_sim_session(s.dir, rt::small_session(3, seed, passive), 0, passive && seed == 2 ? 10 : 0);
+            rt::run_analytic_session(s.dir, rt::small_session(3, seed, passive), 0, passive && seed == 2 ? 10 : 0);
             sessions.push_back(s);
         }
     }
@@ -119,7 +119,7 @@ TEST_CASE("experiment: payload robustness re-scores a gait per payload with retr
     std::vector<double> payloads_seen;
     WorldFactory make = [&](double p) {
         payloads_seen.push_back(p);
-        return std::make_unique<SimTrialWorld>();
+        return std::make_unique<AnalyticTrialWorld>();
     };
     std::vector<RobustnessGait> gaits{{"trot", gl::trainer::named_gait("trot")},
                                       {"walk", gl::trainer::named_gait("walk")}};

@@ -44,9 +44,9 @@ TEST_CASE("report: inline SVG loses its prolog and gets prefixed ids") {
     CHECK(s.find("url(#p1-grad)") != std::string::npos);
 }
 
-TEST_CASE("report: a 3-generation sim session: numbers match the journal, one SVG per plot") {
+TEST_CASE("report: a 3-generation session on the analytic robot: numbers match the journal, one SVG per plot") {
     const std::string dir = rt::scratch("full");
-    auto sum = rt::run_sim_session(dir, rt::small_session(3, 5), /*fail_one_in=*/3);
+    auto sum = rt::run_analytic_session(dir, rt::small_session(3, 5), /*fail_one_in=*/3);
     REQUIRE(sum.complete);
     Journal j = Journal::open(dir + "/journal.sqlite");
     const auto t = rt::truth(j, 2);
@@ -115,7 +115,7 @@ TEST_CASE("report: a 3-generation sim session: numbers match the journal, one SV
 TEST_CASE("report: partial sessions (1 generation, stopped early, nothing scored, all invalid)") {
     SUBCASE("one generation stopped part-way") {
         const std::string dir = rt::scratch("partial");
-        auto sum = rt::run_sim_session(dir, rt::small_session(3, 7), 0, /*stop_after=*/5);
+        auto sum = rt::run_analytic_session(dir, rt::small_session(3, 7), 0, /*stop_after=*/5);
         CHECK(!sum.complete);
         Journal j = Journal::open(dir + "/journal.sqlite");
         SessionAnalysis a = analyse_session(j);
@@ -133,9 +133,9 @@ TEST_CASE("report: partial sessions (1 generation, stopped early, nothing scored
         {
             Journal j = Journal::create(dir + "/journal.sqlite", rt::small_session(2, 3), "test.toml");
             auto cfg = gl::config::load_session_text(j.session_text(), "test.toml");
-            gl::trainer::SimWorld sim;
+            gl::trainer::AnalyticRobot robot;
             gl::trainer::ProgressReporter quiet;
-            gl::trainer::SessionRunner r(cfg, sim, sim, j, quiet);
+            gl::trainer::SessionRunner r(cfg, robot, robot, j, quiet);
             r.request_stop();  // plans generation 1, then stops before its first trial
             CHECK(!r.run().complete);
         }
@@ -157,16 +157,16 @@ TEST_CASE("report: partial sessions (1 generation, stopped early, nothing scored
         CHECK(rt::table_rows(html, "generations").empty());
     }
     SUBCASE("every attempt invalid") {
-        struct Broken : gl::trainer::SimWorld {
+        struct Broken : gl::trainer::AnalyticRobot {
             void start_trial(int, int) override { throw gl::trainer::TrialFailure("serial link lost: board silent"); }
         };
         const std::string dir = rt::scratch("broken");
         {
             Journal j = Journal::create(dir + "/journal.sqlite", rt::small_session(2, 3), "test.toml");
             auto cfg = gl::config::load_session_text(j.session_text(), "test.toml");
-            Broken sim;
+            Broken robot;
             gl::trainer::ProgressReporter quiet;
-            gl::trainer::SessionRunner r(cfg, sim, sim, j, quiet);
+            gl::trainer::SessionRunner r(cfg, robot, robot, j, quiet);
             CHECK_THROWS_AS(r.run(), gl::trainer::SessionStalled);
         }
         Journal j = Journal::open(dir + "/journal.sqlite");
@@ -185,7 +185,7 @@ TEST_CASE("report: partial sessions (1 generation, stopped early, nothing scored
 
 TEST_CASE("report: without gnuplot the error names it and the Debian package") {
     const std::string dir = rt::scratch("nognuplot");
-    rt::run_sim_session(dir, rt::small_session(1, 3));
+    rt::run_analytic_session(dir, rt::small_session(1, 3));
     Journal j = Journal::open(dir + "/journal.sqlite");
     const std::string empty_bin = dir + "/empty-bin";
     rt::fs::create_directories(empty_bin);

@@ -44,12 +44,12 @@ pid_t spawn(const std::vector<std::string>& args) {
     REQUIRE(pid >= 0);
     if (pid == 0) {
         std::vector<char*> argv;
-        argv.push_back(const_cast<char*>(SESSION_SIM_EXE));
+        argv.push_back(const_cast<char*>(KILLABLE_SESSION_EXE));
         for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
         argv.push_back(nullptr);
         int devnull = ::open("/dev/null", 1);
         if (devnull >= 0) dup2(devnull, 1);
-        execv(SESSION_SIM_EXE, argv.data());
+        execv(KILLABLE_SESSION_EXE, argv.data());
         _exit(127);
     }
     return pid;

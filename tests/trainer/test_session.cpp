@@ -8,7 +8,7 @@
 #include "trainer/journal.h"
 #include "trainer/session_dir.h"
 #include "trainer/session_runner.h"
-#include "trainer/sim_robot.h"
+#include "trainer/analytic_robot.h"
 
 using namespace gl::trainer;
 namespace fs = std::filesystem;
@@ -52,11 +52,11 @@ TEST_CASE("session: full run journals every gait and trial, CSV has the document
     const std::string dir = scratch("full");
     Journal j = Journal::create(dir + "/journal.sqlite", kSmallSession, "small.toml");
     auto cfg = gl::config::load_session_text(j.session_text(), j.session_source());
-    SimOptions opt;
+    AnalyticRobotOptions opt;
     opt.fail_one_in = 3;
-    SimWorld sim(opt);
+    AnalyticRobot robot(opt);
     ProgressReporter quiet;
-    SessionRunner runner(cfg, sim, sim, j, quiet);
+    SessionRunner runner(cfg, robot, robot, j, quiet);
     SessionSummary s = runner.run();
     CHECK(s.complete);
     CHECK(s.gaits == 5 + 5 + 5);
@@ -115,34 +115,34 @@ TEST_CASE("session: stopping and resuming in-process gives the uninterrupted res
     {
         Journal j = Journal::create(ref_dir + "/journal.sqlite", kSmallSession, "small.toml");
         auto cfg = gl::config::load_session_text(j.session_text(), "s");
-        SimOptions opt;
+        AnalyticRobotOptions opt;
         opt.fail_one_in = 3;
-        SimWorld sim(opt);
+        AnalyticRobot robot(opt);
         ProgressReporter quiet;
-        SessionRunner(cfg, sim, sim, j, quiet).run();
+        SessionRunner(cfg, robot, robot, j, quiet).run();
         ref_csv = trials_csv(j);
     }
     {
         Journal j = Journal::create(dir + "/journal.sqlite", kSmallSession, "small.toml");
         auto cfg = gl::config::load_session_text(j.session_text(), "s");
         for (int stop_at : {1, 7, 4, 13}) {
-            SimOptions opt;
+            AnalyticRobotOptions opt;
             opt.fail_one_in = 3;
-            SimWorld sim(opt);
+            AnalyticRobot robot(opt);
             StopAfter stopper;
             stopper.n = stop_at;
-            SessionRunner runner(cfg, sim, sim, j, stopper);
+            SessionRunner runner(cfg, robot, robot, j, stopper);
             stopper.runner = &runner;
             CHECK_FALSE(runner.run().complete);
         }
     }
     Journal j = Journal::open(dir + "/journal.sqlite");
     auto cfg = gl::config::load_session_text(j.session_text(), "s");
-    SimOptions opt;
+    AnalyticRobotOptions opt;
     opt.fail_one_in = 3;
-    SimWorld sim(opt);
+    AnalyticRobot robot(opt);
     ProgressReporter quiet;
-    CHECK(SessionRunner(cfg, sim, sim, j, quiet).run().complete);
+    CHECK(SessionRunner(cfg, robot, robot, j, quiet).run().complete);
     CHECK(trials_csv(j) == ref_csv);
 }
 
@@ -151,9 +151,9 @@ TEST_CASE("session: a passive-back session never moves the back genes") {
     std::string text = std::string(kSmallSession) + "[frozen]\nphib = 0\npsib = 0\n";
     Journal j = Journal::create(dir + "/journal.sqlite", text, "passive.toml");
     auto cfg = gl::config::load_session_text(j.session_text(), "s");
-    SimWorld sim;
+    AnalyticRobot robot;
     ProgressReporter quiet;
-    SessionRunner(cfg, sim, sim, j, quiet).run();
+    SessionRunner(cfg, robot, robot, j, quiet).run();
     for (const auto& g : j.gaits()) {
         CHECK(g.genes.phase(4) == 0.0);
         CHECK(g.genes.duty(4) == 0.0);
@@ -161,9 +161,9 @@ TEST_CASE("session: a passive-back session never moves the back genes") {
 }
 
 TEST_CASE("session: persistent measurement failure stalls the session instead of scoring it") {
-    struct BrokenSensor : SimWorld {
+    struct BrokenSensor : AnalyticRobot {
         TrialOutcome wait_trial_done(double t) override {
-            TrialOutcome o = SimWorld::wait_trial_done(t);
+            TrialOutcome o = AnalyticRobot::wait_trial_done(t);
             o.energy_mj = 0;  // INA219 missing
             return o;
         }
@@ -171,9 +171,9 @@ TEST_CASE("session: persistent measurement failure stalls the session instead of
     const std::string dir = scratch("stall");
     Journal j = Journal::create(dir + "/journal.sqlite", kSmallSession, "small.toml");
     auto cfg = gl::config::load_session_text(j.session_text(), "s");
-    BrokenSensor sim;
+    BrokenSensor robot;
     ProgressReporter quiet;
-    SessionRunner runner(cfg, sim, sim, j, quiet);
+    SessionRunner runner(cfg, robot, robot, j, quiet);
     CHECK_THROWS_WITH_AS(runner.run(), doctest::Contains("energy sensor"), SessionStalled);
     auto trials = j.trials();
     CHECK(trials.size() == static_cast<std::size_t>(cfg.trial.max_retries + 1));

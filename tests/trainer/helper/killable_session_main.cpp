@@ -1,5 +1,5 @@
 // Test helper for the kill/resume tests: runs a training session in DIR against the analytic
-// simulator (trainer/sim_robot.h), creating DIR/journal.sqlite from --session or resuming it,
+// robot model (trainer/analytic_robot.h), creating DIR/journal.sqlite from --session or resuming it,
 // and writes DIR/trials.csv when done. The --kill-* options make the process SIGKILL itself at
 // a chosen point, so tests can reproduce crashes at exact places:
 //   --kill-after-trials K   right after the K-th attempt of this run was committed
@@ -16,7 +16,7 @@
 #include "trainer/csv_export.h"
 #include "trainer/journal.h"
 #include "trainer/session_runner.h"
-#include "trainer/sim_robot.h"
+#include "trainer/analytic_robot.h"
 
 using namespace gl::trainer;
 
@@ -24,12 +24,12 @@ namespace {
 
 int kill_after_trials = -1, kill_mid_trial = -1, kill_after_plan = -1;
 
-class KillingSim : public SimWorld {
+class KillingRobot : public AnalyticRobot {
 public:
-    using SimWorld::SimWorld;
+    using AnalyticRobot::AnalyticRobot;
     TrialOutcome wait_trial_done(double timeout_s) override {
         if (++started_ == kill_mid_trial) std::raise(SIGKILL);
-        return SimWorld::wait_trial_done(timeout_s);
+        return AnalyticRobot::wait_trial_done(timeout_s);
     }
 private:
     int started_ = 0;
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
         else if (dir.empty()) dir = a;
         else { std::fprintf(stderr, "unexpected argument %s\n", a.c_str()); return 1; }
     }
-    if (dir.empty()) { std::fprintf(stderr, "usage: session_sim DIR [--session FILE] [--kill-...]\n"); return 1; }
+    if (dir.empty()) { std::fprintf(stderr, "usage: killable_session DIR [--session FILE] [--kill-...]\n"); return 1; }
     try {
         std::filesystem::create_directories(dir);
         const std::string jpath = dir + "/journal.sqlite";
@@ -72,17 +72,17 @@ int main(int argc, char** argv) {
                               ? Journal::open(jpath)
                               : Journal::create(jpath, gl::config::read_text_file(session), session);
         auto cfg = gl::config::load_session_text(journal.session_text(), journal.session_source());
-        SimOptions opt;
+        AnalyticRobotOptions opt;
         opt.fail_one_in = 4;
-        KillingSim sim(opt);
+        KillingRobot robot(opt);
         KillingProgress progress;
-        SessionRunner runner(cfg, sim, sim, journal, progress);
+        SessionRunner runner(cfg, robot, robot, journal, progress);
         SessionSummary s = runner.run();
         export_trials_csv(journal, dir + "/trials.csv");
         std::printf("complete=%d gaits=%d valid=%d attempts=%d best=%d\n", s.complete, s.gaits, s.valid_trials,
                     s.attempts_this_run, s.best_gait);
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "session_sim: %s\n", e.what());
+        std::fprintf(stderr, "killable_session: %s\n", e.what());
         return 1;
     }
     return 0;

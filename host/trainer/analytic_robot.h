@@ -15,7 +15,7 @@
 
 namespace gl::trainer {
 
-struct SimOptions {
+struct AnalyticRobotOptions {
     double fps = 30;
     double jitter_mm = 0.5;
     int fail_one_in = 0;        // 0: never; n: about one first attempt in n fails
@@ -23,16 +23,16 @@ struct SimOptions {
 };
 
 // Model figures for one gait (exposed for tests).
-struct SimGaitModel {
+struct AnalyticGaitModel {
     double speed_mm_s;
     double curvature_per_mm;
     double power_mw;
 };
-SimGaitModel sim_gait_model(const Genes& g);
+AnalyticGaitModel analytic_gait_model(const Genes& g);
 
-class SimWorld : public TrialRobot, public vision::PoseStream {
+class AnalyticRobot : public TrialRobot, public vision::PoseStream {
 public:
-    explicit SimWorld(SimOptions opt = {}) : opt_(opt) {}
+    explicit AnalyticRobot(AnalyticRobotOptions opt = {}) : opt_(opt) {}
 
     // TrialRobot
     void label(const TrialLabel& l) override { label_ = l; }
@@ -50,7 +50,7 @@ public:
 
 private:
     enum class Fault { none, tracking, link, battery };
-    SimOptions opt_;
+    AnalyticRobotOptions opt_;
     TrialLabel label_;
     Genes genes_;
     Track samples_;

@@ -1,4 +1,4 @@
-#include "trainer/sim_robot.h"
+#include "trainer/analytic_robot.h"
 #include <cmath>
 #include "trainer/rng.h"
 
@@ -17,7 +17,7 @@ double gauss(Rng& r) {  // Box-Muller on our own uniform draws (reproducible eve
 
 }  // namespace
 
-SimGaitModel sim_gait_model(const Genes& g) {
+AnalyticGaitModel analytic_gait_model(const Genes& g) {
     double mean_duty = 0, spread = 0;
     for (std::size_t leg = 0; leg < 4; ++leg) mean_duty += g.duty(leg) / 4;
     // Footfall spread: legs evenly spread around the cycle push continuously.
@@ -29,14 +29,14 @@ SimGaitModel sim_gait_model(const Genes& g) {
     spread = 1.0 - std::hypot(cx, cy) / 4.0;                      // 1: spread, 0: all in phase
     const double duty_eff = std::exp(-std::pow((mean_duty - 0.6) / 0.25, 2));
     const double back = 1.0 + 0.4 * g.duty(4) * std::sin(M_PI * g.duty(4)) * std::cos(2 * M_PI * g.phase(4));
-    SimGaitModel m;
+    AnalyticGaitModel m;
     m.speed_mm_s = g.L_mm() * 1000.0 / g.T_ms() * (0.2 + 0.8 * duty_eff) * (0.3 + 0.7 * spread) * back;
     m.curvature_per_mm = 0.004 * ((g.duty(0) + g.duty(1)) - (g.duty(2) + g.duty(3)));
     m.power_mw = 800 + 1500 * mean_duty + 600 * g.duty(4) + 2000 * 100.0 / g.T_ms();
     return m;
 }
 
-void SimWorld::start_trial(int cycles, int direction) {
+void AnalyticRobot::start_trial(int cycles, int direction) {
     ++trials_started_;
     uint64_t key = 0x5eed;
     for (std::size_t i = 0; i < kGeneCount; ++i) key = mix(key, static_cast<uint64_t>(genes_[i] * 1e9));
@@ -47,7 +47,7 @@ void SimWorld::start_trial(int cycles, int direction) {
     if (opt_.fail_one_in > 0 && label_.attempt == 1 && rng.index(static_cast<std::size_t>(opt_.fail_one_in)) == 0)
         fault_ = static_cast<Fault>(1 + rng.index(3));
 
-    const SimGaitModel m = sim_gait_model(genes_);
+    const AnalyticGaitModel m = analytic_gait_model(genes_);
     trial_s_ = cycles * genes_.T_ms() / 1000.0;
     const double speed = m.speed_mm_s < 2.0 ? 0.0 : m.speed_mm_s;  // too feeble to move: stands still
     samples_.clear();
@@ -78,18 +78,18 @@ void SimWorld::start_trial(int cycles, int direction) {
     }
 }
 
-bool SimWorld::next(vision::PoseSample& out, double) {
+bool AnalyticRobot::next(vision::PoseSample& out, double) {
     if (!running_ || cursor_ >= samples_.size()) return false;
     out = samples_[cursor_++];
     return true;
 }
 
-void SimWorld::stop() noexcept {
+void AnalyticRobot::stop() noexcept {
     if (running_ && stopped_at_s_ < 0 && cursor_ > 0) stopped_at_s_ = samples_[cursor_ - 1].t_s - samples_.front().t_s;
     running_ = false;
 }
 
-TrialOutcome SimWorld::wait_trial_done(double) {
+TrialOutcome AnalyticRobot::wait_trial_done(double) {
     if (fault_ == Fault::link) {
         running_ = false;
         throw TrialFailure("link lost: no TRIAL_DONE (simulated)");
@@ -97,12 +97,12 @@ TrialOutcome SimWorld::wait_trial_done(double) {
     const double duration = stopped_at_s_ >= 0 ? stopped_at_s_ : trial_s_;
     running_ = false;
     TrialOutcome o;
-    const SimGaitModel m = sim_gait_model(genes_);
+    const AnalyticGaitModel m = analytic_gait_model(genes_);
     o.duration_s = duration;
     o.energy_mj = m.power_mw * duration;
     o.charge_mas = o.energy_mj / 6.0;  // 6 V servo supply
     o.end_reason = stopped_at_s_ >= 0 ? "stopped" : "cycles_done";
-    o.telemetry = "sim: mean power " + std::to_string(static_cast<int>(m.power_mw)) + " mW";
+    o.telemetry = "analytic model: mean power " + std::to_string(static_cast<int>(m.power_mw)) + " mW";
     if (fault_ == Fault::battery) o.failure = "battery low: 5.4 V (simulated)";
     return o;
 }
