@@ -25,7 +25,7 @@
 #include "report/analysis.h"
 #include "report/gnuplot.h"
 #include "report/html.h"
-#include "session/run_setup.h"
+#include "rig/rig.h"
 #include "session/session_overrides.h"
 #include "trainer/genes.h"
 #include "trainer/plain_number.h"
@@ -40,7 +40,7 @@ struct ExperimentArgs {
     std::string out, active, passive;
     std::vector<unsigned long long> seeds{1, 2, 3};
     std::optional<int> generations;
-    gl::session::RunSpec run;
+    gl::rig::RigSpec rig;
     std::vector<double> payloads;
     int robustness_repeats = 3;
     std::vector<std::string> gaits;
@@ -54,11 +54,11 @@ extern "C" void gaitlab_experiment_on_sigint(int) {
     if (g_runner) g_runner->request_stop();
 }
 
-struct SetupWorld : gl::report::TrialWorld {
-    explicit SetupWorld(const gl::session::RunSpec& spec) : setup(spec) {}
-    gl::trainer::TrialRobot& robot() override { return setup.robot(); }
-    gl::vision::PoseStream& poses() override { return setup.poses(); }
-    gl::session::RunSetup setup;
+struct PayloadRig : gl::report::TrialRig {
+    explicit PayloadRig(const gl::rig::RigSpec& spec) : rig(spec) {}
+    gl::trainer::TrialRobot& robot() override { return rig.robot(); }
+    gl::vision::PoseStream& poses() override { return rig.poses(); }
+    gl::rig::Rig rig;
 };
 
 std::string source_file(const std::string& given, const char* name) {
@@ -89,10 +89,10 @@ bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string&
         std::printf("%s: new session (%s arm, %s, seed %llu, %d generations)\n", dir.c_str(), arm.c_str(),
                     file.c_str(), seed, sd->config.ga.generations);
     }
-    gl::session::RunSpec spec = a.run;
+    gl::rig::RigSpec spec = a.rig;
     spec.seed = static_cast<unsigned>(sd->config.ga.seed);
-    gl::session::RunSetup setup(spec);
-    std::printf("%s\n", setup.describe().c_str());
+    gl::rig::Rig rig(spec);
+    std::printf("%s\n", rig.describe().c_str());
     std::fflush(stdout);
     gl::trainer::ConsoleProgress progress(stdout);
     gl::report::SessionRunOptions opt;
@@ -101,11 +101,11 @@ bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string&
         g_runner = r;
         if (r && g_stop) r->request_stop();
     };
-    auto res = gl::report::run_session(*sd, setup.robot(), setup.poses(), progress, opt);
+    auto res = gl::report::run_session(*sd, rig.robot(), rig.poses(), progress, opt);
     const auto& sum = res.summary;
     std::printf("%s: %s: %d gaits, %d valid trials; best gait %d, score %.6g\n", dir.c_str(),
                 sum.complete ? "complete" : "stopped", sum.gaits, sum.valid_trials, sum.best_gait, sum.best_score);
-    std::string st = setup.stats();
+    std::string st = rig.stats();
     if (!st.empty()) std::printf("%s\n", st.c_str());
     return sum.complete;
 }
@@ -140,14 +140,14 @@ gl::cli::CommandRegistrar reg("experiment", [](CLI::App& app) {
     sub->add_option("--generations", a->generations, "override the number of generations of new sub-sessions");
     sub->add_option("--active", a->active, "session file of the active arm; default: config/session.toml");
     sub->add_option("--passive", a->passive, "session file of the passive arm; default: config/session-passive.toml");
-    sub->add_option("--robot", a->run.robot, "serial port of the board, 'auto', or 'sim'")->capture_default_str();
-    sub->add_option("--camera", a->run.camera, "/dev/videoN, index, video file, image pattern, or 'sim'")
+    sub->add_option("--robot", a->rig.robot, "serial port of the board, 'auto', or 'sim'")->capture_default_str();
+    sub->add_option("--camera", a->rig.camera, "/dev/videoN, index, video file, image pattern, or 'sim'")
         ->capture_default_str();
-    sub->add_option("--robot-file", a->run.robot_file, "robot description (TOML); default: built-in geometry");
-    sub->add_option("--arena", a->run.arena_file, "arena file (TOML); default: config/arena.toml");
-    sub->add_option("--intrinsics", a->run.intrinsics_file, "camera intrinsics (OpenCV YAML)");
-    sub->add_option("--eeprom", a->run.eeprom_file, "sim: EEPROM file of the emulated board");
-    sub->add_flag("--realtime", a->run.realtime, "sim: run the world in real time instead of virtual time");
+    sub->add_option("--robot-file", a->rig.robot_file, "robot description (TOML); default: built-in geometry");
+    sub->add_option("--arena", a->rig.arena_file, "arena file (TOML); default: config/arena.toml");
+    sub->add_option("--intrinsics", a->rig.intrinsics_file, "camera intrinsics (OpenCV YAML)");
+    sub->add_option("--eeprom", a->rig.eeprom_file, "sim: EEPROM file of the emulated board");
+    sub->add_flag("--realtime", a->rig.realtime, "sim: run the world in real time instead of virtual time");
     sub->add_option("--payload-g", a->payloads,
                     "robustness: payloads in grams, comma separated (0 is always added): re-score each arm's best gait")
         ->delimiter(',');
@@ -207,14 +207,14 @@ gl::cli::CommandRegistrar reg("experiment", [](CLI::App& app) {
             if (gaits.empty()) {
                 std::printf("robustness: no scored gait to re-score\n");
             } else {
-                gl::session::RunSpec base = a->run;
+                gl::rig::RigSpec base = a->rig;
                 base.seed = static_cast<unsigned>(a->seeds.front());
-                gl::report::WorldFactory make = [base](double payload) {
-                    gl::session::RunSpec spec = base;
+                gl::report::RigFactory make = [base](double payload) {
+                    gl::rig::RigSpec spec = base;
                     spec.payload_g = payload;
-                    auto w = std::make_unique<SetupWorld>(spec);
+                    auto w = std::make_unique<PayloadRig>(spec);
                     std::printf("robustness: payload %s g: %s\n", gl::trainer::plain_number(payload).c_str(),
-                                w->setup.describe().c_str());
+                                w->rig.describe().c_str());
                     return w;
                 };
                 robust = gl::report::run_robustness(gaits, payloads, a->robustness_repeats, cfg, make, stdout);

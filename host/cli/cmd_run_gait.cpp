@@ -7,8 +7,8 @@
 
 #include "command.h"
 #include "config/session_file.h"
-#include "run_options.h"
-#include "session/run_setup.h"
+#include "rig_options.h"
+#include "rig/rig.h"
 #include "trainer/genes.h"
 #include "trainer/trial_runner.h"
 
@@ -17,7 +17,7 @@ struct RunGaitArgs {
     std::string gait, config;
     int repeats = 3;
     bool alternate = true;
-    gl::session::RunSpec run;
+    gl::rig::RigSpec rig;
 };
 
 gl::cli::CommandRegistrar reg("run-gait", [](CLI::App& app) {
@@ -30,14 +30,14 @@ gl::cli::CommandRegistrar reg("run-gait", [](CLI::App& app) {
     sub->add_option("--repeats", a->repeats, "trials to run")->capture_default_str()->check(CLI::Range(1, 1000));
     sub->add_option("--config", a->config, "session file for the trial and fitness settings (default: the paper's)");
     sub->add_flag("!--no-alternate", a->alternate, "walk forward every time instead of alternating direction");
-    gl::cli::add_run_options(sub, a->run);
+    gl::cli::add_rig_options(sub, a->rig);
     sub->callback([a] {
         gl::trainer::Genes genes = gl::trainer::parse_gene_string(a->gait);
         gl::config::SessionConfig cfg =
             a->config.empty() ? gl::config::SessionConfig{} : gl::config::load_session_file(a->config);
-        gl::session::RunSetup setup(a->run);
-        std::fprintf(stderr, "%s\n", setup.describe().c_str());
-        gl::trainer::TrialRunner runner(cfg.trial, cfg.fitness, setup.robot(), setup.poses());
+        gl::rig::Rig rig(a->rig);
+        std::fprintf(stderr, "%s\n", rig.describe().c_str());
+        gl::trainer::TrialRunner runner(cfg.trial, cfg.fitness, rig.robot(), rig.poses());
         int valid = 0;
         for (int r = 1; r <= a->repeats; ++r) {
             gl::trainer::TrialLabel label;
@@ -61,7 +61,7 @@ gl::cli::CommandRegistrar reg("run-gait", [](CLI::App& app) {
             std::cout << j.dump() << std::endl;
             valid += rec.valid;
         }
-        std::string st = setup.stats();
+        std::string st = rig.stats();
         if (!st.empty()) std::fprintf(stderr, "%s\n", st.c_str());
         if (valid == 0) throw gl::cli::Exit{3};
     });

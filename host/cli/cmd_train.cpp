@@ -10,11 +10,11 @@
 #include <optional>
 
 #include "command.h"
-#include "run_options.h"
+#include "rig_options.h"
 #include "config/config_error.h"
 #include "config/session_file.h"
 #include "report/session_run.h"
-#include "session/run_setup.h"
+#include "rig/rig.h"
 #include "session/session_overrides.h"
 #include "trainer/progress.h"
 #include "trainer/session_dir.h"
@@ -23,7 +23,7 @@
 namespace {
 struct TrainArgs {
     std::string config, out, resume;
-    gl::session::RunSpec run;
+    gl::rig::RigSpec rig;
     std::optional<unsigned long long> seed;
     std::optional<int> generations;
     bool no_report = false;
@@ -44,7 +44,7 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->add_option("--seed", a->seed, "override the session's GA seed (also seeds the sim)");
     sub->add_option("--generations", a->generations, "override the number of generations");
     sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
-    gl::cli::add_run_options(sub, a->run);
+    gl::cli::add_rig_options(sub, a->rig);
     sub->callback([a] {
         if (a->out.empty() == a->resume.empty())
             throw std::invalid_argument("give exactly one of --out DIR (new session) or --resume DIR");
@@ -61,11 +61,11 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                                                                     a->generations);
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
-        a->run.seed = static_cast<unsigned>(sd->config.ga.seed);
+        a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);
         std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,
                     static_cast<unsigned long long>(sd->config.ga.seed));
-        gl::session::RunSetup setup(a->run);
-        std::printf("%s\n", setup.describe().c_str());
+        gl::rig::Rig rig(a->rig);
+        std::printf("%s\n", rig.describe().c_str());
         std::fflush(stdout);
 
         gl::trainer::ConsoleProgress progress(stdout);
@@ -76,13 +76,13 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             std::signal(SIGINT, on_sigint);
             std::signal(SIGTERM, on_sigint);
         };
-        gl::report::SessionRunResult res = gl::report::run_session(*sd, setup.robot(), setup.poses(), progress, ro);
+        gl::report::SessionRunResult res = gl::report::run_session(*sd, rig.robot(), rig.poses(), progress, ro);
         g_runner = nullptr;
         const gl::trainer::SessionSummary& sum = res.summary;
         std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",
                     sum.complete ? "session complete" : "session stopped (resume with --resume)", sum.gaits,
                     sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
-        std::string st = setup.stats();
+        std::string st = rig.stats();
         if (!st.empty()) std::printf("%s\n", st.c_str());
         std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(), res.csv_path.c_str());
         if (!res.report_path.empty()) std::printf("report:  %s\n", res.report_path.c_str());

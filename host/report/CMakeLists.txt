@@ -4,7 +4,7 @@
 # payload robustness re-scoring, and run_session() (the part of `gaitlab train` that runs a
 # session directory to its end, shared with `gaitlab experiment`). Plots are SVG made by
 # gnuplot (Debian gnuplot-nox) run as a subprocess without a shell. Needs gaitlab_trainer only:
-# the robot and pose stream come in as interfaces (the CLI builds them with gaitlab_session).
+# the robot and pose stream come in as interfaces (the CLI builds them with gaitlab_rig).
 add_library(gaitlab_report STATIC
   analysis.cpp gnuplot.cpp html.cpp report.cpp comparison.cpp session_run.cpp robustness.cpp)
 target_include_directories(gaitlab_report PUBLIC ${PROJECT_SOURCE_DIR}/host)

@@ -7,15 +7,15 @@
 namespace gl::report {
 
 RobustnessResult run_robustness(const std::vector<RobustnessGait>& gaits, const std::vector<double>& payloads_g,
-                                int repeats, const config::SessionConfig& cfg, const WorldFactory& make_world,
+                                int repeats, const config::SessionConfig& cfg, const RigFactory& make_rig,
                                 std::FILE* log) {
     RobustnessResult res;
     if (repeats < 1) throw std::invalid_argument("robustness: repeats must be at least 1");
     std::vector<std::vector<RobustnessRow>> by_gait(gaits.size());
     int total_attempts = 0;
     for (double payload : payloads_g) {
-        std::unique_ptr<TrialWorld> world = make_world(payload);
-        trainer::TrialRunner runner(cfg.trial, cfg.fitness, world->robot(), world->poses());
+        std::unique_ptr<TrialRig> rig = make_rig(payload);
+        trainer::TrialRunner runner(cfg.trial, cfg.fitness, rig->robot(), rig->poses());
         for (std::size_t gi = 0; gi < gaits.size(); ++gi) {
             RobustnessRow row;
             row.gait = gaits[gi].label;

@@ -1,6 +1,6 @@
 // The robustness test of the eight-legged seed (SPEC 8): re-score gaits (a session's best, or
-// a given gait) with an added payload on the body. For every payload one world is built (for
-// the sim: a RunSetup with RunSpec.payload_g), each gait is run `repeats` times through the
+// a given gait) with an added payload on the body. For every payload one rig is built (for
+// the sim: a rig::Rig with RigSpec.payload_g), each gait is run `repeats` times through the
 // trainer's TrialRunner with the session's trial and fitness settings, invalid attempts are
 // retried up to trial.max_retries times, and the per-payload means of score, speed and energy
 // are recorded (DIR/robustness.csv, a table in comparison.html, and printed).
@@ -22,14 +22,15 @@ struct RobustnessGait {
     trainer::Genes genes;
 };
 
-// What one payload's trials run against.
-class TrialWorld {
+// What one payload's trials run against: a robot and the pose stream that tracks it (the CLI
+// gives a rig::Rig, the tests the analytic robot model).
+class TrialRig {
 public:
-    virtual ~TrialWorld() = default;
+    virtual ~TrialRig() = default;
     virtual trainer::TrialRobot& robot() = 0;
     virtual vision::PoseStream& poses() = 0;
 };
-using WorldFactory = std::function<std::unique_ptr<TrialWorld>(double payload_g)>;
+using RigFactory = std::function<std::unique_ptr<TrialRig>(double payload_g)>;
 
 struct RobustnessTrial {
     std::string gait;
@@ -56,7 +57,7 @@ struct RobustnessResult {
 
 // log: one line per attempt (nullptr: quiet).
 RobustnessResult run_robustness(const std::vector<RobustnessGait>& gaits, const std::vector<double>& payloads_g,
-                                int repeats, const config::SessionConfig& cfg, const WorldFactory& make_world,
+                                int repeats, const config::SessionConfig& cfg, const RigFactory& make_rig,
                                 std::FILE* log = nullptr);
 
 // Per-attempt CSV: gait,payload_g,repeat,attempt,valid,reason,d_mm,v_mm_s,w_mj,score

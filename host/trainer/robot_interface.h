@@ -1,5 +1,5 @@
 // What the trial runner needs from the robot (SPEC 6). The board over the serial link
-// (session/link_trial_robot.h) and the analytic robot model (analytic_robot.h) implement it.
+// (rig/link_trial_robot.h) and the analytic robot model (analytic_robot.h) implement it.
 // Any failure of the measurement (link lost, board reset, low battery, sensor missing) is
 // reported either by throwing TrialFailure or by TrialOutcome::failure; the runner turns both
 // into an invalid trial that the session retries, never into a bad score.

@@ -12,7 +12,7 @@ using gl::trainer::Journal;
 namespace {
 bool close(double a, double b) { return std::fabs(a - b) <= 1e-5 * std::max(std::fabs(a), std::fabs(b)) + 1e-12; }
 
-struct AnalyticTrialWorld : TrialWorld {
+struct AnalyticTrialRig : TrialRig {
     gl::trainer::AnalyticRobot model;
     gl::trainer::TrialRobot& robot() override { return model; }
     gl::vision::PoseStream& poses() override { return model; }
@@ -117,14 +117,14 @@ TEST_CASE("experiment: comparison of active and passive arms over seeds matches 
 TEST_CASE("experiment: payload robustness re-scores a gait per payload with retries") {
     auto cfg = gl::config::load_session_text(rt::small_session(1, 1), "test.toml");
     std::vector<double> payloads_seen;
-    WorldFactory make = [&](double p) {
+    RigFactory make = [&](double p) {
         payloads_seen.push_back(p);
-        return std::make_unique<AnalyticTrialWorld>();
+        return std::make_unique<AnalyticTrialRig>();
     };
     std::vector<RobustnessGait> gaits{{"trot", gl::trainer::named_gait("trot")},
                                       {"walk", gl::trainer::named_gait("walk")}};
     auto res = run_robustness(gaits, {0, 50, 100}, 3, cfg, make);
-    CHECK(payloads_seen == std::vector<double>{0, 50, 100});  // one world per payload
+    CHECK(payloads_seen == std::vector<double>{0, 50, 100});  // one rig per payload
     REQUIRE(res.rows.size() == 6);
     CHECK(res.rows[0].gait == "trot");
     CHECK(res.rows[0].payload_g == 0);

@@ -10,7 +10,7 @@
 #include "link/client.h"
 #include "trainer/robot_interface.h"
 
-namespace gl::session {
+namespace gl::rig {
 
 struct LinkTrialRobotOptions {
     uint16_t telemetry_period_ms = 50;
@@ -59,4 +59,4 @@ private:
     std::shared_ptr<TelemetryStats> tele_;
 };
 
-}  // namespace gl::session
+}  // namespace gl::rig

@@ -1,4 +1,4 @@
-#include "session/run_setup.h"
+#include "rig/rig.h"
 
 #include <sstream>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 #include "core/defaults.h"
 #include "link/client.h"
 #include "link/port_list.h"
-#include "session/link_trial_robot.h"
+#include "rig/link_trial_robot.h"
 #include "vision/arena_spec.h"
 #include "vision/camera_model.h"
 #include "vision/capture_pose_stream.h"
@@ -16,11 +16,11 @@
 #include "simworld/sim_world.h"
 #endif
 
-namespace gl::session {
+namespace gl::rig {
 
 std::string default_arena_file() { return std::string(GAITLAB_SOURCE_DIR) + "/config/arena.toml"; }
 
-struct RunSetup::Impl {
+struct Rig::Impl {
 #if GAITLAB_HAVE_SIMWORLD
     std::unique_ptr<simworld::SimWorld> world;
 #endif
@@ -31,7 +31,7 @@ struct RunSetup::Impl {
     std::string description;
 };
 
-RunSetup::RunSetup(const RunSpec& spec) : impl_(std::make_unique<Impl>()) {
+Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
     robot_cfg_ = spec.robot_file.empty() ? default_robot_config() : config::load_robot_file(spec.robot_file);
     std::string arena_file = spec.arena_file.empty() ? default_arena_file() : spec.arena_file;
     bool sim_robot = spec.robot == "sim", sim_camera = spec.camera == "sim";
@@ -87,7 +87,7 @@ RunSetup::RunSetup(const RunSpec& spec) : impl_(std::make_unique<Impl>()) {
     impl_->robot->upload_robot();
 }
 
-RunSetup::~RunSetup() {
+Rig::~Rig() {
     if (!impl_) return;
     impl_->robot.reset();
     impl_->client.reset();
@@ -96,11 +96,11 @@ RunSetup::~RunSetup() {
 #endif
 }
 
-trainer::TrialRobot& RunSetup::robot() { return *impl_->robot; }
-vision::PoseStream& RunSetup::poses() { return *impl_->poses; }
-std::string RunSetup::describe() const { return impl_->description; }
+trainer::TrialRobot& Rig::robot() { return *impl_->robot; }
+vision::PoseStream& Rig::poses() { return *impl_->poses; }
+std::string Rig::describe() const { return impl_->description; }
 
-std::string RunSetup::stats() const {
+std::string Rig::stats() const {
 #if GAITLAB_HAVE_SIMWORLD
     if (impl_->world) {
         auto s = impl_->world->stats();
@@ -115,4 +115,4 @@ std::string RunSetup::stats() const {
     return "";
 }
 
-}  // namespace gl::session
+}  // namespace gl::rig

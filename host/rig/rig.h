@@ -1,4 +1,5 @@
-// What `gaitlab train` and `gaitlab run-gait` run against, from --robot and --camera:
+// The rig: the robot and camera a run uses (`gaitlab train`, `run-gait`, `experiment`), from
+// --robot and --camera:
 //   --robot PORT --camera DEV|FILE   a real board on a serial port, filmed by a webcam (or a
 //                                     recorded video / image sequence);
 //   --robot sim  --camera sim        the sim world: the real firmware core in the emulator on a
@@ -13,9 +14,9 @@
 #include "trainer/robot_interface.h"
 #include "vision/pose_stream.h"
 
-namespace gl::session {
+namespace gl::rig {
 
-struct RunSpec {
+struct RigSpec {
     std::string robot = "sim";      // serial port path, "auto" (find the board by USB VID/PID), or "sim"
     std::string camera = "sim";     // /dev/videoN, index, video file, image pattern, or "sim"
     std::string robot_file;         // robot description TOML; empty: built-in defaults
@@ -27,10 +28,10 @@ struct RunSpec {
     bool realtime = false;          // sim: pace virtual time to the wall clock
 };
 
-class RunSetup {
+class Rig {
 public:
-    explicit RunSetup(const RunSpec& spec);
-    ~RunSetup();
+    explicit Rig(const RigSpec& spec);
+    ~Rig();
     trainer::TrialRobot& robot();
     vision::PoseStream& poses();
     const RobotConfig& robot_config() const { return robot_cfg_; }
@@ -46,4 +47,4 @@ private:
 // config/arena.toml of the source tree (GAITLAB_SOURCE_DIR) unless the file is given.
 std::string default_arena_file();
 
-}  // namespace gl::session
+}  // namespace gl::rig

@@ -1,4 +1,4 @@
-#include "session/link_trial_robot.h"
+#include "rig/link_trial_robot.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include "core/wire_convert.h"
 
-namespace gl::session {
+namespace gl::rig {
 
 using trainer::TrialFailure;
 
@@ -154,4 +154,4 @@ void LinkTrialRobot::stop() noexcept {
     }
 }
 
-}  // namespace gl::session
+}  // namespace gl::rig

@@ -1,5 +1,6 @@
-// End to end through the gaitlab program: the real firmware core in the emulator drives the
-// MuJoCo twin; the virtual camera films it; the trainer talks over a pty and tracks the LED.
+// The sim rig end to end through the gaitlab program: the real firmware core in the emulator
+// drives the MuJoCo twin; the virtual camera films it; the trainer talks over a pty and tracks
+// the LED.
 #include <doctest/doctest.h>
 
 #include <unistd.h>
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path temp_dir(const char* name) {
-    fs::path p = fs::temp_directory_path() / (std::string("gaitlab-session-") + name + "-" + std::to_string(::getpid()));
+    fs::path p = fs::temp_directory_path() / (std::string("gaitlab-rig-") + name + "-" + std::to_string(::getpid()));
     fs::remove_all(p);
     return p;
 }
