@@ -21,7 +21,7 @@
 #include "config/session_file.h"
 #include "report/comparison.h"
 #include "report/robustness.h"
-#include "report/session_run.h"
+#include "session/run_session.h"
 #include "report/analysis.h"
 #include "report/gnuplot.h"
 #include "report/html.h"
@@ -68,11 +68,11 @@ std::string source_file(const std::string& given, const char* name) {
 // Runs (or resumes, or skips) one sub-session; false when it was stopped (SIGINT).
 bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string& file, unsigned long long seed,
              const std::string& dir) {
-    using gl::report::SessionState;
-    const SessionState state = gl::report::session_state(dir);
+    using gl::session::SessionState;
+    const SessionState state = gl::session::session_state(dir);
     if (state == SessionState::complete) {
         std::printf("%s: complete, skipped\n", dir.c_str());
-        if (!fs::exists(dir + "/report.html") && !a.no_reports) gl::report::rebuild_outputs(dir);
+        if (!fs::exists(dir + "/report.html") && !a.no_reports) gl::session::rebuild_outputs(dir);
         return true;
     }
     std::optional<gl::trainer::SessionDir> sd;
@@ -95,13 +95,13 @@ bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string&
     std::printf("%s\n", rig.describe().c_str());
     std::fflush(stdout);
     gl::trainer::ConsoleProgress progress(stdout);
-    gl::report::SessionRunOptions opt;
+    gl::session::SessionRunOptions opt;
     opt.write_report = !a.no_reports;
     opt.on_runner = [](gl::trainer::SessionRunner* r) {
         g_runner = r;
         if (r && g_stop) r->request_stop();
     };
-    auto res = gl::report::run_session(*sd, rig.robot(), rig.poses(), progress, opt);
+    auto res = gl::session::run_session(*sd, rig.robot(), rig.poses(), progress, opt);
     const auto& sum = res.summary;
     std::printf("%s: %s: %d gaits, %d valid trials; best gait %d, score %.6g\n", dir.c_str(),
                 sum.complete ? "complete" : "stopped", sum.gaits, sum.valid_trials, sum.best_gait, sum.best_score);

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "command.h"
-#include "report/session_run.h"
+#include "session/run_session.h"
 #include "trainer/session_dir.h"
 
 namespace {
@@ -14,7 +14,7 @@ gl::cli::CommandRegistrar reg("report", [](CLI::App& app) {
     auto* sub = app.add_subcommand("report", "Rebuild DIR/report.html and DIR/trials.csv from DIR/journal.sqlite");
     sub->add_option("DIR", *dir, "session directory (holds journal.sqlite)")->required();
     sub->callback([dir] {
-        std::string report = gl::report::rebuild_outputs(*dir);
+        std::string report = gl::session::rebuild_outputs(*dir);
         std::printf("trials:  %s\nreport:  %s\n", gl::trainer::trials_csv_path(*dir).c_str(), report.c_str());
     });
 });

@@ -13,7 +13,7 @@
 #include "rig_options.h"
 #include "config/config_error.h"
 #include "config/session_file.h"
-#include "report/session_run.h"
+#include "session/run_session.h"
 #include "rig/rig.h"
 #include "session/session_overrides.h"
 #include "trainer/progress.h"
@@ -69,14 +69,14 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         std::fflush(stdout);
 
         gl::trainer::ConsoleProgress progress(stdout);
-        gl::report::SessionRunOptions ro;
+        gl::session::SessionRunOptions ro;
         ro.write_report = !a->no_report;
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);
             std::signal(SIGTERM, on_sigint);
         };
-        gl::report::SessionRunResult res = gl::report::run_session(*sd, rig.robot(), rig.poses(), progress, ro);
+        gl::session::SessionRunResult res = gl::session::run_session(*sd, rig.robot(), rig.poses(), progress, ro);
         g_runner = nullptr;
         const gl::trainer::SessionSummary& sum = res.summary;
         std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",

@@ -1,8 +1,9 @@
 // Running one session directory to its end, as `gaitlab train` does after it has created or
-// reopened DIR: the SessionRunner over the given robot and pose stream, DIR/trials.csv
-// exported at the end (also when the run throws), DIR/report.html written unless disabled.
-// `gaitlab experiment` runs each of its sub-sessions through this; `gaitlab train` may switch
-// to it. The robot and pose stream are interfaces, so tests drive it with trainer::AnalyticRobot.
+// reopened DIR, and `gaitlab experiment` for each of its sub-sessions: the SessionRunner over
+// the given robot and pose stream, DIR/trials.csv exported at the end (also when the run
+// throws), DIR/report.html written unless disabled. Also the state of a session directory and
+// the rebuild of its outputs (`gaitlab report DIR`). The robot and pose stream are interfaces,
+// so tests drive it with trainer::AnalyticRobot.
 #pragma once
 #include <functional>
 #include <string>
@@ -10,7 +11,7 @@
 #include "trainer/session_dir.h"
 #include "trainer/session_runner.h"
 
-namespace gl::report {
+namespace gl::session {
 
 enum class SessionState { absent, incomplete, complete };
 // From DIR/journal.sqlite alone: absent (no journal), complete (every configured generation
@@ -40,4 +41,4 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
 // Returns the report path; the CSV is written first, so it exists even without gnuplot.
 std::string rebuild_outputs(const std::string& dir);
 
-}  // namespace gl::report
+}  // namespace gl::session

@@ -1,16 +1,16 @@
-#include "report/session_run.h"
+#include "session/run_session.h"
 #include <filesystem>
 #include "report/analysis.h"
 #include "report/report.h"
 #include "trainer/csv_export.h"
 
-namespace gl::report {
+namespace gl::session {
 
 SessionState session_state(const std::string& dir) {
     const std::string jp = trainer::journal_path(dir);
     if (!std::filesystem::exists(jp)) return SessionState::absent;
     trainer::Journal j = trainer::Journal::open(jp);
-    return analyse_session(j).complete ? SessionState::complete : SessionState::incomplete;
+    return report::analyse_session(j).complete ? SessionState::complete : SessionState::incomplete;
 }
 
 const char* to_string(SessionState s) {
@@ -37,7 +37,7 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
     }
     if (options.on_runner) options.on_runner(nullptr);
     trainer::export_trials_csv(sd.journal, res.csv_path);
-    if (options.write_report) res.report_path = write_report(sd.journal, sd.dir);
+    if (options.write_report) res.report_path = report::write_report(sd.journal, sd.dir);
     return res;
 }
 
@@ -46,7 +46,7 @@ std::string rebuild_outputs(const std::string& dir) {
     if (!std::filesystem::exists(jp)) throw std::runtime_error(dir + ": no session journal (" + jp + ")");
     trainer::Journal j = trainer::Journal::open(jp);
     trainer::export_trials_csv(j, trainer::trials_csv_path(dir));
-    return write_report(j, dir);
+    return report::write_report(j, dir);
 }
 
-}  // namespace gl::report
+}  // namespace gl::session
