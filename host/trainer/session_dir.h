@@ -1,5 +1,5 @@
 // A training session's directory: DIR/journal.sqlite (the truth) and DIR/trials.csv (export).
-// `gaitlab train --session FILE DIR` creates one; `gaitlab train --resume DIR` reopens it and
+// `gaitlab train --config FILE --out DIR` creates one; `gaitlab train --resume DIR` reopens it and
 // reads the session settings from the journal (the file on disk may have changed since).
 #pragma once
 #include <string>

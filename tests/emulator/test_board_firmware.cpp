@@ -5,19 +5,19 @@
 
 #include "core/firmware.h"
 #include "emulated_board.h"
-#include "session_client.h"
+#include "stepped_host.h"
 
 using namespace gl;
-using emu_test::SessionClient;
+using emu_test::SteppedHost;
 
 namespace {
 
-SessionClient client_for(emu::EmulatedBoard& b) {
-    return SessionClient([&b](const std::vector<uint8_t>& v) { b.host_link()->host_write(v); },
+SteppedHost client_for(emu::EmulatedBoard& b) {
+    return SteppedHost([&b](const std::vector<uint8_t>& v) { b.host_link()->host_write(v); },
                          [&b] { return b.host_link()->host_read(); }, [&b](uint64_t us) { b.advance_us(us); });
 }
 
-proto::HelloBody hello_of(SessionClient& c) {
+proto::HelloBody hello_of(SteppedHost& c) {
     proto::Frame f;
     REQUIRE(c.wait_type(proto::kHello, 100000, &f));
     proto::HelloBody h{};
@@ -31,7 +31,7 @@ TEST_CASE("in-process: an armed watchdog never bites a healthy firmware and a wa
     emu::EmulatorOptions opt;
     opt.watchdog_timeout_us = 250000;
     emu::EmulatedBoard board(opt);
-    SessionClient c = client_for(board);
+    SteppedHost c = client_for(board);
     const proto::HelloBody first = hello_of(c);
     board.advance_us(3000000);
     CHECK(board.resets() == 0);
@@ -57,7 +57,7 @@ TEST_CASE("in-process: two boards in one process are independent") {
     b_opt.reset_cause = hal::ResetCause::brown_out;
     b_opt.ina219_present = false;
     emu::EmulatedBoard a(a_opt), b(b_opt);
-    SessionClient ca = client_for(a), cb = client_for(b);
+    SteppedHost ca = client_for(a), cb = client_for(b);
     const proto::HelloBody ha = hello_of(ca);
     const proto::HelloBody hb = hello_of(cb);
     CHECK(ha.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
@@ -85,7 +85,7 @@ TEST_CASE("in-process: the supply voltage option reaches the firmware's telemetr
     opt.power.supply_v = 6.0f;
     opt.power.noise_ma = 0.0f;
     emu::EmulatedBoard board(opt);
-    SessionClient c = client_for(board);
+    SteppedHost c = client_for(board);
     proto::Frame f;
     REQUIRE(c.wait_type(proto::kTelemetry, 200000, &f));
     proto::TelemetryWire t{};

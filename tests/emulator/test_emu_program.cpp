@@ -6,7 +6,7 @@
 
 #include "emu_process.h"
 #include "pty_helpers.h"
-#include "session_client.h"
+#include "stepped_host.h"
 
 using namespace gl;
 using emu_test::EmuProcess;
@@ -15,7 +15,7 @@ namespace {
 
 // Reads the HELLO of one boot of the emulator program.
 proto::HelloBody boot_hello(EmuProcess& emu, int fd) {
-    emu_test::SessionClient c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
+    emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
                               [fd] { return emu_test::read_available(fd, 20); },
                               [&emu](uint64_t us) { emu.step(us); });
     proto::Frame f;
@@ -61,7 +61,7 @@ TEST_CASE("gaitlab-emu: stepped clock, pty, symlink, SIGTERM") {
     CHECK(emu.step(500000) == "t " + std::to_string(t0 + 500000));
     const int fd2 = emu_test::open_serial(path);
     REQUIRE(fd2 >= 0);
-    emu_test::SessionClient c([fd2](const std::vector<uint8_t>& b) { emu_test::write_all(fd2, b); },
+    emu_test::SteppedHost c([fd2](const std::vector<uint8_t>& b) { emu_test::write_all(fd2, b); },
                               [fd2] { return emu_test::read_available(fd2, 20); },
                               [&emu](uint64_t us) { emu.step(us); });
     proto::Frame cmd, reply;
@@ -105,7 +105,7 @@ TEST_CASE("gaitlab-emu: realtime mode serves the pty and stops on SIGTERM") {
     const int fd = emu_test::open_serial(path);
     REQUIRE(fd >= 0);
     // Real time: let the board run while we ask it who it is (generous timeout: a loaded box).
-    emu_test::SessionClient c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
+    emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
                               [fd] { return emu_test::read_available(fd, 20); },
                               [](uint64_t us) { ::usleep(static_cast<useconds_t>(us)); });
     proto::Frame cmd, reply;

@@ -1,6 +1,7 @@
-// A minimal host for emulator sessions: frames commands with the real protocol library, feeds
+// A minimal host for the emulator tests: frames commands with the real protocol library, feeds
 // received bytes through proto::FrameDecoder, and moves board time itself (stepped), so a
-// whole session runs faster than real time and cannot flake on a loaded machine.
+// whole exchange with the firmware runs faster than real time and cannot flake on a loaded
+// machine.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -12,13 +13,13 @@
 
 namespace emu_test {
 
-class SessionClient {
+class SteppedHost {
 public:
     using Send = std::function<void(const std::vector<uint8_t>&)>;
     using Receive = std::function<std::vector<uint8_t>()>;
     using Step = std::function<void(uint64_t us)>;  // advances board time
 
-    SessionClient(Send send, Receive receive, Step step)
+    SteppedHost(Send send, Receive receive, Step step)
         : send_(std::move(send)), receive_(std::move(receive)), step_(std::move(step)) {}
 
     uint8_t next_seq() { return seq_++; }

@@ -1,5 +1,5 @@
-// A whole session with the real firmware on the emulated board, over a real pseudo-terminal
-// opened like a serial port, in stepped board time.
+// The real firmware on the emulated board, driven from its first HELLO to TRIAL_DONE over a real
+// pseudo-terminal opened like a serial port, in stepped board time.
 #include <doctest/doctest.h>
 
 #include <sys/ioctl.h>
@@ -12,31 +12,31 @@
 #include "emulated_board.h"
 #include "pseudo_terminal.h"
 #include "pty_helpers.h"
-#include "session_client.h"
+#include "stepped_host.h"
 
 using namespace gl;
-using emu_test::SessionClient;
+using emu_test::SteppedHost;
 
 namespace {
 
 // The kernel moves pty bytes asynchronously (a workqueue), so a loaded machine may deliver
-// them late. The session waits, in wall time, until every byte that crossed the emulated wire
+// them late. PtyBoard waits, in wall time, until every byte that crossed the emulated wire
 // has arrived, which keeps the stepped test deterministic.
-struct PtySession {
+struct PtyBoard {
     std::shared_ptr<emu::PseudoTerminal> pty = std::make_shared<emu::PseudoTerminal>();
     emu::EmulatedBoard board;
     int fd = -1;
     uint64_t received = 0;
-    SessionClient client;
+    SteppedHost client;
 
-    explicit PtySession(const emu::EmulatorOptions& opt)
+    explicit PtyBoard(const emu::EmulatorOptions& opt)
         : board(opt, pty),
           fd(emu_test::open_serial(pty->slave_path())),
           client([this](const std::vector<uint8_t>& b) { send(b); }, [this] { return receive(); },
                  [this](uint64_t us) { board.advance_us(us); }) {
         REQUIRE(fd >= 0);
     }
-    ~PtySession() { ::close(fd); }
+    ~PtyBoard() { ::close(fd); }
 
     static int pending(int f) {
         int n = 0;
@@ -73,11 +73,11 @@ proto::Frame empty_cmd(uint8_t type, uint8_t seq) {
 
 }  // namespace
 
-TEST_CASE("session: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIAL, telemetry, TRIAL_DONE") {
+TEST_CASE("firmware over pty: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIAL, telemetry, TRIAL_DONE") {
     emu::EmulatorOptions opt;
     opt.power.seed = 3;
-    PtySession s(opt);
-    SessionClient& c = s.client;
+    PtyBoard s(opt);
+    SteppedHost& c = s.client;
 
     proto::Frame f;
     REQUIRE(c.wait_type(proto::kHello, 100000, &f));
@@ -155,9 +155,9 @@ TEST_CASE("session: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIAL, telemet
     CHECK(shaft_moved);
 }
 
-TEST_CASE("session: the firmware recovers after random garbage on the line") {
-    PtySession s(emu::EmulatorOptions{});
-    SessionClient& c = s.client;
+TEST_CASE("firmware over pty: the firmware recovers after random garbage on the line") {
+    PtyBoard s(emu::EmulatorOptions{});
+    SteppedHost& c = s.client;
     REQUIRE(c.wait_type(proto::kHello, 100000));
 
     std::mt19937 rng(12345);
@@ -180,11 +180,11 @@ TEST_CASE("session: the firmware recovers after random garbage on the line") {
     CHECK(status.rx_frames_ok >= 6);
 }
 
-TEST_CASE("session: lossy line (1% drops, 1% corruption): retransmitted commands still get through") {
+TEST_CASE("firmware over pty: lossy line (1% drops, 1% corruption): retransmitted commands still get through") {
     emu::EmulatorOptions opt;
     opt.uart.rx_faults = {0.01, 0.01, 99};
-    PtySession s(opt);
-    SessionClient& c = s.client;
+    PtyBoard s(opt);
+    SteppedHost& c = s.client;
     REQUIRE(c.wait_type(proto::kHello, 100000));
     int answered = 0;
     for (int i = 0; i < 30; ++i) {
@@ -201,11 +201,11 @@ TEST_CASE("session: lossy line (1% drops, 1% corruption): retransmitted commands
     CHECK(s.board.uart().counters().rx_bytes > 0);
 }
 
-TEST_CASE("session: without an INA219 HELLO says so and a trial cannot run blind") {
+TEST_CASE("firmware over pty: without an INA219 HELLO says so and a trial cannot run blind") {
     emu::EmulatorOptions opt;
     opt.ina219_present = false;
-    PtySession s(opt);
-    SessionClient& c = s.client;
+    PtyBoard s(opt);
+    SteppedHost& c = s.client;
     proto::Frame f;
     REQUIRE(c.wait_type(proto::kHello, 100000, &f));
     proto::HelloBody hello{};
