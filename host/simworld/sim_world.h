@@ -20,6 +20,9 @@
 // e.g. 20 ms) never sees the 500 ms failsafe fire spuriously, and a dead host still triggers it
 // (the board then crawls at guard_ms / guard_wait_s of real time until the host is back).
 // realtime = true paces board time to the wall clock instead.
+//
+// The parts are one file each (listed in sim_world.cpp), each with the threads that touch it
+// and its lock documented there; docs/simworld.md has the table.
 #pragma once
 #include <atomic>
 #include <cstdint>

@@ -1,0 +1,66 @@
+#include "simworld/host_guard.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "pseudo_terminal.h"
+
+namespace gl::simworld {
+
+size_t CountingTransport::read_some(uint8_t* buf, size_t max) {
+    const size_t n = pty_->read_some(buf, max);
+    rx_ += n;
+    return n;
+}
+
+size_t CountingTransport::write_some(const uint8_t* buf, size_t n) { return pty_->write_some(buf, n); }
+
+void CountingTransport::service() { pty_->service(); }
+
+HostSilenceGuard::HostSilenceGuard(double guard_ms, double guard_wait_s, CountingTransport& transport,
+                                   const std::atomic<bool>& stop)
+    : guard_us_(static_cast<uint64_t>(guard_ms * 1000)), guard_wait_s_(guard_wait_s), transport_(transport), stop_(stop) {}
+
+void HostSilenceGuard::begin(uint64_t now_us) {
+    last_rx_ = transport_.rx_bytes();
+    guard_point_ = now_us + guard_us_;
+}
+
+void HostSilenceGuard::before_step(uint64_t now_us, LoopStats& stats) {
+    if (!guard_us_ || now_us < guard_point_) return;
+    if (!wait_for_host(stats)) guard_point_ = now_us + guard_us_;  // dead host: crawl on
+    else guard_point_ = now_us + 1000;                             // bytes are waiting: read them in this step
+}
+
+void HostSilenceGuard::after_step(uint64_t now_us, LoopStats& stats) {
+    const uint64_t rx = transport_.rx_bytes();
+    if (rx == last_rx_) return;
+    stats.host_bytes += rx - last_rx_;
+    last_rx_ = rx;
+    guard_point_ = now_us + guard_us_;
+}
+
+bool HostSilenceGuard::wait_for_host(LoopStats& stats) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    auto waited_s = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    ++stats.guard_waits;
+    bool got = false;
+    while (!stop_.load()) {
+        const double left = guard_wait_s_ - waited_s();
+        if (left <= 0) break;
+        pollfd p{transport_.pty().master_fd(), POLLIN, 0};
+        const int r = ::poll(&p, 1, std::max(1, std::min(50, static_cast<int>(left * 1000))));
+        if (r > 0 && (p.revents & POLLIN)) {
+            got = true;
+            break;
+        }
+    }
+    if (!got) ++stats.guard_timeouts;
+    stats.guard_wait_s += waited_s();
+    return got;
+}
+
+}  // namespace gl::simworld

@@ -1,0 +1,67 @@
+#include "simworld/pose_queue.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace gl::simworld {
+
+PoseQueue::PoseQueue(const VirtualClock& clock, bool camera, std::size_t max_queued)
+    : clock_(clock), camera_(camera), max_queued_(max_queued) {}
+
+bool PoseQueue::next(vision::PoseSample& out, double timeout_s) {
+    std::unique_lock l(m_);
+    const double deadline = clock_.now_s() + std::max(0.0, timeout_s);
+    for (;;) {
+        if (!samples_.empty()) {
+            out = samples_.front();
+            samples_.pop_front();
+            return true;
+        }
+        if (closed_ || !open_) return false;
+        // No sample will come for times up to the deadline once the vision has done a frame
+        // past it (frames are processed in order); without a camera, once the clock passed it.
+        if (camera_ ? done_t_ >= deadline : clock_.now_s() >= deadline) return false;
+        cv_.wait_for(l, std::chrono::milliseconds(20));
+    }
+}
+
+void PoseQueue::flush() {
+    std::lock_guard l(m_);
+    samples_.clear();
+    flush_t_ = clock_.now_s();  // frames in flight that were taken before now are dropped too
+}
+
+void PoseQueue::push(double t_s, const vision::PoseSample& sample) {
+    std::lock_guard l(m_);
+    if (t_s >= flush_t_) {
+        samples_.push_back(sample);
+        while (samples_.size() > max_queued_) {
+            samples_.pop_front();
+            ++dropped_;
+        }
+    }
+    done_t_ = t_s;
+    cv_.notify_all();
+}
+
+void PoseQueue::clock_moved() { cv_.notify_all(); }
+
+void PoseQueue::open() {
+    std::lock_guard l(m_);
+    open_ = true;
+}
+
+void PoseQueue::close() {
+    {
+        std::lock_guard l(m_);
+        closed_ = true;
+    }
+    cv_.notify_all();
+}
+
+uint64_t PoseQueue::dropped() const {
+    std::lock_guard l(m_);
+    return dropped_;
+}
+
+}  // namespace gl::simworld

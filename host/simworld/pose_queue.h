@@ -1,0 +1,58 @@
+// The sim world's PoseStream: the tracked samples on their way from the vision side to the host,
+// with timeouts in virtual time. next() returns the oldest queued sample; without one it returns
+// false once the vision has processed a frame later than now + timeout (frames are processed in
+// order; camera off: once the clock has passed that time), when the world has not started, or
+// after close() (at once, so no caller waits on a stopped world). flush() drops the queued
+// samples and those of frames still in the pipeline that were taken before it. At most
+// max_queued samples are kept (a host not reading loses the oldest).
+//
+// Threads: push() from the vision side (the vision thread, or the loop thread when the vision
+// runs inline); clock_moved() from the loop thread (camera off); next() and flush() from host
+// threads; open() and close() from SimWorld's start(), stop() and failure path; dropped() from
+// stats(). All the state is guarded by m_; cv_ wakes next() for a new sample, a moved clock or
+// the end of the stream.
+#pragma once
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <mutex>
+
+#include "simworld/virtual_clock.h"
+#include "vision/pose_stream.h"
+
+namespace gl::simworld {
+
+class PoseQueue final : public vision::PoseStream {
+public:
+    // camera: frames will come (false: next() waits for the clock instead).
+    PoseQueue(const VirtualClock& clock, bool camera, std::size_t max_queued);
+
+    bool next(vision::PoseSample& out, double timeout_s) override;
+    void flush() override;
+
+    // The sample of the frame taken at virtual time t_s (frames come in order).
+    void push(double t_s, const vision::PoseSample& sample);
+    // Camera off: lets a waiting next() compare the clock with its deadline.
+    void clock_moved();
+    void open();   // the world started: next() may wait for samples
+    void close();  // the world stopped or failed: next() returns what is queued, then false
+    uint64_t dropped() const;  // samples lost to the max_queued limit
+
+private:
+    static constexpr double kNever = -std::numeric_limits<double>::infinity();
+
+    const VirtualClock& clock_;
+    const bool camera_;
+    const std::size_t max_queued_;
+    mutable std::mutex m_;
+    std::condition_variable cv_;
+    std::deque<vision::PoseSample> samples_;
+    double flush_t_ = kNever;  // samples of frames taken before this virtual time are dropped
+    double done_t_ = kNever;   // virtual time of the last frame processed
+    bool open_ = false, closed_ = false;
+    uint64_t dropped_ = 0;
+};
+
+}  // namespace gl::simworld
