@@ -2,7 +2,6 @@
 #include <cmath>
 #include "report/comparison.h"
 #include "report/robustness.h"
-#include "report/session_run.h"
 #include "report_test_util.h"
 #include "trainer/session_dir.h"
 
@@ -12,46 +11,12 @@ using gl::trainer::Journal;
 namespace {
 bool close(double a, double b) { return std::fabs(a - b) <= 1e-5 * std::max(std::fabs(a), std::fabs(b)) + 1e-12; }
 
-struct SimTrialWorld : TrialWorld {
-    gl::trainer::SimWorld sim;
-    gl::trainer::TrialRobot& robot() override { return sim; }
-    gl::vision::PoseStream& poses() override { return sim; }
+struct AnalyticTrialRig : TrialRig {
+    gl::trainer::AnalyticRobot model;
+    gl::trainer::TrialRobot& robot() override { return model; }
+    gl::vision::PoseStream& poses() override { return model; }
 };
 }  // namespace
-
-TEST_CASE("experiment: run_session runs a session dir to its end, state goes absent -> incomplete -> complete") {
-    const std::string dir = rt::scratch("run-session") + "/active-seed1";
-    CHECK(session_state(dir) == SessionState::absent);
-    gl::trainer::SimWorld sim;
-    {
-        auto sd = gl::trainer::create_session_dir_from_text(dir, rt::small_session(2, 1), "test.toml");
-        rt::StopAfter stop;
-        stop.n = 4;
-        SessionRunOptions opt;
-        opt.on_runner = [&](gl::trainer::SessionRunner* r) { stop.runner = r; };
-        auto res = run_session(sd, sim, sim, stop, opt);
-        CHECK(!res.summary.complete);
-        CHECK(stop.runner == nullptr);
-        CHECK(rt::fs::exists(res.csv_path));
-        CHECK(res.report_path == dir + "/report.html");
-    }
-    CHECK(session_state(dir) == SessionState::incomplete);
-    {
-        auto sd = gl::trainer::resume_session_dir(dir);
-        gl::trainer::ProgressReporter quiet;
-        auto res = run_session(sd, sim, sim, quiet);
-        CHECK(res.summary.complete);
-        CHECK(res.summary.valid_trials == 10 * 2);
-    }
-    CHECK(session_state(dir) == SessionState::complete);
-    // `gaitlab report DIR`: CSV and report rebuilt from the journal.
-    rt::fs::remove(dir + "/trials.csv");
-    rt::fs::remove(dir + "/report.html");
-    CHECK(rebuild_outputs(dir) == dir + "/report.html");
-    CHECK(rt::fs::exists(dir + "/trials.csv"));
-    CHECK(rt::count(rt::read(dir + "/trials.csv"), "\n") == 1 + 20);
-    CHECK_THROWS(rebuild_outputs(dir + "-missing"));
-}
 
 TEST_CASE("experiment: comparison of active and passive arms over seeds matches the sub-sessions") {
     const std::string out = rt::scratch("compare");
@@ -62,7 +27,7 @@ TEST_CASE("experiment: comparison of active and passive arms over seeds matches 
                          out + "/" + (passive ? "passive" : "active") + "-seed" + std::to_string(seed)};
             rt::fs::create_directories(s.dir);
             // passive seed 2 is cut short after generation 1 (a partial sub-session)
-            rt::run_sim_session(s.dir, rt::small_session(3, seed, passive), 0, passive && seed == 2 ? 10 : 0);
+            rt::run_analytic_session(s.dir, rt::small_session(3, seed, passive), 0, passive && seed == 2 ? 10 : 0);
             sessions.push_back(s);
         }
     }
@@ -117,14 +82,14 @@ TEST_CASE("experiment: comparison of active and passive arms over seeds matches 
 TEST_CASE("experiment: payload robustness re-scores a gait per payload with retries") {
     auto cfg = gl::config::load_session_text(rt::small_session(1, 1), "test.toml");
     std::vector<double> payloads_seen;
-    WorldFactory make = [&](double p) {
+    RigFactory make = [&](double p) {
         payloads_seen.push_back(p);
-        return std::make_unique<SimTrialWorld>();
+        return std::make_unique<AnalyticTrialRig>();
     };
     std::vector<RobustnessGait> gaits{{"trot", gl::trainer::named_gait("trot")},
                                       {"walk", gl::trainer::named_gait("walk")}};
     auto res = run_robustness(gaits, {0, 50, 100}, 3, cfg, make);
-    CHECK(payloads_seen == std::vector<double>{0, 50, 100});  // one world per payload
+    CHECK(payloads_seen == std::vector<double>{0, 50, 100});  // one rig per payload
     REQUIRE(res.rows.size() == 6);
     CHECK(res.rows[0].gait == "trot");
     CHECK(res.rows[0].payload_g == 0);

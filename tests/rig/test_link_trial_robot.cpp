@@ -5,7 +5,7 @@
 #include "core/defaults.h"
 #include "emu_process.h"
 #include "protocol/paper_gaits.h"
-#include "session/link_trial_robot.h"
+#include "rig/link_trial_robot.h"
 
 using namespace gl;
 using namespace std::chrono_literals;
@@ -19,9 +19,9 @@ TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standi
     o.port = path;
     link::Client client(o);
     client.connect();
-    session::LinkTrialRobotOptions ro;
+    rig::LinkTrialRobotOptions ro;
     ro.sleep = [](double) {};   // no settling: only the states matter here
-    session::LinkTrialRobot robot(client, default_robot_config(), ro);
+    rig::LinkTrialRobot robot(client, default_robot_config(), ro);
     const auto state = [&] { return client.status().state; };
     constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
 
