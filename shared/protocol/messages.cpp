@@ -1,216 +1,88 @@
+// The codec of the message catalogue, one source for the MCU and the host. Every payload struct
+// is its own wire image (messages.h: packed, little-endian, fields in wire order), so a body is a
+// copy of the struct's bytes. What a copy needs is one byte, the body's layout: the number of
+// fixed bytes, and whether an echo (a length byte, then that many bytes, at most kPingMaxEcho)
+// follows them. A message's record adds the frame type (or, for an ACK body, the acked command)
+// in a 16-bit value that the compiler makes an immediate at every use: no table is read at run
+// time except the list of commands.
 #include "protocol/messages.h"
 
+// The one target difference: the list of commands (kCommands below), the only table read at run
+// time, stays in flash on the AVR and is read with LPM (as initialised data it would be copied
+// into the 2 KB of RAM at start-up).
 #if defined(__AVR__)
 #include <avr/pgmspace.h>
+#define GL_PROTO_FLASH PROGMEM
+#define GL_PROTO_READ_WORD(p) pgm_read_word(p)
+#else
+#define GL_PROTO_FLASH
+#define GL_PROTO_READ_WORD(p) (*(p))
 #endif
 
 namespace gl {
 namespace proto {
 
-// ---- Layouts --------------------------------------------------------------------------------
-//
-// Each wire struct is described once, by a table of its fields in wire order, and one routine
-// pair (write_fields / read_fields) walks any table. Field-by-field functions per message cost
-// 80..120 bytes of AVR code each; a table costs 2 bytes per field and lives in flash.
-//
-// A field is copied byte for byte: the wire is little-endian and so are both targets (AVR, x86 /
-// ARM hosts), so the width only sets the unit in which a short buffer stops a write or a read,
-// the same unit as the Writer/Reader calls of the hand-written code. Signedness does not matter
-// for a two's complement copy.
-
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
-              "fields are copied byte for byte onto a little-endian wire");
+              "a struct's bytes are its body only on a little-endian target, as the wire is");
 
 namespace {
 
-// One table entry: the field's byte offset in the struct (low byte) and its shape count << 3 |
-// width (high byte): count elements of width 1, 2 or 4 bytes, so an array is one entry. Width 0
-// is the echo of PING and its ACK: a length byte at the offset, then up to count bytes.
-using Field = uint16_t;
-constexpr Field kEnd = 0;  // ends every table (count 0)
+using Message = detail::MessageRecord;
+inline Message load(const Message* m) { return GL_PROTO_READ_WORD(m); }
 
-constexpr Field field(size_t offset, unsigned width, unsigned count) {
-    return static_cast<Field>(offset | (count << 3 | width) << 8);
-}
-constexpr unsigned width_of(Field e) { return (e >> 8) & 7u; }
-constexpr unsigned count_of(Field e) { return e >> 11; }
-
-// Width and count of a member's type: a scalar, or an array of scalars.
-template <class U>
-struct Shape {
-    static_assert(sizeof(U) == 1 || sizeof(U) == 2 || sizeof(U) == 4, "fields are 1, 2 or 4 bytes");
-    static constexpr unsigned width = sizeof(U);
-    static constexpr unsigned count = 1;
-};
-template <class U, size_t N>
-struct Shape<U[N]> {
-    static_assert(N < 32, "an array entry holds at most 31 elements");
-    static constexpr unsigned width = Shape<U>::width;
-    static constexpr unsigned count = N;
-};
-
-#define GL_FIELD(T, m) \
-    field(offsetof(T, m), Shape<decltype(T::m)>::width, Shape<decltype(T::m)>::count)
-// The echo: T::len then T::echo right after it (checked below for both structs).
-#define GL_ECHO(T) field(offsetof(T, len), 0, sizeof(T::echo))
-
-#if defined(__AVR__)
-// In flash, or every table would be copied into the 2 KB of RAM at start-up (as in
-// firmware/core/avr_port.h, which the protocol library does not depend on). The AVR reads only
-// the catalogue at run time; the layout tables, only at compile time (see Layout below).
-#define GL_PROTO_FLASH PROGMEM
-#else
-#define GL_PROTO_FLASH
-Field entry(const Field* p) { return *p; }
-#endif
-
-// Compile-time checks of a table: entries in struct order without overlap, an echo only last,
-// and the number of fixed wire bytes (the echo excluded), to compare with the documented size.
-constexpr bool in_struct_order(const Field* t) {
-    unsigned end = 0;
-    for (; *t != kEnd; ++t) {
-        if ((*t & 0xFF) < end) return false;
-        if (width_of(*t) == 0) return t[1] == kEnd;
-        end = (*t & 0xFF) + width_of(*t) * count_of(*t);
-    }
-    return true;
-}
-constexpr unsigned fixed_size(const Field* t) {
-    unsigned n = 0;
-    for (; *t != kEnd; ++t) n += width_of(*t) * count_of(*t);
-    return n;
-}
-
-// The one place per message layout. Field order = wire order = the struct's order (messages.h).
-constexpr Field kGaitLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(GaitWire, period_ms), GL_FIELD(GaitWire, phase), GL_FIELD(GaitWire, duty),
-    GL_FIELD(GaitWire, stride_cmm), kEnd};
-constexpr Field kServoCalLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(ServoCalWire, index), GL_FIELD(ServoCalWire, centre_us),
-    GL_FIELD(ServoCalWire, direction), GL_FIELD(ServoCalWire, scale_dus_per_rad),
-    GL_FIELD(ServoCalWire, zero_cdeg), GL_FIELD(ServoCalWire, min_us),
-    GL_FIELD(ServoCalWire, max_us), kEnd};
-constexpr Field kServoIndexLayout[] GL_PROTO_FLASH = {GL_FIELD(ServoIndexWire, index), kEnd};
-constexpr Field kNoLayout[] GL_PROTO_FLASH = {kEnd};   // the commands without a body
-constexpr Field kGeometryLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(GeometryWire, robot_id), GL_FIELD(GeometryWire, axis_separation_cmm),
-    GL_FIELD(GeometryWire, crank_cmm), GL_FIELD(GeometryWire, distal_cmm),
-    GL_FIELD(GeometryWire, singularity_margin_cdeg), GL_FIELD(GeometryWire, stance_height_cmm),
-    GL_FIELD(GeometryWire, swing_height_cmm), GL_FIELD(GeometryWire, x_offset_cmm),
-    GL_FIELD(GeometryWire, back_amplitude_cdeg), GL_FIELD(GeometryWire, max_slew_deg_s), kEnd};
-constexpr Field kLinkConfigLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(LinkConfigWire, failsafe_timeout_ms), GL_FIELD(LinkConfigWire, telemetry_period_ms),
-    kEnd};
-constexpr Field kHoldPoseLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(HoldPoseWire, mode), GL_FIELD(HoldPoseWire, value), kEnd};
-constexpr Field kStartTrialLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(StartTrialWire, cycles), GL_FIELD(StartTrialWire, direction), kEnd};
-constexpr Field kStatusLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(StatusWire, state), GL_FIELD(StatusWire, fault_event),
-    GL_FIELD(StatusWire, uptime_ms), GL_FIELD(StatusWire, rx_frames_ok),
-    GL_FIELD(StatusWire, rx_frames_bad), kEnd};
-constexpr Field kPingLayout[] GL_PROTO_FLASH = {GL_ECHO(PingWire), kEnd};
-constexpr Field kPingAckLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(PingAckWire, uptime_ms), GL_ECHO(PingAckWire), kEnd};
-constexpr Field kHelloLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(HelloBody, proto_major), GL_FIELD(HelloBody, proto_minor),
-    GL_FIELD(HelloBody, fw_version), GL_FIELD(HelloBody, robot_id),
-    GL_FIELD(HelloBody, boot_counter), GL_FIELD(HelloBody, reset_cause),
-    GL_FIELD(HelloBody, flags), GL_FIELD(HelloBody, capabilities),
-    GL_FIELD(HelloBody, max_payload), kEnd};
-constexpr Field kTelemetryLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(TelemetryWire, t_ms), GL_FIELD(TelemetryWire, state),
-    GL_FIELD(TelemetryWire, current_dma), GL_FIELD(TelemetryWire, bus_mv),
-    GL_FIELD(TelemetryWire, charge_uas), GL_FIELD(TelemetryWire, energy_uj),
-    GL_FIELD(TelemetryWire, cycles_done), GL_FIELD(TelemetryWire, servo_us), kEnd};
-constexpr Field kTrialDoneLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(TrialDoneWire, duration_ms), GL_FIELD(TrialDoneWire, charge_uas),
-    GL_FIELD(TrialDoneWire, energy_uj), GL_FIELD(TrialDoneWire, cycles_done),
-    GL_FIELD(TrialDoneWire, end_reason), GL_FIELD(TrialDoneWire, samples), kEnd};
-constexpr Field kEventLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(EventWire, code), GL_FIELD(EventWire, detail), GL_FIELD(EventWire, value), kEnd};
-constexpr Field kNackLayout[] GL_PROTO_FLASH = {
-    GL_FIELD(NackWire, acked_type), GL_FIELD(NackWire, code), GL_FIELD(NackWire, param_index),
-    kEnd};
-
-#define GL_CHECK_LAYOUT(t, size) \
-    static_assert(in_struct_order(t) && fixed_size(t) == (size), #t " does not match " #size)
-GL_CHECK_LAYOUT(kGaitLayout, kGaitWireSize);
-GL_CHECK_LAYOUT(kServoCalLayout, kServoCalWireSize);
-GL_CHECK_LAYOUT(kServoIndexLayout, kServoIndexWireSize);
-GL_CHECK_LAYOUT(kGeometryLayout, kGeometryWireSize);
-GL_CHECK_LAYOUT(kLinkConfigLayout, kLinkConfigWireSize);
-GL_CHECK_LAYOUT(kHoldPoseLayout, kHoldPoseWireSize);
-GL_CHECK_LAYOUT(kStartTrialLayout, kStartTrialWireSize);
-GL_CHECK_LAYOUT(kStatusLayout, kStatusWireSize);
-GL_CHECK_LAYOUT(kPingLayout, 0);
-GL_CHECK_LAYOUT(kPingAckLayout, 4);
-GL_CHECK_LAYOUT(kHelloLayout, kHelloBodySize);
-GL_CHECK_LAYOUT(kTelemetryLayout, kTelemetryWireSize);
-GL_CHECK_LAYOUT(kTrialDoneLayout, kTrialDoneWireSize);
-GL_CHECK_LAYOUT(kEventLayout, kEventWireSize);
-GL_CHECK_LAYOUT(kNackLayout, kNackWireSize);
-static_assert(offsetof(PingWire, echo) == offsetof(PingWire, len) + 1 &&
-                  offsetof(PingAckWire, echo) == offsetof(PingAckWire, len) + 1 &&
-                  sizeof(PingWire::echo) == kPingMaxEcho && sizeof(PingAckWire::echo) == kPingMaxEcho,
-              "GL_ECHO: the echo bytes follow their length byte");
-
-// put_body's result: the body's length, with this bit set when it could not be written whole (a
-// body is at most kMaxPayload bytes, below it).
-constexpr uint8_t kBodyFailed = 0x80;
-static_assert(kMaxPayload < kBodyFailed, "a body's length leaves kBodyFailed clear");
-
-#if defined(__AVR__)
-// On the AVR a wire struct is its own wire image: no padding (alignment 1), little-endian, the
-// fields in wire order (the tables' order, checked above against the struct's offsets; the sizes
-// below). So a layout boils down to the number of fixed bytes and whether the echo follows, and
-// a body is copied in one piece: the table walk costs ~700 bytes of the 16 KB image.
-// One difference from the walk: a body that does not fit a Writer, or is not all there in a
-// Reader, is not written or stored at all (the walk stops after the fields that fit). The
-// firmware's buffers always hold a whole body.
+// ---- Layouts --------------------------------------------------------------------------------
 // The number of fixed bytes (bits 0..6), kEcho when a length byte and up to kPingMaxEcho bytes
-// follow them. A scalar: an immediate at every use (a struct of two bytes was kept in RAM).
+// follow them (in the struct: the length byte, then the echo array, last).
 using Layout = uint8_t;
 constexpr Layout kEcho = 0x80;
-constexpr bool has_echo(const Field* t) { return *t != kEnd && (width_of(*t) == 0 || has_echo(t + 1)); }
-constexpr Layout as_layout(const Field* t) { return static_cast<Layout>(fixed_size(t) | (has_echo(t) ? kEcho : 0)); }
 constexpr uint8_t fixed_of(Layout t) { return t & static_cast<uint8_t>(~kEcho); }
-#define GL_LAYOUT(T, table)                                                                          \
-    as_layout(table);                                                                             \
-    static_assert(sizeof(T) == fixed_size(table) + (has_echo(table) ? 1 + kPingMaxEcho : 0), \
-                  #T ": the struct is not its wire image");                                   \
-    static_assert(fixed_size(table) + (has_echo(table) ? kPingMaxEcho : 0) <= kMaxAckBody,     \
-                  #T ": the body fits any frame, an ACK's included")
-
-void write_fields(Writer& w, const void* x, Layout t) {
-    const uint8_t* p = static_cast<const uint8_t*>(x);
-    w.bytes(p, fixed_of(t));
-    if (!(t & kEcho)) return;
-    p += fixed_of(t);
-    if (*p > kPingMaxEcho) return w.fail();   // longer than the protocol allows
-    w.bytes(p + 1, *p);
-}
-
-bool read_fields(Reader& r, void* x, Layout t) {
-    uint8_t* p = static_cast<uint8_t*>(x);
-    if (!r.bytes(p, fixed_of(t))) return false;
-    if (!(t & kEcho)) return true;
-    const size_t n = r.remaining();
-    if (n > kPingMaxEcho) return false;
-    p += fixed_of(t);
-    *p = static_cast<uint8_t>(n);
-    return r.bytes(p + 1, n);
-}
-
 uint8_t min_body(Layout t) { return fixed_of(t); }
 uint8_t max_body(Layout t) { return static_cast<uint8_t>(fixed_of(t) + (t & kEcho ? kPingMaxEcho : 0)); }
 
-// A frame's body straight from and into the struct (the frame always has room: the
-// static_assert in GL_LAYOUT). Same results as the Writer / Reader forms on the host's side.
-// One byte loop each, stepping over the echo's length byte in the struct: leaf functions without
-// the two memcpy calls, their argument set-up and the registers they make the routine save. A
-// body without an echo has exactly n bytes, so the step is never reached.
-uint8_t put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t) {
+// A struct without an echo: all its bytes, as many as the protocol documents (kSize).
+template <class T, uint8_t kSize>
+constexpr Layout fixed_layout() {
+    static_assert(sizeof(T) == kSize, "a wire struct is exactly its wire bytes (no padding)");
+    static_assert(kSize <= kMaxAckBody, "a body fits any frame, an ACK's included");
+    return kSize;
+}
+// A struct that ends in an echo: its fixed bytes, then len, then echo[kPingMaxEcho].
+template <class T>
+constexpr Layout echo_layout() {
+    static_assert(offsetof(T, echo) == offsetof(T, len) + 1 && sizeof(T::echo) == kPingMaxEcho &&
+                      sizeof(T) == offsetof(T, echo) + kPingMaxEcho,
+                  "an echo is a length byte, then its bytes, last in the struct");
+    static_assert(offsetof(T, len) + kPingMaxEcho <= kMaxAckBody, "a body fits any frame, an ACK's included");
+    return static_cast<Layout>(offsetof(T, len) | kEcho);
+}
+
+constexpr Layout kNoBody = 0;
+constexpr Layout kGaitBody = fixed_layout<GaitWire, kGaitWireSize>();
+constexpr Layout kServoCalBody = fixed_layout<ServoCalWire, kServoCalWireSize>();
+constexpr Layout kServoIndexBody = fixed_layout<ServoIndexWire, kServoIndexWireSize>();
+constexpr Layout kGeometryBody = fixed_layout<GeometryWire, kGeometryWireSize>();
+constexpr Layout kLinkConfigBody = fixed_layout<LinkConfigWire, kLinkConfigWireSize>();
+constexpr Layout kHoldPoseBody = fixed_layout<HoldPoseWire, kHoldPoseWireSize>();
+constexpr Layout kStartTrialBody = fixed_layout<StartTrialWire, kStartTrialWireSize>();
+constexpr Layout kStatusBody = fixed_layout<StatusWire, kStatusWireSize>();
+constexpr Layout kPingBody = echo_layout<PingWire>();
+constexpr Layout kPingAckBody = echo_layout<PingAckWire>();
+constexpr Layout kHelloBody = fixed_layout<HelloBody, kHelloBodySize>();
+constexpr Layout kTelemetryBody = fixed_layout<TelemetryWire, kTelemetryWireSize>();
+constexpr Layout kTrialDoneBody = fixed_layout<TrialDoneWire, kTrialDoneWireSize>();
+constexpr Layout kEventBody = fixed_layout<EventWire, kEventWireSize>();
+constexpr Layout kNackBody = fixed_layout<NackWire, kNackWireSize>();
+static_assert(kPingBody == kEcho && kPingAckBody == (4 | kEcho), "PING: the echo; its ACK: uptime, the echo");
+
+// put_body's result: the body's length, with this bit set when x cannot be sent (an echo longer
+// than kPingMaxEcho; then only the fixed bytes are written).
+constexpr uint8_t kBodyFailed = 0x80;
+static_assert(kMaxPayload < kBodyFailed, "a body's length leaves kBodyFailed clear");
+
+// The body of x into out, which has room for max_body(t) bytes. One byte loop that steps over the
+// echo's length byte in the struct (a body without an echo is exactly n bytes, so the step is
+// never reached): a leaf function, without memcpy calls and the registers they make it save.
+uint8_t put_body(uint8_t* out, const void* x, Layout t) {
     const uint8_t* p = static_cast<const uint8_t*>(x);
     const uint8_t n = fixed_of(t);
     uint8_t end = n;
@@ -218,7 +90,7 @@ uint8_t put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t) {
     if (t & kEcho) {
         const uint8_t echo = p[n];
         if (echo <= kPingMaxEcho) end = static_cast<uint8_t>(n + echo);
-        else failed = kBodyFailed;   // longer than the protocol allows: the fixed fields only
+        else failed = kBodyFailed;
     }
     for (uint8_t i = 0; i < end; ++i) {
         if (i == n) ++p;
@@ -226,7 +98,7 @@ uint8_t put_body(uint8_t* out, uint8_t /*cap*/, const void* x, Layout t) {
     }
     return static_cast<uint8_t>(end | failed);
 }
-// len within [min_body(t), max_body(t)] (checked by the caller).
+// A body of len bytes into x, len within [min_body(t), max_body(t)] (checked by the caller).
 void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
     uint8_t* p = static_cast<uint8_t*>(x);
     const uint8_t n = fixed_of(t);
@@ -236,113 +108,33 @@ void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
         *p++ = *in++;
     }
 }
-#else
-using Layout = const Field*;
-constexpr Layout as_layout(const Field* t) { return t; }
-#define GL_LAYOUT(T, table) table
 
-// Writes x's fields as t lists them. A Writer that runs out of room stops at the element that
-// does not fit (and stays failed), exactly where the Writer calls of the hand-written code did;
-// the echo is one all-or-nothing write, as before.
-void write_fields(Writer& w, const void* x, const Field* t) {
-    for (;; ++t) {
-        const Field e = entry(t);
-        const uint8_t* p = static_cast<const uint8_t*>(x) + (e & 0xFF);
-        uint8_t width = static_cast<uint8_t>(width_of(e));
-        uint8_t count = static_cast<uint8_t>(count_of(e));
-        if (count == 0) return;
-        if (width == 0) {  // echo: one element of *p bytes after the length byte
-            if (*p > count) {  // longer than the protocol allows
-                w.fail();
-                return;
-            }
-            width = *p++;
-            count = 1;
-        }
-        for (; count != 0; --count, p += width) w.bytes(p, width);
-    }
+// write() and read(): the same copies through a bounded buffer, whole or not at all.
+void write_fields(Writer& w, const void* x, Layout t) {
+    uint8_t body[kMaxAckBody];
+    const uint8_t r = put_body(body, x, t);
+    if (r & kBodyFailed) return w.fail();
+    w.bytes(body, r);   // fails the Writer, writing nothing, when r bytes do not fit
 }
-
-// Reads x's fields as t lists them; the echo takes all remaining bytes (false if more than its
-// maximum). Returns false at the first element that is not there: the fields before it are
-// stored, the others left as they were (as the hand-written code, whose later calls on a failed
-// Reader did nothing). The caller checks at_end().
-bool read_fields(Reader& r, void* x, const Field* t) {
-    for (;; ++t) {
-        const Field e = entry(t);
-        uint8_t* p = static_cast<uint8_t*>(x) + (e & 0xFF);
-        uint8_t width = static_cast<uint8_t>(width_of(e));
-        uint8_t count = static_cast<uint8_t>(count_of(e));
-        if (count == 0) return true;
-        if (width == 0) {  // echo
-            const size_t n = r.remaining();
-            if (n > count) return false;
-            *p++ = static_cast<uint8_t>(n);
-            width = static_cast<uint8_t>(n);
-            count = 1;
-        }
-        for (; count != 0; --count, p += width) {
-            if (!r.bytes(p, width)) return false;
-        }
-    }
+bool read_fields(Reader& r, void* x, Layout t) {
+    const size_t left = r.remaining();
+    if ((t & kEcho) && left > max_body(t)) return false;   // longer than the protocol allows
+    const uint8_t len = (t & kEcho) && left >= min_body(t) ? static_cast<uint8_t>(left) : min_body(t);
+    uint8_t body[kMaxAckBody];
+    if (!r.bytes(body, len)) return false;   // ran short: the Reader fails
+    get_body(body, len, x, t);
+    return true;
 }
-
-// The body length range of a layout: the fixed fields, plus at most the echo's maximum.
-uint8_t body_len(const Field* t, bool longest) {
-    uint8_t n = 0;
-    for (;; ++t) {
-        const Field e = entry(t);
-        if (e == kEnd) return n;
-        const uint8_t fixed = static_cast<uint8_t>(width_of(e) * count_of(e));
-        n = static_cast<uint8_t>(n + (fixed != 0 || !longest ? fixed : count_of(e)));  // an echo has width 0
-    }
-}
-uint8_t min_body(Layout t) { return body_len(t, false); }
-uint8_t max_body(Layout t) { return body_len(t, true); }
-
-uint8_t put_body(uint8_t* out, uint8_t cap, const void* x, Layout t) {
-    Writer w(out, cap);
-    write_fields(w, x, t);
-    return static_cast<uint8_t>(w.size() | (w.ok() ? 0 : kBodyFailed));
-}
-void get_body(const uint8_t* in, uint8_t len, void* x, Layout t) {
-    Reader r(in, len);
-    read_fields(r, x, t);   // cannot fail: the length is within the layout's range
-}
-#endif
-
-// Each wire struct's layout in the form the platform walks.
-constexpr Layout kNoBody = as_layout(kNoLayout);
-constexpr Layout kGaitBody = GL_LAYOUT(GaitWire, kGaitLayout);
-constexpr Layout kServoCalBody = GL_LAYOUT(ServoCalWire, kServoCalLayout);
-constexpr Layout kServoIndexBody = GL_LAYOUT(ServoIndexWire, kServoIndexLayout);
-constexpr Layout kGeometryBody = GL_LAYOUT(GeometryWire, kGeometryLayout);
-constexpr Layout kLinkConfigBody = GL_LAYOUT(LinkConfigWire, kLinkConfigLayout);
-constexpr Layout kHoldPoseBody = GL_LAYOUT(HoldPoseWire, kHoldPoseLayout);
-constexpr Layout kStartTrialBody = GL_LAYOUT(StartTrialWire, kStartTrialLayout);
-constexpr Layout kStatusBody = GL_LAYOUT(StatusWire, kStatusLayout);
-constexpr Layout kPingBody = GL_LAYOUT(PingWire, kPingLayout);
-constexpr Layout kPingAckBody = GL_LAYOUT(PingAckWire, kPingAckLayout);
-constexpr Layout kHelloBody = GL_LAYOUT(HelloBody, kHelloLayout);
-constexpr Layout kTelemetryBody = GL_LAYOUT(TelemetryWire, kTelemetryLayout);
-constexpr Layout kTrialDoneBody = GL_LAYOUT(TrialDoneWire, kTrialDoneLayout);
-constexpr Layout kEventBody = GL_LAYOUT(EventWire, kEventLayout);
-constexpr Layout kNackBody = GL_LAYOUT(NackWire, kNackLayout);
-#undef GL_LAYOUT
 
 // ---- Catalogue: which frame carries which layout ------------------------------------------------
 //
 // One record per message that has a body, so that every encode/decode overload is a single jump
-// into the two cores below with one argument more (the overloads are the public API): the frame
-// type; for an ACK body, type kAck and the acked command; the layout.
-#if defined(__AVR__)
-// On the AVR a record is one 16-bit immediate at every use (no record in flash to load, none
-// kept in RAM): the low byte is the frame type, or the acked command of an ACK body; the high
-// byte the layout, with kAckBit set for an ACK body (a layout's fixed size stays below it).
-using Message = detail::MessageRecord;
-static_assert(sizeof(Message) == 2, "a record is one 16-bit immediate");
+// into the two cores below with one argument more (the overloads are the public API). The low
+// byte is the frame type, or the acked command of an ACK body; the high byte the layout, with
+// kAckBit set for an ACK body (a layout's fixed size stays below it).
+static_assert(sizeof(Message) == 2, "a record is one 16-bit value");
 constexpr Layout kAckBit = 0x40;
-static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed size (GL_LAYOUT: <= kMaxAckBody) leaves kAckBit clear");
+static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed size (<= kMaxAckBody) leaves kAckBit clear");
 constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
     return static_cast<Message>(type == kAck ? acked | (layout | kAckBit) << 8 : type | layout << 8);
 }
@@ -351,17 +143,6 @@ constexpr uint8_t type_of(Message m) { return is_ack(m) ? kAck : static_cast<uin
 constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
 constexpr uint8_t command_type_of(Message m) { return static_cast<uint8_t>(m); }   // never an ACK body
 constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
-Message load(const Message* m) { return pgm_read_word(m); }
-#else
-using Message = detail::MessageRecord;   // the layout: a Layout
-constexpr Message message(uint8_t type, uint8_t acked, Layout layout) { return {type, acked, layout}; }
-constexpr bool is_ack(Message m) { return m.type == kAck; }
-constexpr uint8_t type_of(Message m) { return m.type; }
-constexpr uint8_t acked_of(Message m) { return m.acked; }
-constexpr uint8_t command_type_of(Message m) { return m.type; }
-constexpr Layout layout_of(Message m) { return m.layout; }
-Message load(const Message* m) { return *m; }
-#endif
 
 // The commands: the one list is_command and decode_command look a type up in.
 constexpr Message kCommands[] GL_PROTO_FLASH = {
@@ -422,7 +203,7 @@ bool encode(Outgoing o, Frame& f, uint8_t seq) {
     f.type = type_of(m);
     f.seq = seq;
     if (at != 0) f.payload[0] = acked_of(m);
-    const uint8_t r = put_body(f.payload + at, static_cast<uint8_t>(kMaxPayload - at), o.body, layout_of(m));
+    const uint8_t r = put_body(f.payload + at, o.body, layout_of(m));
     f.len = static_cast<uint8_t>(at + (r & ~kBodyFailed));
     return !(r & kBodyFailed);
 }
@@ -478,12 +259,8 @@ bool read(Reader& r, TrialDoneWire& x) { return read_fields(r, &x, kTrialDoneBod
 bool read(Reader& r, EventWire& x) { return read_fields(r, &x, kEventBody); }
 bool read(Reader& r, NackWire& x) { return read_fields(r, &x, kNackBody); }
 
-void to_wire(const GeometryWire& x, uint8_t* out) {
-    put_body(out, kGeometryWireSize, &x, kGeometryBody);
-}
-void to_wire(const ServoCalWire& x, uint8_t* out) {
-    put_body(out, kServoCalWireSize, &x, kServoCalBody);
-}
+void to_wire(const GeometryWire& x, uint8_t* out) { put_body(out, &x, kGeometryBody); }
+void to_wire(const ServoCalWire& x, uint8_t* out) { put_body(out, &x, kServoCalBody); }
 void from_wire(const uint8_t* in, GeometryWire& x) { get_body(in, kGeometryWireSize, &x, kGeometryBody); }
 void from_wire(const uint8_t* in, ServoCalWire& x) { get_body(in, kServoCalWireSize, &x, kServoCalBody); }
 

@@ -3,10 +3,14 @@
 // firmware holds and validates these records as they are (core/firmware_config.h); the host
 // converts its float quantities to and from them (core/wire_convert.h).
 //
-// encode(x, frame, seq) fills a whole Frame; it returns false only if the payload cannot fit.
-// decode(frame, x) checks the type and the exact payload length and returns false on mismatch;
-// it does not check value ranges (that is the command handler's job, so it can name the
-// offending parameter in a NACK).
+// encode(x, frame, seq) fills a whole Frame; it returns false only for a PING echo longer than
+// kPingMaxEcho (every body fits a frame). decode(frame, x) checks the type and the exact payload
+// length and returns false on mismatch, x untouched; it does not check value ranges (that is the
+// command handler's job, so it can name the offending parameter in a NACK).
+//
+// The same codec runs on the MCU and on the host: each payload struct is its own wire image, so
+// a body is copied byte for byte, described by one byte (its fixed size and whether an echo
+// follows; messages.cpp).
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -111,9 +115,13 @@ constexpr uint8_t kPingMaxEcho = 16;
 constexpr uint8_t kServoChannels = 9;   // leg i: front motor 2i, rear 2i+1; back = 8
 constexpr uint8_t kMaxAckBody = kMaxPayload - 1;
 
-// ---- Payload structs (field order = wire order) ---------------------------------------------
-// Each struct's wire layout is one table in messages.cpp: a field added here goes there too
-// (a compile-time check compares each table with the kXxxSize constant).
+// ---- Payload structs: each is its own wire image --------------------------------------------
+// Field order = wire order, packed to one byte (the AVR's alignment anyway, so its layout is the
+// same), and the wire is little-endian like every target: a struct's bytes are its payload.
+// messages.cpp checks each struct's size against its kXxxSize constant. A field can therefore
+// sit at an odd offset: use it through the struct (x.field), never through a pointer or a
+// reference of the field's own type, which would be misaligned.
+#pragma pack(push, 1)
 // SET_GAIT payload and GET_GAIT ACK body. Index order of phase/duty: LH, LF, RH, RF, back.
 struct GaitWire {
     uint16_t period_ms;   // T
@@ -174,9 +182,6 @@ struct HoldPoseWire {
     int16_t value[9];
 };
 constexpr uint8_t kHoldPoseWireSize = 19;
-inline int16_t& hold_foot_x(HoldPoseWire& w, uint8_t leg) { return w.value[2 * leg]; }
-inline int16_t& hold_foot_y(HoldPoseWire& w, uint8_t leg) { return w.value[2 * leg + 1]; }
-inline int16_t& hold_back(HoldPoseWire& w) { return w.value[8]; }
 
 struct StartTrialWire {
     uint16_t cycles;   // 1..1000
@@ -257,6 +262,27 @@ struct NackWire {
 };
 constexpr uint8_t kNackWireSize = 3;
 
+#pragma pack(pop)
+
+// HoldPoseWire::value[i] by its meaning in mode 0 (hold_foot_x(w, leg) = x), read and assigned
+// through the struct: value[] is at offset 1, so a reference to an element would be misaligned.
+class HoldValue {
+public:
+    HoldValue(HoldPoseWire& w, uint8_t i) : w_(w), i_(i) {}
+    operator int16_t() const { return w_.value[i_]; }
+    HoldValue& operator=(int16_t v) {
+        w_.value[i_] = v;
+        return *this;
+    }
+
+private:
+    HoldPoseWire& w_;
+    uint8_t i_;
+};
+inline HoldValue hold_foot_x(HoldPoseWire& w, uint8_t leg) { return {w, static_cast<uint8_t>(2 * leg)}; }
+inline HoldValue hold_foot_y(HoldPoseWire& w, uint8_t leg) { return {w, static_cast<uint8_t>(2 * leg + 1)}; }
+inline HoldValue hold_back(HoldPoseWire& w) { return {w, 8}; }
+
 // Commands without payload, as distinct types so that encode/decode overload on them.
 struct HelloRequest {};
 struct GetGait {};
@@ -268,6 +294,8 @@ struct GetTrialResult {};
 struct ClearFault {};
 
 // ---- Field (de)serialisation, shared by messages and ACK bodies ----------------------------
+// Each write() puts the struct's wire bytes whole, or writes nothing and fails the Writer (no
+// room, or an echo longer than kPingMaxEcho).
 void write(Writer& w, const GaitWire& x);
 void write(Writer& w, const ServoCalWire& x);
 void write(Writer& w, const ServoIndexWire& x);
@@ -283,7 +311,8 @@ void write(Writer& w, const TelemetryWire& x);
 void write(Writer& w, const TrialDoneWire& x);
 void write(Writer& w, const EventWire& x);
 void write(Writer& w, const NackWire& x);
-// Each read() consumes exactly the struct's fields; the caller checks at_end().
+// Each read() consumes exactly the struct's fields and stores them all, or returns false and
+// leaves x untouched (then a Reader that ran short has failed); the caller checks at_end().
 // PingWire/PingAckWire take all remaining bytes as echo (false if more than 16).
 bool read(Reader& r, GaitWire& x);
 bool read(Reader& r, ServoCalWire& x);
@@ -428,15 +457,7 @@ bool decode_ack(const Frame& f, TrialDoneWire& x);
 // goes out as its own message: encode(outgoing(x), f, seq) is encode(x, f, seq), and
 // encode(outgoing_ack(x), f, seq) is encode_ack(x, f, seq).
 namespace detail {
-#if defined(__AVR__)
-using MessageRecord = uint16_t;   // an immediate (messages.cpp)
-#else
-struct MessageRecord {
-    uint8_t type;
-    uint8_t acked;
-    const uint16_t* layout;
-};
-#endif
+using MessageRecord = uint16_t;   // frame type or acked command, layout, ACK bit (messages.cpp)
 }  // namespace detail
 struct Outgoing {
     const void* body;

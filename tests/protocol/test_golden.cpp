@@ -1,10 +1,8 @@
-// Golden bytes: every message and ACK body of samples::all_frames() as the field-by-field
-// encoders produced it (recorded before messages.cpp became table-driven), and fingerprints of
-// what write()/read() do with a buffer too short at every length. A change here is a change of
-// the wire format or of what a caller sees, never a refactoring detail.
+// Golden bytes: every message and ACK body of samples::all_frames(), byte for byte, and the
+// record pieces of the EEPROM calibration. A change here is a change of the wire format
+// (docs/protocol.md, section 5), never a refactoring detail.
 #include <doctest/doctest.h>
 #include <stdio.h>
-#include <string.h>
 
 #include <string>
 
@@ -29,57 +27,6 @@ std::string hex(const uint8_t* p, size_t n) {
 // type, seq and payload of one frame, e.g. "10 03 1603...".
 std::string frame_hex(const Frame& f) {
     return hex(&f.type, 1) + " " + hex(&f.seq, 1) + " " + hex(f.payload, f.len);
-}
-
-struct Fnv {
-    uint32_t h = 2166136261u;
-    void add(const uint8_t* p, size_t n) {
-        for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 16777619u;
-    }
-    void add(size_t v) {
-        const uint8_t b[2] = {static_cast<uint8_t>(v), static_cast<uint8_t>(v >> 8)};
-        add(b, 2);
-    }
-};
-
-// What write() leaves in a buffer of every capacity below the full size (ok, size, bytes), and
-// what read() makes of every truncation of the full encoding and of one extra byte (result,
-// ok, remaining, and the fields it stored into a target filled with 0xA5, re-encoded).
-template <class T>
-uint32_t truncation_fingerprint(const T& x) {
-    Fnv h;
-    uint8_t full[kMaxPayload + 1];
-    Writer w0(full, kMaxPayload);
-    write(w0, x);
-    REQUIRE(w0.ok());
-    const size_t n = w0.size();
-    full[n] = 0x3C;
-    for (size_t cap = 0; cap <= n; ++cap) {
-        uint8_t buf[kMaxPayload];
-        memset(buf, 0xEE, sizeof buf);
-        Writer w(buf, cap);
-        write(w, x);
-        h.add(w.ok());
-        h.add(w.size());
-        h.add(buf, n);
-    }
-    for (size_t len = 0; len <= n + 1; ++len) {
-        T y;
-        memset(&y, 0xA5, sizeof y);
-        Reader r(full, len);
-        const bool ok = read(r, y);
-        h.add(ok);
-        h.add(r.ok());
-        h.add(r.remaining());
-        uint8_t back[kMaxPayload];
-        memset(back, 0xEE, sizeof back);
-        Writer wb(back, sizeof back);
-        write(wb, y);
-        h.add(wb.ok());
-        h.add(wb.size());
-        h.add(back, sizeof back);
-    }
-    return h.h;
 }
 
 }  // namespace
@@ -124,44 +71,25 @@ TEST_CASE("every sample message and ACK has the recorded payload bytes") {
     }
 }
 
-TEST_CASE("write() and read() stop at the same field on a short buffer as before") {
-    CHECK(truncation_fingerprint(paper_active_gait_wire()) == 0xab7eb388u);
-    CHECK(truncation_fingerprint(samples::servo_cal()) == 0x04fbc7bau);
-    CHECK(truncation_fingerprint(ServoIndexWire{8}) == 0x69a32e81u);
-    CHECK(truncation_fingerprint(samples::geometry()) == 0x8a9eafacu);
-    CHECK(truncation_fingerprint(samples::link_config()) == 0x8a668a6au);
-    CHECK(truncation_fingerprint(samples::hold_pose()) == 0x0c6ad383u);
-    CHECK(truncation_fingerprint(samples::start_trial()) == 0xd0302c7eu);
-    CHECK(truncation_fingerprint(samples::status()) == 0xdd70edbeu);
-    CHECK(truncation_fingerprint(samples::ping()) == 0x8a55b48bu);
-    CHECK(truncation_fingerprint(samples::ping_ack()) == 0xdf614a37u);
-    CHECK(truncation_fingerprint(samples::hello()) == 0x3bd1808fu);
-    CHECK(truncation_fingerprint(samples::telemetry()) == 0xc692e651u);
-    CHECK(truncation_fingerprint(samples::trial_done()) == 0x06024aa8u);
-    CHECK(truncation_fingerprint(samples::event()) == 0x0fe1d13fu);
-    CHECK(truncation_fingerprint(samples::nack()) == 0xb23d6c94u);
-}
+TEST_CASE("the EEPROM record's pieces are the wire bytes of SET_GEOMETRY and SET_SERVO_CAL") {
+    uint8_t g[kGeometryWireSize + 1];
+    g[kGeometryWireSize] = 0x3C;
+    to_wire(samples::geometry(), g);
+    CHECK(hex(g, sizeof g) == "0700ac0d6810901af401401fdc0506ffdc055802" "3c");   // nothing past its end
+    GeometryWire y{};
+    from_wire(g, y);
+    CHECK(y.robot_id == 7);
+    CHECK(y.x_offset_cmm == -250);
+    CHECK(y.max_slew_deg_s == 600);
 
-TEST_CASE("a read stopped by the end keeps the elements of an array that fit") {
-    // 7 bytes of SET_GAIT: period, phase[0], phase[1] and half of phase[2].
-    const uint8_t b[7] = {0x16, 0x03, 0xa8, 0x16, 0x14, 0x05, 0x14};
-    GaitWire g;
-    memset(&g, 0xA5, sizeof g);
-    Reader r(b, sizeof b);
-    CHECK_FALSE(read(r, g));
-    CHECK(g.period_ms == 790);
-    CHECK(g.phase[0] == 5800);
-    CHECK(g.phase[1] == 1300);
-    CHECK(g.phase[2] == 0xA5A5);
-    CHECK(r.remaining() == 1);
-}
-
-TEST_CASE("a write stopped by the end keeps the elements of an array that fit") {
-    uint8_t b[8];
-    memset(b, 0xEE, sizeof b);
-    Writer w(b, 6);  // mode and two of the nine values, then half a value: refused
-    write(w, samples::hold_pose());
-    CHECK_FALSE(w.ok());
-    CHECK(w.size() == 5);
-    CHECK(hex(b, sizeof b) == "002af9c0e0eeeeee");
+    uint8_t s[kServoCalWireSize + 1];
+    s[kServoCalWireSize] = 0x3C;
+    to_wire(samples::servo_cal(), s);
+    CHECK(hex(s, sizeof s) == "05dc05ffde186cee58026009" "3c");
+    ServoCalWire c{};
+    from_wire(s, c);
+    CHECK(c.index == 5);
+    CHECK(c.direction == -1);
+    CHECK(c.zero_cdeg == -4500);
+    CHECK(c.max_us == 2400);
 }
