@@ -12,3 +12,15 @@ target_include_directories(gaitlab_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 target_link_libraries(gaitlab_protocol PRIVATE gaitlab_fw_flags)
 set_target_properties(gaitlab_protocol PROPERTIES CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON
                                                   CXX_EXTENSIONS OFF)
+
+# On the AVR, the protocol's footprint (docs/protocol.md, section 8): the device side alone
+# (avr_footprint.cpp) and the same I/O loop without it; avr-size prints both images.
+if(GAITLAB_TARGET STREQUAL "avr")
+  foreach(prog avr_footprint avr_footprint_baseline)
+    add_executable(gaitlab_${prog} ${prog}.cpp)
+    target_link_libraries(gaitlab_${prog} PRIVATE gaitlab_protocol gaitlab_fw_flags)
+    set_target_properties(gaitlab_${prog} PROPERTIES SUFFIX ".elf")
+    add_custom_command(TARGET gaitlab_${prog} POST_BUILD COMMAND ${AVR_SIZE} $<TARGET_FILE:gaitlab_${prog}>
+                       VERBATIM)
+  endforeach()
+endif()
