@@ -74,7 +74,7 @@ void FrameDecoder::append(uint8_t b) {
 }
 
 // Out of line and not cloned: inlined into the firmware's poll loop (or specialised to the MCU's
-// one decoder), every member access was a 4-byte absolute address; through `this` they are a
+// one decoder), every member access would be a 4-byte absolute address; through `this` each is a
 // 2-byte displacement.
 __attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
