@@ -63,13 +63,6 @@ uint8_t* FrameDecoder::at(uint8_t i) {
     return reinterpret_cast<uint8_t*>(this) + offsetof(FrameDecoder, frame_) + (i < kFrameHeaderSize ? i : i + 1);
 }
 
-uint16_t FrameDecoder::crc() const {
-    // Decoded bytes len + 2 and len + 3, as at() places them.
-    const uint8_t* c =
-        reinterpret_cast<const uint8_t*>(this) + offsetof(FrameDecoder, frame_) + offsetof(Frame, payload) + frame_.len;
-    return static_cast<uint16_t>(c[0] | (c[1] << 8));
-}
-
 // push()'s one call (both kinds of decoded byte, a block's implied zero and a data byte, go
 // through it).
 void FrameDecoder::append(uint8_t b) {
@@ -81,7 +74,7 @@ void FrameDecoder::append(uint8_t b) {
 }
 
 // Out of line and not cloned: inlined into the firmware's poll loop (or specialised to the MCU's
-// one decoder), every member access would be a 4-byte absolute address; through `this` it is a
+// one decoder), every member access would be a 4-byte absolute address; through `this` each is a
 // 2-byte displacement.
 __attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
