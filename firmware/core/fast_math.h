@@ -5,7 +5,7 @@
 //
 // Angles are Q20 radians in an int32 (pi = 3294199): the tables hold Q16, the finer unit keeps
 // pi (and so the mirror symmetries atan2(y, -x) = pi - atan2(y, x)) exact to 4e-7 rad.
-// Accuracy (tests/firmware_core/test_fast_math.cpp sweeps them): atan2_q20 within 7e-5 rad of
+// Accuracy (tests/firmware/test_fast_math.cpp sweeps them): atan2_q20 within 7e-5 rad of
 // atan2 for any non-zero int16 vector, sqrt_of_product within 1e-4 relative.
 #pragma once
 #include <stdint.h>

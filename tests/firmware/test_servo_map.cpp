@@ -10,6 +10,8 @@
 
 #include "core/defaults.h"
 #include "core/servo_map.h"
+#include "integer_reference.h"
+#include "core/wire_convert.h"
 
 using namespace gl;
 
@@ -146,4 +148,127 @@ TEST_CASE("slew limiter holds on NaN, zero or negative steps and clamps reset") 
     CHECK(s.current() == 1200);  // new limits pull the position in
     CHECK(s.step(2400, 50.0f) == 1200);
     CHECK(s.step(0, 50.0f) == 1150);
+}
+
+// ---- The control tick's integer paths against the float/double definitions ---------------
+
+TEST_CASE("angle_rad_to_q16 rounds to nearest, saturates, flags NaN") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> a(-7.0f, 7.0f);
+    for (int k = 0; k < 20000; ++k) {
+        const float v = a(rng);
+        const double want = std::round(static_cast<double>(v) * 65536.0);
+        CAPTURE(v);
+        CHECK(std::fabs(angle_rad_to_q16(v) - want) <= 0.0);
+    }
+    CHECK(angle_rad_to_q16(0.0f) == 0);
+    CHECK(angle_rad_to_q16(1e-30f) == 0);
+    CHECK(angle_rad_to_q16(1e6f) == (1 << 29));
+    CHECK(angle_rad_to_q16(-1e6f) == -(1 << 29));
+    CHECK(angle_rad_to_q16(std::numeric_limits<float>::infinity()) == (1 << 29));
+    CHECK(angle_rad_to_q16(-std::numeric_limits<float>::infinity()) == -(1 << 29));
+    CHECK(angle_rad_to_q16(std::numeric_limits<float>::quiet_NaN()) == kAngleNanQ16);
+}
+
+TEST_CASE("cdeg_to_q16 rounds 0.01 deg to Q16 rad") {
+    for (int32_t v = -32768; v <= 32768; ++v) {
+        const double exact = v * reference::kPi / 18000.0 * 65536.0;
+        CAPTURE(v);
+        CHECK(std::fabs(cdeg_to_q16(v) - exact) <= 0.5 + 1e-6 * std::fabs(exact));
+    }
+    CHECK(cdeg_to_q16(18000) == 205887);   // round(pi 65536)
+    CHECK(cdeg_to_q16(-18000) == -205887);
+}
+
+TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding tie") {
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<float> angle(-6.5f, 6.5f);
+    std::uniform_int_distribution<int> scale(1, 65535), zero(-32768, 32767), centre(500, 2500);
+    const FirmwareConfig def = to_firmware_config(default_robot_config());
+    int compared = 0;
+    for (int k = 0; k < 40000; ++k) {
+        proto::ServoCalWire w = def.servo[k % 9];
+        if (k % 2) {  // a random calibration as SET_SERVO_CAL can make it
+            w.scale_dus_per_rad = static_cast<uint16_t>(scale(rng));
+            w.zero_cdeg = static_cast<int16_t>(zero(rng));
+            w.direction = (k / 2) % 2 ? 1 : -1;
+            w.min_us = static_cast<uint16_t>(std::min(centre(rng), 2400));
+            w.max_us = static_cast<uint16_t>(std::max<int>(w.min_us + 1, centre(rng)));
+            w.centre_us = static_cast<uint16_t>((w.min_us + w.max_us) / 2);
+        }
+        const ServoCalibration c = servo_cal_from_wire(w);   // what the host means by the record
+        // Angles on the Q16 grid, so both functions see the same value.
+        const int32_t q = angle_rad_to_q16(angle(rng));
+        const float a = static_cast<float>(q / 65536.0);
+        const ServoMapQ m = prepare_servo_map(w);
+        const uint16_t got = angle_q16_to_pulse_us(w, m, q);
+        const uint16_t want = angle_to_pulse_us(c, a);
+        const double exact = c.centre_us + c.direction * static_cast<double>(c.us_per_rad) * (a - static_cast<double>(c.zero_angle_rad));
+        // The stated bound: zero and scale rounded to Q16, plus the float's own rounding.
+        const double tie = c.us_per_rad / 131072.0 + std::fabs(a - static_cast<double>(c.zero_angle_rad)) / 131072.0 + 1e-3;
+        CAPTURE(exact);
+        CAPTURE(tie);
+        CHECK(got >= w.min_us);
+        CHECK(got <= w.max_us);
+        if (std::fabs(reference::frac(exact) - 0.5) < tie) {
+            CHECK(std::abs(int(got) - int(want)) <= 1);
+        } else {
+            CHECK(got == want);
+            ++compared;
+        }
+    }
+    CHECK(compared > 38000);
+    proto::ServoCalWire w = def.servo[0];
+    const ServoMapQ m = prepare_servo_map(w);
+    CHECK(angle_q16_to_pulse_us(w, m, kAngleNanQ16) == w.centre_us);
+    CHECK(angle_q16_to_pulse_us(w, m, 1 << 29) == (w.direction > 0 ? w.max_us : w.min_us));
+    CHECK(angle_q16_to_pulse_us(w, m, -(1 << 29)) == (w.direction > 0 ? w.min_us : w.max_us));
+    // A zero scale holds the centre; min > max never exceeds max.
+    w.scale_dus_per_rad = 0;
+    CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 12345) == w.centre_us);
+    w = def.servo[0];
+    w.min_us = 2000;
+    w.max_us = 1000;
+    CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 0) <= 1000);
+}
+
+TEST_CASE("slew_step_q8 from the wire's deg/s and 0.1 us/rad: floor of the 20 ms servo frame's limit in 1/256 us") {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> speed(0, 65535), scale(0, 65535);
+    for (int k = 0; k < 100000; ++k) {
+        const uint16_t v = static_cast<uint16_t>(k < 3000 ? k : speed(rng));
+        const uint16_t s = static_cast<uint16_t>(k < 3000 ? 6366 : scale(rng));
+        const double exact = v * reference::kPi / 180.0 * (s / 10.0) * (kServoFramePeriodUs * 1e-6) * 256.0;
+        const uint32_t got = slew_step_q8(v, s);
+        CAPTURE(v);
+        CAPTURE(s);
+        if (v == 0 || s == 0) {
+            CHECK(got == 0);
+        } else {
+            // floor, give or take the constant's and the product's last bits
+            CHECK(std::fabs(got - std::max(1.0, std::floor(exact))) <= 1.0 + exact * 2e-7);
+        }
+    }
+    CHECK(slew_step_q8(600, 6366) == 34132);   // MG90S default: 133.3 us per frame
+    CHECK(slew_step_q8(1, 1) == 1);            // 0.0045 / 256 us: at least one
+}
+
+TEST_CASE("slew_step_q8: floor of the limit in 1/256 us, at least 1, saturated, 0 = hold") {
+    CHECK(slew_step_q8(66.67f) == static_cast<uint32_t>(66.67f * 256.0f));
+    CHECK(slew_step_q8(0.3f) == 76);
+    CHECK(slew_step_q8(1e-9f) == 1);
+    CHECK(slew_step_q8(0.0f) == 0);
+    CHECK(slew_step_q8(-1.0f) == 0);
+    CHECK(slew_step_q8(std::numeric_limits<float>::quiet_NaN()) == 0);
+    CHECK(slew_step_q8(std::numeric_limits<float>::infinity()) == 0);
+    CHECK(slew_step_q8(1e9f) == 65535u * 256u);
+    // The default MG90S limit: 600 deg/s at 636.6 us/rad, 10 ms ticks.
+    const RobotConfig cfg = default_robot_config();
+    const float per_tick = slew_step_us(cfg.max_slew_deg_per_s, cfg.servo[0], 10000);
+    CHECK(std::fabs(slew_step_q8(per_tick) / 256.0 - per_tick) < 1.0 / 256.0);
+    // step_q8 with that limit moves like step() with the float limit.
+    SlewLimiter a, b;
+    a.reset(1000);
+    b.reset(1000);
+    for (int k = 0; k < 50; ++k) CHECK(a.step(2400, per_tick) == b.step_q8(2400, slew_step_q8(per_tick)));
 }

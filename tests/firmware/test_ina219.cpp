@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "core/ina219.h"
+#include "integer_reference.h"
+#include "core/energy.h"
 
 using namespace gl;
 
@@ -235,4 +237,26 @@ TEST_CASE("background sampling: a stuck bus is given up (timeout), a NACK is rep
     bus.finish();
     CHECK(ina.take_sample(s) == hal::I2cStatus::nack_data);
     CHECK(s.bus == 11);
+}
+
+// ---- The control tick's integer paths against the float/double definitions ---------------
+
+TEST_CASE("Ina219 raw conversions: current_dma and the over-current limit match the float path") {
+    reference::EchoBus bus;
+    Ina219 ina(bus);
+    REQUIRE(ina.begin());
+    for (int raw = -32768; raw <= 32767; ++raw) {
+        const Ina219::Sample s = ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw)});
+        const float dma = s.current_ma * 10.0f;
+        const int want = dma > 32767.0f ? 32767 : dma < -32768.0f ? -32768 : static_cast<int>(dma);
+        REQUIRE(ina.current_dma(static_cast<int16_t>(raw)) == want);
+    }
+    const int32_t lim = ina.raw_current_limit(3000.0f);
+    CHECK(lim == 30720);
+    for (int raw = 30000; raw <= 32767; ++raw)
+        CHECK((raw > lim) == (ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw)}).current_ma > 3000.0f));
+    CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0}.bus_mv() == 4300);
+    CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0}.overflow());
+    Ina219 none(bus);   // never begun: no limit
+    CHECK(none.raw_current_limit(3000.0f) == 0x7FFFFFFF);
 }

@@ -8,6 +8,9 @@
 #include "core/defaults.h"
 #include "core/foot_path.h"
 #include "core/gait_scheduler.h"
+#include "integer_reference.h"
+#include "core/wire_convert.h"
+#include <random>
 
 using namespace gl;
 
@@ -143,4 +146,59 @@ TEST_CASE("direction -1 mirrors x about x_offset") {
     // Walking backward, the stance foot moves forward.
     CHECK(foot_target(p, 35.0f, 0.4f, PhaseState{true, 0.0f}, -1).x_mm ==
           doctest::Approx(4.0 - 17.5));
+}
+
+// ---- The control tick's integer paths against the float/double definitions ---------------
+
+TEST_CASE("foot_target_q within 0.01 mm of foot_target (stance and swing, both directions)") {
+    const RobotConfig cfg = default_robot_config();
+    std::mt19937 rng(4);
+    std::uniform_int_distribution<int> prog(0, 65535);
+    for (float L : {0.0f, 10.0f, 35.0f, 60.0f}) {
+        for (float psi : {0.0f, 0.15f, 0.3f, 0.56f, 0.95f, 1.0f}) {
+            Gait g = reference::paper_active();
+            g.stride_mm = L;
+            for (int i = 0; i < 4; ++i) g.duty[i] = psi;
+            FootPathQ pq;
+            prepare_foot_path_q(geometry_to_wire(cfg), gait_to_wire(g), pq);
+            for (int k = 0; k < 400; ++k) {
+                const uint16_t s = static_cast<uint16_t>(k < 4 ? (k == 0 ? 0 : k == 1 ? 65535 : k == 2 ? 32768 : 16384) : prog(rng));
+                for (bool stance : {true, false}) {
+                    for (int8_t dir : {int8_t(1), int8_t(-1)}) {
+                        const FootTargetQ tq = foot_target_q(pq, 2, PhaseQ{stance, s}, dir);
+                        const FootTarget tf = foot_target(cfg.path, L, psi, PhaseState{stance, s / 65536.0f}, dir);
+                        CAPTURE(L);
+                        CAPTURE(psi);
+                        CAPTURE(s);
+                        CAPTURE(stance);
+                        CHECK(std::fabs(tq.x_q8 / 256.0 - tf.x_mm) < 0.01);
+                        CHECK(std::fabs(tq.y_q8 / 256.0 - tf.y_mm) < 0.01);
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST_CASE("cmm_to_q8 rounds half away from zero over the wire's whole range") {
+    CHECK(cmm_to_q8(100) == 256);
+    CHECK(cmm_to_q8(-100) == -256);
+    CHECK(cmm_to_q8(1) == 3);      // 2.56
+    CHECK(cmm_to_q8(-1) == -3);
+    for (int32_t v = -32768; v <= 65535; ++v) {
+        const double exact = v * 2.56;
+        CHECK(cmm_to_q8(v) == static_cast<int32_t>(exact < 0 ? -std::floor(-exact + 0.5) : std::floor(exact + 0.5)));
+    }
+}
+
+TEST_CASE("swing_end_tangent_q8 is swing_end_tangent_mm in Q8") {
+    for (uint16_t L : {0, 1, 1000, 3500, 6000}) {
+        for (uint16_t psi = 0; psi <= 10000; psi = static_cast<uint16_t>(psi + 37)) {
+            const double want = swing_end_tangent_mm(L / 100.0f, psi / 10000.0f) * 256.0;
+            CAPTURE(L);
+            CAPTURE(psi);
+            // L rounded to Q8 (half a unit, times at most 2) plus the result's own rounding.
+            CHECK(std::fabs(swing_end_tangent_q8(L, psi) - want) <= 1.5 + std::fabs(want) * 1e-5);
+        }
+    }
 }

@@ -1,1 +1,0 @@
-gaitlab_add_suite(firmware_core LIBS gaitlab_fw_core)
