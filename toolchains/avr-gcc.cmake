@@ -72,10 +72,10 @@ string(APPEND _gl_avr_opt " -fno-strict-aliasing")
 # integers only (static_asserts in shared/protocol/messages.cpp check each struct's size).
 string(APPEND _gl_avr_opt " -fshort-enums")
 # Outgoing stack arguments stored into the frame instead of pushed and popped around each call
-# (2026-12-15, third session: -14 B flash).
+# (smaller code).
 string(APPEND _gl_avr_opt " -maccumulate-args")
 # The second CSE pass after the loop optimisers mostly trades registers for re-loads the AVR
-# then spills (-34 B flash with the flag above).
+# then spills (smaller code with the flag above).
 string(APPEND _gl_avr_opt " -fno-rerun-cse-after-loop")
 # Shrink-wrapping duplicates register saves onto the paths that need them; with the shared
 # prologues (-mcall-prologues) one save per function is smaller (-22 B flash).

@@ -1,8 +1,8 @@
 # The platform-free firmware core: motion (scheduler, foot path, IK, servo map), sensing
-# (INA219, energy) and the lead's command handler. Freestanding C++14: it is also built for the
+# (INA219, energy) and the command handler. Freestanding C++14: it is also built for the
 # ATmega328P, so every file here sticks to <stdint.h>/<math.h>/<string.h>; what the firmware
 # links is integer-only (the float functions are the host's and never reach the AVR image).
-# The glob lets new core files (e.g. the command handler) join without editing this list.
+# The glob lets new core files join without editing this list.
 file(GLOB GAITLAB_FW_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(gaitlab_fw_core STATIC ${GAITLAB_FW_CORE_SOURCES} ${CORE_EXTRA_SOURCES})
 target_include_directories(gaitlab_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -49,7 +49,7 @@ constexpr int16_t kFrontZeroCdeg = -4634;
 constexpr int16_t kRearZeroCdeg = -13366;
 }  // namespace
 
-// One servo record copied nine times: a table of all nine cost 26 bytes of flash more.
+// One servo record copied nine times: smaller than a table of all nine.
 void default_firmware_config(FirmwareConfig& cfg) {
     flash_copy(&cfg.geometry, &kDefaultGeometry, sizeof cfg.geometry);
     for (uint8_t i = 0; i < hal::kServoCount; ++i) {

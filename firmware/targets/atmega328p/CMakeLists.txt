@@ -16,8 +16,8 @@ target_include_directories(gaitlab_avr_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                      ${PROJECT_SOURCE_DIR}/firmware/core)
 target_link_libraries(gaitlab_avr_target PUBLIC gaitlab_fw_flags)
 # The toolchain's -fno-gcse (smaller core) lengthens the Timer1 edge handler's spin-and-toggle
-# path: bring-up width spread under UART + I2C load 0.69 -> 0.94 us (1 us budget). The handlers
-# live here, so this layer keeps GCSE (+58 B; LTO honours per-function flags).
+# path enough to threaten the 1 us pulse-width budget under UART + I2C load. The handlers live
+# here, so this layer keeps GCSE (LTO honours per-function flags).
 target_compile_options(gaitlab_avr_target PRIVATE -fgcse)
 
 # gaitlab_avr_image(<name> SOURCES ... [LIBS ...]): <name>.elf + <name>.hex + budget check.

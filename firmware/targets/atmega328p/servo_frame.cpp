@@ -101,7 +101,7 @@ static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs
 // The same bound keeps the rise slots in use contiguous (a pulse opens at most the next one), so
 // the rises go straight into out.edge[k]; the falls are planned above every rise slot, from
 // out.edge[kFallsAt], and moved down behind the rises at the end (no separate mask arrays).
-// ~1,000 cycles for nine pulses (a search of every offset against every edge cost ~6,000).
+// ~1,000 cycles for nine pulses.
 __attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
     uint8_t order[hal::kServoCount];   // the pulsing channels, shortest first (insertion sort)
     uint8_t n = 0;
@@ -221,7 +221,7 @@ void ServoFrame::on_compare() {
         return;
     }
     // Walked with a pointer (and its index alongside, for the next wake-up): indexing the
-    // schedule anew per edge cost a multiply per access and ~80 bytes of the handler.
+    // schedule anew per edge would cost a multiply per access.
     const ServoSchedule& s = g_schedule[active_];
     const uint16_t t0 = (uint16_t)(base_ + kRiseCounts);
     uint8_t i = i_;

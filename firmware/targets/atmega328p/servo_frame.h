@@ -31,8 +31,8 @@
 // handler switches to the ready schedule just before the next pulses begin (all pins low), so a
 // mid-frame update never cuts a pulse short or doubles it, and a publish that is still planning
 // when the pulses begin never withdraws the schedule published before it (with two buffers the
-// spare had to be retracted while it was rebuilt: a tick ending just before the rise left the
-// frame with the widths of two ticks ago).
+// spare would have to be retracted while it is rebuilt, and a tick ending just before the rise
+// would leave the frame with the widths of two ticks ago).
 #pragma once
 #include <stdint.h>
 #include "hal.h"
