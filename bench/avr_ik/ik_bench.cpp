@@ -1,4 +1,4 @@
-// ATmega328P cycle/accuracy bench for the firmware core's IK (five_bar_ik_q, the integer
+// ATmega328P cycle/accuracy bench for the firmware core's IK (FiveBarSolverQ::ik, the integer
 // interface the firmware calls: Q8 mm in, Q16 rad out), the float gait_pose (4 legs + back; the
 // host's), the firmware's validate_gait on the paper's active gait (SPEC 3) and the tick's
 // integer pose.
@@ -40,6 +40,7 @@ int main() {
     gl::FirmwareConfig fw;
     gl::default_firmware_config(fw);
     const gl::FiveBarGeometryQ leg_q = gl::leg_geometry(fw.geometry);
+    gl::FiveBarSolverQ ik;   // one solver for every job, as the firmware keeps one for its geometry
     const gl::proto::GaitWire gait_w = gl::gait_to_wire(paper_active);
     gl::MotionPlanQ plan;
     gl::prepare_motion_q(gait_w, fw.geometry, plan);
@@ -61,7 +62,7 @@ int main() {
             __asm__ volatile("" : "+r"(xs), "+r"(ys));   // converted before the timed call starts
             int32_t tf = 0, tr = 0;
             GPIOR0 = 1;
-            status = static_cast<uint8_t>(gl::five_bar_ik_q(leg_q, xs, ys, tf, tr));
+            status = static_cast<uint8_t>(ik.ik(leg_q, xs, ys, tf, tr));
             GPIOR0 = 2;
             g_box.out[0] = static_cast<float>(tf) / 65536.0f;
             g_box.out[1] = static_cast<float>(tr) / 65536.0f;
@@ -72,7 +73,7 @@ int main() {
             for (uint8_t i = 0; i < 9; ++i) g_box.out[i] = ang[i];
         } else if (cmd == 3) {
             GPIOR0 = 1;
-            const gl::ParamCheck pc = gl::validate_gait(gait_w, fw.geometry);
+            const gl::ParamCheck pc = gl::validate_gait(gait_w, fw.geometry, ik);
             GPIOR0 = 2;
             status = pc.ok;
             param = pc.param_index;
@@ -83,7 +84,7 @@ int main() {
             const uint16_t cyc = gl::cycle_q16(plan.gait, t_us, done);
             for (uint8_t leg = 0; leg < 4; ++leg) {
                 int32_t q[2];
-                const gl::IkStatus st = gl::leg_pose_q(plan, leg_q, leg, cyc, dir, q[0], q[1]);
+                const gl::IkStatus st = gl::leg_pose_q(plan, ik, leg_q, leg, cyc, dir, q[0], q[1]);
                 if (st != gl::IkStatus::ok) status = static_cast<uint8_t>(st);
                 for (uint8_t j = 0; j < 2; ++j) {
                     const uint8_t ch = static_cast<uint8_t>(2 * leg + j);

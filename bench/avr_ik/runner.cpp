@@ -193,6 +193,7 @@ int main(int argc, char** argv) {
         const gl::Gait g{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
         gl::MotionPlanQ plan;
         gl::prepare_motion_q(gl::gait_to_wire(g), fw.geometry, plan);
+        gl::FiveBarSolverQ ik;
         uint64_t q_sum = 0, q_max = 0, q_n = 0, q_mism = 0;
         for (int dir = -1; dir <= 1; dir += 2)
             for (uint32_t t = 0; t < 2 * 790000u; t += 2500) {
@@ -205,7 +206,7 @@ int main(int argc, char** argv) {
                 uint16_t us[9];
                 for (uint8_t leg = 0; leg < 4; ++leg) {
                     int32_t q[2] = {0, 0};
-                    gl::leg_pose_q(plan, gl::leg_geometry(fw.geometry), leg, cyc, int8_t(dir), q[0], q[1]);
+                    gl::leg_pose_q(plan, ik, gl::leg_geometry(fw.geometry), leg, cyc, int8_t(dir), q[0], q[1]);
                     for (int j = 0; j < 2; ++j)
                         us[2 * leg + j] = gl::angle_q16_to_pulse_us(fw.servo[2 * leg + j], gl::prepare_servo_map(fw.servo[2 * leg + j]), q[j]);
                 }

@@ -56,7 +56,7 @@ __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const Firm
     for (uint8_t piece = 0; piece <= kCrcPiece; ++piece) {
         const uint8_t n = piece_size(piece);
         if (piece == 0) {
-            // The header byte by byte: a constant array was kept in initialised data (RAM).
+            // The header byte by byte: a constant array would sit in initialised data (RAM).
             b[0] = 'G';
             b[1] = 'L';
             b[2] = kCalibrationLayout;
@@ -70,7 +70,7 @@ __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const Firm
             b[1] = static_cast<uint8_t>(crc >> 8);
         }
         crc = proto::crc16_ccitt(b, n, crc);
-        // (A loop, not memcmp: it was the image's only use of the library routine.)
+        // (A loop, not memcmp: that would be the image's only use of the library routine.)
         ok = ok && s.write(addr, b, n) && s.read(addr, check, n);
         if (ok) {
             uint8_t diff = 0;   // the OR of every byte's difference: 0 when all match
@@ -85,7 +85,7 @@ __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const Firm
 // One pass, piece by piece, straight into cfg: the blank test and the CRC over the whole record,
 // and each record's check. The first failing record is reported only once the record as a whole
 // has passed (blank, then header, then CRC).
-LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
+LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg, FiveBarSolverQ& ik) {
     uint8_t b[kLargestPiece];
     uint16_t addr = kCalibrationAddr;
     uint16_t crc = 0xFFFF;
@@ -103,7 +103,7 @@ LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg) {
             header_ok = b[0] == 'G' && b[1] == 'L' && b[2] == kCalibrationLayout && b[3] == kBody;
         } else if (piece == 1) {
             proto::from_wire(b, cfg.geometry);
-            if (!check_geometry(cfg.geometry).ok) first = LoadResult::invalid;
+            if (!check_geometry(cfg.geometry, ik).ok) first = LoadResult::invalid;
         } else {
             const uint8_t i = static_cast<uint8_t>(piece - 2);
             proto::ServoCalWire& c = cfg.servo[i];

@@ -21,9 +21,10 @@ constexpr uint8_t kCalibrationLayout = 1;
 uint16_t bump_boot_counter(hal::StorageHandle s);
 
 enum class LoadResult : uint8_t { ok, blank, corrupt, invalid };
-// Loads the calibration record into cfg, read and checked in one pass. On anything but ok, cfg
-// holds whatever part of the record was read: the caller puts its defaults in (Firmware::begin).
-LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg);
+// Loads the calibration record into cfg, read and checked in one pass (the geometry through the
+// caller's IK solver). On anything but ok, cfg holds whatever part of the record was read: the
+// caller puts its defaults in (Firmware::begin).
+LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg, FiveBarSolverQ& ik);
 bool save_calibration(hal::StorageHandle s, const FirmwareConfig& cfg);
 
 }  // namespace gl

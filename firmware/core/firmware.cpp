@@ -31,7 +31,7 @@ void Firmware::begin() {
     failsafe_ms_ = kDefaultFailsafeMs;
     telemetry_ms_ = kDefaultTelemetryMs;
     // The stored calibration, or (blank, corrupt or invalid: cfg_ then holds part of it) the defaults.
-    LoadResult loaded = load_calibration(board_.storage, cfg_);
+    LoadResult loaded = load_calibration(board_.storage, cfg_, ik_);
     cal_defaults_ = loaded != LoadResult::ok;
     if (loaded != LoadResult::ok) default_firmware_config(cfg_);
     boot_counter_ = bump_boot_counter(board_.storage);
@@ -190,7 +190,7 @@ bool Firmware::standing_targets() {
     // All four feet at the same target: one IK.
     const proto::GeometryWire& g = cfg_.geometry;
     int32_t front, rear;
-    if (five_bar_ik_q(leg_geometry(g), cmm_to_q8(g.x_offset_cmm), -cmm_to_q8(g.stance_height_cmm), front, rear) !=
+    if (ik_.ik(leg_geometry(g), cmm_to_q8(g.x_offset_cmm), -cmm_to_q8(g.stance_height_cmm), front, rear) !=
         IkStatus::ok)
         return false;
     for (uint8_t i = 0; i < kLegCount; ++i) {
@@ -228,7 +228,7 @@ IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
     const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
     for (uint8_t i = 0; i < kLegCount; ++i) {
         int32_t front, rear;
-        const IkStatus st = leg_pose_q(plan_, leg, i, cyc_q16, trial_dir_, front, rear);
+        const IkStatus st = leg_pose_q(plan_, ik_, leg, i, cyc_q16, trial_dir_, front, rear);
         if (st != IkStatus::ok) {
             if (first == IkStatus::ok) first = st;
             continue;

@@ -186,6 +186,9 @@ private:
     uint16_t target_us_[hal::kServoCount]{};  // target_q16_ through the servo map
     ServoMapQ map_[hal::kServoCount]{};     // cfg_.servo prepared for the integer map
     uint32_t slew_q8_[hal::kServoCount]{};    // slew limit per servo frame, 1/256 us
+    // The IK's constants for the geometry last solved (cfg_.geometry, or one being validated):
+    // this board's own, so firmware objects in one process never share them.
+    FiveBarSolverQ ik_{};
 };
 
 }  // namespace gl

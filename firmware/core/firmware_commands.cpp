@@ -88,7 +88,7 @@ void Firmware::execute(proto::Frame& f) {
 }
 
 void Firmware::cmd_set_gait(const proto::GaitWire& w) {
-    const ParamCheck pc = validate_gait(w, cfg_.geometry);
+    const ParamCheck pc = validate_gait(w, cfg_.geometry, ik_);
     if (!pc.ok) {
         bool path = pc.param_index == kParamPath;
         send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
@@ -113,11 +113,11 @@ void Firmware::cmd_set_servo_cal(const proto::ServoCalWire& w) {
 // Field indices in GeometryWire order, for NACK param_index.
 void Firmware::cmd_set_geometry(const proto::GeometryWire& w) {
     // Checked on the record alone, so cfg_ is untouched on a refusal.
-    const ParamCheck pc = check_geometry(w);
+    const ParamCheck pc = check_geometry(w, ik_);
     if (!pc.ok) return nack(pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     cfg_.geometry = w;
     refresh_servo_maps();   // the slew limit is part of the geometry record
-    if (gait_valid_ && !validate_gait(gait_, cfg_.geometry).ok) gait_valid_ = false;
+    if (gait_valid_ && !validate_gait(gait_, cfg_.geometry, ik_).ok) gait_valid_ = false;
     ack();
 }
 
@@ -140,12 +140,12 @@ __attribute__((noinline, noclone)) void Firmware::cmd_hold_pose(const proto::Hol
     int32_t angles_q16[hal::kServoCount];
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
     if (w.mode == proto::kHoldFootTargets) {
-        // The legs' foot targets instead, each leg's IK once: five_bar_ik_q writes the angles only
+        // The legs' foot targets instead, each leg's IK once: the solver writes the angles only
         // for an accepted target.
         const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
         for (uint8_t i = 0; i < kLegCount; ++i) {
-            if (five_bar_ik_q(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
-                              angles_q16[2 * i + 1]) != IkStatus::ok)
+            if (ik_.ik(leg, cmm_to_q8(w.value[2 * i]), cmm_to_q8(w.value[2 * i + 1]), angles_q16[2 * i],
+                       angles_q16[2 * i + 1]) != IkStatus::ok)
                 return nack(NackCode::unreachable, i);  // param = leg index
         }
     }

@@ -15,37 +15,12 @@ constexpr float kDegToRad = 3.14159265f / 180.0f;
 constexpr float kMaxScaled = 30000.0f;
 constexpr uint8_t kMaxShift = 20;
 
-// Everything that depends only on the geometry, in the fixed-point frame of the solver
-// (lengths Q_shift, squared lengths Q_2shift), recomputed only when the geometry changes (the
-// key is the geometry's bytes). Lengths are rounded to the grid once, so the integer
-// identities of the solver hold exactly for the rounded geometry (exact for lengths that are
-// multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
-// Zero at start (the caches live in .bss): an all-zero geometry matches the key and finds
-// usable = false, which is what rebuilding it would give (no crank).
-struct SolverCache {
-    bool usable;                // the reach fits the fixed-point frame
-    uint8_t shift;
-    int32_t half_sep_q;         // d/2
-    int32_t reach_q;            // floor(sqrt(max2)): larger |coordinate| is out of reach
-    uint32_t min2, max2;        // shrunk annulus, squared
-    int32_t k2;                 // a^2 - b^2
-    uint32_t abs_k2;            // |a^2 - b^2|
-    uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
-    int32_t margin_q20;         // singularity margin, Q20 radians
-    int32_t span_q20;           // pi - 2 margin: the accepted foot angles' extent
-    uint32_t bound_x_bits, bound_y_bits;  // |x|, |y| beyond: front out (float bits; Q8 in g_cache_q)
-};
-// The float interface's (the host's): keyed by the FiveBarGeometry's 16 bytes.
-struct GeometryCache : SolverCache {
-    uint32_t key[4];
-    uint32_t exp_add;           // fm::float_exp_add(shift)
-};
-// The integer interface's (the firmware's): keyed by the FiveBarGeometryQ's 8 bytes, no float
-// conversion (12 bytes of the AVR's RAM less than the float interface's).
-struct GeometryCacheQ : SolverCache {
-    uint16_t key[4];
-};
-GeometryCache g_cache;
+// FiveBarConstants: everything that depends only on the geometry, in the fixed-point frame of
+// the solver (lengths Q_shift, squared lengths Q_2shift), rebuilt by a solver only when the
+// geometry changes (the key is the geometry's bytes). Lengths are rounded to the grid once, so
+// the integer identities of the solver hold exactly for the rounded geometry (exact for lengths
+// that are multiples of 2^-shift mm, e.g. the default 35/42/68 mm with shift 8).
+using SolverCache = FiveBarConstants;
 
 inline uint32_t float_bits(float v) {
     uint32_t bits;
@@ -66,12 +41,16 @@ __attribute__((noinline)) int32_t scaled(float v, float k, float bias) {
     return static_cast<int32_t>(v * k + bias);
 }
 
+}  // namespace
+
 // Out of line: the float maths of a geometry change would otherwise bloat every solve's frame.
-__attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeometry& g) {
-    memcpy(c.key, &g, sizeof g);
+__attribute__((noinline)) void FiveBarSolver::rebuild(const FiveBarGeometry& g) {
+    SolverCache& c = c_;
+    static_assert(sizeof key_ == sizeof g, "the key is the geometry's bytes");
+    memcpy(key_, &g, sizeof g);
     c.usable = false;
     for (uint8_t i = 0; i < 4; ++i)  // the four floats' bits, one test
-        if ((static_cast<uint16_t>(c.key[i] >> 16) & 0x7F80u) == 0x7F80u) return;
+        if ((static_cast<uint16_t>(key_[i] >> 16) & 0x7F80u) == 0x7F80u) return;
     const float a = g.crank_mm, b = g.distal_mm;
     const float m = g.singularity_margin_deg * kDegToRad;
     // Law of cosines on the elbow angle gamma in [margin, 180 - margin]:
@@ -95,7 +74,7 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
         ++k;
     }
     c.shift = k;
-    c.exp_add = fm::float_exp_add(k);
+    exp_add_ = fm::float_exp_add(k);
     const int32_t aq = scaled(a, scale, 0.5f);
     const int32_t bq = scaled(b, scale, 0.5f);
     c.half_sep_q = scaled(0.5f * g.axis_separation_mm, scale, 0.5f);
@@ -109,27 +88,22 @@ __attribute__((noinline)) void rebuild_cache(GeometryCache& c, const FiveBarGeom
     c.outer2 = static_cast<uint32_t>((aq + bq) * (aq + bq));
     c.margin_q20 = scaled(m, 1048576.0f, 0.5f);
     c.span_q20 = fm::kPiQ20 - 2 * c.margin_q20;
-    c.bound_x_bits = float_bits(reach + 0.5f * g.axis_separation_mm);
-    c.bound_y_bits = float_bits(reach);
+    c.bound_x = float_bits(reach + 0.5f * g.axis_separation_mm);
+    c.bound_y = float_bits(reach);
     c.usable = c.half_sep_q < 0x3FFFFFFFL;
 }
 
+namespace {
+
 // The cache key against a geometry's first n bytes: the XORed bytes ORed in a loop without an
 // early exit (a float compare is a ~50-cycle call on the AVR, memcmp's call and loop ~130 cycles
-// of a solve; unrolled, 16 bytes cost ~180 bytes of flash).
+// of a solve).
 __attribute__((always_inline)) inline bool key_differs(const void* key, const void* g, uint8_t n) {
     const uint8_t* p = static_cast<const uint8_t*>(g);
     const uint8_t* q = static_cast<const uint8_t*>(key);
     uint8_t differ = 0;
     for (uint8_t i = 0; i < n; ++i) differ |= static_cast<uint8_t>(p[i] ^ q[i]);
     return differ != 0;
-}
-
-const GeometryCache& geometry_cache(const FiveBarGeometry& g) {
-    GeometryCache& c = g_cache;
-    static_assert(sizeof c.key == sizeof g, "the cache key is the geometry's bytes");
-    if (key_differs(c.key, &g, sizeof g)) rebuild_cache(c, g);
-    return c;
 }
 
 // One motor's side of the solution for the foot at u = P - M (Q_shift, |u|^2 = dist2 already
@@ -243,24 +217,28 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c,
     return IkStatus::ok;
 }
 
+}  // namespace
+
 // The float interface (the host's): the target onto the grid through the float's exponent.
-IkStatus solve(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear) {
+IkStatus FiveBarSolver::ik(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear) {
     if (!finite(x) || !finite(y)) return IkStatus::not_finite;
-    const GeometryCache& c = geometry_cache(g);  // unusable for a non-finite geometry too
+    if (key_differs(key_, &g, sizeof g)) rebuild(g);
+    const SolverCache& c = c_;   // unusable for a non-finite geometry too
     if (!c.usable) return IkStatus::not_finite;
     // Far targets (and everything that would not fit the fixed-point frame) are out of reach of
     // the front motor already: |x - d/2| >= |x| - d/2 > reach, or |y| > reach.
-    if ((float_bits(x) & 0x7FFFFFFFUL) > c.bound_x_bits ||
-        (float_bits(y) & 0x7FFFFFFFUL) > c.bound_y_bits)
+    if ((float_bits(x) & 0x7FFFFFFFUL) > c.bound_x || (float_bits(y) & 0x7FFFFFFFUL) > c.bound_y)
         return IkStatus::out_of_reach_front;
     int32_t theta[2];
-    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, c.exp_add), fm::float_to_fixed(y, c.exp_add), theta);
+    const IkStatus st = solve_fixed(c, fm::float_to_fixed(x, exp_add_), fm::float_to_fixed(y, exp_add_), theta);
     if (st == IkStatus::ok) {
         theta_front = fm::fixed_to_float<20>(wrap_pi(theta[0]));
         theta_rear = fm::fixed_to_float<20>(wrap_pi(theta[1]));
     }
     return st;
 }
+
+namespace {
 
 // ---- The integer interface (the firmware's) ---------------------------------------------------
 
@@ -288,8 +266,8 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
 }
 
 // floor(sqrt(v)) by Newton's iteration from 0xFFFF (at least floor(sqrt(v)) for any 32-bit v):
-// the iterates fall to floor(sqrt(v)) and stop there. A few library divisions on the cold
-// geometry path, in a third of the bit-by-bit loop's code.
+// the iterates fall to floor(sqrt(v)) and stop there: a few library divisions, on the cold
+// geometry path.
 // The iterate stays 16-bit (it only falls from 0xFFFF); its successor is compared in 32 bits.
 __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
     if (v == 0) return 0;
@@ -301,11 +279,7 @@ __attribute__((noinline)) uint32_t isqrt32(uint32_t v) {
     }
 }
 
-// The cache of an integer geometry, in integers only: the same grid and the same quantities as
-// rebuild_cache gives the geometry in mm (bit-identical for the default leg, see the tests).
-GeometryCacheQ g_cache_q;
-
-// v 2^k / 100, rounded: cmm onto the grid, below 2^16 for every length rebuild_cache_q converts
+// v 2^k / 100, rounded: cmm onto the grid, below 2^16 for every length FiveBarSolverQ::rebuild converts
 // (the grid fits a + b, which bounds d / 2 too, in 30000 steps). Out of line: each variable
 // shift is a loop on the AVR.
 __attribute__((noinline)) uint16_t to_grid(uint32_t v, uint8_t k) {
@@ -317,10 +291,17 @@ __attribute__((noinline)) uint16_t to_grid(uint32_t v, uint8_t k) {
 // bytes each inline).
 inline uint32_t product16(uint16_t a, uint16_t b) { return static_cast<uint32_t>(a) * b; }
 
-// noclone: a copy specialised for the one global cache would store every field with 4-byte STS
-// instructions instead of 2-byte displacements from a pointer.
-__attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const FiveBarGeometryQ& g) {
-    memcpy(c.key, &g, sizeof g);
+}  // namespace
+
+// The constants of an integer geometry, in integers only: the same grid and the same quantities
+// as FiveBarSolver::rebuild gives the geometry in mm (bit-identical for the default leg, see the
+// tests).
+// noclone: a copy specialised for the firmware's one solver would store every field with 4-byte
+// STS instructions instead of 2-byte displacements from a pointer.
+__attribute__((noinline, noclone)) void FiveBarSolverQ::rebuild(const FiveBarGeometryQ& g) {
+    SolverCache& c = c_;
+    static_assert(sizeof g == sizeof key_, "the integer geometry's bytes are the key");
+    memcpy(key_, &g, sizeof g);
     c.usable = false;
     const uint16_t a = g.crank_cmm, b = g.distal_cmm, d = g.axis_separation_cmm;
     const int16_t m = g.singularity_margin_cdeg;
@@ -337,7 +318,7 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
     const uint16_t bq = to_grid(b, k);
     // d/2: (d 2^k + 100) / 200 = (d 2^(k-1) + 50) / 100, and k >= 1 (a + b <= 131070 < 1500000).
     c.half_sep_q = to_grid(d, static_cast<uint8_t>(k - 1));
-    // Law of cosines on the elbow angle in [margin, 180 - margin] (see rebuild_cache).
+    // Law of cosines on the elbow angle in [margin, 180 - margin] (see FiveBarSolver::rebuild).
     const uint32_t a2 = product16(aq, aq), b2 = product16(bq, bq);
     const uint32_t two_spread = fm::mul_q30(product16(aq, bq) << 2, cos_cdeg_q30(abs_m));  // 2 (2 a b cos m)
     c.max2 = a2 + b2 + (two_spread >> 1);
@@ -358,17 +339,12 @@ __attribute__((noinline, noclone)) void rebuild_cache_q(GeometryCacheQ& c, const
         bx >>= 1;
         by >>= 1;
     }
-    c.bound_x_bits = bx + 1;
-    c.bound_y_bits = by + 1;
+    c.bound_x = bx + 1;
+    c.bound_y = by + 1;
     c.usable = true;
 }
 
-const GeometryCacheQ& geometry_cache_q(const FiveBarGeometryQ& g) {
-    GeometryCacheQ& c = g_cache_q;
-    static_assert(sizeof g == sizeof c.key, "the integer geometry keys the cache");
-    if (key_differs(c.key, &g, sizeof g)) rebuild_cache_q(c, g);
-    return c;
-}
+namespace {
 
 // Q8 mm onto the cache's grid 2^-shift mm, |v| within the bounds; rounded half away from zero
 // when the grid is coarser (as the float interface's float_to_fixed rounds).
@@ -385,11 +361,15 @@ __attribute__((noinline)) int32_t q8_to_grid(int32_t v, uint8_t shift) {
     return (v + 1) >> 1;
 }
 
-IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16) {
-    const GeometryCacheQ& c = geometry_cache_q(g);
+}  // namespace
+
+IkStatus FiveBarSolverQ::solve(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16,
+                               int32_t* rear_q16) {
+    if (key_differs(key_, &g, sizeof g)) rebuild(g);
+    const SolverCache& c = c_;
     if (!c.usable) return IkStatus::not_finite;
-    // bound_*_bits hold Q8 bounds in this cache (see rebuild_cache_q).
-    if (!within(x_q8, c.bound_x_bits) || !within(y_q8, c.bound_y_bits)) return IkStatus::out_of_reach_front;
+    // bound_x, bound_y hold Q8 bounds here (see rebuild).
+    if (!within(x_q8, c.bound_x) || !within(y_q8, c.bound_y)) return IkStatus::out_of_reach_front;
     int32_t theta[2];
     // The default leg's grid is the foot path's own (shift 8): nothing to convert.
     const bool same = c.shift == 8;
@@ -402,11 +382,10 @@ IkStatus solve_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t*
     return st;
 }
 
-}  // namespace
-
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear) {
-    return solve(g, x, y, theta_front, theta_rear);  // written only once the target is accepted
+    FiveBarSolver s;
+    return s.ik(g, x, y, theta_front, theta_rear);  // written only once the target is accepted
 }
 
 __attribute__((noinline)) FiveBarGeometryQ leg_geometry(const proto::GeometryWire& g) {
@@ -418,13 +397,13 @@ __attribute__((noinline)) FiveBarGeometryQ leg_geometry(const proto::GeometryWir
     return leg;
 }
 
-IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
-                       int32_t& rear_q16) {
-    return solve_q(g, x_q8, y_q8, &front_q16, &rear_q16);
+IkStatus FiveBarSolverQ::ik(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
+                            int32_t& rear_q16) {
+    return solve(g, x_q8, y_q8, &front_q16, &rear_q16);
 }
 
-IkStatus five_bar_reach_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8) {
-    return solve_q(g, x_q8, y_q8, nullptr, nullptr);
+IkStatus FiveBarSolverQ::reach(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8) {
+    return solve(g, x_q8, y_q8, nullptr, nullptr);
 }
 
 bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x,

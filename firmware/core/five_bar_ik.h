@@ -34,11 +34,49 @@ enum class IkStatus : uint8_t {
 // of the exact solution for the rounded target while the distal link is at most twice the crank
 // (the default leg: 1.1e-4 rad); a much longer distal link costs bits of the crank's vector
 // (3e-4 rad at 7x, 4e-4 rad at 10x). Decisions near the singularity margin can differ from
-// exact arithmetic by ~1e-4 in sin(angle). Everything derived from the lengths and the margin is
-// cached between calls with the same geometry (not reentrant across threads/interrupts because
-// of that cache). A geometry whose reach exceeds 30 m is refused as not_finite.
+// exact arithmetic by ~1e-4 in sin(angle). A geometry whose reach exceeds 30 m is refused as
+// not_finite.
+//
+// Everything the solver derives from the lengths and the margin is kept by a solver object
+// (FiveBarSolver, FiveBarSolverQ below) between calls with the same geometry, and rebuilt when
+// the geometry differs from the one it was built for. The IK has no state of its own: each
+// caller owns its solvers (gl::Firmware one for its geometry, a host thread or a bench its own),
+// so two boards in one process, or threads solving at the same time, never share one.
+//
+// This function solves with a solver of its own, built for this one call (a few float
+// operations: nothing on the host, where it is used); callers that solve many targets can keep a
+// FiveBarSolver instead.
 IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
                      float& theta_rear);
+
+// What the solver derives from a geometry alone, in its fixed-point frame (five_bar_ik.cpp says
+// what each field is). Zero as a solver starts: that is the all-zero geometry's own cache (no
+// crank, unusable), so the all-zero key needs no flag of its own.
+struct FiveBarConstants {
+    bool usable;                // the reach fits the fixed-point frame
+    uint8_t shift;              // the grid: 2^-shift mm
+    int32_t half_sep_q;         // d/2
+    int32_t reach_q;            // floor(sqrt(max2)): larger |coordinate| is out of reach
+    uint32_t min2, max2;        // shrunk annulus, squared
+    int32_t k2;                 // a^2 - b^2
+    uint32_t abs_k2;            // |a^2 - b^2|
+    uint32_t inner2, outer2;    // (a - b)^2, (a + b)^2
+    int32_t margin_q20;         // singularity margin, Q20 radians
+    int32_t span_q20;           // pi - 2 margin: the accepted foot angles' extent
+    uint32_t bound_x, bound_y;  // |x|, |y| beyond: front out (float bits; Q8 in FiveBarSolverQ)
+};
+
+// five_bar_ik with its constants kept for the last geometry (keyed by its 16 bytes).
+class FiveBarSolver {
+public:
+    IkStatus ik(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear);
+
+private:
+    void rebuild(const FiveBarGeometry& g);
+    FiveBarConstants c_{};
+    uint32_t key_[4]{};         // the geometry c_ was built for, as bytes
+    uint32_t exp_add_ = 0;      // fm::float_exp_add(c_.shift)
+};
 
 // ---- The integer interface (the firmware's: no float anywhere) ---------------------------------
 // The leg geometry in the wire's units (shared/protocol GeometryWire).
@@ -49,17 +87,27 @@ struct FiveBarGeometryQ {
     int16_t singularity_margin_cdeg;   // 0.01 deg; |margin| <= 90 deg, else the geometry is unusable
 };
 
-// five_bar_ik for a target in Q8 mm (1/256 mm, the integer foot path's unit); the angles in Q16
-// rad (the solver's Q20 rounded half away from zero). The same solver on the same grid: its
-// cache is derived from the integer lengths in integers only (cosine by a Taylor series, an
-// integer square root), equal to the float geometry's cache for the same lengths in mm (exactly
-// for lengths on the grid, e.g. the default leg) up to the cosine's last bits. not_finite:
-// a zero length or a margin beyond +-90 deg.
-IkStatus five_bar_ik_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16,
-                       int32_t& rear_q16);
-// five_bar_ik_q's status without the angles (bit-identical decision, ~20 % cheaper): for the
-// validators, which only need to know whether a target is accepted.
-IkStatus five_bar_reach_q(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8);
+// The firmware's solver: its constants kept for the last integer geometry (keyed by its 8
+// bytes), derived from the integer lengths in integers only (cosine by a Taylor series, an
+// integer square root), equal to the float geometry's for the same lengths in mm (exactly for
+// lengths on the grid, e.g. the default leg) up to the cosine's last bits. Constant-initialised
+// (zero), so a firmware object holding one stays in .bss.
+class FiveBarSolverQ {
+public:
+    // five_bar_ik for a target in Q8 mm (1/256 mm, the integer foot path's unit); the angles in
+    // Q16 rad (the solver's Q20 rounded half away from zero), untouched unless ok. not_finite:
+    // a zero length or a margin beyond +-90 deg.
+    IkStatus ik(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t& front_q16, int32_t& rear_q16);
+    // ik's status without the angles (bit-identical decision, ~20 % cheaper): for the
+    // validators, which only need to know whether a target is accepted.
+    IkStatus reach(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8);
+
+private:
+    IkStatus solve(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16);
+    void rebuild(const FiveBarGeometryQ& g);
+    FiveBarConstants c_{};
+    uint16_t key_[4]{};         // the geometry c_ was built for, as bytes
+};
 
 // Foot position for the given motor angles: the intersection of the two distal circles that lies
 // below the elbows (clockwise of the rear->front elbow direction). False when the elbows are too

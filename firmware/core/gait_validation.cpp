@@ -19,7 +19,7 @@ __attribute__((noinline)) bool in_half_open(float v, float lo, float hi) { retur
 __attribute__((noinline)) bool positive_finite(float v) { return v > 0.0f && finite(v); }
 
 // A verdict from its fields (pass: ok, no parameter, no IK reason). Built in registers: a
-// constant ParamCheck literal was kept in initialised data (RAM) and loaded from there.
+// constant ParamCheck literal would be kept in initialised data (RAM) and loaded from there.
 ParamCheck verdict(bool ok, uint8_t param, IkStatus ik) {
     ParamCheck c;
     c.ok = ok;
@@ -32,14 +32,15 @@ ParamCheck fail(uint8_t param, IkStatus ik = IkStatus::ok) { return verdict(fals
 
 // IK status of the first unreachable point of one leg's path walking forward, else of the
 // first one walking backward (ok when all reachable): the integer foot path the control tick
-// plays (foot_target_q) through five_bar_reach_q (the IK without the angles), forward over the
+// plays (foot_target_q) through FiveBarSolverQ::reach (the IK without the angles), forward over the
 // whole path first, then backward, which returns what checking both at every point would.
 // Walking backward the target is the forward one mirrored about x_offset: foot_target_q's
 // x_offset - dx where the forward one is x_offset + dx, i.e. 2 x_offset - forward x, exactly.
 // Progress k / kPathSamplesPerSegment in Q16; the stance end s = 1 is the same point as the
 // swing start s = 0 (and the swing end the stance start), which the Q16 progress (< 1) reaches
 // that way.
-IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg, uint16_t duty) {
+IkStatus check_path(FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint8_t leg,
+                    uint16_t duty) {
     constexpr uint16_t kStep = 65536u / kPathSamplesPerSegment;
     static_assert((kPathSamplesPerSegment & (kPathSamplesPerSegment - 1)) == 0, "k's low bits are the sample");
     PhaseQ ph;
@@ -56,7 +57,7 @@ IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint
             FootTargetQ t;
             foot_target_q(path, leg, ph, +1, t);
             const int32_t x = backward ? 2 * path.x_offset_q8 - t.x_q8 : t.x_q8;
-            const IkStatus st = five_bar_reach_q(leg_geo, x, t.y_q8);
+            const IkStatus st = ik.reach(leg_geo, x, t.y_q8);
             if (st != IkStatus::ok) return st;
         }
     }
@@ -65,7 +66,7 @@ IkStatus check_path(const FiveBarGeometryQ& leg_geo, const FootPathQ& path, uint
 
 }  // namespace
 
-ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo) {
+ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo, FiveBarSolverQ& ik) {
     if (g.period_ms < 100 || g.period_ms > 5000) return fail(kParamPeriod);
     // phi_i and psi_i are genes 1 + 2i and 2 + 2i; duty[i] lies 5 fields after phase[i].
     static_assert(offsetof(proto::GaitWire, duty) == offsetof(proto::GaitWire, phase) + 2 * (kBackIndex + 1),
@@ -89,10 +90,15 @@ ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& ge
         uint8_t j = 0;
         while (g.duty[j] != g.duty[i]) ++j;   // the first leg with this duty (j = i at the latest)
         if (j != i) continue;
-        const IkStatus st = check_path(leg_geo, path, i, g.duty[i]);
+        const IkStatus st = check_path(ik, leg_geo, path, i, g.duty[i]);
         if (st != IkStatus::ok) return fail(kParamPath, st);
     }
     return pass();
+}
+
+ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo) {
+    FiveBarSolverQ ik;
+    return validate_gait(g, geo, ik);
 }
 
 namespace {
@@ -120,7 +126,7 @@ static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(pro
               "GeometryWire is ten 16-bit fields in wire order");
 }  // namespace
 
-ParamCheck check_geometry(const proto::GeometryWire& g) {
+ParamCheck check_geometry(const proto::GeometryWire& g, FiveBarSolverQ& ik) {
     const uint8_t* p = reinterpret_cast<const uint8_t*>(&g);
     for (uint8_t i = kGeometryFirstChecked; i < kGeometryFields; ++i) {
         uint16_t v, lo, span;
@@ -132,9 +138,14 @@ ParamCheck check_geometry(const proto::GeometryWire& g) {
     const FiveBarGeometryQ leg = leg_geometry(g);
     FootPathQ fp;   // the standing foot and the swing apex in the foot path's own units
     prepare_path_frame_q(g, fp);
-    IkStatus st = five_bar_reach_q(leg, fp.x_offset_q8, fp.stance_y_q8);
-    if (st == IkStatus::ok) st = five_bar_reach_q(leg, fp.x_offset_q8, fp.stance_y_q8 + fp.swing_h_q8);
+    IkStatus st = ik.reach(leg, fp.x_offset_q8, fp.stance_y_q8);
+    if (st == IkStatus::ok) st = ik.reach(leg, fp.x_offset_q8, fp.stance_y_q8 + fp.swing_h_q8);
     return st == IkStatus::ok ? pass() : fail(5, st);
+}
+
+ParamCheck check_geometry(const proto::GeometryWire& g) {
+    FiveBarSolverQ ik;
+    return check_geometry(g, ik);
 }
 
 uint8_t check_servo_calibration(const proto::ServoCalWire& c) {
@@ -171,10 +182,11 @@ bool validate_geometry(const FiveBarGeometry& leg, const FootPathConfig& path) {
     if (!finite(path.x_offset_mm)) return false;
     if (!in_closed(path.back_amplitude_deg, 0.0f, 90.0f)) return false;
     float front, rear;
-    if (five_bar_ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok)
+    FiveBarSolver ik;
+    if (ik.ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok)
         return false;
     const float apex_y = path.swing_height_mm - path.stance_height_mm;
-    return five_bar_ik(leg, path.x_offset_mm, apex_y, front, rear) == IkStatus::ok;
+    return ik.ik(leg, path.x_offset_mm, apex_y, front, rear) == IkStatus::ok;
 }
 
 bool validate_servo_calibration(const ServoCalibration& c) {

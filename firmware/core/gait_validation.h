@@ -35,14 +35,17 @@ constexpr uint8_t kPathSamplesPerSegment = 32;  // 33 stance + 31 inner swing = 
 // (0.01 mm), checked in gene order, then every leg's foot path, walking forward and backward,
 // reachable by the IK. The path checked is the one the firmware plays: the integer foot_target_q
 // (within 0.01 mm of the float foot_target) through the integer IK.
-// Assumes the geometry passed check_geometry.
+// Assumes the geometry passed check_geometry. Solves with the caller's solver (the firmware's
+// own); the overload without one builds its own for the call (the host's).
+ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo, FiveBarSolverQ& ik);
 ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& geo);
 
 // SET_GEOMETRY and the EEPROM record: param_index = the first offending GeometryWire field
 // (1 axis separation, 2 crank, 3 distal: zero; 4 margin >= 45 deg; 5 stance height zero;
 // 6 swing height >= stance height; 8 back amplitude > 90 deg; 9 slew limit outside
 // [10, 3000] deg/s), or 5 with ik != ok when the standing foot (x_offset, -stance_height) or the
-// swing apex is unreachable.
+// swing apex is unreachable. Solvers as for validate_gait.
+ParamCheck check_geometry(const proto::GeometryWire& g, FiveBarSolverQ& ik);
 ParamCheck check_geometry(const proto::GeometryWire& g);
 
 // SET_SERVO_CAL and the EEPROM record: the first offending ServoCalWire field (0 index >= 9,

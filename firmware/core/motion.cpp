@@ -9,9 +9,10 @@ namespace gl {
 IkStatus foot_pose(const RobotConfig& cfg, const FootTarget feet[kLegCount], float back_rad,
                    float angles_rad[hal::kServoCount]) {
     IkStatus first = IkStatus::ok;
+    FiveBarSolver ik;   // the four legs share the geometry: its constants once per pose
     for (uint8_t i = 0; i < kLegCount; ++i) {
         float front, rear;
-        const IkStatus st = five_bar_ik(cfg.leg, feet[i].x_mm, feet[i].y_mm, front, rear);
+        const IkStatus st = ik.ik(cfg.leg, feet[i].x_mm, feet[i].y_mm, front, rear);
         if (st != IkStatus::ok) {
             if (first == IkStatus::ok) first = st;
             continue;
@@ -40,11 +41,11 @@ bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, 
     return true;
 }
 
-IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometryQ& leg_geometry, uint8_t leg, uint16_t cyc_q16,
-                    int8_t direction, int32_t& front_q16, int32_t& rear_q16) {
+IkStatus leg_pose_q(const MotionPlanQ& m, FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geometry, uint8_t leg,
+                    uint16_t cyc_q16, int8_t direction, int32_t& front_q16, int32_t& rear_q16) {
     FootTargetQ t;
     foot_target_q(m.path, leg, leg_phase_q(m.gait, leg, cyc_q16), direction, t);
-    return five_bar_ik_q(leg_geometry, t.x_q8, t.y_q8, front_q16, rear_q16);
+    return ik.ik(leg_geometry, t.x_q8, t.y_q8, front_q16, rear_q16);
 }
 
 }  // namespace gl

@@ -33,11 +33,12 @@ struct MotionPlanQ {
 // False when the gait is outside the validity ranges (see prepare_gait_q).
 bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, MotionPlanQ& out);
 
-// Foot target of leg at cycle phase cyc (Q16) through the IK: the two motor angles in Q16 rad
-// (see angle_rad_to_q16), untouched unless ok. Matches gait_pose's angles for the same time
-// within the tolerance stated at GaitQ and FootPathQ (~0.02 mm at the foot).
-IkStatus leg_pose_q(const MotionPlanQ& m, const FiveBarGeometryQ& leg_geometry, uint8_t leg, uint16_t cyc_q16,
-                    int8_t direction, int32_t& front_q16, int32_t& rear_q16);
+// Foot target of leg at cycle phase cyc (Q16) through the IK (the caller's solver): the two
+// motor angles in Q16 rad (see angle_rad_to_q16), untouched unless ok. Matches gait_pose's
+// angles for the same time within the tolerance stated at GaitQ and FootPathQ (~0.02 mm at the
+// foot).
+IkStatus leg_pose_q(const MotionPlanQ& m, FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geometry, uint8_t leg,
+                    uint16_t cyc_q16, int8_t direction, int32_t& front_q16, int32_t& rear_q16);
 
 // Back bend of the plan at cyc, Q16 rad.
 inline int32_t back_pose_q(const MotionPlanQ& m, uint16_t cyc_q16) {

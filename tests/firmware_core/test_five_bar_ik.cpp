@@ -305,17 +305,18 @@ int32_t to_q16(float v) { return static_cast<int32_t>(v < 0 ? -std::floor(-v * 6
 TEST_CASE("integer IK equals the float IK bit for bit on the default leg (Q8 targets)") {
     const FiveBarGeometryQ gq = q_leg(3500, 4200, 6800, 500);
     const FiveBarGeometry gf = f_leg(gq);
+    FiveBarSolverQ qik;
     int ok = 0, total = 0;
     for (int32_t y = -120 * 256; y <= 40 * 256; y += 97) {
         for (int32_t x = -120 * 256; x <= 120 * 256; x += 89) {
             float ff = 0, fr = 0;
             int32_t qf = 0, qr = 0;
             const IkStatus sf = five_bar_ik(gf, x / 256.0f, y / 256.0f, ff, fr);
-            const IkStatus sq = five_bar_ik_q(gq, x, y, qf, qr);
+            const IkStatus sq = qik.ik(gq, x, y, qf, qr);
             CAPTURE(x);
             CAPTURE(y);
             REQUIRE(sq == sf);
-            CHECK(five_bar_reach_q(gq, x, y) == sq);
+            CHECK(qik.reach(gq, x, y) == sq);
             if (sq == IkStatus::ok) {
                 CHECK(qf == to_q16(ff));
                 CHECK(qr == to_q16(fr));
@@ -333,6 +334,7 @@ TEST_CASE("integer IK on other legs: the float IK's decisions away from the edge
     const FiveBarGeometryQ legs[] = {q_leg(3500, 4200, 6800, 0),    q_leg(12000, 15000, 25000, 1000),
                                      q_leg(900, 1100, 1900, 4499),  q_leg(3333, 4111, 6777, 777),
                                      q_leg(20000, 30000, 30000, 300), q_leg(150, 300, 500, 250)};
+    FiveBarSolverQ qik;
     for (const FiveBarGeometryQ& gq : legs) {
         const FiveBarGeometry gf = f_leg(gq);
         const double reach = (gq.crank_cmm + gq.distal_cmm) / 100.0;
@@ -343,7 +345,7 @@ TEST_CASE("integer IK on other legs: the float IK's decisions away from the edge
                 float ff = 0, fr = 0;
                 int32_t qf = 0, qr = 0;
                 const IkStatus sf = five_bar_ik(gf, x / 256.0f, y / 256.0f, ff, fr);
-                const IkStatus sq = five_bar_ik_q(gq, x, y, qf, qr);
+                const IkStatus sq = qik.ik(gq, x, y, qf, qr);
                 ++n;
                 agree += sf == sq;
                 if (sf == IkStatus::ok && sq == IkStatus::ok) {
@@ -365,26 +367,28 @@ TEST_CASE("integer IK on other legs: the float IK's decisions away from the edge
 
 TEST_CASE("integer IK refuses unusable geometries and far targets without overflow") {
     int32_t f = 7, r = 9;
-    CHECK(five_bar_ik_q(q_leg(3500, 0, 6800, 500), 0, -80 * 256, f, r) == IkStatus::not_finite);
-    CHECK(five_bar_ik_q(q_leg(3500, 4200, 0, 500), 0, -80 * 256, f, r) == IkStatus::not_finite);
-    CHECK(five_bar_ik_q(q_leg(3500, 4200, 6800, 9001), 0, -80 * 256, f, r) == IkStatus::not_finite);
+    FiveBarSolverQ qik;
+    CHECK(qik.ik(q_leg(3500, 0, 6800, 500), 0, -80 * 256, f, r) == IkStatus::not_finite);
+    CHECK(qik.ik(q_leg(3500, 4200, 0, 500), 0, -80 * 256, f, r) == IkStatus::not_finite);
+    CHECK(qik.ik(q_leg(3500, 4200, 6800, 9001), 0, -80 * 256, f, r) == IkStatus::not_finite);
     CHECK(f == 7);
     CHECK(r == 9);
     const FiveBarGeometryQ g = q_leg(3500, 4200, 6800, 500);
     for (int32_t v : {INT32_MAX, INT32_MIN + 1, 1 << 30, -(1 << 30), 200 * 256}) {
-        CHECK(five_bar_ik_q(g, v, -80 * 256, f, r) == IkStatus::out_of_reach_front);
-        CHECK(five_bar_ik_q(g, 0, v, f, r) == IkStatus::out_of_reach_front);
+        CHECK(qik.ik(g, v, -80 * 256, f, r) == IkStatus::out_of_reach_front);
+        CHECK(qik.ik(g, 0, v, f, r) == IkStatus::out_of_reach_front);
     }
     // Tiny legs (the finest grid) and huge ones (the coarsest) still solve their own standing pose.
-    CHECK(five_bar_ik_q(q_leg(10, 20, 30, 0), 0, -1 * 64, f, r) == IkStatus::ok);  // 0.25 mm below
-    CHECK(five_bar_ik_q(q_leg(60000, 65535, 65535, 500), 0, -900 * 256, f, r) == IkStatus::ok);
+    CHECK(qik.ik(q_leg(10, 20, 30, 0), 0, -1 * 64, f, r) == IkStatus::ok);  // 0.25 mm below
+    CHECK(qik.ik(q_leg(60000, 65535, 65535, 500), 0, -900 * 256, f, r) == IkStatus::ok);
 }
 
 TEST_CASE("the default firmware configuration's zero angles are the standing pose's") {
     FirmwareConfig fw;
     default_firmware_config(fw);
     int32_t f = 0, r = 0;
-    REQUIRE(five_bar_ik_q(leg_geometry(fw.geometry), 0, -80 * 256, f, r) == IkStatus::ok);
+    FiveBarSolverQ qik;
+    REQUIRE(qik.ik(leg_geometry(fw.geometry), 0, -80 * 256, f, r) == IkStatus::ok);
     const double f_cdeg = f / 65536.0 * 18000.0 / M_PI, r_cdeg = r / 65536.0 * 18000.0 / M_PI;
     for (uint8_t leg = 0; leg < 4; ++leg) {
         CHECK(std::fabs(fw.servo[2 * leg].zero_cdeg - f_cdeg) < 0.6);

@@ -456,6 +456,7 @@ TEST_CASE("leg_pose_q and back_pose_q give gait_pose's pulses within 1 us over t
     // The float reference is the configuration the wire records stand for.
     const FirmwareConfig fw = to_firmware_config(default_robot_config());
     const RobotConfig cfg = from_firmware_config(fw);
+    FiveBarSolverQ ik;
     const Gait gaits[2] = {paper_active(),
                            Gait{950.0f, {0.61f, 0.31f, 0.11f, 0.26f, 0.0f}, {0.46f, 0.42f, 0.0f, 0.96f, 0.0f}, 35.0f}};
     int worst = 0, differ = 0, n = 0;
@@ -472,7 +473,7 @@ TEST_CASE("leg_pose_q and back_pose_q give gait_pose's pulses within 1 us over t
                 CHECK(done == t_us / T_us);
                 for (uint8_t leg = 0; leg < 4; ++leg) {
                     int32_t f = 0, r = 0;
-                    REQUIRE(leg_pose_q(m, leg_geometry(fw.geometry), leg, cyc, dir, f, r) == IkStatus::ok);
+                    REQUIRE(leg_pose_q(m, ik, leg_geometry(fw.geometry), leg, cyc, dir, f, r) == IkStatus::ok);
                     const int32_t q[2] = {f, r};
                     for (int j = 0; j < 2; ++j) {
                         const uint8_t ch = static_cast<uint8_t>(2 * leg + j);
