@@ -74,7 +74,6 @@ uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
 // ---- Link ------------------------------------------------------------------------------------
 
 void Firmware::poll() {
-    board_.system.watchdog_kick();
     // The telemetry the last tick found due, before any command can change what it reports: the
     // encoding and the CRC are link work (~3,700 AVR cycles a frame), kept out of the control
     // tick like every reply.
@@ -86,7 +85,14 @@ void Firmware::poll() {
     uint8_t byte;
     while (board_.uart.read(&byte, 1) > 0) {
         proto::FrameDecoder::Result r = decoder_.push(byte);
-        if (r == proto::FrameDecoder::Result::frame) handle_frame(decoder_.frame());
+        if (r == proto::FrameDecoder::Result::frame) {
+            handle_frame(decoder_.frame());
+            // A command that took a tick period or more (SET_GAIT's path check, SAVE_CALIBRATION's
+            // EEPROM writes; handle_frame took its start as last_rx_us_) lets the tick run before
+            // the next one: the watchdog, fed by ticks alone, then sees at most one long command
+            // between two ticks.
+            if (board_.clock.micros() - last_rx_us_ >= kTickPeriodUs) return;
+        }
     }
 }
 
@@ -358,7 +364,6 @@ void Firmware::tick(bool frame_start) {
     // and the HIL prediction of the pulse trains, which times the ticks by their start, missed
     // those by 1 us.)
     const uint32_t now = board_.clock.micros();
-    board_.system.watchdog_kick();
     // The uptime is brought up to date where it is read (frames, telemetry) and once a second
     // here, so micros() wrapping (every ~71 minutes) is never missed.
     if (++uptime_ticks_ >= kTickHz) {
@@ -411,6 +416,9 @@ void Firmware::tick(bool frame_start) {
         last_telemetry_us_ = now;
         telemetry_due_ = true;   // sent by the next poll()
     }
+    // The one watchdog kick: only a completed tick feeds it, so a tick that stopped (its timer
+    // dead, the main loop stuck) resets the board however often poll() still runs.
+    board_.system.watchdog_kick();
 }
 
 }  // namespace gl

@@ -5,7 +5,8 @@
 //                     [--speed 1.0] [--seconds N]
 //
 // Prints "PTY <slave path>" then "READY" on stdout. Control lines on stdin (one per line):
-//   reset | power | ina219 <present|absent|nack> | stats | save-eeprom | quit
+//   reset | power | ina219 <present|absent|nack> | timer1-stop | stats | save-eeprom | quit
+// ("timer1-stop" masks the Timer1 compare interrupt: the firmware's tick stops, see sim_board.h)
 // "stats" answers "STATS cycle=<n> ticks=<n> tick_max=<cycles> tick_mean=<cycles> edges=<n>
 // ina219_transactions=<n> uart_out=<n> uart_in=<n> stack_free=<bytes> stack_used=<bytes>".
 // End of stdin also quits, so the board never
@@ -85,8 +86,9 @@ int main(int argc, char** argv) {
                 else if (word == "ina219") board.set_sensor(gl::hil::parse_sensor_mode(arg));
                 else if (word == "stats") print_stats(board);
                 else if (word == "save-eeprom") board.save_eeprom();
+                else if (word == "timer1-stop") board.stop_timer1_tick();
                 else if (!word.empty()) std::fprintf(stderr, "gaitlab-hil-board: unknown control '%s'\n", word.c_str());
-                if (word == "reset" || word == "power" || word == "ina219" || word == "save-eeprom") {
+                if (word == "reset" || word == "power" || word == "ina219" || word == "save-eeprom" || word == "timer1-stop") {
                     std::printf("DONE %s\n", word.c_str());
                     std::fflush(stdout);
                 }

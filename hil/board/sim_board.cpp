@@ -20,6 +20,18 @@ namespace gl::hil {
 namespace {
 constexpr uint32_t kFcpu = 16000000;
 constexpr uint16_t kEepromSize = 1024;
+// ATmega328P registers (data addresses) and bits the board reaches into.
+constexpr uint16_t kEecr = 0x3F;
+constexpr uint8_t kEepe = 1u << 1, kEempe = 1u << 2;
+constexpr uint16_t kTimsk1 = 0x6F;
+constexpr uint8_t kOcie1a = 1u << 1;
+// Erase and write of one EEPROM byte (datasheet: 3.4 ms).
+constexpr avr_cycle_count_t kEepromWriteCycles = kFcpu / 1000000 * 3400;
+
+avr_cycle_count_t eeprom_write_done(avr_t* avr, avr_cycle_count_t, void*) {
+    avr->data[kEecr] = static_cast<uint8_t>(avr->data[kEecr] & ~kEepe);
+    return 0;
+}
 }  // namespace
 
 SensorMode parse_sensor_mode(const std::string& s) {
@@ -58,7 +70,21 @@ SimBoard::SimBoard(const SimBoardOptions& opt) : opt_(opt) {
     set_sensor(opt.sensor);
     ina_.set_truth(float(load_->current_ma(0)), float(load_->bus_v(0)));
     if (!opt.eeprom_path.empty()) load_eeprom();
+    // After simavr's own EECR handler (which stores the byte and clears EEPE at once): both run.
+    avr_register_io_write(avr_, kEecr, &SimBoard::on_eecr_write, this);
 }
+
+// A write of EEMPE | EEPE (the second of the two sbi of a byte write, EEMPE still set): simavr
+// has stored the byte; EEPE stays set for the chip's write time, which the firmware's next
+// EEPROM access waits out, as on the chip.
+void SimBoard::on_eecr_write(avr_t* avr, uint16_t, uint8_t v, void*) {
+    if ((v & (kEepe | kEempe)) != (kEepe | kEempe)) return;
+    avr->data[kEecr] = static_cast<uint8_t>(avr->data[kEecr] | kEepe);
+    avr_cycle_timer_cancel(avr, eeprom_write_done, nullptr);
+    avr_cycle_timer_register(avr, kEepromWriteCycles, eeprom_write_done, nullptr);
+}
+
+void SimBoard::stop_timer1_tick() { avr_->data[kTimsk1] = static_cast<uint8_t>(avr_->data[kTimsk1] & ~kOcie1a); }
 
 SimBoard::~SimBoard() {
     if (!opt_.eeprom_path.empty()) save_eeprom();

@@ -3,7 +3,9 @@
 //  - an INA219 on TWI address 0x40 (the shared register model) whose current follows the servo
 //    pulses (ServoLoadModel), switchable present / absent / NACKing at run time,
 //  - every servo and tick-pin edge recorded with its cycle (PinRecorder),
-//  - EEPROM contents optionally loaded from / saved to a file (survives board restarts),
+//  - EEPROM contents optionally loaded from / saved to a file (survives board restarts), and
+//    each byte write busy for the chip's 3.4 ms (simavr writes at once: EEPE is held set here),
+//    so a long SAVE_CALIBRATION takes its real time,
 //  - external and power-on resets on request (the reset flags set as the chip would).
 // The simulation is throttled to real time (or a multiple) so host-side timeouts mean the same
 // as on the real board.
@@ -50,6 +52,9 @@ public:
 
     void reset_external();
     void reset_power_on();
+    // Masks the Timer1 compare A interrupt (TIMSK1.OCIE1A): the servo frame and with it the
+    // firmware's tick stop, the main loop keeps polling (until the watchdog resets the chip).
+    void stop_timer1_tick();
     void set_sensor(SensorMode m);
     void save_eeprom();
     uint64_t cycle() const;
@@ -77,6 +82,7 @@ public:
 
 private:
     void load_eeprom();
+    static void on_eecr_write(avr_t* avr, uint16_t addr, uint8_t v, void* self);
 
     SimBoardOptions opt_;
     avr_t* avr_ = nullptr;

@@ -35,7 +35,8 @@ TEST_CASE("in-process: an armed watchdog never bites a healthy firmware and a wa
     const proto::HelloBody first = hello_of(c);
     board.advance_us(3000000);
     CHECK(board.resets() == 0);
-    CHECK(board.system().kicks() > 300);
+    CHECK(board.ticks() >= 300);
+    CHECK(board.system().kicks() == board.ticks());   // one kick per completed tick, none from poll()
 
     c.frames().clear();
     board.reset(hal::ResetCause::watchdog);

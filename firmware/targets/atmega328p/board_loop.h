@@ -35,10 +35,10 @@ inline void start_peripherals(BoardParts& parts) {
 // brackets the tick so its cost can be measured from outside (a scope on a real board, the
 // simulated board in avr_bench); kMeter also counts it on the chip (tick_meter(), for a program
 // that can report it: the bring-up monitor's T; the firmware has no message for it and saves the
-// RAM). The watchdog is kicked only after a completed tick, so a hung tick or a main loop that
-// stopped ticking resets the board.
+// RAM). The application kicks the watchdog at the end of its tick and nowhere else
+// (gl::Firmware::tick), so a hung tick or a main loop that stopped ticking resets the board.
 template <bool kMeter = false, class App>
-inline void loop_once(App& app, BoardParts& parts) {
+inline void loop_once(App& app, BoardParts&) {
     app.poll();
     const uint8_t flags = servo_frame().take_tick();
     if (flags) {
@@ -49,7 +49,6 @@ inline void loop_once(App& app, BoardParts& parts) {
         const uint16_t t1 = kMeter ? TCNT1 : 0;
         PORTB &= (uint8_t)~_BV(kTickPinBit);
         if (kMeter) tick_meter().add((uint16_t)(t1 - t0));
-        parts.system.watchdog_kick();
     }
 }
 

@@ -57,6 +57,7 @@ public:
 
     void tick(bool) {
         if (sample_) read_ina219(nullptr);
+        b_.system.watchdog_kick();   // after each tick only, as the firmware (board_loop.h)
     }
 
 private:

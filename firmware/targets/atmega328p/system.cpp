@@ -37,6 +37,11 @@ hal::ResetCause reset_cause_from_mcusr(uint8_t mcusr) {
     return hal::ResetCause::unknown;
 }
 
+// 1 s (1.024 s on the chip's 128 kHz oscillator). Only a completed tick feeds it
+// (gl::Firmware::tick), so it must outlast the longest stretch without one: a single command
+// (poll() lets a tick run after any command that took a tick period or longer), the longest being
+// a SAVE_CALIBRATION that rewrites the whole 134-byte record at 3.4 ms a byte, ~460 ms (the HIL
+// suite times it); SET_GAIT's path check takes ~110 ms. A stopped tick resets the board within it.
 void AvrSystem::begin() { wdt_enable(WDTO_1S); }
 
 hal::ResetCause AvrSystem::reset_cause() { return reset_cause_from_mcusr(g_mcusr); }
