@@ -35,6 +35,7 @@ struct FuzzUart final : gl::hal::Uart {
     }
     size_t write(const uint8_t*, size_t n) override { return n; }
     size_t write_space() const override { return 128; }
+    uint16_t take_rx_lost() override { return 0; }   // the input is read where it lies: none lost
 };
 
 // INA219 stand-in: a register file that reads back what was written (so begin() verifies) and

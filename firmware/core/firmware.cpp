@@ -12,6 +12,9 @@
 
 namespace gl {
 namespace {
+// An EVENT on the wire: COBS-encoded frame and delimiter.
+constexpr size_t kEventEncodedSize =
+    proto::cobs_max_encoded(proto::kFrameHeaderSize + proto::kEventWireSize + proto::kFrameCrcSize) + 1;
 // kOverCurrentMa as a raw current register value of the default calibration, the one
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
@@ -80,6 +83,13 @@ void Firmware::poll() {
     if (telemetry_due_) {
         telemetry_due_ = false;
         send_telemetry();
+    }
+    // The bytes the receive ring lost, every kRxLostTicks ticks while there are any. Taken only
+    // when the EVENT fits the transmit queue (send() would drop it, and the count with it).
+    if (rx_lost_ticks_ == 0 && board_.uart.write_space() >= kEventEncodedSize) {
+        rx_lost_ticks_ = kRxLostTicks;
+        const uint16_t lost = board_.uart.take_rx_lost();
+        if (lost) send_event(proto::EventCode::rx_overrun, 0, lost);
     }
     // A byte at a time: no buffer and no second loop (the ring is read where it is).
     uint8_t byte;
@@ -416,6 +426,7 @@ void Firmware::tick(bool frame_start) {
         last_telemetry_us_ = now;
         telemetry_due_ = true;   // sent by the next poll()
     }
+    if (rx_lost_ticks_) --rx_lost_ticks_;   // at 0, poll() takes the receive ring's losses
     // The one watchdog kick: only a completed tick feeds it, so a tick that stopped (its timer
     // dead, the main loop stuck) resets the board however often poll() still runs.
     board_.system.watchdog_kick();

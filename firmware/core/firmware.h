@@ -45,6 +45,7 @@ constexpr uint8_t kOverCurrentTicks = 20;   // 200 ms: a stall, not the inrush o
 constexpr float kLowBatteryMv = 4300.0f;      // sustained for kLowBatteryTicks => trial ends
 constexpr uint8_t kLowBatteryTicks = 20;
 constexpr uint8_t kSensorRetryTicks = 100;     // re-probe a missing INA219 once a second
+constexpr uint8_t kRxLostTicks = 10;           // EVENT rx_overrun at most every 100 ms
 
 class Firmware {
 public:
@@ -161,6 +162,7 @@ private:
     uint32_t last_rx_us_ = 0;
     uint32_t last_telemetry_us_ = 0;
     bool telemetry_due_ = false;  // a tick found the period over; poll() sends it
+    uint8_t rx_lost_ticks_ = 0;   // ticks until poll() takes the receive ring's losses again
     uint16_t failsafe_ms_ = 0;    // begin(): kDefaultFailsafeMs
     uint16_t telemetry_ms_ = 0;   // begin(): kDefaultTelemetryMs
 

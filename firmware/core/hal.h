@@ -30,6 +30,10 @@ public:
     virtual size_t write(const uint8_t* buf, size_t n) = 0;
     // Free space in the transmit queue, so a sender can keep whole frames together.
     virtual size_t write_space() const = 0;
+    // Received bytes lost since the last call: they arrived while the receive ring was full (or
+    // the receiver itself overran, a chip's data overrun flag), saturating at 65535. The count
+    // starts again from 0.
+    virtual uint16_t take_rx_lost() = 0;
 protected:
     ~Uart() = default;
 };

@@ -36,9 +36,16 @@ size_t PtyUart::write(const uint8_t* buf, size_t n) {
 
 size_t PtyUart::write_space() const { return tx_.space(); }
 
+uint16_t PtyUart::take_rx_lost() {
+    const uint64_t n = counters_.rx_overruns - rx_lost_taken_;
+    rx_lost_taken_ = counters_.rx_overruns;
+    return static_cast<uint16_t>(std::min<uint64_t>(n, 0xFFFF));
+}
+
 void PtyUart::clear() {
     tx_.clear();
     rx_.clear();
+    rx_lost_taken_ = counters_.rx_overruns;   // a new firmware starts with nothing lost
 }
 
 void PtyUart::set_faults(const ByteFaultConfig& rx, const ByteFaultConfig& tx) {
@@ -59,7 +66,7 @@ void PtyUart::settle(double& acc, size_t used) const {
 }
 
 void PtyUart::service(uint64_t now_us) {
-    const uint64_t elapsed = started_ ? now_us - last_us_ : 0;
+    const uint64_t elapsed = started_ ? std::min<uint64_t>(now_us - last_us_, options_.max_service_gap_us) : 0;
     started_ = true;
     last_us_ = now_us;
     const bool ideal = options_.baud == 0;

@@ -35,6 +35,7 @@ private:
         size_t read(uint8_t* buf, size_t max) override;
         size_t write(const uint8_t*, size_t n) override { return n; }
         size_t write_space() const override { return 4096; }
+        uint16_t take_rx_lost() override { return 0; }   // an unbounded queue loses nothing
     };
     struct I2c final : hal::I2c {
         emu::Ina219Model model;

@@ -1,5 +1,5 @@
-// HIL tests of the firmware image's watchdog on the simulated board (its knobs: the Timer1
-// interrupt, the EEPROM's write time, the simulated clock), waiting in simulated time.
+// HIL tests of the firmware image's watchdog and receive path on the simulated board (its knobs:
+// the Timer1 interrupt, the EEPROM's write time, the simulated clock), waiting in simulated time.
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -9,6 +9,7 @@
 
 #include "hil_board.h"
 #include "link/client.h"
+#include "protocol/frame.h"
 
 using namespace gl;
 using namespace gl::hil::test;
@@ -106,4 +107,36 @@ TEST_CASE("SAVE_CALIBRATION's EEPROM writes (~0.45 s without a tick) do not rese
     CHECK(h.boot_counter == rig.hello.boot_counter);   // the same boot
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
+}
+
+TEST_CASE("bytes sent during a long EEPROM save overrun the 47-byte receive ring and are reported as EVENT rx_overrun") {
+    if (skip_on_real_board()) return;
+    Rig rig;
+    rig.client->take_events();
+    // A second handle on the port for raw bytes: SAVE_CALIBRATION and right behind it 200 flush
+    // bytes (0x00: empty frames, harmless). They arrive at line rate while the save runs: the
+    // ring keeps 47, the other 153 are lost.
+    SerialLines raw(rig.sim->pty());
+    proto::Frame save;
+    REQUIRE(proto::encode_empty(proto::kSaveCalibration, save, 200));
+    std::vector<uint8_t> bytes(1 + proto::kMaxEncodedFrame, 0);
+    const size_t n = proto::encode_frame(save, bytes.data() + 1, bytes.size() - 1);
+    REQUIRE(n > 0);
+    bytes.resize(1 + n);
+    bytes.insert(bytes.end(), 200, 0x00);
+    raw.write_raw(bytes.data(), bytes.size());
+    std::vector<proto::EventWire> overruns;
+    REQUIRE(rig.wait_sim(1.5, [&] {
+        for (const auto& e : events_of(rig.client->take_events(), proto::EventCode::rx_overrun)) overruns.push_back(e);
+        return !overruns.empty();
+    }));
+    // One EVENT with the count; none after it while nothing more is lost.
+    CHECK_FALSE(rig.wait_sim(0.5, [&] {
+        for (const auto& e : events_of(rig.client->take_events(), proto::EventCode::rx_overrun)) overruns.push_back(e);
+        return overruns.size() > 1;
+    }));
+    REQUIRE(overruns.size() == 1);
+    CHECK(overruns[0].value == 200 - 47);
+    CHECK(rig.client->resets_seen() == 0);
+    rig.client->ping();   // the link works on
 }

@@ -70,6 +70,7 @@ enum class EventCode : uint8_t {
     unreachable_target = 8,
     link_errors = 9,
     boot = 10,
+    rx_overrun = 11,   // value: received bytes lost since the last one (the device's ring was full)
 };
 
 enum class EndReason : uint8_t {

@@ -58,6 +58,7 @@ const char* event_name(uint8_t code) {
         case EventCode::unreachable_target: return "unreachable_target";
         case EventCode::link_errors: return "link_errors";
         case EventCode::boot: return "boot";
+        case EventCode::rx_overrun: return "rx_overrun";
     }
     return "?";
 }

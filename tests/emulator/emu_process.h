@@ -72,6 +72,8 @@ public:
         write_line("step " + std::to_string(us));
         return read_line();
     }
+    // Sends sig to the child (SIGSTOP / SIGCONT: the host stalls the emulator).
+    void signal(int sig) { ::kill(pid_, sig); }
     // Signals the child and waits for it; returns its exit status (-1 if it did not exit).
     int stop(int sig = SIGTERM, int timeout_ms = 5000) {
         ::kill(pid_, sig);

@@ -22,6 +22,7 @@ struct FakeClock final : hal::Clock {
 struct FakeUart final : hal::Uart {
     std::deque<uint8_t> in;
     std::vector<uint8_t> out;
+    uint16_t lost = 0;   // what the next take_rx_lost() reports
     size_t read(uint8_t* buf, size_t max) override {
         size_t n = 0;
         while (n < max && !in.empty()) {
@@ -35,6 +36,11 @@ struct FakeUart final : hal::Uart {
         return n;
     }
     size_t write_space() const override { return 4096; }
+    uint16_t take_rx_lost() override {
+        const uint16_t n = lost;
+        lost = 0;
+        return n;
+    }
 };
 
 // No INA219 on the bus: every address NACKs.

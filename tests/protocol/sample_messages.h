@@ -56,8 +56,9 @@ inline PingAckWire ping_ack() {
     return p;
 }
 
+// A protocol 1.0 device's HELLO (fixed, so the recorded bytes stay valid as the minor grows).
 inline HelloBody hello() {
-    return HelloBody{kProtocolMajor, kProtocolMinor, 0x0102, 7, 42, 4,
+    return HelloBody{1, 0, 0x0102, 7, 42, 4,
                      kHelloFlagCurrentSensorOk, kCapTelemetry | kCapCurrentSensor | kCapStorage,
                      kMaxPayload};
 }

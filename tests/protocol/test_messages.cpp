@@ -60,9 +60,9 @@ void check_strict(const T& x) {
 
 }  // namespace
 
-TEST_CASE("version 1.0, only the same major is compatible") {
+TEST_CASE("version 1.1, only the same major is compatible") {
     CHECK(kProtocolMajor == 1);
-    CHECK(kProtocolMinor == 0);
+    CHECK(kProtocolMinor == 1);
     CHECK(version_compatible(1));
     CHECK_FALSE(version_compatible(0));
     CHECK_FALSE(version_compatible(2));
@@ -410,7 +410,8 @@ TEST_CASE("names for logs") {
     CHECK(std::string(nack_name(0)) == "?");
     CHECK(std::string(event_name(10)) == "boot");
     CHECK(std::string(event_name(1)) == "watchdog_reset");
-    CHECK(std::string(event_name(11)) == "?");
+    CHECK(std::string(event_name(11)) == "rx_overrun");
+    CHECK(std::string(event_name(12)) == "?");
     CHECK(std::string(end_reason_name(0)) == "completed");
     CHECK(std::string(end_reason_name(7)) == "fault");
     CHECK(std::string(end_reason_name(8)) == "?");

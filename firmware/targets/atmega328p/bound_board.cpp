@@ -24,6 +24,7 @@ uint32_t BoundClock::micros() { return avr::servo_frame().micros(); }
 size_t BoundUart::read(uint8_t* buf, size_t max) { return avr::usart0().read(buf, max); }
 size_t BoundUart::write(const uint8_t* buf, size_t n) { return avr::usart0().write(buf, n); }
 size_t BoundUart::write_space() { return avr::usart0().write_space(); }
+uint16_t BoundUart::take_rx_lost() { return avr::usart0().take_rx_lost(); }
 
 I2cStatus BoundI2c::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx, size_t rx_len) {
     return avr::twi_master().transfer(addr7, tx, tx_len, rx, rx_len);

@@ -21,6 +21,7 @@ struct BoundUart {
     static size_t read(uint8_t* buf, size_t max);
     static size_t write(const uint8_t* buf, size_t n);
     static size_t write_space();
+    static uint16_t take_rx_lost();
 };
 struct BoundI2c {
     static I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx, size_t rx_len);

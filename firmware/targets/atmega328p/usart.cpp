@@ -2,6 +2,7 @@
 #include "barrier.h"
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <util/atomic.h>
 
 namespace gl {
 namespace avr {
@@ -13,6 +14,12 @@ static_assert((kUartTxSize & kTxMask) == 0, "the transmit ring wraps with a mask
 
 inline uint8_t rx_next(uint8_t i) { return (uint8_t)(i + 1 == kUartRxSize ? 0 : i + 1); }
 }  // namespace
+
+// One more byte lost, for the host (the firmware's EVENT rx_overrun). The firmware takes the
+// count at least every ~0.6 s (every 100 ms, or after its longest command: a SAVE_CALIBRATION of
+// ~460 ms), in which the line brings at most ~7,000 bytes: the count never reaches 65535, so it
+// saturates there as hal::Uart::take_rx_lost() says without a test of its own.
+inline void Usart0::count_lost() { rx_lost_ = (uint16_t)(rx_lost_ + 1); }
 
 Usart0& usart0() { return g_usart; }
 
@@ -34,6 +41,15 @@ size_t Usart0::read(uint8_t* buf, size_t max) {
     }
     compiler_barrier();                 // ...and before their slots are handed back
     rx_tail_ = tail;
+    return n;
+}
+
+uint16_t Usart0::take_rx_lost() {
+    uint16_t n;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        n = rx_lost_;
+        rx_lost_ = 0;
+    }
     return n;
 }
 
@@ -59,15 +75,20 @@ size_t Usart0::write(const uint8_t* buf, size_t n) {
 void Usart0::on_rx() {
     // Interrupts stay off to the end: the handler is a few us, well inside the servo frame's
     // wake lead (servo_frame.h). Reading UDR0 clears the request only if no second byte waits in
-    // the receiver's buffer: when the handler starts late (behind a long servo edge group), one
-    // does, and with interrupts re-enabled here (as they were) the handler ran again nested,
-    // between this one's read of rx_head_ and its store, and the two bytes shared one slot: a
-    // lost byte, a bad frame (about one trial in fifteen lost a keep-alive PING that way in the
-    // HIL pulse-train test, and the failsafe ended it).
+    // the receiver's buffer, and when the handler starts late (behind a long servo edge group)
+    // one does: a nested run between this one's read of rx_head_ and its store would put both
+    // bytes in one slot.
+    // The status before the data: reading UDR0 clears DOR0, set when a byte arrived with the
+    // receiver's own two-byte buffer full (this handler held off for two byte times) and was lost.
+    const uint8_t status = UCSR0A;
     uint8_t c = UDR0;
     uint8_t head = rx_head_;
     uint8_t next = rx_next(head);
-    if (next == rx_tail_) return;       // full: the byte is lost (the frame's CRC tells)
+    if (status & _BV(DOR0)) count_lost();
+    if (next == rx_tail_) {             // full: this byte is lost too
+        count_lost();
+        return;
+    }
     rx_[head] = c;
     compiler_barrier();
     rx_head_ = next;
