@@ -19,9 +19,9 @@ constexpr size_t kEventEncodedSize =
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
-// x / 10, truncated toward zero, without a 16-bit division (the over-current event was the
-// image's only one: 78 bytes of library): |x| * 52429 >> 19 is floor(|x| / 10) for every
-// |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
+// x / 10, truncated toward zero, without a 16-bit division (the over-current event would be the
+// image's only one, and bring in its library routine): |x| * 52429 >> 19 is floor(|x| / 10) for
+// every |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
 int16_t div10(int16_t x) {
     const bool neg = x < 0;
     const uint16_t m = static_cast<uint16_t>(neg ? -static_cast<int32_t>(x) : x);
@@ -369,10 +369,9 @@ void Firmware::send_telemetry() {
 
 void Firmware::tick(bool frame_start) {
     // The tick's time first, before any bookkeeping: the pose is the gait at this instant, a
-    // fixed few cycles after the tick starts. (Read after the once-a-second uptime update below,
-    // every 100th tick came 40..200 us late on the AVR, up to 0.6 us of pulse on a fast servo,
-    // and the HIL prediction of the pulse trains, which times the ticks by their start, missed
-    // those by 1 us.)
+    // fixed few cycles after the tick starts (the once-a-second uptime update below would make
+    // every 100th tick's time 40..200 us late on the AVR, and the HIL prediction of the pulse
+    // trains times the ticks by their start).
     const uint32_t now = board_.clock.micros();
     // The uptime is brought up to date where it is read (frames, telemetry) and once a second
     // here, so micros() wrapping (every ~71 minutes) is never missed.
@@ -408,8 +407,7 @@ void Firmware::tick(bool frame_start) {
             } else {
                 cycles_done_ = done;
                 // All four legs at once, at the frame's own tick: every pulse of a frame comes
-                // from one instant of the gait, whichever tick the trial started on. (Two legs
-                // per tick, alternating, made the pulses depend on that parity.)
+                // from one instant of the gait, whichever tick the trial started on.
                 if (frame_start) {
                     const IkStatus st = trial_pose(fraction_q16(in_cycle, period));
                     if (st != IkStatus::ok) {
@@ -422,9 +420,18 @@ void Firmware::tick(bool frame_start) {
     }
     check_supply();
     if (frame_start) update_servos();
-    if (telemetry_ms_ && now - last_telemetry_us_ >= static_cast<uint32_t>(telemetry_ms_) * 1000UL) {
-        last_telemetry_us_ = now;
-        telemetry_due_ = true;   // sent by the next poll()
+    // Telemetry frames on the schedule t0 + n * period (last_telemetry_us_ is the last frame's
+    // slot, not the tick that found it due): a tick's lateness, or a period that is not a whole
+    // number of ticks, moves one frame, never the ones after it. A schedule a whole period
+    // behind even after this frame (ticks missed in a long command, telemetry switched back on)
+    // starts again from now instead of catching up with a burst.
+    if (telemetry_ms_) {
+        const uint32_t period = static_cast<uint32_t>(telemetry_ms_) * 1000UL;
+        const uint32_t late = now - last_telemetry_us_;
+        if (late >= period) {
+            last_telemetry_us_ = late - period >= period ? now : last_telemetry_us_ + period;
+            telemetry_due_ = true;   // sent by the next poll()
+        }
     }
     if (rx_lost_ticks_) --rx_lost_ticks_;   // at 0, poll() takes the receive ring's losses
     // The one watchdog kick: only a completed tick feeds it, so a tick that stopped (its timer

@@ -32,7 +32,7 @@ constexpr uint32_t kTickPeriodUs = 1000000UL / kTickHz;
 // A servo takes one pulse width per 20 ms frame, so a pose computed between two frame starts
 // would never reach it: the motion runs once per frame, on the tick the target marks as the
 // frame's start (on the ATmega328P the tick raised at the frame start, 3 ms before the pulses
-// rise; the emulator and the tests mark every second tick). Half the tick's former cost.
+// rise; the emulator and the tests mark every second tick).
 constexpr uint8_t kTicksPerServoFrame = static_cast<uint8_t>(kServoFramePeriodUs / kTickPeriodUs);
 static_assert(kServoFramePeriodUs % kTickPeriodUs == 0, "a servo frame is a whole number of ticks");
 
