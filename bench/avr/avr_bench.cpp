@@ -5,7 +5,7 @@
 //  - servo edge jitter under UART + I2C load (bring-up image: fixed widths, the UART answering a
 //    line every ~2 ms, the INA219 read every tick), and the frame period spread of the real
 //    firmware during the trial;
-//  - flash and static RAM of both images against the 16 KB / 1 KB budget, and the stack
+//  - flash and static RAM of both images against their budget (budget.cmake), and the stack
 //    high-water mark of the firmware run (from the RAM it paints at boot).
 // The IK figures (cycles per leg, error vs double) come from bench/avr_ik/run.sh.
 #include <fcntl.h>
@@ -103,8 +103,9 @@ void size_report(const char* name, const std::string& elf) {
     }
     pclose(p);
     long flash = sec[".text"] + sec[".data"], ram = sec[".data"] + sec[".bss"] + sec[".noinit"];
-    std::printf("  %-10s flash %6ld B (%5.1f %% of the 16 KB budget)   static RAM %5ld B (%5.1f %% of 1 KB)\n", name,
-                flash, 100.0 * flash / 16384, ram, 100.0 * ram / 1024);
+    std::printf("  %-10s flash %6ld B (%5.1f %% of the %d B budget)   static RAM %5ld B (%5.1f %% of %d B)\n", name,
+                flash, 100.0 * flash / GAITLAB_FLASH_BUDGET, GAITLAB_FLASH_BUDGET, ram, 100.0 * ram / GAITLAB_RAM_BUDGET,
+                GAITLAB_RAM_BUDGET);
 }
 
 int open_raw(const std::string& path) {
