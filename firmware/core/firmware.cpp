@@ -12,13 +12,16 @@
 
 namespace gl {
 namespace {
+// An EVENT on the wire: COBS-encoded frame and delimiter.
+constexpr size_t kEventEncodedSize =
+    proto::cobs_max_encoded(proto::kFrameHeaderSize + proto::kEventWireSize + proto::kFrameCrcSize) + 1;
 // kOverCurrentMa as a raw current register value of the default calibration, the one
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
 constexpr int32_t kOverCurrentRaw =
     ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
-// x / 10, truncated toward zero, without a 16-bit division (the over-current event's mA would
-// be its only one, and link the library's 78-byte routine): |x| * 52429 >> 19 is floor(|x| / 10)
-// for every |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
+// x / 10, truncated toward zero, without a 16-bit division (the over-current event would be the
+// image's only one, and bring in its library routine): |x| * 52429 >> 19 is floor(|x| / 10) for
+// every |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
 int16_t div10(int16_t x) {
     const bool neg = x < 0;
     const uint16_t m = static_cast<uint16_t>(neg ? -static_cast<int32_t>(x) : x);
@@ -31,7 +34,7 @@ void Firmware::begin() {
     failsafe_ms_ = kDefaultFailsafeMs;
     telemetry_ms_ = kDefaultTelemetryMs;
     // The stored calibration, or (blank, corrupt or invalid: cfg_ then holds part of it) the defaults.
-    LoadResult loaded = load_calibration(board_.storage, cfg_);
+    LoadResult loaded = load_calibration(board_.storage, cfg_, ik_);
     cal_defaults_ = loaded != LoadResult::ok;
     if (loaded != LoadResult::ok) default_firmware_config(cfg_);
     boot_counter_ = bump_boot_counter(board_.storage);
@@ -72,7 +75,6 @@ uint16_t Firmware::servo_pulse_us(uint8_t channel) const {
 // ---- Link ------------------------------------------------------------------------------------
 
 void Firmware::poll() {
-    board_.system.watchdog_kick();
     // The telemetry the last tick found due, before any command can change what it reports: the
     // encoding and the CRC are link work (~3,700 AVR cycles a frame), kept out of the control
     // tick like every reply.
@@ -80,11 +82,25 @@ void Firmware::poll() {
         telemetry_due_ = false;
         send_telemetry();
     }
+    // The bytes the receive ring lost, every kRxLostTicks ticks while there are any. Taken only
+    // when the EVENT fits the transmit queue (send() would drop it, and the count with it).
+    if (rx_lost_ticks_ == 0 && board_.uart.write_space() >= kEventEncodedSize) {
+        rx_lost_ticks_ = kRxLostTicks;
+        const uint16_t lost = board_.uart.take_rx_lost();
+        if (lost) send_event(proto::EventCode::rx_overrun, 0, lost);
+    }
     // A byte at a time: no buffer and no second loop (the ring is read where it is).
     uint8_t byte;
     while (board_.uart.read(&byte, 1) > 0) {
         proto::FrameDecoder::Result r = decoder_.push(byte);
-        if (r == proto::FrameDecoder::Result::frame) handle_frame(decoder_.frame());
+        if (r == proto::FrameDecoder::Result::frame) {
+            handle_frame(decoder_.frame());
+            // A command that took a tick period or more (SET_GAIT's path check, SAVE_CALIBRATION's
+            // EEPROM writes; handle_frame took its start as last_rx_us_) lets the tick run before
+            // the next one: the watchdog, fed by ticks alone, then sees at most one long command
+            // between two ticks.
+            if (board_.clock.micros() - last_rx_us_ >= kTickPeriodUs) return;
+        }
     }
 }
 
@@ -193,7 +209,7 @@ bool Firmware::standing_targets() {
     // All four feet at the same target: one IK.
     const proto::GeometryWire& g = cfg_.geometry;
     int32_t front, rear;
-    if (five_bar_ik_q(leg_geometry(g), cmm_to_q8(g.x_offset_cmm), -cmm_to_q8(g.stance_height_cmm), front, rear) !=
+    if (ik_.ik(leg_geometry(g), cmm_to_q8(g.x_offset_cmm), -cmm_to_q8(g.stance_height_cmm), front, rear) !=
         IkStatus::ok)
         return false;
     for (uint8_t i = 0; i < kLegCount; ++i) {
@@ -231,7 +247,7 @@ IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
     const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
     for (uint8_t i = 0; i < kLegCount; ++i) {
         int32_t front, rear;
-        const IkStatus st = leg_pose_q(plan_, leg, i, cyc_q16, trial_dir_, front, rear);
+        const IkStatus st = leg_pose_q(plan_, ik_, leg, i, cyc_q16, trial_dir_, front, rear);
         if (st != IkStatus::ok) {
             if (first == IkStatus::ok) first = st;
             continue;
@@ -359,11 +375,10 @@ void Firmware::send_telemetry() {
 
 void Firmware::tick(bool frame_start) {
     // The tick's time first, before any bookkeeping: the pose is the gait at this instant, a
-    // fixed few cycles after the tick starts. (Read after the once-a-second uptime update below,
-    // every 100th tick's time would be 40..200 us late on the AVR, up to 0.6 us of pulse on a
-    // fast servo, and the HIL prediction of the pulse trains times the ticks by their start.)
+    // fixed few cycles after the tick starts (the once-a-second uptime update below would make
+    // every 100th tick's time 40..200 us late on the AVR, and the HIL prediction of the pulse
+    // trains times the ticks by their start).
     const uint32_t now = board_.clock.micros();
-    board_.system.watchdog_kick();
     // The uptime is brought up to date where it is read (frames, telemetry) and once a second
     // here, so micros() wrapping (every ~71 minutes) is never missed.
     if (++uptime_ticks_ >= kTickHz) {
@@ -411,10 +426,23 @@ void Firmware::tick(bool frame_start) {
     }
     check_supply();
     if (frame_start) update_servos();
-    if (telemetry_ms_ && now - last_telemetry_us_ >= static_cast<uint32_t>(telemetry_ms_) * 1000UL) {
-        last_telemetry_us_ = now;
-        telemetry_due_ = true;   // sent by the next poll()
+    // Telemetry frames on the schedule t0 + n * period (last_telemetry_us_ is the last frame's
+    // slot, not the tick that found it due): a tick's lateness, or a period that is not a whole
+    // number of ticks, moves one frame, never the ones after it. A schedule a whole period
+    // behind even after this frame (ticks missed in a long command, telemetry switched back on)
+    // starts again from now instead of catching up with a burst.
+    if (telemetry_ms_) {
+        const uint32_t period = static_cast<uint32_t>(telemetry_ms_) * 1000UL;
+        const uint32_t late = now - last_telemetry_us_;
+        if (late >= period) {
+            last_telemetry_us_ = late - period >= period ? now : last_telemetry_us_ + period;
+            telemetry_due_ = true;   // sent by the next poll()
+        }
     }
+    if (rx_lost_ticks_) --rx_lost_ticks_;   // at 0, poll() takes the receive ring's losses
+    // The one watchdog kick: only a completed tick feeds it, so a tick that stopped (its timer
+    // dead, the main loop stuck) resets the board however often poll() still runs.
+    board_.system.watchdog_kick();
 }
 
 }  // namespace gl

@@ -92,7 +92,7 @@ void Firmware::execute(proto::Frame& f) {
 }
 
 void Firmware::cmd_set_gait(const proto::GaitWire& w) {
-    const ParamCheck pc = validate_gait(w, cfg_.geometry);
+    const ParamCheck pc = validate_gait(w, cfg_.geometry, ik_);
     if (!pc.ok) {
         bool path = pc.param_index == kParamPath;
         send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
@@ -117,11 +117,11 @@ void Firmware::cmd_set_servo_cal(const proto::ServoCalWire& w) {
 // Field indices in GeometryWire order, for NACK param_index.
 void Firmware::cmd_set_geometry(const proto::GeometryWire& w) {
     // Checked on the record alone, so cfg_ is untouched on a refusal.
-    const ParamCheck pc = check_geometry(w);
+    const ParamCheck pc = check_geometry(w, ik_);
     if (!pc.ok) return nack(pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     cfg_.geometry = w;
     refresh_servo_maps();   // the slew limit is part of the geometry record
-    if (gait_valid_ && !validate_gait(gait_, cfg_.geometry).ok) gait_valid_ = false;
+    if (gait_valid_ && !validate_gait(gait_, cfg_.geometry, ik_).ok) gait_valid_ = false;
     ack();
 }
 
@@ -151,10 +151,10 @@ __attribute__((noinline, noclone)) void Firmware::cmd_hold_pose(const proto::Hol
         uint8_t field = static_cast<uint8_t>(ch + 1);   // value[ch]
         if (feet && ch < kBackServo) {
             field = ch | 1;   // leg ch / 2's x: value[ch & ~1]
-            // The leg's IK at its front motor's channel: five_bar_ik_q writes the angles only for
-            // an accepted target.
-            if ((ch & 1) == 0 && five_bar_ik_q(leg, cmm_to_q8(w.value[ch]), cmm_to_q8(w.value[ch + 1]), angles_q16[ch],
-                                               angles_q16[ch + 1]) != IkStatus::ok)
+            // The leg's IK at its front motor's channel: the solver writes the angles only for an
+            // accepted target.
+            if ((ch & 1) == 0 && ik_.ik(leg, cmm_to_q8(w.value[ch]), cmm_to_q8(w.value[ch + 1]), angles_q16[ch],
+                                        angles_q16[ch + 1]) != IkStatus::ok)
                 return nack(NackCode::unreachable, field);
         }
         // The servo map's own pulse, before its clamp: at a limit is accepted, beyond it is not.

@@ -10,7 +10,9 @@
 //    bits (0x0F) do, and an external reset each time a program opens the pty (the Uno's DTR
 //    auto-reset), so avrdude flashes it as a real board,
 //  - optionally a UART that stops answering after N bytes from the host (a board losing power
-//    or its cable halfway through a flash).
+//    or its cable halfway through a flash),
+//  - each EEPROM byte write busy for the chip's 3.4 ms (simavr writes at once: EEPE is held set
+//    here), so a long SAVE_CALIBRATION takes its real time.
 // The simulation is throttled to real time (or a multiple) so host-side timeouts mean the same
 // as on the real board.
 #pragma once
@@ -62,6 +64,9 @@ public:
 
     void reset_external();
     void reset_power_on();
+    // Masks the Timer1 compare A interrupt (TIMSK1.OCIE1A): the servo frame and with it the
+    // firmware's tick stop, the main loop keeps polling (until the watchdog resets the chip).
+    void stop_timer1_tick();
     void set_sensor(SensorMode m);
     void save_eeprom();
     uint64_t cycle() const;
@@ -99,6 +104,7 @@ public:
 private:
     void load_eeprom();
     void load_bootloader();
+    static void on_eecr_write(avr_t* avr, uint16_t addr, uint8_t v, void* self);
 
     SimBoardOptions opt_;
     avr_t* avr_ = nullptr;
