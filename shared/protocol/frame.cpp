@@ -63,6 +63,13 @@ uint8_t* FrameDecoder::at(uint8_t i) {
     return reinterpret_cast<uint8_t*>(this) + offsetof(FrameDecoder, frame_) + (i < kFrameHeaderSize ? i : i + 1);
 }
 
+uint16_t FrameDecoder::crc() const {
+    // Decoded bytes len + 2 and len + 3, as at() places them.
+    const uint8_t* c =
+        reinterpret_cast<const uint8_t*>(this) + offsetof(FrameDecoder, frame_) + offsetof(Frame, payload) + frame_.len;
+    return static_cast<uint16_t>(c[0] | (c[1] << 8));
+}
+
 // push()'s one call (both kinds of decoded byte, a block's implied zero and a data byte, go
 // through it).
 void FrameDecoder::append(uint8_t b) {
