@@ -13,7 +13,7 @@
 #include "emu_process.h"
 #include "protocol_doc.h"
 #include "pty_helpers.h"
-#include "session_client.h"
+#include "stepped_host.h"
 
 using namespace gl;
 using emu_test::EmuProcess;
@@ -29,7 +29,7 @@ constexpr uint8_t kRunning = static_cast<uint8_t>(proto::DeviceState::running_tr
 struct Emu {
     EmuProcess emu{{"--stepped"}};
     int fd = -1;
-    emu_test::SessionClient c;
+    emu_test::SteppedHost c;
 
     Emu()
         : c([this](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
@@ -282,7 +282,7 @@ TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 
     const std::string path = emu.read_line();
     const int fd = emu_test::open_serial(path);
     REQUIRE(fd >= 0);
-    emu_test::SessionClient c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
+    emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
                               [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
     // The first second of board time: the default period.
     std::vector<uint32_t> t_ms;
