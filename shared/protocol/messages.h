@@ -119,11 +119,15 @@ constexpr uint8_t kMaxAckBody = kMaxPayload - 1;
 // Field order = wire order, packed to one byte (the AVR's alignment anyway, so its layout is the
 // same), and the wire is little-endian like every target: a struct's bytes are its payload.
 // messages.cpp checks each struct's size against its kXxxSize constant. A field can therefore
-// sit at an odd offset: use it through the struct (x.field), never through a pointer or a
-// reference of the field's own type, which would be misaligned.
-#pragma pack(push, 1)
+// sit at an odd offset. GL_WIRE packs with the type attribute rather than #pragma pack: with it
+// the compiler knows that every field may be misaligned, so it reads and writes x.field safely
+// and refuses to bind a non-const reference to a field (as doctest's CHECK(x.field == v) does
+// through its forwarding reference); a const reference binds to a copy, and taking a field's
+// address is warned of (-Waddress-of-packed-member). So no misaligned access can be written by
+// accident: use a field through the struct or copy it into a local.
+#define GL_WIRE __attribute__((packed))
 // SET_GAIT payload and GET_GAIT ACK body. Index order of phase/duty: LH, LF, RH, RF, back.
-struct GaitWire {
+struct GL_WIRE GaitWire {
     uint16_t period_ms;   // T
     uint16_t phase[5];    // phi, 1/10000 of T, valid 0..9999
     uint16_t duty[5];     // psi, 1/10000 of T, valid 0..10000
@@ -132,7 +136,7 @@ struct GaitWire {
 constexpr uint8_t kGaitWireSize = 24;
 
 // SET_SERVO_CAL payload and GET_SERVO_CAL ACK body.
-struct ServoCalWire {
+struct GL_WIRE ServoCalWire {
     uint8_t index;               // 0..8
     uint16_t centre_us;
     int8_t direction;            // +1 / -1
@@ -144,13 +148,13 @@ struct ServoCalWire {
 constexpr uint8_t kServoCalWireSize = 12;
 
 // GET_SERVO_CAL payload.
-struct ServoIndexWire {
+struct GL_WIRE ServoIndexWire {
     uint8_t index;
 };
 constexpr uint8_t kServoIndexWireSize = 1;
 
 // SET_GEOMETRY payload and GET_GEOMETRY ACK body.
-struct GeometryWire {
+struct GL_WIRE GeometryWire {
     uint16_t robot_id;
     uint16_t axis_separation_cmm;
     uint16_t crank_cmm;
@@ -164,7 +168,7 @@ struct GeometryWire {
 };
 constexpr uint8_t kGeometryWireSize = 20;
 
-struct LinkConfigWire {
+struct GL_WIRE LinkConfigWire {
     uint16_t failsafe_timeout_ms;  // 0 = default (500 ms)
     uint16_t telemetry_period_ms;  // 0 = no telemetry
 };
@@ -177,20 +181,20 @@ constexpr uint8_t kLinkConfigWireSize = 4;
 //         from +x counter-clockwise; channel 8 = back bend).
 constexpr uint8_t kHoldFootTargets = 0;
 constexpr uint8_t kHoldServoAngles = 1;
-struct HoldPoseWire {
+struct GL_WIRE HoldPoseWire {
     uint8_t mode;
     int16_t value[9];
 };
 constexpr uint8_t kHoldPoseWireSize = 19;
 
-struct StartTrialWire {
+struct GL_WIRE StartTrialWire {
     uint16_t cycles;   // 1..1000
     int8_t direction;  // +1 forward, -1 backward
 };
 constexpr uint8_t kStartTrialWireSize = 3;
 
 // GET_STATUS ACK body.
-struct StatusWire {
+struct GL_WIRE StatusWire {
     uint8_t state;        // DeviceState
     uint8_t fault_event;  // EventCode of the active fault, 0 = none
     uint32_t uptime_ms;
@@ -200,19 +204,19 @@ struct StatusWire {
 constexpr uint8_t kStatusWireSize = 10;
 
 // PING payload (0..16 echo bytes).
-struct PingWire {
+struct GL_WIRE PingWire {
     uint8_t len;
     uint8_t echo[kPingMaxEcho];
 };
 // PING ACK body: uptime then the echo bytes.
-struct PingAckWire {
+struct GL_WIRE PingAckWire {
     uint32_t uptime_ms;
     uint8_t len;
     uint8_t echo[kPingMaxEcho];
 };
 
 // HELLO payload and HELLO_REQUEST ACK body.
-struct HelloBody {
+struct GL_WIRE HelloBody {
     uint8_t proto_major;
     uint8_t proto_minor;
     uint16_t fw_version;    // major << 8 | minor
@@ -225,7 +229,7 @@ struct HelloBody {
 };
 constexpr uint8_t kHelloBodySize = 13;
 
-struct TelemetryWire {
+struct GL_WIRE TelemetryWire {
     uint32_t t_ms;         // since boot
     uint8_t state;         // DeviceState
     int16_t current_dma;   // 0.1 mA
@@ -238,7 +242,7 @@ struct TelemetryWire {
 constexpr uint8_t kTelemetryWireSize = 37;
 
 // TRIAL_DONE payload and GET_TRIAL_RESULT ACK body.
-struct TrialDoneWire {
+struct GL_WIRE TrialDoneWire {
     uint32_t duration_ms;
     int32_t charge_uas;
     int32_t energy_uj;
@@ -248,21 +252,19 @@ struct TrialDoneWire {
 };
 constexpr uint8_t kTrialDoneWireSize = 17;
 
-struct EventWire {
+struct GL_WIRE EventWire {
     uint8_t code;    // EventCode
     uint8_t detail;  // parameter index for bad_parameter, else 0
     uint16_t value;
 };
 constexpr uint8_t kEventWireSize = 4;
 
-struct NackWire {
+struct GL_WIRE NackWire {
     uint8_t acked_type;
     uint8_t code;         // NackCode
     uint8_t param_index;  // kParamNone when not about one parameter
 };
 constexpr uint8_t kNackWireSize = 3;
-
-#pragma pack(pop)
 
 // HoldPoseWire::value[i] by its meaning in mode 0 (hold_foot_x(w, leg) = x), read and assigned
 // through the struct: value[] is at offset 1, so a reference to an element would be misaligned.
