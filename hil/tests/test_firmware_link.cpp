@@ -82,7 +82,7 @@ TEST_CASE("HELLO reports the reset cause: power-on at start, external after a re
     CHECK(rig.client->resets_seen() >= 1);
     proto::HelloBody h = rig.client->reconnect();
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
-    CHECK(h.boot_counter == rig.hello.boot_counter + 1);
+    CHECK(uint16_t(h.boot_counter) == rig.hello.boot_counter + 1);
 }
 
 TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial ends on it") {
@@ -128,7 +128,7 @@ TEST_CASE("an INA219 that goes silent during a trial ends it, the background rea
     auto done = rig.client->wait_trial_done(2s);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::sensor_missing));
-    CHECK(done->samples >= 20);   // it was sampling at 100 Hz until then
+    CHECK(uint16_t(done->samples) >= 20);   // it was sampling at 100 Hz until then
     bool nack_event = false;
     for (const auto& e : rig.client->take_events())
         if (e.code == static_cast<uint8_t>(proto::EventCode::sensor_missing)) nack_event = nack_event || e.value == 1;
@@ -191,9 +191,9 @@ TEST_CASE("servo calibration saved to EEPROM survives a reset") {
     proto::Reader r(body.data(), body.size());
     proto::ServoCalWire back{};
     REQUIRE(proto::read(r, back));
-    CHECK(back.centre_us == changed.centre_us);
-    CHECK(back.min_us == changed.min_us);
-    CHECK(back.max_us == changed.max_us);
+    CHECK(uint16_t(back.centre_us) == uint16_t(changed.centre_us));
+    CHECK(uint16_t(back.min_us) == uint16_t(changed.min_us));
+    CHECK(uint16_t(back.max_us) == uint16_t(changed.max_us));
     // Put the original back so a real board is left as it was.
     rig.client->command(cal);
     rig.client->command_empty(proto::kSaveCalibration);

@@ -337,8 +337,8 @@ TEST_CASE("the failsafe ends a trial and holds the servos still when the host go
     auto done = rig.client->wait_trial_done(3s);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::failsafe));
-    CHECK(done->duration_ms >= 300);
-    CHECK(done->duration_ms <= 300 + 2 * 10 + 5);   // detected within one tick (plus the ack's own time)
+    CHECK(uint32_t(done->duration_ms) >= 300);
+    CHECK(uint32_t(done->duration_ms) <= 300 + 2 * 10 + 5);   // detected within one tick (plus the ack's own time)
     bool event = false;
     for (const auto& e : rig.client->take_events()) event = event || e.code == static_cast<uint8_t>(proto::EventCode::failsafe);
     CHECK(event);
@@ -376,7 +376,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
     for (int16_t a : {int16_t(-32768), int16_t(-18000), int16_t(18000), int16_t(32767)}) {
         proto::HoldPoseWire hp{};
         hp.mode = proto::kHoldServoAngles;
-        for (auto& v : hp.value) v = a;
+        for (uint8_t ch = 0; ch < 9; ++ch) hp.value[ch] = a;
         CHECK_THROWS_AS(rig.client->hold_pose(hp), link::NackError);
     }
     // Every servo at the last angle on each side that its limits take: held, pulses at the limits.
@@ -397,7 +397,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
     for (int i = 0; i < 25; ++i) {
         proto::HoldPoseWire hp{};
         hp.mode = static_cast<uint8_t>(rng() % 3);
-        for (auto& v : hp.value) v = rnd16();
+        for (uint8_t ch = 0; ch < 9; ++ch) hp.value[ch] = rnd16();
         attempt([&] { rig.client->hold_pose(hp); });
         proto::GaitWire g{};
         g.period_ms = static_cast<uint16_t>(rng() % 6000);
@@ -425,8 +425,8 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
     size_t pulses = 0;
     for (int ch = 0; ch < 9; ++ch) {
         CAPTURE(ch);
-        CHECK(after[ch].min_us == cal[ch].min_us);   // the bad calibrations were refused
-        CHECK(after[ch].max_us == cal[ch].max_us);
+        CHECK(uint16_t(after[ch].min_us) == uint16_t(cal[ch].min_us));   // the bad calibrations were refused
+        CHECK(uint16_t(after[ch].max_us) == uint16_t(cal[ch].max_us));
         for (const Pulse& p : log.pulses[ch]) {
             ++pulses;
             CHECK(p.width_us >= cal[ch].min_us - 0.5);

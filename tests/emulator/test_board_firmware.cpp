@@ -96,6 +96,6 @@ TEST_CASE("in-process: the supply voltage option reaches the firmware's telemetr
     proto::TelemetryWire t{};
     REQUIRE(proto::decode(f, t));
     // 6 V minus 0.15 ohm * ~0.12 A idle, in 4 mV steps.
-    CHECK(t.bus_mv == doctest::Approx(6000 - 18).epsilon(0.002));
-    CHECK(t.current_dma == doctest::Approx(1200).epsilon(0.01));
+    CHECK(uint16_t(t.bus_mv) == doctest::Approx(6000 - 18).epsilon(0.002));
+    CHECK(int16_t(t.current_dma) == doctest::Approx(1200).epsilon(0.01));
 }

@@ -69,7 +69,7 @@ TEST_CASE("gaitlab-emu: stepped clock, pty, symlink, SIGTERM") {
     REQUIRE(c.command(cmd, &reply));
     proto::StatusWire st{};
     REQUIRE(proto::decode_ack(reply, st));
-    CHECK(st.uptime_ms >= (t0 + 500000) / 1000);
+    CHECK(uint32_t(st.uptime_ms) >= (t0 + 500000) / 1000);
     ::close(fd2);
 
     CHECK(emu.stop(SIGTERM) == 0);

@@ -91,7 +91,7 @@ TEST_CASE("firmware over pty: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIA
     REQUIRE(c.command(empty_cmd(proto::kHelloRequest, c.next_seq()), &f));
     proto::HelloBody again{};
     REQUIRE(proto::decode_ack(f, again));
-    CHECK(again.boot_counter == hello.boot_counter);
+    CHECK(uint16_t(again.boot_counter) == uint16_t(hello.boot_counter));
 
     proto::Frame cmd;
     REQUIRE(proto::encode(gl::proto::paper_active_gait_wire(), cmd, c.next_seq()));
@@ -122,15 +122,15 @@ TEST_CASE("firmware over pty: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIA
     proto::TrialDoneWire result{};
     REQUIRE(proto::decode(done, result));
     CHECK(result.end_reason == static_cast<uint8_t>(proto::EndReason::completed));
-    CHECK(result.cycles_done == cycles);
-    CHECK(result.duration_ms == doctest::Approx(1580).epsilon(0.02));
-    CHECK(result.samples >= 150);            // >= 100 Hz sampling over 1.58 s
-    CHECK(result.charge_uas > 0);
-    CHECK(result.energy_uj > 0);
+    CHECK(uint16_t(result.cycles_done) == cycles);
+    CHECK(uint32_t(result.duration_ms) == doctest::Approx(1580).epsilon(0.02));
+    CHECK(uint16_t(result.samples) >= 150);            // >= 100 Hz sampling over 1.58 s
+    CHECK(int32_t(result.charge_uas) > 0);
+    CHECK(int32_t(result.energy_uj) > 0);
     // Idle 120 mA alone over 1.58 s is 190 mA*s; moving servos add to it; an energy of
     // roughly 5 V * charge.
-    CHECK(result.charge_uas > 190000);
-    CHECK(result.energy_uj == doctest::Approx(result.charge_uas * 4.95).epsilon(0.05));
+    CHECK(int32_t(result.charge_uas) > 190000);
+    CHECK(int32_t(result.energy_uj) == doctest::Approx(result.charge_uas * 4.95).epsilon(0.05));
 
     int telemetry = 0, running = 0;
     bool servos_moved = false;
@@ -143,8 +143,8 @@ TEST_CASE("firmware over pty: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIA
         // The sag is 0.15 ohm times the current: 120 mA idle plus up to 258 mA per servo at full
         // speed, which the shafts reach in bursts after each 20 ms frame's new command; all nine
         // flat out at once would be 4.63 V. (Sampled at 100 Hz, between and right after frames.)
-        CHECK(tw.bus_mv > 4700);
-        CHECK(tw.bus_mv < 5010);
+        CHECK(uint16_t(tw.bus_mv) > 4700);
+        CHECK(uint16_t(tw.bus_mv) < 5010);
     }
     CHECK(telemetry >= 28);  // every 50 ms over 1.58 s
     CHECK(running >= 25);
@@ -176,8 +176,8 @@ TEST_CASE("firmware over pty: the firmware recovers after random garbage on the 
     REQUIRE(c.command(empty_cmd(proto::kGetStatus, c.next_seq()), &st));
     proto::StatusWire status{};
     REQUIRE(proto::decode_ack(st, status));
-    CHECK(status.rx_frames_bad > 0);
-    CHECK(status.rx_frames_ok >= 6);
+    CHECK(uint16_t(status.rx_frames_bad) > 0);
+    CHECK(uint16_t(status.rx_frames_ok) >= 6);
 }
 
 TEST_CASE("firmware over pty: lossy line (1% drops, 1% corruption): retransmitted commands still get through") {

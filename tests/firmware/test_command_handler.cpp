@@ -18,7 +18,7 @@ TEST_CASE("boot sends HELLO with version, reset cause, boot counter and the defa
     REQUIRE(proto::decode(hellos[0], h));
     CHECK(h.proto_major == proto::kProtocolMajor);
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::brown_out));
-    CHECK(h.boot_counter == 1);
+    CHECK(uint16_t(h.boot_counter) == 1);
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) != 0);  // blank EEPROM
     CHECK((h.flags & proto::kHelloFlagCurrentSensorOk) != 0);
     CHECK((h.capabilities & proto::kCapEmulator) != 0);
@@ -31,7 +31,7 @@ TEST_CASE("boot sends HELLO with version, reset cause, boot counter and the defa
     proto::Frame r = b.cmd_empty(proto::kHelloRequest);
     proto::HelloBody h2{};
     REQUIRE(proto::decode_ack(r, h2));
-    CHECK(h2.boot_counter == h.boot_counter);
+    CHECK(uint16_t(h2.boot_counter) == uint16_t(h.boot_counter));
 }
 
 TEST_CASE("SET_GAIT names the offending gene in the NACK and in an EVENT") {
@@ -73,8 +73,8 @@ TEST_CASE("SET_GAIT names the offending gene in the NACK and in an EVENT") {
     // The last good gait is still the one in force.
     proto::GaitWire got{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetGait), got));
-    CHECK(got.period_ms == 790);
-    CHECK(got.duty[1] == 3000);
+    CHECK(uint16_t(got.period_ms) == 790);
+    CHECK(uint16_t(got.duty[1]) == 3000);
 }
 
 TEST_CASE("a gait whose foot path leaves the workspace is refused as unreachable (path)") {
@@ -170,7 +170,7 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its ACK again, a repeated read-only com
     proto::Reader r1(s1.payload + 1, uint8_t(s1.len - 1)), r2(s2.payload + 1, uint8_t(s2.len - 1));
     REQUIRE(proto::read(r1, w1));
     REQUIRE(proto::read(r2, w2));
-    CHECK(w2.uptime_ms >= w1.uptime_ms + 300);
+    CHECK(uint32_t(w2.uptime_ms) >= w1.uptime_ms + 300);
     // GET_GEOMETRY (21 bytes, longer than what is kept) answered twice, identically.
     proto::Frame geo;
     REQUIRE(proto::encode_empty(proto::kGetGeometry, geo, 0));
@@ -246,15 +246,15 @@ TEST_CASE("servo calibration is validated field by field and survives a reset on
     REQUIRE(hellos.size() == 1);
     proto::HelloBody h{};
     REQUIRE(proto::decode(hellos[0], h));
-    CHECK(h.boot_counter == 2);
+    CHECK(uint16_t(h.boot_counter) == 2);
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
     proto::ServoCalWire got{};
     REQUIRE(proto::decode_ack(b.cmd(proto::ServoIndexWire{3}), got));
-    CHECK(got.centre_us == 1400);
+    CHECK(uint16_t(got.centre_us) == 1400);
     CHECK(got.direction == -1);
-    CHECK(got.scale_dus_per_rad == 6366);
-    CHECK(got.zero_cdeg == 1234);
-    CHECK(got.min_us == 900);
-    CHECK(got.max_us == 2100);
+    CHECK(uint16_t(got.scale_dus_per_rad) == 6366);
+    CHECK(int16_t(got.zero_cdeg) == 1234);
+    CHECK(uint16_t(got.min_us) == 900);
+    CHECK(uint16_t(got.max_us) == 2100);
 }

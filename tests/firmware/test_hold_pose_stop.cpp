@@ -99,13 +99,13 @@ TEST_CASE("HOLD_POSE mode 1 accepts an angle whose pulse is at a limit and refus
         p.value[ch] = static_cast<int16_t>(hi);
         REQUIRE(is_ack(b.cmd(p)));
         b.advance_ms(1500);   // the slew limiter gets there
-        CHECK(b.board.servos().commanded_us(ch) == cal.max_us);   // there, not clamped to it
+        CHECK(b.board.servos().commanded_us(ch) == uint16_t(cal.max_us));   // there, not clamped to it
         p.value[ch] = static_cast<int16_t>(hi + 1);
         expect_nack(b, p, kBadParameter, static_cast<uint8_t>(1 + ch));
         p.value[ch] = static_cast<int16_t>(lo);
         REQUIRE(is_ack(b.cmd(p)));
         b.advance_ms(3000);
-        CHECK(b.board.servos().commanded_us(ch) == cal.min_us);
+        CHECK(b.board.servos().commanded_us(ch) == uint16_t(cal.min_us));
         p.value[ch] = static_cast<int16_t>(lo - 1);
         expect_nack(b, p, kBadParameter, static_cast<uint8_t>(1 + ch));
     }
@@ -215,7 +215,7 @@ TEST_CASE("STOP ends a trial into the standing pose, a second STOP releases the 
     proto::TelemetryWire tw{};
     REQUIRE(proto::decode(tel.back(), tw));
     CHECK(tw.state == kIdle);
-    for (uint16_t w : tw.servo_us) CHECK(w == 0);
+    for (uint8_t ch = 0; ch < 9; ++ch) CHECK(uint16_t(tw.servo_us[ch]) == 0);
 }
 
 TEST_CASE("STOP releases a HOLD_POSE, changes nothing in idle, and leaves a fault as it is") {

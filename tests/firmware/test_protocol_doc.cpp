@@ -254,8 +254,8 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         std::optional<proto::EventWire> e = find_event(events(b, from), proto::EventCode::failsafe);
         REQUIRE(e.has_value());
         CHECK(e->detail == 0);
-        CHECK(e->value > 300);
-        CHECK(e->value <= 300 + 10);
+        CHECK(uint16_t(e->value) > 300);
+        CHECK(uint16_t(e->value) <= 300 + 10);
     }
     {
         Board b;
@@ -266,8 +266,8 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         std::optional<proto::EventWire> e = find_event(events(b, from), proto::EventCode::over_current);
         REQUIRE(e.has_value());
         CHECK(e->detail == 0);
-        CHECK(e->value >= 3150);   // mA (the INA219 reads 3.2 A within its 0.1 mA LSB and noise)
-        CHECK(e->value <= 3250);
+        CHECK(uint16_t(e->value) >= 3150);   // mA (the INA219 reads 3.2 A within its 0.1 mA LSB and noise)
+        CHECK(uint16_t(e->value) <= 3250);
         CHECK(status(b).fault_event == u8(proto::EventCode::over_current));
     }
     {
@@ -283,8 +283,8 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         std::optional<proto::EventWire> e = find_event(events(b, from), proto::EventCode::low_battery);
         REQUIRE(e.has_value());
         CHECK(e->detail == 0);
-        CHECK(e->value < 4300);   // mV: 4.0 V less the sag of the current
-        CHECK(e->value > 3500);
+        CHECK(uint16_t(e->value) < 4300);   // mV: 4.0 V less the sag of the current
+        CHECK(uint16_t(e->value) > 3500);
     }
     {
         Board b;
@@ -300,8 +300,8 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         std::optional<proto::EventWire> e = find_event(events(b, from), proto::EventCode::unreachable_target);
         REQUIRE(e.has_value());
         CHECK(e->detail == proto::kParamPath);
-        CHECK(e->value >= static_cast<uint16_t>(IkStatus::not_finite));
-        CHECK(e->value <= static_cast<uint16_t>(IkStatus::near_singularity));
+        CHECK(uint16_t(e->value) >= static_cast<uint16_t>(IkStatus::not_finite));
+        CHECK(uint16_t(e->value) <= static_cast<uint16_t>(IkStatus::near_singularity));
         // bad_parameter: detail the gene, value 0.
         g = gl::proto::paper_active_gait_wire();
         g.duty[1] = 10001;
@@ -310,7 +310,7 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         e = find_event(events(b, from2), proto::EventCode::bad_parameter);
         REQUIRE(e.has_value());
         CHECK(e->detail == 4);
-        CHECK(e->value == 0);
+        CHECK(uint16_t(e->value) == 0);
     }
 }
 
@@ -322,7 +322,7 @@ TEST_CASE("GET_GAIT: no_result before any gait and after a SET_GEOMETRY that inv
     REQUIRE(is_ack(b.cmd(g)));
     proto::GaitWire got{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetGait), got));
-    CHECK(got.stride_cmm == 6000);
+    CHECK(uint16_t(got.stride_cmm) == 6000);
     proto::GeometryWire geo{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetGeometry), geo));
     geo.stance_height_cmm = 10400;   // the 60 mm stride no longer reachable 104 mm down
@@ -346,11 +346,11 @@ TEST_CASE("a trial lasts cycles x T to the next tick, TRIAL_DONE and GET_TRIAL_R
     proto::TrialDoneWire t{};
     REQUIRE(proto::decode(done, t));
     CHECK(t.end_reason == static_cast<uint8_t>(proto::EndReason::completed));
-    CHECK(t.duration_ms >= 1580);
-    CHECK(t.duration_ms <= 1590);
-    CHECK(t.cycles_done == 2);
-    CHECK(t.samples >= 157);   // one per tick
-    CHECK(t.samples <= 159);
+    CHECK(uint32_t(t.duration_ms) >= 1580);
+    CHECK(uint32_t(t.duration_ms) <= 1590);
+    CHECK(uint16_t(t.cycles_done) == 2);
+    CHECK(uint16_t(t.samples) >= 157);   // one per tick
+    CHECK(uint16_t(t.samples) <= 159);
     const proto::Frame r = b.cmd_empty(proto::kGetTrialResult);
     REQUIRE(r.len == 1 + proto::kTrialDoneWireSize);
     CHECK(std::memcmp(r.payload + 1, done.payload, proto::kTrialDoneWireSize) == 0);
@@ -363,15 +363,15 @@ TEST_CASE("a trial lasts cycles x T to the next tick, TRIAL_DONE and GET_TRIAL_R
     b.advance_ms(500);
     proto::TrialDoneWire prev{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetTrialResult), prev));
-    CHECK(prev.duration_ms == t.duration_ms);
+    CHECK(uint32_t(prev.duration_ms) == uint32_t(t.duration_ms));
     b.board.advance_us(start + 1000000 - b.board.now_us());
     REQUIRE(is_ack(b.cmd_empty(proto::kStop)));
     wait_trial_done(b, from);
     REQUIRE(proto::decode(b.of_type(proto::kTrialDone, from)[0], t));
     CHECK(t.end_reason == static_cast<uint8_t>(proto::EndReason::stopped_by_host));
-    CHECK(t.duration_ms >= 1000);
-    CHECK(t.duration_ms <= 1002);
-    CHECK(t.cycles_done == 1);
+    CHECK(uint32_t(t.duration_ms) >= 1000);
+    CHECK(uint32_t(t.duration_ms) <= 1002);
+    CHECK(uint16_t(t.cycles_done) == 1);
 }
 
 TEST_CASE("CLEAR_FAULT: fault to idle with the servos off, a current still too high faults again") {

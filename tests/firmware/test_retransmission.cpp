@@ -140,7 +140,7 @@ TEST_CASE("a resent read-only command is answered from the current state") {
     CHECK(p2.seq == 41);
     CHECK(a2.len == 3);
     CHECK(std::memcmp(a2.echo, a1.echo, 3) == 0);
-    CHECK(a2.uptime_ms >= a1.uptime_ms + 300);   // the current uptime, not the first reply's
+    CHECK(uint32_t(a2.uptime_ms) >= a1.uptime_ms + 300);   // the current uptime, not the first reply's
     // GET_STATUS resent during a trial: the state and uptime of now.
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     proto::Frame get_status;
@@ -155,8 +155,8 @@ TEST_CASE("a resent read-only command is answered from the current state") {
     REQUIRE(proto::decode_ack(b.request(get_status, uint8_t{51}), s2));
     CHECK(s1.state == kRunning);
     CHECK(s2.state == kRunning);
-    CHECK(s2.uptime_ms >= s1.uptime_ms + 100);
-    CHECK(s2.rx_frames_ok == s1.rx_frames_ok + 1);   // the retransmission is a good frame too
+    CHECK(uint32_t(s2.uptime_ms) >= s1.uptime_ms + 100);
+    CHECK(uint16_t(s2.rx_frames_ok) == s1.rx_frames_ok + 1);   // the retransmission is a good frame too
 }
 
 TEST_CASE("a command that reuses the seq with another body is a new command and is executed") {

@@ -33,14 +33,14 @@ TEST_CASE("a complete trial runs 7 cycles and integrates charge and energy at th
     }
     proto::TrialDoneWire t = trial_done(b, from);
     CHECK(t.end_reason == static_cast<uint8_t>(proto::EndReason::completed));
-    CHECK(t.cycles_done == 7);
-    CHECK(t.duration_ms >= 5530);
-    CHECK(t.duration_ms <= 5530 + 2 * kTickPeriodUs / 1000 + 10);
+    CHECK(uint16_t(t.cycles_done) == 7);
+    CHECK(uint32_t(t.duration_ms) >= 5530);
+    CHECK(uint32_t(t.duration_ms) <= 5530 + 2 * kTickPeriodUs / 1000 + 10);
     // One current sample per 10 ms tick.
-    CHECK(t.samples >= 550);
-    CHECK(t.samples <= 556);
-    CHECK(t.charge_uas > 0);
-    CHECK(t.energy_uj > 0);
+    CHECK(uint16_t(t.samples) >= 550);
+    CHECK(uint16_t(t.samples) <= 556);
+    CHECK(int32_t(t.charge_uas) > 0);
+    CHECK(int32_t(t.energy_uj) > 0);
     // Energy ~ charge * bus voltage (4.5..5.1 V).
     double v = static_cast<double>(t.energy_uj) / t.charge_uas;
     CHECK(v > 4.5);
@@ -129,14 +129,14 @@ TEST_CASE("no pulse ever leaves the calibrated limits, whatever the host sends")
         case 0: {  // raw servo angles anywhere in +-327 deg
             proto::HoldPoseWire p{};
             p.mode = proto::kHoldServoAngles;
-            for (auto& v : p.value) v = static_cast<int16_t>(any16(rng));
+            for (uint8_t ch = 0; ch < 9; ++ch) p.value[ch] = static_cast<int16_t>(any16(rng));
             b.cmd(p);
             break;
         }
         case 1: {  // random foot targets
             proto::HoldPoseWire p{};
             p.mode = proto::kHoldFootTargets;
-            for (auto& v : p.value) v = static_cast<int16_t>(any16(rng) / 2);
+            for (uint8_t ch = 0; ch < 9; ++ch) p.value[ch] = static_cast<int16_t>(any16(rng) / 2);
             b.cmd(p);
             break;
         }

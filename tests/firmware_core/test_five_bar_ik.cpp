@@ -392,22 +392,22 @@ TEST_CASE("the default firmware configuration's zero angles are the standing pos
         CHECK(fw.servo[2 * leg].index == 2 * leg);
         CHECK(fw.servo[2 * leg + 1].index == 2 * leg + 1);
     }
-    CHECK(fw.servo[8].zero_cdeg == 0);
+    CHECK(int16_t(fw.servo[8].zero_cdeg) == 0);
     // The float defaults say the same things in float units.
     const RobotConfig def = default_robot_config();
-    CHECK(fw.geometry.crank_cmm == std::lround(def.leg.crank_mm * 100));
-    CHECK(fw.geometry.distal_cmm == std::lround(def.leg.distal_mm * 100));
-    CHECK(fw.geometry.axis_separation_cmm == std::lround(def.leg.axis_separation_mm * 100));
-    CHECK(fw.geometry.singularity_margin_cdeg == std::lround(def.leg.singularity_margin_deg * 100));
-    CHECK(fw.geometry.stance_height_cmm == std::lround(def.path.stance_height_mm * 100));
-    CHECK(fw.geometry.swing_height_cmm == std::lround(def.path.swing_height_mm * 100));
-    CHECK(fw.geometry.back_amplitude_cdeg == std::lround(def.path.back_amplitude_deg * 100));
-    CHECK(fw.geometry.max_slew_deg_s == std::lround(def.max_slew_deg_per_s));
+    CHECK(uint16_t(fw.geometry.crank_cmm) == std::lround(def.leg.crank_mm * 100));
+    CHECK(uint16_t(fw.geometry.distal_cmm) == std::lround(def.leg.distal_mm * 100));
+    CHECK(uint16_t(fw.geometry.axis_separation_cmm) == std::lround(def.leg.axis_separation_mm * 100));
+    CHECK(uint16_t(fw.geometry.singularity_margin_cdeg) == std::lround(def.leg.singularity_margin_deg * 100));
+    CHECK(uint16_t(fw.geometry.stance_height_cmm) == std::lround(def.path.stance_height_mm * 100));
+    CHECK(uint16_t(fw.geometry.swing_height_cmm) == std::lround(def.path.swing_height_mm * 100));
+    CHECK(uint16_t(fw.geometry.back_amplitude_cdeg) == std::lround(def.path.back_amplitude_deg * 100));
+    CHECK(uint16_t(fw.geometry.max_slew_deg_s) == std::lround(def.max_slew_deg_per_s));
     for (uint8_t ch = 0; ch < 9; ++ch) {
-        CHECK(fw.servo[ch].scale_dus_per_rad == std::lround(def.servo[ch].us_per_rad * 10));
-        CHECK(fw.servo[ch].zero_cdeg == std::lround(def.servo[ch].zero_angle_rad * 18000.0 / M_PI));
-        CHECK(fw.servo[ch].centre_us == def.servo[ch].centre_us);
-        CHECK(fw.servo[ch].min_us == def.servo[ch].min_us);
-        CHECK(fw.servo[ch].max_us == def.servo[ch].max_us);
+        CHECK(uint16_t(fw.servo[ch].scale_dus_per_rad) == std::lround(def.servo[ch].us_per_rad * 10));
+        CHECK(int16_t(fw.servo[ch].zero_cdeg) == std::lround(def.servo[ch].zero_angle_rad * 18000.0 / M_PI));
+        CHECK(uint16_t(fw.servo[ch].centre_us) == def.servo[ch].centre_us);
+        CHECK(uint16_t(fw.servo[ch].min_us) == def.servo[ch].min_us);
+        CHECK(uint16_t(fw.servo[ch].max_us) == def.servo[ch].max_us);
     }
 }

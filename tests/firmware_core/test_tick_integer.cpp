@@ -310,8 +310,8 @@ TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding
         const double tie = c.us_per_rad / 131072.0 + std::fabs(a - static_cast<double>(c.zero_angle_rad)) / 131072.0 + 1e-3;
         CAPTURE(exact);
         CAPTURE(tie);
-        CHECK(got >= w.min_us);
-        CHECK(got <= w.max_us);
+        CHECK(got >= uint16_t(w.min_us));
+        CHECK(got <= uint16_t(w.max_us));
         if (std::fabs(frac(exact) - 0.5) < tie) {
             CHECK(std::abs(int(got) - int(want)) <= 1);
         } else {
@@ -322,12 +322,12 @@ TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding
     CHECK(compared > 38000);
     proto::ServoCalWire w = def.servo[0];
     const ServoMapQ m = prepare_servo_map(w);
-    CHECK(angle_q16_to_pulse_us(w, m, kAngleNanQ16) == w.centre_us);
-    CHECK(angle_q16_to_pulse_us(w, m, 1 << 29) == (w.direction > 0 ? w.max_us : w.min_us));
-    CHECK(angle_q16_to_pulse_us(w, m, -(1 << 29)) == (w.direction > 0 ? w.min_us : w.max_us));
+    CHECK(angle_q16_to_pulse_us(w, m, kAngleNanQ16) == uint16_t(w.centre_us));
+    CHECK(angle_q16_to_pulse_us(w, m, 1 << 29) == uint16_t(w.direction > 0 ? w.max_us : w.min_us));
+    CHECK(angle_q16_to_pulse_us(w, m, -(1 << 29)) == uint16_t(w.direction > 0 ? w.min_us : w.max_us));
     // A zero scale holds the centre; min > max never exceeds max.
     w.scale_dus_per_rad = 0;
-    CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 12345) == w.centre_us);
+    CHECK(angle_q16_to_pulse_us(w, prepare_servo_map(w), 12345) == uint16_t(w.centre_us));
     w = def.servo[0];
     w.min_us = 2000;
     w.max_us = 1000;

@@ -64,15 +64,15 @@ TEST_CASE("link: handshake, a gait and a trial against the real firmware in gait
     c.set_keepalive(false);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(gl::proto::EndReason::completed));
-    CHECK(done->cycles_done == 2);
-    CHECK(done->duration_ms >= 600);
-    CHECK(done->duration_ms <= 640);
-    CHECK(done->energy_uj > 0);
+    CHECK(uint16_t(done->cycles_done) == 2);
+    CHECK(uint32_t(done->duration_ms) >= 600);
+    CHECK(uint32_t(done->duration_ms) <= 640);
+    CHECK(int32_t(done->energy_uj) > 0);
     CHECK(c.stats().telemetry > 5);
     // The result can be fetched again (a lost TRIAL_DONE is recoverable).
     auto again = c.trial_result();
     REQUIRE(again.has_value());
-    CHECK(again->duration_ms == done->duration_ms);
+    CHECK(uint32_t(again->duration_ms) == uint32_t(done->duration_ms));
 }
 
 TEST_CASE("link: commands survive a line that drops and corrupts bytes, each executed once") {
@@ -91,7 +91,7 @@ TEST_CASE("link: commands survive a line that drops and corrupts bytes, each exe
         gl::proto::Reader r(body.data(), body.size());
         gl::proto::GaitWire got{};
         REQUIRE(gl::proto::read(r, got));
-        CHECK(got.period_ms == 300 + i);
+        CHECK(uint16_t(got.period_ms) == 300 + i);
     }
     auto st = c.stats();
     CHECK(st.retransmissions > 0);  // the faults really happened...
@@ -118,7 +118,7 @@ TEST_CASE("link: a board reset is seen and the link reconnects after the port co
     CHECK_FALSE(c.connected());
     Emu emu({"--symlink", link, "--eeprom", eeprom, "--reset-cause", "brown_out"});
     gl::proto::HelloBody h = c.reconnect();
-    CHECK(h.boot_counter == first_boot + 1);
+    CHECK(uint16_t(h.boot_counter) == first_boot + 1);
     CHECK(h.reset_cause == static_cast<uint8_t>(gl::proto::ResetCause::brown_out));
     CHECK(c.ping() > 0);
     std::filesystem::remove(eeprom);

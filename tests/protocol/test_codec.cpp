@@ -340,7 +340,7 @@ TEST_CASE("an echo longer than 16 bytes is neither encoded nor decoded") {
     CHECK(all_bytes(y, 0xA5));
     body.pop_back();
     REQUIRE(decode_ack(make_frame(kAck, 1, body), y));
-    CHECK(y.uptime_ms == 0xDEADBEEFu);
+    CHECK(uint32_t(y.uptime_ms) == 0xDEADBEEFu);
     CHECK(y.len == kPingMaxEcho);
     CHECK(y.echo[kPingMaxEcho - 1] == 0x42);
 }
@@ -371,7 +371,7 @@ TEST_CASE("HOLD_POSE accessors name value[]: foot x and y of leg i at 2i and 2i 
     }
     hold_back(h) = -32768;
     const int16_t expect[9] = {100, -200, 101, -201, 102, -202, 103, -203, -32768};
-    for (int i = 0; i < 9; ++i) CHECK(h.value[i] == expect[i]);
+    for (int i = 0; i < 9; ++i) CHECK(int16_t(h.value[i]) == expect[i]);
     CHECK(hold_foot_y(h, 3) == -203);
     const int16_t back = hold_back(h);
     CHECK(back == -32768);

@@ -78,9 +78,9 @@ TEST_CASE("the EEPROM record's pieces are the wire bytes of SET_GEOMETRY and SET
     CHECK(hex(g, sizeof g) == "0700ac0d6810901af401401fdc0506ffdc055802" "3c");   // nothing past its end
     GeometryWire y{};
     from_wire(g, y);
-    CHECK(y.robot_id == 7);
-    CHECK(y.x_offset_cmm == -250);
-    CHECK(y.max_slew_deg_s == 600);
+    CHECK(uint16_t(y.robot_id) == 7);
+    CHECK(int16_t(y.x_offset_cmm) == -250);
+    CHECK(uint16_t(y.max_slew_deg_s) == 600);
 
     uint8_t s[kServoCalWireSize + 1];
     s[kServoCalWireSize] = 0x3C;
@@ -90,6 +90,6 @@ TEST_CASE("the EEPROM record's pieces are the wire bytes of SET_GEOMETRY and SET
     from_wire(s, c);
     CHECK(c.index == 5);
     CHECK(c.direction == -1);
-    CHECK(c.zero_cdeg == -4500);
-    CHECK(c.max_us == 2400);
+    CHECK(int16_t(c.zero_cdeg) == -4500);
+    CHECK(uint16_t(c.max_us) == 2400);
 }

@@ -181,7 +181,7 @@ TEST_CASE("HOLD_POSE round trip in both modes") {
     }
     y = round_trip(h, kHoldPose, q);
     CHECK(y.mode == kHoldServoAngles);
-    for (int c = 0; c < 9; ++c) CHECK(y.value[c] == -9000 + 2000 * c);
+    for (int c = 0; c < 9; ++c) CHECK(int16_t(y.value[c]) == -9000 + 2000 * c);
     check_strict(h);
 }
 
@@ -314,9 +314,9 @@ TEST_CASE("typed ACKs carry the acked command type and exactly the body") {
     StatusWire s{};
     REQUIRE(decode_ack(f, s));
     CHECK(s.state == 2);
-    CHECK(s.uptime_ms == 123456789u);
-    CHECK(s.rx_frames_ok == 65535);
-    CHECK(s.rx_frames_bad == 3);
+    CHECK(uint32_t(s.uptime_ms) == 123456789u);
+    CHECK(uint16_t(s.rx_frames_ok) == 65535);
+    CHECK(uint16_t(s.rx_frames_bad) == 3);
 
     // An ACK of another command with a body of the same size is not a status reply.
     Frame other = f;
@@ -331,7 +331,7 @@ TEST_CASE("typed ACKs carry the acked command type and exactly the body") {
     REQUIRE(encode_ack(gl::proto::paper_active_gait_wire(), f, 2));
     CHECK(f.payload[0] == kGetGait);
     REQUIRE(decode_ack(f, g));
-    CHECK(g.period_ms == 790);
+    CHECK(uint16_t(g.period_ms) == 790);
     GaitWire set_gait{};
     CHECK_FALSE(decode(f, set_gait));  // an ACK is not a SET_GAIT
 
@@ -339,13 +339,13 @@ TEST_CASE("typed ACKs carry the acked command type and exactly the body") {
     REQUIRE(encode_ack(samples::hello(), f, 3));
     CHECK(f.payload[0] == kHelloRequest);
     REQUIRE(decode_ack(f, h));
-    CHECK(h.boot_counter == 42);
+    CHECK(uint16_t(h.boot_counter) == 42);
 
     PingAckWire pa{};
     REQUIRE(encode_ack(samples::ping_ack(), f, 4));
     CHECK(f.len == 1 + 4 + 3);
     REQUIRE(decode_ack(f, pa));
-    CHECK(pa.uptime_ms == 0xDEADBEEFu);
+    CHECK(uint32_t(pa.uptime_ms) == 0xDEADBEEFu);
     CHECK(pa.len == 3);
     CHECK(pa.echo[2] == 2);
 
@@ -353,19 +353,19 @@ TEST_CASE("typed ACKs carry the acked command type and exactly the body") {
     REQUIRE(encode_ack(samples::servo_cal(), f, 5));
     CHECK(f.payload[0] == kGetServoCal);
     REQUIRE(decode_ack(f, sc));
-    CHECK(sc.zero_cdeg == -4500);
+    CHECK(int16_t(sc.zero_cdeg) == -4500);
 
     GeometryWire ge{};
     REQUIRE(encode_ack(samples::geometry(), f, 6));
     CHECK(f.payload[0] == kGetGeometry);
     REQUIRE(decode_ack(f, ge));
-    CHECK(ge.x_offset_cmm == -250);
+    CHECK(int16_t(ge.x_offset_cmm) == -250);
 
     TrialDoneWire td{};
     REQUIRE(encode_ack(samples::trial_done(), f, 7));
     CHECK(f.payload[0] == kGetTrialResult);
     REQUIRE(decode_ack(f, td));
-    CHECK(td.samples == 553);
+    CHECK(uint16_t(td.samples) == 553);
 }
 
 TEST_CASE("raw ACK: empty body, longest body, too long, malformed") {
@@ -396,8 +396,8 @@ TEST_CASE("a failed decode leaves the target untouched") {
     GaitWire g = gl::proto::paper_active_gait_wire();
     Frame f = make_frame(kSetGait, 1, Bytes(23, 0x00));
     CHECK_FALSE(decode(f, g));
-    CHECK(g.period_ms == 790);
-    CHECK(g.stride_cmm == 3500);
+    CHECK(uint16_t(g.period_ms) == 790);
+    CHECK(uint16_t(g.stride_cmm) == 3500);
 }
 
 TEST_CASE("names for logs") {

@@ -79,10 +79,10 @@ double paper_trial(const simworld::SimWorldOptions& options, double max_rms_mm) 
     w.stop();
     CHECK(w.error().empty());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::completed));
-    CHECK(done->cycles_done == 7);
-    CHECK(done->duration_ms == doctest::Approx(5530).epsilon(0.01));
-    CHECK(done->energy_uj > 0);
-    CHECK(done->charge_uas > 0);
+    CHECK(uint16_t(done->cycles_done) == 7);
+    CHECK(uint32_t(done->duration_ms) == doctest::Approx(5530).epsilon(0.01));
+    CHECK(int32_t(done->energy_uj) > 0);
+    CHECK(int32_t(done->charge_uas) > 0);
     // W is the twin's: a few watts for 5.5 s (the twin alone: ~38 J for this gait).
     CHECK(done->energy_uj * 1e-6 == doctest::Approx(w.twin().energy_j()).epsilon(0.25));
     REQUIRE(track.size() > 150);  // 30 fps x 5.5 s
@@ -167,8 +167,8 @@ TEST_CASE("the silence guard: a host that stops talking mid-trial triggers the f
     auto done = c->wait_trial_done(10s);
     REQUIRE(done);
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::failsafe));
-    CHECK(done->duration_ms >= 500);
-    CHECK(done->duration_ms < 1500);  // 500 ms after the last host byte (a loaded machine may retransmit)
+    CHECK(uint32_t(done->duration_ms) >= 500);
+    CHECK(uint32_t(done->duration_ms) < 1500);  // 500 ms after the last host byte (a loaded machine may retransmit)
     const auto st = w.stats();
     MESSAGE("failsafe after ", done->duration_ms, " ms board time, ", wall_since(wall0), " s wall; guard waits ",
             st.guard_waits, ", timeouts ", st.guard_timeouts);
