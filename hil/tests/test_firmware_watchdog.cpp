@@ -104,7 +104,7 @@ TEST_CASE("SAVE_CALIBRATION's EEPROM writes (~0.45 s without a tick) do not rese
     // Well past the watchdog's 1 s after the save began: no reset, the calibration is stored.
     CHECK_FALSE(rig.wait_sim(1.5, [&] { return rig.client->resets_seen() > 0; }));
     const proto::HelloBody h = rig.client->reconnect();
-    CHECK(h.boot_counter == rig.hello.boot_counter);   // the same boot
+    CHECK(uint16_t(h.boot_counter) == uint16_t(rig.hello.boot_counter));   // the same boot
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
 }
@@ -136,7 +136,7 @@ TEST_CASE("bytes sent during a long EEPROM save overrun the 47-byte receive ring
         return overruns.size() > 1;
     }));
     REQUIRE(overruns.size() == 1);
-    CHECK(overruns[0].value == 200 - 47);
+    CHECK(uint16_t(overruns[0].value) == 200 - 47);
     CHECK(rig.client->resets_seen() == 0);
     rig.client->ping();   // the link works on
 }

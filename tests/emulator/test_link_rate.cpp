@@ -15,11 +15,11 @@
 #include "memory_transport.h"
 #include "pty_helpers.h"
 #include "pty_uart.h"
-#include "session_client.h"
+#include "stepped_host.h"
 
 using namespace gl;
 using emu_test::EmuProcess;
-using emu_test::SessionClient;
+using emu_test::SteppedHost;
 
 namespace {
 
@@ -134,7 +134,7 @@ TEST_CASE("in-process: bytes that find the receive ring full (a held main loop) 
     bool held = false;
     emu::EmulatorOptions opt;
     emu::EmulatedBoard board(opt, nullptr, [&held](const hal::Board& b) { return std::make_unique<HeldFirmware>(b, held); });
-    SessionClient c([&board](const std::vector<uint8_t>& v) { board.host_link()->host_write(v); },
+    SteppedHost c([&board](const std::vector<uint8_t>& v) { board.host_link()->host_write(v); },
                     [&board] { return board.host_link()->host_read(); }, [&board](uint64_t us) { board.advance_us(us); });
     REQUIRE(c.wait_type(proto::kHello, 100000));
     board.advance_us(200000);
@@ -155,7 +155,7 @@ TEST_CASE("in-process: bytes that find the receive ring full (a held main loop) 
     }, 150000, &ev, 1000));
     proto::EventWire e{};
     REQUIRE(proto::decode(ev, e));
-    CHECK(e.value == 400 - ring);
+    CHECK(uint16_t(e.value) == 400 - ring);
     // Reported once: nothing more is lost, no second EVENT.
     board.advance_us(500000);
     c.wait_for([](const proto::Frame&) { return false; }, 0);

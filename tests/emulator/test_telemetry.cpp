@@ -7,7 +7,7 @@
 
 #include "emu_process.h"
 #include "pty_helpers.h"
-#include "session_client.h"
+#include "stepped_host.h"
 
 using namespace gl;
 using emu_test::EmuProcess;
@@ -21,7 +21,7 @@ TEST_CASE("gaitlab-emu: TELEMETRY every telemetry_period_ms on average over 200 
         REQUIRE(path.rfind("/dev/pts/", 0) == 0);
         const int fd = emu_test::open_serial(path);
         REQUIRE(fd >= 0);
-        emu_test::SessionClient c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
+        emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
                                   [fd] { return emu_test::read_available(fd, 5); }, [&emu](uint64_t us) { emu.step(us); });
         proto::Frame cmd, reply;
         REQUIRE(proto::encode(proto::LinkConfigWire{500, period_ms}, cmd, 1));

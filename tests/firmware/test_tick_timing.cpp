@@ -114,7 +114,7 @@ TEST_CASE("bytes the receive ring lost are reported as EVENT rx_overrun, at most
         for (const proto::Frame& f : b.take_frames()) {
             proto::EventWire e{};
             if (f.type == proto::kEvent && proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::rx_overrun))
-                got.emplace_back(k, e.value);
+                got.emplace_back(k, uint16_t(e.value));
         }
     };
     std::vector<std::pair<uint64_t, uint16_t>> got;
