@@ -14,9 +14,10 @@ set(GAITLAB_SKIP "" CACHE STRING "semicolon-separated area directories to skip")
 # Flags that make the firmware world freestanding-clean on every compiler.
 add_library(gaitlab_fw_flags INTERFACE)
 target_compile_options(gaitlab_fw_flags INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>
-  -Wall -Wextra -Wno-unused-parameter)
+  $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>)
 
+# The warning flags of every target (cmake/warnings.cmake; GAITLAB_WERROR=ON makes them errors).
+include(cmake/warnings.cmake)
 add_subdirectory(shared)
 add_subdirectory(firmware)
 
@@ -31,3 +32,6 @@ if(GAITLAB_TARGET STREQUAL "host")
     endif()
   endforeach()
 endif()
+
+# Last, once every target exists: each one links gaitlab_warnings.
+gaitlab_link_warnings(${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,7 +6,7 @@
 find_library(SIMAVR_LIBRARY simavr REQUIRED)
 find_path(SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr REQUIRED)
 add_library(gaitlab_simavr INTERFACE)
-target_include_directories(gaitlab_simavr INTERFACE ${SIMAVR_INCLUDE_DIR})
+target_include_directories(gaitlab_simavr SYSTEM INTERFACE ${SIMAVR_INCLUDE_DIR})
 target_link_libraries(gaitlab_simavr INTERFACE ${SIMAVR_LIBRARY})
 find_package(CLI11 REQUIRED)
 include(ExternalProject)
@@ -25,6 +25,7 @@ ExternalProject_Add(gaitlab_avr_firmware
   CMAKE_GENERATOR Ninja
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/avr-gcc.cmake
              -DGAITLAB_TARGET=avr -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAITLAB_ENFORCE_BUDGET=OFF
+             -DGAITLAB_WERROR=${GAITLAB_WERROR}
   BUILD_ALWAYS ON
   INSTALL_COMMAND ""
   BUILD_BYPRODUCTS ${GAITLAB_AVR_BRINGUP_ELF} ${GAITLAB_AVR_FW_ELF}

@@ -22,7 +22,6 @@ add_library(gaitlab_emu STATIC
   sim_system.cpp)
 target_compile_features(gaitlab_emu PUBLIC cxx_std_20)
 target_include_directories(gaitlab_emu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/firmware)
-target_compile_options(gaitlab_emu PRIVATE -Wall -Wextra)
 set_target_properties(gaitlab_emu PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The core is linked for its code and headers only: its usage requirements carry the
 # freestanding flags (-fno-exceptions -fno-rtti), which are wrong for this host library.

@@ -7,5 +7,4 @@ target_include_directories(gaitlab_config PUBLIC ${PROJECT_SOURCE_DIR}/host)
 # gaitlab_fw_core keeps the firmware world's -fno-exceptions/-fno-rtti flags PRIVATE, so linking
 # it brings only its headers (and the protocol's) and object code into host code.
 target_link_libraries(gaitlab_config PUBLIC tomlplusplus::tomlplusplus gaitlab_fw_core)
-target_compile_options(gaitlab_config PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_config CACHE INTERNAL "")

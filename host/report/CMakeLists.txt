@@ -9,5 +9,4 @@ add_library(gaitlab_report STATIC
   analysis.cpp gnuplot.cpp html.cpp report.cpp comparison.cpp session_run.cpp robustness.cpp)
 target_include_directories(gaitlab_report PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(gaitlab_report PUBLIC gaitlab_trainer gaitlab_config)
-target_compile_options(gaitlab_report PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_report CACHE INTERNAL "")

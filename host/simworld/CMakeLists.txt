@@ -7,5 +7,4 @@ target_include_directories(gaitlab_simworld PUBLIC ${PROJECT_SOURCE_DIR}/host)
 # gaitlab_emu (host C++20) brings the firmware core and protocol as LINK_ONLY with their headers.
 target_link_libraries(gaitlab_simworld PUBLIC gaitlab_emu gaitlab_twin gaitlab_vision Threads::Threads)
 target_compile_definitions(gaitlab_simworld PRIVATE GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_options(gaitlab_simworld PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_simworld CACHE INTERNAL "")

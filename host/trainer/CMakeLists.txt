@@ -9,5 +9,4 @@ add_library(gaitlab_trainer STATIC
   sqlite_db.cpp journal.cpp csv_export.cpp progress.cpp session_runner.cpp sim_robot.cpp session_dir.cpp)
 target_include_directories(gaitlab_trainer PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(gaitlab_trainer PUBLIC gaitlab_config SQLite::SQLite3)
-target_compile_options(gaitlab_trainer PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_trainer CACHE INTERNAL "")

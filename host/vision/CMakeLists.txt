@@ -26,5 +26,4 @@ add_library(gaitlab_vision STATIC
 target_include_directories(gaitlab_vision PUBLIC ${PROJECT_SOURCE_DIR}/host ${GAITLAB_APRILTAG_INCLUDE})
 target_link_libraries(gaitlab_vision PUBLIC ${OpenCV_LIBS} tomlplusplus::tomlplusplus Threads::Threads
                                      PRIVATE ${GAITLAB_APRILTAG_LIB})
-target_compile_options(gaitlab_vision PRIVATE -Wall -Wextra)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_vision CACHE INTERNAL "")
