@@ -310,14 +310,14 @@ void Firmware::sample_current() {
 
 void Firmware::check_supply() {
     if (!sensor_ok_ || state_ == proto::DeviceState::fault) return;
-    over_current_ticks_ = sample_.current > kOverCurrentRaw ? over_current_ticks_ + 1 : 0;
+    over_current_ticks_ = static_cast<uint8_t>(sample_.current > kOverCurrentRaw ? over_current_ticks_ + 1 : 0);
     if (over_current_ticks_ >= kOverCurrentTicks) {
         over_current_ticks_ = 0;
         enter_fault(proto::EventCode::over_current);
         return;
     }
     if (state_ != proto::DeviceState::running_trial) return;
-    low_battery_ticks_ = sample_.bus_mv() < static_cast<uint16_t>(kLowBatteryMv) ? low_battery_ticks_ + 1 : 0;
+    low_battery_ticks_ = static_cast<uint8_t>(sample_.bus_mv() < static_cast<uint16_t>(kLowBatteryMv) ? low_battery_ticks_ + 1 : 0);
     if (low_battery_ticks_ >= kLowBatteryTicks) {
         low_battery_ticks_ = 0;
         send_event(proto::EventCode::low_battery, 0, sample_.bus_mv());

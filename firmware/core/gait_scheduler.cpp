@@ -77,7 +77,9 @@ const uint16_t kSin2Q15[34] GL_FLASH = {
 }  // namespace
 
 // Out of line: prepare_gait_q converts a phase and a duty per leg.
-__attribute__((noinline)) uint32_t ten_thousandths_to_q16(uint16_t v) { return (static_cast<uint32_t>(v) * 65536UL + 5000) / 10000; }
+__attribute__((noinline)) uint32_t ten_thousandths_to_q16(uint16_t v) {
+    return static_cast<uint32_t>((static_cast<uint32_t>(v) * 65536UL + 5000) / 10000);
+}
 
 bool prepare_gait_q(const proto::GaitWire& g, GaitQ& out) {
     if (g.period_ms < 100 || g.period_ms > 5000) return false;

@@ -64,7 +64,7 @@ void save_intrinsics(const std::string& path, const Intrinsics& in, int n_frames
     if (!ok) throw std::runtime_error("cannot write intrinsics file '" + path + "'");
     std::time_t now = std::time(nullptr);
     char buf[64];
-    std::strftime(buf, sizeof buf, "%c", std::localtime(&now));
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&now));  // local time, ISO 8601
     fs << "calibration_time" << buf;
     if (n_frames > 0) fs << "nframes" << n_frames;
     fs << "image_width" << in.image_size.width << "image_height" << in.image_size.height;

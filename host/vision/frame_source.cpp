@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -93,6 +92,7 @@ private:
 class ImageSequenceSource : public FrameSource {
 public:
     ImageSequenceSource(std::string pattern, double fps) : pattern_(std::move(pattern)), fps_(fps) {
+        parse_pattern();
         for (int start : {0, 1}) {
             if (fs::exists(path(start))) {
                 k_ = start;
@@ -118,12 +118,48 @@ public:
     double nominal_fps() const override { return fps_; }
 
 private:
+    // The pattern holds one frame number, %d or %0Nd (zero-padded to N digits, as ffmpeg and
+    // OpenCV read it), and %% for a literal '%'; any other conversion is refused.
+    void parse_pattern() {
+        bool found = false;
+        for (size_t i = 0; i < pattern_.size(); ++i) {
+            std::string& out = found ? suffix_ : prefix_;
+            if (pattern_[i] != '%') {
+                out += pattern_[i];
+                continue;
+            }
+            if (pattern_.compare(i, 2, "%%") == 0) {
+                out += '%';
+                ++i;
+                continue;
+            }
+            size_t end = i + 1;  // at the 'd'
+            int width = 0;
+            if (end < pattern_.size() && pattern_[end] == '0') {
+                ++end;
+                while (end < pattern_.size() && end - i <= 3 && std::isdigit(static_cast<unsigned char>(pattern_[end])))
+                    width = width * 10 + (pattern_[end++] - '0');
+                if (width == 0) end = pattern_.size();  // "%0" with no width: refused below
+            }
+            if (found || end >= pattern_.size() || pattern_[end] != 'd')
+                throw std::runtime_error("image sequence '" + pattern_ + "': bad conversion at offset " +
+                                         std::to_string(i) + "; the pattern needs exactly one frame number, %d or "
+                                         "%0Nd (e.g. frames/%04d.png), and %% for a '%'");
+            width_ = width;
+            found = true;
+            i = end;
+        }
+        if (!found)
+            throw std::runtime_error("image sequence '" + pattern_ + "': no frame number (%d or %0Nd) in the pattern");
+    }
     std::string path(int i) const {
-        std::vector<char> buf(pattern_.size() + 32);
-        std::snprintf(buf.data(), buf.size(), pattern_.c_str(), i);
-        return buf.data();
+        std::string n = std::to_string(i);
+        if (n.size() < static_cast<size_t>(width_)) n.insert(0, static_cast<size_t>(width_) - n.size(), '0');
+        return prefix_ + n + suffix_;
     }
     std::string pattern_;
+    std::string prefix_, suffix_;
+    int width_ = 0;
     double fps_;
     int k_ = 0, first_ = 0;
 };

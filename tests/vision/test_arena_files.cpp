@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "vision/arena_calibration.h"
@@ -129,4 +131,31 @@ TEST_CASE("missing cameras and unreadable files give errors naming them") {
     e = error_of([&] { open_frame_source(junk); });
     CHECK(e.find(junk) != std::string::npos);
     std::remove(junk.c_str());
+}
+
+TEST_CASE("an image sequence pattern reads %0Nd frames in order and refuses any other conversion") {
+    const std::filesystem::path dir = tmp("sequence");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    for (int i = 1; i <= 3; ++i) {
+        cv::Mat img(8, 8, CV_8UC1, cv::Scalar(40 * i));
+        REQUIRE(cv::imwrite((dir / ("f100%_" + std::string(i < 10 ? "00" : "0") + std::to_string(i) + ".png")).string(),
+                            img));
+    }
+    auto src = open_frame_source((dir / "f100%%_%03d.png").string());
+    Frame f;
+    for (int i = 1; i <= 3; ++i) {
+        REQUIRE(src->read(f));
+        CHECK(f.index == i - 1);
+        CHECK(f.image.at<uint8_t>(0, 0) == 40 * i);
+    }
+    CHECK_FALSE(src->read(f));
+
+    // A conversion other than one %d / %0Nd would make printf read an argument that is not there.
+    for (const char* bad : {"%s.png", "%03d_%03d.png", "%5d.png", "%0d.png", "%n%d.png", "f%.png"}) {
+        const std::string pattern = (dir / bad).string();
+        std::string e = error_of([&] { open_frame_source(pattern); });
+        CHECK_MESSAGE(e.find("image sequence '" + pattern + "'") != std::string::npos, bad, ": ", e);
+    }
+    std::filesystem::remove_all(dir);
 }

@@ -42,7 +42,7 @@ inline void loop_once(App& app, BoardParts& parts) {
     app.poll();
     const uint8_t flags = servo_frame().take_tick();
     if (flags) {
-        PORTB |= _BV(kTickPinBit);
+        PORTB = (uint8_t)(PORTB | _BV(kTickPinBit));
         const uint16_t t0 = kMeter ? TCNT1 : 0;
         app.tick((flags & kTickFrameStart) != 0);
         servo_frame().publish();     // planning the frame is part of the tick's cost

@@ -4,6 +4,7 @@
 #include <avr/interrupt.h>
 #include <stddef.h>
 
+extern "C" void __cxa_pure_virtual();
 extern "C" void __cxa_pure_virtual() {
     cli();
     for (;;) {

@@ -26,7 +26,7 @@ void ServoFrame::begin() {
     PORTD &= (uint8_t)~kServoPortDMask;
     PORTB &= (uint8_t)~(kServoPortBMask | _BV(kTickPinBit));
     DDRD |= kServoPortDMask;
-    DDRB |= kServoPortBMask | _BV(kTickPinBit) | _BV(kLedPinBit);
+    DDRB |= (uint8_t)(kServoPortBMask | _BV(kTickPinBit) | _BV(kLedPinBit));
     TCCR1A = 0;                 // normal mode: free-running 16-bit counter, OC1A/B disconnected
     TCCR1B = _BV(CS11);         // F_CPU / 8 = 0.5 us per count
     TCNT1 = 0;
