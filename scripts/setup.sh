@@ -20,6 +20,7 @@ PACKAGES=(
   simavr libsimavr-dev libsimavrparts1   # hardware-in-the-loop simulation of the real firmware binary
   avrdude                # flashing the board
   clang libclang-rt-14-dev  # libFuzzer target for the frame parser + command handler
+  clang-tidy clang-format    # scripts/tidy.sh, scripts/format.sh
 )
 
 missing=()
