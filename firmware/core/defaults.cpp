@@ -56,7 +56,7 @@ void default_firmware_config(FirmwareConfig& cfg) {
         proto::ServoCalWire& c = cfg.servo[i];
         flash_copy(&c, &kDefaultServo, sizeof c);
         c.index = i;
-        c.zero_cdeg = i == kBackServo ? 0 : (i & 1) ? kRearZeroCdeg : kFrontZeroCdeg;   // leg i / 2: front 2i, rear 2i + 1
+        c.zero_cdeg = i == kBackServo ? int16_t{0} : (i & 1) ? kRearZeroCdeg : kFrontZeroCdeg;   // leg i / 2: front 2i, rear 2i + 1
     }
 }
 

@@ -26,6 +26,7 @@ __attribute__((always_inline)) inline uint32_t umul16(uint16_t a, uint16_t b) {
 }
 
 namespace detail {
+// NOLINTNEXTLINE(bugprone-dynamic-static-initializers): a declaration; the constant table is in fast_math.cpp
 extern const uint16_t kSqrtTable[33] GL_FLASH;  // sqrt(1 + i / 32), Q15 (fast_math.cpp)
 constexpr uint16_t kSqrt2Q15 = 46341;
 

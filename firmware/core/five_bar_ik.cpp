@@ -277,7 +277,7 @@ __attribute__((noinline)) uint32_t cos_cdeg_q30(uint16_t cdeg) {
     // 1 (x^2 t = x^2 exactly), every factor but the last stays in (0, 1], the last saturates at 0.
     static const uint8_t kDivisors[] GL_FLASH = {90, 56, 30, 12, 2};
     uint32_t t = 1UL << 30;
-    for (uint8_t i = 0; i < sizeof kDivisors; ++i) {
+    for (uint8_t i = 0; i < uint8_t{sizeof kDivisors}; ++i) {
         // v <= (pi/2)^2 / 2 < 2^31 (x2 <= (pi/2)^2, t <= 1, divisor >= 2): 1 - v's sign bit tells
         // the saturation.
         const uint32_t v = fm::mul_q30(x2, t) / flash_read_u8(&kDivisors[i]);

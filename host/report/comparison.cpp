@@ -217,7 +217,7 @@ std::string write_comparison(const std::vector<ArmSession>& sessions, const std:
              robustness_html(*robustness);
     }
 
-    const std::string path = (fs::path(dir) / "comparison.html").string();
+    std::string path = (fs::path(dir) / "comparison.html").string();
     write_file_atomic(path, html_page("gaitlab experiment comparison", b));
     return path;
 }

@@ -11,7 +11,7 @@ namespace {
 
 // Sets key = value inside the [ga] table of the text, keeping every other line (and comment)
 // as written: the journal then stores the user's file with only the overridden values changed.
-std::string set_ga_key(std::string text, const std::string& key, const std::string& value) {
+std::string set_ga_key(const std::string& text, const std::string& key, const std::string& value) {
     std::istringstream in(text);
     std::vector<std::string> lines;
     for (std::string l; std::getline(in, l);) lines.push_back(l);

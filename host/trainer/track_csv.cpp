@@ -14,11 +14,11 @@ std::vector<std::string_view> split_commas(std::string_view line) {
     std::size_t pos = 0;
     while (true) {
         std::size_t c = line.find(',', pos);
-        std::string_view f = line.substr(pos, c == line.npos ? line.npos : c - pos);
+        std::string_view f = line.substr(pos, c == std::string_view::npos ? std::string_view::npos : c - pos);
         while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
         while (!f.empty() && (f.back() == ' ' || f.back() == '\t')) f.remove_suffix(1);
         out.push_back(f);
-        if (c == line.npos) break;
+        if (c == std::string_view::npos) break;
         pos = c + 1;
     }
     return out;
@@ -40,11 +40,11 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
     };
     while (pos <= text.size()) {
         std::size_t nl = text.find('\n', pos);
-        std::string_view line(text.data() + pos, (nl == text.npos ? text.size() : nl) - pos);
-        pos = nl == text.npos ? text.size() + 1 : nl + 1;
+        std::string_view line(text.data() + pos, (nl == std::string::npos ? text.size() : nl) - pos);
+        pos = nl == std::string::npos ? text.size() + 1 : nl + 1;
         ++line_no;
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        if (line.find_first_not_of(" \t") == line.npos) continue;
+        if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
         auto fields = split_commas(line);
         if (!header_seen) {
             for (std::size_t i = 0; i < fields.size(); ++i) {

@@ -5,8 +5,8 @@
 
 namespace gl::vision {
 
-CaptureThread::CaptureThread(std::unique_ptr<FrameSource> src, size_t cap)
-    : src_(std::move(src)), capacity_(std::max<size_t>(1, cap)) {
+CaptureThread::CaptureThread(std::unique_ptr<FrameSource> src, size_t queue_capacity)
+    : src_(std::move(src)), capacity_(std::max<size_t>(1, queue_capacity)) {
     th_ = std::thread([this] { run(); });
 }
 

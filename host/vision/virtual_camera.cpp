@@ -57,7 +57,7 @@ cv::Point2d VirtualCamera::project(const cv::Vec3d& w) const {
     return img[0];
 }
 
-void VirtualCamera::add_spot(cv::Mat& img, cv::Point2d c, double sigma, double peak) const {
+void VirtualCamera::add_spot(cv::Mat& img, cv::Point2d c, double sigma, double peak) {
     // Pixel-integrated Gaussian (difference of erf per axis): the exact image of a blurred point,
     // so its intensity centroid is unbiased.
     const int r = int(std::ceil(5 * sigma)) + 1;

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path temp_file(const std::string& tag) {
-    const fs::path p = fs::temp_directory_path() / ("gaitlab_emu_" + tag + "_" + std::to_string(::getpid()) + ".eeprom");
+    fs::path p = fs::temp_directory_path() / ("gaitlab_emu_" + tag + "_" + std::to_string(::getpid()) + ".eeprom");
     fs::remove(p);
     return p;
 }

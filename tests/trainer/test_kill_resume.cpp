@@ -45,7 +45,7 @@ pid_t spawn(const std::vector<std::string>& args) {
     if (pid == 0) {
         std::vector<char*> argv;
         argv.push_back(const_cast<char*>(SESSION_SIM_EXE));
-        for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
         argv.push_back(nullptr);
         int devnull = ::open("/dev/null", 1);
         if (devnull >= 0) dup2(devnull, 1);
