@@ -3,9 +3,9 @@
 # CMakeLists.txt): the host code, the tests, benches and fuzz targets, the HIL board, and the
 # firmware built by avr-gcc 5.4 (the `avr` preset, and the nested AVR build of hil/).
 #
-# Each flag below is met by the tree as it is. Left out, with the number of places each would
-# flag in the tree (host build, GCC 12; AVR build, avr-gcc 5.4):
-#  -Wsign-conversion   every std::array / std::vector indexed with an int (hundreds)
+# Each flag below is met by the tree as it is. Left out, with what they would flag here (host
+# build, GCC 12; AVR build, avr-gcc 5.4):
+#  -Wsign-conversion   every std::array / std::vector indexed with an int
 #  -Wconversion        on the host: size_t and uint64_t turned into double for averages and
 #                      rates; it is on for the firmware world (see GAITLAB_FIRMWARE_WORLD below)
 #  -Wdouble-promotion  float maths of the host-only firmware functions and the twin; on the AVR

@@ -51,7 +51,7 @@ struct Rig {
     }
 };
 
-bool needs_sim(const Rig& r) {
+[[maybe_unused]] bool needs_sim(const Rig& r) {
     if (r.simulated()) return true;
     MESSAGE("part skipped on the real board: needs the simulated board's pins or knobs");
     return false;
@@ -160,7 +160,6 @@ TEST_CASE("servo calibration saved to EEPROM survives a reset") {
     proto::ServoIndexWire idx{3};
     proto::ServoCalWire cal{};
     {
-        proto::Frame f;
         auto body = rig.client->command(idx);
         proto::Reader r(body.data(), body.size());
         REQUIRE(proto::read(r, cal));
