@@ -127,11 +127,11 @@ SessionConfig load_session_text(std::string_view text, const std::string& source
     r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness"});
     SessionConfig c;
     r.read(root, "name", "", c.name);
-    if (auto* t = r.table(root, "ga", "")) read_ga(r, *t, c.ga);
-    if (auto* t = r.table(root, "bounds", "")) read_bounds(r, *t, c.space);
-    if (auto* t = r.table(root, "frozen", "")) read_frozen(r, *t, c.space);
-    if (auto* t = r.table(root, "trial", "")) read_trial(r, *t, c.trial);
-    if (auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
+    if (const auto* t = r.table(root, "ga", "")) read_ga(r, *t, c.ga);
+    if (const auto* t = r.table(root, "bounds", "")) read_bounds(r, *t, c.space);
+    if (const auto* t = r.table(root, "frozen", "")) read_frozen(r, *t, c.space);
+    if (const auto* t = r.table(root, "trial", "")) read_trial(r, *t, c.trial);
+    if (const auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
     return c;
 }
 
