@@ -77,7 +77,7 @@ TEST_CASE("pty: the host may close and reopen and gets no stale output") {
     CHECK(pty.listeners() == 0);
 
     // The board talks to nobody: its bytes are drained, not piled up for the next host.
-    std::vector<uint8_t> stale(200, 0xEE);
+    std::vector<uint8_t> stale(uart.write_space(), 0xEE);  // a whole TX ring's worth each time
     for (int i = 0; i < 20; ++i) {
         uart.write(stale.data(), uart.write_space());
         uart.service(t += 10000);

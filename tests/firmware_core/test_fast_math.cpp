@@ -135,7 +135,7 @@ TEST_CASE("float_to_fixed rounds to nearest and fixed_to_float scales back exact
 TEST_CASE("mul_q30 is floor(a b / 2^30) for products below 2^62") {
     std::mt19937_64 rng(11);
     auto check = [](uint32_t a, uint32_t b) {
-        const unsigned __int128 p = static_cast<unsigned __int128>(a) * b;
+        const uint64_t p = static_cast<uint64_t>(a) * b;  // exact: both factors are below 2^32
         if (p >> 62) return;   // outside the documented range
         CAPTURE(a);
         CAPTURE(b);

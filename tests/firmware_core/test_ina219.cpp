@@ -12,7 +12,7 @@ namespace {
 
 // Register pointer + 6 registers, as on the chip: a 1-byte write sets the pointer, a 3-byte
 // write sets the register, a read returns the pointed register big-endian.
-class FakeIna219 : public hal::I2c {
+class FakeIna219 final : public hal::I2c {
 public:
     uint16_t reg[6] = {0x399F, 0, 0, 0, 0, 0};  // power-on reset values
     uint8_t pointer = 0;
