@@ -76,6 +76,7 @@ void run_stepped(gl::emu::EmulatedBoard& board) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only the option set-up before the try throws, and its options are fixed
 int main(int argc, char** argv) {
     CLI::App app{"gaitlab-emu: the gaitlab firmware on an emulated board behind a pseudo-terminal"};
     std::string eeprom, reset_cause = "power_on", symlink_path;

@@ -37,6 +37,7 @@ void print_stats(const gl::hil::SimBoard& b) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only the option set-up before the try throws, and its options are fixed
 int main(int argc, char** argv) {
     CLI::App app{"simulated gaitlab robot board (simavr ATmega328P) running the firmware ELF"};
     gl::hil::SimBoardOptions opt;

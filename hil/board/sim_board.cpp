@@ -61,7 +61,12 @@ SimBoard::SimBoard(const SimBoardOptions& opt) : opt_(opt) {
 }
 
 SimBoard::~SimBoard() {
-    if (!opt_.eeprom_path.empty()) save_eeprom();
+    // A destructor must not throw: a failed save is reported, and the board still shuts down.
+    try {
+        if (!opt_.eeprom_path.empty()) save_eeprom();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "sim board: %s\n", e.what());
+    }
     pins_.reset();
     pty_.reset();
     twi_.reset();

@@ -46,7 +46,7 @@ Genes parse_gene_string(std::string_view text) {
     std::size_t count = 0, pos = 0;
     while (true) {
         std::size_t comma = text.find(',', pos);
-        std::string_view field = trim(text.substr(pos, comma == std::string_view::npos ? text.npos : comma - pos));
+        std::string_view field = trim(text.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos));
         if (count >= kGeneCount)
             throw std::invalid_argument("gait '" + std::string(text) + "': more than 12 genes");
         const std::string name(config::kGeneNames[count]);

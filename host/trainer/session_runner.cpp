@@ -72,6 +72,7 @@ SessionSummary SessionRunner::run() {
             auto archive = best_archive(scored_gaits(gaits, trials, repeats), cfg_.ga.archive_size);
             auto plan = plan_generation(gen, cfg_, archive, rng);
             std::vector<JournalGait> planned;
+            planned.reserve(plan.size());
             int next = gaits.empty() ? 1 : gaits.back().gait + 1;
             for (auto& p : plan) planned.push_back({next++, gen, p.op, p.parents, p.name, p.genes});
             journal_.commit_generation(gen, planned, rng.state());
@@ -85,7 +86,7 @@ SessionSummary SessionRunner::run() {
         for (std::size_t k = 0; k < members.size(); ++k) {
             const JournalGait& g = *members[k];
             for (int rep = 1; rep <= repeats; ++rep) {
-                if (scored_repeats.count({g.gait, rep})) continue;
+                if (scored_repeats.contains({g.gait, rep})) continue;
                 for (int retry = 0;; ++retry) {
                     if (stop_.load()) {
                         summary.gaits = static_cast<int>(gaits.size());
