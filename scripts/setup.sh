@@ -21,6 +21,7 @@ PACKAGES=(
   avrdude                # flashing the board
   arduino-core-avr       # the real Arduino bootloaders the HIL suite flashes the simulated board through
   clang libclang-rt-14-dev  # libFuzzer target for the frame parser + command handler
+  clang-tidy clang-format    # scripts/tidy.sh, scripts/format.sh
 )
 
 missing=()

@@ -139,7 +139,7 @@ private:
         // the acked type.
         uint8_t reply[offsetof(proto::Frame, payload) + kKeptReplyBody];
     };
-    static bool read_only(uint8_t command_type);
+    static bool read_only(uint8_t t);  // t: a command type
 
     bool cal_defaults_ = false;   // set by begin()
     uint16_t boot_counter_ = 0;

@@ -129,7 +129,12 @@ void SimBoard::on_eecr_write(avr_t* avr, uint16_t, uint8_t v, void*) {
 void SimBoard::stop_timer1_tick() { avr_->data[kTimsk1] = static_cast<uint8_t>(avr_->data[kTimsk1] & ~kOcie1a); }
 
 SimBoard::~SimBoard() {
-    if (!opt_.eeprom_path.empty()) save_eeprom();
+    // A destructor must not throw: a failed save is reported, and the board still shuts down.
+    try {
+        if (!opt_.eeprom_path.empty()) save_eeprom();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "sim board: %s\n", e.what());
+    }
     pins_.reset();
     pty_.reset();
     twi_.reset();
