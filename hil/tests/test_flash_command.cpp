@@ -117,13 +117,6 @@ TEST_CASE("gaitlab flash refuses a bad HEX file, an unknown baud rate, a failing
 
 namespace {
 
-std::string transcript(const std::string& name) {
-    std::ifstream in(std::string(GAITLAB_SOURCE_DIR) + "/tests/flash/transcripts/" + name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // A stand-in avrdude that prints a recorded transcript and exits with `status`.
 std::string replay_avrdude(const std::string& args_path, const std::string& name, int status) {
     const std::string path = temp_path("avrdude") + ".sh";
