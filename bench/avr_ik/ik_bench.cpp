@@ -1,6 +1,6 @@
 // ATmega328P cycle/accuracy bench for the firmware core's IK (FiveBarSolverQ::ik, the integer
 // interface the firmware calls: Q8 mm in, Q16 rad out), the float gait_pose (4 legs + back; the
-// host's), the firmware's validate_gait on the paper's active gait (SPEC 3) and the tick's
+// host's), the firmware's validate_gait on the paper's active gait (spec §3) and the tick's
 // integer pose.
 // Build and run on simavr with ./run.sh (avr-g++ builds this + the core sources, g++ builds the
 // libsimavr runner runner.cpp, which drives the jobs through the mailbox and checks accuracy

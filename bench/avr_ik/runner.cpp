@@ -73,7 +73,7 @@ uint64_t run(const Job& j, Box& out) {
     return g_t1 - g_t0;
 }
 
-// Double-precision reference of SPEC 2 with the same rejection rules (default geometry).
+// Double-precision reference of spec §2 with the same rejection rules (default geometry).
 const double A = 42.0, B = 68.0, HD = 17.5, MARGIN = 5.0 * M_PI / 180.0;
 int ref_ik(double x, double y, double& tf, double& tr) {
     const double spread = 2 * A * B * cos(MARGIN);

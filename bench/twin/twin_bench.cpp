@@ -14,7 +14,7 @@
 
 namespace {
 
-// The paper's final gaits (SPEC 3), percent -> fractions, T in ms; stride 35 mm.
+// The paper's final gaits (spec §3), percent -> fractions, T in ms; stride 35 mm.
 gl::Gait paper_gait(bool active) {
     gl::Gait g{};
     const float a[11] = {79, 58, 56, 13, 30, 13, 43, 20, 52, 8, 50};

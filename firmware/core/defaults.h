@@ -1,4 +1,4 @@
-// SPEC 1 defaults for the robot description, used until a robot file overrides them.
+// spec §1 defaults for the robot description, used until a robot file overrides them.
 #pragma once
 #include "core/firmware_config.h"
 #include "core/types.h"

@@ -1,4 +1,4 @@
-// SPEC 4: charge and energy of a trial from the INA219 samples taken at a fixed interval.
+// spec §4: charge and energy of a trial from the INA219 samples taken at a fixed interval.
 #pragma once
 #include <stdint.h>
 #include "core/ina219.h"
@@ -27,7 +27,7 @@ private:
 // The same integration on the INA219's raw registers, in integers (the firmware's tick path).
 // Charge: each sample adds raw current * current_lsb * dt in Q8 uAs (the factor rounded once at
 // reset; exact for the firmware's 3.2 A / 0.1 ohm calibration, where it is 250, otherwise within
-// 1/512 uAs per sample). Energy: SPEC 4's V*I, each sample adds |raw current| * raw bus voltage
+// 1/512 uAs per sample). Energy: spec §4's V*I, each sample adds |raw current| * raw bus voltage
 // (the quantity of the chip's power register, without reading it: one register read less per
 // sample) in units of 4 current_lsb dt uJ (lsb_ma mA * 4 mV * dt s). That unit is exactly
 // 1/256 uJ for the firmware's calibration at 10 ms, so energy_uj() is the sum over 256: the one

@@ -1,4 +1,4 @@
-// SPEC 2: inverse and forward kinematics of the symmetric five-bar leg.
+// spec §2: inverse and forward kinematics of the symmetric five-bar leg.
 //
 // Leg frame: x forward, y up, origin midway between the motor axes. The front motor sits at
 // (+d/2, 0), the rear motor at (-d/2, 0). Each crank (length crank_mm) ends at an elbow; the two

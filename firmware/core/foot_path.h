@@ -1,4 +1,4 @@
-// Where each foot goes over a gait cycle (SPEC 3), in the leg frame (x forward, y up, mm).
+// Where each foot goes over a gait cycle (spec §3), in the leg frame (x forward, y up, mm).
 #pragma once
 #include <stdint.h>
 #include "core/gait_scheduler.h"

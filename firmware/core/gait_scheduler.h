@@ -1,4 +1,4 @@
-// SPEC 3 timing, Stanford-Pupper style: pure functions of the time and the gait, no state, so
+// spec §3 timing, Stanford-Pupper style: pure functions of the time and the gait, no state, so
 // the firmware, the emulator and the host's twin compute the same pose for the same t.
 #pragma once
 #include <stdint.h>

@@ -1,4 +1,4 @@
-// SPEC 3 validity: what the firmware accepts. Anything else is rejected with the index of the
+// spec §3 validity: what the firmware accepts. Anything else is rejected with the index of the
 // offending gene so the host can say which parameter is wrong.
 #pragma once
 #include <stdint.h>
@@ -8,7 +8,7 @@
 
 namespace gl {
 
-// Gene indices of ParamCheck::param_index (the order of SPEC 3's G).
+// Gene indices of ParamCheck::param_index (the order of spec §3's G).
 constexpr uint8_t kParamPeriod = 0;        // T
 // phi_i = 1 + 2i, psi_i = 2 + 2i for legs i = 0..3; the back: phi_b = 9, psi_b = 10
 constexpr uint8_t kParamBackPhase = 9;

@@ -71,7 +71,7 @@ inline bool I2c::start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint
     return true;
 }
 
-constexpr uint8_t kServoCount = 9;  // 8 leg servos (leg order of SPEC 1, front motor first) + back
+constexpr uint8_t kServoCount = 9;  // 8 leg servos (leg order of spec §1, front motor first) + back
 
 // Servo pulse outputs. A width of 0 switches the output off (no pulses: the servo goes limp).
 class ServoOutputs {

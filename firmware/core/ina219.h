@@ -84,7 +84,7 @@ public:
     };
     // The two registers as read (for integer processing without float arithmetic). The power
     // register is not read: its quantity, bus V * |current|, is the product of these two
-    // (SPEC 4's V*I), and a third read would cost the bus and the tick a third more.
+    // (spec §4's V*I), and a third read would cost the bus and the tick a third more.
     struct RawSample {
         uint16_t bus;      // bus voltage register: (mV / 4) << 3 | CNVR << 1 | OVF
         int16_t current;   // current register, current_lsb_ma() per unit

@@ -10,7 +10,7 @@
 namespace gl {
 
 // Joint angles (radians) of the gait at time t: angles_rad[2i] = front motor and [2i+1] = rear
-// motor of leg i (SPEC 1 order), [8] = back bend. Returns ok, or the first leg's IK failure; a
+// motor of leg i (spec §1 order), [8] = back bend. Returns ok, or the first leg's IK failure; a
 // failing leg's two angles are left untouched (the caller keeps its previous pose there) while
 // the other legs and the back are still written.
 IkStatus gait_pose(const Gait& g, const RobotConfig& cfg, float t_ms, int8_t direction,

@@ -1,5 +1,5 @@
 // Joint angle -> servo pulse, and the slew limiter that keeps every servo at a speed it can
-// follow (SPEC 3: never send a step command).
+// follow (spec §3: never send a step command).
 #pragma once
 #include <stdint.h>
 #include <limits.h>

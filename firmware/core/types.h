@@ -1,4 +1,4 @@
-// The quantities of SPEC.md in float units (see each field), as the host (trainer, twin, CLI) and
+// The quantities of docs/spec.md in float units (see each field), as the host (trainer, twin, CLI) and
 // the float functions of the core use them. The firmware itself holds the same quantities in the
 // protocol's fixed-point wire records (core/firmware_config.h); core/wire_convert.h converts.
 #pragma once
@@ -7,11 +7,11 @@
 
 namespace gl {
 
-constexpr uint8_t kLegCount = 4;     // SPEC 1 leg order: 0 = LH, 1 = LF, 2 = RH, 3 = RF
+constexpr uint8_t kLegCount = 4;     // spec §1 leg order: 0 = LH, 1 = LF, 2 = RH, 3 = RF
 constexpr uint8_t kBackIndex = 4;    // phase/duty index of the back in Gait
 constexpr uint8_t kBackServo = 8;    // servo channel of the back; leg i uses 2i (front motor), 2i+1 (rear)
 
-// SPEC 3: G = (T, phi_1, psi_1, ..., phi_4, psi_4, phi_b, psi_b, L).
+// spec §3: G = (T, phi_1, psi_1, ..., phi_4, psi_4, phi_b, psi_b, L).
 struct Gait {
     float period_ms;            // T, validity [100, 5000]
     float phase[5];             // phi_i as fraction of T, [0, 1); index 4 = back
@@ -19,7 +19,7 @@ struct Gait {
     float stride_mm;            // L, validity [0, 60]
 };
 
-// SPEC 1: the five-bar leg. Motor frame: x forward, y up, origin midway between the motor axes.
+// spec §1: the five-bar leg. Motor frame: x forward, y up, origin midway between the motor axes.
 struct FiveBarGeometry {
     float axis_separation_mm;   // distance between the two motor axes (default 35)
     float crank_mm;             // both cranks (default 42)
@@ -52,7 +52,7 @@ struct RobotConfig {
     FiveBarGeometry leg;
     FootPathConfig path;
     ServoCalibration servo[hal::kServoCount];
-    float max_slew_deg_per_s;   // SPEC 3: MG90S ~0.1 s / 60 deg => 600 deg/s
+    float max_slew_deg_per_s;   // spec §3: MG90S ~0.1 s / 60 deg => 600 deg/s
 };
 
 }  // namespace gl

@@ -57,7 +57,7 @@ void bench_stepped() {
     proto::FrameDecoder dec;
     int done = 0;
     for (int t = 0; t < trials; ++t) {
-        proto::encode(proto::StartTrialWire{7, 1}, f, seq++);  // 7 cycles = 5.53 s, as SPEC 6
+        proto::encode(proto::StartTrialWire{7, 1}, f, seq++);  // 7 cycles = 5.53 s, as spec §6
         link->host_write(framed(f));
         bool finished = false;
         for (int k = 0; k < 40 && !finished; ++k) {

@@ -1,5 +1,5 @@
 // gaitlab fitness --track FILE.csv --energy-mj E [--session FILE.toml]
-// Scores one recorded trial with SPEC 5's fitness and prints one JSON object
+// Scores one recorded trial with spec §5's fitness and prints one JSON object
 // {d_mm, v_mm_s, lpath_mm, duration_s, w_mj, score} on stdout. The fitness settings (exponents,
 // de-noising, tracking-loss limits) come from the session file when given, else the defaults.
 #include <memory>

@@ -1,4 +1,4 @@
-// gaitlab ik --x MM --y MM [--robot FILE]: the five-bar IK of SPEC 2, exactly the firmware's.
+// gaitlab ik --x MM --y MM [--robot FILE]: the five-bar IK of spec §2, exactly the firmware's.
 #include <cstdio>
 #include <memory>
 

@@ -1,4 +1,4 @@
-// gaitlab run-gait: play one gait N times (SPEC 6 trials) and print one JSON object per repeat
+// gaitlab run-gait: play one gait N times (spec §6 trials) and print one JSON object per repeat
 // with the keys of `gaitlab fitness` plus valid and reason.
 #include <cstdio>
 #include <iostream>

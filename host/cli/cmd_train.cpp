@@ -1,4 +1,4 @@
-// gaitlab train: an unattended GA session (SPEC 6-7) against a board + webcam or the sim world.
+// gaitlab train: an unattended GA session (spec §6-7) against a board + webcam or the sim world.
 // Every trial is journaled (DIR/journal.sqlite) as it completes; --resume DIR continues a
 // killed session exactly where it stopped; DIR/trials.csv and DIR/report.html are written at
 // the end (and can be rebuilt from the journal with `gaitlab report DIR`).

@@ -1,4 +1,4 @@
-// The 12-gene layout of SPEC 3 shared by the session file (bounds, frozen genes) and the
+// The 12-gene layout of spec §3 shared by the session file (bounds, frozen genes) and the
 // trainer (gait vectors, GA operators): one index order everywhere,
 // T, phi1, psi1, phi2, psi2, phi3, psi3, phi4, psi4, phib, psib, L.
 #pragma once
@@ -11,7 +11,7 @@ namespace gl::config {
 
 constexpr std::size_t kGeneCount = 12;
 
-// Index of each gene in the 12-vector (SPEC 3 order; leg 1 = LH, 2 = LF, 3 = RH, 4 = RF).
+// Index of each gene in the 12-vector (spec §3 order; leg 1 = LH, 2 = LF, 3 = RH, 4 = RF).
 enum GeneIndex : std::size_t {
     kT = 0,
     kPhi1 = 1, kPsi1 = 2, kPhi2 = 3, kPsi2 = 4, kPhi3 = 5, kPsi3 = 6, kPhi4 = 7, kPsi4 = 8,

@@ -2,7 +2,7 @@
 
 namespace gl::config {
 namespace {
-// Footfall phases per leg in SPEC order (LH, LF, RH, RF) follow the SPEC 7 table; the duty
+// Footfall phases per leg in spec §1 order (LH, LF, RH, RF) follow the spec §7 table; the duty
 // factor is the middle of the table's range, clipped to the search bounds [0.15, 0.95]; T grows
 // with the duty (slow gaits have long cycles); the back bends once per cycle, in phase with the
 // hind legs' push (phib = 0, psib = 0.5) except for the walk, which keeps it short. L = 35 mm,
@@ -21,7 +21,7 @@ constexpr NamedGait kGaits[] = {
      "trot: diagonal pairs LH+RF and LF+RH, duty 0.45"},
     {"gallop", {{500,  0.0, 0.30, 0.50, 0.30, 0.1, 0.30, 0.60, 0.30, 0.0, 0.50, 35}},
      "transverse gallop, duty 0.3"},
-    // SPEC 3: the paper's final gaits (percent, T in centiseconds), L = nominal 35 mm.
+    // spec §3: the paper's final gaits (percent, T in centiseconds), L = nominal 35 mm.
     {"paper-active",  {{790, 0.58, 0.56, 0.13, 0.30, 0.13, 0.43, 0.20, 0.52, 0.08, 0.50, 35}},
      "the paper's best active-back gait"},
     {"paper-passive", {{950, 0.61, 0.46, 0.31, 0.42, 0.11, 0.00, 0.26, 0.96, 0.00, 0.00, 35}},

@@ -1,5 +1,5 @@
-// The hand-made initial gaits of SPEC 7 (walk, rack, amble, canter, trot, gallop) and the
-// paper's two final gaits (paper-active, paper-passive), as 12-gene vectors in SPEC 3 order.
+// The hand-made initial gaits of spec §7 (walk, rack, amble, canter, trot, gallop) and the
+// paper's two final gaits (paper-active, paper-passive), as 12-gene vectors in spec §3 order.
 // Values and the reasoning behind each are documented in docs/spec-readings.md.
 #pragma once
 #include <array>

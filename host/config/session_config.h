@@ -1,4 +1,4 @@
-// Every GA and trial setting of SPEC 6-7, as read from a session file. The defaults (a
+// Every GA and trial setting of spec §6-7, as read from a session file. The defaults (a
 // default-constructed SessionConfig) reproduce the paper; see config/session.toml and
 // docs/spec-readings.md for how each default was chosen.
 #pragma once
@@ -11,7 +11,7 @@
 
 namespace gl::config {
 
-// Search bounds LB/UB of SPEC 3 and the genes no operator may change.
+// Search bounds LB/UB of spec §3 and the genes no operator may change.
 struct SearchSpace {
     //                                    T     phi1 psi1  phi2 psi2  phi3 psi3  phi4 psi4  phib psib L
     std::array<double, kGeneCount> lower{300,  0,   0.15, 0,   0.15, 0,   0.15, 0,   0.15, 0,   0,   10};

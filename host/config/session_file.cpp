@@ -7,7 +7,7 @@
 namespace gl::config {
 namespace {
 
-// SPEC 3 validity limits: bounds and frozen values must stay inside what the firmware accepts.
+// spec §3 validity limits: bounds and frozen values must stay inside what the firmware accepts.
 struct Range { double lo, hi; };
 Range validity(std::size_t gene) {
     if (gene == kT) return {100, 5000};

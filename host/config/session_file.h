@@ -1,4 +1,4 @@
-// Reads a session file (TOML): every GA and trial setting of SPEC 6-7. Absent keys keep the
+// Reads a session file (TOML): every GA and trial setting of spec §6-7. Absent keys keep the
 // paper's defaults (SessionConfig{}); unknown keys, wrong types and out-of-range values are
 // ConfigError naming file, line and key. See config/session.toml for the format.
 #pragma once

@@ -224,7 +224,7 @@ std::string write_report(const gl::trainer::Journal& journal, const std::string&
     for (const char* h : {"score", "speed (mm/s)", "d (mm)", "L<sub>path</sub> (mm)", "W (mJ)"}) hdr.push_back(h);
     if (best_rows.empty()) b += "<p>No gait scored yet.</p>\n";
     b += html_table("best-gaits", hdr, best_rows);
-    b += "<p class=\"note\">Means over the gait's valid repeats. Genes in SPEC 3 order (phases and duties as "
+    b += "<p class=\"note\">Means over the gait's valid repeats. Genes in spec §3 order (phases and duties as "
          "fractions of the cycle T).</p>\n";
 
     b += "<h2>Invalid trials</h2>\n<p>" + std::to_string(a.invalid_trials) + " of " + std::to_string(a.attempts) +

@@ -1,4 +1,4 @@
-// The robustness test of the eight-legged seed (SPEC 8): re-score gaits (a session's best, or
+// The robustness test of the eight-legged seed (spec §8): re-score gaits (a session's best, or
 // a given gait) with an added payload on the body. For every payload one rig is built (for
 // the sim: a rig::Rig with RigSpec.payload_g), each gait is run `repeats` times through the
 // trainer's TrialRunner with the session's trial and fitness settings, invalid attempts are

@@ -70,7 +70,7 @@ struct SimWorldOptions {
     // recenter_margin_mm of the arena border is carried back to the start pose (reset_robot()).
     // It happens right after a TRIAL_DONE, so a trial's track is never cut.
     // The margin is larger than half the robot's length (~110 mm at the LED), so a robot
-    // stopped by a wall counts as near. recenter_every_trial: every TRIAL_DONE (SPEC 6's fixed
+    // stopped by a wall counts as near. recenter_every_trial: every TRIAL_DONE (spec §6's fixed
     // start pose) instead of only near the border.
     bool auto_recenter = true;
     double recenter_margin_mm = 150;

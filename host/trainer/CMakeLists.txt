@@ -1,4 +1,4 @@
-# gaitlab_trainer: the pure host logic of training (SPEC 5-7): genes, fitness with path
+# gaitlab_trainer: the pure host logic of training (spec §5-7): genes, fitness with path
 # de-noising, GA operators and generation planning, trial runner, SQLite journal with resume,
 # the session loop, CSV export, progress reporting and an analytic robot model for dry runs (AnalyticRobot).
 # It consumes host/vision/pose_stream.h (header only) and needs gaitlab_config.

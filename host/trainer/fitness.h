@@ -1,4 +1,4 @@
-// SPEC 5: S = v^kv * d^kd / (W^kw * Lpath), measured on a tracked trial.
+// spec §5: S = v^kv * d^kd / (W^kw * Lpath), measured on a tracked trial.
 #pragma once
 #include <string>
 #include "config/session_config.h"

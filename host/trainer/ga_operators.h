@@ -1,4 +1,4 @@
-// The GA operators of SPEC 7, per gene on the 12-vector. Phases wrap inside their bounds,
+// The GA operators of spec §7, per gene on the 12-vector. Phases wrap inside their bounds,
 // every other gene is clamped to [LB, UB]; frozen genes keep their frozen value whatever the
 // operator (so a passive-back session never moves phib/psib).
 #pragma once

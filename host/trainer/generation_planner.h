@@ -1,4 +1,4 @@
-// Builds one generation's gaits (SPEC 7) from the archive and the RNG: generation 1 is the
+// Builds one generation's gaits (spec §7) from the archive and the RNG: generation 1 is the
 // named initial gaits plus random ones; every later generation is random, then mutation of
 // the archive's best, then pairing of the best with a random other archive member. Each planned
 // gait records the operator that made it and its parents (session-wide gait indices).

@@ -1,4 +1,4 @@
-// The canonical host representation of a gait: the 12-vector of SPEC 3 in gene order
+// The canonical host representation of a gait: the 12-vector of spec §3 in gene order
 // (T_ms, phi1, psi1, ..., phi4, psi4, phib, psib, L_mm), with named accessors. GA operators
 // work per gene on the vector; the firmware's gl::Gait is a conversion away.
 #pragma once
@@ -20,7 +20,7 @@ struct Genes {
 
     double T_ms() const { return v[config::kT]; }
     double L_mm() const { return v[config::kL]; }
-    // limb 0..3 = legs LH, LF, RH, RF (SPEC 1 order); 4 = back
+    // limb 0..3 = legs LH, LF, RH, RF (spec §1 order); 4 = back
     double phase(std::size_t limb) const { return v[config::phase_index(limb)]; }
     double duty(std::size_t limb) const { return v[config::duty_index(limb)]; }
 
@@ -32,11 +32,11 @@ struct Genes {
 Genes named_gait(std::string_view name);
 
 // Parses `--gait` text: either a gait name or 12 comma-separated numbers
-// T_ms,phi1,psi1,phi2,psi2,phi3,psi3,phi4,psi4,phib,psib,L_mm. Checks SPEC 3 validity ranges
+// T_ms,phi1,psi1,phi2,psi2,phi3,psi3,phi4,psi4,phib,psib,L_mm. Checks spec §3 validity ranges
 // (T in [100, 5000], phi in [0, 1), psi in [0, 1], L in [0, 60], finite); errors name the gene.
 Genes parse_gene_string(std::string_view text);
 
-// Throws std::invalid_argument naming the first gene outside the SPEC 3 validity ranges.
+// Throws std::invalid_argument naming the first gene outside the spec §3 validity ranges.
 void check_validity(const Genes& g);
 
 // "790,0.58,0.56,..." in plain notation (parse_gene_string reads it back exactly enough).

@@ -1,4 +1,4 @@
-// Lpath of SPEC 5 without the tracking noise. Raw frame-to-frame sums grow with jitter (0.5 mm
+// Lpath of spec §5 without the tracking noise. Raw frame-to-frame sums grow with jitter (0.5 mm
 // at 30 fps adds ~100 mm over 7 s), so the path is first de-noised in two steps:
 //  1. a running median (kills single-frame outliers) then a centred moving average (shrinks the
 //     remaining jitter), both with windows that shrink symmetrically at the ends so the end

@@ -1,4 +1,4 @@
-// What the trial runner needs from the robot (SPEC 6). The board over the serial link
+// What the trial runner needs from the robot (spec §6). The board over the serial link
 // (rig/link_trial_robot.h) and the analytic robot model (analytic_robot.h) implement it.
 // Any failure of the measurement (link lost, board reset, low battery, sensor missing) is
 // reported either by throwing TrialFailure or by TrialOutcome::failure; the runner turns both
@@ -27,7 +27,7 @@ struct TrialLabel {
 
 struct TrialOutcome {
     std::string failure;        // non-empty: the measurement failed (e.g. "battery low: 5.9 V")
-    double energy_mj = 0;       // W of SPEC 4 (INA219 power integral)
+    double energy_mj = 0;       // W of spec §4 (INA219 power integral)
     double charge_mas = 0;      // the paper's current sum (mA*s)
     double duration_s = 0;      // the firmware's trial duration
     std::string end_reason;     // e.g. "cycles_done", "stopped"

@@ -1,4 +1,4 @@
-// The training session loop (SPEC 6-7): plans each generation from the archive, runs every
+// The training session loop (spec §6-7): plans each generation from the archive, runs every
 // gait `repeats` times through the TrialRunner, journals each generation plan and each trial
 // attempt as it happens, and resumes from whatever the journal holds (the journal is the
 // truth: planned generations and their RNG state are replayed, valid repeats are never rerun).

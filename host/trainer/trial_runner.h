@@ -1,4 +1,4 @@
-// One trial attempt of SPEC 6: start pose, SET_GAIT, START_TRIAL for `cycles` T, the pose
+// One trial attempt of spec §6: start pose, SET_GAIT, START_TRIAL for `cycles` T, the pose
 // stream until 7T has elapsed (camera time base) or the robot stopped moving (net displacement
 // below the threshold over the window: the robot is stopped early), then TRIAL_DONE for the
 // energy, then the fitness. Measurement failures give an invalid record with the reason.

@@ -1,7 +1,7 @@
 // Closed-loop configurations of the physical five-bar leg, in double precision, for building
 // and placing the MuJoCo model (reference pose of the loop, start pose of a trial). The twin
 // does not borrow the firmware's IK for this: the physics must stay an independent check of it.
-// Same frame and branch as SPEC 2: leg frame x forward, y up, motors at (+-s/2, 0); knees
+// Same frame and branch as spec §2: leg frame x forward, y up, motors at (+-s/2, 0); knees
 // outside; foot below the elbows.
 #pragma once
 #include <optional>

@@ -84,7 +84,7 @@ std::string half_box(const double s[3]) { return mm3(s[0] / 2, s[1] / 2, s[2] / 
 std::string kg(double grams) { return num(grams * kG); }
 
 // Hinge about -y in the body frame: a positive angle turns +x towards +z, i.e. counter-clockwise
-// in the leg frame (x forward, y up), exactly as SPEC 2 measures motor angles.
+// in the leg frame (x forward, y up), exactly as spec §2 measures motor angles.
 const char* kLegAxis = "0 -1 0";
 
 void write_chain(std::ostringstream& x, const TwinOptions& o, const std::string& leg, bool front_chain,

@@ -104,7 +104,7 @@ constexpr uint16_t kCapStorage = 1u << 2;
 constexpr uint16_t kCapEmulator = 1u << 3;
 
 // Parameter index carried by NACK param_index and EVENT detail (bad_parameter): the gene order
-// of SPEC 3, then the foot path.
+// of spec §3, then the foot path.
 constexpr uint8_t kParamPeriod = 0;                                  // T
 constexpr uint8_t param_phase(uint8_t i) { return static_cast<uint8_t>(1 + 2 * i); }  // phi_{i+1}; i = 4: back
 constexpr uint8_t param_duty(uint8_t i) { return static_cast<uint8_t>(2 + 2 * i); }   // psi_{i+1}; i = 4: back

@@ -1,4 +1,4 @@
-// SPEC 3: the paper's two final gaits in wire units (GaitWire: T in ms, phases and duties in
+// spec §3: the paper's two final gaits in wire units (GaitWire: T in ms, phases and duties in
 // 1/10000 of T, stride in 0.01 mm), for every test and bench that drives a firmware directly.
 // The same gaits as genes are the named gaits "paper-active" / "paper-passive"
 // (host/config/named_gaits.cpp); tests/trainer checks that the two agree.

@@ -1,4 +1,4 @@
-// SPEC 4: charge (mA*s) and energy (mJ) integrated from the current samples.
+// spec §4: charge (mA*s) and energy (mJ) integrated from the current samples.
 #include <doctest/doctest.h>
 
 #include <limits>
@@ -60,7 +60,7 @@ TEST_CASE("the sample counter saturates instead of wrapping") {
 
 // ---- The control tick's integer paths against the float/double definitions ---------------
 
-TEST_CASE("EnergyCounter: the SPEC 4 sums of the raw registers, exact for the 3.2 A calibration") {
+TEST_CASE("EnergyCounter: the spec §4 sums of the raw registers, exact for the 3.2 A calibration") {
     reference::EchoBus bus;
     Ina219 ina(bus);
     REQUIRE(ina.begin());

@@ -1,4 +1,4 @@
-// SPEC 2: the five-bar IK against its FK, the knee branch, and every rejection.
+// spec §2: the five-bar IK against its FK, the knee branch, and every rejection.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -22,7 +22,7 @@ void elbow_of(const FiveBarGeometry& g, float mx, float theta, double& ex, doubl
 
 double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
-// SPEC 2 in double precision (default leg unless told), with the IK's rejection rules; also
+// spec §2 in double precision (default leg unless told), with the IK's rejection rules; also
 // returns how close the target is to a rejection boundary (squared-distance slack in mm^2, sine
 // slack).
 struct Reference {

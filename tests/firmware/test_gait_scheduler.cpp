@@ -1,4 +1,4 @@
-// SPEC 3 timing: phase and duty of each leg, and the back profile.
+// spec §3 timing: phase and duty of each leg, and the back profile.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -228,7 +228,7 @@ TEST_CASE("prepare_gait_q refuses what the validator refuses, converts 1/10000 t
     for (uint32_t v = 0; v <= 10000; ++v) CHECK(ten_thousandths_to_q16(static_cast<uint16_t>(v)) == static_cast<uint32_t>(std::floor(v * 6.5536 + 0.5)));
 }
 
-TEST_CASE("leg_phase_q against the SPEC 3 definition in double") {
+TEST_CASE("leg_phase_q against the spec §3 definition in double") {
     std::mt19937 rng(3);
     std::uniform_int_distribution<int> cyc(0, 65535);
     for (float psi : {0.0f, 1e-4f, 0.15f, 0.3f, 0.56f, 0.95f, 0.9999f, 1.0f}) {

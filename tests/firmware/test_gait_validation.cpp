@@ -1,4 +1,4 @@
-// SPEC 3 validity: every bad gene is named, the path must be reachable, the paper's gaits pass.
+// spec §3 validity: every bad gene is named, the path must be reachable, the paper's gaits pass.
 #include <doctest/doctest.h>
 
 #include <initializer_list>
@@ -16,7 +16,7 @@ namespace {
 const float kNan = std::numeric_limits<float>::quiet_NaN();
 const float kInf = std::numeric_limits<float>::infinity();
 
-// The paper prints G in percent with T in centiseconds (SPEC 3); L is the nominal 35 mm stride.
+// The paper prints G in percent with T in centiseconds (spec §3); L is the nominal 35 mm stride.
 Gait from_paper(const float v[11], float stride_mm = 35.0f) {
     Gait g{};
     g.period_ms = v[0] * 10.0f;
@@ -31,7 +31,7 @@ Gait from_paper(const float v[11], float stride_mm = 35.0f) {
 const float kActive[11] = {79, 58, 56, 13, 30, 13, 43, 20, 52, 8, 50};
 const float kPassive[11] = {95, 61, 46, 31, 42, 11, 0, 26, 96, 0, 0};
 
-// Sets gene `index` (SPEC 3 order) of g.
+// Sets gene `index` (spec §3 order) of g.
 void set_gene(Gait& g, uint8_t index, float v) {
     if (index == 0) g.period_ms = v;
     else if (index == 11) g.stride_mm = v;
@@ -95,7 +95,7 @@ TEST_CASE("each bad gene is named by its index, NaN and inf included") {
     CHECK(param_duty_index(3) == 8);
 }
 
-TEST_CASE("validity boundaries are inclusive where SPEC 3 says so") {
+TEST_CASE("validity boundaries are inclusive where spec §3 says so") {
     const RobotConfig cfg = default_robot_config();
     const Gait good = from_paper(kActive);
     struct Edge { uint8_t gene; float value; };

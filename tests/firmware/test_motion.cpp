@@ -1,4 +1,4 @@
-// The whole-robot pose: scheduler + foot path + IK agree with FK; defaults are SPEC 1's.
+// The whole-robot pose: scheduler + foot path + IK agree with FK; defaults are spec §1's.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -15,13 +15,13 @@ using namespace gl;
 
 namespace {
 Gait active_gait() {
-    // SPEC 3 active-back final gait (790 ms, ...), stride 35 mm.
+    // spec §3 active-back final gait (790 ms, ...), stride 35 mm.
     return Gait{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f},
                 35.0f};
 }
 }  // namespace
 
-TEST_CASE("default_robot_config holds the SPEC 1 defaults") {
+TEST_CASE("default_robot_config holds the spec §1 defaults") {
     const RobotConfig c = default_robot_config();
     CHECK(c.robot_id == 1);
     CHECK(c.leg.axis_separation_mm == 35.0f);

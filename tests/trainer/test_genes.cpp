@@ -6,7 +6,7 @@
 
 using namespace gl::trainer;
 
-TEST_CASE("paper gaits by name carry the SPEC 3 values") {
+TEST_CASE("paper gaits by name carry the spec §3 values") {
     Genes a = parse_gene_string("paper-active");
     CHECK(a.T_ms() == 790);
     CHECK(a.phase(0) == 0.58);
@@ -25,7 +25,7 @@ TEST_CASE("paper gaits by name carry the SPEC 3 values") {
         CHECK_NOTHROW(check_validity(named_gait(n)));
 }
 
-TEST_CASE("gene strings: 12 numbers in SPEC order") {
+TEST_CASE("gene strings: 12 numbers in spec §3 order") {
     Genes g = parse_gene_string(" 790, 0.58,0.56,0.13,0.30,0.13,0.43,0.20,0.52,0.08,0.50,35 ");
     CHECK(g == named_gait("paper-active"));
     CHECK(parse_gene_string(format_genes(g)) == g);

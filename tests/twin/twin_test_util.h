@@ -9,7 +9,7 @@
 
 namespace twin_test {
 
-// SPEC 3: the paper's final gaits in percent, T in centiseconds; stride 35 mm (SPEC 1).
+// spec §3: the paper's final gaits in percent, T in centiseconds; stride 35 mm (spec §1).
 inline gl::Gait paper_gait(bool active_back) {
     const float a[11] = {79, 58, 56, 13, 30, 13, 43, 20, 52, 8, 50};
     const float p[11] = {95, 61, 46, 31, 42, 11, 0, 26, 96, 0, 0};
