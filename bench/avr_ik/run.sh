@@ -1,7 +1,7 @@
 #!/bin/sh
 # ATmega328P bench of five_bar_ik / gait_pose / validate_gait on simavr (libsimavr runner).
 # Usage: bench/avr_ik/run.sh [git-rev] [grid_step_mm]   (default: the working tree, 1 mm grid;
-# a revision must have the integer IK interface five_bar_ik_q that ik_bench.cpp calls)
+# a revision must have the integer IK interface FiveBarSolverQ that ik_bench.cpp calls)
 # Needs avr-g++ (5.4), g++ and Debian's libsimavr-dev. Prints cycles, accuracy vs double, sizes.
 # AVR_OPT=-O2 overrides -Os; IK_BENCH_PROFILE=1 (and IK_BENCH_PCS=1) add a cycle profile of the IK.
 set -e
