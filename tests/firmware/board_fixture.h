@@ -75,6 +75,18 @@ struct Board {
 
 inline bool is_ack(const proto::Frame& f) { return f.type == proto::kAck; }
 
+// HOLD_POSE of every foot at the default stance point (x 0, y -80 mm): reachable with the
+// default geometry and within every servo's limits.
+inline proto::HoldPoseWire standing_feet() {
+    proto::HoldPoseWire p{};
+    p.mode = proto::kHoldFootTargets;
+    for (uint8_t leg = 0; leg < 4; ++leg) {
+        proto::hold_foot_x(p, leg) = 0;
+        proto::hold_foot_y(p, leg) = -8000;
+    }
+    return p;
+}
+
 inline proto::NackWire nack_of(const proto::Frame& f) {
     proto::NackWire n{};
     REQUIRE(proto::decode(f, n));

@@ -43,16 +43,6 @@ proto::HoldPoseWire angles_at_zero() {
     return p;
 }
 
-proto::HoldPoseWire standing_feet() {
-    proto::HoldPoseWire p{};
-    p.mode = proto::kHoldFootTargets;
-    for (uint8_t leg = 0; leg < 4; ++leg) {
-        proto::hold_foot_x(p, leg) = 0;
-        proto::hold_foot_y(p, leg) = -8000;
-    }
-    return p;
-}
-
 uint8_t state(Board& b) {
     proto::StatusWire s{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetStatus), s));

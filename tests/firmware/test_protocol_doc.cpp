@@ -31,16 +31,6 @@ proto::StatusWire status(Board& b) {
     return s;
 }
 
-proto::HoldPoseWire standing_feet() {
-    proto::HoldPoseWire p{};
-    p.mode = proto::kHoldFootTargets;
-    for (uint8_t leg = 0; leg < 4; ++leg) {
-        proto::hold_foot_x(p, leg) = 0;
-        proto::hold_foot_y(p, leg) = -8000;
-    }
-    return p;
-}
-
 void wait_trial_done(Board& b, size_t from, double max_ms = 3000) {
     for (double t = 0; t < max_ms && b.of_type(proto::kTrialDone, from).empty(); t += 10) b.advance_ms(10);
     REQUIRE(b.of_type(proto::kTrialDone, from).size() == 1);
