@@ -129,7 +129,7 @@ private:
         uint8_t reply[offsetof(proto::Frame, payload) + kReplyCacheBody];
     };
     void remember_reply(uint8_t command_type, const proto::Frame& reply);
-    static bool read_only(uint8_t t);  // t: a command type
+    static bool read_only(uint8_t command_type);
 
     bool cal_defaults_ = false;   // set by begin()
     uint16_t boot_counter_ = 0;

@@ -25,7 +25,7 @@ struct PathSmoothing {
 
 std::vector<Point2> smooth_path(const std::vector<Point2>& raw, const PathSmoothing& p);
 // Length of the resampled polyline of an already smoothed path.
-double resampled_length(const std::vector<Point2>& pts, double step_mm);
+double resampled_length(const std::vector<Point2>& smoothed, double step_mm);
 // Raw frame-to-frame length (for comparison and diagnostics).
 double raw_length(const std::vector<Point2>& pts);
 

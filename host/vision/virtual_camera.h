@@ -53,8 +53,8 @@ struct RenderTruth {
 class VirtualCamera {
 public:
     VirtualCamera(const ArenaSpec& arena, const VirtualCameraConfig& cfg);
-    // Renders one CV_8UC1 frame with the LED at (x, y, arena.led_height_mm), in mm.
-    cv::Mat render(double x, double y, double t_s, RenderTruth* truth = nullptr);
+    // Renders one CV_8UC1 frame with the LED at (led_x_mm, led_y_mm, arena.led_height_mm).
+    cv::Mat render(double led_x_mm, double led_y_mm, double t_s, RenderTruth* truth = nullptr);
     // The static scene (floor and tags) without LED or noise, as CV_32F.
     const cv::Mat& background() const { return background_; }
     // Where a world point is imaged (distorted pixel coordinates).

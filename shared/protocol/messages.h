@@ -453,7 +453,7 @@ Outgoing outgoing_ack(const ServoCalWire& x);
 Outgoing outgoing_ack(const GeometryWire& x);
 Outgoing outgoing_ack(const StatusWire& x);
 Outgoing outgoing_ack(const TrialDoneWire& x);
-bool encode(Outgoing o, Frame& f, uint8_t seq);
+bool encode(Outgoing m, Frame& f, uint8_t seq);
 
 // Builds the NACK answering a command: encode(NackWire{acked_type, code, param_index}, f, seq),
 // its three bytes written straight into the frame.
