@@ -130,6 +130,7 @@ void bringup_jitter() {
         // One command at a time, each answered before the next: a burst would overrun the
         // monitor's 64-byte receive ring while it waits to send its answers.
         std::vector<std::string> cmds;
+        cmds.reserve(10);
         for (int ch = 0; ch < 9; ++ch) cmds.push_back("P " + std::to_string(ch) + " " + std::to_string(1000 + 111 * ch) + "\n");
         cmds.push_back("L 1\n");
         for (const std::string& c : cmds) {

@@ -16,6 +16,7 @@ CommandRegistrar::CommandRegistrar(const char* name, SetupFn setup) {
 }
 }  // namespace gl::cli
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only the subcommand set-up before the try throws, and its options are fixed
 int main(int argc, char** argv) {
     CLI::App app{"gaitlab: teach a servo quadruped with an active back to walk"};
     app.require_subcommand(1);

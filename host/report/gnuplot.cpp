@@ -11,8 +11,6 @@
 #include <sstream>
 #include <vector>
 
-extern char** environ;
-
 namespace gl::report {
 
 namespace {
@@ -112,6 +110,7 @@ std::string run_gnuplot_svg(const std::string& script, const std::string& script
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
     std::vector<std::string> args{exe, script_path};
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;

@@ -234,7 +234,7 @@ std::string write_report(const gl::trainer::Journal& journal, const std::string&
         inv_rows.push_back({html_escape(r.category), std::to_string(r.count), html_escape(r.example)});
     b += html_table("invalid", {"reason", "attempts", "example"}, inv_rows);
 
-    const std::string path = report_path(dir);
+    std::string path = report_path(dir);
     write_file_atomic(path, html_page("gaitlab report: " + cfg.name, b));
     return path;
 }

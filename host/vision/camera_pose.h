@@ -13,7 +13,7 @@ struct CameraPose {
     static CameraPose from_rvec_tvec(const cv::Vec3d& rvec, const cv::Vec3d& tvec);
     // A camera at distance `distance_mm` from `target` (on the floor), looking at it straight
     // down and then tilted by `tilt_deg` about the image x axis; image x runs along arena +x.
-    static CameraPose looking_down(cv::Vec3d target, double distance_mm, double tilt_deg, double roll_deg = 0);
+    static CameraPose looking_down(const cv::Vec3d& target, double distance_mm, double tilt_deg, double roll_deg = 0);
 };
 
 }  // namespace gl::vision

@@ -10,7 +10,7 @@ ArenaTrackerConfig CapturePoseStream::with_source_intrinsics(ArenaTrackerConfig 
 }
 
 CapturePoseStream::CapturePoseStream(std::unique_ptr<FrameSource> src, const ArenaSpec& arena, ArenaTrackerConfig cfg)
-    : tracker_(arena, with_source_intrinsics(cfg, *src)), capture_(std::move(src)) {}
+    : tracker_(arena, with_source_intrinsics(std::move(cfg), *src)), capture_(std::move(src)) {}
 
 bool CapturePoseStream::next(PoseSample& out, double timeout_s) {
     auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

@@ -20,7 +20,7 @@ CameraPose CameraPose::from_rvec_tvec(const cv::Vec3d& rvec, const cv::Vec3d& tv
     return p;
 }
 
-CameraPose CameraPose::looking_down(cv::Vec3d target, double distance_mm, double tilt_deg, double roll_deg) {
+CameraPose CameraPose::looking_down(const cv::Vec3d& target, double distance_mm, double tilt_deg, double roll_deg) {
     // Camera axes in world coordinates when looking straight down: x_c = +x, y_c = -y, z_c = -z.
     cv::Matx33d Rcw(1, 0, 0, 0, -1, 0, 0, 0, -1);
     double a = tilt_deg * CV_PI / 180, b = roll_deg * CV_PI / 180;

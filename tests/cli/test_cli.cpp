@@ -15,7 +15,8 @@
 using cli_test::run;
 
 TEST_CASE("gaitlab ik prints theta1_deg theta2_deg as the firmware's IK computes them") {
-    for (auto [x, y] : {std::pair{0.0, -80.0}, {15.0, -70.0}, {-20.0, -90.0}}) {
+    for (const auto& xy : {std::pair{0.0, -80.0}, {15.0, -70.0}, {-20.0, -90.0}}) {
+        const double x = xy.first, y = xy.second;  // named copies: clang 14 (clang-tidy) cannot capture bindings
         CAPTURE(x);
         CAPTURE(y);
         auto r = run({"ik", "--x", std::to_string(x), "--y", std::to_string(y)});

@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
-
 namespace emu_test {
 
 class EmuProcess {
@@ -27,6 +25,7 @@ public:
         posix_spawn_file_actions_addclose(&fa, out[0]);
         args.insert(args.begin(), GAITLAB_EMU_EXE);
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
         if (posix_spawn(&pid_, GAITLAB_EMU_EXE, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;

@@ -109,7 +109,7 @@ TEST_CASE("board: no INA219, or one that NACKs, is seen as such by the driver") 
     for (int variant = 0; variant < 2; ++variant) {
         ProbeState s;
         EmulatorOptions opt;
-        (variant == 0 ? opt.ina219_present : opt.ina219_nack) = variant == 0 ? false : true;
+        (variant == 0 ? opt.ina219_present : opt.ina219_nack) = variant != 0;
         EmulatedBoard board(opt, nullptr, probe(s));
         board.advance_us(20000);
         CHECK_FALSE(s.ina_ok);

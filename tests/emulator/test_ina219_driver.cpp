@@ -2,6 +2,8 @@
 // emulated I2C bus: what the firmware will see on the emulated board.
 #include <doctest/doctest.h>
 
+#include <initializer_list>
+
 #include "core/ina219.h"
 #include "ina219_model.h"
 #include "sim_i2c.h"
@@ -30,7 +32,7 @@ TEST_CASE("INA219 driver: begin() with the compile-time calibration equals begin
     REQUIRE(compile_time.begin());
     CHECK(compile_time.calibration() == run_time.calibration());
     CHECK(compile_time.current_lsb_ma() == run_time.current_lsb_ma());
-    for (int16_t raw : {0, 1, -1, 77, -77, 30000, -30000, 32767, -32768})
+    for (int16_t raw : std::initializer_list<int16_t>{0, 1, -1, 77, -77, 30000, -30000, 32767, -32768})
         CHECK(compile_time.current_dma(raw) == run_time.current_dma(raw));
     for (float ma : {3000.0f, 0.0f, -3000.0f, 1.0f, 3199.9f, -0.05f})
         CHECK(gl::ina219::raw_current_limit_for(ma, gl::ina219::kDefaultCalibration.lsb_ma) ==

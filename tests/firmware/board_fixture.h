@@ -14,7 +14,7 @@
 namespace gl::test {
 
 struct Board {
-    explicit Board(emu::EmulatorOptions o = {}) : board(o) {
+    explicit Board(const emu::EmulatorOptions& o = {}) : board(o) {
         board.boot();
         advance_ms(10);  // lets the boot messages cross the UART (at its line rate)
     }

@@ -18,7 +18,7 @@ using namespace gl::vision;
 TEST_CASE("rendered tag cells match libapriltag's own tag image") {
     apriltag_family_t* fam = tag36h11_create();
     for (int id : {0, 7, 300}) {
-        image_u8_t* im = apriltag_to_image(fam, uint32_t(id));
+        image_u8_t* im = apriltag_to_image(fam, id);
         TagCells c = tag36h11_cells(id);
         REQUIRE(im->width == 10);
         for (int y = 0; y < 10; ++y)
