@@ -48,6 +48,7 @@ SimulatedBoard::SimulatedBoard(const BoardConfig& cfg) {
         close(in[1]);
         close(out[0]);
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
         execv(argv[0], argv.data());

@@ -40,6 +40,7 @@ std::string html_table(const std::string& id, const std::vector<std::string>& he
 
 std::vector<std::string> gene_names() {
     std::vector<std::string> out;
+    out.reserve(std::size(config::kGeneNames));
     for (auto n : config::kGeneNames) out.emplace_back(n);
     return out;
 }

@@ -8,8 +8,6 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
-
 namespace cli_test {
 
 struct Result {
