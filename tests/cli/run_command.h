@@ -27,6 +27,7 @@ inline Result run(std::vector<std::string> args, const std::string& exe = GAITLA
     posix_spawn_file_actions_addclose(&fa, err[0]);
     args.insert(args.begin(), exe);
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = -1;

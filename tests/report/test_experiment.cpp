@@ -82,7 +82,7 @@ TEST_CASE("experiment: comparison of active and passive arms over seeds matches 
         for (const auto& g : st[arm].generations) {
             std::vector<double> v;
             for (auto& t : truths)
-                if (t.count(g.generation) && t.at(g.generation).so_far > 0) v.push_back(t.at(g.generation).so_far);
+                if (t.contains(g.generation) && t.at(g.generation).so_far > 0) v.push_back(t.at(g.generation).so_far);
             REQUIRE(g.n == static_cast<int>(v.size()));
             double mean = 0, mn = v[0], mx = v[0];
             for (double x : v) mean += x, mn = std::min(mn, x), mx = std::max(mx, x);
