@@ -35,7 +35,7 @@ struct FuzzUart final : gl::hal::Uart {
     }
     size_t write(const uint8_t*, size_t n) override { return n; }
     size_t write_space() const override { return 128; }
-    uint16_t take_rx_lost() override { return 0; }   // the input is read where it lies: none lost
+    uint16_t take_rx_lost() override { return 0; }  // the input is read where it lies: none lost
 };
 
 // INA219 stand-in: a register file that reads back what was written (so begin() verifies) and
@@ -43,8 +43,7 @@ struct FuzzUart final : gl::hal::Uart {
 struct FuzzI2c final : gl::hal::I2c {
     uint16_t regs[6] = {0x399F, 0, (5000 / 4) << 3, 0, 0, 0};
     uint8_t ptr = 0;
-    gl::hal::I2cStatus transfer(uint8_t addr, const uint8_t* tx, size_t tx_len, uint8_t* rx,
-                                size_t rx_len) override {
+    gl::hal::I2cStatus transfer(uint8_t addr, const uint8_t* tx, size_t tx_len, uint8_t* rx, size_t rx_len) override {
         if (addr != 0x40) return gl::hal::I2cStatus::nack_address;
         if (tx_len >= 1) ptr = tx[0] % 6;
         if (tx_len >= 3) regs[ptr] = static_cast<uint16_t>(tx[1] << 8 | tx[2]);

@@ -21,14 +21,13 @@ using namespace gl::proto;
 namespace {
 
 [[noreturn]] void fail(const char* what, const Frame& f) {
-    fprintf(stderr, "fuzz_frame_parser: %s (type 0x%02x %s, seq %u, len %u)\n", what, f.type,
-            type_name(f.type), f.seq, f.len);
+    fprintf(stderr, "fuzz_frame_parser: %s (type 0x%02x %s, seq %u, len %u)\n", what, f.type, type_name(f.type), f.seq,
+            f.len);
     abort();
 }
 
 bool same(const Frame& a, const Frame& b) {
-    return a.type == b.type && a.seq == b.seq && a.len == b.len &&
-           memcmp(a.payload, b.payload, a.len) == 0;
+    return a.type == b.type && a.seq == b.seq && a.len == b.len && memcmp(a.payload, b.payload, a.len) == 0;
 }
 
 template <class T>
@@ -90,8 +89,8 @@ void check_decoders(const Frame& f) {
 
     // The log helpers must return a string for any value.
     const uint8_t v = f.len ? f.payload[0] : f.seq;
-    if (!type_name(f.type) || !nack_name(v) || !event_name(v) || !end_reason_name(v) ||
-        !state_name(v) || !reset_cause_name(v) || !param_name(v)) {
+    if (!type_name(f.type) || !nack_name(v) || !event_name(v) || !end_reason_name(v) || !state_name(v) ||
+        !reset_cause_name(v) || !param_name(v)) {
         fail("a name function returned null", f);
     }
 }
@@ -119,8 +118,7 @@ void check_stream(const uint8_t* data, size_t size) {
         check_decoders(f);
     }
     const FrameDecoder::Stats& s = d.stats();
-    const uint32_t counted_errors =
-        s.crc_errors + s.cobs_errors + s.length_errors + s.overruns;
+    const uint32_t counted_errors = s.crc_errors + s.cobs_errors + s.length_errors + s.overruns;
     if (s.frames != frames || counted_errors != errors) {
         Frame none{};
         fail("decoder statistics disagree with its results", none);

@@ -55,7 +55,12 @@ std::vector<Edge> load_edges(const std::string& path) {
 struct Stats {
     double min = 1e18, max = -1e18, sum = 0;
     size_t n = 0;
-    void add(double v) { min = std::min(min, v); max = std::max(max, v); sum += v; ++n; }
+    void add(double v) {
+        min = std::min(min, v);
+        max = std::max(max, v);
+        sum += v;
+        ++n;
+    }
     double mean() const { return n ? sum / double(n) : 0; }
 };
 
@@ -105,8 +110,8 @@ void size_report(const char* name, const std::string& elf) {
     pclose(p);
     long flash = sec[".text"] + sec[".data"], ram = sec[".data"] + sec[".bss"] + sec[".noinit"];
     std::printf("  %-10s flash %6ld B (%5.1f %% of the %d B budget)   static RAM %5ld B (%5.1f %% of %d B)\n", name,
-                flash, 100.0 * flash / GAITLAB_FLASH_BUDGET, GAITLAB_FLASH_BUDGET, ram, 100.0 * ram / GAITLAB_RAM_BUDGET,
-                GAITLAB_RAM_BUDGET);
+                flash, 100.0 * flash / GAITLAB_FLASH_BUDGET, GAITLAB_FLASH_BUDGET, ram,
+                100.0 * ram / GAITLAB_RAM_BUDGET, GAITLAB_RAM_BUDGET);
 }
 
 int open_raw(const std::string& path) {
@@ -133,7 +138,8 @@ void bringup_jitter() {
         // monitor's 64-byte receive ring while it waits to send its answers.
         std::vector<std::string> cmds;
         cmds.reserve(10);
-        for (int ch = 0; ch < 9; ++ch) cmds.push_back("P " + std::to_string(ch) + " " + std::to_string(1000 + 111 * ch) + "\n");
+        for (int ch = 0; ch < 9; ++ch)
+            cmds.push_back("P " + std::to_string(ch) + " " + std::to_string(1000 + 111 * ch) + "\n");
         cmds.push_back("L 1\n");
         for (const std::string& c : cmds) {
             (void)!write(fd, c.data(), c.size());
@@ -228,7 +234,8 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
         unsigned long a;
         char type;
         int off = 0;
-        if (std::sscanf(line, "%lx %c %n", &a, &type, &off) >= 2 && (type == 'T' || type == 't' || type == 'W' || type == 'w') && a < 0x8000) {
+        if (std::sscanf(line, "%lx %c %n", &a, &type, &off) >= 2 &&
+            (type == 'T' || type == 't' || type == 'W' || type == 'w') && a < 0x8000) {
             std::string name(line + off);
             while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
             // The linker's RAM constants (__stack = 0x8ff, __heap_end) look like weak code
@@ -260,8 +267,8 @@ void tick_profile_report(const std::vector<uint64_t>& from, const std::vector<ui
     std::sort(v.rbegin(), v.rend());
     std::printf("  %s (self cycles per trial tick, %zu ticks):\n", title, ticks);
     for (size_t i = 0; i < v.size() && i < 40; ++i)
-        std::printf("    %8.0f %5.1f %%  %s\n", double(v[i].first) / double(ticks ? ticks : 1), 100.0 * v[i].first / total,
-                    v[i].second.c_str());
+        std::printf("    %8.0f %5.1f %%  %s\n", double(v[i].first) / double(ticks ? ticks : 1),
+                    100.0 * v[i].first / total, v[i].second.c_str());
 }
 
 // One trial of the paper's active gait with telemetry every telemetry_ms (the trainer's default is
@@ -285,7 +292,7 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
             link::Client c(co);
             c.connect();
             std::this_thread::sleep_for(500ms);
-            phase = 1;   // idle window
+            phase = 1;  // idle window
             std::this_thread::sleep_for(1000ms);
             phase = 2;
             // A profiled simulation runs slower than the wall clock the keep-alive follows, so the
@@ -302,7 +309,7 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
             c.set_gait(g);
             c.set_keepalive(true);
             c.start_trial(3, 1);
-            phase = 3;   // trial window
+            phase = 3;  // trial window
             auto done = c.wait_trial_done(5s);
             phase = 4;
             if (!done) failure = "no TRIAL_DONE within 5 s";
@@ -316,7 +323,7 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
     });
     board.run(0, [&] {
         int p = phase;
-        if (p == 5 && !marks[3]) p = 4;   // the host went 4 -> 5 between two callbacks
+        if (p == 5 && !marks[3]) p = 4;  // the host went 4 -> 5 between two callbacks
         if (p >= 1 && p <= 4 && !marks[p - 1]) {
             marks[p - 1] = board.cycle();
             if (p == 3) prof_from = board.tick_profile(), out_from = board.outside_tick_profile();
@@ -333,21 +340,26 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
         return;
     }
     Stats idle = tick_cost(e, marks[0], marks[1]);
-    Stats trial = tick_cost(e, marks[2] + 16 * 20000, marks[3]);   // skip the first 20 ms
+    Stats trial = tick_cost(e, marks[2] + 16 * 20000, marks[3]);  // skip the first 20 ms
     const double tick_cycles = 160000.0;
     if (full) {
         std::printf("control tick of the real firmware (cycles at 16 MHz, tick = 160000 cycles):\n");
-        std::printf("  idle (INA219 sampling, telemetry 50 ms)             mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
-                    idle.mean(), 100 * idle.mean() / tick_cycles, idle.max, 100 * idle.max / tick_cycles, idle.n);
+        std::printf(
+            "  idle (INA219 sampling, telemetry 50 ms)             mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+            idle.mean(), 100 * idle.mean() / tick_cycles, idle.max, 100 * idle.max / tick_cycles, idle.n);
     }
-    std::printf("  trial, telemetry every %2u ms (gait, IK x4, energy) mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu   (target <= 10 %%)\n",
-                unsigned(telemetry_ms), trial.mean(), 100 * trial.mean() / tick_cycles, trial.max, 100 * trial.max / tick_cycles, trial.n);
+    std::printf(
+        "  trial, telemetry every %2u ms (gait, IK x4, energy) mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu   (target <= 10 %%)\n",
+        unsigned(telemetry_ms), trial.mean(), 100 * trial.mean() / tick_cycles, trial.max,
+        100 * trial.max / tick_cycles, trial.n);
     Stats frame, mid;
     tick_cost_by_kind(e, marks[2] + 16 * 20000, marks[3], frame, mid);
-    std::printf("      frame-start ticks (the motion)                 mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
-                frame.mean(), 100 * frame.mean() / tick_cycles, frame.max, 100 * frame.max / tick_cycles, frame.n);
-    std::printf("      half-frame ticks                               mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
-                mid.mean(), 100 * mid.mean() / tick_cycles, mid.max, 100 * mid.max / tick_cycles, mid.n);
+    std::printf(
+        "      frame-start ticks (the motion)                 mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+        frame.mean(), 100 * frame.mean() / tick_cycles, frame.max, 100 * frame.max / tick_cycles, frame.n);
+    std::printf(
+        "      half-frame ticks                               mean %6.0f (%4.1f %%)  worst %6.0f (%4.1f %%)  n=%zu\n",
+        mid.mean(), 100 * mid.mean() / tick_cycles, mid.max, 100 * mid.max / tick_cycles, mid.n);
     if (!full) return;
     // Frame period spread during the trial: the first rise of each frame (its offset is 0).
     Stats per;
@@ -356,13 +368,13 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
         if (x.ch > 8 || !x.level || x.cycle < marks[2] || x.cycle >= marks[3]) continue;
         if (last_any && x.cycle - last_any < 16 * 5000) {
             last_any = x.cycle;
-            continue;   // a later rise of the same frame
+            continue;  // a later rise of the same frame
         }
         if (last_first) per.add(double(x.cycle - last_first) / 16.0);
         last_first = last_any = x.cycle;
     }
-    std::printf("  frame period during the trial              %.3f .. %.3f us (spread %.3f us, n=%zu)\n", per.min, per.max,
-                per.max - per.min, per.n);
+    std::printf("  frame period during the trial              %.3f .. %.3f us (spread %.3f us, n=%zu)\n", per.min,
+                per.max, per.max - per.min, per.n);
     const hil::SimBoard::StackUse st = board.stack_use();
     std::printf("stack high-water mark (boot, SET_GAIT validation, trial): %d B used, %d B never touched\n",
                 st.used_bytes, st.free_bytes);
@@ -371,7 +383,8 @@ void firmware_trial(uint16_t telemetry_ms, bool full) {
         tick_profile_report(out_from, out_to, trial.n, "interrupt handlers between the ticks", true, false);
         // The main loop's work between the ticks (the telemetry frames the tick found due, replies)
         // next to its idle polling: what the CPU does outside the control tick.
-        tick_profile_report(out_from, out_to, trial.n, "everything between the ticks (main loop: telemetry, polling; handlers)", false, false);
+        tick_profile_report(out_from, out_to, trial.n,
+                            "everything between the ticks (main loop: telemetry, polling; handlers)", false, false);
     }
 }
 

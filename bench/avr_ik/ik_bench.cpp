@@ -34,13 +34,13 @@ volatile Box g_box __attribute__((used));
 int main() {
     cli();
     gl::RobotConfig cfg = gl::default_robot_config();
-    const gl::Gait paper_active{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f},
-                                {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
+    const gl::Gait paper_active{
+        790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
     float ang[9] = {0};
     gl::FirmwareConfig fw;
     gl::default_firmware_config(fw);
     const gl::FiveBarGeometryQ leg_q = gl::leg_geometry(fw.geometry);
-    gl::FiveBarSolverQ ik;   // one solver for every job, as the firmware keeps one for its geometry
+    gl::FiveBarSolverQ ik;  // one solver for every job, as the firmware keeps one for its geometry
     const gl::proto::GaitWire gait_w = gl::gait_to_wire(paper_active);
     gl::MotionPlanQ plan;
     gl::prepare_motion_q(gait_w, fw.geometry, plan);
@@ -59,7 +59,7 @@ int main() {
             const int32_t xq = static_cast<int32_t>(a * 256.0f + (a < 0 ? -0.5f : 0.5f));
             const int32_t yq = static_cast<int32_t>(b * 256.0f + (b < 0 ? -0.5f : 0.5f));
             int32_t xs = xq, ys = yq;
-            __asm__ volatile("" : "+r"(xs), "+r"(ys));   // converted before the timed call starts
+            __asm__ volatile("" : "+r"(xs), "+r"(ys));  // converted before the timed call starts
             int32_t tf = 0, tr = 0;
             GPIOR0 = 1;
             status = static_cast<uint8_t>(ik.ik(leg_q, xs, ys, tf, tr));
@@ -104,5 +104,6 @@ int main() {
     }
     sleep_enable();
     sleep_cpu();
-    for (;;) {}
+    for (;;) {
+    }
 }

@@ -36,15 +36,19 @@ uint16_t g_box_addr;
 Job g_job;
 uint64_t g_t0, g_t1;
 bool g_have_result;
-bool g_timing;                     // between the start and stop markers
-uint64_t* g_prof;                  // cycles per flash byte address, when profiling
-uint8_t g_prof_cmd = 1;            // which job the profile covers (IK_BENCH_PROFILE_CMD, default the IK)
+bool g_timing;           // between the start and stop markers
+uint64_t* g_prof;        // cycles per flash byte address, when profiling
+uint8_t g_prof_cmd = 1;  // which job the profile covers (IK_BENCH_PROFILE_CMD, default the IK)
 
 void on_gpior0(avr_t* avr, avr_io_addr_t addr, uint8_t v, void*) {
     avr->data[addr] = v;
-    if (v == 1) { g_t0 = avr->cycle; g_timing = true; }
-    else if (v == 2) { g_t1 = avr->cycle; g_timing = false; }
-    else if (v == 3) {
+    if (v == 1) {
+        g_t0 = avr->cycle;
+        g_timing = true;
+    } else if (v == 2) {
+        g_t1 = avr->cycle;
+        g_timing = false;
+    } else if (v == 3) {
         Box b;
         memset(&b, 0, sizeof b);
         b.cmd = g_job.cmd;
@@ -141,18 +145,25 @@ int main(int argc, char** argv) {
             double tf, tr;
             const int st = ref_ik(xf, yf, tf, tr);
             if (st != r.status) {
-                if (mism < 10)
-                    printf("status mismatch at (%.2f, %.2f): avr %d double %d\n", x, y, r.status, st);
+                if (mism < 10) printf("status mismatch at (%.2f, %.2f): avr %d double %d\n", x, y, r.status, st);
                 ++mism;
             }
             if (r.status == 0) {
                 ++ok_n;
                 ok_sum += c;
-                if (c > ok_max) { ok_max = c; mx = x; my = y; }
+                if (c > ok_max) {
+                    ok_max = c;
+                    mx = x;
+                    my = y;
+                }
                 ok_min = c < ok_min ? c : ok_min;
                 if (st == 0) {
                     const double e = fmax(fabs(wrap(r.out[0] - tf)), fabs(wrap(r.out[1] - tr)));
-                    if (e > worst) { worst = e; wx = x; wy = y; }
+                    if (e > worst) {
+                        worst = e;
+                        wx = x;
+                        wy = y;
+                    }
                 }
             } else {
                 ++rej_n;
@@ -170,8 +181,8 @@ int main(int argc, char** argv) {
     }
     printf("ik rejected: %llu calls, cycles mean %.0f max %llu\n", (unsigned long long)rej_n,
            rej_n ? double(rej_sum) / rej_n : 0.0, (unsigned long long)rej_max);
-    printf("ik max angle error vs double: %.6f deg at (%.2f, %.2f); status mismatches %llu\n",
-           worst * 180 / M_PI, wx, wy, (unsigned long long)mism);
+    printf("ik max angle error vs double: %.6f deg at (%.2f, %.2f); status mismatches %llu\n", worst * 180 / M_PI, wx,
+           wy, (unsigned long long)mism);
     // Control tick: gait_pose over one period of the paper active gait, both directions.
     uint64_t p_sum = 0, p_max = 0, p_n = 0, p_fail = 0;
     for (int dir = -1; dir <= 1; dir += 2)
@@ -183,8 +194,8 @@ int main(int argc, char** argv) {
             p_fail += r.status != 0;
         }
     printf("gait_pose: %llu ticks, cycles mean %.0f max %llu (%.2f%% of a 10 ms tick), %llu failed\n",
-           (unsigned long long)p_n, double(p_sum) / p_n, (unsigned long long)p_max,
-           100.0 * p_max / 160000.0, (unsigned long long)p_fail);
+           (unsigned long long)p_n, double(p_sum) / p_n, (unsigned long long)p_max, 100.0 * p_max / 160000.0,
+           (unsigned long long)p_fail);
     {
         // The firmware tick's integer pose (4 legs + back to pulses), and the same code built for
         // the host: every pulse must be identical (the HIL predictor relies on it).
@@ -208,19 +219,24 @@ int main(int argc, char** argv) {
                     int32_t q[2] = {0, 0};
                     gl::leg_pose_q(plan, ik, gl::leg_geometry(fw.geometry), leg, cyc, int8_t(dir), q[0], q[1]);
                     for (int j = 0; j < 2; ++j)
-                        us[2 * leg + j] = gl::angle_q16_to_pulse_us(fw.servo[2 * leg + j], gl::prepare_servo_map(fw.servo[2 * leg + j]), q[j]);
+                        us[2 * leg + j] = gl::angle_q16_to_pulse_us(fw.servo[2 * leg + j],
+                                                                    gl::prepare_servo_map(fw.servo[2 * leg + j]), q[j]);
                 }
-                us[8] = gl::angle_q16_to_pulse_us(fw.servo[8], gl::prepare_servo_map(fw.servo[8]), gl::back_pose_q(plan, cyc));
+                us[8] = gl::angle_q16_to_pulse_us(fw.servo[8], gl::prepare_servo_map(fw.servo[8]),
+                                                  gl::back_pose_q(plan, cyc));
                 for (int ch = 0; ch < 9; ++ch)
                     if (float(us[ch]) != r.out[ch]) {
-                        if (q_mism < 10) printf("int pose mismatch t=%u dir %d ch %d: avr %.0f host %u\n", t, dir, ch, r.out[ch], us[ch]);
+                        if (q_mism < 10)
+                            printf("int pose mismatch t=%u dir %d ch %d: avr %.0f host %u\n", t, dir, ch, r.out[ch],
+                                   us[ch]);
                         ++q_mism;
                     }
             }
-        printf("tick pose (integer, 4 legs + back -> pulses): %llu calls, cycles mean %.0f max %llu; per leg ~%.0f; "
-               "AVR vs host pulse mismatches %llu\n",
-               (unsigned long long)q_n, double(q_sum) / q_n, (unsigned long long)q_max, double(q_sum) / q_n / 4,
-               (unsigned long long)q_mism);
+        printf(
+            "tick pose (integer, 4 legs + back -> pulses): %llu calls, cycles mean %.0f max %llu; per leg ~%.0f; "
+            "AVR vs host pulse mismatches %llu\n",
+            (unsigned long long)q_n, double(q_sum) / q_n, (unsigned long long)q_max, double(q_sum) / q_n / 4,
+            (unsigned long long)q_mism);
     }
     const uint64_t v = run(Job{3, 0, 0, 0}, r) - overhead;
     if (g_prof) {
@@ -242,18 +258,21 @@ int main(int argc, char** argv) {
             if (!g_prof[a]) continue;
             total += g_prof[a];
             int k = -1;
-            for (int i = 0; i < n; ++i) if (addrs[i] <= a && (k < 0 || addrs[i] > addrs[k])) k = i;
+            for (int i = 0; i < n; ++i)
+                if (addrs[i] <= a && (k < 0 || addrs[i] > addrs[k])) k = i;
             if (k >= 0) per[k] += g_prof[a];
         }
         if (const char* dump = getenv("IK_BENCH_PCS_DUMP")) {  // "pc cycles" per instruction
             FILE* d = fopen(dump, "w");
-            for (unsigned a = 0; d && a < 0x8000; ++a) if (g_prof[a]) fprintf(d, "%x %llu\n", a, (unsigned long long)g_prof[a]);
+            for (unsigned a = 0; d && a < 0x8000; ++a)
+                if (g_prof[a]) fprintf(d, "%x %llu\n", a, (unsigned long long)g_prof[a]);
             if (d) fclose(d);
         }
         if (getenv("IK_BENCH_PCS")) {
             for (int pass = 0; pass < 40; ++pass) {
                 unsigned best = 0;
-                for (unsigned a = 0; a < 0x8000; ++a) if (g_prof[a] > g_prof[best]) best = a;
+                for (unsigned a = 0; a < 0x8000; ++a)
+                    if (g_prof[a] > g_prof[best]) best = a;
                 if (!g_prof[best]) break;
                 printf("  pc %04x %5.2f%%\n", best, 100.0 * g_prof[best] / total);
                 g_prof[best] = 0;
@@ -261,13 +280,14 @@ int main(int argc, char** argv) {
         }
         for (int pass = 0; pass < 15; ++pass) {
             int best = -1;
-            for (int i = 0; i < n; ++i) if (per[i] && (best < 0 || per[i] > per[best])) best = i;
+            for (int i = 0; i < n; ++i)
+                if (per[i] && (best < 0 || per[i] > per[best])) best = i;
             if (best < 0) break;
             printf("  profile %5.1f%% %s\n", 100.0 * per[best] / total, names[best]);
             per[best] = 0;
         }
     }
-    printf("validate_gait (paper active): %llu cycles = %.1f ms, ok %d param %d\n",
-           (unsigned long long)v, v / 16000.0, r.status, r.param);
+    printf("validate_gait (paper active): %llu cycles = %.1f ms, ok %d param %d\n", (unsigned long long)v, v / 16000.0,
+           r.status, r.param);
     return 0;
 }

@@ -20,7 +20,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-
 proto::HoldPoseWire standing(const RobotConfig& r) {
     proto::HoldPoseWire h{};
     h.mode = proto::kHoldFootTargets;
@@ -86,9 +85,9 @@ void run(const Config& c) {
     world.stop();
     const double steps = double(st.physics_steps - before.physics_steps);
     const double frames = double(st.frames - before.frames);
-    std::printf("camera %s%s %dx%d @ %.0f fps, dt %.1f ms, keepalive %.0f ms, %d trial(s):\n",
-                c.camera ? "on" : "off", c.camera ? (c.thread ? " (vision thread)" : " (inline)") : "", c.w, c.h, c.fps,
-                c.dt_ms, c.keepalive_ms, c.trials);
+    std::printf("camera %s%s %dx%d @ %.0f fps, dt %.1f ms, keepalive %.0f ms, %d trial(s):\n", c.camera ? "on" : "off",
+                c.camera ? (c.thread ? " (vision thread)" : " (inline)") : "", c.w, c.h, c.fps, c.dt_ms, c.keepalive_ms,
+                c.trials);
     std::printf("  trial sim %.2f s in %.2f s wall: speed-up x%.1f | %.0f steps/s, %.0f frames/s\n", total_sim, wall,
                 total_sim / wall, steps / wall, frames / wall);
     std::printf("  render %.2f ms/frame, track %.2f ms/frame (%llu frames, %llu valid)\n", st.render_ms, st.track_ms,
@@ -96,10 +95,11 @@ void run(const Config& c) {
     if (err_n)
         std::printf("  tracking error vs twin truth: rms %.3f mm, max %.3f mm (%ld frames)\n", std::sqrt(err2 / err_n),
                     err_max, err_n);
-    std::printf("  loop time (whole run %.2f s wall): board %.2f s, physics %.2f s, vision inline %.2f s, "
-                "vision wait %.2f s, guard wait %.2f s (%llu waits, %llu timeouts)\n",
-                st.wall_s, st.board_s, st.physics_s, st.vision_inline_s, st.vision_wait_s, st.guard_wait_s,
-                (unsigned long long)st.guard_waits, (unsigned long long)st.guard_timeouts);
+    std::printf(
+        "  loop time (whole run %.2f s wall): board %.2f s, physics %.2f s, vision inline %.2f s, "
+        "vision wait %.2f s, guard wait %.2f s (%llu waits, %llu timeouts)\n",
+        st.wall_s, st.board_s, st.physics_s, st.vision_inline_s, st.vision_wait_s, st.guard_wait_s,
+        (unsigned long long)st.guard_waits, (unsigned long long)st.guard_timeouts);
     std::printf("  last trial: %u ms, energy %.1f J, charge %.2f A*s, end reason %u; LED dx %.1f mm\n",
                 done.duration_ms, done.energy_uj * 1e-6, done.charge_uas * 1e-6, done.end_reason, x1 - x0);
 }
@@ -121,8 +121,9 @@ int main(int argc, char** argv) {
         else if (a == "--no-camera") base.camera = false, only = true;
         else if (a == "--only") only = true;
         else {
-            std::fprintf(stderr, "usage: simworld_bench [--no-thread] [--no-camera] [--only] [--fps F] [--size WxH] "
-                                 "[--dt MS] [--keepalive MS] [--trials N]\n");
+            std::fprintf(stderr,
+                         "usage: simworld_bench [--no-thread] [--no-camera] [--only] [--fps F] [--size WxH] "
+                         "[--dt MS] [--keepalive MS] [--trials N]\n");
             return 2;
         }
     }

@@ -62,11 +62,12 @@ void run(const char* label, const gl::Gait& g, double payload_g, int cycles) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double steps = trial_s / o.timestep_s;
     const auto end = twin.led_pose();
-    std::printf("%-22s payload %5.0f g  %8.0f steps/s  x%5.1f real time | dx %+7.1f mm dy %+6.1f mm "
-                "path %6.1f mm heading %+5.1f deg | E %6.2f J  Q %7.1f mA*s  mean I %6.1f mA %s\n",
-                label, payload_g, steps / wall, trial_s / wall, end.x_mm - start.x_mm, end.y_mm - start.y_mm, path,
-                (end.heading_rad - start.heading_rad) * 180.0 / M_PI, twin.energy_j(), twin.charge_mas(),
-                twin.charge_mas() / trial_s, twin.fallen() ? "FALLEN" : "");
+    std::printf(
+        "%-22s payload %5.0f g  %8.0f steps/s  x%5.1f real time | dx %+7.1f mm dy %+6.1f mm "
+        "path %6.1f mm heading %+5.1f deg | E %6.2f J  Q %7.1f mA*s  mean I %6.1f mA %s\n",
+        label, payload_g, steps / wall, trial_s / wall, end.x_mm - start.x_mm, end.y_mm - start.y_mm, path,
+        (end.heading_rad - start.heading_rad) * 180.0 / M_PI, twin.energy_j(), twin.charge_mas(),
+        twin.charge_mas() / trial_s, twin.fallen() ? "FALLEN" : "");
 }
 
 void stand(double seconds) {
@@ -81,11 +82,11 @@ void stand(double seconds) {
     twin.step(seconds);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto b = twin.led_pose();
-    std::printf("%-22s payload %5.0f g  %8.0f steps/s  x%5.1f real time | drift %.3f mm, LED z %.1f mm, "
-                "I %.1f mA, V %.3f V, mass %.1f g\n",
-                "standing", 0.0, seconds / o.timestep_s / wall, seconds / wall,
-                std::hypot(b.x_mm - a.x_mm, b.y_mm - a.y_mm), b.z_mm, twin.servo_current_ma(), twin.bus_voltage_v(),
-                twin.mass_kg() * 1000);
+    std::printf(
+        "%-22s payload %5.0f g  %8.0f steps/s  x%5.1f real time | drift %.3f mm, LED z %.1f mm, "
+        "I %.1f mA, V %.3f V, mass %.1f g\n",
+        "standing", 0.0, seconds / o.timestep_s / wall, seconds / wall, std::hypot(b.x_mm - a.x_mm, b.y_mm - a.y_mm),
+        b.z_mm, twin.servo_current_ma(), twin.bus_voltage_v(), twin.mass_kg() * 1000);
 }
 
 }  // namespace

@@ -19,7 +19,9 @@
 using namespace gl::vision;
 using clk = std::chrono::steady_clock;
 
-static double ms_since(clk::time_point t0) { return std::chrono::duration<double, std::milli>(clk::now() - t0).count(); }
+static double ms_since(clk::time_point t0) {
+    return std::chrono::duration<double, std::milli>(clk::now() - t0).count();
+}
 
 struct ErrorStats {
     double rms = 0, max = 0;
@@ -81,8 +83,9 @@ int main(int argc, char** argv) {
     for (int i = 1; i + 1 < argc; ++i)
         if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
 
-    std::printf("vision_bench: virtual camera 640x480, f=800 px, k1=-0.12, camera 1000 mm from the arena centre, "
-                "tilt 4 deg, LED 50 mm high, noise sigma 2\n");
+    std::printf(
+        "vision_bench: virtual camera 640x480, f=800 px, k1=-0.12, camera 1000 mm from the arena centre, "
+        "tilt 4 deg, LED 50 mm high, noise sigma 2\n");
     VirtualCameraConfig vc;
     struct Case {
         const char* name;
@@ -100,7 +103,8 @@ int main(int argc, char** argv) {
     vc2.tilt_deg = 12;
     vc2.intrinsics.dist.at<double>(0) = -0.25;
     ErrorStats e2 = position_errors(vc2, true, true);
-    std::printf("position error [tilt 12 deg, k1=-0.25]: RMS %.3f mm, max %.3f mm over %d frames\n", e2.rms, e2.max, e2.n);
+    std::printf("position error [tilt 12 deg, k1=-0.25]: RMS %.3f mm, max %.3f mm over %d frames\n", e2.rms, e2.max,
+                e2.n);
 
     // Tracker timing on a moving LED (frames rendered beforehand, not timed).
     ArenaSpec arena = ArenaSpec::default_arena();
@@ -142,7 +146,8 @@ int main(int argc, char** argv) {
     auto tags2 = det2.detect(seq[0]);
     t0 = clk::now();
     for (int k = 0; k < nt; ++k) det2.detect(seq[size_t(k) % seq.size()]);
-    std::printf("AprilTag detection (decimate 2): %.2f ms per VGA frame, %zu tags found\n", ms_since(t0) / nt, tags2.size());
+    std::printf("AprilTag detection (decimate 2): %.2f ms per VGA frame, %zu tags found\n", ms_since(t0) / nt,
+                tags2.size());
     t0 = clk::now();
     for (int k = 0; k < 30; ++k) cam.render(300, 200, k / 30.0);
     std::printf("virtual camera render: %.2f ms per VGA frame\n", ms_since(t0) / 30);

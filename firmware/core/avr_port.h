@@ -21,8 +21,7 @@ inline void flash_copy(void* dst, const void* src, size_t n) { memcpy_P(dst, src
 inline uint16_t flash_read_u16(const uint16_t* p) { return pgm_read_word(p); }
 inline uint8_t flash_read_u8(const uint8_t* p) { return pgm_read_byte(p); }
 // Two consecutive entries in one Z+ sequence (one address setup instead of two).
-__attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first,
-                                                              uint16_t& second) {
+__attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p, uint16_t& first, uint16_t& second) {
     const uint32_t both = pgm_read_dword(p);
     first = static_cast<uint16_t>(both);
     second = static_cast<uint16_t>(both >> 16);
@@ -30,22 +29,23 @@ __attribute__((always_inline)) inline void flash_read_u16_pair(const uint16_t* p
 __attribute__((always_inline)) inline uint32_t mul_u16(uint16_t a, uint16_t b) {
     uint32_t r;
     // a0 b0 + (a0 b1 + a1 b0) 2^8 + a1 b1 2^16; CLR leaves the carry alone and restores r1 = 0.
-    __asm__("mul %A1, %A2\n\t"
-            "movw %A0, r0\n\t"
-            "mul %B1, %B2\n\t"
-            "movw %C0, r0\n\t"
-            "mul %A1, %B2\n\t"
-            "add %B0, r0\n\t"
-            "adc %C0, r1\n\t"
-            "clr r1\n\t"
-            "adc %D0, r1\n\t"
-            "mul %B1, %A2\n\t"
-            "add %B0, r0\n\t"
-            "adc %C0, r1\n\t"
-            "clr r1\n\t"
-            "adc %D0, r1"
-            : "=&r"(r)
-            : "r"(a), "r"(b));
+    __asm__(
+        "mul %A1, %A2\n\t"
+        "movw %A0, r0\n\t"
+        "mul %B1, %B2\n\t"
+        "movw %C0, r0\n\t"
+        "mul %A1, %B2\n\t"
+        "add %B0, r0\n\t"
+        "adc %C0, r1\n\t"
+        "clr r1\n\t"
+        "adc %D0, r1\n\t"
+        "mul %B1, %A2\n\t"
+        "add %B0, r0\n\t"
+        "adc %C0, r1\n\t"
+        "clr r1\n\t"
+        "adc %D0, r1"
+        : "=&r"(r)
+        : "r"(a), "r"(b));
     return r;
 }
 }  // namespace gl

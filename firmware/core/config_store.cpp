@@ -31,7 +31,8 @@ uint16_t bump_boot_counter(hal::StorageHandle s) {
 namespace {
 constexpr uint8_t kCrc = 2;
 constexpr uint8_t kLargestPiece = proto::kGeometryWireSize;
-static_assert(kLargestPiece >= proto::kServoCalWireSize && kLargestPiece >= kHeader, "the geometry is the largest piece");
+static_assert(kLargestPiece >= proto::kServoCalWireSize && kLargestPiece >= kHeader,
+              "the geometry is the largest piece");
 
 // Piece k of the record (0 the header, 1 the geometry, 2.. the servos, kCrcPiece the CRC): its
 // size. Save and load walk the record in these pieces, at most kLargestPiece bytes on the stack at
@@ -39,7 +40,10 @@ static_assert(kLargestPiece >= proto::kServoCalWireSize && kLargestPiece >= kHea
 // at boot, below the IK's own frames).
 constexpr uint8_t kCrcPiece = 2 + hal::kServoCount;
 uint8_t piece_size(uint8_t piece) {
-    return piece == 0 ? kHeader : piece == 1 ? proto::kGeometryWireSize : piece == kCrcPiece ? kCrc : proto::kServoCalWireSize;
+    return piece == 0           ? kHeader
+           : piece == 1         ? proto::kGeometryWireSize
+           : piece == kCrcPiece ? kCrc
+                                : proto::kServoCalWireSize;
 }
 }  // namespace
 
@@ -73,7 +77,7 @@ __attribute__((noinline)) bool save_calibration(hal::StorageHandle s, const Firm
         // (A loop, not memcmp: that would be the image's only use of the library routine.)
         ok = ok && s.write(addr, b, n) && s.read(addr, check, n);
         if (ok) {
-            uint8_t diff = 0;   // the OR of every byte's difference: 0 when all match
+            uint8_t diff = 0;  // the OR of every byte's difference: 0 when all match
             for (uint8_t i = 0; i < n; ++i) diff |= static_cast<uint8_t>(check[i] ^ b[i]);
             ok = diff == 0;
         }
@@ -89,7 +93,7 @@ LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg, FiveBarSo
     uint8_t b[kLargestPiece];
     uint16_t addr = kCalibrationAddr;
     uint16_t crc = 0xFFFF;
-    uint8_t all = 0xFF;   // the AND of every byte: 0xFF while all are erased cells
+    uint8_t all = 0xFF;  // the AND of every byte: 0xFF while all are erased cells
     bool header_ok = false;
     LoadResult first = LoadResult::ok;
     for (uint8_t piece = 0; piece <= kCrcPiece; ++piece) {
@@ -97,7 +101,7 @@ LoadResult load_calibration(hal::StorageHandle s, FirmwareConfig& cfg, FiveBarSo
         if (!s.read(addr, b, n)) return LoadResult::blank;
         addr = static_cast<uint16_t>(addr + n);
         for (uint8_t i = 0; i < n; ++i) all &= b[i];
-        if (piece == kCrcPiece) break;   // b holds the stored CRC
+        if (piece == kCrcPiece) break;  // b holds the stored CRC
         crc = proto::crc16_ccitt(b, n, crc);
         if (piece == 0) {
             header_ok = b[0] == 'G' && b[1] == 'L' && b[2] == kCalibrationLayout && b[3] == kBody;

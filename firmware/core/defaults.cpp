@@ -7,8 +7,7 @@ namespace gl {
 
 bool set_standing_zero_angles(RobotConfig& cfg) {
     float front = 0.0f, rear = 0.0f;
-    if (five_bar_ik(cfg.leg, cfg.path.x_offset_mm, -cfg.path.stance_height_mm, front, rear) !=
-        IkStatus::ok)
+    if (five_bar_ik(cfg.leg, cfg.path.x_offset_mm, -cfg.path.stance_height_mm, front, rear) != IkStatus::ok)
         return false;
     for (uint8_t leg = 0; leg < kLegCount; ++leg) {
         cfg.servo[2 * leg].zero_angle_rad = front;
@@ -27,15 +26,16 @@ namespace {
 static_assert(hal::kServoCount == 9, "kDefaults lists nine servos");
 constexpr float kDefaultUsPerRad = 2000.0f / 3.14159265f;  // 2000 us per 180 deg = 636.62 us/rad
 // centre, direction, scale, zero (the back: flat; the legs' zeros follow below), limits
-#define GL_DEFAULT_SERVO {1500, 1, kDefaultUsPerRad, 0.0f, 600, 2400}
+#define GL_DEFAULT_SERVO \
+    { 1500, 1, kDefaultUsPerRad, 0.0f, 600, 2400 }
 // In flash, copied in one go: field by field, the float constants cost ~3x their size in code.
 const RobotConfig kDefaults GL_FLASH = {
-    1,                              // robot_id
-    {35.0f, 42.0f, 68.0f, 5.0f},    // axis separation, crank, distal, singularity margin
-    {80.0f, 15.0f, 0.0f, 20.0f},    // stance height, swing height, x offset, back amplitude
-    {GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO,
-     GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO},
-    600.0f,                         // max_slew_deg_per_s
+    1,                            // robot_id
+    {35.0f, 42.0f, 68.0f, 5.0f},  // axis separation, crank, distal, singularity margin
+    {80.0f, 15.0f, 0.0f, 20.0f},  // stance height, swing height, x offset, back amplitude
+    {GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO,
+     GL_DEFAULT_SERVO, GL_DEFAULT_SERVO, GL_DEFAULT_SERVO},
+    600.0f,  // max_slew_deg_per_s
 };
 #undef GL_DEFAULT_SERVO
 
@@ -56,7 +56,9 @@ void default_firmware_config(FirmwareConfig& cfg) {
         proto::ServoCalWire& c = cfg.servo[i];
         flash_copy(&c, &kDefaultServo, sizeof c);
         c.index = i;
-        c.zero_cdeg = i == kBackServo ? int16_t{0} : (i & 1) ? kRearZeroCdeg : kFrontZeroCdeg;   // leg i / 2: front 2i, rear 2i + 1
+        c.zero_cdeg = i == kBackServo ? int16_t{0}
+                      : (i & 1)       ? kRearZeroCdeg
+                                      : kFrontZeroCdeg;  // leg i / 2: front 2i, rear 2i + 1
     }
 }
 

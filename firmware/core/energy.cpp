@@ -18,8 +18,7 @@ void EnergyIntegrator::reset() {
 }
 
 void EnergyIntegrator::add(const Ina219::Sample& s, float dt_s) {
-    if (!(dt_s > 0.0f) || !finite(dt_s) || s.overflow || !finite(s.current_ma) ||
-        !finite(s.power_mw)) {
+    if (!(dt_s > 0.0f) || !finite(dt_s) || s.overflow || !finite(s.current_ma) || !finite(s.power_mw)) {
         bump(rejected_);
         return;
     }
@@ -49,7 +48,7 @@ int32_t EnergyCounter::Sum::units() const {
 void EnergyCounter::reset(float current_lsb_ma, float dt_s) { reset_q8(charge_factor_q8(current_lsb_ma, dt_s)); }
 
 void EnergyCounter::reset_q8(uint16_t charge_factor_q8) {
-    *this = EnergyCounter();   // every total and count zero, in one clearing loop
+    *this = EnergyCounter();  // every total and count zero, in one clearing loop
     charge_factor_q8_ = charge_factor_q8;
 }
 

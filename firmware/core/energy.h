@@ -40,9 +40,9 @@ public:
     // One factor: units_per_raw in Q8, rounded, saturated to [0, 65535] (0 for NaN).
     static constexpr uint16_t factor_q8(float units_per_raw) {
         // |raw| * factor stays below 2^31
-        return !(units_per_raw * 256.0f > 0.0f) ? 0
+        return !(units_per_raw * 256.0f > 0.0f)     ? 0
                : units_per_raw * 256.0f >= 65535.0f ? 65535
-               : static_cast<uint16_t>(units_per_raw * 256.0f + 0.5f);
+                                                    : static_cast<uint16_t>(units_per_raw * 256.0f + 0.5f);
     }
     static constexpr uint16_t charge_factor_q8(float current_lsb_ma, float dt_s) {
         return factor_q8(current_lsb_ma * dt_s * 1000.0f);
@@ -58,7 +58,7 @@ public:
     void reset_q8(uint16_t charge_factor_q8);
     void add(const Ina219::RawSample& s);
     int32_t charge_uas() const { return charge_.units(); }
-    int32_t energy_uj() const { return energy_.units(); }   // >= 0
+    int32_t energy_uj() const { return energy_.units(); }  // >= 0
     uint16_t samples() const { return samples_; }
     uint16_t rejected() const { return rejected_; }
 
@@ -67,9 +67,9 @@ private:
     // arithmetic on the AVR).
     struct Sum {
         int32_t whole = 0;
-        uint8_t frac = 0;   // always a non-negative fraction: value = whole + frac / 256
+        uint8_t frac = 0;  // always a non-negative fraction: value = whole + frac / 256
         void add_q8(int32_t v);
-        int32_t units() const;   // truncated toward zero
+        int32_t units() const;  // truncated toward zero
     };
     Sum charge_;
     Sum energy_;

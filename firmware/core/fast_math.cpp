@@ -9,7 +9,7 @@ namespace {
 // atan(i / 64), i = 0 .. 64, Q16 radians, each lowered or raised by half the chord's sagitta
 // on its segments so that linear interpolation errs both ways: within 1.7e-5 rad.
 const uint16_t kAtanTable[65] GL_FLASH = {
-        0,  1024,  2047,  3070,  4091,  5110,  6126,  7140,  8150,  9156, 10158, 11155, 12147,
+    0,     1024,  2047,  3070,  4091,  5110,  6126,  7140,  8150,  9156,  10158, 11155, 12147,
     13134, 14114, 15088, 16055, 17016, 17968, 18913, 19850, 20779, 21699, 22611, 23513, 24406,
     25290, 26164, 27028, 27883, 28727, 29562, 30386, 31200, 32004, 32798, 33581, 34353, 35116,
     35867, 36609, 37340, 38061, 38772, 39472, 40162, 40843, 41513, 42173, 42824, 43464, 44095,
@@ -28,21 +28,26 @@ const uint16_t kRecipTable[65] GL_FLASH = {
     36157, 35848, 35545, 35246, 34952, 34663, 34379, 34100, 33825, 33554, 33288, 33026, 32768,
 };
 
-
 // atan(n / m) for 0 <= n <= m, m > 0, Q20 radians in [0, pi/4]: n / m through an interpolated
 // reciprocal of m's mantissa (a shift-subtract division would cost ~250 cycles on the AVR).
 __attribute__((always_inline)) inline uint32_t atan_of_ratio(uint16_t n, uint16_t m) {
     // Both scaled alike so that m fills 16 bits (n <= m keeps up).
-    if (!(m & 0xFF00u)) { m = static_cast<uint16_t>(m << 8); n = static_cast<uint16_t>(n << 8); }
-    while (!(m & 0x8000u)) { m = static_cast<uint16_t>(m << 1); n = static_cast<uint16_t>(n << 1); }
+    if (!(m & 0xFF00u)) {
+        m = static_cast<uint16_t>(m << 8);
+        n = static_cast<uint16_t>(n << 8);
+    }
+    while (!(m & 0x8000u)) {
+        m = static_cast<uint16_t>(m << 1);
+        n = static_cast<uint16_t>(n << 1);
+    }
     // m = x 2^15 with x in [1, 2); 1/x in Q16, so n / m = n recip / 2^31.
     const uint16_t recip = detail::interpolate<false>(kRecipTable, static_cast<uint16_t>(m << 1));
     const uint32_t prod = umul16(n, recip);
     // n / m rounds up to 1 (the reciprocal's chord lies above 1/x).
     if (prod >= 0x80000000UL) return kQuarterPiQ20;
-    const uint16_t t = static_cast<uint16_t>(static_cast<uint16_t>(prod >> 16) * 2u +
-                                             (static_cast<uint16_t>(prod) >> 15));  // Q16
-    const uint16_t v = detail::interpolate<true>(kAtanTable, t);  // Q16
+    const uint16_t t =
+        static_cast<uint16_t>(static_cast<uint16_t>(prod >> 16) * 2u + (static_cast<uint16_t>(prod) >> 15));  // Q16
+    const uint16_t v = detail::interpolate<true>(kAtanTable, t);                                              // Q16
     return umul16(v, 16u);  // Q20 (-Os turns a 32-bit shift by 4 into a loop)
 }
 
@@ -64,8 +69,14 @@ uint32_t mul_q30(uint32_t a, uint32_t b) {
 int32_t atan2_q20(int16_t y, int16_t x) {
     uint16_t ax = static_cast<uint16_t>(x), ay = static_cast<uint16_t>(y);
     uint8_t octant = 0;
-    if (x < 0) { ax = static_cast<uint16_t>(0u - ax); octant = 2; }
-    if (y < 0) { ay = static_cast<uint16_t>(0u - ay); octant |= 4; }
+    if (x < 0) {
+        ax = static_cast<uint16_t>(0u - ax);
+        octant = 2;
+    }
+    if (y < 0) {
+        ay = static_cast<uint16_t>(0u - ay);
+        octant |= 4;
+    }
     if (ay > ax) {
         const uint16_t t = ax;
         ax = ay;
@@ -83,9 +94,9 @@ int32_t atan2_q20(int16_t y, int16_t x) {
 namespace detail {
 // sqrt(1 + i / 32), i = 0 .. 32, Q15, sagitta-centred: interpolated within 2.9e-5.
 const uint16_t kSqrtTable[33] GL_FLASH = {
-    32768, 33277, 33777, 34270, 34756, 35236, 35708, 36175, 36636, 37091, 37541, 37985, 38424,
-    38858, 39288, 39712, 40133, 40549, 40960, 41368, 41771, 42171, 42567, 42959, 43348, 43734,
-    44115, 44494, 44870, 45242, 45611, 45978, 46341,
+    32768, 33277, 33777, 34270, 34756, 35236, 35708, 36175, 36636, 37091, 37541,
+    37985, 38424, 38858, 39288, 39712, 40133, 40549, 40960, 41368, 41771, 42171,
+    42567, 42959, 43348, 43734, 44115, 44494, 44870, 45242, 45611, 45978, 46341,
 };
 }  // namespace detail
 

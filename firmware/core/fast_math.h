@@ -21,9 +21,7 @@ constexpr int32_t kHalfPiQ20 = 1647099;  // round(pi/2 * 2^20)
 constexpr int32_t kTwoPiQ20 = 6588397;   // round(2 pi * 2^20)
 
 // 16x16 -> 32 product (inline MULs on the AVR, see core/avr_port.h).
-__attribute__((always_inline)) inline uint32_t umul16(uint16_t a, uint16_t b) {
-    return mul_u16(a, b);
-}
+__attribute__((always_inline)) inline uint32_t umul16(uint16_t a, uint16_t b) { return mul_u16(a, b); }
 
 namespace detail {
 // NOLINTNEXTLINE(bugprone-dynamic-static-initializers): a declaration; the constant table is in fast_math.cpp
@@ -49,9 +47,18 @@ __attribute__((always_inline)) inline uint16_t interpolate(const uint16_t* table
 // of the high word is set, tested on that byte (a 32-bit compare per step costs more).
 __attribute__((always_inline)) inline uint16_t mantissa16(uint32_t v, int8_t& exponent) {
     int8_t e = static_cast<int8_t>(exponent + 16);
-    if (v < 0x10000UL) { v <<= 16; e = static_cast<int8_t>(e - 16); }
-    if (v < 0x1000000UL) { v <<= 8; e = static_cast<int8_t>(e - 8); }
-    while (!(static_cast<uint8_t>(v >> 24) & 0x80u)) { v <<= 1; --e; }
+    if (v < 0x10000UL) {
+        v <<= 16;
+        e = static_cast<int8_t>(e - 16);
+    }
+    if (v < 0x1000000UL) {
+        v <<= 8;
+        e = static_cast<int8_t>(e - 8);
+    }
+    while (!(static_cast<uint8_t>(v >> 24) & 0x80u)) {
+        v <<= 1;
+        --e;
+    }
     exponent = e;
     return static_cast<uint16_t>(v >> 16);
 }
@@ -61,15 +68,17 @@ __attribute__((always_inline)) inline uint16_t mantissa16(uint32_t v, int8_t& ex
 // sqrt(a * b) ~ m 2^exponent with the mantissa m in [2^15, 2^16) (0 with exponent 0 if a or b is
 // 0): both cut to 16-bit mantissas, then an interpolated table; relative error < 1e-4.
 // Inline: the IK calls it from one place, and the call would cost a tenth of its time.
-__attribute__((always_inline)) inline uint16_t sqrt_of_product(uint32_t a, uint32_t b,
-                                                             int8_t& exponent) {
+__attribute__((always_inline)) inline uint16_t sqrt_of_product(uint32_t a, uint32_t b, int8_t& exponent) {
     exponent = 0;
     if (a == 0 || b == 0) return 0;
     int8_t e = 0;
     const uint16_t ma = detail::mantissa16(a, e);
     const uint16_t mb = detail::mantissa16(b, e);
     uint32_t p = umul16(ma, mb);  // [2^30, 2^32), a b ~ p 2^e
-    if (!(p & 0x80000000UL)) { p <<= 1; --e; }
+    if (!(p & 0x80000000UL)) {
+        p <<= 1;
+        --e;
+    }
     // a b = x 2^k with x = p / 2^31 in [1, 2), k = 31 + e.
     int8_t k = static_cast<int8_t>(31 + e);
     const uint16_t p16 = static_cast<uint16_t>(p >> 16);
@@ -79,8 +88,7 @@ __attribute__((always_inline)) inline uint16_t sqrt_of_product(uint32_t a, uint3
         // (s sqrt2 + 2^14) >> 15 from the high word and bit 15: -Os compiles a 32-bit shift by
         // 15 into a 15-step loop.
         const uint32_t r = umul16(s, detail::kSqrt2Q15) + 0x4000u;
-        s = static_cast<uint16_t>(static_cast<uint16_t>(r >> 16) * 2u +
-                                  (static_cast<uint16_t>(r) >> 15));
+        s = static_cast<uint16_t>(static_cast<uint16_t>(r >> 16) * 2u + (static_cast<uint16_t>(r) >> 15));
         --k;
     }
     exponent = static_cast<int8_t>(k / 2 - 15);  // k even: k / 2 exact for negative k too

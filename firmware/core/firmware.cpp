@@ -17,8 +17,7 @@ constexpr size_t kEventEncodedSize =
     proto::cobs_max_encoded(proto::kFrameHeaderSize + proto::kEventWireSize + proto::kFrameCrcSize) + 1;
 // kOverCurrentMa as a raw current register value of the default calibration, the one
 // ina_.begin() programs (check_supply only compares once the sensor answered begin()).
-constexpr int32_t kOverCurrentRaw =
-    ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
+constexpr int32_t kOverCurrentRaw = ina219::raw_current_limit_for(kOverCurrentMa, ina219::kDefaultCalibration.lsb_ma);
 // x / 10, truncated toward zero, without a 16-bit division (the over-current event would be the
 // image's only one, and bring in its library routine): |x| * 52429 >> 19 is floor(|x| / 10) for
 // every |x| < 2^16 (the factor is 2^19 / 10 rounded up, off by less than 0.1 over that range).
@@ -54,8 +53,7 @@ void Firmware::begin() {
     send_hello();
     if (cause == hal::ResetCause::watchdog) send_event(proto::EventCode::watchdog_reset, 0, 0);
     if (loaded != LoadResult::ok) send_event(proto::EventCode::storage_defaults, static_cast<uint8_t>(loaded), 0);
-    if (!sensor_ok_)
-        send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
+    if (!sensor_ok_) send_event(proto::EventCode::sensor_missing, 0, static_cast<uint16_t>(ina_.last_status()));
 }
 
 void Firmware::update_uptime() {
@@ -105,9 +103,8 @@ void Firmware::poll() {
 }
 
 bool Firmware::read_only(uint8_t t) {
-    return t == proto::kHelloRequest || t == proto::kPing || t == proto::kGetGait ||
-           t == proto::kGetServoCal || t == proto::kGetGeometry || t == proto::kGetStatus ||
-           t == proto::kGetTrialResult;
+    return t == proto::kHelloRequest || t == proto::kPing || t == proto::kGetGait || t == proto::kGetServoCal ||
+           t == proto::kGetGeometry || t == proto::kGetStatus || t == proto::kGetTrialResult;
 }
 
 // The kept reply is an ACK or a NACK of the command: its seq is the command's (ack() and nack()
@@ -126,7 +123,7 @@ __attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
     last_rx_us_ = board_.clock.micros();
     update_uptime();
     LastCommand& c = last_command_;
-    const uint16_t crc = decoder_.crc();   // before the reply is built over the frame
+    const uint16_t crc = decoder_.crc();  // before the reply is built over the frame
     if (c.reply[0] != 0 && f.seq == c.reply[kKeptSeq] && f.type == c.reply[kKeptAckedType] && f.len == c.len &&
         crc == c.crc) {
         // A state-changing command retransmitted: its reply again, byte for byte (the payload
@@ -137,7 +134,7 @@ __attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
         c.len = f.len;
         c.crc = crc;
         const uint8_t type = f.type;
-        execute(f);   // every command gets its ACK or NACK (execute reads the command first)
+        execute(f);  // every command gets its ACK or NACK (execute reads the command first)
         if (f.len <= kKeptReplyBody && !read_only(type)) memcpy(c.reply, &f, sizeof c.reply);
         else c.reply[0] = 0;
     }
@@ -181,9 +178,7 @@ __attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
     return h;
 }
 
-__attribute__((noclone)) void Firmware::send_hello() {
-    send_message(proto::outgoing(hello_body()));
-}
+__attribute__((noclone)) void Firmware::send_hello() { send_message(proto::outgoing(hello_body())); }
 
 void Firmware::ack() {
     proto::Frame& f = decoder_.frame();
@@ -238,7 +233,7 @@ void Firmware::refresh_servo_maps() {
         const proto::ServoCalWire& c = cfg_.servo[ch];
         map_[ch] = prepare_servo_map(c);
         slew_q8_[ch] = slew_step_q8(cfg_.geometry.max_slew_deg_s, c.scale_dus_per_rad);
-        set_target_q16(ch, target_q16_[ch]);   // a held pose follows the new calibration
+        set_target_q16(ch, target_q16_[ch]);  // a held pose follows the new calibration
     }
 }
 
@@ -339,14 +334,14 @@ void Firmware::check_supply() {
         return;
     }
     if (state_ != proto::DeviceState::running_trial) return;
-    low_battery_ticks_ = static_cast<uint8_t>(sample_.bus_mv() < static_cast<uint16_t>(kLowBatteryMv) ? low_battery_ticks_ + 1 : 0);
+    low_battery_ticks_ =
+        static_cast<uint8_t>(sample_.bus_mv() < static_cast<uint16_t>(kLowBatteryMv) ? low_battery_ticks_ + 1 : 0);
     if (low_battery_ticks_ >= kLowBatteryTicks) {
         low_battery_ticks_ = 0;
         send_event(proto::EventCode::low_battery, 0, sample_.bus_mv());
         end_trial(proto::EndReason::low_battery);
     }
 }
-
 
 // begin() always programs the default calibration (ina_.begin() sets its factor before it talks
 // to the chip), and nothing reads a current before begin().
@@ -436,10 +431,10 @@ void Firmware::tick(bool frame_start) {
         const uint32_t late = now - last_telemetry_us_;
         if (late >= period) {
             last_telemetry_us_ = late - period >= period ? now : last_telemetry_us_ + period;
-            telemetry_due_ = true;   // sent by the next poll()
+            telemetry_due_ = true;  // sent by the next poll()
         }
     }
-    if (rx_lost_ticks_) --rx_lost_ticks_;   // at 0, poll() takes the receive ring's losses
+    if (rx_lost_ticks_) --rx_lost_ticks_;  // at 0, poll() takes the receive ring's losses
     // The one watchdog kick: only a completed tick feeds it, so a tick that stopped (its timer
     // dead, the main loop stuck) resets the board however often poll() still runs.
     board_.system.watchdog_kick();

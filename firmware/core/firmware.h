@@ -46,12 +46,12 @@ constexpr uint16_t kFirmwareVersion = 0x0100;  // major << 8 | minor
 constexpr uint16_t kDefaultFailsafeMs = 500;
 constexpr uint16_t kDefaultTelemetryMs = 50;
 // Protection thresholds on the servo supply (MG90S: 4.8-6 V, stall ~700 mA each).
-constexpr float kOverCurrentMa = 3000.0f;     // sustained for kOverCurrentTicks => fault (INA219 range: 3.2 A)
-constexpr uint8_t kOverCurrentTicks = 20;   // 200 ms: a stall, not the inrush of a pose change
-constexpr float kLowBatteryMv = 4300.0f;      // sustained for kLowBatteryTicks => trial ends
+constexpr float kOverCurrentMa = 3000.0f;  // sustained for kOverCurrentTicks => fault (INA219 range: 3.2 A)
+constexpr uint8_t kOverCurrentTicks = 20;  // 200 ms: a stall, not the inrush of a pose change
+constexpr float kLowBatteryMv = 4300.0f;   // sustained for kLowBatteryTicks => trial ends
 constexpr uint8_t kLowBatteryTicks = 20;
-constexpr uint8_t kSensorRetryTicks = 100;     // re-probe a missing INA219 once a second
-constexpr uint8_t kRxLostTicks = 10;           // EVENT rx_overrun at most every 100 ms
+constexpr uint8_t kSensorRetryTicks = 100;  // re-probe a missing INA219 once a second
+constexpr uint8_t kRxLostTicks = 10;        // EVENT rx_overrun at most every 100 ms
 
 class Firmware {
 public:
@@ -74,16 +74,16 @@ private:
     // Link
     // f is the decoder's frame: the command, then its reply, built in place.
     void handle_frame(proto::Frame& f);
-    void execute(proto::Frame& f);   // decodes the command in f, then writes the reply into f
+    void execute(proto::Frame& f);  // decodes the command in f, then writes the reply into f
     void send(const proto::Frame& f);
-    void send_message(proto::Outgoing m);   // an unsolicited message (proto::outgoing), next tx seq
+    void send_message(proto::Outgoing m);  // an unsolicited message (proto::outgoing), next tx seq
     void send_event(proto::EventCode code, uint8_t detail, uint16_t value);
     void send_hello();
     proto::HelloBody hello_body() const;
     // The reply to the command being executed, written over it in the decoder's frame: its type
     // (the acked type) and seq are read from there first.
     void ack();
-    void reply(proto::Outgoing body);   // an ACK with a body (proto::outgoing_ack)
+    void reply(proto::Outgoing body);  // an ACK with a body (proto::outgoing_ack)
     void nack(proto::NackCode code, uint8_t param = proto::kParamNone);
 
     // Commands (execute has decoded the body and checked the state: see firmware_commands.cpp)
@@ -99,19 +99,19 @@ private:
     // untouched) if the geometry has no reachable standing pose.
     bool standing_targets();
     void set_target_q16(uint8_t ch, int32_t angle_q16);
-    void refresh_servo_maps();    // after any change of cfg_.servo or the slew limit
-    void power_servos();          // from limp: the slew limiters start at the targets
+    void refresh_servo_maps();  // after any change of cfg_.servo or the slew limit
+    void power_servos();        // from limp: the slew limiters start at the targets
     // The four legs and the back at cycle phase cyc into the targets; the first IK failure
     // (the failing leg keeps its previous targets).
     IkStatus trial_pose(uint16_t cyc_q16);
     void enter_safe_pose();
-    void go_limp(proto::DeviceState s);   // every pulse off, then state s
+    void go_limp(proto::DeviceState s);  // every pulse off, then state s
     void end_trial(proto::EndReason reason);
     void enter_fault(proto::EventCode why);
     void update_servos();
 
     // Sensing
-    void probe_sensor();          // (re)programs the INA219 and starts its first sample
+    void probe_sensor();  // (re)programs the INA219 and starts its first sample
     void sample_current();
     void check_supply();
     void send_telemetry();
@@ -131,8 +131,8 @@ private:
     // the current state, and its longer reply needs no room in the 2 KB MCU's RAM.
     static constexpr uint8_t kKeptReplyBody = proto::kNackWireSize;
     struct LastCommand {
-        uint8_t len;     // the command's payload length
-        uint16_t crc;    // the command's CRC
+        uint8_t len;   // the command's payload length
+        uint16_t crc;  // the command's CRC
         // The kept reply as a Frame's first bytes: type (ACK or NACK; 0 = none kept: at boot and
         // after a read-only command), seq, len and the payload, kept and restored with one copy
         // each. It names the command too: its seq is the command's and its first payload byte
@@ -141,7 +141,7 @@ private:
     };
     static bool read_only(uint8_t t);  // t: a command type
 
-    bool cal_defaults_ = false;   // set by begin()
+    bool cal_defaults_ = false;  // set by begin()
     uint16_t boot_counter_ = 0;
     hal::ResetCause reset_cause_ = hal::ResetCause::unknown;
 
@@ -151,9 +151,9 @@ private:
 
     // Trial
     uint32_t trial_start_us_ = 0;
-    uint32_t cycle_start_us_ = 0;   // start of the gait cycle now running (trial start + done periods)
+    uint32_t cycle_start_us_ = 0;  // start of the gait cycle now running (trial start + done periods)
     uint16_t trial_cycles_ = 0;
-    int8_t trial_dir_ = 0;        // set by START_TRIAL before any pose
+    int8_t trial_dir_ = 0;  // set by START_TRIAL before any pose
     uint16_t cycles_done_ = 0;
     bool have_result_ = false;
 
@@ -178,16 +178,16 @@ private:
     // Uptime that does not wrap with micros() (which does every ~71 minutes).
     void update_uptime();
     uint32_t uptime_ms_ = 0;
-    uint32_t uptime_last_us_ = 0;   // the microsecond the uptime counts up to
-    uint8_t uptime_ticks_ = 0;   // ticks since the tick last brought the uptime up to date
+    uint32_t uptime_last_us_ = 0;  // the microsecond the uptime counts up to
+    uint8_t uptime_ticks_ = 0;     // ticks since the tick last brought the uptime up to date
 
     // The large members last: the scalars above stay within the AVR's short displacement
     // (Y/Z + 0..63) from `this`, which keeps every access to them one instruction.
-    proto::FrameDecoder decoder_;   // the command being executed is decoder_.frame()
+    proto::FrameDecoder decoder_;  // the command being executed is decoder_.frame()
     LastCommand last_command_{};
     FirmwareConfig cfg_{};
-    proto::GaitWire gait_{};        // valid while gait_valid_
-    MotionPlanQ plan_{};            // gait_ and cfg_ prepared for the tick (at trial start)
+    proto::GaitWire gait_{};  // valid while gait_valid_
+    MotionPlanQ plan_{};      // gait_ and cfg_ prepared for the tick (at trial start)
     EnergyCounter energy_;
     proto::TrialDoneWire result_{};
     // Without limits of their own: target_us_ is clamped by the servo map and a new calibration
@@ -195,7 +195,7 @@ private:
     SlewCore slew_[hal::kServoCount]{};
     int32_t target_q16_[hal::kServoCount]{};  // joint angles (Q16 rad); pulses follow the calibration
     uint16_t target_us_[hal::kServoCount]{};  // target_q16_ through the servo map
-    ServoMapQ map_[hal::kServoCount]{};     // cfg_.servo prepared for the integer map
+    ServoMapQ map_[hal::kServoCount]{};       // cfg_.servo prepared for the integer map
     uint32_t slew_q8_[hal::kServoCount]{};    // slew limit per servo frame, 1/256 us
     // The IK's constants for the geometry last solved (cfg_.geometry, or one being validated):
     // this board's own, so firmware objects in one process never share them.

@@ -19,8 +19,8 @@ namespace {
 // fault is active (fault_active, checked first) or while a trial runs (wrong_state).
 bool refused_in_fault(uint8_t t) { return t == proto::kHoldPose || t == proto::kStartTrial; }
 bool refused_in_trial(uint8_t t) {
-    return t == proto::kSetGait || t == proto::kSetServoCal || t == proto::kSetGeometry || t == proto::kSaveCalibration ||
-           refused_in_fault(t);
+    return t == proto::kSetGait || t == proto::kSetServoCal || t == proto::kSetGeometry ||
+           t == proto::kSaveCalibration || refused_in_fault(t);
 }
 }  // namespace
 
@@ -35,8 +35,7 @@ void Firmware::execute(proto::Frame& f) {
     if (state_ == State::fault && refused_in_fault(t)) return nack(NackCode::fault_active);
     if (state_ == State::running_trial && refused_in_trial(t)) return nack(NackCode::wrong_state);
     switch (i) {
-    case proto::command_index(proto::kHelloRequest):
-        return reply(proto::outgoing_ack(hello_body()));
+    case proto::command_index(proto::kHelloRequest): return reply(proto::outgoing_ack(hello_body()));
     case proto::command_index(proto::kPing): {
         proto::PingAckWire a;
         a.uptime_ms = uptime_ms_;
@@ -53,8 +52,7 @@ void Firmware::execute(proto::Frame& f) {
         if (b.servo_index.index >= hal::kServoCount) return nack(NackCode::bad_parameter, 0);
         return reply(proto::outgoing_ack(cfg_.servo[b.servo_index.index]));
     case proto::command_index(proto::kSetGeometry): return cmd_set_geometry(b.geometry);
-    case proto::command_index(proto::kGetGeometry):
-        return reply(proto::outgoing_ack(cfg_.geometry));
+    case proto::command_index(proto::kGetGeometry): return reply(proto::outgoing_ack(cfg_.geometry));
     case proto::command_index(proto::kSaveCalibration):
         if (!save_calibration(board_.storage, cfg_)) return nack(NackCode::storage_failed);
         cal_defaults_ = false;
@@ -95,8 +93,8 @@ void Firmware::cmd_set_gait(const proto::GaitWire& w) {
     const ParamCheck pc = validate_gait(w, cfg_.geometry, ik_);
     if (!pc.ok) {
         bool path = pc.param_index == kParamPath;
-        send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter,
-                   pc.param_index, static_cast<uint16_t>(pc.ik));
+        send_event(path ? proto::EventCode::unreachable_target : proto::EventCode::bad_parameter, pc.param_index,
+                   static_cast<uint16_t>(pc.ik));
         return nack(path ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     }
     gait_ = w;
@@ -109,7 +107,7 @@ void Firmware::cmd_set_servo_cal(const proto::ServoCalWire& w) {
     const uint8_t bad = check_servo_calibration(w);
     if (bad != kParamNone) return nack(NackCode::bad_parameter, bad);
     cfg_.servo[w.index] = w;
-    slew_[w.index].clamp_to(w.min_us, w.max_us);   // validated: min < max
+    slew_[w.index].clamp_to(w.min_us, w.max_us);  // validated: min < max
     refresh_servo_maps();
     ack();
 }
@@ -120,7 +118,7 @@ void Firmware::cmd_set_geometry(const proto::GeometryWire& w) {
     const ParamCheck pc = check_geometry(w, ik_);
     if (!pc.ok) return nack(pc.ik != IkStatus::ok ? NackCode::unreachable : NackCode::bad_parameter, pc.param_index);
     cfg_.geometry = w;
-    refresh_servo_maps();   // the slew limit is part of the geometry record
+    refresh_servo_maps();  // the slew limit is part of the geometry record
     if (gait_valid_ && !validate_gait(gait_, cfg_.geometry, ik_).ok) gait_valid_ = false;
     ack();
 }
@@ -148,9 +146,9 @@ __attribute__((noinline, noclone)) void Firmware::cmd_hold_pose(const proto::Hol
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) angles_q16[ch] = cdeg_to_q16(w.value[ch]);
     const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
-        uint8_t field = static_cast<uint8_t>(ch + 1);   // value[ch]
+        uint8_t field = static_cast<uint8_t>(ch + 1);  // value[ch]
         if (feet && ch < kBackServo) {
-            field = ch | 1;   // leg ch / 2's x: value[ch & ~1]
+            field = ch | 1;  // leg ch / 2's x: value[ch & ~1]
             // The leg's IK at its front motor's channel: the solver writes the angles only for an
             // accepted target.
             if ((ch & 1) == 0 && ik_.ik(leg, cmm_to_q8(w.value[ch]), cmm_to_q8(w.value[ch + 1]), angles_q16[ch],

@@ -30,16 +30,12 @@ inline uint32_t float_bits(float v) {
 
 // NaN and +-inf have an all-ones exponent. A bit test on the high half costs a few cycles on the
 // AVR where a float compare costs ~50.
-inline bool finite(float v) {
-    return (static_cast<uint16_t>(float_bits(v) >> 16) & 0x7F80u) != 0x7F80u;
-}
+inline bool finite(float v) { return (static_cast<uint16_t>(float_bits(v) >> 16) & 0x7F80u) != 0x7F80u; }
 
 // (v k + bias) truncated toward zero, for the cache's conversions: |v k + bias| < 2^31 (the reach bounds
 // every scaled length). Out of line: each float operation inline is a call plus ~8 bytes of
 // argument moves.
-__attribute__((noinline)) int32_t scaled(float v, float k, float bias) {
-    return static_cast<int32_t>(v * k + bias);
-}
+__attribute__((noinline)) int32_t scaled(float v, float k, float bias) { return static_cast<int32_t>(v * k + bias); }
 
 }  // namespace
 
@@ -128,12 +124,21 @@ __attribute__((always_inline)) inline Triangle triangle(const SolverCache& c, ui
     // the int16 values are high words (a 32-bit shift by 16 is free, by a variable count a loop).
     uint16_t top = static_cast<uint16_t>(static_cast<uint16_t>((dist2 + c.abs_k2) >> 16) + 1u);
     int8_t k = 0;
-    if (top < 0x40u) { top = static_cast<uint16_t>(top << 8); k = 8; }
-    while (top < 0x4000u) { top = static_cast<uint16_t>(top << 1); ++k; }
+    if (top < 0x40u) {
+        top = static_cast<uint16_t>(top << 8);
+        k = 8;
+    }
+    while (top < 0x4000u) {
+        top = static_cast<uint16_t>(top << 1);
+        ++k;
+    }
     if (se + k > 15) k = static_cast<int8_t>(15 - se);  // S 2^(k - 16) must fit too
     int32_t a = c.k2 + static_cast<int32_t>(dist2);
     int32_t b = static_cast<int32_t>(dist2) - c.k2;
-    for (int8_t i = k; i > 0; --i) { a *= 2; b *= 2; }
+    for (int8_t i = k; i > 0; --i) {
+        a *= 2;
+        b *= 2;
+    }
     Triangle t;
     t.a = static_cast<int16_t>((a + 0x8000L) >> 16);  // rounded; cannot overflow (see top)
     t.b = static_cast<int16_t>((b + 0x8000L) >> 16);
@@ -178,7 +183,7 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c,
                                                            int32_t* theta_q20) {
     const int32_t dxf = xq - c.half_sep_q;
     const int32_t dxr = xq + c.half_sep_q;
-    const uint32_t reach = static_cast<uint32_t>(c.reach_q);   // >= 0
+    const uint32_t reach = static_cast<uint32_t>(c.reach_q);  // >= 0
     if (!within(dxf, reach) || !within(yq, reach)) return IkStatus::out_of_reach_front;
     const int16_t uy = static_cast<int16_t>(yq);
     const int16_t uxf = static_cast<int16_t>(dxf);
@@ -205,7 +210,7 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c,
         foot += fm::atan2_q20(t.s, t.b);
         if (theta_q20) {
             const int32_t alpha = fm::atan2_q20(t.s, t.a);
-            theta_q20[i] = phi[i] + (i == 0 ? alpha : -alpha);   // elbow at phi + alpha (front), phi - alpha (rear)
+            theta_q20[i] = phi[i] + (i == 0 ? alpha : -alpha);  // elbow at phi + alpha (front), phi - alpha (rear)
         }
     }
     // Accepted: sin(foot) >= sin(margin), i.e. foot in [margin, pi - margin] (which wraps around
@@ -223,7 +228,7 @@ __attribute__((always_inline)) inline IkStatus solve_fixed(const SolverCache& c,
 IkStatus FiveBarSolver::ik(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear) {
     if (!finite(x) || !finite(y)) return IkStatus::not_finite;
     if (key_differs(key_, &g, sizeof g)) rebuild(g);
-    const SolverCache& c = c_;   // unusable for a non-finite geometry too
+    const SolverCache& c = c_;  // unusable for a non-finite geometry too
     if (!c.usable) return IkStatus::not_finite;
     // Far targets (and everything that would not fit the fixed-point frame) are out of reach of
     // the front motor already: |x - d/2| >= |x| - d/2 > reach, or |y| > reach.
@@ -314,7 +319,7 @@ __attribute__((noinline, noclone)) void FiveBarSolverQ::rebuild(const FiveBarGeo
     uint8_t k = 0;
     for (uint32_t v = static_cast<uint32_t>(a) + b; k < kMaxShift && v <= 1500000UL; v <<= 1) ++k;
     c.shift = k;
-    const uint16_t aq = to_grid(a, k);   // cmm -> Q_k mm
+    const uint16_t aq = to_grid(a, k);  // cmm -> Q_k mm
     const uint16_t bq = to_grid(b, k);
     // d/2: (d 2^k + 100) / 200 = (d 2^(k-1) + 50) / 100, and k >= 1 (a + b <= 131070 < 1500000).
     c.half_sep_q = to_grid(d, static_cast<uint8_t>(k - 1));
@@ -382,8 +387,7 @@ IkStatus FiveBarSolverQ::solve(const FiveBarGeometryQ& g, int32_t x_q8, int32_t 
     return st;
 }
 
-IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
-                     float& theta_rear) {
+IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear) {
     FiveBarSolver s;
     return s.ik(g, x, y, theta_front, theta_rear);  // written only once the target is accepted
 }
@@ -393,7 +397,8 @@ __attribute__((noinline)) FiveBarGeometryQ leg_geometry(const proto::GeometryWir
     leg.axis_separation_cmm = g.axis_separation_cmm;
     leg.crank_cmm = g.crank_cmm;
     leg.distal_cmm = g.distal_cmm;
-    leg.singularity_margin_cdeg = static_cast<int16_t>(g.singularity_margin_cdeg > 9000 ? 9001 : g.singularity_margin_cdeg);
+    leg.singularity_margin_cdeg =
+        static_cast<int16_t>(g.singularity_margin_cdeg > 9000 ? 9001 : g.singularity_margin_cdeg);
     return leg;
 }
 
@@ -406,8 +411,7 @@ IkStatus FiveBarSolverQ::reach(const FiveBarGeometryQ& g, int32_t x_q8, int32_t 
     return solve(g, x_q8, y_q8, nullptr, nullptr);
 }
 
-bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x,
-                 float& y) {
+bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, float& x, float& y) {
     if (!finite(theta_front) || !finite(theta_rear)) return false;
     const float a = g.crank_mm;
     const float b = g.distal_mm;
@@ -432,11 +436,11 @@ bool five_bar_fk(const FiveBarGeometry& g, float theta_front, float theta_rear, 
 
 const char* ik_status_name(IkStatus s) {
     switch (s) {
-        case IkStatus::ok: return "ok";
-        case IkStatus::not_finite: return "not_finite";
-        case IkStatus::out_of_reach_front: return "out_of_reach_front";
-        case IkStatus::out_of_reach_rear: return "out_of_reach_rear";
-        case IkStatus::near_singularity: return "near_singularity";
+    case IkStatus::ok: return "ok";
+    case IkStatus::not_finite: return "not_finite";
+    case IkStatus::out_of_reach_front: return "out_of_reach_front";
+    case IkStatus::out_of_reach_rear: return "out_of_reach_rear";
+    case IkStatus::near_singularity: return "near_singularity";
     }
     return "unknown";
 }

@@ -46,8 +46,7 @@ enum class IkStatus : uint8_t {
 // This function solves with a solver of its own, built for this one call (a few float
 // operations: nothing on the host, where it is used); callers that solve many targets can keep a
 // FiveBarSolver instead.
-IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front,
-                     float& theta_rear);
+IkStatus five_bar_ik(const FiveBarGeometry& g, float x, float y, float& theta_front, float& theta_rear);
 
 // What the solver derives from a geometry alone, in its fixed-point frame (five_bar_ik.cpp says
 // what each field is). Zero as a solver starts: that is the all-zero geometry's own cache (no
@@ -74,17 +73,17 @@ public:
 private:
     void rebuild(const FiveBarGeometry& g);
     FiveBarConstants c_{};
-    uint32_t key_[4]{};         // the geometry c_ was built for, as bytes
-    uint32_t exp_add_ = 0;      // fm::float_exp_add(c_.shift)
+    uint32_t key_[4]{};     // the geometry c_ was built for, as bytes
+    uint32_t exp_add_ = 0;  // fm::float_exp_add(c_.shift)
 };
 
 // ---- The integer interface (the firmware's: no float anywhere) ---------------------------------
 // The leg geometry in the wire's units (shared/protocol GeometryWire).
 struct FiveBarGeometryQ {
-    uint16_t axis_separation_cmm;      // 0.01 mm
+    uint16_t axis_separation_cmm;  // 0.01 mm
     uint16_t crank_cmm;
     uint16_t distal_cmm;
-    int16_t singularity_margin_cdeg;   // 0.01 deg; |margin| <= 90 deg, else the geometry is unusable
+    int16_t singularity_margin_cdeg;  // 0.01 deg; |margin| <= 90 deg, else the geometry is unusable
 };
 
 // The firmware's solver: its constants kept for the last integer geometry (keyed by its 8
@@ -106,7 +105,7 @@ private:
     IkStatus solve(const FiveBarGeometryQ& g, int32_t x_q8, int32_t y_q8, int32_t* front_q16, int32_t* rear_q16);
     void rebuild(const FiveBarGeometryQ& g);
     FiveBarConstants c_{};
-    uint16_t key_[4]{};         // the geometry c_ was built for, as bytes
+    uint16_t key_[4]{};  // the geometry c_ was built for, as bytes
 };
 
 // Foot position for the given motor angles: the intersection of the two distal circles that lies

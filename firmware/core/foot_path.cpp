@@ -17,8 +17,7 @@ float swing_end_tangent_mm(float stride_mm, float duty) {
     return -stride_mm * rest / duty;
 }
 
-FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, PhaseState ph,
-                       int8_t direction) {
+FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, PhaseState ph, int8_t direction) {
     const float half = 0.5f * stride_mm;
     const float s = ph.progress;
     float dx;  // relative to x_offset, forward walking
@@ -56,7 +55,7 @@ int32_t tangent_q8(uint32_t l, uint16_t duty) {
     // As swing_end_tangent_mm: -L (1 - psi) / psi, limited to 2 L (also for psi = 0).
     const uint16_t rest = duty < 10000 ? static_cast<uint16_t>(10000 - duty) : 0;
     // rest >= 2 duty (in 16 bits): the limit; one negation for both.
-    const uint32_t m = duty <= (rest >> 1) ? 2 * l : (l * rest + duty / 2) / duty;   // < 2^31
+    const uint32_t m = duty <= (rest >> 1) ? 2 * l : (l * rest + duty / 2) / duty;  // < 2^31
     return -static_cast<int32_t>(m);
 }
 }  // namespace
@@ -74,7 +73,8 @@ __attribute__((noinline)) void prepare_path_frame_q(const proto::GeometryWire& g
 void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& g, FootPathQ& out) {
     prepare_path_frame_q(geo, out);
     out.stride_q8 = cmm_to_q8(g.stride_cmm);
-    for (uint8_t i = 0; i < kLegCount; ++i) out.tangent_q8[i] = tangent_q8(static_cast<uint32_t>(out.stride_q8), g.duty[i]);
+    for (uint8_t i = 0; i < kLegCount; ++i)
+        out.tangent_q8[i] = tangent_q8(static_cast<uint32_t>(out.stride_q8), g.duty[i]);
 }
 
 namespace {
@@ -84,7 +84,7 @@ namespace {
 __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
     if (b > 0xFFFFu) return a;
     const uint16_t b16 = static_cast<uint16_t>(b);
-    const int16_t hi = static_cast<int16_t>(a >> 16);       // arithmetic shift: floor
+    const int16_t hi = static_cast<int16_t>(a >> 16);  // arithmetic shift: floor
     return static_cast<int32_t>(hi) * static_cast<int32_t>(b16) +
            static_cast<int32_t>(fm::umul16(static_cast<uint16_t>(a), b16) >> 16);
 }
@@ -100,22 +100,23 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
     uint32_t f = s;
     int16_t g = 0;
     if (!ph.stance) {
-        out.y_q8 += mul_q16(p.swing_h_q8, sin2_pi_q16(s));   // first: nothing else is live yet
+        out.y_q8 += mul_q16(p.swing_h_q8, sin2_pi_q16(s));  // first: nothing else is live yet
         // All factors in Q16.
-        const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);   // s < 1: fits
+        const uint16_t s2 = static_cast<uint16_t>((static_cast<uint32_t>(s) * s) >> 16);  // s < 1: fits
         const uint16_t s3 = static_cast<uint16_t>((static_cast<uint32_t>(s2) * s) >> 16);
         // 3 s^2 - 2 s^3 as s^2 + 2 (s^2 - s^3) (s3 <= s2): shifts and adds, no product by 3.
-        f = s2 + 2 * static_cast<uint32_t>(s2 - s3);   // in [0, 65536]
+        f = s2 + 2 * static_cast<uint32_t>(s2 - s3);  // in [0, 65536]
         // s (1 - s) (the 16-bit 1 - s is 0 for s = 0, where the product is 0 anyway), doubled:
         // at most 2^15.
-        const uint16_t a2 = static_cast<uint16_t>(static_cast<uint16_t>((static_cast<uint32_t>(s) * static_cast<uint16_t>(-s)) >> 16) << 1);
+        const uint16_t a2 = static_cast<uint16_t>(
+            static_cast<uint16_t>((static_cast<uint32_t>(s) * static_cast<uint16_t>(-s)) >> 16) << 1);
         // (1 - 2s) / 2 = 1/2 - s in Q16, in [-32767, 32767] for s > 0 (s = 0 wraps, times a2 = 0).
         const int16_t c = static_cast<int16_t>(static_cast<uint16_t>(0x8000u - s));
         // g = s (1 - s)(1 - 2s), |g| < 6400: a 16x16 product, its high word.
         g = static_cast<int16_t>((static_cast<int32_t>(a2) * c) >> 16);
     }
     const int32_t L = p.stride_q8;
-    int32_t dx = (L >> 1) - mul_q16(L, f);   // L >= 0 (validated): a shift, not a library division
+    int32_t dx = (L >> 1) - mul_q16(L, f);  // L >= 0 (validated): a shift, not a library division
     if (!ph.stance) dx = ((p.tangent_q8[leg] * g) >> 16) - dx;
     out.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
 }

@@ -28,8 +28,7 @@ constexpr float kSwingTangentLimit = 2.0f;
 //   -L (1 - psi)/psi, limited to kSwingTangentLimit * L: the horizontal velocity is continuous
 //   at both switches for psi >= 1/3.
 // - direction -1 mirrors x about x_offset (walking backward).
-FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, PhaseState ph,
-                       int8_t direction);
+FootTarget foot_target(const FootPathConfig& cfg, float stride_mm, float duty, PhaseState ph, int8_t direction);
 
 // The swing's end tangent dx/ds used by foot_target (negative for forward walking, mm per unit
 // swing progress), exposed so tests and the validator can reason about the overshoot.
@@ -40,9 +39,9 @@ float swing_end_tangent_mm(float stride_mm, float duty);
 // and gait); within 0.01 mm of foot_target for the same genes (stride/heights up to 100 mm).
 struct FootPathQ {
     int32_t x_offset_q8;
-    int32_t stance_y_q8;   // -stance_height
+    int32_t stance_y_q8;  // -stance_height
     int32_t swing_h_q8;
-    int32_t stride_q8;     // L
+    int32_t stride_q8;              // L
     int32_t tangent_q8[kLegCount];  // swing_end_tangent_mm(L, psi_i) per leg
 };
 struct FootTargetQ {

@@ -62,17 +62,14 @@ float back_bend_rad(const Gait& g, const FootPathConfig& path, float t_ms) {
 
 namespace {
 
-
-
 // sin^2(pi i / 128), i = 0..32, Q15, after a leading pad entry. The second quarter period is the
 // first one mirrored: sin^2(pi/2 - x) = 1 - sin^2(x), which the rounded entries meet exactly
 // (entry 64 - i of the whole quarter is 2^15 - entry i), so sin2_pi_q16 reads a pair of this
 // half table for either quarter (the pad is the pair's first entry for u = 1/2, where the
 // fraction is zero).
-const uint16_t kSin2Q15[34] GL_FLASH = {
-    0, 0, 20, 79, 177, 315, 491, 705, 958, 1247, 1573, 1935,
-    2331, 2761, 3224, 3719, 4244, 4799, 5381, 5990, 6624, 7282, 7961,
-    8661, 9379, 10114, 10864, 11628, 12403, 13188, 13980, 14778, 15580, 16384};
+const uint16_t kSin2Q15[34] GL_FLASH = {0,    0,     20,    79,    177,   315,   491,   705,   958,   1247, 1573, 1935,
+                                        2331, 2761,  3224,  3719,  4244,  4799,  5381,  5990,  6624,  7282, 7961, 8661,
+                                        9379, 10114, 10864, 11628, 12403, 13188, 13980, 14778, 15580, 16384};
 
 }  // namespace
 
@@ -108,7 +105,7 @@ uint16_t fraction_q16(uint32_t r, uint32_t d) {
 }
 
 __attribute__((noinline)) uint16_t fraction16_q16(uint16_t r, uint32_t d) {
-    if (d > 0xFFFFu) return r;   // d = 65536
+    if (d > 0xFFFFu) return r;  // d = 65536
     const uint16_t d16 = static_cast<uint16_t>(d);
     uint16_t q = 0;
     for (uint8_t i = 0; i < 16; ++i) {
@@ -157,7 +154,7 @@ uint32_t sin2_pi_q16(uint16_t u) {
     uint16_t lo, hi;
     const uint8_t i = upper ? static_cast<uint8_t>(64 - k) : static_cast<uint8_t>(k + 1);
     flash_read_u16_pair(&kSin2Q15[i], lo, hi);
-    const uint16_t half = upper ? static_cast<uint16_t>(0x8000u - hi) : lo;   // entry k, Q15
+    const uint16_t half = upper ? static_cast<uint16_t>(0x8000u - hi) : lo;  // entry k, Q15
     // The table rises, so hi - lo >= 0: a 16x16 product (the same step either way).
     return (static_cast<uint32_t>(half) << 1) + ((static_cast<uint32_t>(static_cast<uint16_t>(hi - lo)) * f) >> 8);
 }

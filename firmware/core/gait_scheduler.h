@@ -32,9 +32,9 @@ float cycle_phase(float period_ms, float phase_offset, float t_ms);
 // the same genes: the cycle phase truncated to 1/65536 and phi/psi rounded from 1/10000 to
 // 1/65536, so a phase differs by less than 2^-15 of the cycle.
 struct GaitQ {
-    uint32_t period_us;           // T (100000 .. 5000000)
-    uint16_t phase_q16[5];        // phi_i * 65536, rounded, mod 65536
-    uint32_t duty_q16[5];         // psi_i * 65536, rounded (0 .. 65536)
+    uint32_t period_us;     // T (100000 .. 5000000)
+    uint16_t phase_q16[5];  // phi_i * 65536, rounded, mod 65536
+    uint32_t duty_q16[5];   // psi_i * 65536, rounded (0 .. 65536)
 };
 
 // False (out untouched) when T is outside [100, 5000] ms or a phase/duty outside the validity

@@ -52,7 +52,7 @@ IkStatus check_path(FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geo, const F
         for (uint8_t k = 0; k < 2 * kPathSamplesPerSegment; ++k) {
             ph.stance = k < kPathSamplesPerSegment;
             const uint8_t j = static_cast<uint8_t>(k & (kPathSamplesPerSegment - 1));
-            if (j != 0 && (ph.stance ? duty == 0 : duty >= 10000)) continue;   // a segment never visited
+            if (j != 0 && (ph.stance ? duty == 0 : duty >= 10000)) continue;  // a segment never visited
             ph.progress_q16 = static_cast<uint16_t>(j * kStep);
             FootTargetQ t;
             foot_target_q(path, leg, ph, +1, t);
@@ -88,7 +88,7 @@ ParamCheck validate_gait(const proto::GaitWire& g, const proto::GeometryWire& ge
     const FiveBarGeometryQ leg_geo = leg_geometry(geo);
     for (uint8_t i = 0; i < kLegCount; ++i) {
         uint8_t j = 0;
-        while (g.duty[j] != g.duty[i]) ++j;   // the first leg with this duty (j = i at the latest)
+        while (g.duty[j] != g.duty[i]) ++j;  // the first leg with this duty (j = i at the latest)
         if (j != i) continue;
         const IkStatus st = check_path(ik, leg_geo, path, i, g.duty[i]);
         if (st != IkStatus::ok) return fail(kParamPath, st);
@@ -106,23 +106,25 @@ namespace {
 // a flash table instead of nine compare-and-fail sequences. The swing height (6) is bounded by
 // the stance height instead (checked before it, so stance - 1 >= 0); the x offset (7) takes any
 // value (as uint16_t, the whole range).
-constexpr uint8_t kGeometryFirstChecked = 1;   // robot_id (0) takes any value
+constexpr uint8_t kGeometryFirstChecked = 1;  // robot_id (0) takes any value
 constexpr uint8_t kGeometryFields = 10;
 constexpr uint8_t kSwingField = 6;
 // Stored as lo and hi - lo: v in [lo, hi] is v - lo <= hi - lo in 16-bit arithmetic, one compare.
 const uint16_t kGeometryRange[2 * (kGeometryFields - kGeometryFirstChecked)] GL_FLASH = {
-    1, 0xFFFE,   // 1 axis separation: not zero
-    1, 0xFFFE,   // 2 crank
-    1, 0xFFFE,   // 3 distal
-    0, 4499,     // 4 singularity margin below 45 deg
-    1, 0xFFFE,   // 5 stance height: not zero
-    0, 0,        // 6 swing height: below the stance height (bound set in the loop)
-    0, 0xFFFF,   // 7 x offset: any
-    0, 9000,     // 8 back amplitude at most 90 deg
+    1,  0xFFFE,  // 1 axis separation: not zero
+    1,  0xFFFE,  // 2 crank
+    1,  0xFFFE,  // 3 distal
+    0,  4499,    // 4 singularity margin below 45 deg
+    1,  0xFFFE,  // 5 stance height: not zero
+    0,  0,       // 6 swing height: below the stance height (bound set in the loop)
+    0,  0xFFFF,  // 7 x offset: any
+    0,  9000,    // 8 back amplitude at most 90 deg
     10, 2990,    // 9 slew limit in [10, 3000] deg/s
 };
-static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields && offsetof(proto::GeometryWire, swing_height_cmm) == 2 * kSwingField &&
-                  offsetof(proto::GeometryWire, singularity_margin_cdeg) == 8 && offsetof(proto::GeometryWire, max_slew_deg_s) == 18,
+static_assert(sizeof(proto::GeometryWire) == 2 * kGeometryFields &&
+                  offsetof(proto::GeometryWire, swing_height_cmm) == 2 * kSwingField &&
+                  offsetof(proto::GeometryWire, singularity_margin_cdeg) == 8 &&
+                  offsetof(proto::GeometryWire, max_slew_deg_s) == 18,
               "GeometryWire is ten 16-bit fields in wire order");
 }  // namespace
 
@@ -132,11 +134,11 @@ ParamCheck check_geometry(const proto::GeometryWire& g, FiveBarSolverQ& ik) {
         uint16_t v, lo, span;
         memcpy(&v, p + 2 * i, sizeof v);
         flash_read_u16_pair(&kGeometryRange[2 * (i - kGeometryFirstChecked)], lo, span);
-        if (i == kSwingField) span = static_cast<uint16_t>(g.stance_height_cmm - 1);   // lo = 0
+        if (i == kSwingField) span = static_cast<uint16_t>(g.stance_height_cmm - 1);  // lo = 0
         if (static_cast<uint16_t>(v - lo) > span) return fail(i);
     }
     const FiveBarGeometryQ leg = leg_geometry(g);
-    FootPathQ fp;   // the standing foot and the swing apex in the foot path's own units
+    FootPathQ fp;  // the standing foot and the swing apex in the foot path's own units
     prepare_path_frame_q(g, fp);
     IkStatus st = ik.reach(leg, fp.x_offset_q8, fp.stance_y_q8);
     if (st == IkStatus::ok) st = ik.reach(leg, fp.x_offset_q8, fp.stance_y_q8 + fp.swing_h_q8);
@@ -153,7 +155,7 @@ uint8_t check_servo_calibration(const proto::ServoCalWire& c) {
     if (c.min_us < 500 || c.min_us >= c.max_us) return 5;
     if (c.max_us > 2500) return 6;
     if (c.centre_us < c.min_us || c.centre_us > c.max_us) return 1;
-    if (static_cast<uint8_t>(static_cast<uint8_t>(c.direction) + 1) & 0xFDu) return 2;   // +1 / -1: 2 / 0
+    if (static_cast<uint8_t>(static_cast<uint8_t>(c.direction) + 1) & 0xFDu) return 2;  // +1 / -1: 2 / 0
     if (c.scale_dus_per_rad == 0) return 3;
     return kParamNone;
 }
@@ -183,8 +185,7 @@ bool validate_geometry(const FiveBarGeometry& leg, const FootPathConfig& path) {
     if (!in_closed(path.back_amplitude_deg, 0.0f, 90.0f)) return false;
     float front, rear;
     FiveBarSolver ik;
-    if (ik.ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok)
-        return false;
+    if (ik.ik(leg, path.x_offset_mm, -path.stance_height_mm, front, rear) != IkStatus::ok) return false;
     const float apex_y = path.swing_height_mm - path.stance_height_mm;
     return ik.ik(leg, path.x_offset_mm, apex_y, front, rear) == IkStatus::ok;
 }

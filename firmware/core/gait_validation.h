@@ -9,13 +9,13 @@
 namespace gl {
 
 // Gene indices of ParamCheck::param_index (the order of spec §3's G).
-constexpr uint8_t kParamPeriod = 0;        // T
+constexpr uint8_t kParamPeriod = 0;  // T
 // phi_i = 1 + 2i, psi_i = 2 + 2i for legs i = 0..3; the back: phi_b = 9, psi_b = 10
 constexpr uint8_t kParamBackPhase = 9;
 constexpr uint8_t kParamBackDuty = 10;
-constexpr uint8_t kParamStride = 11;       // L
-constexpr uint8_t kParamPath = 12;         // the foot path as a whole (IK unreachable)
-constexpr uint8_t kParamNone = 0xFF;       // ok
+constexpr uint8_t kParamStride = 11;  // L
+constexpr uint8_t kParamPath = 12;    // the foot path as a whole (IK unreachable)
+constexpr uint8_t kParamNone = 0xFF;  // ok
 
 inline uint8_t param_phase_index(uint8_t leg) { return static_cast<uint8_t>(1 + 2 * leg); }
 inline uint8_t param_duty_index(uint8_t leg) { return static_cast<uint8_t>(2 + 2 * leg); }

@@ -46,8 +46,7 @@ class I2c {
 public:
     // One combined transaction, waited for: write tx_len bytes, then (if rx_len > 0) a repeated
     // start and read rx_len bytes. Returns within a bounded time (the target enforces a timeout).
-    virtual I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
-                               uint8_t* rx, size_t rx_len) = 0;
+    virtual I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx, size_t rx_len) = 0;
     // Register reads in the background, so the control tick does not spend the bus time
     // waiting (two INA219 registers take ~0.3 ms at 400 kHz, 4,000 cycles of a 16 MHz tick):
     // for each i < n, one transaction that writes the register pointer regs[i] and reads `each`

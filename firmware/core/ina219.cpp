@@ -99,7 +99,7 @@ int16_t Ina219::current_dma(int16_t raw) const { return ina219::current_dma(raw,
 
 int32_t Ina219::raw_current_limit(float ma) const {
     if (!(current_lsb_ma_ > 0.0f)) return 0x7FFFFFFFL;
-    const float r = floorf(ma / current_lsb_ma_);   // raw > r <=> raw * lsb > ma
+    const float r = floorf(ma / current_lsb_ma_);  // raw > r <=> raw * lsb > ma
     if (!(r < 2.0e9f)) return 0x7FFFFFFFL;
     if (!(r > -2.0e9f)) return -0x7FFFFFFFL;
     return static_cast<int32_t>(r);

@@ -17,7 +17,7 @@ constexpr uint8_t kRegCalibration = 0x05;
 // 16 V bus range (BRNG = 0), PGA /8 = +-320 mV (PG = 11), 12-bit bus and shunt ADC
 // (BADC = SADC = 0011), continuous shunt and bus conversions (MODE = 111).
 constexpr uint16_t kConfig16V320mV12Bit = (3u << 11) | (3u << 7) | (3u << 3) | 7u;  // 0x199F
-constexpr uint16_t kBusOverflowBit = 0x0001;    // OVF: the power/current maths overflowed
+constexpr uint16_t kBusOverflowBit = 0x0001;      // OVF: the power/current maths overflowed
 constexpr uint16_t kBusConversionReady = 0x0002;  // CNVR
 constexpr float kBusLsbMv = 4.0f;
 
@@ -26,17 +26,17 @@ constexpr float kBusLsbMv = 4.0f;
 // code at run time). ok is false where begin() rejects the arguments.
 struct Calibration {
     bool ok;
-    bool zero_reg;       // rejected because the register rounds to 0 (begin() then stores 0)
-    uint16_t reg;        // the calibration register
-    float lsb_ma;        // current LSB, mA
-    uint32_t dma_q16;    // lsb_ma * 10 * 2^16, rounded (saturated)
+    bool zero_reg;     // rejected because the register rounds to 0 (begin() then stores 0)
+    uint16_t reg;      // the calibration register
+    float lsb_ma;      // current LSB, mA
+    uint32_t dma_q16;  // lsb_ma * 10 * 2^16, rounded (saturated)
 };
 constexpr Calibration calibration_for(float shunt_ohm, float max_expected_a) {
     // Datasheet 8.5.1: Cal = trunc(0.04096 / (Current_LSB * R_shunt)).
     const float lsb_a = max_expected_a / 32768.0f;
     const float cal = 0.04096f / (lsb_a * shunt_ohm);
     if (!(cal >= 1.0f && cal <= 65534.0f)) return Calibration{false, false, 0, 0.0f, 0};  // NaN, inf too
-    const uint16_t reg = static_cast<uint16_t>(static_cast<uint16_t>(cal) & 0xFFFEu);  // FS0 is 0
+    const uint16_t reg = static_cast<uint16_t>(static_cast<uint16_t>(cal) & 0xFFFEu);     // FS0 is 0
     if (reg == 0) return Calibration{false, true, 0, 0.0f, 0};
     const float lsb_ma = lsb_a * 1000.0f;
     const float f = lsb_ma * 10.0f * 65536.0f;
@@ -49,8 +49,7 @@ constexpr int32_t raw_current_limit_for(float ma, float lsb_ma) {
     if (!(q < 2.0e9f)) return 0x7FFFFFFFL;
     if (!(q > -2.0e9f)) return -0x7FFFFFFFL;
     // floor: truncation, one down for a negative non-integer (|q| < 2^31 here)
-    return static_cast<float>(static_cast<int32_t>(q)) > q ? static_cast<int32_t>(q) - 1
-                                                           : static_cast<int32_t>(q);
+    return static_cast<float>(static_cast<int32_t>(q)) > q ? static_cast<int32_t>(q) - 1 : static_cast<int32_t>(q);
 }
 // Current of a raw register value in 0.1 mA for the factor dma_q16 (current LSB * 10 * 2^16),
 // truncated toward zero (as the float current_ma * 10 converted to an integer), saturated to
@@ -63,8 +62,8 @@ inline int16_t current_dma(int16_t raw, uint32_t dma_q16) {
     const bool neg = raw < 0;
     const uint16_t mag = static_cast<uint16_t>(neg ? -static_cast<int32_t>(raw) : raw);
     uint32_t v = static_cast<uint32_t>(mag) * f;
-    v = fine ? v >> 16 : v >> 8;   // two whole-byte shifts (a variable one is a loop on the AVR)
-    const uint16_t limit = neg ? 32768u : 32767u;   // int16's range
+    v = fine ? v >> 16 : v >> 8;                   // two whole-byte shifts (a variable one is a loop on the AVR)
+    const uint16_t limit = neg ? 32768u : 32767u;  // int16's range
     const uint16_t q = v > limit ? limit : static_cast<uint16_t>(v);
     return static_cast<int16_t>(neg ? -static_cast<int32_t>(q) : q);
 }
@@ -86,14 +85,14 @@ public:
     // register is not read: its quantity, bus V * |current|, is the product of these two
     // (spec §4's V*I), and a third read would cost the bus and the tick a third more.
     struct RawSample {
-        uint16_t bus;      // bus voltage register: (mV / 4) << 3 | CNVR << 1 | OVF
-        int16_t current;   // current register, current_lsb_ma() per unit
+        uint16_t bus;     // bus voltage register: (mV / 4) << 3 | CNVR << 1 | OVF
+        int16_t current;  // current register, current_lsb_ma() per unit
         // (bus >> 3) * 4 mV: the same bits as one shift and a mask.
         uint16_t bus_mv() const { return static_cast<uint16_t>((bus >> 1) & 0xFFFCu); }
         bool overflow() const { return (bus & ina219::kBusOverflowBit) != 0; }
     };
 
-    static constexpr uint8_t kDefaultAddress = 0x40;   // A0 = A1 = GND
+    static constexpr uint8_t kDefaultAddress = 0x40;  // A0 = A1 = GND
     // constexpr, and all zero bytes for the default address: a firmware object holding one can
     // be a static without start-up code (.bss).
     explicit constexpr Ina219(hal::I2cHandle bus, uint8_t addr = kDefaultAddress)
@@ -150,12 +149,12 @@ private:
 
     hal::I2cHandle bus_;
     uint8_t address() const { return static_cast<uint8_t>(addr_xor_ ^ kDefaultAddress); }
-    uint8_t addr_xor_;   // the 7-bit address XOR kDefaultAddress (0 for the usual chip)
+    uint8_t addr_xor_;  // the 7-bit address XOR kDefaultAddress (0 for the usual chip)
     hal::I2cStatus status_ = hal::I2cStatus::ok;
     float current_lsb_ma_ = 0.0f;
-    uint32_t current_dma_q16_ = 0;   // current_lsb_ma_ * 10 * 2^16, rounded
+    uint32_t current_dma_q16_ = 0;  // current_lsb_ma_ * 10 * 2^16, rounded
     uint16_t calibration_ = 0;
-    uint8_t sample_rx_[4] = {};      // start_sample()'s reads: bus voltage, current
+    uint8_t sample_rx_[4] = {};  // start_sample()'s reads: bus voltage, current
 };
 
 }  // namespace gl

@@ -9,7 +9,7 @@ namespace gl {
 IkStatus foot_pose(const RobotConfig& cfg, const FootTarget feet[kLegCount], float back_rad,
                    float angles_rad[hal::kServoCount]) {
     IkStatus first = IkStatus::ok;
-    FiveBarSolver ik;   // the four legs share the geometry: its constants once per pose
+    FiveBarSolver ik;  // the four legs share the geometry: its constants once per pose
     for (uint8_t i = 0; i < kLegCount; ++i) {
         float front, rear;
         const IkStatus st = ik.ik(cfg.leg, feet[i].x_mm, feet[i].y_mm, front, rear);

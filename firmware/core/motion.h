@@ -28,7 +28,7 @@ IkStatus foot_pose(const RobotConfig& cfg, const FootTarget feet[kLegCount], flo
 struct MotionPlanQ {
     GaitQ gait;
     FootPathQ path;
-    uint32_t back_amp_q16;   // A_b in Q16 rad
+    uint32_t back_amp_q16;  // A_b in Q16 rad
 };
 // False when the gait is outside the validity ranges (see prepare_gait_q).
 bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, MotionPlanQ& out);

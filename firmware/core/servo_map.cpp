@@ -52,19 +52,19 @@ ServoMapQ prepare_servo_map(const proto::ServoCalWire& c) {
 }
 
 uint16_t angle_q16_to_unclamped_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
-    uint16_t p = c.centre_us;   // NaN: the centre
+    uint16_t p = c.centre_us;  // NaN: the centre
     if (angle_q16 != kAngleNanQ16) {
-        const int32_t d = angle_q16 - m.zero_q16;   // both within +-2^29: no overflow
-        const uint32_t ad = static_cast<uint32_t>(d < 0 ? -d : d);   // < 2^30
+        const int32_t d = angle_q16 - m.zero_q16;                   // both within +-2^29: no overflow
+        const uint32_t ad = static_cast<uint32_t>(d < 0 ? -d : d);  // < 2^30
         // |d| scale / 655360 (Q16 rad times 0.1 us/rad), rounded half away from zero (the float
         // map's ties go up: the two differ only at an exact half microsecond, negative). The
         // product from two 16x16 ones (a 32-bit shift by 16 is a register move on the AVR); from
         // 2^31 on (3,276 us) it is past every limit.
         const uint16_t k = c.scale_dus_per_rad;
-        const uint32_t hi = fm::umul16(static_cast<uint16_t>(ad >> 16), k);   // < 2^30
+        const uint32_t hi = fm::umul16(static_cast<uint16_t>(ad >> 16), k);  // < 2^30
         const uint32_t lo = fm::umul16(static_cast<uint16_t>(ad), k);
         const uint32_t q = lo + (hi << 16);
-        uint16_t off = 0xFFFFu;   // past the limits from any centre
+        uint16_t off = 0xFFFFu;  // past the limits from any centre
         if (hi < 0x8000u && q >= lo && q < 0x80000000UL) {
             // round(q / 655360) = floor(floor((q + 327680) / 2^16) / 10); x < 2^16, where
             // x * 52429 >> 19 is floor(x / 10) exactly (52429 = 2^19 / 10 rounded up).
@@ -82,13 +82,12 @@ uint16_t angle_q16_to_unclamped_us(const proto::ServoCalWire& c, const ServoMapQ
 uint16_t angle_q16_to_pulse_us(const proto::ServoCalWire& c, const ServoMapQ& m, int32_t angle_q16) {
     uint16_t p = angle_q16_to_unclamped_us(c, m, angle_q16);
     if (p < c.min_us) p = c.min_us;
-    if (p > c.max_us) p = c.max_us;   // last: a corrupt calibration with min > max never exceeds max
+    if (p > c.max_us) p = c.max_us;  // last: a corrupt calibration with min > max never exceeds max
     return p;
 }
 
 float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t tick_period_us) {
-    return max_slew_deg_per_s * (kPi / 180.0f) * c.us_per_rad *
-           (static_cast<float>(tick_period_us) * 1e-6f);
+    return max_slew_deg_per_s * (kPi / 180.0f) * c.us_per_rad * (static_cast<float>(tick_period_us) * 1e-6f);
 }
 
 // Out of line (LTO too): inline, an array of limiters is initialised from a copy of its 8-byte
@@ -143,7 +142,8 @@ uint16_t SlewCore::step_q8(uint16_t target, uint32_t max_q8) {
     uint32_t credit = credit_q8_ + max_q8;
     const uint16_t distance = target > position_us_ ? target - position_us_ : position_us_ - target;
     uint16_t move = per_tick < distance ? per_tick : distance;
-    if (credit < (static_cast<uint32_t>(move) << 8)) move = static_cast<uint16_t>(credit >> 8);  // 0 while credit < 1 us
+    if (credit < (static_cast<uint32_t>(move) << 8))
+        move = static_cast<uint16_t>(credit >> 8);  // 0 while credit < 1 us
     credit -= static_cast<uint32_t>(move) << 8;
     credit_q8_ = credit > 256 ? 256 : static_cast<uint16_t>(credit);  // no hoarding beyond one quantum
     position_us_ = target > position_us_ ? position_us_ + move : position_us_ - move;

@@ -26,7 +26,7 @@ float slew_step_us(float max_slew_deg_per_s, const ServoCalibration& c, uint32_t
 // 0.005 us for the MG90S scale) plus ~1e-3 us (the float's own rounding) of a half microsecond
 // (and at an exact tie below the centre, which the integer map rounds away from it).
 struct ServoMapQ {
-    int32_t zero_q16;    // zero_cdeg in Q16 rad
+    int32_t zero_q16;  // zero_cdeg in Q16 rad
 };
 ServoMapQ prepare_servo_map(const proto::ServoCalWire& c);
 // c: the calibration m was prepared from (centre and hard limits are read from it).
@@ -86,7 +86,7 @@ public:
 
 private:
     uint16_t position_us_ = 0;
-    uint16_t credit_q8_ = 0;   // carried-over fraction, 1/256 us, at most 256 between steps
+    uint16_t credit_q8_ = 0;  // carried-over fraction, 1/256 us, at most 256 between steps
 };
 
 // SlewCore with its own hard limits: every output is inside them (set_limits; [500, 2500] until

@@ -24,7 +24,10 @@ public:
     // Returns false when the byte is lost; may change it in place.
     bool pass(uint8_t& byte) {
         if (!active()) return true;
-        if (uniform_(rng_) < cfg_.drop_probability) { ++dropped_; return false; }
+        if (uniform_(rng_) < cfg_.drop_probability) {
+            ++dropped_;
+            return false;
+        }
         if (uniform_(rng_) < cfg_.corrupt_probability) {
             byte ^= static_cast<uint8_t>(1 + rng_() % 255);
             ++corrupted_;

@@ -70,9 +70,10 @@ void bench_stepped() {
                 if (dec.push(b, r) == proto::FrameDecoder::Result::frame && proto::decode(r, td)) {
                     finished = true;
                     if (t == 0)
-                        std::printf("stepped: trial 1 ended %s after %u ms, %u samples, charge %.1f mA*s, energy %.1f mJ\n",
-                                    proto::end_reason_name(td.end_reason), td.duration_ms, td.samples,
-                                    td.charge_uas / 1000.0, td.energy_uj / 1000.0);
+                        std::printf(
+                            "stepped: trial 1 ended %s after %u ms, %u samples, charge %.1f mA*s, energy %.1f mJ\n",
+                            proto::end_reason_name(td.end_reason), td.duration_ms, td.samples, td.charge_uas / 1000.0,
+                            td.energy_uj / 1000.0);
                 }
             }
         }
@@ -80,9 +81,10 @@ void bench_stepped() {
     }
     const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
     const double board_s = (board.now_us() - board_start) * 1e-6;
-    std::printf("stepped: %d/%d trials of 7 x 790 ms, %.2f board s in %.3f wall s = %.0fx real time, "
-                "%.1f us wall per 10 ms tick (incl. 10 polls)\n",
-                done, trials, board_s, wall_s, board_s / wall_s, wall_s * 1e6 / (board_s * 100.0));
+    std::printf(
+        "stepped: %d/%d trials of 7 x 790 ms, %.2f board s in %.3f wall s = %.0fx real time, "
+        "%.1f us wall per 10 ms tick (incl. 10 polls)\n",
+        done, trials, board_s, wall_s, board_s / wall_s, wall_s * 1e6 / (board_s * 100.0));
 }
 
 // Wraps the real firmware to timestamp its tick() calls.
@@ -121,7 +123,8 @@ void bench_realtime() {
     emu::EmulatorOptions opt;
     opt.clock = emu::ClockMode::realtime;
     auto pty = std::make_shared<emu::PseudoTerminal>();
-    emu::EmulatedBoard board(opt, pty, [&](const hal::Board& b) { return std::make_unique<TimedFirmware>(b, intervals); });
+    emu::EmulatedBoard board(opt, pty,
+                             [&](const hal::Board& b) { return std::make_unique<TimedFirmware>(b, intervals); });
     const int fd = open_serial(pty->slave_path());
     std::atomic<bool> stop{false};
     std::thread runner([&] { board.run_realtime(stop); });
@@ -154,14 +157,16 @@ void bench_realtime() {
     stop = true;
     runner.join();
     ::close(fd);
-    std::printf("realtime: %zu tick intervals, median %.0f us, p99 %.0f us, max %.0f us (target %u us), "
-                "%llu ticks skipped to catch up\n",
-                intervals.size(), percentile(intervals, 0.5), percentile(intervals, 0.99),
-                intervals.empty() ? 0.0 : *std::max_element(intervals.begin(), intervals.end()), kTickPeriodUs,
-                static_cast<unsigned long long>(board.late_ticks()));
-    std::printf("pty round trip (HELLO_REQUEST -> ACK, 115200 baud emulated): %zu/100 answered, median %.2f ms, "
-                "p99 %.2f ms\n",
-                rtt.size(), percentile(rtt, 0.5), percentile(rtt, 0.99));
+    std::printf(
+        "realtime: %zu tick intervals, median %.0f us, p99 %.0f us, max %.0f us (target %u us), "
+        "%llu ticks skipped to catch up\n",
+        intervals.size(), percentile(intervals, 0.5), percentile(intervals, 0.99),
+        intervals.empty() ? 0.0 : *std::max_element(intervals.begin(), intervals.end()), kTickPeriodUs,
+        static_cast<unsigned long long>(board.late_ticks()));
+    std::printf(
+        "pty round trip (HELLO_REQUEST -> ACK, 115200 baud emulated): %zu/100 answered, median %.2f ms, "
+        "p99 %.2f ms\n",
+        rtt.size(), percentile(rtt, 0.5), percentile(rtt, 0.99));
 }
 
 }  // namespace

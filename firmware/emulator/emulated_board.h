@@ -53,8 +53,8 @@ public:
     bool booted() const { return fw_ != nullptr; }
     uint64_t ticks() const { return ticks_; }
     uint64_t polls() const { return polls_; }
-    uint64_t resets() const { return resets_; }        // after the first boot
-    uint64_t late_ticks() const { return late_ticks_; } // realtime: ticks dropped to catch up
+    uint64_t resets() const { return resets_; }          // after the first boot
+    uint64_t late_ticks() const { return late_ticks_; }  // realtime: ticks dropped to catch up
 
     // The running gl::Firmware (state(), config(), servo_pulse_us()...); null before boot or
     // when the board runs another program.

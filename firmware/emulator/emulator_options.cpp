@@ -16,12 +16,12 @@ hal::ResetCause parse_reset_cause(const std::string& text) {
 
 const char* reset_cause_name(hal::ResetCause cause) {
     switch (cause) {
-        case hal::ResetCause::power_on: return "power_on";
-        case hal::ResetCause::external: return "external";
-        case hal::ResetCause::brown_out: return "brown_out";
-        case hal::ResetCause::watchdog: return "watchdog";
-        case hal::ResetCause::software: return "software";
-        case hal::ResetCause::unknown: break;
+    case hal::ResetCause::power_on: return "power_on";
+    case hal::ResetCause::external: return "external";
+    case hal::ResetCause::brown_out: return "brown_out";
+    case hal::ResetCause::watchdog: return "watchdog";
+    case hal::ResetCause::software: return "software";
+    case hal::ResetCause::unknown: break;
     }
     return "unknown";
 }

@@ -11,7 +11,8 @@ namespace gl::emu {
 namespace {
 
 std::runtime_error file_error(const std::string& path, const std::string& what) {
-    return std::runtime_error("eeprom file " + path + ": " + what + (errno ? std::string(": ") + std::strerror(errno) : ""));
+    return std::runtime_error("eeprom file " + path + ": " + what +
+                              (errno ? std::string(": ") + std::strerror(errno) : ""));
 }
 
 }  // namespace
@@ -22,7 +23,7 @@ FileStorage::FileStorage(const std::string& path) : path_(path) {
     errno = 0;
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw file_error(path_, "cannot open or create");
-    struct stat st{};
+    struct stat st {};
     if (fstat(fd_, &st) != 0) {
         ::close(fd_);
         throw file_error(path_, "cannot stat");

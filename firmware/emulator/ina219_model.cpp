@@ -10,8 +10,8 @@ constexpr uint16_t kCnvr = 1u << 1;
 constexpr uint16_t kOvf = 1u << 0;
 
 struct AdcSetting {
-    uint8_t bits;      // 9..12
-    uint8_t samples;   // 1..128
+    uint8_t bits;     // 9..12
+    uint8_t samples;  // 1..128
 };
 
 // BADC / SADC field (datasheet table 5): 0xxx (x = 00..11) is 9..12 bit single samples (bit 2

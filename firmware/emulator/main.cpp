@@ -26,7 +26,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
 void install_signals() {
-    struct sigaction sa{};
+    struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;  // no SA_RESTART: a blocking poll() returns EINTR at once
@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 26.0));
     app.add_option("--seed", seed, "seed of the sensor noise and line faults");
     app.add_option("--baud", baud, "emulated line rate in bytes*10/s (8N1); 0 = ideal wire");
-    app.add_option("--line-drop", line_drop, "probability that a host->board byte is lost")->check(CLI::Range(0.0, 1.0));
+    app.add_option("--line-drop", line_drop, "probability that a host->board byte is lost")
+        ->check(CLI::Range(0.0, 1.0));
     app.add_option("--line-corrupt", line_corrupt, "probability that a host->board byte is corrupted")
         ->check(CLI::Range(0.0, 1.0));
     app.add_flag("--watchdog", watchdog, "arm the 250 ms watchdog: the board resets when the firmware stops kicking");
@@ -120,7 +121,8 @@ int main(int argc, char** argv) {
         std::printf("%s\n", pty->slave_path().c_str());
         std::fflush(stdout);
         std::fprintf(stderr, "gaitlab-emu: %s clock, reset cause %s, eeprom %s, INA219 %s\n",
-                     stepped ? "stepped" : "realtime", reset_cause.c_str(), eeprom.empty() ? "in memory" : eeprom.c_str(),
+                     stepped ? "stepped" : "realtime", reset_cause.c_str(),
+                     eeprom.empty() ? "in memory" : eeprom.c_str(),
                      no_ina ? "absent" : (ina_nack ? "nacking" : "at 0x40"));
         if (stepped) run_stepped(board);
         else board.run_realtime(g_stop);

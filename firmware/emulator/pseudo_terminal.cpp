@@ -43,15 +43,18 @@ PseudoTerminal::PseudoTerminal(const std::string& symlink_path) {
         // Watch only after our own open, so the count is of other processes' opens.
         inotify_ = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
         if (inotify_ < 0) throw sys_error("inotify_init1");
-        if (inotify_add_watch(inotify_, name, IN_OPEN | IN_CLOSE) < 0) throw sys_error("inotify_add_watch " + slave_path_);
+        if (inotify_add_watch(inotify_, name, IN_OPEN | IN_CLOSE) < 0)
+            throw sys_error("inotify_add_watch " + slave_path_);
         if (!symlink_path.empty()) {
-            struct stat st{};
+            struct stat st {};
             if (lstat(symlink_path.c_str(), &st) == 0) {
                 if (!S_ISLNK(st.st_mode))
-                    throw std::runtime_error("pty: --symlink " + symlink_path + " exists and is not a symlink; not replacing it");
+                    throw std::runtime_error("pty: --symlink " + symlink_path +
+                                             " exists and is not a symlink; not replacing it");
                 if (::unlink(symlink_path.c_str()) != 0) throw sys_error("unlink old symlink " + symlink_path);
             }
-            if (::symlink(name, symlink_path.c_str()) != 0) throw sys_error("symlink " + symlink_path + " -> " + slave_path_);
+            if (::symlink(name, symlink_path.c_str()) != 0)
+                throw sys_error("symlink " + symlink_path + " -> " + slave_path_);
             symlink_path_ = symlink_path;
         }
     } catch (...) {

@@ -22,8 +22,12 @@ size_t PtyUart::Ring::pop(uint8_t* out, size_t max) {
 }
 
 PtyUart::PtyUart(ByteTransport& transport, const UartOptions& options)
-    : transport_(transport), options_(options), tx_(options.tx_capacity), rx_(options.rx_capacity),
-      rx_faults_(options.rx_faults), tx_faults_(options.tx_faults) {}
+    : transport_(transport),
+      options_(options),
+      tx_(options.tx_capacity),
+      rx_(options.rx_capacity),
+      rx_faults_(options.rx_faults),
+      tx_faults_(options.tx_faults) {}
 
 size_t PtyUart::read(uint8_t* buf, size_t max) { return rx_.pop(buf, max); }
 
@@ -45,7 +49,7 @@ uint16_t PtyUart::take_rx_lost() {
 void PtyUart::clear() {
     tx_.clear();
     rx_.clear();
-    rx_lost_taken_ = counters_.rx_overruns;   // a new firmware starts with nothing lost
+    rx_lost_taken_ = counters_.rx_overruns;  // a new firmware starts with nothing lost
 }
 
 void PtyUart::set_faults(const ByteFaultConfig& rx, const ByteFaultConfig& tx) {

@@ -31,16 +31,16 @@ struct UartOptions {
     // The longest pause between two services that counts as line time in full (EmulatedBoard
     // services at least once a tick, 10 ms; at 115200 baud 115 bytes, under the RX ring's 256).
     uint32_t max_service_gap_us = 10000;
-    ByteFaultConfig rx_faults;   // host -> board
-    ByteFaultConfig tx_faults;   // board -> host
+    ByteFaultConfig rx_faults;  // host -> board
+    ByteFaultConfig tx_faults;  // board -> host
 };
 
 struct UartCounters {
-    uint64_t tx_bytes = 0;        // put on the wire
-    uint64_t tx_lost = 0;         // on the wire but refused by the transport
-    uint64_t tx_refused = 0;      // write() calls' bytes that did not fit in the TX ring
-    uint64_t rx_bytes = 0;        // delivered into the RX ring
-    uint64_t rx_overruns = 0;     // arrived while the RX ring was full (lost)
+    uint64_t tx_bytes = 0;     // put on the wire
+    uint64_t tx_lost = 0;      // on the wire but refused by the transport
+    uint64_t tx_refused = 0;   // write() calls' bytes that did not fit in the TX ring
+    uint64_t rx_bytes = 0;     // delivered into the RX ring
+    uint64_t rx_overruns = 0;  // arrived while the RX ring was full (lost)
 };
 
 class PtyUart final : public hal::Uart {
@@ -79,7 +79,7 @@ private:
     };
 
     size_t budget(double& acc, uint64_t elapsed_us) const;  // whole bytes of line time available
-    void settle(double& acc, size_t used) const;             // keeps at most ~1 ms for later
+    void settle(double& acc, size_t used) const;            // keeps at most ~1 ms for later
 
     ByteTransport& transport_;
     UartOptions options_;
@@ -88,7 +88,7 @@ private:
     ByteFaults rx_faults_;
     ByteFaults tx_faults_;
     UartCounters counters_;
-    uint64_t rx_lost_taken_ = 0;   // counters_.rx_overruns at the last take_rx_lost()
+    uint64_t rx_lost_taken_ = 0;  // counters_.rx_overruns at the last take_rx_lost()
     uint64_t last_us_ = 0;
     bool started_ = false;
     double tx_acc_ = 0.0;

@@ -8,9 +8,8 @@ SimClock::SimClock(ClockMode mode) : mode_(mode), start_(std::chrono::steady_clo
 
 uint64_t SimClock::now_us() const {
     if (mode_ == ClockMode::stepped) return virtual_us_;
-    return static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                     std::chrono::steady_clock::now() - start_)
-                                     .count());
+    return static_cast<uint64_t>(
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start_).count());
 }
 
 void SimClock::advance_us(uint64_t dt) {

@@ -16,7 +16,7 @@ public:
     explicit SimClock(ClockMode mode);
 
     uint32_t micros() const override { return static_cast<uint32_t>(now_us()); }
-    uint64_t now_us() const;          // 64-bit: never wraps in an emulator's lifetime
+    uint64_t now_us() const;  // 64-bit: never wraps in an emulator's lifetime
     ClockMode mode() const { return mode_; }
     // Stepped mode only: moves virtual time forward (throws in realtime mode).
     void advance_us(uint64_t dt);

@@ -11,7 +11,10 @@ hal::I2cStatus SimI2c::transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
         return hal::I2cStatus::timeout;
     }
     const auto it = devices_.find(addr7);
-    auto nack = [this](hal::I2cStatus s) { ++nacks_; return s; };
+    auto nack = [this](hal::I2cStatus s) {
+        ++nacks_;
+        return s;
+    };
     if (it == devices_.end()) return nack(hal::I2cStatus::nack_address);
     I2cDevice& dev = it->second;
     if (tx_len > 0 || rx_len == 0) {

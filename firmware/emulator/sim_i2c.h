@@ -34,7 +34,10 @@ public:
     // The next n transfers time out (whatever the address).
     void inject_timeouts(uint32_t n) { forced_timeouts_ = n; }
     // Each transfer times out with this probability (seeded, reproducible).
-    void set_timeout_probability(double p, uint64_t seed) { timeout_p_ = p; rng_.seed(seed); }
+    void set_timeout_probability(double p, uint64_t seed) {
+        timeout_p_ = p;
+        rng_.seed(seed);
+    }
 
     uint64_t transfers() const { return transfers_; }
     uint64_t timeouts() const { return timeouts_; }

@@ -20,11 +20,11 @@ namespace gl::emu {
 struct PowerModelParams {
     float supply_v = 5.0f;
     float internal_ohm = 0.15f;
-    float idle_ma = 120.0f;                 // MCU, regulator, LED
+    float idle_ma = 120.0f;  // MCU, regulator, LED
     float hold_ma_per_servo = 8.0f;
-    float ma_per_deg_s = 250.0f / 600.0f;   // per servo, proportional to its angular speed
+    float ma_per_deg_s = 250.0f / 600.0f;  // per servo, proportional to its angular speed
     float stall_ma_per_servo = 650.0f;
-    float noise_ma = 1.0f;                  // sigma of the sensor noise on the current
+    float noise_ma = 1.0f;  // sigma of the sensor noise on the current
     uint64_t seed = 1;
 };
 
@@ -40,10 +40,10 @@ public:
     void set_current_source(CurrentSource source) { source_ = std::move(source); }
     void set_supply_v(float v) { params_.supply_v = v; }
 
-    float last_current_ma() const { return last_ma_; }   // noiseless truth
+    float last_current_ma() const { return last_ma_; }  // noiseless truth
     float last_bus_v() const { return last_bus_v_; }
     const PowerModelParams& params() const { return params_; }
-    float servo_current_ma() const;                      // the standalone model's servo term
+    float servo_current_ma() const;  // the standalone model's servo term
 
 private:
     Ina219Model& model_;

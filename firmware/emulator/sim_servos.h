@@ -17,21 +17,21 @@
 namespace gl::emu {
 
 struct ServoModelParams {
-    uint16_t min_pulse_us = 500;      // pulse at 0 deg
-    uint16_t max_pulse_us = 2500;     // pulse at range_deg
+    uint16_t min_pulse_us = 500;   // pulse at 0 deg
+    uint16_t max_pulse_us = 2500;  // pulse at range_deg
     float range_deg = 180.0f;
     float max_speed_deg_s = 600.0f;   // 60 deg / 0.1 s
     float initial_angle_deg = 90.0f;  // where a shaft rests at power-on
 };
 
 struct ServoState {
-    uint16_t commanded_us = 0;        // last pulse width written; 0 = limp
-    float target_deg = 0.0f;          // angle the command asks for
-    float angle_deg = 0.0f;           // actual shaft angle
-    float speed_deg_s = 0.0f;         // signed angular speed over the last step
+    uint16_t commanded_us = 0;  // last pulse width written; 0 = limp
+    float target_deg = 0.0f;    // angle the command asks for
+    float angle_deg = 0.0f;     // actual shaft angle
+    float speed_deg_s = 0.0f;   // signed angular speed over the last step
     bool blocked = false;
     bool powered() const { return commanded_us != 0; }
-    bool stalled() const;             // powered, blocked and not at its target
+    bool stalled() const;  // powered, blocked and not at its target
 };
 
 class SimServos final : public hal::ServoOutputs {

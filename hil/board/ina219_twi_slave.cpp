@@ -43,7 +43,7 @@ void Ina219TwiSlave::handle(uint32_t value) {
         if ((v.u.twi.addr >> 1) != addr7_) return;
         bool read = v.u.twi.addr & 1;
         bool ack = read ? model_.present() : model_.on_write(nullptr, 0);
-        if (!ack) return;                 // no ACK: the master sees an address NACK
+        if (!ack) return;  // no ACK: the master sees an address NACK
         selected_ = v.u.twi.addr;
         ++transactions_;
         reply(TWI_COND_ACK, 1);
@@ -64,7 +64,7 @@ void Ina219TwiSlave::handle(uint32_t value) {
     }
     if (msg & TWI_COND_READ) {
         if (rpos_ >= 2) {
-            rok_ = model_.on_read(rbuf_, 2);   // the model repeats the register on long reads
+            rok_ = model_.on_read(rbuf_, 2);  // the model repeats the register on long reads
             rpos_ = 0;
         }
         uint8_t b = rok_ ? rbuf_[rpos_] : 0xFF;

@@ -27,11 +27,11 @@ private:
     emu::Ina219Model& model_;
     uint8_t addr7_;
     avr_irq_t* irq_ = nullptr;
-    uint8_t selected_ = 0;        // 8-bit address byte of the transaction we are in, 0 = none
+    uint8_t selected_ = 0;  // 8-bit address byte of the transaction we are in, 0 = none
     uint8_t wbuf_[4] = {};
     uint8_t wlen_ = 0;
     uint8_t rbuf_[2] = {};
-    uint8_t rpos_ = 2;            // next byte of rbuf_ to hand out (2 = refill)
+    uint8_t rpos_ = 2;  // next byte of rbuf_ to hand out (2 = refill)
     bool rok_ = true;
     uint32_t transactions_ = 0;
 };

@@ -32,16 +32,16 @@ namespace {
 
 void print_stats(const gl::hil::SimBoard& b) {
     const auto& t = b.pins().tick_stats();
-    std::printf("STATS cycle=%llu ticks=%llu tick_max=%llu tick_mean=%.1f edges=%llu "
-                "ina219_transactions=%u uart_out=%llu uart_in=%llu stack_free=%d stack_used=%d "
-                "resets=%llu port_opens=%llu uart_stopped=%d spm_writes=%llu spm_refused=%llu app_crc=%lu pc=%lu\n",
-                (unsigned long long)b.cycle(), (unsigned long long)t.count,
-                (unsigned long long)t.max_cycles, t.mean_cycles(), (unsigned long long)b.pins().edges(),
-                b.twi().transactions(), (unsigned long long)b.uart().bytes_to_host(), (unsigned long long)b.uart().bytes_from_host(),
-                b.stack_use().free_bytes, b.stack_use().used_bytes, (unsigned long long)b.resets(),
-                (unsigned long long)b.uart().opens(), b.uart().stopped() ? 1 : 0,
-                (unsigned long long)b.spm_pages_written(), (unsigned long long)b.spm_refused(),
-                (unsigned long)b.app_flash_crc(), (unsigned long)b.pc());
+    std::printf(
+        "STATS cycle=%llu ticks=%llu tick_max=%llu tick_mean=%.1f edges=%llu "
+        "ina219_transactions=%u uart_out=%llu uart_in=%llu stack_free=%d stack_used=%d "
+        "resets=%llu port_opens=%llu uart_stopped=%d spm_writes=%llu spm_refused=%llu app_crc=%lu pc=%lu\n",
+        (unsigned long long)b.cycle(), (unsigned long long)t.count, (unsigned long long)t.max_cycles, t.mean_cycles(),
+        (unsigned long long)b.pins().edges(), b.twi().transactions(), (unsigned long long)b.uart().bytes_to_host(),
+        (unsigned long long)b.uart().bytes_from_host(), b.stack_use().free_bytes, b.stack_use().used_bytes,
+        (unsigned long long)b.resets(), (unsigned long long)b.uart().opens(), b.uart().stopped() ? 1 : 0,
+        (unsigned long long)b.spm_pages_written(), (unsigned long long)b.spm_refused(),
+        (unsigned long)b.app_flash_crc(), (unsigned long)b.pc());
     std::fflush(stdout);
 }
 
@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
     std::string high_fuse = "0xDE";
     app.add_option("--elf", opt.elf, "firmware ELF to run (with --bootloader: the application already in flash)")
         ->check(CLI::ExistingFile);
-    app.add_option("--bootloader", opt.bootloader_hex, "start in this bootloader (Intel HEX), e.g. optiboot_atmega328.hex")
+    app.add_option("--bootloader", opt.bootloader_hex,
+                   "start in this bootloader (Intel HEX), e.g. optiboot_atmega328.hex")
         ->check(CLI::ExistingFile);
     app.add_option("--high-fuse", high_fuse, "with --bootloader: high fuse (BOOTRST, BOOTSZ): 0xDE Uno, 0xDA Nano");
     app.add_flag("--auto-reset", opt.auto_reset, "reset the board each time a program opens the pty (the Uno's DTR)");
@@ -71,10 +72,12 @@ int main(int argc, char** argv) {
 
     try {
         opt.sensor = gl::hil::parse_sensor_mode(sensor);
-        if (opt.elf.empty() && opt.bootloader_hex.empty()) throw std::invalid_argument("give --elf, --bootloader or both");
+        if (opt.elf.empty() && opt.bootloader_hex.empty())
+            throw std::invalid_argument("give --elf, --bootloader or both");
         size_t used = 0;
         const unsigned long fuse = std::stoul(high_fuse, &used, 0);
-        if (used != high_fuse.size() || fuse > 0xFF) throw std::invalid_argument("--high-fuse " + high_fuse + " is not a byte");
+        if (used != high_fuse.size() || fuse > 0xFF)
+            throw std::invalid_argument("--high-fuse " + high_fuse + " is not a byte");
         opt.high_fuse = uint8_t(fuse);
         gl::hil::SimBoard board(opt);
         std::printf("PTY %s\nREADY\n", board.pty_path().c_str());
@@ -85,7 +88,7 @@ int main(int argc, char** argv) {
         bool stdin_open = true;
         int div = 0;
         auto control = [&] {
-            if (!stdin_open || ++div < 10) return;   // every 10 ms of simulated time
+            if (!stdin_open || ++div < 10) return;  // every 10 ms of simulated time
             div = 0;
             char buf[256];
             ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
@@ -110,7 +113,8 @@ int main(int argc, char** argv) {
                 else if (word == "save-eeprom") board.save_eeprom();
                 else if (word == "timer1-stop") board.stop_timer1_tick();
                 else if (!word.empty()) std::fprintf(stderr, "gaitlab-hil-board: unknown control '%s'\n", word.c_str());
-                if (word == "reset" || word == "power" || word == "ina219" || word == "save-eeprom" || word == "timer1-stop") {
+                if (word == "reset" || word == "power" || word == "ina219" || word == "save-eeprom" ||
+                    word == "timer1-stop") {
                     std::printf("DONE %s\n", word.c_str());
                     std::fflush(stdout);
                 }

@@ -11,8 +11,7 @@
 
 namespace gl::hil {
 
-PinRecorder::PinRecorder(avr_t* avr, const std::string& path,
-                         std::function<void(int, double, uint64_t)> on_pulse)
+PinRecorder::PinRecorder(avr_t* avr, const std::string& path, std::function<void(int, double, uint64_t)> on_pulse)
     : avr_(avr), on_pulse_(std::move(on_pulse)) {
     if (!path.empty()) {
         file_ = std::fopen(path.c_str(), "w");
@@ -21,9 +20,10 @@ PinRecorder::PinRecorder(avr_t* avr, const std::string& path,
     }
     level_.fill(0);
     // The pin map of firmware/targets/atmega328p/pins.h.
-    const struct { char port; int bit; } pins[10] = {
-        {'D', 2}, {'D', 3}, {'D', 4}, {'D', 5}, {'D', 6}, {'D', 7},
-        {'B', 0}, {'B', 1}, {'B', 2}, {'B', 4}};
+    const struct {
+        char port;
+        int bit;
+    } pins[10] = {{'D', 2}, {'D', 3}, {'D', 4}, {'D', 5}, {'D', 6}, {'D', 7}, {'B', 0}, {'B', 1}, {'B', 2}, {'B', 4}};
     for (int ch = 0; ch < 10; ++ch) {
         hooks_[ch] = {this, ch};
         avr_irq_t* irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(pins[ch].port), pins[ch].bit);
@@ -45,7 +45,7 @@ void PinRecorder::on_pin(avr_irq_t*, uint32_t value, void* hook) {
 }
 
 void PinRecorder::edge(int channel, bool level) {
-    if (level_[channel] == (level ? 1 : 0)) return;   // simavr also reports unchanged writes
+    if (level_[channel] == (level ? 1 : 0)) return;  // simavr also reports unchanged writes
     level_[channel] = level ? 1 : 0;
     const uint64_t now = avr_->cycle;
     ++edges_;

@@ -30,8 +30,7 @@ class PinRecorder {
 public:
     // path may be empty (no file, statistics only). on_pulse(channel, width_us, cycle) is called
     // at every falling servo edge.
-    PinRecorder(avr_t* avr, const std::string& path,
-                std::function<void(int, double, uint64_t)> on_pulse);
+    PinRecorder(avr_t* avr, const std::string& path, std::function<void(int, double, uint64_t)> on_pulse);
     ~PinRecorder();
     PinRecorder(const PinRecorder&) = delete;
     PinRecorder& operator=(const PinRecorder&) = delete;

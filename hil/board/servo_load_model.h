@@ -9,12 +9,12 @@
 namespace gl::hil {
 
 struct ServoLoadParams {
-    double board_ma = 60.0;           // MCU + regulator + sensor
-    double hold_ma = 12.0;            // per servo receiving pulses
-    double moving_ma = 250.0;         // at full speed
+    double board_ma = 60.0;    // MCU + regulator + sensor
+    double hold_ma = 12.0;     // per servo receiving pulses
+    double moving_ma = 250.0;  // at full speed
     double full_speed_us_per_s = 7400.0;
     double supply_v = 5.0;
-    double supply_ohm = 0.15;         // battery + wiring: the bus sags under load
+    double supply_ohm = 0.15;  // battery + wiring: the bus sags under load
 };
 
 class ServoLoadModel {

@@ -27,7 +27,7 @@ namespace gl::hil {
 // refuses page erases and writes aimed at the boot section (the Arduino lock bits 0x0F: BLB1
 // mode 3, SPM may not write the boot section) and counts the page writes it lets through.
 struct SpmGuard {
-    avr_io_t io{};   // first member: simavr hands the handler &io
+    avr_io_t io{};  // first member: simavr hands the handler &io
     uint32_t boot_start = 0;
     uint64_t written = 0, refused = 0;
 };
@@ -36,7 +36,7 @@ namespace {
 constexpr uint32_t kFcpu = 16000000;
 constexpr uint16_t kEepromSize = 1024;
 constexpr uint32_t kFlashBytes = 32768;
-constexpr uint16_t kSpmcsr = 0x57;   // data-space address of SPMCSR
+constexpr uint16_t kSpmcsr = 0x57;  // data-space address of SPMCSR
 constexpr uint8_t kSelfprgen = 0x01, kPgers = 0x02, kPgwrt = 0x04;
 
 int spm_guard_ioctl(avr_io_t* io, uint32_t ctl, void*) {
@@ -44,7 +44,7 @@ int spm_guard_ioctl(avr_io_t* io, uint32_t ctl, void*) {
     auto* g = reinterpret_cast<SpmGuard*>(io);
     avr_t* avr = io->avr;
     const uint8_t spmcsr = avr->data[kSpmcsr];
-    if (!(spmcsr & kSelfprgen) || !(spmcsr & (kPgers | kPgwrt))) return -1;   // buffer fill, RWW enable
+    if (!(spmcsr & kSelfprgen) || !(spmcsr & (kPgers | kPgwrt))) return -1;  // buffer fill, RWW enable
     const uint32_t z = avr->data[30] | uint32_t(avr->data[31]) << 8;
     if (z >= g->boot_start) {
         avr->data[kSpmcsr] = uint8_t(spmcsr & ~kSelfprgen);
@@ -52,7 +52,7 @@ int spm_guard_ioctl(avr_io_t* io, uint32_t ctl, void*) {
         return 0;
     }
     if (spmcsr & kPgwrt) ++g->written;
-    return -1;   // the flash module does the erase or write
+    return -1;  // the flash module does the erase or write
 }
 
 // ATmega328P registers (data addresses) and bits the board reaches into.
@@ -77,7 +77,8 @@ SensorMode parse_sensor_mode(const std::string& s) {
 }
 
 SimBoard::SimBoard(const SimBoardOptions& opt) : opt_(opt) {
-    if (opt.elf.empty() && opt.bootloader_hex.empty()) throw std::invalid_argument("the board needs a firmware ELF or a bootloader");
+    if (opt.elf.empty() && opt.bootloader_hex.empty())
+        throw std::invalid_argument("the board needs a firmware ELF or a bootloader");
     elf_firmware_t fw{};
     if (!opt.elf.empty()) {
         // simavr's loader chats on stdout, which carries our own protocol: send it to stderr.
@@ -139,7 +140,7 @@ SimBoard::~SimBoard() {
     pty_.reset();
     twi_.reset();
     if (avr_) avr_terminate(avr_);
-    spm_.reset();   // after avr_terminate: simavr keeps a pointer to it until then
+    spm_.reset();  // after avr_terminate: simavr keeps a pointer to it until then
 }
 
 void SimBoard::load_bootloader() {
@@ -148,7 +149,8 @@ void SimBoard::load_bootloader() {
     if (img.chunks.empty()) throw std::runtime_error("bootloader " + opt_.bootloader_hex + " has no data");
     if (img.chunks.front().address < boot_start_ || img.end() > kFlashBytes) {
         char why[160];
-        std::snprintf(why, sizeof why, "bootloader spans 0x%04X-0x%04X, outside the boot section 0x%04X-0x7FFF of high fuse 0x%02X",
+        std::snprintf(why, sizeof why,
+                      "bootloader spans 0x%04X-0x%04X, outside the boot section 0x%04X-0x7FFF of high fuse 0x%02X",
                       img.chunks.front().address, img.end() - 1, boot_start_, opt_.high_fuse);
         throw std::runtime_error(opt_.bootloader_hex + ": " + why);
     }
@@ -176,7 +178,7 @@ uint32_t SimBoard::app_flash_crc() const {
 
 void SimBoard::load_eeprom() {
     std::ifstream in(opt_.eeprom_path, std::ios::binary);
-    if (!in) return;   // first run: the chip's EEPROM starts blank (0xFF)
+    if (!in) return;  // first run: the chip's EEPROM starts blank (0xFF)
     std::vector<uint8_t> buf(kEepromSize, 0xFF);
     in.read(reinterpret_cast<char*>(buf.data()), kEepromSize);
     avr_eeprom_desc_t d{buf.data(), 0, kEepromSize};
@@ -237,9 +239,10 @@ bool SimBoard::run(double seconds, const std::function<void()>& every_ms) {
     while (!stop_ && avr_->cycle < limit) {
         const uint32_t pc = avr_->pc;
         const uint64_t c0 = avr_->cycle;
-        const bool in_tick = opt_.profile_tick && (avr_->data[0x25] & 0x10);   // PORTB, PB4
+        const bool in_tick = opt_.profile_tick && (avr_->data[0x25] & 0x10);  // PORTB, PB4
         int state = avr_run(avr_);
-        if (opt_.profile_tick && pc / 2 < profile_.size()) (in_tick ? profile_ : outside_profile_)[pc / 2] += avr_->cycle - c0;
+        if (opt_.profile_tick && pc / 2 < profile_.size())
+            (in_tick ? profile_ : outside_profile_)[pc / 2] += avr_->cycle - c0;
         if (state == cpu_Done || state == cpu_Crashed) return state != cpu_Crashed;
         if (avr_->cycle < next_service) continue;
         next_service = avr_->cycle + kFcpu / 1000;

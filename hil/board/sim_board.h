@@ -33,7 +33,7 @@ struct avr_t;
 namespace gl::hil {
 
 enum class SensorMode { present, absent, nack };
-SensorMode parse_sensor_mode(const std::string& s);   // throws on anything else
+SensorMode parse_sensor_mode(const std::string& s);  // throws on anything else
 
 struct SpmGuard;
 
@@ -47,8 +47,8 @@ struct SimBoardOptions {
     std::string edges_path;        // optional edge log
     std::string eeprom_path;       // optional EEPROM image (1024 bytes)
     SensorMode sensor = SensorMode::present;
-    double speed = 1.0;            // simulated seconds per wall second; 0 = unthrottled
-    bool profile_tick = false;     // count cycles per program word while the tick pin is high
+    double speed = 1.0;         // simulated seconds per wall second; 0 = unthrottled
+    bool profile_tick = false;  // count cycles per program word while the tick pin is high
 };
 
 class SimBoard {
@@ -108,7 +108,7 @@ private:
 
     SimBoardOptions opt_;
     avr_t* avr_ = nullptr;
-    uint32_t static_end_ = 0;   // first RAM address after .data and .bss
+    uint32_t static_end_ = 0;  // first RAM address after .data and .bss
     emu::Ina219Model ina_;
     std::unique_ptr<ServoLoadModel> load_;
     std::unique_ptr<Ina219TwiSlave> twi_;

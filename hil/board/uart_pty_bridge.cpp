@@ -34,7 +34,7 @@ UartPtyBridge::UartPtyBridge(avr_t* avr, const std::string& symlink_path, bool w
     tcsetattr(slave_keep_, TCSANOW, &t);
     fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
     if (!symlink_path.empty()) {
-        struct stat st{};
+        struct stat st {};
         if (lstat(symlink_path.c_str(), &st) == 0) {
             if (!S_ISLNK(st.st_mode))
                 throw std::runtime_error("pty link " + symlink_path + " exists and is not a symlink");
@@ -62,7 +62,7 @@ UartPtyBridge::UartPtyBridge(avr_t* avr, const std::string& symlink_path, bool w
     avr_irq_register_notify(xon, &UartPtyBridge::on_xon, this);
     avr_irq_register_notify(xoff, &UartPtyBridge::on_xoff, this);
     if (watch_open_) {
-        close(slave_keep_);   // the port's settings stay with the pty while the master is open
+        close(slave_keep_);  // the port's settings stay with the pty while the master is open
         slave_keep_ = -1;
         slave_open_ = false;
     }

@@ -31,7 +31,7 @@ public:
     UartPtyBridge& operator=(const UartPtyBridge&) = delete;
 
     const std::string& slave_path() const { return slave_path_; }
-    void service();                       // move bytes host -> board (call every ~1 ms)
+    void service();  // move bytes host -> board (call every ~1 ms)
     uint64_t bytes_to_host() const { return to_host_; }
     uint64_t bytes_from_host() const { return from_host_; }
     void on_open(std::function<void()> f) { on_open_ = std::move(f); }
@@ -47,7 +47,7 @@ private:
     avr_t* avr_;
     avr_irq_t* irq_ = nullptr;
     int master_ = -1;
-    int slave_keep_ = -1;                 // our own slave fd: the master never sees a hangup
+    int slave_keep_ = -1;  // our own slave fd: the master never sees a hangup
     std::string slave_path_;
     std::string symlink_path_;
     std::deque<uint8_t> pending_;

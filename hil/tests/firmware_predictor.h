@@ -35,7 +35,7 @@ private:
         size_t read(uint8_t* buf, size_t max) override;
         size_t write(const uint8_t*, size_t n) override { return n; }
         size_t write_space() const override { return 4096; }
-        uint16_t take_rx_lost() override { return 0; }   // an unbounded queue loses nothing
+        uint16_t take_rx_lost() override { return 0; }  // an unbounded queue loses nothing
     };
     struct I2c final : hal::I2c {
         emu::Ina219Model model;
@@ -48,7 +48,7 @@ private:
         }
     };
     struct Storage final : hal::Storage {
-        std::vector<uint8_t> mem = std::vector<uint8_t>(1024, 0xFF);   // a blank EEPROM
+        std::vector<uint8_t> mem = std::vector<uint8_t>(1024, 0xFF);  // a blank EEPROM
         uint16_t size() const override { return 1024; }
         bool read(uint16_t a, uint8_t* b, uint16_t n) override;
         bool write(uint16_t a, const uint8_t* b, uint16_t n) override;

@@ -34,10 +34,11 @@ SimulatedBoard::SimulatedBoard(const BoardConfig& cfg) {
     edges_path_ = temp_path("edges") + ".txt";
     int in[2], out[2];
     if (pipe(in) != 0 || pipe(out) != 0) throw std::runtime_error("pipe failed");
-    std::vector<std::string> args = {GAITLAB_HIL_BOARD_EXE, "--edges", edges_path_,
-                                     "--ina219", cfg.ina219, "--speed", std::to_string(cfg.speed)};
+    std::vector<std::string> args = {
+        GAITLAB_HIL_BOARD_EXE, "--edges", edges_path_, "--ina219", cfg.ina219, "--speed", std::to_string(cfg.speed)};
     if (!cfg.elf.empty()) args.insert(args.end(), {"--elf", cfg.elf});
-    if (!cfg.bootloader.empty()) args.insert(args.end(), {"--bootloader", cfg.bootloader, "--high-fuse", cfg.high_fuse});
+    if (!cfg.bootloader.empty())
+        args.insert(args.end(), {"--bootloader", cfg.bootloader, "--high-fuse", cfg.high_fuse});
     if (cfg.auto_reset) args.push_back("--auto-reset");
     if (cfg.uart_stop_after) args.insert(args.end(), {"--uart-stop-after", std::to_string(cfg.uart_stop_after)});
     if (!cfg.eeprom_path.empty()) {
@@ -76,7 +77,7 @@ SimulatedBoard::~SimulatedBoard() {
         quit();
     } catch (...) {
     }
-    if (!std::getenv("GAITLAB_HIL_KEEP")) std::remove(edges_path_.c_str());   // keep for a post-mortem
+    if (!std::getenv("GAITLAB_HIL_KEEP")) std::remove(edges_path_.c_str());  // keep for a post-mortem
 }
 
 void SimulatedBoard::quit() {
@@ -84,7 +85,7 @@ void SimulatedBoard::quit() {
     if (to_board_ >= 0) close(to_board_);
     to_board_ = -1;
     int status = 0;
-    for (int i = 0; i < 500; ++i) {   // up to 5 s, then kill our own child
+    for (int i = 0; i < 500; ++i) {  // up to 5 s, then kill our own child
         if (waitpid(pid_, &status, WNOHANG) == pid_) break;
         if (i == 499) {
             kill(pid_, SIGKILL);
@@ -119,7 +120,8 @@ std::string SimulatedBoard::read_line(milliseconds timeout) {
 
 void SimulatedBoard::control(const std::string& line) {
     std::string l = line + "\n";
-    if (write(to_board_, l.data(), l.size()) != ssize_t(l.size())) throw std::runtime_error("board control pipe closed");
+    if (write(to_board_, l.data(), l.size()) != ssize_t(l.size()))
+        throw std::runtime_error("board control pipe closed");
     std::string word = line.substr(0, line.find(' '));
     for (;;) {
         std::string r = read_line(5s);
@@ -130,7 +132,8 @@ void SimulatedBoard::control(const std::string& line) {
 
 uint64_t SimulatedBoard::stat(const std::string& key) {
     std::string l = "stats\n";
-    if (write(to_board_, l.data(), l.size()) != ssize_t(l.size())) throw std::runtime_error("board control pipe closed");
+    if (write(to_board_, l.data(), l.size()) != ssize_t(l.size()))
+        throw std::runtime_error("board control pipe closed");
     for (;;) {
         std::string r = read_line(5s);
         if (r.empty()) throw std::runtime_error("no STATS from the board");

@@ -16,20 +16,20 @@ namespace gl::hil::test {
 std::string real_board_port();
 
 struct BoardConfig {
-    std::string elf;                     // firmware image (simulated board only)
-    std::string ina219 = "present";      // present | absent | nack
-    std::string eeprom_path;             // optional EEPROM image kept across restarts
-    double speed = 1.0;                  // simulated seconds per wall second
-    std::string bootloader;              // start in this bootloader (Intel HEX); elf may then be empty
-    std::string high_fuse = "0xDE";      // with a bootloader: BOOTRST + boot section size
-    bool auto_reset = false;             // reset whenever a program opens the pty (the Uno's DTR)
-    uint64_t uart_stop_after = 0;        // the board stops answering after this many bytes from the host
+    std::string elf;                 // firmware image (simulated board only)
+    std::string ina219 = "present";  // present | absent | nack
+    std::string eeprom_path;         // optional EEPROM image kept across restarts
+    double speed = 1.0;              // simulated seconds per wall second
+    std::string bootloader;          // start in this bootloader (Intel HEX); elf may then be empty
+    std::string high_fuse = "0xDE";  // with a bootloader: BOOTRST + boot section size
+    bool auto_reset = false;         // reset whenever a program opens the pty (the Uno's DTR)
+    uint64_t uart_stop_after = 0;    // the board stops answering after this many bytes from the host
 };
 
 class SimulatedBoard {
 public:
-    explicit SimulatedBoard(const BoardConfig& cfg);   // starts the board; throws on failure
-    ~SimulatedBoard();                                  // quits it (closing stdin) and reaps it
+    explicit SimulatedBoard(const BoardConfig& cfg);  // starts the board; throws on failure
+    ~SimulatedBoard();                                // quits it (closing stdin) and reaps it
     SimulatedBoard(const SimulatedBoard&) = delete;
     SimulatedBoard& operator=(const SimulatedBoard&) = delete;
 
@@ -39,7 +39,7 @@ public:
     void control(const std::string& line);
     // "stats" line as key=value pairs, e.g. stat("ticks").
     uint64_t stat(const std::string& key);
-    void quit();                                        // stop and wait (flushes the edge log)
+    void quit();  // stop and wait (flushes the edge log)
 
 private:
     std::string read_line(std::chrono::milliseconds timeout);
@@ -57,7 +57,7 @@ struct Pulse {
 struct EdgeLog {
     uint32_t f_cpu = 16000000;
     std::vector<Pulse> pulses[9];
-    std::vector<uint64_t> tick_rise;     // tick-busy pin rises (the firmware's tick() starts)
+    std::vector<uint64_t> tick_rise;  // tick-busy pin rises (the firmware's tick() starts)
     std::vector<uint64_t> tick_fall;
     static EdgeLog load(const std::string& path);
     // Pulses of channel ch rising in [from, to) cycles.

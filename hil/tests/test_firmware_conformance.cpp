@@ -30,7 +30,7 @@ using namespace std::chrono;
 
 namespace {
 
-constexpr uint64_t kCyclesPerMs = 16000;   // 16 MHz
+constexpr uint64_t kCyclesPerMs = 16000;  // 16 MHz
 constexpr uint8_t kIdle = static_cast<uint8_t>(proto::DeviceState::idle);
 constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
 constexpr uint8_t kRunning = static_cast<uint8_t>(proto::DeviceState::running_trial);
@@ -40,7 +40,7 @@ struct RawRig {
     std::unique_ptr<SimulatedBoard> sim;
     int fd = -1;
     proto::FrameDecoder decoder;
-    std::vector<proto::Frame> frames;   // every frame the board sent, in order
+    std::vector<proto::Frame> frames;  // every frame the board sent, in order
 
     RawRig() {
         BoardConfig c;
@@ -84,7 +84,7 @@ struct RawRig {
 
     void send(proto::Frame f, uint8_t seq) {
         f.seq = seq;
-        uint8_t buf[proto::kMaxEncodedFrame + 1] = {0};   // a 0x00 first flushes the receiver
+        uint8_t buf[proto::kMaxEncodedFrame + 1] = {0};  // a 0x00 first flushes the receiver
         const size_t n = proto::encode_frame(f, buf + 1, sizeof buf - 1);
         REQUIRE(n > 0);
         size_t off = 0;
@@ -125,7 +125,8 @@ struct RawRig {
         send(f, seq);
         proto::Frame r{};
         const bool got = wait_frame(
-            [seq](const proto::Frame& x) { return (x.type == proto::kAck || x.type == proto::kNack) && x.seq == seq; }, &r);
+            [seq](const proto::Frame& x) { return (x.type == proto::kAck || x.type == proto::kNack) && x.seq == seq; },
+            &r);
         REQUIRE_MESSAGE(got, "no reply to " << proto::type_name(f.type) << " seq " << int(seq));
         return r;
     }
@@ -243,6 +244,6 @@ TEST_CASE("the AVR image: a resent STOP and a resent START_TRIAL are answered ag
     EdgeLog log = rig.finish();
     for (int ch = 0; ch < 9; ++ch) {
         CAPTURE(ch);
-        CHECK(log.window(ch, resent + 20 * kCyclesPerMs, end).size() >= 10);   // still standing
+        CHECK(log.window(ch, resent + 20 * kCyclesPerMs, end).size() >= 10);  // still standing
     }
 }

@@ -21,7 +21,7 @@ namespace {
 
 // The board under test plus a connected client.
 struct Rig {
-    std::unique_ptr<SimulatedBoard> sim;   // null on a real board
+    std::unique_ptr<SimulatedBoard> sim;  // null on a real board
     std::unique_ptr<link::Client> client;
     proto::HelloBody hello{};
 
@@ -63,7 +63,6 @@ bool has_event(const std::vector<proto::EventWire>& ev, proto::EventCode c) {
     return false;
 }
 
-
 }  // namespace
 
 TEST_CASE("HELLO reports the reset cause: power-on at start, external after a reset") {
@@ -76,7 +75,7 @@ TEST_CASE("HELLO reports the reset cause: power-on at start, external after a re
     }
     CHECK(rig.hello.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
     CHECK((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) != 0);
-    CHECK((rig.hello.flags & proto::kHelloFlagCalibrationDefaults) != 0);   // blank EEPROM: defaults
+    CHECK((rig.hello.flags & proto::kHelloFlagCalibrationDefaults) != 0);  // blank EEPROM: defaults
     rig.sim->control("reset");
     std::this_thread::sleep_for(300ms);
     CHECK(rig.client->resets_seen() >= 1);
@@ -128,7 +127,7 @@ TEST_CASE("an INA219 that goes silent during a trial ends it, the background rea
     auto done = rig.client->wait_trial_done(2s);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::sensor_missing));
-    CHECK(uint16_t(done->samples) >= 20);   // it was sampling at 100 Hz until then
+    CHECK(uint16_t(done->samples) >= 20);  // it was sampling at 100 Hz until then
     bool nack_event = false;
     for (const auto& e : rig.client->take_events())
         if (e.code == static_cast<uint8_t>(proto::EventCode::sensor_missing)) nack_event = nack_event || e.value == 1;
@@ -143,7 +142,7 @@ TEST_CASE("a corrupt EEPROM falls back to the defaults and HELLO says so") {
     const std::string eeprom = temp_path("eeprom-corrupt") + ".bin";
     {
         std::ofstream f(eeprom, std::ios::binary);
-        for (int i = 0; i < 1024; ++i) f.put(static_cast<char>((i * 37 + 11) & 0xFF));   // not a valid record
+        for (int i = 0; i < 1024; ++i) f.put(static_cast<char>((i * 37 + 11) & 0xFF));  // not a valid record
     }
     {
         Rig rig("present", eeprom);
@@ -175,15 +174,15 @@ TEST_CASE("servo calibration saved to EEPROM survives a reset") {
         h = rig.client->reconnect();
         CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
     } else {
-        h = rig.client->reconnect();   // opening the port resets an Arduino (DTR)
+        h = rig.client->reconnect();  // opening the port resets an Arduino (DTR)
     }
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
     if (rig.simulated()) {
         // Booting with a stored calibration validates it (the deepest stack of a boot): the
         // stack must keep clear of the statics with a margin, or it corrupts them.
         const uint64_t free_stack = rig.sim->stat("stack_free");
-        MESSAGE("stack after a boot that loads the calibration: " << rig.sim->stat("stack_used")
-                << " B used, " << free_stack << " B never touched");
+        MESSAGE("stack after a boot that loads the calibration: " << rig.sim->stat("stack_used") << " B used, "
+                                                                  << free_stack << " B never touched");
         CHECK(free_stack >= 128);
     }
     auto body = rig.client->command(idx);

@@ -48,7 +48,6 @@ bool sim_only() {
     return false;
 }
 
-
 proto::Frame frame_of(const proto::GaitWire& g, uint8_t seq) {
     proto::Frame f;
     proto::encode(g, f, seq);
@@ -57,7 +56,7 @@ proto::Frame frame_of(const proto::GaitWire& g, uint8_t seq) {
 
 size_t last_tick_before(const std::vector<uint64_t>& ticks, uint64_t cycle) {
     auto it = std::lower_bound(ticks.begin(), ticks.end(), cycle);
-    return size_t(it - ticks.begin()) - 1;   // callers make sure one exists
+    return size_t(it - ticks.begin()) - 1;  // callers make sure one exists
 }
 
 // The trial's servo frames as the pulses show them, each with the tick whose widths it carries:
@@ -71,13 +70,13 @@ size_t last_tick_before(const std::vector<uint64_t>& ticks, uint64_t cycle) {
 // either way). Rare: in 16 trials no tick fell within 80 us after the estimate (many within
 // 20 us before it).
 struct ServoFrameSeen {
-    size_t tick;    // index into log.tick_rise
-    bool or_next;   // tick + 1 ended within kSwapGuard after the swap estimate
-    std::vector<std::pair<int, double>> pulses;   // channel, width (us)
+    size_t tick;                                 // index into log.tick_rise
+    bool or_next;                                // tick + 1 ended within kSwapGuard after the swap estimate
+    std::vector<std::pair<int, double>> pulses;  // channel, width (us)
 };
 
 std::vector<ServoFrameSeen> frames_of(const EdgeLog& log) {
-    constexpr uint64_t kFrameSpan = 1000 * 16;   // pulses start within 1 ms (the largest shift)
+    constexpr uint64_t kFrameSpan = 1000 * 16;  // pulses start within 1 ms (the largest shift)
     constexpr uint64_t kSwapGuard = 100 * 16;
     std::vector<std::pair<uint64_t, std::pair<int, double>>> all;
     for (int ch = 0; ch < 9; ++ch)
@@ -168,9 +167,9 @@ TrainMatch run_and_match_trial() {
         if (!log.pulses[ch].empty()) first_rise = std::min(first_rise, log.pulses[ch].front().rise_cycle);
     REQUIRE(first_rise != UINT64_MAX);
     REQUIRE(log.tick_rise.size() > 150);
-    const size_t k0 = last_tick_before(log.tick_rise, first_rise);   // frame-start tick of that frame
+    const size_t k0 = last_tick_before(log.tick_rise, first_rise);  // frame-start tick of that frame
     REQUIRE(k0 >= 1);
-    const size_t kb = k0 >= 10 ? k0 - 10 : 0;   // earliest tick START_TRIAL can precede
+    const size_t kb = k0 >= 10 ? k0 - 10 : 0;  // earliest tick START_TRIAL can precede
     const std::vector<ServoFrameSeen> frames = frames_of(log);
     // The firmware's clock at tick k: the AVR's micros() is Timer1 at F_CPU/16 from a phase the
     // test cannot see (where TCNT1 started, plus the fixed cycles from the tick's start to its
@@ -225,7 +224,7 @@ TrainMatch run_and_match_trial() {
     struct Fit {
         uint32_t s = 0;
         unsigned phase = 0;
-        size_t n = 0, good = 0;   // pulses compared, within 1 us
+        size_t n = 0, good = 0;  // pulses compared, within 1 us
         double worst = 1e9, sum = 1e18;
         // More pulses within 1 us first; then the smaller total error, which also counts the
         // rounding steps a time error of a few us moves within that 1 us.
@@ -268,17 +267,17 @@ TrainMatch run_and_match_trial() {
     // first of those ties, up to 350 us off: that was the "1 us defect", ~10 % of the pulses
     // 1 us off in about one trial in three.
     Fit best;
-    for (uint32_t s = s_from; s < t_us(k0, 0); s += 50) {   // coarse, 50 us
+    for (uint32_t s = s_from; s < t_us(k0, 0); s += 50) {  // coarse, 50 us
         const Fit f = fit(s, 0);
         if (f.better_than(best)) best = f;
     }
     const uint32_t coarse = best.s;
-    for (uint32_t s = coarse > s_from + 60 ? coarse - 60 : s_from; s <= coarse + 60; ++s) {   // 1 us
+    for (uint32_t s = coarse > s_from + 60 ? coarse - 60 : s_from; s <= coarse + 60; ++s) {  // 1 us
         const Fit f = fit(s, 0);
         if (f.better_than(best)) best = f;
     }
     const uint32_t fine = best.s;
-    for (uint32_t s = fine > s_from + 4 ? fine - 4 : s_from; s <= fine + 4; ++s)   // and the clock's phase
+    for (uint32_t s = fine > s_from + 4 ? fine - 4 : s_from; s <= fine + 4; ++s)  // and the clock's phase
         for (unsigned phase = 1; phase < 16; ++phase) {
             const Fit f = fit(s, phase);
             if (f.better_than(best)) best = f;
@@ -292,7 +291,8 @@ TrainMatch run_and_match_trial() {
                 if (std::fabs(width - w[fr.tick][size_t(ch)]) <= 1.0) continue;
                 std::printf("ch %d tick %zu (cost %llu us%s) avr %.2f pred %u prev %u\n", ch, fr.tick,
                             (unsigned long long)(log.tick_fall[fr.tick] - log.tick_rise[fr.tick]) / 16,
-                            fr.or_next ? ", or the next" : "", width, w[fr.tick][size_t(ch)], w[fr.tick - 1][size_t(ch)]);
+                            fr.or_next ? ", or the next" : "", width, w[fr.tick][size_t(ch)],
+                            w[fr.tick - 1][size_t(ch)]);
             }
         }
     }
@@ -317,11 +317,11 @@ TEST_CASE("SET_GAIT and START_TRIAL produce the pulse trains the host-built firm
     for (int trial = 1; trial <= 2; ++trial) {
         CAPTURE(trial);
         const TrainMatch m = run_and_match_trial();
-        MESSAGE("trial " << trial << ": worst width error " << m.best << " us, " << m.within_1us << " of "
-                << m.compared << " pulses within 1 us; START_TRIAL " << m.start_offset_us
-                << " us before the first pulse frame's tick, clock phase " << m.phase);
+        MESSAGE("trial " << trial << ": worst width error " << m.best << " us, " << m.within_1us << " of " << m.compared
+                         << " pulses within 1 us; START_TRIAL " << m.start_offset_us
+                         << " us before the first pulse frame's tick, clock phase " << m.phase);
         CHECK(m.completed);
-        CHECK(m.compared >= 9 * 80);   // 2 x 790 ms of trial + the settle, one pulse per 20 ms frame
+        CHECK(m.compared >= 9 * 80);  // 2 x 790 ms of trial + the settle, one pulse per 20 ms frame
         CHECK(m.within_1us == m.compared);
         CHECK(m.best <= 1.0);
     }
@@ -331,18 +331,19 @@ TEST_CASE("the failsafe ends a trial and holds the servos still when the host go
     if (!sim_only()) return;
     SimRig rig;
     rig.client->set_gait(gl::proto::paper_active_gait_wire());
-    rig.client->set_link_config(300, 0);   // failsafe 300 ms, no telemetry
-    rig.client->start_trial(20, 1);        // would run 15.8 s
+    rig.client->set_link_config(300, 0);  // failsafe 300 ms, no telemetry
+    rig.client->start_trial(20, 1);       // would run 15.8 s
     // Silence: no keepalive, no commands.
     auto done = rig.client->wait_trial_done(3s);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::failsafe));
     CHECK(uint32_t(done->duration_ms) >= 300);
-    CHECK(uint32_t(done->duration_ms) <= 300 + 2 * 10 + 5);   // detected within one tick (plus the ack's own time)
+    CHECK(uint32_t(done->duration_ms) <= 300 + 2 * 10 + 5);  // detected within one tick (plus the ack's own time)
     bool event = false;
-    for (const auto& e : rig.client->take_events()) event = event || e.code == static_cast<uint8_t>(proto::EventCode::failsafe);
+    for (const auto& e : rig.client->take_events())
+        event = event || e.code == static_cast<uint8_t>(proto::EventCode::failsafe);
     CHECK(event);
-    std::this_thread::sleep_for(1500ms);   // the slew limiter brings the legs to the standing pose
+    std::this_thread::sleep_for(1500ms);  // the slew limiter brings the legs to the standing pose
     EdgeLog log = rig.finish();
     for (int ch = 0; ch < 9; ++ch) {
         CAPTURE(ch);
@@ -386,7 +387,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
         for (uint8_t ch = 0; ch < 9; ++ch) {
             int32_t a = cal[ch].zero_cdeg;
             const int64_t limit = side > 0 ? cal[ch].max_us : cal[ch].min_us;
-            const int step = side * cal[ch].direction;   // the way the pulse moves towards that limit
+            const int step = side * cal[ch].direction;  // the way the pulse moves towards that limit
             while (std::abs(a + step) <= 32767 && side * (doc_pulse(a + step, cal[ch]) - limit) <= 0) a += step;
             hp.value[ch] = static_cast<int16_t>(a);
         }
@@ -408,7 +409,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
         g.stride_cmm = static_cast<uint16_t>(rng() % 8000);
         attempt([&] { rig.client->set_gait(g); });
         proto::ServoCalWire c = cal[rng() % 9];
-        c.min_us = static_cast<uint16_t>(rng() % 500);       // below the 500 us hardware floor
+        c.min_us = static_cast<uint16_t>(rng() % 500);  // below the 500 us hardware floor
         c.max_us = static_cast<uint16_t>(2500 + rng() % 4000);
         attempt([&] { rig.client->command(c); });
         wait_sim_ms(*rig.sim, 20);
@@ -425,7 +426,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
     size_t pulses = 0;
     for (int ch = 0; ch < 9; ++ch) {
         CAPTURE(ch);
-        CHECK(uint16_t(after[ch].min_us) == uint16_t(cal[ch].min_us));   // the bad calibrations were refused
+        CHECK(uint16_t(after[ch].min_us) == uint16_t(cal[ch].min_us));  // the bad calibrations were refused
         CHECK(uint16_t(after[ch].max_us) == uint16_t(cal[ch].max_us));
         for (const Pulse& p : log.pulses[ch]) {
             ++pulses;

@@ -36,7 +36,7 @@ struct Rig {
         sim = std::make_unique<SimulatedBoard>(c);
         link::ClientOptions o;
         o.port = sim->pty();
-        o.reply_timeout = std::chrono::milliseconds(1500);   // a SAVE_CALIBRATION is ~0.45 s
+        o.reply_timeout = std::chrono::milliseconds(1500);  // a SAVE_CALIBRATION is ~0.45 s
         client = std::make_unique<link::Client>(o);
         hello = client->connect();
     }
@@ -79,8 +79,9 @@ TEST_CASE("a stopped Timer1 tick is caught by the watchdog: the board boots agai
     const bool reset = rig.wait_sim(2.5, [&] { return rig.client->resets_seen() > 0; });
     const double reset_seen_at = rig.sim_s();
     REQUIRE(reset);
-    MESSAGE("tick stopped at " << stopped_at << " s, the new boot's HELLO seen by " << reset_seen_at << " s (simulated)");
-    CHECK(reset_seen_at - stopped_at >= 1.0);   // WDTO_1S: 1.024 s without a kick
+    MESSAGE("tick stopped at " << stopped_at << " s, the new boot's HELLO seen by " << reset_seen_at
+                               << " s (simulated)");
+    CHECK(reset_seen_at - stopped_at >= 1.0);  // WDTO_1S: 1.024 s without a kick
     const proto::HelloBody h = rig.client->hello();
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::watchdog));
     CHECK(h.boot_counter == rig.hello.boot_counter + 1);
@@ -95,21 +96,22 @@ TEST_CASE("a stopped Timer1 tick is caught by the watchdog: the board boots agai
 
 TEST_CASE("SAVE_CALIBRATION's EEPROM writes (~0.45 s without a tick) do not reset the board") {
     if (skip_on_real_board()) return;
-    Rig rig;   // a blank EEPROM: the first save writes every byte of the record
+    Rig rig;  // a blank EEPROM: the first save writes every byte of the record
     const double before = rig.sim_s();
     rig.client->command_empty(proto::kSaveCalibration);
     const double acked = rig.sim_s();
     MESSAGE("SAVE_CALIBRATION answered within " << (acked - before) << " s of simulated time");
-    CHECK(acked - before >= 0.4);   // 134 bytes at 3.4 ms each: the save really took its time
+    CHECK(acked - before >= 0.4);  // 134 bytes at 3.4 ms each: the save really took its time
     // Well past the watchdog's 1 s after the save began: no reset, the calibration is stored.
     CHECK_FALSE(rig.wait_sim(1.5, [&] { return rig.client->resets_seen() > 0; }));
     const proto::HelloBody h = rig.client->reconnect();
-    CHECK(uint16_t(h.boot_counter) == uint16_t(rig.hello.boot_counter));   // the same boot
+    CHECK(uint16_t(h.boot_counter) == uint16_t(rig.hello.boot_counter));  // the same boot
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::power_on));
     CHECK((h.flags & proto::kHelloFlagCalibrationDefaults) == 0);
 }
 
-TEST_CASE("bytes sent during a long EEPROM save overrun the 47-byte receive ring and are reported as EVENT rx_overrun") {
+TEST_CASE(
+    "bytes sent during a long EEPROM save overrun the 47-byte receive ring and are reported as EVENT rx_overrun") {
     if (skip_on_real_board()) return;
     Rig rig;
     rig.client->take_events();
@@ -138,5 +140,5 @@ TEST_CASE("bytes sent during a long EEPROM save overrun the 47-byte receive ring
     REQUIRE(overruns.size() == 1);
     CHECK(uint16_t(overruns[0].value) == 200 - 47);
     CHECK(rig.client->resets_seen() == 0);
-    rig.client->ping();   // the link works on
+    rig.client->ping();  // the link works on
 }

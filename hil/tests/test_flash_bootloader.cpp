@@ -57,7 +57,7 @@ std::string bootloader_for(const gl::flash::Board& b, std::string& why) {
         const uint32_t start = 32768 - gl::flash::boot_section_bytes(b.high_fuse);
         if (img.chunks.empty() || img.chunks.front().address < start || img.end() > 32768) {
             char w[160];
-            std::snprintf(w, sizeof w, " holds 0x%04X-0x%04X, outside the boot section 0x%04X-0x7FFF", 
+            std::snprintf(w, sizeof w, " holds 0x%04X-0x%04X, outside the boot section 0x%04X-0x7FFF",
                           img.chunks.empty() ? 0u : img.chunks.front().address, img.end() - 1, start);
             why = path + w;
             return "";
@@ -92,15 +92,15 @@ void flash_and_hello(const gl::flash::Board& b) {
         return;
     }
     BoardConfig c;
-    c.bootloader = boot;   // the application flash starts blank
+    c.bootloader = boot;  // the application flash starts blank
     char fuse[8];
     std::snprintf(fuse, sizeof fuse, "0x%02X", b.high_fuse);
     c.high_fuse = fuse;
     c.auto_reset = true;
     SimulatedBoard board(c);
     CHECK(board.stat("app_crc") != crc_of_app(kHex, b.app_bytes));
-    const Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board " + std::string(b.name) +
-                      " --hex " + kHex + " --hello-timeout-ms 10000");
+    const Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board " +
+                      std::string(b.name) + " --hex " + kHex + " --hello-timeout-ms 10000");
     INFO(r.out);
     CHECK(r.status == 0);
     CHECK(r.out.find("written and verified") != std::string::npos);
@@ -111,16 +111,18 @@ void flash_and_hello(const gl::flash::Board& b) {
     CHECK(board.stat("app_crc") == crc_of_app(kHex, b.app_bytes));
     CHECK(board.stat("spm_writes") == (img.end() + 127) / 128);
     CHECK(board.stat("spm_refused") == 0);
-    CHECK(board.stat("port_opens") >= 1);   // avrdude (the HELLO's open may come within one poll of its close)
+    CHECK(board.stat("port_opens") >= 1);  // avrdude (the HELLO's open may come within one poll of its close)
 }
 
 }  // namespace
 
-TEST_CASE("gaitlab flash writes the firmware through the old Nano's real bootloader, verifies it, and the board answers HELLO") {
+TEST_CASE(
+    "gaitlab flash writes the firmware through the old Nano's real bootloader, verifies it, and the board answers HELLO") {
     flash_and_hello(*gl::flash::find_board("nano-old"));
 }
 
-TEST_CASE("gaitlab flash writes the firmware through the Uno's real optiboot, verifies it, and the board answers HELLO") {
+TEST_CASE(
+    "gaitlab flash writes the firmware through the Uno's real optiboot, verifies it, and the board answers HELLO") {
     flash_and_hello(*gl::flash::find_board("uno"));
 }
 
@@ -145,8 +147,8 @@ TEST_CASE("a board that stops answering mid-write ends within the stall limit wi
     const uint64_t pages = (img.end() + 127) / 128;
     c.uart_stop_after = pages * 136 * 4 / 10;
     SimulatedBoard board(c);
-    const Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board nano-old --hex " + kHex +
-                      " --stall-timeout 10 --timeout 120");
+    const Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board nano-old --hex " +
+                      kHex + " --stall-timeout 10 --timeout 120");
     INFO(r.out);
     CHECK(r.status == 1);
     const size_t at = r.out.find("the write stopped at ");

@@ -59,8 +59,10 @@ TEST_CASE("gaitlab flash runs avrdude with the bootloader protocol then waits fo
     c.elf = GAITLAB_AVR_FW_ELF;
     SimulatedBoard board(c);
     const std::string args = temp_path("args") + ".txt";
-    const std::string ok = fake_avrdude(args, "avrdude: Device signature = 0x1e950f (probably m328p)\n"
-                                              "avrdude: 30158 bytes of flash verified", 0);
+    const std::string ok = fake_avrdude(args,
+                                        "avrdude: Device signature = 0x1e950f (probably m328p)\n"
+                                        "avrdude: 30158 bytes of flash verified",
+                                        0);
     Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --hex " + kHex + " --avrdude " + ok);
     CHECK(r.status == 0);
     CHECK(r.out.find("firmware running") != std::string::npos);
@@ -68,10 +70,12 @@ TEST_CASE("gaitlab flash runs avrdude with the bootloader protocol then waits fo
     std::ifstream a(args);
     std::stringstream got;
     got << a.rdbuf();
-    CHECK(got.str() == "-p\natmega328p\n-c\narduino\n-P\n" + board.pty() + "\n-b\n115200\n-D\n-U\nflash:w:" + kHex + ":i\n");
+    CHECK(got.str() ==
+          "-p\natmega328p\n-c\narduino\n-P\n" + board.pty() + "\n-b\n115200\n-D\n-U\nflash:w:" + kHex + ":i\n");
 
     // The old Nano bootloader's rate is passed through.
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --baud 57600 --port " + board.pty() + " --hex " + kHex + " --avrdude " + ok);
+    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --baud 57600 --port " + board.pty() + " --hex " + kHex +
+            " --avrdude " + ok);
     CHECK(r.status == 0);
     std::ifstream a2(args);
     std::stringstream got2;
@@ -83,32 +87,36 @@ TEST_CASE("gaitlab flash runs avrdude with the bootloader protocol then waits fo
 
 TEST_CASE("gaitlab flash refuses a bad HEX file, an unknown baud rate, a failing avrdude and a wrong chip") {
     const std::string args = temp_path("args") + ".txt";
-    const std::string ok = fake_avrdude(args, "avrdude: Device signature = 0x1e950f\navrdude: 10 bytes of flash verified", 0);
+    const std::string ok =
+        fake_avrdude(args, "avrdude: Device signature = 0x1e950f\navrdude: 10 bytes of flash verified", 0);
     const std::string bad_hex = temp_path("bad") + ".hex";
     {
         std::ofstream h(bad_hex);
-        h << ":100000000C9434000C9446000C9446000C9446006A\n"   // good record
-          << ":10001000FFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFF00\n"   // checksum wrong (should be F0)
+        h << ":100000000C9434000C9446000C9446000C9446006A\n"  // good record
+          << ":10001000FFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFF00\n"  // checksum wrong (should be F0)
           << ":00000001FF\n";
     }
     Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --hex " + bad_hex + " --avrdude " + ok);
     CHECK(r.status == 1);
     CHECK(r.out.find(bad_hex + ":2: checksum mismatch") != std::string::npos);
     std::ifstream none(args);
-    CHECK_FALSE(none.good());   // avrdude never ran
+    CHECK_FALSE(none.good());  // avrdude never ran
 
     r = run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --baud 9600 --hex " + kHex + " --avrdude " + ok);
     CHECK(r.status == 1);
     CHECK(r.out.find("--baud 9600") != std::string::npos);
 
-    const std::string sync = fake_avrdude(args, "avrdude: stk500_recv(): programmer is not responding\n"
-                                                "avrdude: stk500_getsync() attempt 10 of 10: not in sync: resp=0x00", 1);
+    const std::string sync = fake_avrdude(args,
+                                          "avrdude: stk500_recv(): programmer is not responding\n"
+                                          "avrdude: stk500_getsync() attempt 10 of 10: not in sync: resp=0x00",
+                                          1);
     r = run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --hex " + kHex + " --avrdude " + sync);
     CHECK(r.status == 1);
     CHECK(r.out.find("never reached the bootloader") != std::string::npos);
     CHECK(r.out.find("57600") != std::string::npos);
 
-    const std::string other = fake_avrdude(args, "avrdude: Device signature = 0x1e9587\navrdude: 10 bytes of flash verified", 0);
+    const std::string other =
+        fake_avrdude(args, "avrdude: Device signature = 0x1e9587\navrdude: 10 bytes of flash verified", 0);
     r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + kHex + " --avrdude " + other);
     CHECK(r.status == 1);
     CHECK(r.out.find("signature is 1E 95 87, not an ATmega328P's (1E 95 0F)") != std::string::npos);
@@ -158,14 +166,15 @@ TEST_CASE("gaitlab flash takes avrdude 8's output, which has no signature line, 
     Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + kHex + " --avrdude " + av);
     CHECK(r.status == 0);
     CHECK(r.out.find("written and verified") != std::string::npos);
-    CHECK(r.out.find("HELLO") == std::string::npos);   // --no-wait: nothing is awaited
+    CHECK(r.out.find("HELLO") == std::string::npos);  // --no-wait: nothing is awaited
     for (const auto& f : {av, args}) std::remove(f.c_str());
 }
 
 TEST_CASE("gaitlab flash reports a verification mismatch by address and quotes avrdude's error, not its sign-off") {
     const std::string args = temp_path("args") + ".txt";
     const std::string av = replay_avrdude(args, "avrdude-7.1-mismatch.txt", 1);
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano-old --hex " + kHex + " --avrdude " + av);
+    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano-old --hex " + kHex +
+                " --avrdude " + av);
     CHECK(r.status == 1);
     const std::string last = r.out.substr(r.out.rfind("gaitlab flash: "));
     CHECK(last.find("verification failed: at address 0x7800") != std::string::npos);
@@ -179,21 +188,25 @@ TEST_CASE("gaitlab flash refuses an image too large for the Nano's bootloader be
     const std::string args = temp_path("args") + ".txt";
     const std::string av = replay_avrdude(args, "avrdude-8.0-ok.txt", 0);
     const std::string big = hex_of_size(31000);
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano --hex " + big + " --avrdude " + av);
+    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano --hex " + big +
+                " --avrdude " + av);
     CHECK(r.status == 1);
     CHECK(r.out.find("reaches byte 31000, beyond the 30720 B") != std::string::npos);
-    CHECK_FALSE(std::ifstream(args).good());   // avrdude never ran
+    CHECK_FALSE(std::ifstream(args).good());  // avrdude never ran
     // The same image fits the Uno's optiboot.
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board uno --hex " + big + " --avrdude " + av);
+    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board uno --hex " + big +
+            " --avrdude " + av);
     CHECK(r.status == 0);
     CHECK(std::ifstream(args).good());
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board mega --hex " + big + " --avrdude " + av);
+    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board mega --hex " + big +
+            " --avrdude " + av);
     CHECK(r.status == 1);
     CHECK(r.out.find("--board mega: not one of uno, nano, nano-old") != std::string::npos);
     for (const auto& f : {av, args, big}) std::remove(f.c_str());
 }
 
-TEST_CASE("gaitlab flash refuses a zero-length extended address record with its line, and names the missing default image") {
+TEST_CASE(
+    "gaitlab flash refuses a zero-length extended address record with its line, and names the missing default image") {
     const std::string args = temp_path("args") + ".txt";
     const std::string av = replay_avrdude(args, "avrdude-8.0-ok.txt", 0);
     const std::string bad = temp_path("short") + ".hex";
@@ -203,7 +216,8 @@ TEST_CASE("gaitlab flash refuses a zero-length extended address record with its 
     }
     Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + bad + " --avrdude " + av);
     CHECK(r.status == 1);
-    CHECK(r.out.find(bad + ":2: an extended segment address record carries 2 data bytes, this one 0") != std::string::npos);
+    CHECK(r.out.find(bad + ":2: an extended segment address record carries 2 data bytes, this one 0") !=
+          std::string::npos);
     CHECK_FALSE(std::ifstream(args).good());
     // Without --hex, from a directory that has no build/avr, with a copy of the program whose
     // neighbourhood has no avr-firmware: the error says how to build the image.

@@ -38,7 +38,10 @@ void expect_ok(SerialLines& s, const std::string& cmd) {
 
 struct Spread {
     double min = 1e9, max = -1e9;
-    void add(double v) { min = std::min(min, v); max = std::max(max, v); }
+    void add(double v) {
+        min = std::min(min, v);
+        max = std::max(max, v);
+    }
     double width() const { return max - min; }
 };
 
@@ -84,12 +87,12 @@ TEST_CASE("servo edges stay within 1 us under UART and I2C load") {
     SerialLines port(board.pty());
     REQUIRE(port.wait_for("HELLO", 3s));
     for (int ch = 0; ch < 9; ++ch) expect_ok(port, "P " + std::to_string(ch) + " " + std::to_string(1000 + 100 * ch));
-    expect_ok(port, "L 1");   // the tick now reads three INA219 registers every 10 ms
+    expect_ok(port, "L 1");  // the tick now reads three INA219 registers every 10 ms
     std::this_thread::sleep_for(100ms);
     const uint64_t load_from = board.stat("cycle");
     // Keep the UART busy both ways: each T line is answered with a ~20-byte line. The window is
     // 1.5 s of simulated time (a loaded machine runs the board slower than the wall clock).
-    const uint64_t window_cycles = 24000000;   // 1.5 s at 16 MHz
+    const uint64_t window_cycles = 24000000;  // 1.5 s at 16 MHz
     const auto give_up = std::chrono::steady_clock::now() + 30s;
     int answers = 0;
     for (int round = 0; std::chrono::steady_clock::now() < give_up; ++round) {
@@ -129,7 +132,7 @@ TEST_CASE("a width update mid-frame never produces a runt or a stretched pulse")
     REQUIRE(port.wait_for("HELLO", 3s));
     for (int i = 0; i < 60; ++i) {
         expect_ok(port, i % 2 ? "P 4 500" : "P 4 2500");
-        std::this_thread::sleep_for(std::chrono::milliseconds(3 + (i * 7) % 17));   // hit every phase of the frame
+        std::this_thread::sleep_for(std::chrono::milliseconds(3 + (i * 7) % 17));  // hit every phase of the frame
     }
     board.quit();
     EdgeLog log = EdgeLog::load(board.edges_path());
@@ -146,7 +149,8 @@ TEST_CASE("a width update mid-frame never produces a runt or a stretched pulse")
     CHECK(long_ones > 5);
 }
 
-TEST_CASE("the INA219 over interrupt-driven TWI: readings follow the servos and absent or NACKing sensors are reported without hanging") {
+TEST_CASE(
+    "the INA219 over interrupt-driven TWI: readings follow the servos and absent or NACKing sensors are reported without hanging") {
     if (skip_on_real_board()) return;
     SimulatedBoard board(bringup());
     SerialLines port(board.pty());
@@ -160,8 +164,8 @@ TEST_CASE("the INA219 over interrupt-driven TWI: readings follow the servos and 
         CHECK(status == expect_status);
         return shunt;
     };
-    const int idle = read_shunt(0);             // 10 uV per count over 0.1 ohm: 0.1 mA per count
-    CHECK(idle == doctest::Approx(600).epsilon(0.05));   // board baseline 60 mA
+    const int idle = read_shunt(0);                     // 10 uV per count over 0.1 ohm: 0.1 mA per count
+    CHECK(idle == doctest::Approx(600).epsilon(0.05));  // board baseline 60 mA
     for (int ch = 0; ch < 9; ++ch) expect_ok(port, "P " + std::to_string(ch) + " 1500");
     // The model sees the new pulses from the next frame on; on a busy machine the simulation may
     // run slower than the wall clock, so wait for simulated time rather than sleep a fixed time.
@@ -172,11 +176,11 @@ TEST_CASE("the INA219 over interrupt-driven TWI: readings follow the servos and 
         previous = holding;
         holding = read_shunt(0);
     }
-    CHECK(holding - idle == doctest::Approx(9 * 120).epsilon(0.05));   // 12 mA per held servo
+    CHECK(holding - idle == doctest::Approx(9 * 120).epsilon(0.05));  // 12 mA per held servo
     board.control("ina219 absent");
-    read_shunt(1);                              // hal::I2cStatus::nack_address
+    read_shunt(1);  // hal::I2cStatus::nack_address
     board.control("ina219 nack");
-    read_shunt(2);                              // nack_data
+    read_shunt(2);  // nack_data
     board.control("ina219 present");
     read_shunt(0);
 }
@@ -197,7 +201,7 @@ TEST_CASE("reset causes power-on, external and watchdog with EEPROM kept across 
     auto r = port.wait_for("R ", 2s);
     REQUIRE(r.has_value());
     CHECK(*r == "R 100 171");
-    port.write_line("H");                      // stop ticking: the 500 ms watchdog must bite
+    port.write_line("H");  // stop ticking: the 500 ms watchdog must bite
     hello = port.wait_for("HELLO", 3s);
     REQUIRE(hello.has_value());
     CHECK(hello->find("reset=watchdog") != std::string::npos);

@@ -17,8 +17,10 @@ struct Options {
 
 gl::cli::CommandRegistrar reg("calibrate-arena", [](CLI::App& app) {
     auto o = std::make_shared<Options>();
-    auto* sub = app.add_subcommand("calibrate-arena", "locate the arena tags, report reprojection error, save the calibration");
-    sub->add_option("--camera", o->camera, "/dev/videoN, an index, a video/image file, an image pattern or sim")->required();
+    auto* sub =
+        app.add_subcommand("calibrate-arena", "locate the arena tags, report reprojection error, save the calibration");
+    sub->add_option("--camera", o->camera, "/dev/videoN, an index, a video/image file, an image pattern or sim")
+        ->required();
     sub->add_option("--arena", o->arena, "arena TOML file")->required();
     sub->add_option("--intrinsics", o->intrinsics, "camera intrinsics YAML (else estimated from the tags)");
     sub->add_option("--out", o->out, "calibration YAML to write");
@@ -52,15 +54,20 @@ gl::cli::CommandRegistrar reg("calibrate-arena", [](CLI::App& app) {
             for (size_t i = 0; i < 4; ++i) d.corners[i] = sk.first[i] / double(sk.second);
             avg.push_back(d);
         }
-        gl::vision::Intrinsics in = intr ? intr->scaled_to(size) : gl::vision::estimate_intrinsics_from_tags(avg, arena, size);
-        if (!intr) std::fprintf(stderr, "calibrate-arena: no intrinsics: focal length estimated from the tags (f = %.1f px), no distortion\n", in.K(0, 0));
+        gl::vision::Intrinsics in =
+            intr ? intr->scaled_to(size) : gl::vision::estimate_intrinsics_from_tags(avg, arena, size);
+        if (!intr)
+            std::fprintf(
+                stderr,
+                "calibrate-arena: no intrinsics: focal length estimated from the tags (f = %.1f px), no distortion\n",
+                in.K(0, 0));
         auto cal = gl::vision::calibrate_arena(avg, arena, in);
         gl::vision::save_arena_calibration(o->out, cal);
         cv::Vec3d c = cal.pose.centre();
         std::printf("calibrate-arena: %zu tags (", cal.tag_ids.size());
         for (size_t i = 0; i < cal.tag_ids.size(); ++i) std::printf("%s%d", i ? ", " : "", cal.tag_ids[i]);
-        std::printf(") over %d frames; reprojection RMS %.3f px, max %.3f px; camera at (%.1f, %.1f, %.1f) mm -> %s\n", n,
-                    cal.reprojection_rms_px, cal.reprojection_max_px, c[0], c[1], c[2], o->out.c_str());
+        std::printf(") over %d frames; reprojection RMS %.3f px, max %.3f px; camera at (%.1f, %.1f, %.1f) mm -> %s\n",
+                    n, cal.reprojection_rms_px, cal.reprojection_max_px, c[0], c[1], c[2], o->out.c_str());
     });
 });
 

@@ -18,7 +18,8 @@ struct Options {
 gl::cli::CommandRegistrar reg("calibrate-camera", [](CLI::App& app) {
     auto o = std::make_shared<Options>();
     auto* sub = app.add_subcommand("calibrate-camera", "camera intrinsics from a chessboard; writes an OpenCV YAML");
-    sub->add_option("--camera", o->camera, "/dev/videoN, an index, a video file, an image pattern, or sim (synthetic board views)")
+    sub->add_option("--camera", o->camera,
+                    "/dev/videoN, an index, a video file, an image pattern, or sim (synthetic board views)")
         ->required();
     sub->add_option("--out", o->out, "intrinsics YAML to write");
     sub->add_option("--cols", o->cols, "inner corners per chessboard row")->check(CLI::Range(3, 50));
@@ -43,15 +44,17 @@ gl::cli::CommandRegistrar reg("calibrate-camera", [](CLI::App& app) {
             gl::vision::Frame f;
             while (cal.views() < o->views && read < o->max_frames && src->read(f)) {
                 ++read;
-                if (cal.add_view(f.image)) std::fprintf(stderr, "calibrate-camera: view %d/%d\n", cal.views(), o->views);
+                if (cal.add_view(f.image))
+                    std::fprintf(stderr, "calibrate-camera: view %d/%d\n", cal.views(), o->views);
             }
         }
         auto in = cal.calibrate();
         gl::vision::save_intrinsics(o->out, in, cal.views());
-        std::printf("calibrate-camera: %d views from %d frames; RMS reprojection %.3f px; fx %.2f fy %.2f cx %.2f cy %.2f; "
-                    "k1 %.4f k2 %.4f -> %s\n",
-                    cal.views(), read, in.rms_px, in.K(0, 0), in.K(1, 1), in.K(0, 2), in.K(1, 2), in.dist.at<double>(0),
-                    in.dist.at<double>(1), o->out.c_str());
+        std::printf(
+            "calibrate-camera: %d views from %d frames; RMS reprojection %.3f px; fx %.2f fy %.2f cx %.2f cy %.2f; "
+            "k1 %.4f k2 %.4f -> %s\n",
+            cal.views(), read, in.rms_px, in.K(0, 0), in.K(1, 1), in.K(0, 2), in.K(1, 2), in.dist.at<double>(0),
+            in.dist.at<double>(1), o->out.c_str());
     });
 });
 

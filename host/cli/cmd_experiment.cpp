@@ -86,8 +86,8 @@ bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string&
         std::string text =
             gl::session::apply_session_overrides(gl::config::read_text_file(file), file, seed, a.generations);
         sd.emplace(gl::trainer::create_session_dir_from_text(dir, text, file));
-        std::printf("%s: new session (%s arm, %s, seed %llu, %d generations)\n", dir.c_str(), arm.c_str(),
-                    file.c_str(), seed, sd->config.ga.generations);
+        std::printf("%s: new session (%s arm, %s, seed %llu, %d generations)\n", dir.c_str(), arm.c_str(), file.c_str(),
+                    seed, sd->config.ga.generations);
     }
     gl::rig::RigSpec spec = a.rig;
     spec.seed = static_cast<unsigned>(sd->config.ga.seed);
@@ -122,9 +122,9 @@ std::optional<gl::report::RobustnessGait> arm_best(const std::vector<gl::report:
         const auto* g = an.find_gait(*an.best_gait);
         if (!best || g->score > best_score) {
             best_score = g->score;
-            best = gl::report::RobustnessGait{arm + " best (seed " + std::to_string(s.seed) + ", gait " +
-                                                  std::to_string(g->gait.gait) + ")",
-                                              g->gait.genes};
+            best = gl::report::RobustnessGait{
+                arm + " best (seed " + std::to_string(s.seed) + ", gait " + std::to_string(g->gait.gait) + ")",
+                g->gait.genes};
         }
     }
     return best;
@@ -133,7 +133,8 @@ std::optional<gl::report::RobustnessGait> arm_best(const std::vector<gl::report:
 gl::cli::CommandRegistrar reg("experiment", [](CLI::App& app) {
     auto a = std::make_shared<ExperimentArgs>();
     auto* sub = app.add_subcommand(
-        "experiment", "Active vs passive back over several GA seeds (the paper's Fig. 8), resumable; payload robustness");
+        "experiment",
+        "Active vs passive back over several GA seeds (the paper's Fig. 8), resumable; payload robustness");
     sub->add_option("--out", a->out, "experiment directory (sub-sessions DIR/active-seedN, DIR/passive-seedN)")
         ->required();
     sub->add_option("--seeds", a->seeds, "GA seeds, comma separated")->delimiter(',')->capture_default_str();
@@ -153,8 +154,9 @@ gl::cli::CommandRegistrar reg("experiment", [](CLI::App& app) {
         ->delimiter(',');
     sub->add_option("--robustness-repeats", a->robustness_repeats, "robustness: trials per gait and payload")
         ->capture_default_str();
-    sub->add_option("--gait", a->gaits,
-                    "robustness only: re-score this gait (name or 12 numbers) instead of running sessions (repeatable)");
+    sub->add_option(
+        "--gait", a->gaits,
+        "robustness only: re-score this gait (name or 12 numbers) instead of running sessions (repeatable)");
     sub->add_flag("--no-reports", a->no_reports, "do not write each sub-session's report.html");
     sub->callback([a] {
         if (a->seeds.empty()) throw std::invalid_argument("--seeds: give at least one seed");
@@ -171,7 +173,8 @@ gl::cli::CommandRegistrar reg("experiment", [](CLI::App& app) {
         std::vector<gl::report::ArmSession> sessions;
         for (auto seed : a->seeds)
             for (const char* arm : {"active", "passive"})
-                sessions.push_back({arm, seed, (fs::path(a->out) / (std::string(arm) + "-seed" + std::to_string(seed))).string()});
+                sessions.push_back(
+                    {arm, seed, (fs::path(a->out) / (std::string(arm) + "-seed" + std::to_string(seed))).string()});
 
         std::signal(SIGINT, gaitlab_experiment_on_sigint);
         std::signal(SIGTERM, gaitlab_experiment_on_sigint);

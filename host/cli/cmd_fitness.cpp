@@ -20,7 +20,8 @@ struct FitnessArgs {
 
 gl::cli::CommandRegistrar reg("fitness", [](CLI::App& app) {
     auto args = std::make_shared<FitnessArgs>();
-    auto* sub = app.add_subcommand("fitness", "score a recorded track (CSV t_s,x_mm,y_mm[,valid]) with the trial energy");
+    auto* sub =
+        app.add_subcommand("fitness", "score a recorded track (CSV t_s,x_mm,y_mm[,valid]) with the trial energy");
     sub->add_option("--track", args->track, "track CSV with header t_s,x_mm,y_mm and optional valid")->required();
     sub->add_option("--energy-mj", args->energy_mj, "energy W of the trial in mJ (> 0)")->required();
     sub->add_option("--session", args->session, "session file whose [fitness] settings to use");

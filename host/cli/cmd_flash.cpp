@@ -58,7 +58,7 @@ struct FlashOptions {
     std::string port;
     std::string hex;
     std::string board = std::string(fl::default_board().name);
-    unsigned baud = 0;   // 0: the board's
+    unsigned baud = 0;  // 0: the board's
     std::string avrdude = "avrdude";
     bool no_wait = false;
     int hello_timeout_ms = 5000;
@@ -88,11 +88,12 @@ void flash(const FlashOptions& o) {
                  o.port.c_str(), std::string(board->description).c_str(), baud);
 
     // -D: the bootloader erases page by page itself (a chip erase is not available through it).
-    const std::vector<std::string> args = {o.avrdude, "-p", "atmega328p", "-c", "arduino", "-P", o.port,
-                                           "-b", std::to_string(baud), "-D", "-U", "flash:w:" + hex + ":i"};
+    const std::vector<std::string> args = {
+        o.avrdude, "-p", "atmega328p",         "-c", "arduino", "-P",
+        o.port,    "-b", std::to_string(baud), "-D", "-U",      "flash:w:" + hex + ":i"};
     fl::AvrdudeLog log;
     const fl::RunEnd end = fl::run_avrdude(args, {o.stall_s, o.total_s}, log, [](std::string_view s) {
-        std::fwrite(s.data(), 1, s.size(), stderr);   // avrdude's progress, as the user expects it
+        std::fwrite(s.data(), 1, s.size(), stderr);  // avrdude's progress, as the user expects it
     });
     const fl::Verdict v = fl::judge(log, end, fl::FlashTarget{o.port, board, baud, o.avrdude});
     if (!v.ok) throw std::runtime_error(v.message());
@@ -112,19 +113,24 @@ void flash(const FlashOptions& o) {
 
 gl::cli::CommandRegistrar reg("flash", [](CLI::App& app) {
     auto o = std::make_shared<FlashOptions>();
-    auto* sub = app.add_subcommand("flash", "flash the robot firmware through the Arduino bootloader (avrdude), then wait for HELLO");
+    auto* sub = app.add_subcommand(
+        "flash", "flash the robot firmware through the Arduino bootloader (avrdude), then wait for HELLO");
     sub->add_option("--port", o->port, "serial port of the board (e.g. /dev/ttyACM0)")->required();
-    sub->add_option("--board", o->board,
-                    "the board and its bootloader, which set the baud rate and the largest image:\n" + fl::boards_help())
+    sub->add_option(
+           "--board", o->board,
+           "the board and its bootloader, which set the baud rate and the largest image:\n" + fl::boards_help())
         ->capture_default_str();
     sub->add_option("--hex", o->hex,
                     "Intel HEX image (default: the host build's copy, avr-firmware/firmware/gaitlab_fw.hex next to "
                     "this program's bin/, else build/avr/firmware/gaitlab_fw.hex under the current directory)");
-    sub->add_option("--baud", o->baud, "override the board's bootloader baud rate: 115200 (optiboot) or 57600 (old Nano)");
+    sub->add_option("--baud", o->baud,
+                    "override the board's bootloader baud rate: 115200 (optiboot) or 57600 (old Nano)");
     sub->add_option("--avrdude", o->avrdude, "avrdude program to run")->capture_default_str();
-    sub->add_option("--stall-timeout", o->stall_s, "stop avrdude after this many seconds without progress")->capture_default_str();
+    sub->add_option("--stall-timeout", o->stall_s, "stop avrdude after this many seconds without progress")
+        ->capture_default_str();
     sub->add_option("--timeout", o->total_s, "stop avrdude after this many seconds in all")->capture_default_str();
-    sub->add_option("--hello-timeout-ms", o->hello_timeout_ms, "how long to wait for the new firmware's HELLO")->capture_default_str();
+    sub->add_option("--hello-timeout-ms", o->hello_timeout_ms, "how long to wait for the new firmware's HELLO")
+        ->capture_default_str();
     sub->add_flag("--no-wait", o->no_wait, "do not wait for HELLO after flashing");
     sub->callback([o] { flash(*o); });
 });

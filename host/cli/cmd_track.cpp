@@ -21,7 +21,8 @@ struct TrackOptions {
     int width = 640, height = 480;
 };
 
-void draw_view(const gl::vision::CapturePoseStream& ps, std::vector<cv::Point2d>& trail, const gl::vision::PoseSample& s) {
+void draw_view(const gl::vision::CapturePoseStream& ps, std::vector<cv::Point2d>& trail,
+               const gl::vision::PoseSample& s) {
     cv::Mat img;
     const cv::Mat& f = ps.last_frame().image;
     if (f.channels() == 1) cv::cvtColor(f, img, cv::COLOR_GRAY2BGR);
@@ -40,7 +41,8 @@ void draw_view(const gl::vision::CapturePoseStream& ps, std::vector<cv::Point2d>
 gl::cli::CommandRegistrar reg("track", [](CLI::App& app) {
     auto o = std::make_shared<TrackOptions>();
     auto* sub = app.add_subcommand("track", "track the robot's IR LED in arena coordinates, write a CSV");
-    sub->add_option("--camera", o->camera, "/dev/videoN, an index, a video file, an image pattern (frames/%04d.png) or sim")
+    sub->add_option("--camera", o->camera,
+                    "/dev/videoN, an index, a video file, an image pattern (frames/%04d.png) or sim")
         ->required();
     sub->add_option("--arena", o->arena, "arena TOML file (e.g. config/arena.toml)")->required();
     sub->add_option("--intrinsics", o->intrinsics, "camera intrinsics YAML from calibrate-camera");
@@ -84,10 +86,11 @@ gl::cli::CommandRegistrar reg("track", [](CLI::App& app) {
             throw std::runtime_error("'" + o->camera + "' ended before the arena tags were found; no track written");
         const auto& cal = ps.tracker().calibration();
         auto st = ps.stats();
-        std::printf("track: %d rows (%d valid) -> %s; tags used %zu, reprojection RMS %.3f px; frames captured %lld, "
-                    "dropped %lld (queue) + %lld (source)\n",
-                    out.rows(), valid, o->out.c_str(), cal.tag_ids.size(), cal.reprojection_rms_px,
-                    (long long)st.captured, (long long)st.dropped_queue, (long long)st.dropped_source);
+        std::printf(
+            "track: %d rows (%d valid) -> %s; tags used %zu, reprojection RMS %.3f px; frames captured %lld, "
+            "dropped %lld (queue) + %lld (source)\n",
+            out.rows(), valid, o->out.c_str(), cal.tag_ids.size(), cal.reprojection_rms_px, (long long)st.captured,
+            (long long)st.dropped_queue, (long long)st.dropped_source);
     });
 });
 

@@ -34,7 +34,6 @@ extern "C" void on_sigint(int) {
     if (g_runner) g_runner->request_stop();
 }
 
-
 gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     auto a = std::make_shared<TrainArgs>();
     auto* sub = app.add_subcommand("train", "Run an unattended GA training session (journaled, resumable)");
@@ -51,14 +50,16 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         std::optional<gl::trainer::SessionDir> sd;
         if (!a->resume.empty()) {
             if (a->seed || a->generations || !a->config.empty())
-                throw std::invalid_argument("--resume continues with the journaled settings: drop --config/--seed/--generations");
+                throw std::invalid_argument(
+                    "--resume continues with the journaled settings: drop --config/--seed/--generations");
             sd.emplace(gl::trainer::resume_session_dir(a->resume));
         } else {
             if (std::filesystem::exists(gl::trainer::journal_path(a->out)))
-                throw std::invalid_argument(a->out + " already holds a session: use --resume " + a->out + " or another --out");
+                throw std::invalid_argument(a->out + " already holds a session: use --resume " + a->out +
+                                            " or another --out");
             std::string file = a->config.empty() ? std::string(GAITLAB_SOURCE_DIR) + "/config/session.toml" : a->config;
-            std::string text = gl::session::apply_session_overrides(gl::config::read_text_file(file), file, a->seed,
-                                                                    a->generations);
+            std::string text =
+                gl::session::apply_session_overrides(gl::config::read_text_file(file), file, a->seed, a->generations);
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
         a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);

@@ -11,9 +11,7 @@ std::map<std::string, SetupFn>& registry() {
 }
 }  // namespace
 
-CommandRegistrar::CommandRegistrar(const char* name, SetupFn setup) {
-    registry().emplace(name, std::move(setup));
-}
+CommandRegistrar::CommandRegistrar(const char* name, SetupFn setup) { registry().emplace(name, std::move(setup)); }
 }  // namespace gl::cli
 
 // NOLINTNEXTLINE(bugprone-exception-escape): only the subcommand set-up before the try throws, and its options are fixed

@@ -11,9 +11,11 @@ public:
     ConfigError(std::string file, int line, std::string key, const std::string& message)
         : std::runtime_error(file + ":" + std::to_string(line) + ": " +
                              (key.empty() ? std::string() : "key '" + key + "': ") + message),
-          file_(std::move(file)), line_(line), key_(std::move(key)) {}
+          file_(std::move(file)),
+          line_(line),
+          key_(std::move(key)) {}
     const std::string& file() const { return file_; }
-    int line() const { return line_; }           // 1-based; 0 when unknown
+    int line() const { return line_; }               // 1-based; 0 when unknown
     const std::string& key() const { return key_; }  // dotted path, e.g. "ga.rho"
 
 private:

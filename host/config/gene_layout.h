@@ -14,14 +14,22 @@ constexpr std::size_t kGeneCount = 12;
 // Index of each gene in the 12-vector (spec §3 order; leg 1 = LH, 2 = LF, 3 = RH, 4 = RF).
 enum GeneIndex : std::size_t {
     kT = 0,
-    kPhi1 = 1, kPsi1 = 2, kPhi2 = 3, kPsi2 = 4, kPhi3 = 5, kPsi3 = 6, kPhi4 = 7, kPsi4 = 8,
-    kPhiB = 9, kPsiB = 10,
+    kPhi1 = 1,
+    kPsi1 = 2,
+    kPhi2 = 3,
+    kPsi2 = 4,
+    kPhi3 = 5,
+    kPsi3 = 6,
+    kPhi4 = 7,
+    kPsi4 = 8,
+    kPhiB = 9,
+    kPsiB = 10,
     kL = 11,
 };
 
 // Names as they appear in files and CSV headers.
-constexpr std::array<std::string_view, kGeneCount> kGeneNames = {
-    "T_ms", "phi1", "psi1", "phi2", "psi2", "phi3", "psi3", "phi4", "psi4", "phib", "psib", "L_mm"};
+constexpr std::array<std::string_view, kGeneCount> kGeneNames = {"T_ms", "phi1", "psi1", "phi2", "psi2", "phi3",
+                                                                 "psi3", "phi4", "psi4", "phib", "psib", "L_mm"};
 
 // Index of phase phi of limb i (0..3 legs, 4 = back) and of its duty psi.
 constexpr std::size_t phase_index(std::size_t limb) { return 1 + 2 * limb; }

@@ -8,15 +8,15 @@
 namespace gl::config {
 namespace {
 
-void read_float(const TomlReader& r, const toml::table& t, std::string_view key, const std::string& path,
-                float& out, double min, double max) {
+void read_float(const TomlReader& r, const toml::table& t, std::string_view key, const std::string& path, float& out,
+                double min, double max) {
     double v = out;
     r.read(t, key, path, v, min, max);
     out = static_cast<float>(v);
 }
 
-void read_u16(const TomlReader& r, const toml::table& t, std::string_view key, const std::string& path,
-              uint16_t& out, long long min, long long max) {
+void read_u16(const TomlReader& r, const toml::table& t, std::string_view key, const std::string& path, uint16_t& out,
+              long long min, long long max) {
     int v = out;
     r.read(t, key, path, v, min, max);
     out = static_cast<uint16_t>(v);
@@ -69,10 +69,11 @@ RobotConfig load_robot_text(std::string_view text, const std::string& source) {
             const std::string path = "servo[" + std::to_string(i) + "]";
             const toml::table* t = (*arr)[i].as_table();
             if (!t) r.fail(&(*arr)[i], path, "must be a table");
-            r.reject_unknown_keys(*t, path, {"channel", "centre_us", "direction", "us_per_rad", "zero_angle_rad",
-                                             "min_us", "max_us"});
+            r.reject_unknown_keys(
+                *t, path, {"channel", "centre_us", "direction", "us_per_rad", "zero_angle_rad", "min_us", "max_us"});
             int ch = -1;
-            if (!t->get("channel")) r.fail(t, path + ".channel", "missing (0..8: leg i front = 2i, rear = 2i+1, back = 8)");
+            if (!t->get("channel"))
+                r.fail(t, path + ".channel", "missing (0..8: leg i front = 2i, rear = 2i+1, back = 8)");
             r.read(*t, "channel", path, ch, 0, hal::kServoCount - 1);
             if (servo_node[ch]) r.fail(t, path + ".channel", "channel " + std::to_string(ch) + " given twice");
             servo_node[ch] = t;
@@ -95,7 +96,8 @@ RobotConfig load_robot_text(std::string_view text, const std::string& source) {
     if (shape_changed) {
         RobotConfig derived = cfg;
         if (!set_standing_zero_angles(derived))
-            r.fail(root.get("path") ? root.get("path") : root.get("leg"), "path", "standing foot unreachable by the IK");
+            r.fail(root.get("path") ? root.get("path") : root.get("leg"), "path",
+                   "standing foot unreachable by the IK");
         for (uint8_t ch = 0; ch + 1 < hal::kServoCount; ++ch)  // leg servos only; the back stays flat
             if (!zero_given[ch]) cfg.servo[ch].zero_angle_rad = derived.servo[ch].zero_angle_rad;
     }

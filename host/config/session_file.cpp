@@ -8,7 +8,9 @@ namespace gl::config {
 namespace {
 
 // spec §3 validity limits: bounds and frozen values must stay inside what the firmware accepts.
-struct Range { double lo, hi; };
+struct Range {
+    double lo, hi;
+};
 Range validity(std::size_t gene) {
     if (gene == kT) return {100, 5000};
     if (gene == kL) return {0, 60};
@@ -26,8 +28,9 @@ void read_bounds(const TomlReader& r, const toml::table& t, SearchSpace& s) {
         Range lim = validity(*gi);
         if (lo > hi) r.fail(&v, key, "lower bound above upper bound");
         if (lo < lim.lo || hi > lim.hi)
-            r.fail(&v, key, "bounds must lie within the validity range [" + std::to_string(lim.lo) + ", " +
-                                std::to_string(lim.hi) + "]");
+            r.fail(&v, key,
+                   "bounds must lie within the validity range [" + std::to_string(lim.lo) + ", " +
+                       std::to_string(lim.hi) + "]");
         s.lower[*gi] = lo;
         s.upper[*gi] = hi;
     }
@@ -47,9 +50,9 @@ void read_frozen(const TomlReader& r, const toml::table& t, SearchSpace& s) {
 }
 
 void read_ga(const TomlReader& r, const toml::table& t, GaConfig& g) {
-    r.reject_unknown_keys(t, "ga", {"generations", "archive_size", "initial_gaits", "first_random",
-                                    "random_per_generation", "mutation_per_generation",
-                                    "pairing_per_generation", "rho", "mutation_probability", "seed"});
+    r.reject_unknown_keys(t, "ga",
+                          {"generations", "archive_size", "initial_gaits", "first_random", "random_per_generation",
+                           "mutation_per_generation", "pairing_per_generation", "rho", "mutation_probability", "seed"});
     r.read(t, "generations", "ga", g.generations, 1, 1000);
     r.read(t, "archive_size", "ga", g.archive_size, 1, 1000);
     r.read(t, "first_random", "ga", g.first_random, 0, 1000);
@@ -75,9 +78,9 @@ void read_ga(const TomlReader& r, const toml::table& t, GaConfig& g) {
 }
 
 void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
-    r.reject_unknown_keys(t, "trial", {"repeats", "cycles", "non_motion_threshold_mm", "non_motion_window_s",
-                                       "max_retries", "alternate_direction", "pose_timeout_s",
-                                       "done_timeout_s", "settle_s"});
+    r.reject_unknown_keys(t, "trial",
+                          {"repeats", "cycles", "non_motion_threshold_mm", "non_motion_window_s", "max_retries",
+                           "alternate_direction", "pose_timeout_s", "done_timeout_s", "settle_s"});
     r.read(t, "repeats", "trial", c.repeats, 1, 100);
     r.read(t, "cycles", "trial", c.cycles, 1, 100);
     r.read(t, "non_motion_threshold_mm", "trial", c.non_motion_threshold_mm, 0.0, 1000.0);
@@ -90,8 +93,9 @@ void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
 }
 
 void read_fitness(const TomlReader& r, const toml::table& t, FitnessConfig& f) {
-    r.reject_unknown_keys(t, "fitness", {"kv", "kd", "kw", "min_distance_mm", "path_step_mm", "median_window",
-                                         "smooth_window", "max_invalid_fraction", "max_gap_s", "min_samples"});
+    r.reject_unknown_keys(t, "fitness",
+                          {"kv", "kd", "kw", "min_distance_mm", "path_step_mm", "median_window", "smooth_window",
+                           "max_invalid_fraction", "max_gap_s", "min_samples"});
     r.read(t, "kv", "fitness", f.kv, 0.0, 10.0);
     r.read(t, "kd", "fitness", f.kd, 0.0, 10.0);
     r.read(t, "kw", "fitness", f.kw, 0.0, 10.0);
@@ -117,9 +121,7 @@ std::string read_text_file(const std::string& path) {
     return ss.str();
 }
 
-SessionConfig load_session_file(const std::string& path) {
-    return load_session_text(read_text_file(path), path);
-}
+SessionConfig load_session_file(const std::string& path) { return load_session_text(read_text_file(path), path); }
 
 SessionConfig load_session_text(std::string_view text, const std::string& source) {
     TomlReader r(source);

@@ -21,8 +21,7 @@ void TomlReader::fail(const toml::node* node, const std::string& key, const std:
     throw ConfigError(file_, line, key, msg);
 }
 
-const toml::table* TomlReader::table(const toml::table& t, std::string_view key,
-                                     const std::string& path) const {
+const toml::table* TomlReader::table(const toml::table& t, std::string_view key, const std::string& path) const {
     const toml::node* n = t.get(key);
     if (!n) return nullptr;
     if (!n->is_table()) fail(n, join(path, key), "must be a table");
@@ -38,28 +37,28 @@ double TomlReader::number(const toml::node& n, const std::string& path) const {
     fail(&n, path, "must be a number");
 }
 
-void TomlReader::read(const toml::table& t, std::string_view key, const std::string& path, double& out,
-                      double min, double max) const {
+void TomlReader::read(const toml::table& t, std::string_view key, const std::string& path, double& out, double min,
+                      double max) const {
     const toml::node* n = t.get(key);
     if (!n) return;
     const std::string full = join(path, key);
     double v = number(*n, full);
     if (v < min || v > max)
-        fail(n, full, "value " + std::to_string(v) + " outside [" + std::to_string(min) + ", " +
-                          std::to_string(max) + "]");
+        fail(n, full,
+             "value " + std::to_string(v) + " outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     out = v;
 }
 
-void TomlReader::read(const toml::table& t, std::string_view key, const std::string& path, int& out,
-                      long long min, long long max) const {
+void TomlReader::read(const toml::table& t, std::string_view key, const std::string& path, int& out, long long min,
+                      long long max) const {
     const toml::node* n = t.get(key);
     if (!n) return;
     const std::string full = join(path, key);
     auto v = n->value_exact<int64_t>();
     if (!v) fail(n, full, "must be an integer");
     if (*v < min || *v > max)
-        fail(n, full, "value " + std::to_string(*v) + " outside [" + std::to_string(min) + ", " +
-                          std::to_string(max) + "]");
+        fail(n, full,
+             "value " + std::to_string(*v) + " outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     out = static_cast<int>(*v);
 }
 
@@ -71,8 +70,7 @@ void TomlReader::read(const toml::table& t, std::string_view key, const std::str
     out = *v;
 }
 
-void TomlReader::read(const toml::table& t, std::string_view key, const std::string& path,
-                      std::string& out) const {
+void TomlReader::read(const toml::table& t, std::string_view key, const std::string& path, std::string& out) const {
     const toml::node* n = t.get(key);
     if (!n) return;
     auto v = n->value_exact<std::string>();

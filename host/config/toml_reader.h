@@ -24,14 +24,13 @@ public:
     const toml::table* table(const toml::table& t, std::string_view key, const std::string& path) const;
 
     // Each read leaves `out` untouched when the key is absent (keeping the default).
-    void read(const toml::table& t, std::string_view key, const std::string& path, double& out,
-              double min, double max) const;
-    void read(const toml::table& t, std::string_view key, const std::string& path, int& out,
-              long long min, long long max) const;
+    void read(const toml::table& t, std::string_view key, const std::string& path, double& out, double min,
+              double max) const;
+    void read(const toml::table& t, std::string_view key, const std::string& path, int& out, long long min,
+              long long max) const;
     void read(const toml::table& t, std::string_view key, const std::string& path, bool& out) const;
     void read(const toml::table& t, std::string_view key, const std::string& path, std::string& out) const;
-    void read(const toml::table& t, std::string_view key, const std::string& path,
-              std::vector<std::string>& out) const;
+    void read(const toml::table& t, std::string_view key, const std::string& path, std::vector<std::string>& out) const;
 
     // A number (integer or float) node as double, or an error naming the key.
     double number(const toml::node& n, const std::string& path) const;

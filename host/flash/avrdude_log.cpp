@@ -25,7 +25,8 @@ bool starts(const std::string& s, std::string_view what) { return s.rfind(what, 
 
 // "avrdude error: ..." (7.x) or "Error: ..." (8.x), likewise warnings and OS errors.
 bool is_error_or_warning(const std::string& lc) {
-    for (std::string_view p : {"avrdude error", "avrdude warning", "avrdude os error", "error:", "warning:", "os error:"})
+    for (std::string_view p :
+         {"avrdude error", "avrdude warning", "avrdude os error", "error:", "warning:", "os error:"})
         if (starts(lc, p)) return true;
     return false;
 }
@@ -54,7 +55,7 @@ void AvrdudeLog::feed(std::string_view chunk) {
             partial_ += c;
         }
     }
-    if (!partial_.empty()) line(partial_, false);   // a progress bar grows on an open line
+    if (!partial_.empty()) line(partial_, false);  // a progress bar grows on an open line
 }
 
 void AvrdudeLog::finish() {
@@ -64,10 +65,12 @@ void AvrdudeLog::finish() {
 
 void AvrdudeLog::bar(std::string_view l) {
     const bool writing = l.substr(0, 7) == "Writing";
-    if (!writing && !write_started()) return;   // the reads before the write (signature, ...)
+    if (!writing && !write_started()) return;  // the reads before the write (signature, ...)
     const size_t open = l.find('|');
     const size_t close = l.find('|', open + 1);
-    int pct = int(std::count(l.begin() + long(open), close == std::string_view::npos ? l.end() : l.begin() + long(close), '#')) * 2;
+    int pct = int(std::count(l.begin() + long(open),
+                             close == std::string_view::npos ? l.end() : l.begin() + long(close), '#')) *
+              2;
     if (close != std::string_view::npos) {
         unsigned v = 0;
         if (std::sscanf(std::string(l.substr(close + 1)).c_str(), " %u%%", &v) == 1) pct = int(v);
@@ -102,17 +105,18 @@ void AvrdudeLog::line(std::string_view raw, bool complete) {
         std::string v = lc.substr(sig + 19);
         unsigned a = 0, b = 0, c = 0;
         if (starts(v, "0x") && std::sscanf(v.c_str() + 2, "%2x%2x%2x", &a, &b, &c) == 3)
-            signature_ = a << 16 | b << 8 | c;   // 7.x: 0x1e950f
+            signature_ = a << 16 | b << 8 | c;  // 7.x: 0x1e950f
         else if (std::sscanf(v.c_str(), "%2x %2x %2x", &a, &b, &c) == 3)
-            signature_ = a << 16 | b << 8 | c;   // 8.x: 1E 95 0F
+            signature_ = a << 16 | b << 8 | c;  // 8.x: 1E 95 0F
     }
     if (has(lc, "expected signature for")) {
         reached_ = true;
         signature_rejected_ = true;
     }
     if (has(lc, "reading input file") || has(lc, "from input file") ||
-        (starts(lc, "avrdude: writing ") && has(lc, "bytes flash")) || (starts(lc, "writing ") && has(lc, "bytes to flash")))
-        reached_ = true;   // avrdude reads the file and writes only after the handshake and signature
+        (starts(lc, "avrdude: writing ") && has(lc, "bytes flash")) ||
+        (starts(lc, "writing ") && has(lc, "bytes to flash")))
+        reached_ = true;  // avrdude reads the file and writes only after the handshake and signature
     if (has(lc, "bytes of flash verified")) {
         verified_ = true;
         ++progress_;
@@ -128,14 +132,14 @@ void AvrdudeLog::line(std::string_view raw, bool complete) {
         file_failed_ = true;
     unsigned dev = 0, in = 0, addr = 0;
     const size_t d = lc.find("device 0x");
-    if (d != std::string::npos && std::sscanf(lc.c_str() + d, "device 0x%x != input 0x%x at addr 0x%x", &dev, &in, &addr) == 3 &&
-        !mismatch_)
+    if (d != std::string::npos &&
+        std::sscanf(lc.c_str() + d, "device 0x%x != input 0x%x at addr 0x%x", &dev, &in, &addr) == 3 && !mismatch_)
         mismatch_ = VerifyMismatch{addr, dev, in};
     if (reached_ && !was_reached) ++progress_;
 
     const bool err = is_error_or_warning(lc);
     const bool continuation = in_error_ && (raw.front() == ' ' || raw.front() == '\t');
-    if (has(lc, "ioctl(\"tiocm")) {   // DTR/RTS on a port without modem lines: harmless
+    if (has(lc, "ioctl(\"tiocm")) {  // DTR/RTS on a port without modem lines: harmless
         in_error_ = false;
         return;
     }
@@ -174,16 +178,19 @@ Verdict judge(const AvrdudeLog& log, const RunEnd& end, const FlashTarget& t) {
     const std::string board = t.board ? std::string(t.board->name) : std::string("?");
     const auto stopped_by_us = [&] {
         return end.limit == RunEnd::Limit::stall
-                   ? "avrdude made no progress for " + std::to_string(int(end.limit_seconds + 0.5)) + " s and was stopped"
+                   ? "avrdude made no progress for " + std::to_string(int(end.limit_seconds + 0.5)) +
+                         " s and was stopped"
                    : "avrdude was still running after the " + std::to_string(int(end.limit_seconds + 0.5)) +
                          " s limit and was stopped";
     };
-    const std::string not_answering = "the board stopped answering: check its power and USB cable, and that nothing "
-                                      "resets it (a shield on the reset line, a brown-out from the servos), then flash again";
+    const std::string not_answering =
+        "the board stopped answering: check its power and USB cable, and that nothing "
+        "resets it (a shield on the reset line, a brown-out from the servos), then flash again";
     const std::string no_bootloader =
         "nothing answered the bootloader handshake on " + t.port + " at " + std::to_string(t.baud) +
-        " baud: wrong port (gaitlab ports lists the boards), wrong baud (--board " + board +
-        " talks " + std::to_string(t.baud) + "; the old Nano bootloader talks 57600, optiboot 115200: see --board), "
+        " baud: wrong port (gaitlab ports lists the boards), wrong baud (--board " + board + " talks " +
+        std::to_string(t.baud) +
+        "; the old Nano bootloader talks 57600, optiboot 115200: see --board), "
         "or the board did not reset into its bootloader (no auto-reset: press reset just as avrdude starts)";
 
     if (log.exec_failed()) {
@@ -193,7 +200,8 @@ Verdict judge(const AvrdudeLog& log, const RunEnd& end, const FlashTarget& t) {
     }
     const bool wrong_sig = log.signature_rejected() || (log.signature() && *log.signature() != kAtmega328pSignature);
     if (wrong_sig) {
-        v.what = "the chip's signature is " + (log.signature() ? sig_text(*log.signature()) : std::string("not readable")) +
+        v.what = "the chip's signature is " +
+                 (log.signature() ? sig_text(*log.signature()) : std::string("not readable")) +
                  ", not an ATmega328P's (" + sig_text(kAtmega328pSignature) + ")";
         v.hint = "this board's chip is not the robot's ATmega328P; flash the robot's board";
         return v;
@@ -226,13 +234,15 @@ Verdict judge(const AvrdudeLog& log, const RunEnd& end, const FlashTarget& t) {
             v.hint = "that address is in the bootloader's section (--board " + board + " leaves " +
                      std::to_string(t.board->app_bytes) + " B): is --board right?";
         else
-            v.hint = "the bootloader took the page but the flash reads back different: flash again; a mismatch that "
-                     "comes back at the same address points at worn flash";
+            v.hint =
+                "the bootloader took the page but the flash reads back different: flash again; a mismatch that "
+                "comes back at the same address points at worn flash";
         return v;
     }
     const std::string killed = end.limit != RunEnd::Limit::none ? " (" + stopped_by_us() + ")" : "";
     if (log.verify_started()) {
-        v.what = "verification stopped at " + std::to_string(log.verify_percent()) + " % after the write completed" + killed;
+        v.what =
+            "verification stopped at " + std::to_string(log.verify_percent()) + " % after the write completed" + killed;
         v.hint = not_answering;
         return v;
     }

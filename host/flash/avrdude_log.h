@@ -18,28 +18,28 @@ constexpr uint32_t kAtmega328pSignature = 0x1E950F;
 
 struct VerifyMismatch {
     uint32_t address;
-    unsigned device;   // byte the chip holds
-    unsigned input;    // byte the image has
+    unsigned device;  // byte the chip holds
+    unsigned input;   // byte the image has
 };
 
 class AvrdudeLog {
 public:
-    void feed(std::string_view chunk);   // any split: lines are assembled here
-    void finish();                       // end of output: a last line without '\n' counts too
+    void feed(std::string_view chunk);  // any split: lines are assembled here
+    void finish();                      // end of output: a last line without '\n' counts too
 
-    bool reached() const { return reached_; }           // the bootloader answered
+    bool reached() const { return reached_; }  // the bootloader answered
     int sync_attempts() const { return sync_attempts_; }
     bool write_started() const { return write_percent_ >= 0; }
-    int write_percent() const { return write_percent_; }    // -1 before the write
+    int write_percent() const { return write_percent_; }  // -1 before the write
     bool verify_started() const { return verify_percent_ >= 0; }
     int verify_percent() const { return verify_percent_; }
-    bool verified() const { return verified_; }             // "N bytes of flash verified"
+    bool verified() const { return verified_; }  // "N bytes of flash verified"
     std::optional<uint32_t> signature() const { return signature_; }
-    bool signature_rejected() const { return signature_rejected_; }   // "expected signature for ..."
+    bool signature_rejected() const { return signature_rejected_; }  // "expected signature for ..."
     const std::optional<VerifyMismatch>& mismatch() const { return mismatch_; }
-    bool port_failed() const { return port_failed_; }       // the port could not be opened
-    bool file_failed() const { return file_failed_; }       // avrdude could not read the image
-    bool exec_failed() const { return exec_failed_; }       // avrdude itself could not be run
+    bool port_failed() const { return port_failed_; }  // the port could not be opened
+    bool file_failed() const { return file_failed_; }  // avrdude could not read the image
+    bool exec_failed() const { return exec_failed_; }  // avrdude itself could not be run
     // Bumped whenever the flash gets further (a sync attempt, the handshake, a percent of write
     // or verify, the end): a stall is this number not changing.
     uint64_t progress() const { return progress_; }
@@ -60,16 +60,16 @@ private:
     std::optional<VerifyMismatch> mismatch_;
     uint64_t progress_ = 0;
     enum class Bar { none, init, write, verify } bar_ = Bar::none;
-    bool in_error_ = false;   // the last complete line was an error or warning
+    bool in_error_ = false;  // the last complete line was an error or warning
     std::vector<std::pair<std::string, int>> informative_;
 };
 
 // How avrdude's run ended.
 struct RunEnd {
-    int status = 0;                 // exit status (128 + signal when killed)
-    enum class Limit { none, stall, total } limit = Limit::none;   // we stopped it
-    double limit_seconds = 0;       // the limit that stopped it
-    double seconds = 0;             // how long it ran
+    int status = 0;                                               // exit status (128 + signal when killed)
+    enum class Limit { none, stall, total } limit = Limit::none;  // we stopped it
+    double limit_seconds = 0;                                     // the limit that stopped it
+    double seconds = 0;                                           // how long it ran
 };
 
 struct FlashTarget {
@@ -81,10 +81,10 @@ struct FlashTarget {
 
 struct Verdict {
     bool ok = false;
-    std::string what;     // what happened, e.g. "the write stopped at 38 %"
-    std::string hint;     // what to check
-    std::string quoted;   // avrdude's informative lines, " | " between them
-    std::string message() const;   // what + "; " + hint + " (avrdude: ...)"
+    std::string what;             // what happened, e.g. "the write stopped at 38 %"
+    std::string hint;             // what to check
+    std::string quoted;           // avrdude's informative lines, " | " between them
+    std::string message() const;  // what + "; " + hint + " (avrdude: ...)"
 };
 
 Verdict judge(const AvrdudeLog& log, const RunEnd& end, const FlashTarget& target);

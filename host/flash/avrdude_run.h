@@ -12,8 +12,8 @@
 namespace gl::flash {
 
 struct RunLimits {
-    double stall_s = 30;    // no progress (sync attempt, handshake, percent of write or verify)
-    double total_s = 180;   // the whole run
+    double stall_s = 30;   // no progress (sync attempt, handshake, percent of write or verify)
+    double total_s = 180;  // the whole run
 };
 
 RunEnd run_avrdude(const std::vector<std::string>& argv, const RunLimits& limits, AvrdudeLog& log,

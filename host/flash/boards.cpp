@@ -7,10 +7,10 @@ namespace {
 constexpr Board kBoards[] = {
     {"uno", "Arduino Uno", "optiboot, 512 B boot section", 115200, 32768 - 512, 0xDE,
      "optiboot/optiboot_atmega328.hex"},
-    {"nano", "Arduino Nano (bootloader since 2018)", "optiboot, fused for a 2 KB boot section", 115200,
-     32768 - 2048, 0xDA, "optiboot/optiboot_atmega328.hex"},
-    {"nano-old", "Arduino Nano (old bootloader)", "ATmegaBOOT_168_atmega328, 2 KB boot section", 57600,
-     32768 - 2048, 0xDA, "atmega/ATmegaBOOT_168_atmega328.hex"},
+    {"nano", "Arduino Nano (bootloader since 2018)", "optiboot, fused for a 2 KB boot section", 115200, 32768 - 2048,
+     0xDA, "optiboot/optiboot_atmega328.hex"},
+    {"nano-old", "Arduino Nano (old bootloader)", "ATmegaBOOT_168_atmega328, 2 KB boot section", 57600, 32768 - 2048,
+     0xDA, "atmega/ATmegaBOOT_168_atmega328.hex"},
 };
 
 }  // namespace

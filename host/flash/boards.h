@@ -19,10 +19,10 @@ struct Board {
     std::string_view bootloader_file;  // the bootloader's image, under the Arduino core's bootloaders/
 };
 
-const Board& default_board();               // the Uno
+const Board& default_board();  // the Uno
 const Board* find_board(std::string_view name);
-std::string board_names();                  // "uno, nano, nano-old"
-std::string boards_help();                  // one line per board for --help
+std::string board_names();  // "uno, nano, nano-old"
+std::string boards_help();  // one line per board for --help
 
 // The boot section a high fuse selects on the ATmega328P (BOOTSZ1:0: 11 = 512 B ... 00 = 4 KB)
 // and whether BOOTRST sends the reset there.

@@ -84,7 +84,8 @@ HexImage parse_intel_hex(std::istream& in, const std::string& name) {
         std::vector<uint8_t> rec;
         for (size_t i = 1; i < line.size(); i += 2) rec.push_back(uint8_t(nibble(line[i]) << 4 | nibble(line[i + 1])));
         if (rec.size() < 5)
-            fail("record of " + std::to_string(rec.size()) + " bytes is too short (length, address, type and "
+            fail("record of " + std::to_string(rec.size()) +
+                 " bytes is too short (length, address, type and "
                  "checksum take 5)");
         const size_t len = rec[0];
         if (rec.size() != len + 5)
@@ -93,13 +94,15 @@ HexImage parse_intel_hex(std::istream& in, const std::string& name) {
         uint8_t sum = 0;
         for (size_t i = 0; i + 1 < rec.size(); ++i) sum = uint8_t(sum + rec[i]);
         const uint8_t want = uint8_t(0x100 - sum);
-        if (rec.back() != want) fail("checksum mismatch (the record says " + hex2(rec.back()) + ", its bytes need " + hex2(want) + ")");
+        if (rec.back() != want)
+            fail("checksum mismatch (the record says " + hex2(rec.back()) + ", its bytes need " + hex2(want) + ")");
         const unsigned type = rec[3];
         const uint32_t addr = (uint32_t(rec[1]) << 8) | rec[2];
         const uint8_t* data = rec.data() + 4;
         auto need_len = [&](size_t n) {
             if (len != n)
-                fail(std::string(std::string_view("aeiou").find(type_name(type)[0]) != std::string_view::npos ? "an " : "a ") +
+                fail(std::string(std::string_view("aeiou").find(type_name(type)[0]) != std::string_view::npos ? "an "
+                                                                                                              : "a ") +
                      type_name(type) + " record carries " + std::to_string(n) + " data bytes, this one " +
                      std::to_string(len));
         };
@@ -121,13 +124,13 @@ HexImage parse_intel_hex(std::istream& in, const std::string& name) {
             break;
         case 0x03:
         case 0x05:
-            need_len(4);   // a start address: the bootloader has no use for it
+            need_len(4);  // a start address: the bootloader has no use for it
             break;
-        default:
-            fail("unknown record type " + hex2(type));
+        default: fail("unknown record type " + hex2(type));
         }
     }
-    if (!end) throw HexError(name + ": no end-of-file record after line " + std::to_string(lineno) + " (truncated file?)");
+    if (!end)
+        throw HexError(name + ": no end-of-file record after line " + std::to_string(lineno) + " (truncated file?)");
     std::stable_sort(img.chunks.begin(), img.chunks.end(),
                      [](const HexChunk& a, const HexChunk& b) { return a.address < b.address; });
     for (size_t i = 1; i < img.chunks.size(); ++i) {

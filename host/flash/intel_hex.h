@@ -23,9 +23,9 @@ struct HexChunk {
 };
 
 struct HexImage {
-    std::vector<HexChunk> chunks;   // sorted by address, non-overlapping
-    size_t data_bytes() const;       // bytes the data records carry
-    uint32_t end() const;            // one past the highest byte written (0 if none)
+    std::vector<HexChunk> chunks;  // sorted by address, non-overlapping
+    size_t data_bytes() const;     // bytes the data records carry
+    uint32_t end() const;          // one past the highest byte written (0 if none)
     // The image as flash contents of `size` bytes, unwritten bytes = fill. Throws HexError when
     // the image reaches past size.
     std::vector<uint8_t> flat(uint32_t size, uint8_t fill = 0xFF) const;

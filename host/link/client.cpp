@@ -11,14 +11,13 @@ namespace gl::link {
 namespace asio = boost::asio;
 
 std::string describe_nack(uint8_t acked_type, proto::NackCode code, uint8_t param) {
-    std::string s = std::string(proto::type_name(acked_type)) + " refused: " +
-                    proto::nack_name(static_cast<uint8_t>(code));
+    std::string s =
+        std::string(proto::type_name(acked_type)) + " refused: " + proto::nack_name(static_cast<uint8_t>(code));
     if (param != proto::kParamNone) {
         // Gene indices name themselves; other commands use field / leg indices.
         if (acked_type == proto::kSetGait || acked_type == proto::kStartTrial)
             s += std::string(" (") + proto::param_name(param) + ")";
-        else
-            s += " (field " + std::to_string(param) + ")";
+        else s += " (field " + std::to_string(param) + ")";
     }
     return s;
 }
@@ -26,8 +25,7 @@ std::string describe_nack(uint8_t acked_type, proto::NackCode code, uint8_t para
 NackError::NackError(uint8_t t, proto::NackCode c, uint8_t p)
     : std::runtime_error(describe_nack(t, c, p)), acked_type(t), code(c), param(p) {}
 
-Client::Client(ClientOptions opts)
-    : opts_(std::move(opts)), work_(asio::make_work_guard(io_)), port_(io_) {
+Client::Client(ClientOptions opts) : opts_(std::move(opts)), work_(asio::make_work_guard(io_)), port_(io_) {
     // A random first seq, so a restarted host never collides with the seq the firmware
     // remembers from the previous host process (which would skip the command as a repeat).
     next_seq_ = static_cast<uint8_t>(std::random_device{}());
@@ -71,8 +69,7 @@ proto::HelloBody Client::connect() {
             std::vector<uint8_t> body = command_empty(proto::kHelloRequest);
             proto::Reader r(body.data(), body.size());
             proto::HelloBody h;
-            if (!proto::read(r, h) || !r.at_end())
-                throw LinkError("malformed HELLO from " + opts_.port);
+            if (!proto::read(r, h) || !r.at_end()) throw LinkError("malformed HELLO from " + opts_.port);
             got = h;
         } catch (const LinkError& e) {
             last_error = e.what();
@@ -81,17 +78,15 @@ proto::HelloBody Client::connect() {
     }
     if (!got) {
         disconnect();
-        throw LinkError("no HELLO from " + opts_.port + " within " +
-                        std::to_string(opts_.hello_timeout.count()) +
+        throw LinkError("no HELLO from " + opts_.port + " within " + std::to_string(opts_.hello_timeout.count()) +
                         " ms: is a board running gaitlab firmware on this port? (" + last_error + ")");
     }
     if (!proto::version_compatible(got->proto_major)) {
         disconnect();
         throw IncompatibleFirmware(
-            "the firmware on " + opts_.port + " speaks protocol " + std::to_string(got->proto_major) +
-            "." + std::to_string(got->proto_minor) + " but this host speaks " +
-            std::to_string(proto::kProtocolMajor) + "." + std::to_string(proto::kProtocolMinor) +
-            ": flash matching firmware (gaitlab flash) or update the host");
+            "the firmware on " + opts_.port + " speaks protocol " + std::to_string(got->proto_major) + "." +
+            std::to_string(got->proto_minor) + " but this host speaks " + std::to_string(proto::kProtocolMajor) + "." +
+            std::to_string(proto::kProtocolMinor) + ": flash matching firmware (gaitlab flash) or update the host");
     }
     std::lock_guard<std::mutex> l(m_);
     hello_ = got;
@@ -208,8 +203,7 @@ void Client::on_frame(const proto::Frame& f) {
             if (proto::decode(f, e)) events_.push_back(e);
             break;
         }
-        default:
-            break;
+        default: break;
         }
     }
     cv_.notify_all();
@@ -233,8 +227,7 @@ void Client::write_frame(const proto::Frame& f) {
 std::vector<uint8_t> Client::command(proto::Frame f) {
     std::lock_guard<std::mutex> one(command_m_);
     std::unique_lock<std::mutex> l(m_);
-    if (!connected_)
-        throw LinkError("not connected to " + opts_.port + (failure_.empty() ? "" : ": " + failure_));
+    if (!connected_) throw LinkError("not connected to " + opts_.port + (failure_.empty() ? "" : ": " + failure_));
     f.seq = next_seq_++;
     ++stats_.commands;
     for (int attempt = 0; attempt < opts_.attempts; ++attempt) {
@@ -269,8 +262,8 @@ std::vector<uint8_t> Client::command(proto::Frame f) {
     }
     awaiting_seq_.reset();
     ++stats_.timeouts;
-    throw LinkError(std::string("no reply from ") + opts_.port + " to " + proto::type_name(f.type) +
-                    " after " + std::to_string(opts_.attempts) + " attempts");
+    throw LinkError(std::string("no reply from ") + opts_.port + " to " + proto::type_name(f.type) + " after " +
+                    std::to_string(opts_.attempts) + " attempts");
 }
 
 std::vector<uint8_t> Client::command_empty(uint8_t type) {
@@ -283,9 +276,7 @@ void Client::set_link_config(uint16_t failsafe_ms, uint16_t telemetry_ms) {
     command(proto::LinkConfigWire{failsafe_ms, telemetry_ms});
 }
 
-void Client::start_trial(uint16_t cycles, int8_t direction) {
-    command(proto::StartTrialWire{cycles, direction});
-}
+void Client::start_trial(uint16_t cycles, int8_t direction) { command(proto::StartTrialWire{cycles, direction}); }
 
 namespace {
 template <class T>

@@ -28,9 +28,9 @@ using namespace std::chrono_literals;
 struct ClientOptions {
     std::string port;
     unsigned baud = 115200;
-    std::chrono::milliseconds reply_timeout = 150ms;  // per attempt
-    int attempts = 6;                                 // first try + retransmissions
-    std::chrono::milliseconds hello_timeout = 4000ms; // covers an Arduino auto-reset on open
+    std::chrono::milliseconds reply_timeout = 150ms;     // per attempt
+    int attempts = 6;                                    // first try + retransmissions
+    std::chrono::milliseconds hello_timeout = 4000ms;    // covers an Arduino auto-reset on open
     std::chrono::milliseconds keepalive_period = 150ms;  // PINGs keep the firmware failsafe quiet
 };
 
@@ -100,7 +100,7 @@ public:
     void clear_fault() { command_empty(proto::kClearFault); }
     proto::StatusWire status();
     std::optional<proto::TrialDoneWire> trial_result();  // nullopt when the board has none
-    uint32_t ping();                                       // returns the board's uptime in ms
+    uint32_t ping();                                     // returns the board's uptime in ms
 
     // Device streams.
     std::optional<proto::TrialDoneWire> wait_trial_done(std::chrono::milliseconds timeout);

@@ -12,9 +12,9 @@ std::string known_board(int vid, int pid) {
         const char* name;
     };
     static const Known kKnown[] = {
-        {0x2341, 0x0043, "Arduino Uno R3"}, {0x2341, 0x0001, "Arduino Uno"},
-        {0x2341, 0x0243, "Arduino Uno (16U2)"}, {0x2A03, 0x0043, "Arduino Uno (arduino.org)"},
-        {0x1A86, 0x7523, "CH340 (Nano clone)"}, {0x0403, 0x6001, "FTDI FT232R (Nano v3)"},
+        {0x2341, 0x0043, "Arduino Uno R3"},      {0x2341, 0x0001, "Arduino Uno"},
+        {0x2341, 0x0243, "Arduino Uno (16U2)"},  {0x2A03, 0x0043, "Arduino Uno (arduino.org)"},
+        {0x1A86, 0x7523, "CH340 (Nano clone)"},  {0x0403, 0x6001, "FTDI FT232R (Nano v3)"},
         {0x10C4, 0xEA60, "CP210x (Nano clone)"},
     };
     for (const auto& k : kKnown)
@@ -24,7 +24,7 @@ std::string known_board(int vid, int pid) {
 
 namespace {
 std::string str(const char* s) { return s ? s : ""; }
-}
+}  // namespace
 
 std::vector<PortInfo> list_ports() {
     sp_port** ports = nullptr;

@@ -16,7 +16,8 @@ std::vector<const GaitStats*> SessionAnalysis::ranking(int n) const {
     std::vector<const GaitStats*> out;
     for (const auto& g : gaits)
         if (g.scored) out.push_back(&g);
-    std::stable_sort(out.begin(), out.end(), [](const GaitStats* a, const GaitStats* b) { return a->score > b->score; });
+    std::stable_sort(out.begin(), out.end(),
+                     [](const GaitStats* a, const GaitStats* b) { return a->score > b->score; });
     if (n > 0 && static_cast<int>(out.size()) > n) out.resize(static_cast<std::size_t>(n));
     return out;
 }
@@ -57,8 +58,9 @@ SessionAnalysis analyse_session(const trainer::Journal& journal) {
     for (const auto& t : trials) {
         ++a.attempts;
         auto it = index.find(t.label.gait);
-        if (it == index.end()) throw std::runtime_error(a.journal_path + ": trial " + std::to_string(t.id) +
-                                                        " names unknown gait " + std::to_string(t.label.gait));
+        if (it == index.end())
+            throw std::runtime_error(a.journal_path + ": trial " + std::to_string(t.id) + " names unknown gait " +
+                                     std::to_string(t.label.gait));
         GaitStats& g = a.gaits[it->second];
         ++g.attempts;
         if (!t.valid) {

@@ -16,33 +16,33 @@ namespace gl::report {
 
 struct GaitStats {
     trainer::JournalGait gait;
-    bool scored = false;       // all repeats valid
+    bool scored = false;  // all repeats valid
     int valid_repeats = 0, attempts = 0;
-    double score = 0;          // mean over valid repeats (the GA's score when scored)
+    double score = 0;                                     // mean over valid repeats (the GA's score when scored)
     double v_mm_s = 0, d_mm = 0, lpath_mm = 0, w_mj = 0;  // means over valid repeats
-    std::vector<int64_t> valid_trial_ids;  // journal ids of its valid repeats (their tracks)
+    std::vector<int64_t> valid_trial_ids;                 // journal ids of its valid repeats (their tracks)
 };
 
 struct GenerationStats {
     int generation = 0;
     int planned = 0, scored = 0;
-    std::optional<int> best_gait;      // best scored gait of this generation
-    double best = 0, mean = 0;         // over this generation's scored gaits
+    std::optional<int> best_gait;         // best scored gait of this generation
+    double best = 0, mean = 0;            // over this generation's scored gaits
     std::optional<int> best_so_far_gait;  // best scored gait of generations 1..this
     double best_so_far = 0;
 };
 
 struct TrialCurvePoint {
-    int attempts = 0;       // journaled attempts so far (valid and invalid)
-    int valid_trials = 0;   // valid attempts so far
-    double best = 0;        // best scored gait so far
+    int attempts = 0;      // journaled attempts so far (valid and invalid)
+    int valid_trials = 0;  // valid attempts so far
+    double best = 0;       // best scored gait so far
     int best_gait = 0;
 };
 
 struct InvalidReason {
-    std::string category;   // reason text before the first ':' ("tracking lost")
+    std::string category;  // reason text before the first ':' ("tracking lost")
     int count = 0;
-    std::string example;    // one full reason text
+    std::string example;  // one full reason text
 };
 
 struct SessionAnalysis {
@@ -50,14 +50,14 @@ struct SessionAnalysis {
     std::string session_text, session_source, journal_path;
     int generations_planned = 0;
     int attempts = 0, valid_trials = 0, invalid_trials = 0;
-    bool complete = false;             // every configured generation planned and every gait scored
-    std::vector<GaitStats> gaits;      // gait order
-    std::vector<GenerationStats> generations;  // 1..generations_planned
-    std::vector<TrialCurvePoint> best_vs_trials;  // one point each time the best improved
+    bool complete = false;                         // every configured generation planned and every gait scored
+    std::vector<GaitStats> gaits;                  // gait order
+    std::vector<GenerationStats> generations;      // 1..generations_planned
+    std::vector<TrialCurvePoint> best_vs_trials;   // one point each time the best improved
     std::vector<InvalidReason> invalid_by_reason;  // most frequent first
-    std::optional<int> best_gait;      // overall best scored gait
+    std::optional<int> best_gait;                  // overall best scored gait
 
-    const GaitStats* find_gait(int gait) const;   // nullptr if unknown
+    const GaitStats* find_gait(int gait) const;  // nullptr if unknown
     // Scored gaits, best first (ties: earlier gait), at most n (n <= 0: all).
     std::vector<const GaitStats*> ranking(int n) const;
 };

@@ -16,7 +16,7 @@ namespace {
 
 struct Loaded {
     ArmSession s;
-    std::optional<SessionAnalysis> a;   // empty: no journal yet
+    std::optional<SessionAnalysis> a;  // empty: no journal yet
 };
 
 std::vector<Loaded> load(const std::vector<ArmSession>& sessions) {
@@ -108,10 +108,11 @@ std::string plot(const std::vector<ArmStats>& st, const std::string& data, bool 
     }
     std::string gp = svg_terminal(800, 440) + "set output " + gp_quote(data + "/" + name + ".svg") + "\n" +
                      "set datafile missing '?'\nset xlabel 'generation'\nset format y '%g'\nset grid\n"
-                     "set key top left\nset xtics 1\nset xrange [0.5:" + std::to_string(std::max<std::size_t>(1, longest)) +
-                     ".5]\n";
-    gp += best ? "set title 'Best score so far per generation: mean over seeds, band = min..max'\nset ylabel 'score S'\n"
-               : "set title 'Mean score of each generation: mean over seeds'\nset ylabel 'score S'\n";
+                     "set key top left\nset xtics 1\nset xrange [0.5:" +
+                     std::to_string(std::max<std::size_t>(1, longest)) + ".5]\n";
+    gp += best
+              ? "set title 'Best score so far per generation: mean over seeds, band = min..max'\nset ylabel 'score S'\n"
+              : "set title 'Mean score of each generation: mean over seeds'\nset ylabel 'score S'\n";
     if (!any) {
         gp += "set yrange [0:1]\nset label 99 'no gait scored yet' at graph 0.5, graph 0.5 center\nplot NaN notitle\n";
     } else {
@@ -172,10 +173,9 @@ std::string write_comparison(const std::vector<ArmSession>& sessions, const std:
                             v(g.mean_of_means, g.n_mean > 0)});
         }
         b += "<h3>" + html_escape(a.arm) + "</h3>\n";
-        b += html_table("stats-" + a.arm,
-                        {"generation", "seeds", "best so far: mean", "sd", "min", "max", "seeds scored",
-                         "generation mean"},
-                        rows);
+        b += html_table(
+            "stats-" + a.arm,
+            {"generation", "seeds", "best so far: mean", "sd", "min", "max", "seeds scored", "generation mean"}, rows);
     }
 
     b += "<h2>Final best gaits</h2>\n";

@@ -12,22 +12,22 @@
 namespace gl::report {
 
 struct ArmSession {
-    std::string arm;            // "active", "passive"
+    std::string arm;  // "active", "passive"
     unsigned long long seed = 0;
-    std::string dir;            // the sub-session directory (DIR/active-seed1)
+    std::string dir;  // the sub-session directory (DIR/active-seed1)
 };
 
 struct ArmGeneration {
     int generation = 0;
-    int n = 0;                  // seeds with a best-so-far score at this generation
-    double mean = 0, sd = 0, min = 0, max = 0;   // of the best score so far
-    int n_mean = 0;             // seeds with a scored gait in this generation
-    double mean_of_means = 0;   // mean over those seeds of the generation's mean score
+    int n = 0;                                  // seeds with a best-so-far score at this generation
+    double mean = 0, sd = 0, min = 0, max = 0;  // of the best score so far
+    int n_mean = 0;                             // seeds with a scored gait in this generation
+    double mean_of_means = 0;                   // mean over those seeds of the generation's mean score
 };
 
 struct ArmStats {
     std::string arm;
-    std::vector<ArmGeneration> generations;   // 1..the longest session of the arm
+    std::vector<ArmGeneration> generations;  // 1..the longest session of the arm
 };
 
 // Arms in order of first appearance; sessions without a journal are skipped.

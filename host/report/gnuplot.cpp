@@ -19,7 +19,7 @@ const char* const kMissing =
     "(scripts/setup.sh installs it), or point GAITLAB_GNUPLOT at a gnuplot executable";
 
 bool executable(const std::string& path) {
-    struct stat st{};
+    struct stat st {};
     return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(path.c_str(), X_OK) == 0;
 }
 
@@ -38,7 +38,8 @@ void write_file(const std::string& path, const std::string& text) {
 }
 
 void replace_all(std::string& s, const std::string& from, const std::string& to) {
-    for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
+    for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+        s.replace(p, from.size(), to);
 }
 }  // namespace
 
@@ -117,7 +118,8 @@ std::string run_gnuplot_svg(const std::string& script, const std::string& script
     int rc = ::posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) {
-        if (rc == ENOENT || rc == EACCES) throw GnuplotMissing(std::string(kMissing) + " (" + exe + ": " + std::strerror(rc) + ")");
+        if (rc == ENOENT || rc == EACCES)
+            throw GnuplotMissing(std::string(kMissing) + " (" + exe + ": " + std::strerror(rc) + ")");
         throw std::runtime_error("cannot start " + exe + ": " + std::strerror(rc));
     }
     int status = 0;

@@ -13,11 +13,11 @@ std::string html_escape(const std::string& s) {
     o.reserve(s.size());
     for (char c : s) {
         switch (c) {
-            case '&': o += "&amp;"; break;
-            case '<': o += "&lt;"; break;
-            case '>': o += "&gt;"; break;
-            case '"': o += "&quot;"; break;
-            default: o += c;
+        case '&': o += "&amp;"; break;
+        case '<': o += "&lt;"; break;
+        case '>': o += "&gt;"; break;
+        case '"': o += "&quot;"; break;
+        default: o += c;
         }
     }
     return o;
@@ -66,7 +66,8 @@ std::string html_page(const std::string& title, const std::string& body) {
 }
 
 std::string html_figure(const std::string& id, const std::string& svg, const std::string& caption) {
-    return "<figure class=\"plot\" id=\"" + id + "\">\n" + svg + "\n<figcaption>" + caption + "</figcaption>\n</figure>\n";
+    return "<figure class=\"plot\" id=\"" + id + "\">\n" + svg + "\n<figcaption>" + caption +
+           "</figcaption>\n</figure>\n";
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

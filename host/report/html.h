@@ -7,7 +7,7 @@
 namespace gl::report {
 
 std::string html_escape(const std::string& s);
-std::string num(double x, int significant = 6);        // plain notation (trainer::plain_number)
+std::string num(double x, int significant = 6);  // plain notation (trainer::plain_number)
 // <table id=..><tr><th>..</th>..</tr> ... ; cells are already HTML.
 std::string html_table(const std::string& id, const std::vector<std::string>& header,
                        const std::vector<std::vector<std::string>>& rows);

@@ -47,7 +47,8 @@ std::string score_plot(const SessionAnalysis& a, const std::string& data) {
     std::string gp = svg_terminal(800, 420) + "set output " + gp_quote(data + "/score.svg") + "\n" +
                      "set datafile missing '?'\nset title 'Score per generation'\n"
                      "set xlabel 'generation'\nset ylabel 'score S'\nset format y '%g'\nset grid\n"
-                     "set key top left\nset xtics 1\nset xrange [0.5:" + std::to_string(n) + ".5]\n";
+                     "set key top left\nset xtics 1\nset xrange [0.5:" +
+                     std::to_string(n) + ".5]\n";
     if (!any) {
         gp += "set yrange [0:1]\n" + empty_plot("no gait scored yet");
     } else {
@@ -64,8 +65,8 @@ std::string trajectory_plot(const SessionAnalysis& a, const trainer::Journal& j,
     std::vector<int> gens = trajectory_generations(static_cast<int>(a.generations.size()));
     const int panels = std::max<int>(1, static_cast<int>(gens.size()));
     const int cols = panels == 1 ? 1 : 2, lines = (panels + 1) / 2;
-    std::string gp = svg_terminal(cols * 450, lines * 330) + "set output " + gp_quote(data + "/trajectories.svg") +
-                     "\n";
+    std::string gp =
+        svg_terminal(cols * 450, lines * 330) + "set output " + gp_quote(data + "/trajectories.svg") + "\n";
     gp += "set size ratio -1\nset xrange [-20:" + num(kArenaX + 20) + "]\nset yrange [-20:" + num(kArenaY + 20) +
           "]\nset xtics 100\nset ytics 100\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset key bottom right font ',9'\n";
     gp += "set object 1 rect from 0,0 to " + num(kArenaX) + "," + num(kArenaY) +
@@ -97,14 +98,15 @@ std::string trajectory_plot(const SessionAnalysis& a, const trainer::Journal& j,
         const std::string dat_path = data + "/track-gen" + std::to_string(gen) + ".dat";
         write_text_file(dat_path, dat);
         gp += "set title " +
-              gp_quote("generation " + std::to_string(gen) + ": gait " + std::to_string(g->gait.gait) + ", S = " +
-                       num(g->score, 4) + ", v = " + num(g->v_mm_s, 3) + " mm/s") + " font ',10'\n";
+              gp_quote("generation " + std::to_string(gen) + ": gait " + std::to_string(g->gait.gait) +
+                       ", S = " + num(g->score, 4) + ", v = " + num(g->v_mm_s, 3) + " mm/s") +
+              " font ',10'\n";
         gp += "plot for [i=0:" + std::to_string(blocks - 1) + "] " + gp_quote(dat_path) +
               " index i using 2:3 with lines lw 2 title sprintf('repeat %d', i+1), \\\n  for [i=0:" +
               std::to_string(blocks - 1) + "] " + gp_quote(dat_path) +
               " index i every ::0::0 using 2:3 with points pt 7 ps 0.8 lc rgb 'black' notitle\n";
-        rows.push_back({std::to_string(gen), std::to_string(g->gait.gait), num(g->score), num(g->v_mm_s),
-                        std::to_string(blocks)});
+        rows.push_back(
+            {std::to_string(gen), std::to_string(g->gait.gait), num(g->score), num(g->v_mm_s), std::to_string(blocks)});
     }
     gp += "unset multiplot\n";
     return run_gnuplot_svg(gp, data + "/trajectories.gp", data + "/trajectories.svg", "traj");
@@ -131,7 +133,8 @@ std::string trials_plot(const SessionAnalysis& a, const std::string& data) {
               empty_plot("no gait scored yet");
     } else {
         gp += "set xrange [0:" + std::to_string(std::max(1, a.attempts)) + "]\nset yrange [0:*]\nplot " +
-              gp_quote(dat_path) + " using 1:3 with steps lw 2 lc rgb '#1f5fa8', '' using 1:($5 > 0 ? $3 : NaN) with points pt 7 "
+              gp_quote(dat_path) +
+              " using 1:3 with steps lw 2 lc rgb '#1f5fa8', '' using 1:($5 > 0 ? $3 : NaN) with points pt 7 "
               "lc rgb '#1f5fa8'\n";
     }
     return run_gnuplot_svg(gp, data + "/best-vs-trials.gp", data + "/best-vs-trials.svg", "trials");
@@ -176,8 +179,8 @@ std::string write_report(const gl::trainer::Journal& journal, const std::string&
     for (std::size_t i = 0; i < names.size(); ++i)
         if (cfg.space.frozen[i]) frozen += (frozen.empty() ? "" : ", ") + names[i] + " = " + num(*cfg.space.frozen[i]);
     b += frozen.empty() ? " No frozen genes (active back)." : " Frozen genes: " + frozen + ".";
-    b += "</p>\n<p class=\"note\">Session file as journaled (" + html_escape(a.session_source) + "):</p>\n<pre id=\"session-text\">" +
-         html_escape(a.session_text) + "</pre>\n";
+    b += "</p>\n<p class=\"note\">Session file as journaled (" + html_escape(a.session_source) +
+         "):</p>\n<pre id=\"session-text\">" + html_escape(a.session_text) + "</pre>\n";
 
     b += "<h2>Score per generation</h2>\n";
     b += html_figure("plot-score", score_plot(a, data),
@@ -186,8 +189,8 @@ std::string write_report(const gl::trainer::Journal& journal, const std::string&
     std::vector<std::vector<std::string>> gen_rows;
     for (const auto& g : a.generations)
         gen_rows.push_back({std::to_string(g.generation), std::to_string(g.planned), std::to_string(g.scored),
-                            g.best_gait ? std::to_string(*g.best_gait) : "&ndash;", opt_num(g.best_gait.has_value(), g.best),
-                            opt_num(g.scored > 0, g.mean),
+                            g.best_gait ? std::to_string(*g.best_gait) : "&ndash;",
+                            opt_num(g.best_gait.has_value(), g.best), opt_num(g.scored > 0, g.mean),
                             g.best_so_far_gait ? std::to_string(*g.best_so_far_gait) : "&ndash;",
                             opt_num(g.best_so_far_gait.has_value(), g.best_so_far)});
     b += html_table("generations",

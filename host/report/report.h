@@ -20,7 +20,7 @@ namespace gl::report {
 // Returns the path of the report written (DIR/report.html).
 std::string write_report(const gl::trainer::Journal& journal, const std::string& dir);
 
-std::string report_path(const std::string& dir);       // DIR/report.html
-std::string report_data_dir(const std::string& dir);   // DIR/report-data
+std::string report_path(const std::string& dir);      // DIR/report.html
+std::string report_data_dir(const std::string& dir);  // DIR/report-data
 
 }  // namespace gl::report

@@ -120,13 +120,13 @@ std::string robustness_html(const RobustnessResult& r) {
     std::vector<std::vector<std::string>> rows;
     for (const auto& row : r.rows) {
         auto v = [&](double x) { return row.valid ? num(x) : std::string("&ndash;"); };
-        rows.push_back({html_escape(row.gait), num(row.payload_g), std::to_string(row.valid) + " / " +
-                        std::to_string(row.attempts), v(row.score), v(row.score_sd), v(row.v_mm_s), v(row.d_mm),
-                        v(row.w_mj)});
+        rows.push_back({html_escape(row.gait), num(row.payload_g),
+                        std::to_string(row.valid) + " / " + std::to_string(row.attempts), v(row.score), v(row.score_sd),
+                        v(row.v_mm_s), v(row.d_mm), v(row.w_mj)});
     }
-    return html_table("robustness",
-                      {"gait", "payload (g)", "valid / attempts", "score", "score sd", "speed (mm/s)", "d (mm)", "W (mJ)"},
-                      rows);
+    return html_table(
+        "robustness",
+        {"gait", "payload (g)", "valid / attempts", "score", "score sd", "speed (mm/s)", "d (mm)", "W (mJ)"}, rows);
 }
 
 }  // namespace gl::report

@@ -18,7 +18,7 @@
 namespace gl::report {
 
 struct RobustnessGait {
-    std::string label;     // e.g. "active seed 1 gait 137" or the --gait text
+    std::string label;  // e.g. "active seed 1 gait 137" or the --gait text
     trainer::Genes genes;
 };
 
@@ -51,8 +51,8 @@ struct RobustnessRow {
 };
 
 struct RobustnessResult {
-    std::vector<RobustnessTrial> trials;   // every attempt, in run order
-    std::vector<RobustnessRow> rows;       // per (gait, payload), gait-major
+    std::vector<RobustnessTrial> trials;  // every attempt, in run order
+    std::vector<RobustnessRow> rows;      // per (gait, payload), gait-major
 };
 
 // log: one line per attempt (nullptr: quiet).

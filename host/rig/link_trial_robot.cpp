@@ -12,8 +12,7 @@ using trainer::TrialFailure;
 
 LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, LinkTrialRobotOptions opts)
     : client_(client), robot_(robot), opts_(std::move(opts)), tele_(std::make_shared<TelemetryStats>()) {
-    if (!opts_.sleep)
-        opts_.sleep = [](double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); };
+    if (!opts_.sleep) opts_.sleep = [](double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); };
     if (opts_.keepalive_always) client_.set_keepalive(true);
     auto t = tele_;
     client_.on_telemetry([t](const proto::TelemetryWire& w) {
@@ -68,8 +67,7 @@ void LinkTrialRobot::hold_start_pose(double settle_s) {
 
 void LinkTrialRobot::set_gait(const trainer::Genes& g) {
     for (size_t i = 0; i < g.v.size(); ++i)
-        if (!std::isfinite(g.v[i]))
-            throw std::invalid_argument("gene " + std::to_string(i) + " is not finite");
+        if (!std::isfinite(g.v[i])) throw std::invalid_argument("gene " + std::to_string(i) + " is not finite");
     ensure_link();
     try {
         client_.set_gait(gait_to_wire(trainer::to_firmware_gait(g)));
@@ -141,8 +139,7 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
     if (reason != proto::EndReason::completed && reason != proto::EndReason::stopped_by_host &&
         reason != proto::EndReason::over_current)
         out.failure = std::string("trial ended by the firmware: ") + out.end_reason;
-    else if (done->samples == 0)
-        out.failure = "no current samples (sensor missing?)";
+    else if (done->samples == 0) out.failure = "no current samples (sensor missing?)";
     return out;
 }
 
@@ -154,8 +151,7 @@ void LinkTrialRobot::stop() noexcept {
         // them on at full speed from wherever the robot slumped. So STOP only while a trial runs.
         // (A trial ending between the two commands leaves the STOP to release the standing pose;
         // the next hold_start_pose stands the robot up again.)
-        if (client_.connected() &&
-            client_.status().state == static_cast<uint8_t>(proto::DeviceState::running_trial))
+        if (client_.connected() && client_.status().state == static_cast<uint8_t>(proto::DeviceState::running_trial))
             client_.stop();
     } catch (...) {
     }

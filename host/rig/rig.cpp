@@ -38,7 +38,8 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
     if (sim_robot != sim_camera)
         throw std::invalid_argument(
             "--robot sim needs --camera sim and the other way round: the virtual camera films the physics "
-            "twin (got --robot " + spec.robot + " --camera " + spec.camera + ")");
+            "twin (got --robot " +
+            spec.robot + " --camera " + spec.camera + ")");
 
     link::ClientOptions lo;
     LinkTrialRobotOptions ro;
@@ -107,8 +108,8 @@ std::string Rig::stats() const {
         std::ostringstream o;
         o.precision(3);
         o << "sim: " << s.sim_time_s << " s virtual in " << s.wall_s << " s wall (x" << s.speedup << "), "
-          << s.steps_per_s << " physics steps/s, " << s.frames << " frames (render " << s.render_ms
-          << " ms, track " << s.track_ms << " ms per frame)";
+          << s.steps_per_s << " physics steps/s, " << s.frames << " frames (render " << s.render_ms << " ms, track "
+          << s.track_ms << " ms per frame)";
         return o.str();
     }
 #endif

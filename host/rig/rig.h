@@ -17,15 +17,15 @@
 namespace gl::rig {
 
 struct RigSpec {
-    std::string robot = "sim";      // serial port path, "auto" (find the board by USB VID/PID), or "sim"
-    std::string camera = "sim";     // /dev/videoN, index, video file, image pattern, or "sim"
-    std::string robot_file;         // robot description TOML; empty: built-in defaults
-    std::string arena_file;         // arena TOML; empty: config/arena.toml
-    std::string intrinsics_file;    // camera intrinsics YAML (webcams); empty: estimated from tags
-    std::string eeprom_file;        // sim: the emulated board's EEPROM file; empty: in memory
-    double payload_g = 0;           // sim: extra mass on the body (robustness test)
-    unsigned seed = 1;              // sim: twin and camera noise
-    bool realtime = false;          // sim: pace virtual time to the wall clock
+    std::string robot = "sim";    // serial port path, "auto" (find the board by USB VID/PID), or "sim"
+    std::string camera = "sim";   // /dev/videoN, index, video file, image pattern, or "sim"
+    std::string robot_file;       // robot description TOML; empty: built-in defaults
+    std::string arena_file;       // arena TOML; empty: config/arena.toml
+    std::string intrinsics_file;  // camera intrinsics YAML (webcams); empty: estimated from tags
+    std::string eeprom_file;      // sim: the emulated board's EEPROM file; empty: in memory
+    double payload_g = 0;         // sim: extra mass on the body (robustness test)
+    unsigned seed = 1;            // sim: twin and camera noise
+    bool realtime = false;        // sim: pace virtual time to the wall clock
 };
 
 class Rig {

@@ -15,9 +15,9 @@ SessionState session_state(const std::string& dir) {
 
 const char* to_string(SessionState s) {
     switch (s) {
-        case SessionState::absent: return "absent";
-        case SessionState::incomplete: return "incomplete";
-        case SessionState::complete: return "complete";
+    case SessionState::absent: return "absent";
+    case SessionState::incomplete: return "incomplete";
+    case SessionState::complete: return "complete";
     }
     return "?";
 }

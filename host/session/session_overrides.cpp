@@ -63,7 +63,8 @@ std::string apply_session_overrides(const std::string& text, const std::string& 
     if (seed && t["ga"]["seed"].value<int64_t>() != static_cast<int64_t>(*seed))
         throw std::runtime_error(source + ": could not apply --seed (write ga.seed as a plain key of a [ga] table)");
     if (generations && t["ga"]["generations"].value<int64_t>() != *generations)
-        throw std::runtime_error(source + ": could not apply --generations (write ga.generations as a plain key of a [ga] table)");
+        throw std::runtime_error(
+            source + ": could not apply --generations (write ga.generations as a plain key of a [ga] table)");
     return out;
 }
 

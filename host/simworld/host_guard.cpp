@@ -21,7 +21,10 @@ void CountingTransport::service() { pty_->service(); }
 
 HostSilenceGuard::HostSilenceGuard(double guard_ms, double guard_wait_s, CountingTransport& transport,
                                    const std::atomic<bool>& stop)
-    : guard_us_(static_cast<uint64_t>(guard_ms * 1000)), guard_wait_s_(guard_wait_s), transport_(transport), stop_(stop) {}
+    : guard_us_(static_cast<uint64_t>(guard_ms * 1000)),
+      guard_wait_s_(guard_wait_s),
+      transport_(transport),
+      stop_(stop) {}
 
 void HostSilenceGuard::begin(uint64_t now_us) {
     last_rx_ = transport_.rx_bytes();

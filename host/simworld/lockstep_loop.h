@@ -35,7 +35,7 @@ public:
                  Experimenter& experimenter, VisionPipeline* vision, PoseQueue& poses, VirtualClock& clock,
                  LoopReport& report, const std::atomic<bool>& stop);
 
-    void run();  // until stop is set; throws what the board, the twin or the inline vision throw
+    void run();            // until stop is set; throws what the board, the twin or the inline vision throw
     void apply_reset();    // a pending experimenter request, then the new LED pose published
     void publish_stats();  // the counters to the LoopReport
 

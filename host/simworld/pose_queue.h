@@ -36,8 +36,8 @@ public:
     void push(double t_s, const vision::PoseSample& sample);
     // Camera off: lets a waiting next() compare the clock with its deadline.
     void clock_moved();
-    void open();   // the world started: next() may wait for samples
-    void close();  // the world stopped or failed: next() returns what is queued, then false
+    void open();               // the world started: next() may wait for samples
+    void close();              // the world stopped or failed: next() returns what is queued, then false
     uint64_t dropped() const;  // samples lost to the max_queued limit
 
 private:

@@ -22,7 +22,8 @@ twin::LedPose LoopReport::led() const {
     return led_;
 }
 
-SimStats sim_stats(const LoopStats& l, const VisionCounts& v, uint64_t dropped_poses, double sim_time_s, double wall_s) {
+SimStats sim_stats(const LoopStats& l, const VisionCounts& v, uint64_t dropped_poses, double sim_time_s,
+                   double wall_s) {
     SimStats s;
     s.sim_time_s = sim_time_s;
     s.wall_s = wall_s;

@@ -42,30 +42,30 @@ class EmulatedBoard;
 namespace gl::simworld {
 
 struct SimCameraOptions {
-    bool enabled = true;        // false: no frames at all (poses() never yields a sample)
+    bool enabled = true;  // false: no frames at all (poses() never yields a sample)
     // The vision defaults' 640x480 camera scaled to this size (K scaled). 320x240 tracks the
     // twin's LED within ~0.5 mm (640x480: ~0.15 mm) at a quarter of the render + track cost.
     int width = 320;
     int height = 240;
     double fps = 30;
-    double noise_sigma = 2.0;   // grey levels (VirtualCameraConfig default)
-    bool distortion = true;     // the default barrel distortion (false: an ideal lens)
+    double noise_sigma = 2.0;  // grey levels (VirtualCameraConfig default)
+    bool distortion = true;    // the default barrel distortion (false: an ideal lens)
     double dropout_probability = 0;
 };
 
 struct SimWorldOptions {
     RobotConfig robot = default_robot_config();  // the twin's geometry and servo calibrations
                                                  // (the firmware uses its EEPROM, defaults alike)
-    std::string arena_file;        // empty: <source>/config/arena.toml, else the built-in default arena
-    std::string eeprom_path;       // empty: the board's EEPROM in memory
+    std::string arena_file;                      // empty: <source>/config/arena.toml, else the built-in default arena
+    std::string eeprom_path;                     // empty: the board's EEPROM in memory
     double payload_g = 0;
-    twin::TwinOptions twin;        // robot, payload, seed, walls and timestep are set from the fields here
-    bool walls = true;             // arena walls in the twin's world (twin::ArenaWalls)
-    double timestep_s = 0.002;     // physics step (the twin's MuJoCo timestep; twin default 1 ms, its
-                                   // tests also pass at 2 ms, which doubles the speed; docs/simworld.md)
+    twin::TwinOptions twin;     // robot, payload, seed, walls and timestep are set from the fields here
+    bool walls = true;          // arena walls in the twin's world (twin::ArenaWalls)
+    double timestep_s = 0.002;  // physics step (the twin's MuJoCo timestep; twin default 1 ms, its
+                                // tests also pass at 2 ms, which doubles the speed; docs/simworld.md)
     SimCameraOptions camera;
     double start_x_mm = 300, start_y_mm = 200, start_heading_rad = 0;  // arena centre, facing +x
-    double settle_s = 0.5;         // standing settle of the twin at start() (no board time passes)
+    double settle_s = 0.5;  // standing settle of the twin at start() (no board time passes)
     // The experimenter: while no trial runs, a robot that has fallen or whose LED is within
     // recenter_margin_mm of the arena border is carried back to the start pose (reset_robot()).
     // It happens right after a TRIAL_DONE, so a trial's track is never cut.
@@ -76,13 +76,13 @@ struct SimWorldOptions {
     double recenter_margin_mm = 150;
     bool recenter_every_trial = false;
     bool realtime = false;
-    unsigned seed = 1;             // camera noise, INA219 noise, twin variation
-    double guard_ms = 300;         // host-silence guard (0 = off)
+    unsigned seed = 1;      // camera noise, INA219 noise, twin variation
+    double guard_ms = 300;  // host-silence guard (0 = off)
     double guard_wait_s = 1.0;
-    bool vision_thread = true;     // render + track on a second thread
-    std::string pty_symlink;       // optional symlink to the pty slave
-    uint32_t baud = 115200;        // emulated line rate (0 = ideal wire)
-    size_t max_queued_poses = 4096; // oldest samples are dropped beyond this (a host not reading)
+    bool vision_thread = true;       // render + track on a second thread
+    std::string pty_symlink;         // optional symlink to the pty slave
+    uint32_t baud = 115200;          // emulated line rate (0 = ideal wire)
+    size_t max_queued_poses = 4096;  // oldest samples are dropped beyond this (a host not reading)
 };
 
 // One camera frame: what the tracker reported and where the twin's LED really was.
@@ -93,30 +93,30 @@ struct FrameRecord {
 };
 
 struct SimStats {
-    double sim_time_s = 0;         // board time since start()
-    double wall_s = 0;             // wall time since start()
-    double speedup = 0;            // sim_time_s / wall_s
+    double sim_time_s = 0;  // board time since start()
+    double wall_s = 0;      // wall time since start()
+    double speedup = 0;     // sim_time_s / wall_s
     uint64_t physics_steps = 0;
-    double steps_per_s = 0;        // physics steps per wall second
-    uint64_t frames = 0;           // frames rendered and tracked
+    double steps_per_s = 0;  // physics steps per wall second
+    uint64_t frames = 0;     // frames rendered and tracked
     uint64_t valid_samples = 0;
-    double frames_per_s = 0;       // per wall second
-    double render_ms = 0;          // per frame (mean)
-    double track_ms = 0;           // per frame (mean)
+    double frames_per_s = 0;  // per wall second
+    double render_ms = 0;     // per frame (mean)
+    double track_ms = 0;      // per frame (mean)
     // Where the loop thread's wall time went (seconds).
-    double board_s = 0;            // emulated firmware + UART/pty
-    double physics_s = 0;          // twin.step
-    double vision_inline_s = 0;    // render + track on the loop thread (vision_thread = false)
-    double vision_wait_s = 0;      // loop waiting for the vision thread (pipeline full)
-    double guard_wait_s = 0;       // loop waiting for the host (silence guard)
-    double pace_wait_s = 0;        // realtime pacing
-    uint64_t guard_waits = 0;      // times the guard waited
-    uint64_t guard_timeouts = 0;   // ... and the host stayed silent for guard_wait_s
-    uint64_t host_bytes = 0;       // bytes the host sent
-    uint64_t dropped_poses = 0;    // queue overflow
-    uint64_t resets = 0;           // robot put back at a pose (reset_robot or auto recenter)
-    uint64_t recenters = 0;        // ... of them by auto_recenter
-    bool fallen = false;           // the twin's fallen() at the last check (every 64 steps)
+    double board_s = 0;           // emulated firmware + UART/pty
+    double physics_s = 0;         // twin.step
+    double vision_inline_s = 0;   // render + track on the loop thread (vision_thread = false)
+    double vision_wait_s = 0;     // loop waiting for the vision thread (pipeline full)
+    double guard_wait_s = 0;      // loop waiting for the host (silence guard)
+    double pace_wait_s = 0;       // realtime pacing
+    uint64_t guard_waits = 0;     // times the guard waited
+    uint64_t guard_timeouts = 0;  // ... and the host stayed silent for guard_wait_s
+    uint64_t host_bytes = 0;      // bytes the host sent
+    uint64_t dropped_poses = 0;   // queue overflow
+    uint64_t resets = 0;          // robot put back at a pose (reset_robot or auto recenter)
+    uint64_t recenters = 0;       // ... of them by auto_recenter
+    bool fallen = false;          // the twin's fallen() at the last check (every 64 steps)
 };
 
 class SimWorld {
@@ -132,9 +132,9 @@ public:
     // An exception thrown in the loop (e.g. a diverging simulation) stops the world; its text.
     std::string error() const;
 
-    std::string port_path() const;      // pty slave path: gl::link::ClientOptions::port
-    vision::PoseStream& poses();        // tracked LED positions, time base = time_s()
-    double time_s() const;              // virtual (board) time since start()
+    std::string port_path() const;  // pty slave path: gl::link::ClientOptions::port
+    vision::PoseStream& poses();    // tracked LED positions, time base = time_s()
+    double time_s() const;          // virtual (board) time since start()
     // Blocks until time_s() >= t_s (true) or the world stops / wall_timeout_s passes (false).
     // Note: while the host is silent, the guard throttles the clock; use this with the host
     // keepalive on, or expect the crawl.

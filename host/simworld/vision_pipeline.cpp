@@ -16,7 +16,8 @@ using Clock = std::chrono::steady_clock;
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned seed) {
-    if (c.width < 64 || c.height < 48) throw std::invalid_argument("SimCameraOptions: width x height must be >= 64 x 48");
+    if (c.width < 64 || c.height < 48)
+        throw std::invalid_argument("SimCameraOptions: width x height must be >= 64 x 48");
     if (!(c.fps > 0 && c.fps <= 1000)) throw std::invalid_argument("SimCameraOptions.fps must be in (0, 1000]");
     vision::VirtualCameraConfig vc;
     vc.intrinsics = vc.intrinsics.scaled_to({c.width, c.height});

@@ -26,7 +26,7 @@ AnalyticGaitModel analytic_gait_model(const Genes& g) {
         cx += std::cos(2 * M_PI * g.phase(leg));
         cy += std::sin(2 * M_PI * g.phase(leg));
     }
-    spread = 1.0 - std::hypot(cx, cy) / 4.0;                      // 1: spread, 0: all in phase
+    spread = 1.0 - std::hypot(cx, cy) / 4.0;  // 1: spread, 0: all in phase
     const double duty_eff = std::exp(-std::pow((mean_duty - 0.6) / 0.25, 2));
     const double back = 1.0 + 0.4 * g.duty(4) * std::sin(M_PI * g.duty(4)) * std::cos(2 * M_PI * g.phase(4));
     AnalyticGaitModel m;
@@ -59,7 +59,7 @@ void AnalyticRobot::start_trial(int cycles, int direction) {
     const int n = static_cast<int>(std::ceil((trial_s_ + 1.0) * opt_.fps));
     for (int i = 0; i <= n; ++i) {
         const double t = i * dt;
-        const double s = speed * std::min(t, trial_s_);                       // arc length so far
+        const double s = speed * std::min(t, trial_s_);  // arc length so far
         const double k = m.curvature_per_mm;
         double x, y;
         if (std::fabs(k) < 1e-9) {

@@ -18,7 +18,7 @@ namespace gl::trainer {
 struct AnalyticRobotOptions {
     double fps = 30;
     double jitter_mm = 0.5;
-    int fail_one_in = 0;        // 0: never; n: about one first attempt in n fails
+    int fail_one_in = 0;  // 0: never; n: about one first attempt in n fails
     double start_x_mm = 300, start_y_mm = 200;
 };
 

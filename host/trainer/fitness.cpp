@@ -38,7 +38,8 @@ TrackMetrics measure_track(const Track& track, const config::FitnessConfig& cfg)
         return m;
     }
     if (static_cast<int>(pts.size()) < cfg.min_samples) {
-        m.reason = "too few valid samples (" + std::to_string(pts.size()) + ", need " + std::to_string(cfg.min_samples) + ")";
+        m.reason =
+            "too few valid samples (" + std::to_string(pts.size()) + ", need " + std::to_string(cfg.min_samples) + ")";
         return m;
     }
     m.duration_s = last_t - first_t;

@@ -8,14 +8,14 @@ namespace gl::trainer {
 
 struct TrackMetrics {
     bool valid = false;
-    std::string reason;          // why the track cannot be scored (tracking lost, too short)
-    double d_mm = 0;             // straight line, smoothed start to smoothed end
-    double v_mm_s = 0;           // d / duration
-    double lpath_mm = 0;         // de-noised path length (path_length.h), >= d
-    double raw_lpath_mm = 0;     // frame-to-frame sum of the valid samples, for diagnostics
-    double duration_s = 0;       // first to last valid sample
-    int samples = 0;             // all samples
-    int invalid_samples = 0;     // tracker-lost samples (skipped)
+    std::string reason;       // why the track cannot be scored (tracking lost, too short)
+    double d_mm = 0;          // straight line, smoothed start to smoothed end
+    double v_mm_s = 0;        // d / duration
+    double lpath_mm = 0;      // de-noised path length (path_length.h), >= d
+    double raw_lpath_mm = 0;  // frame-to-frame sum of the valid samples, for diagnostics
+    double duration_s = 0;    // first to last valid sample
+    int samples = 0;          // all samples
+    int invalid_samples = 0;  // tracker-lost samples (skipped)
 };
 
 // Skips invalid samples; the track is invalid when more than max_invalid_fraction of the

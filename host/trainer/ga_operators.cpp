@@ -59,8 +59,8 @@ double pairing_alpha(double score_best, double score_other) {
     return score_best / sum;
 }
 
-Genes pair(const Genes& best, double score_best, const Genes& other, double score_other,
-           const config::SearchSpace& s, Rng& rng) {
+Genes pair(const Genes& best, double score_best, const Genes& other, double score_other, const config::SearchSpace& s,
+           Rng& rng) {
     const double alpha = pairing_alpha(score_best, score_other);
     Genes g;
     for (std::size_t i = 0; i < kGeneCount; ++i) {

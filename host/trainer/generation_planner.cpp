@@ -7,10 +7,10 @@ namespace gl::trainer {
 
 std::string_view to_string(Operator op) {
     switch (op) {
-        case Operator::named: return "named";
-        case Operator::random: return "random";
-        case Operator::mutation: return "mutation";
-        case Operator::pairing: return "pairing";
+    case Operator::named: return "named";
+    case Operator::random: return "random";
+    case Operator::mutation: return "mutation";
+    case Operator::pairing: return "pairing";
     }
     return "?";
 }
@@ -47,14 +47,15 @@ std::vector<PlannedGait> plan_generation(int generation, const config::SessionCo
     for (int i = 0; i < ga.random_per_generation; ++i)
         out.push_back({random_gait(space, rng), Operator::random, {}, {}});
     for (int i = 0; i < ga.mutation_per_generation; ++i)
-        out.push_back({mutate(best.genes, space, ga.rho, ga.mutation_probability, rng), Operator::mutation,
-                       {best.gait}, {}});
+        out.push_back(
+            {mutate(best.genes, space, ga.rho, ga.mutation_probability, rng), Operator::mutation, {best.gait}, {}});
     for (int i = 0; i < ga.pairing_per_generation; ++i) {
         // G_rand: a random archive member other than G_best (G_best itself if it is alone).
-        const ScoredGait& other =
-            archive.size() > 1 ? archive[1 + rng.index(archive.size() - 1)] : archive.front();
-        out.push_back({pair(best.genes, best.score, other.genes, other.score, space, rng), Operator::pairing,
-                       {best.gait, other.gait}, {}});
+        const ScoredGait& other = archive.size() > 1 ? archive[1 + rng.index(archive.size() - 1)] : archive.front();
+        out.push_back({pair(best.genes, best.score, other.genes, other.score, space, rng),
+                       Operator::pairing,
+                       {best.gait, other.gait},
+                       {}});
     }
     return out;
 }

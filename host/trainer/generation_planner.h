@@ -19,13 +19,13 @@ Operator operator_from_string(std::string_view s);  // throws std::invalid_argum
 struct PlannedGait {
     Genes genes;
     Operator op = Operator::random;
-    std::vector<int> parents;   // gait indices; empty for named and random gaits
-    std::string name;           // the named gait's name, else empty
+    std::vector<int> parents;  // gait indices; empty for named and random gaits
+    std::string name;          // the named gait's name, else empty
 };
 
 // A scored gait as the archive sees it.
 struct ScoredGait {
-    int gait = 0;               // session-wide index
+    int gait = 0;  // session-wide index
     Genes genes;
     double score = 0;
 };

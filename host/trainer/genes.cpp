@@ -26,10 +26,19 @@ void check_validity(const Genes& g) {
         if (!std::isfinite(x)) throw std::invalid_argument("gene " + name + " is not a finite number");
         bool ok;
         const char* range;
-        if (i == config::kT) { ok = x >= 100 && x <= 5000; range = "[100, 5000] ms"; }
-        else if (i == config::kL) { ok = x >= 0 && x <= 60; range = "[0, 60] mm"; }
-        else if (config::is_phase(i)) { ok = x >= 0 && x < 1; range = "[0, 1)"; }
-        else { ok = x >= 0 && x <= 1; range = "[0, 1]"; }
+        if (i == config::kT) {
+            ok = x >= 100 && x <= 5000;
+            range = "[100, 5000] ms";
+        } else if (i == config::kL) {
+            ok = x >= 0 && x <= 60;
+            range = "[0, 60] mm";
+        } else if (config::is_phase(i)) {
+            ok = x >= 0 && x < 1;
+            range = "[0, 1)";
+        } else {
+            ok = x >= 0 && x <= 1;
+            range = "[0, 1]";
+        }
         if (!ok) throw std::invalid_argument("gene " + name + " = " + plain_number(x) + " outside " + range);
     }
 }
@@ -46,9 +55,9 @@ Genes parse_gene_string(std::string_view text) {
     std::size_t count = 0, pos = 0;
     while (true) {
         std::size_t comma = text.find(',', pos);
-        std::string_view field = trim(text.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos));
-        if (count >= kGeneCount)
-            throw std::invalid_argument("gait '" + std::string(text) + "': more than 12 genes");
+        std::string_view field =
+            trim(text.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos));
+        if (count >= kGeneCount) throw std::invalid_argument("gait '" + std::string(text) + "': more than 12 genes");
         const std::string name(config::kGeneNames[count]);
         double x = 0;
         auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), x);
@@ -60,8 +69,9 @@ Genes parse_gene_string(std::string_view text) {
         pos = comma + 1;
     }
     if (count != kGeneCount)
-        throw std::invalid_argument("gait '" + std::string(text) + "': " + std::to_string(count) +
-                                    " genes, expected 12 (T_ms,phi1,psi1,phi2,psi2,phi3,psi3,phi4,psi4,phib,psib,L_mm)");
+        throw std::invalid_argument(
+            "gait '" + std::string(text) + "': " + std::to_string(count) +
+            " genes, expected 12 (T_ms,phi1,psi1,phi2,psi2,phi3,psi3,phi4,psi4,phib,psib,L_mm)");
     check_validity(g);
     return g;
 }

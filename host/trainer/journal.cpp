@@ -96,7 +96,8 @@ Journal Journal::create(const std::string& path, const std::string& session_text
         db.exec("BEGIN IMMEDIATE");
         db.exec(kSchema);
         for (auto [k, v] : {std::pair<const char*, const std::string*>{"format", nullptr},
-                            {"session_text", &session_text}, {"session_source", &session_source}}) {
+                            {"session_text", &session_text},
+                            {"session_source", &session_source}}) {
             Statement st(db, "INSERT INTO meta(key, value) VALUES(?, ?)");
             st.bind(1, std::string(k)).bind(2, v ? *v : std::string(kFormat)).run();
         }
@@ -140,8 +141,11 @@ void Journal::commit_generation(int generation, const std::vector<JournalGait>& 
             Statement st(*db_,
                          "INSERT INTO gaits(gait, generation, operator, parents, name, T_ms, phi1, psi1, phi2, psi2, "
                          "phi3, psi3, phi4, psi4, phib, psib, L_mm) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-            st.bind(1, jg.gait).bind(2, generation).bind(3, std::string(to_string(jg.op)))
-                .bind(4, join_parents(jg.parents)).bind(5, jg.name);
+            st.bind(1, jg.gait)
+                .bind(2, generation)
+                .bind(3, std::string(to_string(jg.op)))
+                .bind(4, join_parents(jg.parents))
+                .bind(5, jg.name);
             for (std::size_t i = 0; i < kGeneCount; ++i) st.bind(6 + static_cast<int>(i), jg.genes[i]);
             st.run();
         }
@@ -158,11 +162,26 @@ void Journal::commit_trial(const TrialRecord& r) {
                  "lpath_mm, raw_lpath_mm, duration_s, w_mj, charge_mas, robot_duration_s, score, samples, "
                  "invalid_samples, end_reason, telemetry, track) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     const auto& m = r.metrics;
-    st.bind(1, r.label.gait).bind(2, r.label.repeat).bind(3, r.label.attempt).bind(4, r.label.direction)
-        .bind(5, r.valid ? 1 : 0).bind(6, r.reason).bind(7, r.non_motion ? 1 : 0)
-        .bind(8, m.d_mm).bind(9, m.v_mm_s).bind(10, m.lpath_mm).bind(11, m.raw_lpath_mm).bind(12, m.duration_s)
-        .bind(13, r.w_mj).bind(14, r.charge_mas).bind(15, r.robot_duration_s).bind(16, r.score)
-        .bind(17, m.samples).bind(18, m.invalid_samples).bind(19, r.end_reason).bind(20, r.telemetry)
+    st.bind(1, r.label.gait)
+        .bind(2, r.label.repeat)
+        .bind(3, r.label.attempt)
+        .bind(4, r.label.direction)
+        .bind(5, r.valid ? 1 : 0)
+        .bind(6, r.reason)
+        .bind(7, r.non_motion ? 1 : 0)
+        .bind(8, m.d_mm)
+        .bind(9, m.v_mm_s)
+        .bind(10, m.lpath_mm)
+        .bind(11, m.raw_lpath_mm)
+        .bind(12, m.duration_s)
+        .bind(13, r.w_mj)
+        .bind(14, r.charge_mas)
+        .bind(15, r.robot_duration_s)
+        .bind(16, r.score)
+        .bind(17, m.samples)
+        .bind(18, m.invalid_samples)
+        .bind(19, r.end_reason)
+        .bind(20, r.telemetry)
         .bind(21, encode_track(r.track));
     st.run();  // a single INSERT outside BEGIN is its own durable transaction
 }

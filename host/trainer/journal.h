@@ -17,17 +17,17 @@ namespace gl::trainer {
 class SqliteDb;
 
 struct JournalGait {
-    int gait = 0;          // session-wide, 1-based
-    int generation = 0;    // 1-based
+    int gait = 0;        // session-wide, 1-based
+    int generation = 0;  // 1-based
     Operator op = Operator::random;
     std::vector<int> parents;
-    std::string name;      // named gaits only
+    std::string name;  // named gaits only
     Genes genes;
 };
 
 // One journaled attempt (the track is loaded separately, it is large).
 struct JournalTrial {
-    int64_t id = 0;        // insertion order
+    int64_t id = 0;  // insertion order
     TrialLabel label;
     bool valid = false;
     std::string reason;
@@ -66,7 +66,7 @@ private:
     std::unique_ptr<SqliteDb> db_;
 };
 
-std::string join_parents(const std::vector<int>& parents);          // "3;7"
-std::vector<int> split_parents(const std::string& text);            // throws on bad text
+std::string join_parents(const std::vector<int>& parents);  // "3;7"
+std::vector<int> split_parents(const std::string& text);    // throws on bad text
 
 }  // namespace gl::trainer

@@ -18,9 +18,9 @@ struct Point2 {
 };
 
 struct PathSmoothing {
-    int median_window = 5;   // odd, samples
-    int smooth_window = 5;   // odd, samples
-    double step_mm = 4;      // resampling hysteresis
+    int median_window = 5;  // odd, samples
+    int smooth_window = 5;  // odd, samples
+    double step_mm = 4;     // resampling hysteresis
 };
 
 std::vector<Point2> smooth_path(const std::vector<Point2>& raw, const PathSmoothing& p);

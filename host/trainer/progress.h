@@ -10,7 +10,7 @@ namespace gl::trainer {
 
 struct Progress {
     int generation = 0, generations = 0;
-    int gait = 0;                         // session-wide index
+    int gait = 0;  // session-wide index
     int gait_in_generation = 0, gaits_in_generation = 0;
     int repeat = 0, repeats = 0, attempt = 0;
     int trials_done = 0, trials_total = 0;  // valid trials (scored repeats) in the whole session

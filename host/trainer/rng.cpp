@@ -13,7 +13,8 @@ std::size_t Rng::index(std::size_t n) {
     // Rejection sampling: draws above the largest multiple of n would bias small indices.
     const uint64_t limit = UINT64_MAX - UINT64_MAX % n;
     uint64_t x;
-    do x = engine_(); while (x >= limit);
+    do x = engine_();
+    while (x >= limit);
     return static_cast<std::size_t>(x % n);
 }
 

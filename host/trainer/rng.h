@@ -13,11 +13,11 @@ class Rng {
 public:
     explicit Rng(uint64_t seed = 1) : engine_(seed) {}
 
-    double uniform01();                         // [0, 1), 53 random bits
-    double uniform(double lo, double hi);       // [lo, hi)
-    std::size_t index(std::size_t n);           // [0, n), n > 0, unbiased
+    double uniform01();                    // [0, 1), 53 random bits
+    double uniform(double lo, double hi);  // [lo, hi)
+    std::size_t index(std::size_t n);      // [0, n), n > 0, unbiased
 
-    std::string state() const;                  // operator<< text of the engine
+    std::string state() const;                       // operator<< text of the engine
     static Rng from_state(const std::string& text);  // throws std::invalid_argument on bad text
 
 private:

@@ -19,19 +19,19 @@ public:
 struct TrialLabel {
     // All 1-based, as in the journal and trials.csv.
     int generation = 0;
-    int gait = 0;         // session-wide gait index
+    int gait = 0;  // session-wide gait index
     int repeat = 0;
-    int attempt = 0;      // attempt number for this (gait, repeat), counting every journaled try
-    int direction = 1;    // +1 forward, -1 backward
+    int attempt = 0;    // attempt number for this (gait, repeat), counting every journaled try
+    int direction = 1;  // +1 forward, -1 backward
 };
 
 struct TrialOutcome {
-    std::string failure;        // non-empty: the measurement failed (e.g. "battery low: 5.9 V")
-    double energy_mj = 0;       // W of spec §4 (INA219 power integral)
-    double charge_mas = 0;      // the paper's current sum (mA*s)
-    double duration_s = 0;      // the firmware's trial duration
-    std::string end_reason;     // e.g. "cycles_done", "stopped"
-    std::string telemetry;      // short firmware telemetry summary, journaled as is
+    std::string failure;     // non-empty: the measurement failed (e.g. "battery low: 5.9 V")
+    double energy_mj = 0;    // W of spec §4 (INA219 power integral)
+    double charge_mas = 0;   // the paper's current sum (mA*s)
+    double duration_s = 0;   // the firmware's trial duration
+    std::string end_reason;  // e.g. "cycles_done", "stopped"
+    std::string telemetry;   // short firmware telemetry summary, journaled as is
 };
 
 class TrialRobot {

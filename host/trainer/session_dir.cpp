@@ -20,8 +20,8 @@ SessionDir create_session_dir_from_text(const std::string& dir, const std::strin
 
 SessionDir resume_session_dir(const std::string& dir) {
     Journal j = Journal::open(journal_path(dir));
-    config::SessionConfig cfg = config::load_session_text(j.session_text(), j.path() + " (session from " +
-                                                                             j.session_source() + ")");
+    config::SessionConfig cfg =
+        config::load_session_text(j.session_text(), j.path() + " (session from " + j.session_source() + ")");
     return {dir, std::move(j), std::move(cfg)};
 }
 

@@ -66,7 +66,8 @@ SessionSummary SessionRunner::run() {
             Rng rng(cfg_.ga.seed);
             if (gen > 1) {
                 auto state = journal_.rng_state_after(gen - 1);
-                if (!state) throw JournalError(journal_.path() + ": generation " + std::to_string(gen - 1) + " missing");
+                if (!state)
+                    throw JournalError(journal_.path() + ": generation " + std::to_string(gen - 1) + " missing");
                 rng = Rng::from_state(*state);
             }
             auto archive = best_archive(scored_gaits(gaits, trials, repeats), cfg_.ga.archive_size);
@@ -104,9 +105,16 @@ SessionSummary SessionRunner::run() {
                                              trials.back().reason + ")");
                     TrialLabel label{gen, g.gait, rep, attempts[{g.gait, rep}] + 1,
                                      cfg_.trial.alternate_direction && total_attempts % 2 == 1 ? -1 : 1};
-                    Progress p{gen, cfg_.ga.generations, g.gait, static_cast<int>(k) + 1,
-                               static_cast<int>(members.size()), rep, repeats, label.attempt,
-                               static_cast<int>(scored_repeats.size()), trials_total};
+                    Progress p{gen,
+                               cfg_.ga.generations,
+                               g.gait,
+                               static_cast<int>(k) + 1,
+                               static_cast<int>(members.size()),
+                               rep,
+                               repeats,
+                               label.attempt,
+                               static_cast<int>(scored_repeats.size()),
+                               trials_total};
                     refresh_best(p);
                     progress_.trial_started(p);
 

@@ -22,11 +22,11 @@ public:
 };
 
 struct SessionSummary {
-    bool complete = false;        // all generations done (false: stop requested)
-    int gaits = 0;                // gaits planned so far
-    int valid_trials = 0;         // scored repeats in the journal
-    int attempts_this_run = 0;    // attempts made by this run (valid or not)
-    int best_gait = 0;            // 0 when nothing is scored yet
+    bool complete = false;      // all generations done (false: stop requested)
+    int gaits = 0;              // gaits planned so far
+    int valid_trials = 0;       // scored repeats in the journal
+    int attempts_this_run = 0;  // attempts made by this run (valid or not)
+    int best_gait = 0;          // 0 when nothing is scored yet
     double best_score = 0;
     Genes best_genes;
 };

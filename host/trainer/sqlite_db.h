@@ -22,8 +22,8 @@ public:
     Statement& bind(int i, int64_t v);
     Statement& bind(int i, int v) { return bind(i, static_cast<int64_t>(v)); }
     Statement& bind(int i, const std::string& v);
-    bool step();       // true while a row is available
-    void run();        // step to completion, expecting no rows
+    bool step();  // true while a row is available
+    void run();   // step to completion, expecting no rows
     double column_double(int i) const;
     int64_t column_int(int i) const;
     std::string column_text(int i) const;

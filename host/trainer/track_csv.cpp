@@ -48,9 +48,13 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
         auto fields = split_commas(line);
         if (!header_seen) {
             for (std::size_t i = 0; i < fields.size(); ++i) {
-                int* slot = fields[i] == "t_s" ? &col_t : fields[i] == "x_mm" ? &col_x
-                          : fields[i] == "y_mm" ? &col_y : fields[i] == "valid" ? &col_valid : nullptr;
-                if (!slot) throw fail("unknown column '" + std::string(fields[i]) + "' (expected t_s,x_mm,y_mm[,valid])");
+                int* slot = fields[i] == "t_s"     ? &col_t
+                            : fields[i] == "x_mm"  ? &col_x
+                            : fields[i] == "y_mm"  ? &col_y
+                            : fields[i] == "valid" ? &col_valid
+                                                   : nullptr;
+                if (!slot)
+                    throw fail("unknown column '" + std::string(fields[i]) + "' (expected t_s,x_mm,y_mm[,valid])");
                 if (*slot >= 0) throw fail("column '" + std::string(fields[i]) + "' appears twice");
                 *slot = static_cast<int>(i);
             }
@@ -83,7 +87,8 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
         if (!std::isfinite(s.t_s)) throw fail("column t_s: not finite");
         if (s.valid && (!std::isfinite(s.x_mm) || !std::isfinite(s.y_mm))) throw fail("position not finite");
         if (!track.empty() && s.t_s < track.back().t_s)
-            throw fail("t_s " + plain_number(s.t_s) + " goes back in time (previous " + plain_number(track.back().t_s) + ")");
+            throw fail("t_s " + plain_number(s.t_s) + " goes back in time (previous " + plain_number(track.back().t_s) +
+                       ")");
         track.push_back(s);
     }
     if (!header_seen) throw std::runtime_error(source + ": empty file (expected header t_s,x_mm,y_mm[,valid])");

@@ -15,11 +15,11 @@ namespace gl::trainer {
 struct TrialRecord {
     TrialLabel label;
     bool valid = false;
-    std::string reason;          // why invalid; empty when valid
-    bool non_motion = false;     // ended early by the non-motion rule
+    std::string reason;       // why invalid; empty when valid
+    bool non_motion = false;  // ended early by the non-motion rule
     TrackMetrics metrics;
     double w_mj = 0, charge_mas = 0, robot_duration_s = 0;
-    double score = 0;            // meaningful only when valid
+    double score = 0;  // meaningful only when valid
     std::string end_reason, telemetry;
     Track track;
 };

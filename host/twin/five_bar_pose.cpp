@@ -5,7 +5,9 @@
 namespace gl::twin {
 namespace {
 
-struct P2 { double x, y; };
+struct P2 {
+    double x, y;
+};
 
 // Intersection of circle(a, ra) and circle(b, rb) on the counter-clockwise side of a -> b.
 std::optional<P2> circle_meet_ccw(P2 a, double ra, P2 b, double rb) {

@@ -20,7 +20,6 @@ struct FiveBarPose {
 std::optional<FiveBarPose> five_bar_pose_from_foot(const FiveBarGeometry& g, double x_mm, double y_mm);
 
 // Motor angles -> full pose; nullopt if the two elbows are too far apart (or coincide).
-std::optional<FiveBarPose> five_bar_pose_from_motors(const FiveBarGeometry& g, double theta_front,
-                                                     double theta_rear);
+std::optional<FiveBarPose> five_bar_pose_from_motors(const FiveBarGeometry& g, double theta_front, double theta_rear);
 
 }  // namespace gl::twin

@@ -37,14 +37,12 @@ void validate(const TwinOptions& o) {
             "robot.path stance_height_mm / x_offset_mm must be finite");
     require(std::isfinite(o.payload_g) && o.payload_g >= 0.0, "payload_g must be >= 0");
     require(positive(o.timestep_s) && o.timestep_s <= 0.01, "timestep_s must be in (0, 0.01]");
-    require(std::isfinite(o.variation) && o.variation >= 0.0 && o.variation < 0.5,
-            "variation must be in [0, 0.5)");
+    require(std::isfinite(o.variation) && o.variation >= 0.0 && o.variation < 0.5, "variation must be in [0, 0.5)");
     const auto& b = o.body;
     require(positive(b.half_length_mm) && positive(b.width_mm) && positive(b.plate_thickness_mm),
             "body half_length_mm / width_mm / plate_thickness_mm must be > 0");
     require(positive(b.perspex_density_kg_m3), "body.perspex_density_kg_m3 must be > 0");
-    require(positive(b.link_width_mm) && positive(b.foot_radius_mm),
-            "body link_width_mm / foot_radius_mm must be > 0");
+    require(positive(b.link_width_mm) && positive(b.foot_radius_mm), "body link_width_mm / foot_radius_mm must be > 0");
     require(positive(o.contact.sliding), "contact.sliding must be > 0");
     require(o.contact.solref_time_s >= 2.0 * o.timestep_s, "contact.solref_time_s must be >= 2 * timestep_s");
     require(positive(o.shaft.stiffness_nm_per_rad), "shaft.stiffness_nm_per_rad must be > 0");
@@ -100,14 +98,13 @@ void write_chain(std::ostringstream& x, const TwinOptions& o, const std::string&
     // (the real leg's links hit each other first).
     const double lo = knee > 0 ? 0.03 : -(M_PI - 0.03), hi = knee > 0 ? M_PI - 0.03 : -0.03;
 
-    x << "          <body name=\"crank_" << leg << "_" << side << "\" pos=\"" << mm3(mx, 0, 0)
-      << "\" axisangle=\"" << kLegAxis << " " << num(theta) << "\">\n"
+    x << "          <body name=\"crank_" << leg << "_" << side << "\" pos=\"" << mm3(mx, 0, 0) << "\" axisangle=\""
+      << kLegAxis << " " << num(theta) << "\">\n"
       << "            <joint name=\"motor_" << leg << "_" << side << "\" type=\"hinge\" axis=\"" << kLegAxis
       << "\" ref=\"" << num(theta) << "\" armature=\"" << num(sv.armature_kg_m2) << "\" frictionloss=\""
       << num(sv.friction_nm) << "\"/>\n"
       << "            <geom name=\"crank_" << leg << "_" << side << "_geom\" type=\"capsule\" size=\"" << num(r * kMm)
-      << "\" fromto=\"0 0 0 " << mm3(g.crank_mm, 0, 0) << "\" mass=\"" << kg(link_mass_g(o, g.crank_mm))
-      << "\"/>\n"
+      << "\" fromto=\"0 0 0 " << mm3(g.crank_mm, 0, 0) << "\" mass=\"" << kg(link_mass_g(o, g.crank_mm)) << "\"/>\n"
       << "            <body name=\"distal_" << leg << "_" << side << "\" pos=\"" << mm3(g.crank_mm, 0, 0)
       << "\" axisangle=\"" << kLegAxis << " " << num(knee) << "\">\n"
       << "              <joint name=\"knee_" << leg << "_" << side << "\" type=\"hinge\" axis=\"" << kLegAxis
@@ -119,8 +116,8 @@ void write_chain(std::ostringstream& x, const TwinOptions& o, const std::string&
     if (front_chain) {
         x << "              <geom name=\"foot_" << leg << "_geom\" type=\"sphere\" size=\""
           << num(o.body.foot_radius_mm * kMm) << "\" pos=\"" << mm3(g.distal_mm, 0, 0) << "\" mass=\""
-          << kg(o.mass.foot_g) << "\" " << kRobotContact << " condim=\"3\" friction=\"" << num(o.contact.sliding)
-          << " " << num(o.contact.torsional) << " " << num(o.contact.rolling) << "\"/>\n"
+          << kg(o.mass.foot_g) << "\" " << kRobotContact << " condim=\"3\" friction=\"" << num(o.contact.sliding) << " "
+          << num(o.contact.torsional) << " " << num(o.contact.rolling) << "\"/>\n"
           << "              <site name=\"foot_" << leg << "\" pos=\"" << mm3(g.distal_mm, 0, 0) << "\"/>\n";
     } else {
         x << "              <site name=\"tip_" << leg << "_rear\" pos=\"" << mm3(g.distal_mm, 0, 0) << "\"/>\n";
@@ -160,16 +157,15 @@ void write_leg(std::ostringstream& x, const TwinOptions& o, int leg, const FiveB
 FiveBarPose reference_leg_pose(const TwinOptions& o) {
     const auto& p = o.robot.path;
     auto pose = five_bar_pose_from_foot(o.robot.leg, p.x_offset_mm, -p.stance_height_mm);
-    require(pose.has_value(), "robot.path standing foot (x_offset_mm, -stance_height_mm) = (" +
-                                  num(p.x_offset_mm) + ", " + num(-p.stance_height_mm) +
-                                  ") mm is out of reach of the five-bar leg");
+    require(pose.has_value(), "robot.path standing foot (x_offset_mm, -stance_height_mm) = (" + num(p.x_offset_mm) +
+                                  ", " + num(-p.stance_height_mm) + ") mm is out of reach of the five-bar leg");
     return *pose;
 }
 
 double robot_mass_g(const TwinOptions& o) {
     const auto& g = o.robot.leg;
-    const double leg = 2 * o.leg_servo.mass_g + o.mass.leg_bracket_g + o.mass.foot_g +
-                       2 * link_mass_g(o, g.crank_mm) + 2 * link_mass_g(o, g.distal_mm);
+    const double leg = 2 * o.leg_servo.mass_g + o.mass.leg_bracket_g + o.mass.foot_g + 2 * link_mass_g(o, g.crank_mm) +
+                       2 * link_mass_g(o, g.distal_mm);
     return 2 * plate_mass_g(o) + o.back_servo.mass_g + o.mass.electronics_g + o.mass.led_g + 4 * leg + o.payload_g;
 }
 
@@ -207,13 +203,14 @@ std::string build_mjcf(const TwinOptions& o) {
         const char* names[4] = {"wall_x0", "wall_x1", "wall_y0", "wall_y1"};
         for (int i = 0; i < 4; ++i)
             x << "    <geom name=\"" << names[i] << "\" type=\"box\" pos=\"" << mm3(sx[i], sy[i], h / 2) << "\" size=\""
-              << mm3(hx[i], hy[i], h / 2) << "\" " << kFloorContact << " condim=\"3\" friction=\"0.3 0.005 0.0001\"/>\n";
+              << mm3(hx[i], hy[i], h / 2) << "\" " << kFloorContact
+              << " condim=\"3\" friction=\"0.3 0.005 0.0001\"/>\n";
     }
     x << "    <body name=\"front_half\" pos=\"" << mm3(100, 200, z0) << "\">\n";
     if (!o.fixed_base) x << "      <freejoint name=\"root\"/>\n";
     x << "      <geom name=\"front_plate\" type=\"box\" size=\"" << mm3(b.half_length_mm / 2, b.width_mm / 2, top)
-      << "\" pos=\"" << mm3(b.half_length_mm / 2, 0, 0) << "\" mass=\"" << kg(plate_mass_g(o)) << "\" "
-      << kRobotContact << "/>\n"
+      << "\" pos=\"" << mm3(b.half_length_mm / 2, 0, 0) << "\" mass=\"" << kg(plate_mass_g(o)) << "\" " << kRobotContact
+      << "/>\n"
       << "      <geom name=\"electronics\" type=\"box\" size=\"" << half_box(kElectronicsBox) << "\" pos=\""
       << mm3(b.half_length_mm / 2, 0, top + kElectronicsBox[2] / 2) << "\" mass=\"" << kg(o.mass.electronics_g)
       << "\"/>\n"
@@ -221,8 +218,8 @@ std::string build_mjcf(const TwinOptions& o) {
       << "\" mass=\"" << kg(o.mass.led_g) << "\"/>\n"
       << "      <site name=\"led\" pos=\"" << mm3(0, 0, top + b.led_height_mm) << "\"/>\n";
     if (o.payload_g > 0)
-        x << "      <geom name=\"payload_front\" type=\"box\" size=\"0.015 0.015 0.005\" pos=\""
-          << mm3(25, 0, top + 5) << "\" mass=\"" << kg(o.payload_g / 2) << "\"/>\n";
+        x << "      <geom name=\"payload_front\" type=\"box\" size=\"0.015 0.015 0.005\" pos=\"" << mm3(25, 0, top + 5)
+          << "\" mass=\"" << kg(o.payload_g / 2) << "\"/>\n";
     for (int leg : {1, 3}) write_leg(x, o, leg, ref);
 
     // Positive back angle: pitch = hollow (about +y the rear half's far end rises, the hinge is
@@ -236,8 +233,8 @@ std::string build_mjcf(const TwinOptions& o) {
       << "\" pos=\"" << mm3(-b.half_length_mm / 2, 0, 0) << "\" mass=\"" << kg(plate_mass_g(o)) << "\" "
       << kRobotContact << "/>\n"
       << "        <geom name=\"back_servo\" type=\"box\" size=\"" << half_box(kBackServoBox) << "\" pos=\""
-      << mm3(-kBackServoBox[0] / 2 - 2, 0, top + kBackServoBox[2] / 2) << "\" mass=\""
-      << kg(o.back_servo.mass_g) << "\" " << kRobotContact << "/>\n";
+      << mm3(-kBackServoBox[0] / 2 - 2, 0, top + kBackServoBox[2] / 2) << "\" mass=\"" << kg(o.back_servo.mass_g)
+      << "\" " << kRobotContact << "/>\n";
     if (o.payload_g > 0)
         x << "        <geom name=\"payload_rear\" type=\"box\" size=\"0.015 0.015 0.005\" pos=\""
           << mm3(-25, 0, top + kBackServoBox[2] + 5) << "\" mass=\"" << kg(o.payload_g / 2) << "\"/>\n";

@@ -54,8 +54,8 @@ ServoSpec ServoSpec::vex393_5v() {
     return s;
 }
 
-ServoDrive servo_drive(const ServoSpec& s, double target_rad, double q_rad, double w_rad_s,
-                       double half_deadband_rad, bool limp) {
+ServoDrive servo_drive(const ServoSpec& s, double target_rad, double q_rad, double w_rad_s, double half_deadband_rad,
+                       bool limp) {
     if (limp) return {0.0, s.idle_ma};
     const double e = target_rad - q_rad;
     double e_eff = 0.0;

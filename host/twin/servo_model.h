@@ -30,8 +30,8 @@ struct ServoSpec {
     double max_pulse_us;
     double mass_g;
 
-    static ServoSpec mg90s();        // the eight leg servos (paper section 2)
-    static ServoSpec vex393_5v();    // the back motor (paper: VEX EDR 393), run from 5 V
+    static ServoSpec mg90s();      // the eight leg servos (paper section 2)
+    static ServoSpec vex393_5v();  // the back motor (paper: VEX EDR 393), run from 5 V
 };
 
 struct ServoDrive {
@@ -42,7 +42,7 @@ struct ServoDrive {
 // One servo at joint angle q (rad), speed w (rad/s), commanded target (rad), dead band half
 // width in radians (deadband_us / 2 converted with the channel's us_per_rad). limp = no pulses:
 // no torque, idle current only.
-ServoDrive servo_drive(const ServoSpec& s, double target_rad, double q_rad, double w_rad_s,
-                       double half_deadband_rad, bool limp);
+ServoDrive servo_drive(const ServoSpec& s, double target_rad, double q_rad, double w_rad_s, double half_deadband_rad,
+                       bool limp);
 
 }  // namespace gl::twin

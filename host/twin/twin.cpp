@@ -72,8 +72,8 @@ struct Twin::Impl {
         return s;
     }
     double bus_v() const {
-        return opt.supply.voltage_v - (opt.supply.source_resistance_ohm + opt.supply.shunt_ohm) *
-                                          total_current_ma() * 1e-3;
+        return opt.supply.voltage_v -
+               (opt.supply.source_resistance_ohm + opt.supply.shunt_ohm) * total_current_ma() * 1e-3;
     }
 
     void apply_variation() {
@@ -86,8 +86,8 @@ struct Twin::Impl {
 
     void update_drive() {
         for (int ch = 0; ch < kChannels; ++ch) {
-            const ServoDrive dr = servo_drive(spec[ch], target[ch], d->qpos[qadr[ch]], d->qvel[dadr[ch]],
-                                              half_db[ch], pulse[ch] == 0);
+            const ServoDrive dr =
+                servo_drive(spec[ch], target[ch], d->qpos[qadr[ch]], d->qvel[dadr[ch]], half_db[ch], pulse[ch] == 0);
             torque[ch] = dr.torque_nm;
             current[ch] = dr.current_ma;
             d->ctrl[ch] = dr.torque_nm;
@@ -101,8 +101,8 @@ struct Twin::Impl {
         energy_j += bus_v() * i_ma * 1e-3 * m->opt.timestep;
         charge_mas += i_ma * m->opt.timestep;
         if (d->warning[mjWARN_BADQACC].number != bad_qacc_seen)
-            throw std::runtime_error("twin: the simulation diverged (MuJoCo bad qacc) at t = " +
-                                     std::to_string(d->time) + " s");
+            throw std::runtime_error(
+                "twin: the simulation diverged (MuJoCo bad qacc) at t = " + std::to_string(d->time) + " s");
     }
 };
 
@@ -189,8 +189,7 @@ void Twin::reset_pose(double x_mm, double y_mm, double heading_rad, double settl
     for (int leg = 0; leg < 4; ++leg) {
         const int cf = 2 * leg, cr = 2 * leg + 1;
         std::optional<FiveBarPose> p;
-        if (s.pulse[cf] != 0 && s.pulse[cr] != 0)
-            p = five_bar_pose_from_motors(g, s.target[cf], s.target[cr]);
+        if (s.pulse[cf] != 0 && s.pulse[cr] != 0) p = five_bar_pose_from_motors(g, s.target[cf], s.target[cr]);
         if (!p) p = s.ref;  // limp leg, or commanded into an impossible pose: the reference
         d->qpos[s.qadr[cf]] = p->theta_front;
         d->qpos[s.qadr[cr]] = p->theta_rear;
@@ -249,8 +248,9 @@ FootPositions Twin::feet() const {
         fs.z_mm = f[2] * 1e3;
         fs.leg_x_mm = local[0] * 1e3;
         fs.leg_y_mm = local[2] * 1e3;  // the leg frame's y is the body's z (up)
-        fs.closure_gap_mm = std::sqrt((f[0] - t[0]) * (f[0] - t[0]) + (f[1] - t[1]) * (f[1] - t[1]) +
-                                      (f[2] - t[2]) * (f[2] - t[2])) * 1e3;
+        fs.closure_gap_mm =
+            std::sqrt((f[0] - t[0]) * (f[0] - t[0]) + (f[1] - t[1]) * (f[1] - t[1]) + (f[2] - t[2]) * (f[2] - t[2])) *
+            1e3;
         fs.contact = false;
         for (int c = 0; c < d->ncon; ++c) {
             const mjContact& con = d->contact[c];

@@ -36,10 +36,10 @@ struct LedPose {
 };
 
 struct FootState {
-    double x_mm, y_mm, z_mm;      // foot centre, arena frame
-    double leg_x_mm, leg_y_mm;    // foot centre in the leg's motor frame (x forward, y up), the IK frame
-    double closure_gap_mm;        // distance between the two distal tips (0 = loop closed)
-    bool contact;                 // touching the floor
+    double x_mm, y_mm, z_mm;    // foot centre, arena frame
+    double leg_x_mm, leg_y_mm;  // foot centre in the leg's motor frame (x forward, y up), the IK frame
+    double closure_gap_mm;      // distance between the two distal tips (0 = loop closed)
+    bool contact;               // touching the floor
 };
 using FootPositions = std::array<FootState, 4>;  // leg order LH, LF, RH, RF
 
@@ -91,8 +91,8 @@ public:
 
     const TwinOptions& options() const;
     const std::string& mjcf() const;
-    double mass_kg() const;             // total mass of the compiled model
-    const mjModel_* model() const;      // for viewers / the virtual camera; do not modify
+    double mass_kg() const;         // total mass of the compiled model
+    const mjModel_* model() const;  // for viewers / the virtual camera; do not modify
     const mjData_* data() const;
 
 private:

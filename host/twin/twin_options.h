@@ -22,23 +22,23 @@ enum class ShaftAxis { lateral, longitudinal };
 
 // Body layout (mm). The paper: ~200 mm long, 4 mm Perspex, two halves joined by the back shaft.
 struct BodyLayout {
-    double half_length_mm = 100.0;      // each half; the back hinge is at their common edge
+    double half_length_mm = 100.0;  // each half; the back hinge is at their common edge
     double width_mm = 80.0;
     double plate_thickness_mm = 4.0;
     double perspex_density_kg_m3 = 1180.0;
-    double leg_x_mm = 70.0;             // leg motor-frame origin, distance from the hinge along x
-    double leg_y_mm = 54.0;             // leg plane distance from the centre line
-    double leg_z_mm = -14.0;            // motor axes below the plate mid-plane (servos hang under)
-    double link_width_mm = 8.0;         // Perspex links 8 mm x 4 mm (capsule radius = width/2)
-    double foot_radius_mm = 4.0;        // fabric-covered foot ball
-    double led_height_mm = 8.0;         // IR LED above the plate, over the back hinge
+    double leg_x_mm = 70.0;       // leg motor-frame origin, distance from the hinge along x
+    double leg_y_mm = 54.0;       // leg plane distance from the centre line
+    double leg_z_mm = -14.0;      // motor axes below the plate mid-plane (servos hang under)
+    double link_width_mm = 8.0;   // Perspex links 8 mm x 4 mm (capsule radius = width/2)
+    double foot_radius_mm = 4.0;  // fabric-covered foot ball
+    double led_height_mm = 8.0;   // IR LED above the plate, over the back hinge
 };
 
 // Masses (g) not derived from the Perspex volume.
 struct MassBudget {
-    double electronics_g = 20.0;        // ATmega328P board, INA219 board, wiring (front half)
-    double leg_bracket_g = 6.0;         // per leg: the servo bracket on the spring shaft
-    double foot_g = 1.0;                // per leg: foot ball + fabric
+    double electronics_g = 20.0;  // ATmega328P board, INA219 board, wiring (front half)
+    double leg_bracket_g = 6.0;   // per leg: the servo bracket on the spring shaft
+    double foot_g = 1.0;          // per leg: foot ball + fabric
     double led_g = 1.0;
 };
 
@@ -48,7 +48,7 @@ struct ContactParams {
     double sliding = 0.9;
     double torsional = 0.005;
     double rolling = 0.0001;
-    double solref_time_s = 0.005;       // contact stiffness time constant (>= 2 timesteps)
+    double solref_time_s = 0.005;  // contact stiffness time constant (>= 2 timesteps)
 };
 
 struct SpringShaft {
@@ -62,7 +62,7 @@ struct SpringShaft {
 struct PowerSupply {
     double voltage_v = 5.0;
     double source_resistance_ohm = 0.15;
-    double shunt_ohm = 0.1;             // the INA219 breakout's R100 shunt
+    double shunt_ohm = 0.1;  // the INA219 breakout's R100 shunt
 };
 
 // Walls around the arena (off by default): four static boxes whose inner faces stand on the
@@ -71,19 +71,19 @@ struct PowerSupply {
 // They are invisible to the virtual camera (a clear fence).
 struct ArenaWalls {
     bool enabled = false;
-    double length_mm = 600.0;           // along x
-    double width_mm = 400.0;            // along y
-    double height_mm = 150.0;           // above the body plates, so the body meets them, not only the feet
+    double length_mm = 600.0;  // along x
+    double width_mm = 400.0;   // along y
+    double height_mm = 150.0;  // above the body plates, so the body meets them, not only the feet
     double thickness_mm = 10.0;
 };
 
 struct TwinOptions {
     RobotConfig robot = default_robot_config();  // geometry and servo calibrations
-    double payload_g = 0.0;             // extra mass split over the two halves, near the hinge
-    double timestep_s = 0.001;          // MuJoCo step; step(dt) runs as many as fit in dt
-    uint32_t seed = 1;                  // drives `variation` only; variation 0 = deterministic nominal
-    double variation = 0.0;             // relative spread (e.g. 0.05) of foot friction and servo gains
-    bool fixed_base = false;            // body held in the air (tests of the legs alone)
+    double payload_g = 0.0;                      // extra mass split over the two halves, near the hinge
+    double timestep_s = 0.001;                   // MuJoCo step; step(dt) runs as many as fit in dt
+    uint32_t seed = 1;                           // drives `variation` only; variation 0 = deterministic nominal
+    double variation = 0.0;                      // relative spread (e.g. 0.05) of foot friction and servo gains
+    bool fixed_base = false;                     // body held in the air (tests of the legs alone)
     BackAxis back_axis = BackAxis::pitch;
     BodyLayout body;
     MassBudget mass;

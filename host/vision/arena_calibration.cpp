@@ -11,7 +11,7 @@ namespace {
 cv::Point2d undistort_one(const Intrinsics& in, cv::Point2d px) {
     std::vector<cv::Point2d> src{px}, dst;
     cv::undistortPoints(src, dst, cv::Mat(in.K), in.dist, cv::noArray(), cv::Mat(in.K),
-                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-12));
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-12));
     return dst[0];
 }
 
@@ -70,8 +70,7 @@ cv::Point2d ArenaCalibration::project(const cv::Vec3d& w) const {
     return img[0];
 }
 
-Intrinsics estimate_intrinsics_from_tags(const std::vector<TagDetection>& tags, const ArenaSpec& arena,
-                                         cv::Size size) {
+Intrinsics estimate_intrinsics_from_tags(const std::vector<TagDetection>& tags, const ArenaSpec& arena, cv::Size size) {
     Intrinsics nominal = Intrinsics::nominal(size);
     Correspondences c = match(tags, arena);
     if (c.ids.size() < 3) return nominal;
@@ -99,8 +98,8 @@ Intrinsics estimate_intrinsics_from_tags(const std::vector<TagDetection>& tags, 
     return out;
 }
 
-ArenaCalibration calibrate_arena(const std::vector<TagDetection>& tags, const ArenaSpec& arena,
-                                 const Intrinsics& intr, int min_tags) {
+ArenaCalibration calibrate_arena(const std::vector<TagDetection>& tags, const ArenaSpec& arena, const Intrinsics& intr,
+                                 int min_tags) {
     Correspondences c = match(tags, arena);
     if (int(c.ids.size()) < min_tags)
         throw std::runtime_error("arena calibration: need at least " + std::to_string(min_tags) +
@@ -111,7 +110,7 @@ ArenaCalibration calibrate_arena(const std::vector<TagDetection>& tags, const Ar
     // Floor homography from undistorted corners.
     std::vector<cv::Point2d> und;
     cv::undistortPoints(c.image, und, cv::Mat(intr.K), intr.dist, cv::noArray(), cv::Mat(intr.K),
-                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-12));
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-12));
     std::vector<cv::Point2d> floor2;
     for (const auto& w : c.world) floor2.emplace_back(w.x, w.y);
     cv::Mat H = cv::findHomography(floor2, und, 0);
@@ -132,7 +131,8 @@ ArenaCalibration calibrate_arena(const std::vector<TagDetection>& tags, const Ar
                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
     cal.pose = CameraPose::from_rvec_tvec(rvec, tvec);
     if (cal.pose.centre()[2] <= 0)
-        throw std::runtime_error("arena calibration: camera found below the floor; check tag positions in the arena file");
+        throw std::runtime_error(
+            "arena calibration: camera found below the floor; check tag positions in the arena file");
     std::vector<cv::Point2d> rep;
     cv::projectPoints(c.world, rvec, tvec, cv::Mat(intr.K), intr.dist, rep);
     double s = 0, mx = 0;

@@ -36,13 +36,13 @@ std::string where(const std::string& src, const toml::source_region& r, const st
     return s.str();
 }
 
-double get_number(const toml::table& t, const std::string& key, const std::string& src,
-                  const std::string& prefix, bool required, double fallback) {
+double get_number(const toml::table& t, const std::string& key, const std::string& src, const std::string& prefix,
+                  bool required, double fallback) {
     const toml::node* n = t.get(key);
     if (!n) {
         if (required)
-            throw std::runtime_error(src + ":" + std::to_string(t.source().begin.line) + ": missing key '" +
-                                     prefix + key + "'");
+            throw std::runtime_error(src + ":" + std::to_string(t.source().begin.line) + ": missing key '" + prefix +
+                                     key + "'");
         return fallback;
     }
     std::optional<double> v = n->value<double>();
@@ -78,14 +78,13 @@ ArenaSpec parse_arena(const std::string& text, const std::string& src) {
     require_positive(a.width_mm, root, "width_mm", src, "");
     require_positive(a.length_mm, root, "length_mm", src, "");
     if (a.led_height_mm < 0)
-        throw std::runtime_error(where(src, root.get("led_height_mm")->source(), "led_height_mm") +
-                                 " must be >= 0");
+        throw std::runtime_error(where(src, root.get("led_height_mm")->source(), "led_height_mm") + " must be >= 0");
     if (const toml::node* f = root.get("family")) {
         auto s = f->value<std::string>();
         if (!s) throw std::runtime_error(where(src, f->source(), "family") + " must be a string");
         if (*s != "tag36h11")
-            throw std::runtime_error(where(src, f->source(), "family") + ": only tag36h11 is supported, got '" +
-                                     *s + "'");
+            throw std::runtime_error(where(src, f->source(), "family") + ": only tag36h11 is supported, got '" + *s +
+                                     "'");
         a.family = *s;
     }
     const toml::node* tags = root.get("tags");
@@ -96,12 +95,14 @@ ArenaSpec parse_arena(const std::string& text, const std::string& src) {
     for (size_t i = 0; i < arr->size(); ++i) {
         const toml::table* t = (*arr)[i].as_table();
         std::string prefix = "tags[" + std::to_string(i) + "].";
-        if (!t) throw std::runtime_error(where(src, (*arr)[i].source(), "tags[" + std::to_string(i) + "]") +
-                                         " must be a table");
+        if (!t)
+            throw std::runtime_error(where(src, (*arr)[i].source(), "tags[" + std::to_string(i) + "]") +
+                                     " must be a table");
         TagSpec tag;
         const toml::node* idn = t->get("id");
-        if (!idn) throw std::runtime_error(src + ":" + std::to_string(t->source().begin.line) + ": missing key '" +
-                                           prefix + "id'");
+        if (!idn)
+            throw std::runtime_error(src + ":" + std::to_string(t->source().begin.line) + ": missing key '" + prefix +
+                                     "id'");
         auto id = idn->value<int64_t>();
         if (!id || *id < 0 || *id >= 587)
             throw std::runtime_error(where(src, idn->source(), prefix + "id") +
@@ -134,8 +135,8 @@ std::string arena_to_toml(const ArenaSpec& a) {
     s << "width_mm = " << a.width_mm << "\nlength_mm = " << a.length_mm << "\nled_height_mm = " << a.led_height_mm
       << "\nfamily = \"" << a.family << "\"\n";
     for (const auto& t : a.tags)
-        s << "\n[[tags]]\nid = " << t.id << "\nx_mm = " << t.x_mm << "\ny_mm = " << t.y_mm << "\nsize_mm = " << t.size_mm
-          << "\n";
+        s << "\n[[tags]]\nid = " << t.id << "\nx_mm = " << t.x_mm << "\ny_mm = " << t.y_mm
+          << "\nsize_mm = " << t.size_mm << "\n";
     return s.str();
 }
 

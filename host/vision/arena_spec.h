@@ -10,7 +10,7 @@ namespace gl::vision {
 
 struct TagSpec {
     int id = 0;
-    double x_mm = 0;     // tag centre on the floor
+    double x_mm = 0;  // tag centre on the floor
     double y_mm = 0;
     double size_mm = 0;  // edge of the black square
     // Corners of the black square on the floor, in the order libapriltag reports a detection's

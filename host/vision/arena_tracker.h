@@ -17,8 +17,8 @@ namespace gl::vision {
 
 struct ArenaTrackerConfig {
     std::optional<Intrinsics> intrinsics;  // none: estimated from the tags (see arena_calibration.h)
-    int calibration_frames = 5;             // frames whose tag corners are averaged
-    int calibration_timeout_frames = 60;    // give up (throw) if the tags are not seen by then
+    int calibration_frames = 5;            // frames whose tag corners are averaged
+    int calibration_timeout_frames = 60;   // give up (throw) if the tags are not seen by then
     int min_tags = 2;
     double search_margin_mm = 20;  // the LED is looked for over the arena plus this margin
     LedTrackerConfig led;

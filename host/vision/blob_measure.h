@@ -8,13 +8,13 @@
 namespace gl::vision {
 
 struct BlobMeasurement {
-    bool ok = false;          // the window was inside the image and had signal
-    cv::Point2d centre;       // sub-pixel centroid (pixel centres at integer coordinates)
-    double contrast = 0;      // peak above the local background (grey levels)
-    double flux = 0;          // summed signal above the background
-    int area_half_max = 0;    // pixels brighter than half the contrast
-    double edge_fraction = 0; // largest residual on the window border / contrast (a blob that
-                              // overflows the window, e.g. a broad reflection, is large)
+    bool ok = false;           // the window was inside the image and had signal
+    cv::Point2d centre;        // sub-pixel centroid (pixel centres at integer coordinates)
+    double contrast = 0;       // peak above the local background (grey levels)
+    double flux = 0;           // summed signal above the background
+    int area_half_max = 0;     // pixels brighter than half the contrast
+    double edge_fraction = 0;  // largest residual on the window border / contrast (a blob that
+                               // overflows the window, e.g. a broad reflection, is large)
 };
 
 // The background is the plane fitted to the window's border pixels (it follows uneven
@@ -28,7 +28,7 @@ BlobMeasurement measure_blob(const cv::Mat& grey, cv::Point2d seed, int half_win
 
 // Local maxima in `roi` at least `min_contrast` above the pixels `ring` px away on all four
 // sides, scanned every `step` pixels then climbed to the maximum; strongest first, at most `max`.
-std::vector<cv::Point> find_spot_candidates(const cv::Mat& grey, cv::Rect roi, double min_contrast, int ring,
-                                            int step, size_t max);
+std::vector<cv::Point> find_spot_candidates(const cv::Mat& grey, cv::Rect roi, double min_contrast, int ring, int step,
+                                            size_t max);
 
 }  // namespace gl::vision

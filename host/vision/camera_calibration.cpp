@@ -22,8 +22,9 @@ bool ChessboardCalibrator::add_view(const cv::Mat& frame) {
     if (image_size_.area() == 0) image_size_ = grey.size();
     if (grey.size() != image_size_) throw std::runtime_error("chessboard: frame size changed during calibration");
     std::vector<cv::Point2f> corners;
-    if (!cv::findChessboardCorners(grey, spec_.inner_corners, corners,
-                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK))
+    if (!cv::findChessboardCorners(
+            grey, spec_.inner_corners, corners,
+            cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK))
         return false;
     cv::cornerSubPix(grey, corners, {11, 11}, {-1, -1},
                      cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 0.001));
@@ -37,8 +38,9 @@ bool ChessboardCalibrator::add_view(const cv::Mat& frame) {
 }
 
 Intrinsics ChessboardCalibrator::calibrate() const {
-    if (views() < 3) throw std::runtime_error("camera calibration: only " + std::to_string(views()) +
-                                              " chessboard views found, need at least 3 (10-20 recommended)");
+    if (views() < 3)
+        throw std::runtime_error("camera calibration: only " + std::to_string(views()) +
+                                 " chessboard views found, need at least 3 (10-20 recommended)");
     std::vector<cv::Point3f> board;
     for (int j = 0; j < spec_.inner_corners.height; ++j)
         for (int i = 0; i < spec_.inner_corners.width; ++i)
@@ -63,7 +65,7 @@ cv::Mat render_chessboard(const Intrinsics& intr, const CameraPose& pose, const 
     FloorShader shade = [=](double x, double y) -> float {
         double u = x / s + 1, v = y / s + 1;
         if (u < -1 || v < -1 || u >= nx + 1 || v >= ny + 1) return 90;  // beyond the paper
-        if (u < 0 || v < 0 || u >= nx || v >= ny) return 220;            // white margin
+        if (u < 0 || v < 0 || u >= nx || v >= ny) return 220;           // white margin
         return ((int(std::floor(u)) + int(std::floor(v))) & 1) ? 220.f : 30.f;
     };
     cv::Mat f = render_floor(intr, pose, shade, 4, 90);
@@ -80,7 +82,8 @@ cv::Mat render_chessboard(const Intrinsics& intr, const CameraPose& pose, const 
 
 std::vector<CameraPose> chessboard_demo_poses(const ChessboardSpec& spec, int n) {
     std::vector<CameraPose> poses;
-    const double bw = (spec.inner_corners.width - 1) * spec.square_mm, bh = (spec.inner_corners.height - 1) * spec.square_mm;
+    const double bw = (spec.inner_corners.width - 1) * spec.square_mm,
+                 bh = (spec.inner_corners.height - 1) * spec.square_mm;
     for (int k = 0; k < n; ++k) {
         double a = 2 * CV_PI * k / n;
         // Board centre wandering over the view, tilted up to ~35 degrees about varying axes.

@@ -43,7 +43,8 @@ Intrinsics load_intrinsics(const std::string& path) {
     if (d.total() < 4) throw std::runtime_error(path + ": key 'distortion_coefficients' needs at least 4 values");
     K.convertTo(K, CV_64F);
     in.K = cv::Matx33d(K);
-    if (!(in.K(0, 0) > 0 && in.K(1, 1) > 0)) throw std::runtime_error(path + ": key 'camera_matrix' has non-positive focal length");
+    if (!(in.K(0, 0) > 0 && in.K(1, 1) > 0))
+        throw std::runtime_error(path + ": key 'camera_matrix' has non-positive focal length");
     d.reshape(1, 1).convertTo(in.dist, CV_64F);
     int w = 0, h = 0;
     fs["image_width"] >> w;

@@ -16,9 +16,9 @@
 namespace gl::vision {
 
 struct CaptureStats {
-    int64_t captured = 0;         // frames read from the source
-    int64_t dropped_queue = 0;    // dropped here because the consumer was behind
-    int64_t dropped_source = 0;   // gaps in the source's frame numbers (driver/camera drops)
+    int64_t captured = 0;        // frames read from the source
+    int64_t dropped_queue = 0;   // dropped here because the consumer was behind
+    int64_t dropped_source = 0;  // gaps in the source's frame numbers (driver/camera drops)
     int64_t delivered = 0;
 };
 

@@ -143,7 +143,8 @@ private:
             }
             if (found || end >= pattern_.size() || pattern_[end] != 'd')
                 throw std::runtime_error("image sequence '" + pattern_ + "': bad conversion at offset " +
-                                         std::to_string(i) + "; the pattern needs exactly one frame number, %d or "
+                                         std::to_string(i) +
+                                         "; the pattern needs exactly one frame number, %d or "
                                          "%0Nd (e.g. frames/%04d.png), and %% for a '%'");
             width_ = width;
             found = true;
@@ -211,7 +212,8 @@ std::unique_ptr<FrameSource> open_camera(const std::string& spec, const CameraSe
         opened = src->cap.open(spec, cv::CAP_V4L2);
     }
     if (!opened || !src->cap.isOpened())
-        throw std::runtime_error("cannot open camera '" + spec + "' with the V4L2 backend (busy, not a capture device, or no permission?)");
+        throw std::runtime_error("cannot open camera '" + spec +
+                                 "' with the V4L2 backend (busy, not a capture device, or no permission?)");
     auto& w = src->warnings;
     auto set = [&](int prop, double v, const char* what) {
         if (!src->cap.set(prop, v)) w.push_back(std::string("camera refused ") + what + " = " + std::to_string(v));
@@ -240,9 +242,10 @@ std::unique_ptr<FrameSource> open_camera(const std::string& spec, const CameraSe
 
 }  // namespace
 
-std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, const CameraSettings& cs, const ArenaSpec* arena,
-                                               const SimSettings* sim) {
-    if (spec.empty()) throw std::runtime_error("no camera given (expected /dev/videoN, an index, a file, a pattern or sim)");
+std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, const CameraSettings& cs,
+                                               const ArenaSpec* arena, const SimSettings* sim) {
+    if (spec.empty())
+        throw std::runtime_error("no camera given (expected /dev/videoN, an index, a file, a pattern or sim)");
     if (spec == "sim") {
         ArenaSpec a = arena ? *arena : ArenaSpec::default_arena();
         SimSettings s = sim ? *sim : SimSettings{};
@@ -251,7 +254,8 @@ std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, const Ca
     if (is_integer(spec) || spec.rfind("/dev/video", 0) == 0) return open_camera(spec, cs);
     if (spec.find('%') != std::string::npos) return std::make_unique<ImageSequenceSource>(spec, cs.fps);
     if (!fs::exists(spec)) throw std::runtime_error("no such camera or file: '" + spec + "'");
-    if (fs::is_directory(spec)) throw std::runtime_error("'" + spec + "' is a directory; give an image pattern such as " + spec + "/%04d.png");
+    if (fs::is_directory(spec))
+        throw std::runtime_error("'" + spec + "' is a directory; give an image pattern such as " + spec + "/%04d.png");
     if (is_image_file(spec)) return std::make_unique<StillImageSource>(spec, 10, cs.fps);
     auto src = std::make_unique<CaptureSource>(spec, false, 30);
     if (!src->cap.open(spec, cv::CAP_ANY) || !src->cap.isOpened())

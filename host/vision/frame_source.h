@@ -17,9 +17,9 @@ namespace gl::vision {
 
 struct Frame {
     cv::Mat image;
-    double t_s = 0;      // capture time: since the source was opened (camera) or media time (files)
-    int64_t index = 0;   // frame number from the source (gaps = frames the source dropped)
-    RenderTruth truth;   // sim only: ground truth
+    double t_s = 0;     // capture time: since the source was opened (camera) or media time (files)
+    int64_t index = 0;  // frame number from the source (gaps = frames the source dropped)
+    RenderTruth truth;  // sim only: ground truth
 };
 
 class FrameSource {
@@ -53,9 +53,9 @@ struct SimSettings {
     VirtualCameraConfig camera;
     double duration_s = 10;
     double fps = 30;
-    double jitter_s = 0.002;       // timestamp jitter (sigma) around the nominal frame period
+    double jitter_s = 0.002;  // timestamp jitter (sigma) around the nominal frame period
     double frame_drop_probability = 0;
-    LedPath path;                  // default: demo_led_path
+    LedPath path;  // default: demo_led_path
 };
 
 class SimFrameSource : public FrameSource {

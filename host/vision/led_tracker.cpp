@@ -8,10 +8,10 @@ namespace gl::vision {
 
 const char* to_string(TrackState s) {
     switch (s) {
-        case TrackState::Searching: return "searching";
-        case TrackState::Tracking: return "tracking";
-        case TrackState::Coasting: return "coasting";
-        case TrackState::Lost: return "lost";
+    case TrackState::Searching: return "searching";
+    case TrackState::Tracking: return "tracking";
+    case TrackState::Coasting: return "coasting";
+    case TrackState::Lost: return "lost";
     }
     return "?";
 }
@@ -40,7 +40,8 @@ void LedTracker::update_background(const cv::Mat& grey) {
     if (frame_no_++ % std::max(1, cfg_.background_interval) != 0) return;
     update_mask_.create(grey.size(), CV_8U);
     update_mask_.setTo(255);
-    cv::circle(update_mask_, cv::Point(int(last_px_.x), int(last_px_.y)), cfg_.background_exclusion_px, cv::Scalar(0), -1);
+    cv::circle(update_mask_, cv::Point(int(last_px_.x), int(last_px_.y)), cfg_.background_exclusion_px, cv::Scalar(0),
+               -1);
     // Pixels seen for the first time are copied; known ones are averaged in (less noise).
     cv::Mat fresh;
     cv::bitwise_and(update_mask_, ~bg_valid_, fresh);
@@ -83,8 +84,7 @@ LedObservation LedTracker::update(const cv::Mat& grey, double t) {
     double best_score = 0;
     for (const auto& c : cands) {
         if (!mask_.empty() && (mask_.size() != grey.size() || !mask_.at<uint8_t>(c))) continue;
-        BlobMeasurement m =
-            measure_blob(grey, cv::Point2d(c.x, c.y), cfg_.measure_half_window, 3, &bg_, &bg_valid_);
+        BlobMeasurement m = measure_blob(grey, cv::Point2d(c.x, c.y), cfg_.measure_half_window, 3, &bg_, &bg_valid_);
         if (!passes_gates(m)) {
             ++obs.rejected;
             continue;

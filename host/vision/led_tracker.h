@@ -28,9 +28,9 @@ struct LedTrackerConfig {
     double roi_margin_px = 10;
     int max_coast_frames = 5;
     size_t max_candidates = 8;
-    int background_interval = 8;     // frames between background model updates
-    double background_alpha = 0.3;   // weight of the new frame in an update
-    int background_exclusion_px = 12; // radius kept out of the update around the LED
+    int background_interval = 8;       // frames between background model updates
+    double background_alpha = 0.3;     // weight of the new frame in an update
+    int background_exclusion_px = 12;  // radius kept out of the update around the LED
 };
 
 struct LedObservation {

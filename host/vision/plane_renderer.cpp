@@ -45,7 +45,7 @@ cv::Mat render_floor(const Intrinsics& intr, const CameraPose& pose, const Floor
         for (int i = 0; i <= W; ++i) corners.emplace_back(i - 0.5, j - 0.5);
     std::vector<cv::Point2d> norm;
     cv::undistortPoints(corners, norm, cv::Mat(intr.K), intr.dist, cv::noArray(), cv::noArray(),
-                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
     const cv::Matx33d Rt = pose.R.t();
     const cv::Vec3d C = pose.centre();
     const double nan = std::nan("");

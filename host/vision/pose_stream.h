@@ -7,8 +7,8 @@
 namespace gl::vision {
 
 struct PoseSample {
-    double t_s = 0;      // capture time in the source's time base (seconds)
-    double x_mm = 0;     // LED projected straight down onto the floor, arena frame
+    double t_s = 0;   // capture time in the source's time base (seconds)
+    double x_mm = 0;  // LED projected straight down onto the floor, arena frame
     double y_mm = 0;
     bool valid = false;  // false while the tracker is lost (x/y then meaningless)
 };

@@ -10,8 +10,7 @@ namespace gl::vision {
 
 TagCells tag36h11_cells(int id) {
     static std::unique_ptr<apriltag_family_t, void (*)(apriltag_family_t*)> fam(tag36h11_create(), tag36h11_destroy);
-    if (id < 0 || uint32_t(id) >= fam->ncodes)
-        throw std::out_of_range("tag36h11 has no id " + std::to_string(id));
+    if (id < 0 || uint32_t(id) >= fam->ncodes) throw std::out_of_range("tag36h11 has no id " + std::to_string(id));
     TagCells c{};
     for (auto& row : c) row.fill(false);
     for (int i = 0; i < 10; ++i) c[0][i] = c[9][i] = c[i][0] = c[i][9] = true;  // white quiet zone

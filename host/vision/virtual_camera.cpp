@@ -67,8 +67,10 @@ void VirtualCamera::add_spot(cv::Mat& img, cv::Point2d c, double sigma, double p
     const double k = 1.0 / (std::sqrt(2.0) * sigma);
     const double total = peak * 2 * CV_PI * sigma * sigma;
     std::vector<double> ex(size_t(i1 - i0 + 1)), ey(size_t(j1 - j0 + 1));
-    for (int i = i0; i <= i1; ++i) ex[size_t(i - i0)] = 0.5 * (std::erf((i + 0.5 - c.x) * k) - std::erf((i - 0.5 - c.x) * k));
-    for (int j = j0; j <= j1; ++j) ey[size_t(j - j0)] = 0.5 * (std::erf((j + 0.5 - c.y) * k) - std::erf((j - 0.5 - c.y) * k));
+    for (int i = i0; i <= i1; ++i)
+        ex[size_t(i - i0)] = 0.5 * (std::erf((i + 0.5 - c.x) * k) - std::erf((i - 0.5 - c.x) * k));
+    for (int j = j0; j <= j1; ++j)
+        ey[size_t(j - j0)] = 0.5 * (std::erf((j + 0.5 - c.y) * k) - std::erf((j - 0.5 - c.y) * k));
     for (int j = j0; j <= j1; ++j) {
         float* row = img.ptr<float>(j);
         for (int i = i0; i <= i1; ++i) row[i] += float(total * ex[size_t(i - i0)] * ey[size_t(j - j0)]);

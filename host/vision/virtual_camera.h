@@ -29,12 +29,12 @@ struct VirtualCameraConfig {
     double tilt_deg = 4;
     double roll_deg = 1.5;
     cv::Vec2d look_at_mm{300, 200};
-    double led_sigma_px = 1.4;   // blur of the LED image
-    double led_peak = 170;       // grey levels above the floor at the spot's centre
-    double noise_sigma = 2.0;    // sensor noise, grey levels
-    float floor_grey = 70;       // fabric, with a gentle illumination gradient
+    double led_sigma_px = 1.4;  // blur of the LED image
+    double led_peak = 170;      // grey levels above the floor at the spot's centre
+    double noise_sigma = 2.0;   // sensor noise, grey levels
+    float floor_grey = 70;      // fabric, with a gentle illumination gradient
     float tag_black = 20, tag_white = 190;
-    float outside_grey = 40;     // beyond the arena fabric
+    float outside_grey = 40;  // beyond the arena fabric
     std::vector<ExtraSpot> extra_spots;
     double dropout_probability = 0;  // LED hidden in a frame (occlusion by the robot, blink)
     unsigned seed = 1;

@@ -30,7 +30,8 @@ TelemetryWire telemetry;
 EventWire event;
 
 void put(uint8_t b) {
-    while (!(UCSR0A & _BV(UDRE0))) {}
+    while (!(UCSR0A & _BV(UDRE0))) {
+    }
     UDR0 = b;
 }
 
@@ -42,34 +43,34 @@ void send(const Frame& f) {
 // The answer to the command at index i of kCommandTypes, built in f (the command's own frame).
 void answer(uint8_t i, Frame& f) {
     switch (i) {
-        case command_index(kHelloRequest): encode(outgoing_ack(hello), f, f.seq); return;
-        case command_index(kPing):
-            ping_ack.len = body.ping.len;
-            for (uint8_t k = 0; k < body.ping.len; ++k) ping_ack.echo[k] = body.ping.echo[k];
-            encode(outgoing_ack(ping_ack), f, f.seq);
-            return;
-        case command_index(kSetGait): gait = body.gait; break;
-        case command_index(kGetGait): encode(outgoing_ack(gait), f, f.seq); return;
-        case command_index(kSetServoCal):
-            servo_cal = body.servo_cal;
-            to_wire(servo_cal, eeprom + kGeometryWireSize);
-            break;
-        case command_index(kGetServoCal): encode(outgoing_ack(servo_cal), f, f.seq); return;
-        case command_index(kSetGeometry):
-            geometry = body.geometry;
-            to_wire(geometry, eeprom);
-            break;
-        case command_index(kGetGeometry): encode(outgoing_ack(geometry), f, f.seq); return;
-        case command_index(kSaveCalibration):
-            from_wire(eeprom, geometry);
-            from_wire(eeprom + kGeometryWireSize, servo_cal);
-            break;
-        case command_index(kSetLinkConfig): event.value = body.link_config.telemetry_period_ms; break;
-        case command_index(kHoldPose): event.value = static_cast<uint16_t>(body.hold_pose.value[8]); break;
-        case command_index(kStartTrial): trial_done.cycles_done = body.start_trial.cycles; break;
-        case command_index(kGetStatus): encode(outgoing_ack(status), f, f.seq); return;
-        case command_index(kGetTrialResult): encode(outgoing_ack(trial_done), f, f.seq); return;
-        default: break;
+    case command_index(kHelloRequest): encode(outgoing_ack(hello), f, f.seq); return;
+    case command_index(kPing):
+        ping_ack.len = body.ping.len;
+        for (uint8_t k = 0; k < body.ping.len; ++k) ping_ack.echo[k] = body.ping.echo[k];
+        encode(outgoing_ack(ping_ack), f, f.seq);
+        return;
+    case command_index(kSetGait): gait = body.gait; break;
+    case command_index(kGetGait): encode(outgoing_ack(gait), f, f.seq); return;
+    case command_index(kSetServoCal):
+        servo_cal = body.servo_cal;
+        to_wire(servo_cal, eeprom + kGeometryWireSize);
+        break;
+    case command_index(kGetServoCal): encode(outgoing_ack(servo_cal), f, f.seq); return;
+    case command_index(kSetGeometry):
+        geometry = body.geometry;
+        to_wire(geometry, eeprom);
+        break;
+    case command_index(kGetGeometry): encode(outgoing_ack(geometry), f, f.seq); return;
+    case command_index(kSaveCalibration):
+        from_wire(eeprom, geometry);
+        from_wire(eeprom + kGeometryWireSize, servo_cal);
+        break;
+    case command_index(kSetLinkConfig): event.value = body.link_config.telemetry_period_ms; break;
+    case command_index(kHoldPose): event.value = static_cast<uint16_t>(body.hold_pose.value[8]); break;
+    case command_index(kStartTrial): trial_done.cycles_done = body.start_trial.cycles; break;
+    case command_index(kGetStatus): encode(outgoing_ack(status), f, f.seq); return;
+    case command_index(kGetTrialResult): encode(outgoing_ack(trial_done), f, f.seq); return;
+    default: break;
     }
     encode_ack(f.type, nullptr, 0, f, f.seq);
 }
@@ -78,7 +79,8 @@ void answer(uint8_t i, Frame& f) {
 
 int main() {
     for (;;) {
-        while (!(UCSR0A & _BV(RXC0))) {}
+        while (!(UCSR0A & _BV(RXC0))) {
+        }
         if (rx.push(UDR0) != FrameDecoder::Result::frame) continue;
         Frame& f = rx.frame();
         const uint8_t i = decode_command_index(f, body);
@@ -89,10 +91,10 @@ int main() {
         // One device message after each reply, by the reply's sequence number.
         Frame m;
         switch (f.seq & 3) {
-            case 0: encode(outgoing(hello), m, f.seq); break;
-            case 1: encode(outgoing(telemetry), m, f.seq); break;
-            case 2: encode(outgoing(trial_done), m, f.seq); break;
-            default: encode(outgoing(event), m, f.seq); break;
+        case 0: encode(outgoing(hello), m, f.seq); break;
+        case 1: encode(outgoing(telemetry), m, f.seq); break;
+        case 2: encode(outgoing(trial_done), m, f.seq); break;
+        default: encode(outgoing(event), m, f.seq); break;
         }
         send(m);
     }

@@ -5,9 +5,11 @@
 
 int main() {
     for (;;) {
-        while (!(UCSR0A & _BV(RXC0))) {}
+        while (!(UCSR0A & _BV(RXC0))) {
+        }
         const uint8_t b = UDR0;
-        while (!(UCSR0A & _BV(UDRE0))) {}
+        while (!(UCSR0A & _BV(UDRE0))) {
+        }
         UDR0 = b;
     }
 }

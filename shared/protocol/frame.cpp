@@ -23,16 +23,16 @@ static_assert(kMaxRawFrame < 254, "a raw frame never fills a COBS block");
 size_t encode_frame(const Frame& f, uint8_t* out, size_t out_cap) {
     if (f.len > kMaxPayload) return 0;
     const size_t raw = kFrameHeaderSize + f.len + kFrameCrcSize;
-    if (out_cap < raw + 2) return 0;   // COBS adds one byte to a block this short, then the delimiter
+    if (out_cap < raw + 2) return 0;  // COBS adds one byte to a block this short, then the delimiter
     uint8_t* p = out + 1;
-    memcpy(p, &f.type, kFrameHeaderSize);   // type and seq, the Frame's first two bytes
+    memcpy(p, &f.type, kFrameHeaderSize);  // type and seq, the Frame's first two bytes
     memcpy(p + kFrameHeaderSize, f.payload, f.len);
     const uint16_t crc = crc16_ccitt(p, kFrameHeaderSize + f.len);
     uint8_t* end = p + kFrameHeaderSize + f.len;
     *end++ = static_cast<uint8_t>(crc & 0xFF);
     *end++ = static_cast<uint8_t>(crc >> 8);
     uint8_t* code = out;
-    uint8_t dist = 1;   // p - code, kept as a byte (a frame is far shorter than 255)
+    uint8_t dist = 1;  // p - code, kept as a byte (a frame is far shorter than 255)
     for (uint8_t i = static_cast<uint8_t>(raw); i != 0; --i, ++p, ++dist) {
         if (*p == 0) {
             *code = dist;
@@ -97,7 +97,7 @@ __attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8
         } else {
             --block_left_;
         }
-        append(data);   // one call site
+        append(data);  // one call site
         return Result::none;
     }
 

@@ -88,15 +88,15 @@ private:
     // (Addressed as this object's bytes: the CRC of a longest frame lies beyond frame_.)
     uint8_t* at(uint8_t i);
 
-    Frame frame_;            // decoded bytes 0, 1 and 2.. (type, seq, payload); len set when whole
+    Frame frame_;  // decoded bytes 0, 1 and 2.. (type, seq, payload); len set when whole
     // Right after frame_: decoded bytes beyond a full payload (written through at(), never by
     // name, which clang would take for an unused field).
 #if defined(__clang__)
     __attribute__((unused))
 #endif
     uint8_t tail_[kFrameCrcSize];
-    uint8_t raw_len_;        // decoded bytes so far
-    uint8_t block_left_;     // data bytes still expected in the current COBS block
+    uint8_t raw_len_;     // decoded bytes so far
+    uint8_t block_left_;  // data bytes still expected in the current COBS block
     // Code byte of the current block, 0 before the first: non-zero from the first byte after a
     // delimiter on (that byte is a code byte), so it also says whether any byte arrived.
     uint8_t block_code_;

@@ -114,14 +114,14 @@ void write_fields(Writer& w, const void* x, Layout t) {
     uint8_t body[kMaxAckBody];
     const uint8_t r = put_body(body, x, t);
     if (r & kBodyFailed) return w.fail();
-    w.bytes(body, r);   // fails the Writer, writing nothing, when r bytes do not fit
+    w.bytes(body, r);  // fails the Writer, writing nothing, when r bytes do not fit
 }
 bool read_fields(Reader& r, void* x, Layout t) {
     const size_t left = r.remaining();
-    if ((t & kEcho) && left > max_body(t)) return false;   // longer than the protocol allows
+    if ((t & kEcho) && left > max_body(t)) return false;  // longer than the protocol allows
     const uint8_t len = (t & kEcho) && left >= min_body(t) ? static_cast<uint8_t>(left) : min_body(t);
     uint8_t body[kMaxAckBody];
-    if (!r.bytes(body, len)) return false;   // ran short: the Reader fails
+    if (!r.bytes(body, len)) return false;  // ran short: the Reader fails
     get_body(body, len, x, t);
     return true;
 }
@@ -134,30 +134,40 @@ bool read_fields(Reader& r, void* x, Layout t) {
 // kAckBit set for an ACK body (a layout's fixed size stays below it).
 static_assert(sizeof(Message) == 2, "a record is one 16-bit value");
 constexpr Layout kAckBit = 0x40;
-static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0, "a layout's fixed size (<= kMaxAckBody) leaves kAckBit clear");
+static_assert(kMaxAckBody < kAckBit && (kAckBit & kEcho) == 0,
+              "a layout's fixed size (<= kMaxAckBody) leaves kAckBit clear");
 constexpr Message message(uint8_t type, uint8_t acked, Layout layout) {
     return static_cast<Message>(type == kAck ? acked | (layout | kAckBit) << 8 : type | layout << 8);
 }
 constexpr bool is_ack(Message m) { return (m >> 8) & kAckBit; }
 constexpr uint8_t type_of(Message m) { return is_ack(m) ? kAck : static_cast<uint8_t>(m); }
 constexpr uint8_t acked_of(Message m) { return static_cast<uint8_t>(m); }
-constexpr uint8_t command_type_of(Message m) { return static_cast<uint8_t>(m); }   // never an ACK body
+constexpr uint8_t command_type_of(Message m) { return static_cast<uint8_t>(m); }  // never an ACK body
 constexpr Layout layout_of(Message m) { return static_cast<Layout>((m >> 8) & ~kAckBit); }
 
 // The commands: the one list is_command and decode_command look a type up in.
 constexpr Message kCommands[] GL_PROTO_FLASH = {
-    message(kHelloRequest, 0, kNoBody),   message(kPing, 0, kPingBody),
-    message(kSetGait, 0, kGaitBody),       message(kGetGait, 0, kNoBody),
-    message(kSetServoCal, 0, kServoCalBody), message(kGetServoCal, 0, kServoIndexBody),
-    message(kSetGeometry, 0, kGeometryBody), message(kGetGeometry, 0, kNoBody),
-    message(kSaveCalibration, 0, kNoBody), message(kSetLinkConfig, 0, kLinkConfigBody),
-    message(kHoldPose, 0, kHoldPoseBody),  message(kStartTrial, 0, kStartTrialBody),
-    message(kStop, 0, kNoBody),            message(kGetStatus, 0, kNoBody),
-    message(kGetTrialResult, 0, kNoBody),  message(kClearFault, 0, kNoBody),
+    message(kHelloRequest, 0, kNoBody),
+    message(kPing, 0, kPingBody),
+    message(kSetGait, 0, kGaitBody),
+    message(kGetGait, 0, kNoBody),
+    message(kSetServoCal, 0, kServoCalBody),
+    message(kGetServoCal, 0, kServoIndexBody),
+    message(kSetGeometry, 0, kGeometryBody),
+    message(kGetGeometry, 0, kNoBody),
+    message(kSaveCalibration, 0, kNoBody),
+    message(kSetLinkConfig, 0, kLinkConfigBody),
+    message(kHoldPose, 0, kHoldPoseBody),
+    message(kStartTrial, 0, kStartTrialBody),
+    message(kStop, 0, kNoBody),
+    message(kGetStatus, 0, kNoBody),
+    message(kGetTrialResult, 0, kNoBody),
+    message(kClearFault, 0, kNoBody),
 };
 static_assert(sizeof kCommands / sizeof kCommands[0] == kCommandCount, "a record per command type");
 constexpr bool in_catalogue_order(uint8_t i = 0) {
-    return i == kCommandCount || (type_of(kCommands[i]) == kCommandTypes[i] && in_catalogue_order(static_cast<uint8_t>(i + 1)));
+    return i == kCommandCount ||
+           (type_of(kCommands[i]) == kCommandTypes[i] && in_catalogue_order(static_cast<uint8_t>(i + 1)));
 }
 static_assert(in_catalogue_order(), "kCommands lists the commands in kCommandTypes' order");
 constexpr bool no_ack_body(uint8_t i = 0) {
@@ -283,7 +293,9 @@ bool decode_command(const Frame& f, CommandBody& body) {
 
 CommandDecode decode_command_status(const Frame& f, CommandBody& body) {
     const uint8_t i = decode_command_index(f, body);
-    return i == kNotCommand ? CommandDecode::not_command : i == kBadLength ? CommandDecode::bad_length : CommandDecode::decoded;
+    return i == kNotCommand  ? CommandDecode::not_command
+           : i == kBadLength ? CommandDecode::bad_length
+                             : CommandDecode::decoded;
 }
 
 // decode_message's steps for a command's record (never an ACK body: the body starts the payload),
@@ -380,7 +392,9 @@ bool encode_ack(const GaitWire& x, Frame& f, uint8_t seq) { return encode_messag
 bool encode_ack(const ServoCalWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetServoCalAck); }
 bool encode_ack(const GeometryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetGeometryAck); }
 bool encode_ack(const StatusWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetStatusAck); }
-bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kGetTrialResultAck); }
+bool encode_ack(const TrialDoneWire& x, Frame& f, uint8_t seq) {
+    return encode_message(&x, f, seq, kGetTrialResultAck);
+}
 Outgoing outgoing(const HelloBody& x) { return {&x, kHelloMsg}; }
 Outgoing outgoing(const TelemetryWire& x) { return {&x, kTelemetryMsg}; }
 Outgoing outgoing(const TrialDoneWire& x) { return {&x, kTrialDoneMsg}; }

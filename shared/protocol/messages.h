@@ -74,7 +74,7 @@ enum class EventCode : uint8_t {
     unreachable_target = 8,
     link_errors = 9,
     boot = 10,
-    rx_overrun = 11,   // value: received bytes lost since the last one (the device's ring was full)
+    rx_overrun = 11,  // value: received bytes lost since the last one (the device's ring was full)
 };
 
 enum class EndReason : uint8_t {
@@ -91,7 +91,12 @@ enum class EndReason : uint8_t {
 enum class DeviceState : uint8_t { idle = 0, holding_pose = 1, running_trial = 2, fault = 3 };
 
 enum class ResetCause : uint8_t {
-    unknown = 0, power_on = 1, external = 2, brown_out = 3, watchdog = 4, software = 5,
+    unknown = 0,
+    power_on = 1,
+    external = 2,
+    brown_out = 3,
+    watchdog = 4,
+    software = 5,
 };
 
 // HelloBody::flags bits.
@@ -105,15 +110,15 @@ constexpr uint16_t kCapEmulator = 1u << 3;
 
 // Parameter index carried by NACK param_index and EVENT detail (bad_parameter): the gene order
 // of spec §3, then the foot path.
-constexpr uint8_t kParamPeriod = 0;                                  // T
+constexpr uint8_t kParamPeriod = 0;                                                   // T
 constexpr uint8_t param_phase(uint8_t i) { return static_cast<uint8_t>(1 + 2 * i); }  // phi_{i+1}; i = 4: back
 constexpr uint8_t param_duty(uint8_t i) { return static_cast<uint8_t>(2 + 2 * i); }   // psi_{i+1}; i = 4: back
-constexpr uint8_t kParamStride = 11;                                 // L
-constexpr uint8_t kParamPath = 12;                                   // an unreachable foot target
+constexpr uint8_t kParamStride = 11;                                                  // L
+constexpr uint8_t kParamPath = 12;                                                    // an unreachable foot target
 constexpr uint8_t kParamNone = 0xFF;
 
 constexpr uint8_t kPingMaxEcho = 16;
-constexpr uint8_t kServoChannels = 9;   // leg i: front motor 2i, rear 2i+1; back = 8
+constexpr uint8_t kServoChannels = 9;  // leg i: front motor 2i, rear 2i+1; back = 8
 constexpr uint8_t kMaxAckBody = kMaxPayload - 1;
 
 // ---- Payload structs: each is its own wire image --------------------------------------------
@@ -138,7 +143,7 @@ constexpr uint8_t kGaitWireSize = 24;
 
 // SET_SERVO_CAL payload and GET_SERVO_CAL ACK body.
 struct GL_WIRE ServoCalWire {
-    uint8_t index;               // 0..8
+    uint8_t index;  // 0..8
     uint16_t centre_us;
     int8_t direction;            // +1 / -1
     uint16_t scale_dus_per_rad;  // 0.1 us per rad
@@ -220,7 +225,7 @@ struct GL_WIRE PingAckWire {
 struct GL_WIRE HelloBody {
     uint8_t proto_major;
     uint8_t proto_minor;
-    uint16_t fw_version;    // major << 8 | minor
+    uint16_t fw_version;  // major << 8 | minor
     uint16_t robot_id;
     uint16_t boot_counter;
     uint8_t reset_cause;    // ResetCause
@@ -231,12 +236,12 @@ struct GL_WIRE HelloBody {
 constexpr uint8_t kHelloBodySize = 13;
 
 struct GL_WIRE TelemetryWire {
-    uint32_t t_ms;         // since boot
-    uint8_t state;         // DeviceState
-    int16_t current_dma;   // 0.1 mA
+    uint32_t t_ms;        // since boot
+    uint8_t state;        // DeviceState
+    int16_t current_dma;  // 0.1 mA
     uint16_t bus_mv;
-    int32_t charge_uas;    // micro-amp-seconds since trial start
-    int32_t energy_uj;     // micro-joules since trial start
+    int32_t charge_uas;  // micro-amp-seconds since trial start
+    int32_t energy_uj;   // micro-joules since trial start
     uint16_t cycles_done;
     uint16_t servo_us[kServoChannels];
 };
@@ -307,7 +312,7 @@ void write(Writer& w, const LinkConfigWire& x);
 void write(Writer& w, const HoldPoseWire& x);
 void write(Writer& w, const StartTrialWire& x);
 void write(Writer& w, const StatusWire& x);
-void write(Writer& w, const PingWire& x);       // writes only the len echo bytes
+void write(Writer& w, const PingWire& x);  // writes only the len echo bytes
 void write(Writer& w, const PingAckWire& x);
 void write(Writer& w, const HelloBody& x);
 void write(Writer& w, const TelemetryWire& x);
@@ -343,27 +348,27 @@ void from_wire(const uint8_t* in, ServoCalWire& x);
 // ---- Whole messages ------------------------------------------------------------------------
 // Commands (host -> device).
 bool encode(const HelloRequest&, Frame& f, uint8_t seq);
-bool encode(const PingWire& x, Frame& f, uint8_t seq);          // PING
-bool encode(const GaitWire& x, Frame& f, uint8_t seq);          // SET_GAIT
+bool encode(const PingWire& x, Frame& f, uint8_t seq);  // PING
+bool encode(const GaitWire& x, Frame& f, uint8_t seq);  // SET_GAIT
 bool encode(const GetGait&, Frame& f, uint8_t seq);
-bool encode(const ServoCalWire& x, Frame& f, uint8_t seq);      // SET_SERVO_CAL
-bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq);    // GET_SERVO_CAL
-bool encode(const GeometryWire& x, Frame& f, uint8_t seq);      // SET_GEOMETRY
+bool encode(const ServoCalWire& x, Frame& f, uint8_t seq);    // SET_SERVO_CAL
+bool encode(const ServoIndexWire& x, Frame& f, uint8_t seq);  // GET_SERVO_CAL
+bool encode(const GeometryWire& x, Frame& f, uint8_t seq);    // SET_GEOMETRY
 bool encode(const GetGeometry&, Frame& f, uint8_t seq);
 bool encode(const SaveCalibration&, Frame& f, uint8_t seq);
-bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq);    // SET_LINK_CONFIG
-bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq);      // HOLD_POSE
-bool encode(const StartTrialWire& x, Frame& f, uint8_t seq);    // START_TRIAL
+bool encode(const LinkConfigWire& x, Frame& f, uint8_t seq);  // SET_LINK_CONFIG
+bool encode(const HoldPoseWire& x, Frame& f, uint8_t seq);    // HOLD_POSE
+bool encode(const StartTrialWire& x, Frame& f, uint8_t seq);  // START_TRIAL
 bool encode(const Stop&, Frame& f, uint8_t seq);
 bool encode(const GetStatus&, Frame& f, uint8_t seq);
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq);
 bool encode(const ClearFault&, Frame& f, uint8_t seq);
 // Device -> host.
-bool encode(const HelloBody& x, Frame& f, uint8_t seq);         // HELLO
-bool encode(const TelemetryWire& x, Frame& f, uint8_t seq);     // TELEMETRY
-bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq);     // TRIAL_DONE
-bool encode(const EventWire& x, Frame& f, uint8_t seq);         // EVENT
-bool encode(const NackWire& x, Frame& f, uint8_t seq);          // NACK
+bool encode(const HelloBody& x, Frame& f, uint8_t seq);      // HELLO
+bool encode(const TelemetryWire& x, Frame& f, uint8_t seq);  // TELEMETRY
+bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq);  // TRIAL_DONE
+bool encode(const EventWire& x, Frame& f, uint8_t seq);      // EVENT
+bool encode(const NackWire& x, Frame& f, uint8_t seq);       // NACK
 
 bool decode(const Frame& f, HelloRequest& x);
 bool decode(const Frame& f, PingWire& x);
@@ -411,15 +416,16 @@ CommandDecode decode_command_status(const Frame& f, CommandBody& body);
 // The same with the command's place among the commands (kCommandTypes, the catalogue's order) for
 // decoded, a dense value a receiver can switch on: command_index(f.type); else kBadLength or
 // kNotCommand.
-constexpr uint8_t kCommandTypes[] = {kHelloRequest, kPing,       kSetGait,         kGetGait,
-                                     kSetServoCal,  kGetServoCal, kSetGeometry,    kGetGeometry,
-                                     kSaveCalibration, kSetLinkConfig, kHoldPose,  kStartTrial,
-                                     kStop,         kGetStatus,  kGetTrialResult,  kClearFault};
+constexpr uint8_t kCommandTypes[] = {
+    kHelloRequest,    kPing,          kSetGait,  kGetGait,    kSetServoCal, kGetServoCal, kSetGeometry,    kGetGeometry,
+    kSaveCalibration, kSetLinkConfig, kHoldPose, kStartTrial, kStop,        kGetStatus,   kGetTrialResult, kClearFault};
 constexpr uint8_t kCommandCount = sizeof kCommandTypes / sizeof kCommandTypes[0];
 constexpr uint8_t kBadLength = 0xFE;
 constexpr uint8_t kNotCommand = 0xFF;
 constexpr uint8_t command_index(uint8_t type, uint8_t i = 0) {
-    return i == kCommandCount ? kNotCommand : kCommandTypes[i] == type ? i : command_index(type, static_cast<uint8_t>(i + 1));
+    return i == kCommandCount         ? kNotCommand
+           : kCommandTypes[i] == type ? i
+                                      : command_index(type, static_cast<uint8_t>(i + 1));
 }
 uint8_t decode_command_index(const Frame& f, CommandBody& body);
 
@@ -460,16 +466,16 @@ bool decode_ack(const Frame& f, TrialDoneWire& x);
 // goes out as its own message: encode(outgoing(x), f, seq) is encode(x, f, seq), and
 // encode(outgoing_ack(x), f, seq) is encode_ack(x, f, seq).
 namespace detail {
-using MessageRecord = uint16_t;   // frame type or acked command, layout, ACK bit (messages.cpp)
+using MessageRecord = uint16_t;  // frame type or acked command, layout, ACK bit (messages.cpp)
 }  // namespace detail
 struct Outgoing {
     const void* body;
     detail::MessageRecord record;
 };
-Outgoing outgoing(const HelloBody& x);       // HELLO
-Outgoing outgoing(const TelemetryWire& x);   // TELEMETRY
-Outgoing outgoing(const TrialDoneWire& x);   // TRIAL_DONE
-Outgoing outgoing(const EventWire& x);       // EVENT
+Outgoing outgoing(const HelloBody& x);      // HELLO
+Outgoing outgoing(const TelemetryWire& x);  // TELEMETRY
+Outgoing outgoing(const TrialDoneWire& x);  // TRIAL_DONE
+Outgoing outgoing(const EventWire& x);      // EVENT
 Outgoing outgoing_ack(const HelloBody& x);
 Outgoing outgoing_ack(const PingAckWire& x);
 Outgoing outgoing_ack(const GaitWire& x);
@@ -481,8 +487,7 @@ bool encode(Outgoing m, Frame& f, uint8_t seq);
 
 // Builds the NACK answering a command: encode(NackWire{acked_type, code, param_index}, f, seq),
 // its three bytes written straight into the frame.
-inline bool encode_nack(uint8_t acked_type, NackCode code, uint8_t param_index, Frame& f,
-                        uint8_t seq) {
+inline bool encode_nack(uint8_t acked_type, NackCode code, uint8_t param_index, Frame& f, uint8_t seq) {
     static_assert(kNackWireSize == 3, "acked_type, code, param_index");
     f.type = kNack;
     f.seq = seq;

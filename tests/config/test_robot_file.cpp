@@ -47,7 +47,8 @@ min_us = 700
 [[servo]]
 channel = 8
 zero_angle_rad = 0.1
-)", "r.toml");
+)",
+                             "r.toml");
     auto d = gl::default_robot_config();
     CHECK(c.robot_id == 7);
     CHECK(c.path.stance_height_mm == 70);

@@ -82,7 +82,8 @@ repeats = 2
 alternate_direction = false
 [fitness]
 kv = 1.5
-)", "x.toml");
+)",
+                               "x.toml");
     CHECK(c.ga.generations == 3);
     CHECK(c.ga.seed == 42);
     CHECK(c.ga.rho == 0.1);

@@ -61,9 +61,11 @@ public:
     bool command(gl::proto::Frame f, gl::proto::Frame* reply, uint64_t max_us = 200000) {
         send_frame(f);
         const uint8_t seq = f.seq;
-        return wait_for([seq](const gl::proto::Frame& r) {
-                   return (r.type == gl::proto::kAck || r.type == gl::proto::kNack) && r.seq == seq;
-               }, max_us, reply);
+        return wait_for(
+            [seq](const gl::proto::Frame& r) {
+                return (r.type == gl::proto::kAck || r.type == gl::proto::kNack) && r.seq == seq;
+            },
+            max_us, reply);
     }
 
     std::vector<gl::proto::Frame>& frames() { return frames_; }
@@ -79,6 +81,5 @@ private:
     uint8_t seq_ = 1;
     bool matched_ = false;
 };
-
 
 }  // namespace emu_test

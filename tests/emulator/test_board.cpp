@@ -163,7 +163,8 @@ TEST_CASE("board: bad options are refused with the option named") {
     EmulatorOptions opt;
     opt.poll_interval_us = 0;
     ProbeState s;
-    CHECK_THROWS_WITH_AS(EmulatedBoard(opt, nullptr, probe(s)), doctest::Contains("poll_interval_us"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(EmulatedBoard(opt, nullptr, probe(s)), doctest::Contains("poll_interval_us"),
+                         std::invalid_argument);
     CHECK_THROWS_WITH_AS(parse_reset_cause("cold"), doctest::Contains("'cold'"), std::invalid_argument);
     CHECK(parse_reset_cause("brown_out") == gl::hal::ResetCause::brown_out);
 }

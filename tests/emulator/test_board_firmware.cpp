@@ -14,7 +14,7 @@ namespace {
 
 SteppedHost client_for(emu::EmulatedBoard& b) {
     return SteppedHost([&b](const std::vector<uint8_t>& v) { b.host_link()->host_write(v); },
-                         [&b] { return b.host_link()->host_read(); }, [&b](uint64_t us) { b.advance_us(us); });
+                       [&b] { return b.host_link()->host_read(); }, [&b](uint64_t us) { b.advance_us(us); });
 }
 
 proto::HelloBody hello_of(SteppedHost& c) {
@@ -36,20 +36,25 @@ TEST_CASE("in-process: an armed watchdog never bites a healthy firmware and a wa
     board.advance_us(3000000);
     CHECK(board.resets() == 0);
     CHECK(board.ticks() >= 300);
-    CHECK(board.system().kicks() == board.ticks());   // one kick per completed tick, none from poll()
+    CHECK(board.system().kicks() == board.ticks());  // one kick per completed tick, none from poll()
 
     c.frames().clear();
     board.reset(hal::ResetCause::watchdog);
     const proto::HelloBody second = hello_of(c);
     CHECK(second.reset_cause == static_cast<uint8_t>(proto::ResetCause::watchdog));
     CHECK(second.boot_counter == first.boot_counter + 1);  // same EEPROM across the reset
-    const bool event = std::any_of(c.frames().begin(), c.frames().end(), [](const proto::Frame& f) {
-        proto::EventWire e{};
-        return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::watchdog_reset);
-    }) || c.wait_for([](const proto::Frame& f) {
-        proto::EventWire e{};
-        return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::watchdog_reset);
-    }, 50000);
+    const bool event =
+        std::any_of(c.frames().begin(), c.frames().end(),
+                    [](const proto::Frame& f) {
+                        proto::EventWire e{};
+                        return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::watchdog_reset);
+                    }) ||
+        c.wait_for(
+            [](const proto::Frame& f) {
+                proto::EventWire e{};
+                return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::watchdog_reset);
+            },
+            50000);
     CHECK(event);
 }
 

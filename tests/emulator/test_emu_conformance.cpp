@@ -65,7 +65,8 @@ struct Emu {
     proto::Frame send(proto::Frame f, uint8_t seq) {
         f.seq = seq;
         proto::Frame reply{};
-        REQUIRE_MESSAGE(c.command(f, &reply, 2000000), "no reply to " << proto::type_name(f.type) << " seq " << int(seq));
+        REQUIRE_MESSAGE(c.command(f, &reply, 2000000),
+                        "no reply to " << proto::type_name(f.type) << " seq " << int(seq));
         return reply;
     }
     proto::StatusWire status(uint8_t seq) {
@@ -74,7 +75,8 @@ struct Emu {
         return s;
     }
     // The next TELEMETRY frame that satisfies pred (board time moves while waiting).
-    proto::TelemetryWire telemetry(const std::function<bool(const proto::TelemetryWire&)>& pred, uint64_t max_us = 3000000) {
+    proto::TelemetryWire telemetry(const std::function<bool(const proto::TelemetryWire&)>& pred,
+                                   uint64_t max_us = 3000000) {
         proto::TelemetryWire got{};
         const bool ok = c.wait_for(
             [&](const proto::Frame& f) {
@@ -141,7 +143,8 @@ TEST_CASE("gaitlab-emu: a resent STOP is answered again and not executed, the ne
     CHECK(same_frame(e.send(stop, 4), first));
     CHECK(e.status(5).state == kHolding);
     REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 6)));
-    const proto::TelemetryWire standing = e.telemetry([](const proto::TelemetryWire& w) { return w.state == kHolding; });
+    const proto::TelemetryWire standing =
+        e.telemetry([](const proto::TelemetryWire& w) { return w.state == kHolding; });
     CHECK(all_on(standing));
     // A new STOP: idle, every pulse off.
     REQUIRE(Emu::is_ack(e.send(stop, 7)));
@@ -154,7 +157,8 @@ TEST_CASE("gaitlab-emu: HOLD_POSE accepts a pulse at a limit, refuses one past i
     REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 2)));
     // The back servo: 81.04 deg is 2400 us (its max) exactly, 81.05 deg 2401 us.
     REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(8104)), 3)));
-    const proto::TelemetryWire at_limit = e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 2400; });
+    const proto::TelemetryWire at_limit =
+        e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 2400; });
     CHECK(at_limit.state == kHolding);
     uint8_t seq = 4;
     for (int16_t v : {int16_t{8105}, int16_t{20000}, int16_t{-8105}}) {
@@ -164,7 +168,7 @@ TEST_CASE("gaitlab-emu: HOLD_POSE accepts a pulse at a limit, refuses one past i
         proto::NackWire n{};
         REQUIRE(proto::decode(r, n));
         CHECK(n.code == static_cast<uint8_t>(proto::NackCode::bad_parameter));
-        CHECK(n.param_index == 9);   // value[8]
+        CHECK(n.param_index == 9);  // value[8]
     }
     // Leg 2's foot 200 mm down: unreachable, named by its x field.
     proto::HoldPoseWire feet{};
@@ -243,7 +247,7 @@ TEST_CASE("gaitlab-emu: the idle, holding_pose and running_trial columns of docs
     uint8_t seq = 2;
     REQUIRE(Emu::is_ack(e.send(Emu::encoded(gl::proto::paper_active_gait_wire()), seq++)));
     REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{1, 1}), seq++)));
-    REQUIRE(e.c.wait_type(proto::kTrialDone, 2000000));   // a result to fetch, the robot standing
+    REQUIRE(e.c.wait_type(proto::kTrialDone, 2000000));  // a result to fetch, the robot standing
     const auto enter = [&](uint8_t s) {
         uint8_t now = e.status(seq++).state;
         if (now == kRunning || (s == kIdle && now == kHolding)) {
@@ -257,7 +261,7 @@ TEST_CASE("gaitlab-emu: the idle, holding_pose and running_trial columns of docs
     };
     for (uint8_t s : {kIdle, kHolding, kRunning}) {
         for (const test::StateRule& r : rules) {
-            if (r.without_gait) continue;   // the board has a gait here (the firmware suite checks that row)
+            if (r.without_gait) continue;  // the board has a gait here (the firmware suite checks that row)
             CAPTURE(proto::state_name(s));
             CAPTURE(proto::type_name(r.type));
             enter(s);
@@ -283,7 +287,7 @@ TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 
     const int fd = emu_test::open_serial(path);
     REQUIRE(fd >= 0);
     emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                              [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
+                            [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
     // The first second of board time: the default period.
     std::vector<uint32_t> t_ms;
     REQUIRE(c.wait_for(
@@ -294,7 +298,7 @@ TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 
             return t.t_ms >= 1000;
         },
         1500000));
-    CHECK(t_ms.size() == 20);   // 50, 100, ..., 1000 ms
+    CHECK(t_ms.size() == 20);  // 50, 100, ..., 1000 ms
     for (size_t i = 1; i < t_ms.size(); ++i) CHECK(t_ms[i] - t_ms[i - 1] == 50);
     proto::Frame r;
     struct Case {

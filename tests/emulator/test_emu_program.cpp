@@ -16,8 +16,7 @@ namespace {
 // Reads the HELLO of one boot of the emulator program.
 proto::HelloBody boot_hello(EmuProcess& emu, int fd) {
     emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                              [fd] { return emu_test::read_available(fd, 20); },
-                              [&emu](uint64_t us) { emu.step(us); });
+                            [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
     proto::Frame f;
     REQUIRE(c.wait_type(proto::kHello, 200000, &f));
     proto::HelloBody h{};
@@ -62,8 +61,7 @@ TEST_CASE("gaitlab-emu: stepped clock, pty, symlink, SIGTERM") {
     const int fd2 = emu_test::open_serial(path);
     REQUIRE(fd2 >= 0);
     emu_test::SteppedHost c([fd2](const std::vector<uint8_t>& b) { emu_test::write_all(fd2, b); },
-                              [fd2] { return emu_test::read_available(fd2, 20); },
-                              [&emu](uint64_t us) { emu.step(us); });
+                            [fd2] { return emu_test::read_available(fd2, 20); }, [&emu](uint64_t us) { emu.step(us); });
     proto::Frame cmd, reply;
     REQUIRE(proto::encode_empty(proto::kGetStatus, cmd, 9));
     REQUIRE(c.command(cmd, &reply));
@@ -106,8 +104,8 @@ TEST_CASE("gaitlab-emu: realtime mode serves the pty and stops on SIGTERM") {
     REQUIRE(fd >= 0);
     // Real time: let the board run while we ask it who it is (generous timeout: a loaded box).
     emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                              [fd] { return emu_test::read_available(fd, 20); },
-                              [](uint64_t us) { ::usleep(static_cast<useconds_t>(us)); });
+                            [fd] { return emu_test::read_available(fd, 20); },
+                            [](uint64_t us) { ::usleep(static_cast<useconds_t>(us)); });
     proto::Frame cmd, reply;
     REQUIRE(proto::encode_empty(proto::kHelloRequest, cmd, 3));
     REQUIRE(c.command(cmd, &reply, 3000000));

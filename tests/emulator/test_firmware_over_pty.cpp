@@ -124,7 +124,7 @@ TEST_CASE("firmware over pty: HELLO at boot, HELLO_REQUEST, SET_GAIT, START_TRIA
     CHECK(result.end_reason == static_cast<uint8_t>(proto::EndReason::completed));
     CHECK(uint16_t(result.cycles_done) == cycles);
     CHECK(uint32_t(result.duration_ms) == doctest::Approx(1580).epsilon(0.02));
-    CHECK(uint16_t(result.samples) >= 150);            // >= 100 Hz sampling over 1.58 s
+    CHECK(uint16_t(result.samples) >= 150);  // >= 100 Hz sampling over 1.58 s
     CHECK(int32_t(result.charge_uas) > 0);
     CHECK(int32_t(result.energy_uj) > 0);
     // Idle 120 mA alone over 1.58 s is 190 mA*s; moving servos add to it; an energy of
@@ -216,8 +216,8 @@ TEST_CASE("firmware over pty: without an INA219 HELLO says so and a trial cannot
         return proto::decode(e, ev) && ev.code == static_cast<uint8_t>(proto::EventCode::sensor_missing);
     };
     // The EVENT follows HELLO at boot (it may already have arrived with it).
-    const bool seen = std::any_of(c.frames().begin(), c.frames().end(), is_sensor_missing) ||
-                      c.wait_for(is_sensor_missing, 50000);
+    const bool seen =
+        std::any_of(c.frames().begin(), c.frames().end(), is_sensor_missing) || c.wait_for(is_sensor_missing, 50000);
     CHECK(seen);
 
     // A trial needs the sensor: with a valid gait it is refused or ends at once, never runs blind.

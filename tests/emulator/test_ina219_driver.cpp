@@ -46,7 +46,9 @@ TEST_CASE("INA219 driver on the model: samples follow the truth") {
     gl::Ina219 drv(bus);
     REQUIRE(drv.begin(0.1f, 3.2f));
 
-    struct Case { float ma, v; };
+    struct Case {
+        float ma, v;
+    };
     for (const Case c : {Case{120.0f, 5.0f}, Case{500.0f, 4.9f}, Case{1800.0f, 4.7f}, Case{-300.0f, 5.0f}}) {
         CAPTURE(c.ma);
         chip.set_truth(c.ma, c.v);

@@ -61,14 +61,14 @@ TEST_CASE("INA219 model: calibration bit 0 is read-only, measurement registers a
 TEST_CASE("INA219 model: shunt, bus, current and power from the truth (datasheet example numbers)") {
     Ina219Model m(0.1f);
     REQUIRE(write_reg(m, 0, config(3, true)));
-    REQUIRE(write_reg(m, 5, 4096));  // Current_LSB = 0.04096 / (4096 * 0.1) = 100 uA
-    m.set_truth(500.0f, 5.0f);       // 50 mV across 0.1 ohm
-    CHECK(static_cast<int16_t>(m.reg(1)) == 5000);           // 10 uV LSB
-    CHECK((m.reg(2) >> 3) == 1250);                          // 4 mV LSB
-    CHECK((m.reg(2) & 0x2) != 0);                            // CNVR
-    CHECK((m.reg(2) & 0x1) == 0);                            // no OVF
-    CHECK(static_cast<int16_t>(m.reg(4)) == 5000);           // 500 mA / 100 uA
-    CHECK(m.reg(3) == 1250);                                 // 2.5 W / (20 * 100 uA)
+    REQUIRE(write_reg(m, 5, 4096));                 // Current_LSB = 0.04096 / (4096 * 0.1) = 100 uA
+    m.set_truth(500.0f, 5.0f);                      // 50 mV across 0.1 ohm
+    CHECK(static_cast<int16_t>(m.reg(1)) == 5000);  // 10 uV LSB
+    CHECK((m.reg(2) >> 3) == 1250);                 // 4 mV LSB
+    CHECK((m.reg(2) & 0x2) != 0);                   // CNVR
+    CHECK((m.reg(2) & 0x1) == 0);                   // no OVF
+    CHECK(static_cast<int16_t>(m.reg(4)) == 5000);  // 500 mA / 100 uA
+    CHECK(m.reg(3) == 1250);                        // 2.5 W / (20 * 100 uA)
 
     m.set_truth(-250.0f, 5.0f);  // reverse current: two's complement
     CHECK(static_cast<int16_t>(m.reg(1)) == -2500);
@@ -123,7 +123,7 @@ TEST_CASE("INA219 model: current overflow sets OVF and saturates") {
     m.set_truth(3000.0f, 5.0f);  // 300 mV = 30000 counts; * 16384 / 4096 = 120000
     CHECK((m.reg(2) & 0x1) == 1);
     CHECK(static_cast<int16_t>(m.reg(4)) == 32767);
-    m.set_truth(100.0f, 5.0f);   // back in range: OVF clears on the next conversion
+    m.set_truth(100.0f, 5.0f);  // back in range: OVF clears on the next conversion
     CHECK((m.reg(2) & 0x1) == 0);
     CHECK(static_cast<int16_t>(m.reg(4)) == 4000);
 }
@@ -151,10 +151,10 @@ TEST_CASE("INA219 model: ADC resolution quantises, averaging reduces noise") {
         CHECK(mean == doctest::Approx(1000.0).epsilon(0.01));
         return std::sqrt(sum2 / n - mean * mean);
     };
-    const double single = spread(0x3);     // 12-bit, one sample
-    const double avg128 = spread(0xF);     // 128 samples
+    const double single = spread(0x3);  // 12-bit, one sample
+    const double avg128 = spread(0xF);  // 128 samples
     CHECK(single == doctest::Approx(20.0).epsilon(0.15));
-    CHECK(avg128 < single / 5.0);          // ~ sqrt(128) = 11x less
+    CHECK(avg128 < single / 5.0);  // ~ sqrt(128) = 11x less
     CHECK(Ina219Model::conversion_time_us(0x3) == 532);
     CHECK(Ina219Model::conversion_time_us(0xF) == 68100);
 }
@@ -167,7 +167,7 @@ TEST_CASE("INA219 model: triggered and power-down modes convert only when told")
     CHECK(m.conversions() == 0);
     REQUIRE(write_reg(m, 0, config(3, true, 3, 3, 3)));  // shunt + bus, triggered: one shot now
     CHECK(static_cast<int16_t>(m.reg(1)) == 2000);
-    m.set_truth(400.0f, 5.0f);                           // no new conversion until retriggered
+    m.set_truth(400.0f, 5.0f);  // no new conversion until retriggered
     CHECK(static_cast<int16_t>(m.reg(1)) == 2000);
     REQUIRE(write_reg(m, 0, config(3, true, 3, 3, 1)));  // shunt only
     CHECK(static_cast<int16_t>(m.reg(1)) == 4000);

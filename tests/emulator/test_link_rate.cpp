@@ -42,7 +42,8 @@ std::vector<uint8_t> command_stream(int n) {
 // ACKs of SET_LINK_CONFIG among the frames, in order of arrival.
 int acks_of_link_config(const std::vector<proto::Frame>& frames) {
     int n = 0;
-    for (const proto::Frame& f : frames) n += f.type == proto::kAck && f.len >= 1 && f.payload[0] == proto::kSetLinkConfig;
+    for (const proto::Frame& f : frames)
+        n += f.type == proto::kAck && f.len >= 1 && f.payload[0] == proto::kSetLinkConfig;
     return n;
 }
 
@@ -84,7 +85,7 @@ TEST_CASE("UART: a pause of the host longer than max_service_gap_us counts as th
     uart.service(81000);
     const size_t burst = uart.rx_pending();
     CHECK(burst >= 115);
-    CHECK(burst <= 115 + 12);   // and the ~1 ms carried over
+    CHECK(burst <= 115 + 12);  // and the ~1 ms carried over
     got += uart.read(buf, sizeof buf);
     for (uint64_t t = 82000; got < data.size(); t += 1000) {
         uart.service(t);
@@ -100,7 +101,7 @@ TEST_CASE("UART: take_rx_lost reports the bytes a full ring lost since the last 
     emu::MemoryTransport wire;
     emu::UartOptions opt;
     opt.rx_capacity = 16;
-    opt.baud = 0;   // ideal wire: everything waiting arrives at the next service
+    opt.baud = 0;  // ideal wire: everything waiting arrives at the next service
     emu::PtyUart uart(wire, opt);
     wire.host_write(std::vector<uint8_t>(16, 1));
     uart.service(0);
@@ -111,15 +112,15 @@ TEST_CASE("UART: take_rx_lost reports the bytes a full ring lost since the last 
     emu::PtyUart uart2(wire, line);
     wire.host_write(std::vector<uint8_t>(100, 2));
     uart2.service(0);
-    for (uint64_t t = 1000; t <= 10000; t += 1000) uart2.service(t);   // nobody reads: 115 arrive
+    for (uint64_t t = 1000; t <= 10000; t += 1000) uart2.service(t);  // nobody reads: 115 arrive
     const uint16_t lost = uart2.take_rx_lost();
     CHECK(lost == 100 - 16);
     CHECK(uart2.counters().rx_overruns == 100 - 16);
-    CHECK(uart2.take_rx_lost() == 0);   // counted once
+    CHECK(uart2.take_rx_lost() == 0);  // counted once
     // 70000 lost between two takes: reported as 65535.
     emu::UartOptions fast;
     fast.rx_capacity = 1;
-    fast.baud = 100000000;   // 10 MB/s
+    fast.baud = 100000000;  // 10 MB/s
     fast.max_service_gap_us = 100000;
     emu::PtyUart uart3(wire, fast);
     wire.host_write(std::vector<uint8_t>(70001, 3));
@@ -130,12 +131,14 @@ TEST_CASE("UART: take_rx_lost reports the bytes a full ring lost since the last 
     CHECK(uart3.take_rx_lost() == 0);
 }
 
-TEST_CASE("in-process: bytes that find the receive ring full (a held main loop) come back as EVENT rx_overrun with their count") {
+TEST_CASE(
+    "in-process: bytes that find the receive ring full (a held main loop) come back as EVENT rx_overrun with their count") {
     bool held = false;
     emu::EmulatorOptions opt;
-    emu::EmulatedBoard board(opt, nullptr, [&held](const hal::Board& b) { return std::make_unique<HeldFirmware>(b, held); });
+    emu::EmulatedBoard board(opt, nullptr,
+                             [&held](const hal::Board& b) { return std::make_unique<HeldFirmware>(b, held); });
     SteppedHost c([&board](const std::vector<uint8_t>& v) { board.host_link()->host_write(v); },
-                    [&board] { return board.host_link()->host_read(); }, [&board](uint64_t us) { board.advance_us(us); });
+                  [&board] { return board.host_link()->host_read(); }, [&board](uint64_t us) { board.advance_us(us); });
     REQUIRE(c.wait_type(proto::kHello, 100000));
     board.advance_us(200000);
     const uint64_t ring = opt.uart.rx_capacity;
@@ -149,10 +152,12 @@ TEST_CASE("in-process: bytes that find the receive ring full (a held main loop) 
     held = false;
     c.frames().clear();
     proto::Frame ev;
-    REQUIRE(c.wait_for([](const proto::Frame& f) {
-        proto::EventWire e{};
-        return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::rx_overrun);
-    }, 150000, &ev, 1000));
+    REQUIRE(c.wait_for(
+        [](const proto::Frame& f) {
+            proto::EventWire e{};
+            return proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::rx_overrun);
+        },
+        150000, &ev, 1000));
     proto::EventWire e{};
     REQUIRE(proto::decode(ev, e));
     CHECK(uint16_t(e.value) == 400 - ring);
@@ -167,7 +172,7 @@ TEST_CASE("in-process: bytes that find the receive ring full (a held main loop) 
     CHECK(events == 1);
     proto::Frame ping, reply;
     REQUIRE(proto::encode(proto::PingWire{}, ping, 77));
-    CHECK(c.command(ping, &reply));   // and the link works on
+    CHECK(c.command(ping, &reply));  // and the link works on
 }
 
 TEST_CASE("gaitlab-emu: 600 back-to-back commands through the pty at 115200 baud are all answered") {
@@ -184,7 +189,7 @@ TEST_CASE("gaitlab-emu: 600 back-to-back commands through the pty at 115200 baud
         for (uint8_t b : emu_test::read_available(fd, 0))
             if (decoder.push(b, f) == proto::FrameDecoder::Result::frame) frames.push_back(f);
     };
-    for (int i = 0; i < 40 && frames.empty(); ++i) {   // the boot HELLO
+    for (int i = 0; i < 40 && frames.empty(); ++i) {  // the boot HELLO
         emu.step(5000);
         collect();
     }
@@ -210,7 +215,8 @@ TEST_CASE("gaitlab-emu: 600 back-to-back commands through the pty at 115200 baud
     CHECK(emu.stop(SIGTERM) == 0);
 }
 
-TEST_CASE("gaitlab-emu in real time: 600 back-to-back commands are all answered though the emulator is stalled mid-stream") {
+TEST_CASE(
+    "gaitlab-emu in real time: 600 back-to-back commands are all answered though the emulator is stalled mid-stream") {
     EmuProcess emu({});
     REQUIRE(emu.started());
     const std::string path = emu.read_line();

@@ -36,12 +36,12 @@ TEST_CASE("servo model: a 60 degree move takes 0.1 s") {
     CHECK(s.angle_deg(3) == doctest::Approx(90.0));
     s.set_pulse_us(3, 2167);  // 150.03 deg
     CHECK(s.commanded_us(3) == 2167);
-    run(s, t, 70000);        // 50 ms later: halfway
+    run(s, t, 70000);  // 50 ms later: halfway
     CHECK(s.angle_deg(3) == doctest::Approx(120.0).epsilon(0.001));
     CHECK(s.speed_deg_s(3) == doctest::Approx(600.0));
-    run(s, t, 119000);       // 99 ms: not there yet
+    run(s, t, 119000);  // 99 ms: not there yet
     CHECK(s.angle_deg(3) < 150.0f);
-    run(s, t, 125000);       // just after 0.1 s: arrived and stopped
+    run(s, t, 125000);  // just after 0.1 s: arrived and stopped
     CHECK(s.angle_deg(3) == doctest::Approx(150.03).epsilon(0.0005));
     CHECK(s.speed_deg_s(3) == doctest::Approx(0.0));
     // Other channels never moved.
@@ -54,9 +54,9 @@ TEST_CASE("servo model: limp and blocked shafts, bad channel") {
     uint64_t t = 0;
     s.advance(t);
     s.set_pulse_us(0, 500);
-    run(s, t, 50000);        // 30 deg of travel toward 0
+    run(s, t, 50000);  // 30 deg of travel toward 0
     CHECK(s.angle_deg(0) == doctest::Approx(60.0).epsilon(0.001));
-    s.set_pulse_us(0, 0);    // limp: stays where it is
+    s.set_pulse_us(0, 0);  // limp: stays where it is
     run(s, t, 200000);
     CHECK(s.angle_deg(0) == doctest::Approx(60.0).epsilon(0.001));
     CHECK(s.speed_deg_s(0) == 0.0f);
@@ -75,8 +75,12 @@ TEST_CASE("servo model: history shows the lag behind each command") {
     SimServos s;
     std::vector<std::pair<uint64_t, float>> hist;
     std::vector<uint16_t> commands;
-    s.on_history([&](uint64_t t, const std::array<ServoState, SimServos::kChannels>& st) { hist.emplace_back(t, st[8].angle_deg); });
-    s.on_command([&](uint64_t, uint8_t ch, uint16_t w) { if (ch == 8) commands.push_back(w); });
+    s.on_history([&](uint64_t t, const std::array<ServoState, SimServos::kChannels>& st) {
+        hist.emplace_back(t, st[8].angle_deg);
+    });
+    s.on_command([&](uint64_t, uint8_t ch, uint16_t w) {
+        if (ch == 8) commands.push_back(w);
+    });
     uint64_t t = 0;
     s.advance(t);
     s.set_pulse_us(8, 1000);  // 45 deg: 45 deg of travel = 75 ms

@@ -22,7 +22,8 @@ TEST_CASE("gaitlab-emu: TELEMETRY every telemetry_period_ms on average over 200 
         const int fd = emu_test::open_serial(path);
         REQUIRE(fd >= 0);
         emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                                  [fd] { return emu_test::read_available(fd, 5); }, [&emu](uint64_t us) { emu.step(us); });
+                                [fd] { return emu_test::read_available(fd, 5); },
+                                [&emu](uint64_t us) { emu.step(us); });
         proto::Frame cmd, reply;
         REQUIRE(proto::encode(proto::LinkConfigWire{500, period_ms}, cmd, 1));
         REQUIRE(c.command(cmd, &reply));
@@ -30,7 +31,8 @@ TEST_CASE("gaitlab-emu: TELEMETRY every telemetry_period_ms on average over 200 
         c.frames().clear();
         // 205 periods of board time, in steps of 20 ms (the frames' own t_ms tell the times).
         const uint64_t total_us = 205ull * period_ms * 1000;
-        for (uint64_t t = 0; t < total_us; t += 20000) c.wait_for([](const proto::Frame&) { return false; }, 0, nullptr, 20000);
+        for (uint64_t t = 0; t < total_us; t += 20000)
+            c.wait_for([](const proto::Frame&) { return false; }, 0, nullptr, 20000);
         std::vector<uint32_t> t_ms;
         for (const proto::Frame& f : c.frames()) {
             proto::TelemetryWire w{};
@@ -39,11 +41,11 @@ TEST_CASE("gaitlab-emu: TELEMETRY every telemetry_period_ms on average over 200 
         REQUIRE(t_ms.size() >= 200);
         const double mean = double(t_ms.back() - t_ms.front()) / double(t_ms.size() - 1);
         MESSAGE("period " << period_ms << " ms: " << t_ms.size() << " frames, mean interval " << mean << " ms");
-        CHECK(mean == doctest::Approx(period_ms).epsilon(0.1 / period_ms));   // within 0.1 ms
+        CHECK(mean == doctest::Approx(period_ms).epsilon(0.1 / period_ms));  // within 0.1 ms
         for (size_t i = 1; i < t_ms.size(); ++i) {
             const int d = int(t_ms[i] - t_ms[i - 1]);
             CAPTURE(i);
-            CHECK(d >= int(period_ms) - 10);   // one 10 ms tick either way at most (t_ms is whole ms)
+            CHECK(d >= int(period_ms) - 10);  // one 10 ms tick either way at most (t_ms is whole ms)
             CHECK(d <= int(period_ms) + 10);
         }
         ::close(fd);

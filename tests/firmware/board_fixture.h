@@ -93,5 +93,4 @@ inline proto::NackWire nack_of(const proto::Frame& f) {
     return n;
 }
 
-
 }  // namespace gl::test

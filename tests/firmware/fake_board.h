@@ -22,7 +22,7 @@ struct FakeClock final : hal::Clock {
 struct FakeUart final : hal::Uart {
     std::deque<uint8_t> in;
     std::vector<uint8_t> out;
-    uint16_t lost = 0;   // what the next take_rx_lost() reports
+    uint16_t lost = 0;  // what the next take_rx_lost() reports
     size_t read(uint8_t* buf, size_t max) override {
         size_t n = 0;
         while (n < max && !in.empty()) {

@@ -16,7 +16,7 @@ namespace gl::test {
 
 struct StateRule {
     uint8_t type;
-    bool without_gait;   // the row "START_TRIAL without a valid gait"
+    bool without_gait;  // the row "START_TRIAL without a valid gait"
     // Per DeviceState (idle, holding_pose, running_trial, fault): the NACK code the state check
     // gives, or none when the state lets the command run ("executed").
     std::array<std::optional<uint8_t>, 4> refused;
@@ -37,7 +37,7 @@ inline std::vector<StateRule> read_state_table() {
     while (std::getline(in, line) && line != header) {
     }
     REQUIRE_MESSAGE(line == header, path << " has no line '" << header << "'");
-    std::getline(in, line);   // |---|...
+    std::getline(in, line);  // |---|...
     std::vector<StateRule> rules;
     while (std::getline(in, line) && !line.empty() && line[0] == '|') {
         std::vector<std::string> cells;
@@ -68,7 +68,8 @@ inline std::vector<StateRule> read_state_table() {
                     r.refused[s] = code;
                     known = true;
                 }
-            REQUIRE_MESSAGE(known, "state table row '" << line << "': cell '" << c << "' is neither executed nor a NACK code");
+            REQUIRE_MESSAGE(known,
+                            "state table row '" << line << "': cell '" << c << "' is neither executed nor a NACK code");
         }
         rules.push_back(r);
     }

@@ -139,7 +139,7 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its ACK again, a repeated read-only com
     REQUIRE(proto::encode(cal, set, 0));
     const proto::Frame first = b.request(set, uint8_t{40});
     REQUIRE(is_ack(first));
-    REQUIRE(first.len == 1);   // the acked type, no body (docs/protocol.md)
+    REQUIRE(first.len == 1);  // the acked type, no body (docs/protocol.md)
     const proto::Frame again = b.request(set, uint8_t{40});
     CHECK(again.type == first.type);
     CHECK(again.seq == 40);
@@ -147,7 +147,7 @@ TEST_CASE("a repeated SET_SERVO_CAL gets its ACK again, a repeated read-only com
     CHECK(memcmp(again.payload, first.payload, first.len) == 0);
     // A NACK, the longest reply that is kept (3 bytes), comes back whole, not truncated to the
     // cache.
-    cal.min_us = 2400;   // above max_us
+    cal.min_us = 2400;  // above max_us
     REQUIRE(proto::encode(cal, set, 0));
     const proto::Frame refused = b.request(set, uint8_t{43});
     REQUIRE(refused.type == proto::kNack);
@@ -200,7 +200,7 @@ TEST_CASE("START_TRIAL needs a gait and valid arguments, HOLD_POSE names the unr
     p.value[2 * 2 + 1] = -20000;  // leg 2 (RH) 200 mm down: out of reach
     auto n = nack_of(b.cmd(p));
     CHECK(n.code == static_cast<uint8_t>(proto::NackCode::unreachable));
-    CHECK(n.param_index == 1 + 2 * 2);   // HoldPoseWire field value[4], leg 2's x
+    CHECK(n.param_index == 1 + 2 * 2);  // HoldPoseWire field value[4], leg 2's x
 }
 
 TEST_CASE("bad lengths and unknown types are NACKed, garbage is survived") {

@@ -22,8 +22,7 @@ TEST_CASE("constant input: 7 s at 100 Hz of 250 mA and 1500 mW") {
 TEST_CASE("ramp input: rectangle sums match the closed form") {
     EnergyIntegrator e;
     // current k mA and power 2k mW for k = 1..500 at dt = 0.02 s.
-    for (int k = 1; k <= 500; ++k)
-        e.add(Ina219::Sample{5000.0f, float(k), 2.0f * k, false}, 0.02f);
+    for (int k = 1; k <= 500; ++k) e.add(Ina219::Sample{5000.0f, float(k), 2.0f * k, false}, 0.02f);
     const double sum = 500.0 * 501.0 / 2.0;
     CHECK(e.charge_mas() == doctest::Approx(sum * 0.02).epsilon(1e-4));
     CHECK(e.energy_mj() == doctest::Approx(2 * sum * 0.02).epsilon(1e-4));
@@ -41,9 +40,9 @@ TEST_CASE("negative current reduces the charge, bad samples are left out and cou
     CHECK(e.charge_mas() == doctest::Approx(0.6));
     CHECK(e.energy_mj() == doctest::Approx(7.0));
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    e.add(Ina219::Sample{5000.0f, 1e6f, 1e6f, true}, 0.01f);     // overflow
-    e.add(Ina219::Sample{5000.0f, nan, 1.0f, false}, 0.01f);    // NaN current
-    e.add(Ina219::Sample{5000.0f, 1.0f, 1.0f, false}, 0.0f);    // no time elapsed
+    e.add(Ina219::Sample{5000.0f, 1e6f, 1e6f, true}, 0.01f);  // overflow
+    e.add(Ina219::Sample{5000.0f, nan, 1.0f, false}, 0.01f);  // NaN current
+    e.add(Ina219::Sample{5000.0f, 1.0f, 1.0f, false}, 0.0f);  // no time elapsed
     e.add(Ina219::Sample{5000.0f, 1.0f, 1.0f, false}, -0.01f);
     e.add(Ina219::Sample{5000.0f, 1.0f, 1.0f, false}, nan);
     CHECK(e.samples() == 2);
@@ -70,12 +69,12 @@ TEST_CASE("EnergyCounter: the spec §4 sums of the raw registers, exact for the 
     e.reset(ina.current_lsb_ma(), 0.01f);
     std::mt19937 rng(7);
     std::uniform_int_distribution<int> cur(-32768, 32767), bus_v(0, 8191);
-    double charge = 0, energy = 0;   // exact in double: sums of multiples of 2^-10
+    double charge = 0, energy = 0;  // exact in double: sums of multiples of 2^-10
     int rejected = 0;
     for (int k = 0; k < 60000; ++k) {
         Ina219::RawSample s;
         s.current = static_cast<int16_t>(k < 30000 ? cur(rng) / 8 : cur(rng));
-        const int v = k < 20000 ? 1250 : bus_v(rng);   // 5 V, then any bus voltage
+        const int v = k < 20000 ? 1250 : bus_v(rng);  // 5 V, then any bus voltage
         s.bus = static_cast<uint16_t>((v << 3) | (k % 97 == 0 ? 1 : 0));
         e.add(s);
         if (s.overflow()) {
@@ -83,7 +82,7 @@ TEST_CASE("EnergyCounter: the spec §4 sums of the raw registers, exact for the 
             continue;
         }
         charge += s.current * lsb * 0.01 * 1000.0;
-        energy += std::abs(s.current) * lsb * (v * 4.0 * 1e-3) * 0.01 * 1000.0;   // |I| mA * V * s
+        energy += std::abs(s.current) * lsb * (v * 4.0 * 1e-3) * 0.01 * 1000.0;  // |I| mA * V * s
         if (k % 1000 == 0 || k == 59999) {
             CAPTURE(k);
             CHECK(e.charge_uas() == static_cast<int32_t>(std::trunc(charge)));
@@ -95,7 +94,7 @@ TEST_CASE("EnergyCounter: the spec §4 sums of the raw registers, exact for the 
     // Negative totals truncate toward zero, like the float integrator's conversion.
     e.reset(ina.current_lsb_ma(), 0.01f);
     e.add(Ina219::RawSample{1250 << 3, -1});
-    CHECK(e.charge_uas() == 0);   // -0.9765625 uAs
+    CHECK(e.charge_uas() == 0);  // -0.9765625 uAs
     e.add(Ina219::RawSample{1250 << 3, -2});
     CHECK(e.charge_uas() == -2);  // -2.9296875 uAs
     CHECK(e.energy_uj() == 14);   // |I| V: (1 + 2) * 1250 / 256 = 14.6 uJ, energy never falls

@@ -16,9 +16,7 @@ namespace {
 
 constexpr double kQ20 = 1048576.0;
 
-double angle_error(int32_t q20, double exact) {
-    return std::fabs(std::remainder(q20 / kQ20 - exact, 2 * M_PI));
-}
+double angle_error(int32_t q20, double exact) { return std::fabs(std::remainder(q20 / kQ20 - exact, 2 * M_PI)); }
 
 double sqrt_value(uint32_t a, uint32_t b) {
     int8_t e = 99;
@@ -40,7 +38,10 @@ TEST_CASE("atan2_q20 within 7e-5 rad of atan2 over a dense sweep of directions a
             if (xd == 0 && yd == 0) continue;
             const int16_t x = static_cast<int16_t>(xd), y = static_cast<int16_t>(yd);
             const double e = angle_error(fm::atan2_q20(y, x), std::atan2(double(y), double(x)));
-            if (e > worst) { worst = e; worst_at = t; }
+            if (e > worst) {
+                worst = e;
+                worst_at = t;
+            }
         }
     }
     MESSAGE("worst atan2_q20 error " << worst << " rad at " << worst_at * 180 / M_PI << " deg");
@@ -50,13 +51,39 @@ TEST_CASE("atan2_q20 within 7e-5 rad of atan2 over a dense sweep of directions a
 TEST_CASE("atan2_q20 on the axes, the diagonals, the octant edges and the int16 extremes") {
     const int16_t big = std::numeric_limits<int16_t>::max();
     const int16_t most_negative = std::numeric_limits<int16_t>::min();
-    struct Case { int16_t y, x; };
-    const Case cases[] = {{0, 1}, {1, 0}, {0, -1}, {-1, 0}, {0, big}, {big, 0}, {0, most_negative},
-                          {most_negative, 0}, {big, big}, {-big, big}, {big, -big}, {-big, -big},
-                          {most_negative, most_negative}, {most_negative, big}, {1, 1}, {-1, -1},
-                          {1, -1}, {7, 3}, {3, 7}, {-3, 7}, {12540, 30274}, {30274, 12540},
-                          {1, big}, {-1, big}, {1, -big}, {-1, -big}, {big, 1}, {big, -1},
-                          {big, big - 1}, {big - 1, big}};
+    struct Case {
+        int16_t y, x;
+    };
+    const Case cases[] = {{0, 1},
+                          {1, 0},
+                          {0, -1},
+                          {-1, 0},
+                          {0, big},
+                          {big, 0},
+                          {0, most_negative},
+                          {most_negative, 0},
+                          {big, big},
+                          {-big, big},
+                          {big, -big},
+                          {-big, -big},
+                          {most_negative, most_negative},
+                          {most_negative, big},
+                          {1, 1},
+                          {-1, -1},
+                          {1, -1},
+                          {7, 3},
+                          {3, 7},
+                          {-3, 7},
+                          {12540, 30274},
+                          {30274, 12540},
+                          {1, big},
+                          {-1, big},
+                          {1, -big},
+                          {-1, -big},
+                          {big, 1},
+                          {big, -1},
+                          {big, big - 1},
+                          {big - 1, big}};
     for (const Case& c : cases) {
         const double exact = std::atan2(double(c.y), double(c.x));
         CAPTURE(c.y);
@@ -136,14 +163,14 @@ TEST_CASE("mul_q30 is floor(a b / 2^30) for products below 2^62") {
     std::mt19937_64 rng(11);
     auto check = [](uint32_t a, uint32_t b) {
         const uint64_t p = static_cast<uint64_t>(a) * b;  // exact: both factors are below 2^32
-        if (p >> 62) return;   // outside the documented range
+        if (p >> 62) return;                              // outside the documented range
         CAPTURE(a);
         CAPTURE(b);
         REQUIRE(fm::mul_q30(a, b) == static_cast<uint32_t>(p >> 30));
     };
     // Carries out of the middle column: all-ones halves, and the powers of two around 2^16, 2^30.
-    const uint32_t edges[] = {0u, 1u, 0xFFFFu, 0x10000u, 0x1FFFFu, 0x3FFFFFFFu, 0x40000000u, 0x7FFFFFFFu,
-                              0xFFFF0000u, 0xFFFFFFFFu, 0x12345678u};
+    const uint32_t edges[] = {0u,          1u,          0xFFFFu,     0x10000u,    0x1FFFFu,   0x3FFFFFFFu,
+                              0x40000000u, 0x7FFFFFFFu, 0xFFFF0000u, 0xFFFFFFFFu, 0x12345678u};
     for (uint32_t a : edges)
         for (uint32_t b : edges) check(a, b);
     for (int k = 0; k < 300000; ++k) {

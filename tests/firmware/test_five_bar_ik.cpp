@@ -87,12 +87,15 @@ TEST_CASE("IK angles within 2e-4 rad of double precision, statuses agree away fr
             ++solved;
             const double e = std::max(std::fabs(std::remainder(tf - ref.theta_front, 2 * M_PI)),
                                       std::fabs(std::remainder(tr - ref.theta_rear, 2 * M_PI)));
-            if (e > worst) { worst = e; worst_x = x; worst_y = y; }
+            if (e > worst) {
+                worst = e;
+                worst_x = x;
+                worst_y = y;
+            }
         }
     }
-    MESSAGE(solved << " solved, worst " << worst << " rad (" << worst * 180 / M_PI << " deg) at ("
-                   << worst_x << ", " << worst_y << "), " << edge_disagreements
-                   << " status disagreements at the edges");
+    MESSAGE(solved << " solved, worst " << worst << " rad (" << worst * 180 / M_PI << " deg) at (" << worst_x << ", "
+                   << worst_y << "), " << edge_disagreements << " status disagreements at the edges");
     CHECK(solved > 50000);
     CHECK(worst < 2e-4);
     CHECK(edge_disagreements < 20);
@@ -182,8 +185,7 @@ TEST_CASE("IK rejects within the margin of the annulus edges (crank and distal c
     const float ry = static_cast<float>((outer + 0.03) * std::sin(a60));
     CHECK(five_bar_ik(g, rx, ry, tf, tr) == IkStatus::out_of_reach_rear);
     // Inner edge, below the front motor.
-    CHECK(five_bar_ik(g, 17.5f, -static_cast<float>(inner - 0.05), tf, tr) ==
-          IkStatus::out_of_reach_front);
+    CHECK(five_bar_ik(g, 17.5f, -static_cast<float>(inner - 0.05), tf, tr) == IkStatus::out_of_reach_front);
 }
 
 TEST_CASE("IK near_singularity means the distal links are within the margin of collinear") {
@@ -299,7 +301,9 @@ FiveBarGeometry f_leg(const FiveBarGeometryQ& q) {
                            q.singularity_margin_cdeg / 100.0f};
 }
 // round(v * 65536) half away from zero, what angle_rad_to_q16 gives a float angle.
-int32_t to_q16(float v) { return static_cast<int32_t>(v < 0 ? -std::floor(-v * 65536.0 + 0.5) : std::floor(v * 65536.0 + 0.5)); }
+int32_t to_q16(float v) {
+    return static_cast<int32_t>(v < 0 ? -std::floor(-v * 65536.0 + 0.5) : std::floor(v * 65536.0 + 0.5));
+}
 }  // namespace
 
 TEST_CASE("integer IK equals the float IK bit for bit on the default leg (Q8 targets)") {
@@ -331,8 +335,8 @@ TEST_CASE("integer IK equals the float IK bit for bit on the default leg (Q8 tar
 TEST_CASE("integer IK on other legs: the float IK's decisions away from the edges, its angles") {
     // Coarser and finer grids than the default (long legs: shift < 8; short legs: shift > 8),
     // odd lengths that are not on the grid, margins from 0 to 44.99 deg.
-    const FiveBarGeometryQ legs[] = {q_leg(3500, 4200, 6800, 0),    q_leg(12000, 15000, 25000, 1000),
-                                     q_leg(900, 1100, 1900, 4499),  q_leg(3333, 4111, 6777, 777),
+    const FiveBarGeometryQ legs[] = {q_leg(3500, 4200, 6800, 0),      q_leg(12000, 15000, 25000, 1000),
+                                     q_leg(900, 1100, 1900, 4499),    q_leg(3333, 4111, 6777, 777),
                                      q_leg(20000, 30000, 30000, 300), q_leg(150, 300, 500, 250)};
     FiveBarSolverQ qik;
     for (const FiveBarGeometryQ& gq : legs) {
@@ -361,7 +365,7 @@ TEST_CASE("integer IK on other legs: the float IK's decisions away from the edge
         }
         CAPTURE(gq.crank_cmm);
         CHECK(ok > n / 20);
-        CHECK(agree >= n - n / 100);   // only targets at an edge may differ (grid rounding)
+        CHECK(agree >= n - n / 100);  // only targets at an edge may differ (grid rounding)
     }
 }
 

@@ -79,7 +79,7 @@ TEST_CASE("position continuous at lift-off and touch-down, velocity too for psi 
         CAPTURE(psi);
         const Gait g = leg0_gait(psi, 40.0f);
         const double lift = psi * 1000.0, touch = 1000.0;
-        const double h = 0.05;  // ms
+        const double h = 0.05;                               // ms
         const double stance_speed = -40.0 / (psi * 1000.0);  // mm/ms
         for (double ts : {lift, touch}) {
             CAPTURE(ts);
@@ -144,8 +144,7 @@ TEST_CASE("direction -1 mirrors x about x_offset") {
         }
     }
     // Walking backward, the stance foot moves forward.
-    CHECK(foot_target(p, 35.0f, 0.4f, PhaseState{true, 0.0f}, -1).x_mm ==
-          doctest::Approx(4.0 - 17.5));
+    CHECK(foot_target(p, 35.0f, 0.4f, PhaseState{true, 0.0f}, -1).x_mm == doctest::Approx(4.0 - 17.5));
 }
 
 // ---- The control tick's integer paths against the float/double definitions ---------------
@@ -162,7 +161,11 @@ TEST_CASE("foot_target_q within 0.01 mm of foot_target (stance and swing, both d
             FootPathQ pq;
             prepare_foot_path_q(geometry_to_wire(cfg), gait_to_wire(g), pq);
             for (int k = 0; k < 400; ++k) {
-                const uint16_t s = static_cast<uint16_t>(k < 4 ? (k == 0 ? 0 : k == 1 ? 65535 : k == 2 ? 32768 : 16384) : prog(rng));
+                const uint16_t s = static_cast<uint16_t>(k < 4 ? (k == 0   ? 0
+                                                                  : k == 1 ? 65535
+                                                                  : k == 2 ? 32768
+                                                                           : 16384)
+                                                               : prog(rng));
                 for (bool stance : {true, false}) {
                     for (int8_t dir : {int8_t(1), int8_t(-1)}) {
                         const FootTargetQ tq = foot_target_q(pq, 2, PhaseQ{stance, s}, dir);
@@ -183,7 +186,7 @@ TEST_CASE("foot_target_q within 0.01 mm of foot_target (stance and swing, both d
 TEST_CASE("cmm_to_q8 rounds half away from zero over the wire's whole range") {
     CHECK(cmm_to_q8(100) == 256);
     CHECK(cmm_to_q8(-100) == -256);
-    CHECK(cmm_to_q8(1) == 3);      // 2.56
+    CHECK(cmm_to_q8(1) == 3);  // 2.56
     CHECK(cmm_to_q8(-1) == -3);
     for (int32_t v = -32768; v <= 65535; ++v) {
         const double exact = v * 2.56;

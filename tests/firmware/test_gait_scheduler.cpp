@@ -39,13 +39,13 @@ void check_phase(const Gait& g, float t, bool stance, double progress, uint8_t l
 TEST_CASE("scheduler: T = 1000, phi = 0.25, psi = 0.6 worked by hand") {
     const Gait g = uniform_gait(1000.0f, 0.25f, 0.6f);
     check_phase(g, 0.0f, false, (0.75 - 0.6) / 0.4);  // p = 0.75
-    check_phase(g, 250.0f, true, 0.0);                 // touch-down
+    check_phase(g, 250.0f, true, 0.0);                // touch-down
     check_phase(g, 550.0f, true, 0.5);
-    check_phase(g, 849.0f, true, 0.599 / 0.6);         // last ms of stance
-    check_phase(g, 850.0f, false, 0.0);                // lift-off
+    check_phase(g, 849.0f, true, 0.599 / 0.6);  // last ms of stance
+    check_phase(g, 850.0f, false, 0.0);         // lift-off
     check_phase(g, 1049.0f, false, 0.199 / 0.4);
-    check_phase(g, 1249.0f, false, 0.399 / 0.4);       // last ms of swing
-    check_phase(g, 1250.0f, true, 0.0);                // next touch-down
+    check_phase(g, 1249.0f, false, 0.399 / 0.4);  // last ms of swing
+    check_phase(g, 1250.0f, true, 0.0);           // next touch-down
 }
 
 TEST_CASE("scheduler: each leg uses its own phase and duty") {
@@ -98,9 +98,9 @@ TEST_CASE("scheduler: psi = 0 never stands, psi = 1 always stands, near 0 and 1 
 
 TEST_CASE("scheduler: negative and large times") {
     const Gait g = uniform_gait(1000.0f, 0.25f, 0.6f);
-    check_phase(g, -250.0f, true, 0.5 / 0.6);   // same as t = 750
-    check_phase(g, -1000.0f, false, 0.375);     // same as t = 0
-    check_phase(g, -150.0f, false, 0.0);        // same as t = 850 (lift-off)
+    check_phase(g, -250.0f, true, 0.5 / 0.6);  // same as t = 750
+    check_phase(g, -1000.0f, false, 0.375);    // same as t = 0
+    check_phase(g, -150.0f, false, 0.0);       // same as t = 850 (lift-off)
     // Two hours into a run: t is still exact in float (< 2^24 ms) and so is the phase.
     check_phase(g, 7200000.0f + 250.0f, true, 0.0);
     check_phase(g, 7200000.0f + 849.0f, true, 0.599 / 0.6);
@@ -121,8 +121,8 @@ TEST_CASE("back profile: A_b sin^2(pi s) while in its duty, flat otherwise") {
     g.duty[kBackIndex] = 0.4f;
     const double a = 20.0 * M_PI / 180.0;
     CHECK(back_bend_rad(g, path, 100.0f) == doctest::Approx(0.0).scale(1.0));  // start
-    CHECK(back_bend_rad(g, path, 300.0f) == doctest::Approx(a));                // s = 0.5: peak
-    CHECK(back_bend_rad(g, path, 200.0f) == doctest::Approx(a * 0.5));          // s = 0.25
+    CHECK(back_bend_rad(g, path, 300.0f) == doctest::Approx(a));               // s = 0.5: peak
+    CHECK(back_bend_rad(g, path, 200.0f) == doctest::Approx(a * 0.5));         // s = 0.25
     CHECK(back_bend_rad(g, path, 499.0f) == doctest::Approx(a * std::pow(std::sin(M_PI * 0.399 / 0.4), 2)));
     CHECK(back_bend_rad(g, path, 500.0f) == 0.0f);  // flat after its duty
     CHECK(back_bend_rad(g, path, 900.0f) == 0.0f);
@@ -163,7 +163,9 @@ TEST_CASE("fraction16_q16 is fraction_q16 for every r < d <= 65536 tried") {
         // The edges (d = 1, 2, 65535, 65536; r = 0, d - 1, r with the top bit set), then random.
         const uint32_t edge_d[6] = {1, 2, 32769, 65535, 65536, 40000};
         const uint32_t d = k < 600 ? edge_d[k % 6] : dd(rng);
-        const uint32_t r = k < 600 ? (k / 6 % 3 == 0 ? 0 : k / 6 % 3 == 1 ? d - 1 : (d - 1) / 2 + (d - 1) % 2)
+        const uint32_t r = k < 600 ? (k / 6 % 3 == 0   ? 0
+                                      : k / 6 % 3 == 1 ? d - 1
+                                                       : (d - 1) / 2 + (d - 1) % 2)
                                    : std::uniform_int_distribution<uint32_t>(0, d - 1)(rng);
         CAPTURE(r);
         CAPTURE(d);
@@ -183,7 +185,8 @@ TEST_CASE("cycle_q16: reference::frac(t/T) in Q16 and whole cycles, against doub
         for (int k = 0; k < 5000; ++k) {
             // Also exact multiples of T and the microseconds around them.
             const int32_t off[3] = {0, 1, -1};
-            const uint32_t t = k < 30 ? static_cast<uint32_t>(k / 3) * q.period_us + static_cast<uint32_t>(off[k % 3]) : tt(rng);
+            const uint32_t t =
+                k < 30 ? static_cast<uint32_t>(k / 3) * q.period_us + static_cast<uint32_t>(off[k % 3]) : tt(rng);
             uint16_t n = 0;
             const uint16_t c = cycle_q16(q, t, n);
             const double exact = static_cast<double>(t) / (T * 1000.0);
@@ -221,11 +224,12 @@ TEST_CASE("prepare_gait_q refuses what the validator refuses, converts 1/10000 t
     g.duty[1] = 10000;
     g.duty[2] = 1;
     REQUIRE(prepare_gait_q(g, q));
-    CHECK(q.phase_q16[0] == 65529);   // round(0.9999 * 65536)
+    CHECK(q.phase_q16[0] == 65529);  // round(0.9999 * 65536)
     CHECK(q.duty_q16[1] == 65536);
-    CHECK(q.duty_q16[2] == 7);        // round(6.5536)
+    CHECK(q.duty_q16[2] == 7);  // round(6.5536)
     CHECK(q.period_us == 790000u);
-    for (uint32_t v = 0; v <= 10000; ++v) CHECK(ten_thousandths_to_q16(static_cast<uint16_t>(v)) == static_cast<uint32_t>(std::floor(v * 6.5536 + 0.5)));
+    for (uint32_t v = 0; v <= 10000; ++v)
+        CHECK(ten_thousandths_to_q16(static_cast<uint16_t>(v)) == static_cast<uint32_t>(std::floor(v * 6.5536 + 0.5)));
 }
 
 TEST_CASE("leg_phase_q against the spec §3 definition in double") {
@@ -237,7 +241,7 @@ TEST_CASE("leg_phase_q against the spec §3 definition in double") {
             g.phase[1] = phi;
             g.duty[1] = psi;
             GaitQ q;
-            REQUIRE(prepare_gait_q(gait_to_wire(g), q));   // these genes are exact in 1/10000
+            REQUIRE(prepare_gait_q(gait_to_wire(g), q));  // these genes are exact in 1/10000
             for (int k = 0; k < 3000; ++k) {
                 const uint16_t c = static_cast<uint16_t>(cyc(rng));
                 const PhaseQ s = leg_phase_q(q, 1, c);
@@ -267,5 +271,6 @@ TEST_CASE("sin2_pi_q16: within 2e-4 of sin^2(pi s) everywhere, exact ends") {
     CHECK(sin2_pi_q16(0) == 0);
     CHECK(sin2_pi_q16(32768) == 65536);
     CHECK(sin2_pi_q16(16384) == 32768);
-    for (uint32_t u = 1; u < 32768; u += 97) CHECK(sin2_pi_q16(static_cast<uint16_t>(u)) == sin2_pi_q16(static_cast<uint16_t>(65536 - u)));
+    for (uint32_t u = 1; u < 32768; u += 97)
+        CHECK(sin2_pi_q16(static_cast<uint16_t>(u)) == sin2_pi_q16(static_cast<uint16_t>(65536 - u)));
 }

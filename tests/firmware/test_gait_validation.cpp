@@ -57,10 +57,13 @@ TEST_CASE("the paper's active and passive final gaits validate with the defaults
 TEST_CASE("each bad gene is named by its index, NaN and inf included") {
     const RobotConfig cfg = default_robot_config();
     const Gait good = from_paper(kActive);
-    struct Bad { uint8_t gene; float value; };
+    struct Bad {
+        uint8_t gene;
+        float value;
+    };
     const Bad bads[] = {
-        {0, 99.0f}, {0, 5001.0f}, {0, kNan}, {0, kInf}, {0, -kInf}, {0, 0.0f},
-        {11, 60.5f}, {11, -0.1f}, {11, kNan}, {11, kInf},
+        {0, 99.0f}, {0, 5001.0f}, {0, kNan},   {0, kInf},  {0, -kInf},
+        {0, 0.0f},  {11, 60.5f},  {11, -0.1f}, {11, kNan}, {11, kInf},
     };
     for (const Bad& b : bads) {
         Gait g = good;
@@ -98,7 +101,10 @@ TEST_CASE("each bad gene is named by its index, NaN and inf included") {
 TEST_CASE("validity boundaries are inclusive where spec §3 says so") {
     const RobotConfig cfg = default_robot_config();
     const Gait good = from_paper(kActive);
-    struct Edge { uint8_t gene; float value; };
+    struct Edge {
+        uint8_t gene;
+        float value;
+    };
     for (const Edge e : {Edge{0, 100.0f}, Edge{0, 5000.0f}, Edge{11, 0.0f}, Edge{11, 60.0f}}) {
         Gait g = good;
         set_gene(g, e.gene, e.value);
@@ -193,7 +199,11 @@ TEST_CASE("servo calibration validation") {
     CHECK(bad([](ServoCalibration& c) { c.direction = 2; }));
     CHECK(bad([](ServoCalibration& c) { c.min_us = 499; }));
     CHECK(bad([](ServoCalibration& c) { c.max_us = 2501; }));
-    CHECK(bad([](ServoCalibration& c) { c.min_us = 1600; c.max_us = 1600; c.centre_us = 1600; }));
+    CHECK(bad([](ServoCalibration& c) {
+        c.min_us = 1600;
+        c.max_us = 1600;
+        c.centre_us = 1600;
+    }));
     CHECK(bad([](ServoCalibration& c) { c.centre_us = 2450; }));
     CHECK(bad([](ServoCalibration& c) { c.centre_us = 599; }));
     CHECK(bad([](ServoCalibration& c) { c.us_per_rad = 0.0f; }));
@@ -227,7 +237,8 @@ TEST_CASE("check_geometry names the offending GeometryWire field, unreachable po
         {"zero distal", [](proto::GeometryWire& g) { g.distal_cmm = 0; }, 3, false},
         {"margin 45 deg", [](proto::GeometryWire& g) { g.singularity_margin_cdeg = 4500; }, 4, false},
         {"zero stance height", [](proto::GeometryWire& g) { g.stance_height_cmm = 0; }, 5, false},
-        {"swing as high as the stance", [](proto::GeometryWire& g) { g.swing_height_cmm = g.stance_height_cmm; }, 6, false},
+        {"swing as high as the stance", [](proto::GeometryWire& g) { g.swing_height_cmm = g.stance_height_cmm; }, 6,
+         false},
         {"back amplitude 90.01 deg", [](proto::GeometryWire& g) { g.back_amplitude_cdeg = 9001; }, 8, false},
         {"slew 9 deg/s", [](proto::GeometryWire& g) { g.max_slew_deg_s = 9; }, 9, false},
         {"slew 3001 deg/s", [](proto::GeometryWire& g) { g.max_slew_deg_s = 3001; }, 9, false},
@@ -273,10 +284,15 @@ TEST_CASE("check_servo_calibration names the offending ServoCalWire field") {
     CHECK(first_bad([](proto::ServoCalWire& c) { c.centre_us = 2401; }) == 1);
     CHECK(first_bad([](proto::ServoCalWire& c) { c.direction = 0; }) == 2);
     CHECK(first_bad([](proto::ServoCalWire& c) { c.scale_dus_per_rad = 0; }) == 3);
-    CHECK(first_bad([](proto::ServoCalWire& c) { c.min_us = 500; c.max_us = 2500; c.centre_us = 500; }) == kParamNone);
+    CHECK(first_bad([](proto::ServoCalWire& c) {
+              c.min_us = 500;
+              c.max_us = 2500;
+              c.centre_us = 500;
+          }) == kParamNone);
 }
 
-TEST_CASE("the firmware's validate_gait on wire records: ranges in 1/10000 and 0.01 mm, the same verdicts as the host's") {
+TEST_CASE(
+    "the firmware's validate_gait on wire records: ranges in 1/10000 and 0.01 mm, the same verdicts as the host's") {
     FirmwareConfig fw;
     default_firmware_config(fw);
     const proto::GaitWire a = gait_to_wire(from_paper(kActive));

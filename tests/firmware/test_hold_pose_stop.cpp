@@ -88,8 +88,8 @@ TEST_CASE("HOLD_POSE mode 1 accepts an angle whose pulse is at a limit and refus
         proto::HoldPoseWire p = angles_at_zero();
         p.value[ch] = static_cast<int16_t>(hi);
         REQUIRE(is_ack(b.cmd(p)));
-        b.advance_ms(1500);   // the slew limiter gets there
-        CHECK(b.board.servos().commanded_us(ch) == uint16_t(cal.max_us));   // there, not clamped to it
+        b.advance_ms(1500);                                                // the slew limiter gets there
+        CHECK(b.board.servos().commanded_us(ch) == uint16_t(cal.max_us));  // there, not clamped to it
         p.value[ch] = static_cast<int16_t>(hi + 1);
         expect_nack(b, p, kBadParameter, static_cast<uint8_t>(1 + ch));
         p.value[ch] = static_cast<int16_t>(lo);
@@ -113,7 +113,7 @@ TEST_CASE("HOLD_POSE mode 0 names a leg by its x field, for an unreachable foot 
     for (uint8_t leg = 0; leg < 4; ++leg) {
         CAPTURE(int(leg));
         proto::HoldPoseWire p = standing_feet();
-        proto::hold_foot_y(p, leg) = -20000;   // 200 mm down: out of reach
+        proto::hold_foot_y(p, leg) = -20000;  // 200 mm down: out of reach
         expect_nack(b, p, kUnreachable, static_cast<uint8_t>(1 + 2 * leg));
     }
     // The back bend, in 0.01 deg in this mode too.
@@ -137,7 +137,7 @@ TEST_CASE("HOLD_POSE mode 0 names a leg by its x field, for an unreachable foot 
         REQUIRE(is_ack(n.cmd(standing_feet())));
         proto::HoldPoseWire forward = standing_feet();
         proto::hold_foot_x(forward, 1) = 1000;
-        expect_nack(n, forward, kBadParameter, 3);   // leg 1's x field
+        expect_nack(n, forward, kBadParameter, 3);  // leg 1's x field
         // The same 10 mm on leg 0 (wide limits) is fine.
         forward = standing_feet();
         proto::hold_foot_x(forward, 0) = 1000;

@@ -20,7 +20,8 @@ struct FloatResult {
     IkStatus st;
     float front, rear;
     bool operator==(const FloatResult& o) const {
-        return st == o.st && std::memcmp(&front, &o.front, sizeof front) == 0 && std::memcmp(&rear, &o.rear, sizeof rear) == 0;
+        return st == o.st && std::memcmp(&front, &o.front, sizeof front) == 0 &&
+               std::memcmp(&rear, &o.rear, sizeof rear) == 0;
     }
 };
 
@@ -59,7 +60,7 @@ TEST_CASE("five_bar_ik in two threads with different legs gives each thread's si
         differ += !(ref_a[i] == ref_b[i]);
         ok_a += ref_a[i].st == IkStatus::ok;
     }
-    REQUIRE(differ > static_cast<int>(t.size()) / 2);   // the two legs really answer differently
+    REQUIRE(differ > static_cast<int>(t.size()) / 2);  // the two legs really answer differently
     REQUIRE(ok_a > 100);
     std::atomic<int> go{0};
     std::atomic<long> wrong_a{0}, wrong_b{0};
@@ -107,7 +108,7 @@ TEST_CASE("validate_gait in two threads with different geometries gives each thr
     const std::vector<ParamCheck> ref_a = verdicts(geo_a), ref_b = verdicts(geo_b);
     int differ = 0;
     for (size_t i = 0; i < gaits.size(); ++i) differ += !same(ref_a[i], ref_b[i]);
-    REQUIRE(differ > 0);   // some stride is reachable on one robot only
+    REQUIRE(differ > 0);  // some stride is reachable on one robot only
     std::atomic<int> go{0};
     std::atomic<long> wrong_a{0}, wrong_b{0};
     auto run = [&](const proto::GeometryWire& geo, const std::vector<ParamCheck>& ref, std::atomic<long>& wrong) {
@@ -132,7 +133,7 @@ namespace {
 struct QResult {
     IkStatus st;
     int32_t front, rear;
-    bool reach_agrees;   // reach() gave st too
+    bool reach_agrees;  // reach() gave st too
     bool operator==(const QResult& o) const {
         return st == o.st && front == o.front && rear == o.rear && reach_agrees == o.reach_agrees;
     }
@@ -202,7 +203,7 @@ TEST_CASE("integer solvers in two threads with different legs give each thread's
     std::atomic<int> go{0};
     std::atomic<long> wrong_a{0}, wrong_b{0};
     auto run = [&](const FiveBarGeometryQ& g, const std::vector<QResult>& ref, std::atomic<long>& wrong) {
-        FiveBarSolverQ s;   // each thread its own, as each board its own
+        FiveBarSolverQ s;  // each thread its own, as each board its own
         ++go;
         while (go.load() < 2) {
         }

@@ -23,8 +23,7 @@ public:
     bool ignore_calibration = false;  // a chip (or clone) that drops the calibration write
     int transfers = 0;
 
-    hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx,
-                            size_t rx_len) override {
+    hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx, size_t rx_len) override {
         ++transfers;
         if (addr7 != 0x40) return hal::I2cStatus::nack_address;
         if (fail_with != hal::I2cStatus::ok) return fail_with;
@@ -35,7 +34,7 @@ public:
         if (tx_len == 3) {
             writes.emplace_back(tx, tx + 3);
             const uint16_t v = static_cast<uint16_t>((tx[1] << 8) | tx[2]);
-            if (pointer == 0) reg[0] = v & 0x7FFF;  // RST self-clears
+            if (pointer == 0) reg[0] = v & 0x7FFF;                         // RST self-clears
             if (pointer == 5 && !ignore_calibration) reg[5] = v & 0xFFFE;  // FS0 reads 0
         } else if (tx_len != 1 && tx_len != 0) {
             return hal::I2cStatus::bus_error;
@@ -82,7 +81,7 @@ TEST_CASE("begin fails on bad arguments, NACK and read-back mismatch") {
     CHECK_FALSE(ina.begin(-0.1f, 3.2f));
     CHECK_FALSE(ina.begin(0.1f, std::numeric_limits<float>::quiet_NaN()));
     CHECK_FALSE(ina.begin(0.001f, 0.01f));  // cal = 134217: does not fit the register
-    CHECK(chip.transfers == 0);              // nothing sent for bad arguments
+    CHECK(chip.transfers == 0);             // nothing sent for bad arguments
     Ina219 wrong_addr(chip, 0x41);
     CHECK_FALSE(wrong_addr.begin());
     CHECK(wrong_addr.last_status() == hal::I2cStatus::nack_address);
@@ -102,18 +101,18 @@ TEST_CASE("read converts known register values") {
     Ina219::Sample s{};
     const int before = chip.transfers;
     REQUIRE(ina.read(s));
-    CHECK(chip.transfers == before + 2);                      // bus voltage and current only
+    CHECK(chip.transfers == before + 2);  // bus voltage and current only
     CHECK(s.bus_mv == doctest::Approx(12000.0));
     CHECK(s.current_ma == doctest::Approx(1000.0));
-    CHECK(s.power_mw == doctest::Approx(12.0 * 1000.0));      // V * |I|
+    CHECK(s.power_mw == doctest::Approx(12.0 * 1000.0));  // V * |I|
     CHECK_FALSE(s.overflow);
 
-    chip.reg[4] = 0xFC00;  // -1024 counts: current flowing backwards
+    chip.reg[4] = 0xFC00;                                  // -1024 counts: current flowing backwards
     chip.reg[2] = static_cast<uint16_t>((1u << 3) | 0x1);  // 4 mV with OVF
     REQUIRE(ina.read(s));
     CHECK(s.current_ma == doctest::Approx(-100.0));
     CHECK(s.bus_mv == doctest::Approx(4.0));
-    CHECK(s.power_mw == doctest::Approx(0.004 * 100.0));      // |I|: the power register is unsigned
+    CHECK(s.power_mw == doctest::Approx(0.004 * 100.0));  // |I|: the power register is unsigned
     CHECK(s.overflow);
 
     chip.reg[2] = 0xFFF8;  // full scale 8191 * 4 mV
@@ -173,7 +172,7 @@ public:
     }
     void finish() {
         running = false;
-        hal::I2c& sync = chip;   // the synchronous default: the same reads through transfer()
+        hal::I2c& sync = chip;  // the synchronous default: the same reads through transfer()
         sync.start_reads(0x40, regs, n, each, rx);
         status = sync.reads_status();
     }
@@ -191,16 +190,16 @@ TEST_CASE("background sampling: the two registers of read_raw, taken after the b
     BackgroundBus bus;
     Ina219 ina(bus);
     REQUIRE(ina.begin());
-    bus.chip.reg[2] = static_cast<uint16_t>((4980 / 4) << 3 | 2);   // bus voltage, CNVR
-    bus.chip.reg[4] = static_cast<uint16_t>(-2048);               // current
+    bus.chip.reg[2] = static_cast<uint16_t>((4980 / 4) << 3 | 2);  // bus voltage, CNVR
+    bus.chip.reg[4] = static_cast<uint16_t>(-2048);                // current
     Ina219::RawSample want{};
     REQUIRE(ina.read_raw(want));
     const int before = bus.chip.transfers;
     REQUIRE(ina.start_sample());
-    CHECK(bus.chip.transfers == before);   // nothing waited for on the bus
+    CHECK(bus.chip.transfers == before);  // nothing waited for on the bus
     CHECK(bus.n == 2);
     CHECK(bus.each == 2);
-    CHECK_FALSE(ina.start_sample());       // the bus is still busy with the first
+    CHECK_FALSE(ina.start_sample());  // the bus is still busy with the first
     CHECK(ina.last_status() == hal::I2cStatus::busy);
     bus.finish();
     CHECK(bus.chip.transfers == before + 2);
@@ -227,12 +226,12 @@ TEST_CASE("background sampling: a stuck bus is given up (timeout), a NACK is rep
     REQUIRE(ina.begin());
     REQUIRE(ina.start_sample());
     Ina219::RawSample s{11, 22};
-    CHECK(ina.take_sample(s) == hal::I2cStatus::timeout);   // still running when taken
+    CHECK(ina.take_sample(s) == hal::I2cStatus::timeout);  // still running when taken
     CHECK(bus.cancels == 1);
     CHECK(ina.last_status() == hal::I2cStatus::timeout);
     CHECK(s.bus == 11);
     CHECK(s.current == 22);
-    REQUIRE(ina.start_sample());   // the bus is free again after the cancel
+    REQUIRE(ina.start_sample());  // the bus is free again after the cancel
     bus.chip.fail_with = hal::I2cStatus::nack_data;
     bus.finish();
     CHECK(ina.take_sample(s) == hal::I2cStatus::nack_data);
@@ -257,6 +256,6 @@ TEST_CASE("Ina219 raw conversions: current_dma and the over-current limit match 
         CHECK((raw > lim) == (ina.to_sample(Ina219::RawSample{0, static_cast<int16_t>(raw)}).current_ma > 3000.0f));
     CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0}.bus_mv() == 4300);
     CHECK(Ina219::RawSample{(4300 / 4) << 3 | 1, 0}.overflow());
-    Ina219 none(bus);   // never begun: no limit
+    Ina219 none(bus);  // never begun: no limit
     CHECK(none.raw_current_limit(3000.0f) == 0x7FFFFFFF);
 }

@@ -16,8 +16,7 @@ using namespace gl;
 namespace {
 Gait active_gait() {
     // spec §3 active-back final gait (790 ms, ...), stride 35 mm.
-    return Gait{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f},
-                35.0f};
+    return Gait{790.0f, {0.58f, 0.13f, 0.13f, 0.20f, 0.08f}, {0.56f, 0.30f, 0.43f, 0.52f, 0.50f}, 35.0f};
 }
 }  // namespace
 
@@ -44,8 +43,7 @@ TEST_CASE("default_robot_config holds the spec §1 defaults") {
     // Leg zeros: the joint angles of the standing foot (0, -80).
     float x, y;
     for (uint8_t leg = 0; leg < kLegCount; ++leg) {
-        REQUIRE(five_bar_fk(c.leg, c.servo[2 * leg].zero_angle_rad, c.servo[2 * leg + 1].zero_angle_rad,
-                            x, y));
+        REQUIRE(five_bar_fk(c.leg, c.servo[2 * leg].zero_angle_rad, c.servo[2 * leg + 1].zero_angle_rad, x, y));
         CHECK(x == doctest::Approx(0.0).scale(1.0).epsilon(1e-4));
         CHECK(y == doctest::Approx(-80.0).epsilon(1e-5));
     }
@@ -62,8 +60,7 @@ TEST_CASE("gait_pose: every leg's angles reproduce its foot target through FK") 
             float angles[hal::kServoCount];
             REQUIRE(gait_pose(g, cfg, t, dir, angles) == IkStatus::ok);
             for (uint8_t leg = 0; leg < kLegCount; ++leg) {
-                const FootTarget want =
-                    foot_target(cfg.path, g.stride_mm, g.duty[leg], leg_phase(g, leg, t), dir);
+                const FootTarget want = foot_target(cfg.path, g.stride_mm, g.duty[leg], leg_phase(g, leg, t), dir);
                 float x, y;
                 REQUIRE(five_bar_fk(cfg.leg, angles[2 * leg], angles[2 * leg + 1], x, y));
                 CHECK(std::hypot(x - want.x_mm, y - want.y_mm) < 0.01);
@@ -78,8 +75,7 @@ TEST_CASE("foot_pose: the standing pose is all centre pulses, a failing leg is l
     FootTarget feet[kLegCount] = {{0, -80}, {0, -80}, {0, -80}, {0, -80}};
     float angles[hal::kServoCount];
     REQUIRE(foot_pose(cfg, feet, 0.0f, angles) == IkStatus::ok);
-    for (uint8_t i = 0; i < hal::kServoCount; ++i)
-        CHECK(angle_to_pulse_us(cfg.servo[i], angles[i]) == 1500);
+    for (uint8_t i = 0; i < hal::kServoCount; ++i) CHECK(angle_to_pulse_us(cfg.servo[i], angles[i]) == 1500);
     for (float& a : angles) a = 42.0f;
     feet[1] = FootTarget{0.0f, -200.0f};
     feet[3] = FootTarget{NAN, -80.0f};
@@ -107,7 +103,8 @@ TEST_CASE("back_pose_q follows back_bend_rad, flat back for psi_b = 0") {
         const double want = back_bend_rad(g, cfg.path, static_cast<float>(t));
         CAPTURE(t);
         // sin^2 table (2e-4 of A) plus the phase rounding (slope <= pi A / psi_b per cycle).
-        CHECK(std::fabs(back_pose_q(m, cyc) / 65536.0 - want) < amp * (2e-4 + reference::kPi / 0.5 * 3.0 / 65536.0) + 2.0 / 65536.0);
+        CHECK(std::fabs(back_pose_q(m, cyc) / 65536.0 - want) <
+              amp * (2e-4 + reference::kPi / 0.5 * 3.0 / 65536.0) + 2.0 / 65536.0);
     }
     g.duty[4] = 0.0f;
     REQUIRE(prepare_motion_q(gait_to_wire(g), geometry_to_wire(cfg), m));
@@ -153,12 +150,13 @@ TEST_CASE("leg_pose_q and back_pose_q give gait_pose's pulses within 1 us over t
                         ++n;
                     }
                 }
-                const int d = int(angle_q16_to_pulse_us(fw.servo[8], prepare_servo_map(fw.servo[8]), back_pose_q(m, cyc))) -
-                              int(angle_to_pulse_us(cfg.servo[8], angles[8]));
+                const int d =
+                    int(angle_q16_to_pulse_us(fw.servo[8], prepare_servo_map(fw.servo[8]), back_pose_q(m, cyc))) -
+                    int(angle_to_pulse_us(cfg.servo[8], angles[8]));
                 worst = std::max(worst, std::abs(d));
             }
         }
     }
     CHECK(worst <= 1);
-    CHECK(differ * 20 < n);   // a 1 us rounding flip in under 5 % of the pulses
+    CHECK(differ * 20 < n);  // a 1 us rounding flip in under 5 % of the pulses
 }

@@ -45,12 +45,12 @@ void over_current(Board& b) {
 // A board in state s. With a gait: a valid gait and the result of a finished 1-cycle trial.
 std::unique_ptr<Board> board_in(State s, bool with_gait) {
     auto b = std::make_unique<Board>();
-    REQUIRE(is_ack(b->cmd(proto::LinkConfigWire{10000, 0})));   // no failsafe, no telemetry here
+    REQUIRE(is_ack(b->cmd(proto::LinkConfigWire{10000, 0})));  // no failsafe, no telemetry here
     if (with_gait) {
         REQUIRE(is_ack(b->cmd(gl::proto::paper_active_gait_wire())));
         const size_t from = b->frames.size();
         REQUIRE(is_ack(b->cmd(proto::StartTrialWire{1, 1})));
-        wait_trial_done(*b, from);   // holding the safe pose
+        wait_trial_done(*b, from);  // holding the safe pose
     } else {
         REQUIRE(is_ack(b->cmd(standing_feet())));
     }
@@ -113,14 +113,15 @@ TEST_CASE("every command in every state gets what docs/protocol.md's state table
     for (const StateRule& r : rules) {
         for (uint8_t s = 0; s < 4; ++s) {
             const State st = static_cast<State>(s);
-            if (r.without_gait && st == State::running_trial) continue;   // a trial always has a gait
+            if (r.without_gait && st == State::running_trial) continue;  // a trial always has a gait
             CAPTURE(proto::type_name(r.type));
             CAPTURE(r.without_gait);
             CAPTURE(proto::state_name(s));
             auto b = board_in(st, !r.without_gait);
             const proto::Frame reply = b->request(valid_command(r.type));
             if (!r.refused[s]) {
-                CHECK_MESSAGE(is_ack(reply), "NACK " << (reply.type == proto::kNack ? proto::nack_name(reply.payload[1]) : ""));
+                CHECK_MESSAGE(is_ack(reply),
+                              "NACK " << (reply.type == proto::kNack ? proto::nack_name(reply.payload[1]) : ""));
                 continue;
             }
             REQUIRE(reply.type == proto::kNack);
@@ -128,7 +129,7 @@ TEST_CASE("every command in every state gets what docs/protocol.md's state table
             CHECK(n.acked_type == r.type);
             CHECK(n.code == *r.refused[s]);
             CHECK(n.param_index == proto::kParamNone);
-            CHECK(status(*b).state == s);   // a refused command changes no state
+            CHECK(status(*b).state == s);  // a refused command changes no state
         }
     }
 }
@@ -137,11 +138,11 @@ TEST_CASE("SET_LINK_CONFIG: failsafe 0 (500) or 50..10000 ms, telemetry 0 (off) 
     Board b;
     struct Case {
         uint16_t failsafe, telemetry;
-        uint8_t param;   // 0xFF: accepted
+        uint8_t param;  // 0xFF: accepted
     };
-    const Case cases[] = {{0, 0, 0xFF},     {49, 50, 0},      {50, 50, 0xFF},  {10000, 50, 0xFF}, {10001, 50, 0},
-                          {500, 9, 1},      {500, 10, 0xFF},  {500, 10000, 0xFF}, {500, 10001, 1},
-                          {49, 9, 0}};   // both bad: the failsafe is checked first
+    const Case cases[] = {{0, 0, 0xFF},    {49, 50, 0}, {50, 50, 0xFF},  {10000, 50, 0xFF},
+                          {10001, 50, 0},  {500, 9, 1}, {500, 10, 0xFF}, {500, 10000, 0xFF},
+                          {500, 10001, 1}, {49, 9, 0}};  // both bad: the failsafe is checked first
     for (const Case& c : cases) {
         CAPTURE(c.failsafe);
         CAPTURE(c.telemetry);
@@ -197,7 +198,7 @@ TEST_CASE("EVENT detail and value: the boot events, in order, with the load resu
     CHECK(ev[1].value == 0);
     CHECK(ev[2].code == u8(proto::EventCode::sensor_missing));
     CHECK(ev[2].detail == 0);
-    CHECK(ev[2].value == 1);   // address NACK: no sensor
+    CHECK(ev[2].value == 1);  // address NACK: no sensor
 
     // A saved record, then damaged: corrupt (2) when a byte changes, invalid (3) when a value
     // fails its check under a CRC that matches.
@@ -256,7 +257,7 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         std::optional<proto::EventWire> e = find_event(events(b, from), proto::EventCode::over_current);
         REQUIRE(e.has_value());
         CHECK(e->detail == 0);
-        CHECK(uint16_t(e->value) >= 3150);   // mA (the INA219 reads 3.2 A within its 0.1 mA LSB and noise)
+        CHECK(uint16_t(e->value) >= 3150);  // mA (the INA219 reads 3.2 A within its 0.1 mA LSB and noise)
         CHECK(uint16_t(e->value) <= 3250);
         CHECK(status(b).fault_event == u8(proto::EventCode::over_current));
     }
@@ -273,7 +274,7 @@ TEST_CASE("EVENT values: the failsafe's silence, the over-current in mA, the low
         std::optional<proto::EventWire> e = find_event(events(b, from), proto::EventCode::low_battery);
         REQUIRE(e.has_value());
         CHECK(e->detail == 0);
-        CHECK(uint16_t(e->value) < 4300);   // mV: 4.0 V less the sag of the current
+        CHECK(uint16_t(e->value) < 4300);  // mV: 4.0 V less the sag of the current
         CHECK(uint16_t(e->value) > 3500);
     }
     {
@@ -308,14 +309,14 @@ TEST_CASE("GET_GAIT: no_result before any gait and after a SET_GEOMETRY that inv
     Board b;
     CHECK(nack_of(b.cmd_empty(proto::kGetGait)).code == u8(proto::NackCode::no_result));
     proto::GaitWire g = gl::proto::paper_active_gait_wire();
-    g.stride_cmm = 6000;   // reachable under the default geometry
+    g.stride_cmm = 6000;  // reachable under the default geometry
     REQUIRE(is_ack(b.cmd(g)));
     proto::GaitWire got{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetGait), got));
     CHECK(uint16_t(got.stride_cmm) == 6000);
     proto::GeometryWire geo{};
     REQUIRE(proto::decode_ack(b.cmd_empty(proto::kGetGeometry), geo));
-    geo.stance_height_cmm = 10400;   // the 60 mm stride no longer reachable 104 mm down
+    geo.stance_height_cmm = 10400;  // the 60 mm stride no longer reachable 104 mm down
     geo.swing_height_cmm = 500;
     REQUIRE(is_ack(b.cmd(geo)));
     CHECK(nack_of(b.cmd_empty(proto::kGetGait)).code == u8(proto::NackCode::no_result));
@@ -328,7 +329,7 @@ TEST_CASE("a trial lasts cycles x T to the next tick, TRIAL_DONE and GET_TRIAL_R
     Board b;
     REQUIRE(is_ack(b.cmd(proto::LinkConfigWire{10000, 0})));
     CHECK(nack_of(b.cmd_empty(proto::kGetTrialResult)).code == u8(proto::NackCode::no_result));
-    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));   // T = 790 ms
+    REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));  // T = 790 ms
     size_t from = b.frames.size();
     REQUIRE(is_ack(b.cmd(proto::StartTrialWire{2, 1})));
     wait_trial_done(b, from);
@@ -339,7 +340,7 @@ TEST_CASE("a trial lasts cycles x T to the next tick, TRIAL_DONE and GET_TRIAL_R
     CHECK(uint32_t(t.duration_ms) >= 1580);
     CHECK(uint32_t(t.duration_ms) <= 1590);
     CHECK(uint16_t(t.cycles_done) == 2);
-    CHECK(uint16_t(t.samples) >= 157);   // one per tick
+    CHECK(uint16_t(t.samples) >= 157);  // one per tick
     CHECK(uint16_t(t.samples) <= 159);
     const proto::Frame r = b.cmd_empty(proto::kGetTrialResult);
     REQUIRE(r.len == 1 + proto::kTrialDoneWireSize);
@@ -366,7 +367,7 @@ TEST_CASE("a trial lasts cycles x T to the next tick, TRIAL_DONE and GET_TRIAL_R
 
 TEST_CASE("CLEAR_FAULT: fault to idle with the servos off, a current still too high faults again") {
     Board b;
-    REQUIRE(is_ack(b.cmd_empty(proto::kClearFault)));   // idle: nothing
+    REQUIRE(is_ack(b.cmd_empty(proto::kClearFault)));  // idle: nothing
     CHECK(status(b).state == u8(State::idle));
     REQUIRE(is_ack(b.cmd(standing_feet())));
     b.board.ina219().set_current_source([](uint64_t) { return 3200.0f; });
@@ -377,6 +378,6 @@ TEST_CASE("CLEAR_FAULT: fault to idle with the servos off, a current still too h
     CHECK(s.state == u8(State::idle));
     CHECK(s.fault_event == 0);
     CHECK(b.board.servos().commanded_us(0) == 0);
-    b.advance_ms(300);   // still 3.2 A
+    b.advance_ms(300);  // still 3.2 A
     CHECK(status(b).state == u8(State::fault));
 }

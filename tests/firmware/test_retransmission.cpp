@@ -63,7 +63,7 @@ proto::Frame standing_pose(int16_t dx_cmm = 0) {
     p.mode = proto::kHoldFootTargets;
     for (uint8_t leg = 0; leg < 4; ++leg) {
         proto::hold_foot_x(p, leg) = dx_cmm;
-        proto::hold_foot_y(p, leg) = -8000;   // the default stance height
+        proto::hold_foot_y(p, leg) = -8000;  // the default stance height
     }
     proto::Frame f;
     REQUIRE(proto::encode(p, f, 0));
@@ -78,7 +78,7 @@ TEST_CASE("a fresh board remembers no command: an all-zero record matches no fra
     const uint8_t zero[2] = {0, 0};
     CHECK(proto::crc16_ccitt(zero, 2) == 0x1D0F);
     Board b;
-    proto::Frame f{};   // type 0: not a command
+    proto::Frame f{};  // type 0: not a command
     const proto::Frame r = b.request(f, uint8_t{0});
     CHECK(nack_of(r).code == static_cast<uint8_t>(proto::NackCode::unknown_type));
 }
@@ -109,7 +109,7 @@ TEST_CASE("a retransmitted STOP is answered byte for byte and not executed: the 
 }
 
 TEST_CASE("a retransmitted START_TRIAL is not run twice, and keeps the trial alive as link activity") {
-    Board b;   // failsafe 500 ms
+    Board b;  // failsafe 500 ms
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     proto::Frame start;
     REQUIRE(proto::encode(proto::StartTrialWire{7, 1}, start, 0));
@@ -140,7 +140,7 @@ TEST_CASE("a resent read-only command is answered from the current state") {
     CHECK(p2.seq == 41);
     CHECK(a2.len == 3);
     CHECK(std::memcmp(a2.echo, a1.echo, 3) == 0);
-    CHECK(uint32_t(a2.uptime_ms) >= a1.uptime_ms + 300);   // the current uptime, not the first reply's
+    CHECK(uint32_t(a2.uptime_ms) >= a1.uptime_ms + 300);  // the current uptime, not the first reply's
     // GET_STATUS resent during a trial: the state and uptime of now.
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     proto::Frame get_status;
@@ -156,7 +156,7 @@ TEST_CASE("a resent read-only command is answered from the current state") {
     CHECK(s1.state == kRunning);
     CHECK(s2.state == kRunning);
     CHECK(uint32_t(s2.uptime_ms) >= s1.uptime_ms + 100);
-    CHECK(uint16_t(s2.rx_frames_ok) == s1.rx_frames_ok + 1);   // the retransmission is a good frame too
+    CHECK(uint16_t(s2.rx_frames_ok) == s1.rx_frames_ok + 1);  // the retransmission is a good frame too
 }
 
 TEST_CASE("a command that reuses the seq with another body is a new command and is executed") {
@@ -184,7 +184,7 @@ TEST_CASE("a command that reuses the seq with another body is a new command and 
     REQUIRE(is_ack(b.request(pose, uint8_t{9})));
     b.advance_ms(500);
     const uint16_t front_standing = b.board.servos().commanded_us(0);
-    pose = standing_pose(1000);   // every foot 10 mm forward
+    pose = standing_pose(1000);  // every foot 10 mm forward
     REQUIRE(is_ack(b.request(pose, uint8_t{9})));
     b.advance_ms(500);
     CHECK(b.board.servos().commanded_us(0) != front_standing);
@@ -206,7 +206,7 @@ TEST_CASE("the payload length is part of a command's identity, and a CRC collisi
     // Same type, seq and length, another payload, the same CRC: taken for a retransmission (the
     // 2^-16 residual of docs/protocol.md 3.2): the first reply comes back and nothing runs.
     proto::Frame lc;
-    REQUIRE(proto::encode(proto::LinkConfigWire{0, 50}, lc, 13));   // failsafe 500 ms, telemetry 50 ms
+    REQUIRE(proto::encode(proto::LinkConfigWire{0, 50}, lc, 13));  // failsafe 500 ms, telemetry 50 ms
     const proto::Frame first = b.request(lc, uint8_t{13});
     REQUIRE(is_ack(first));
     // A twin that would be ACKed too if it ran: a valid failsafe, and the telemetry period the

@@ -51,7 +51,7 @@ TEST_CASE("a complete trial runs 7 cycles and integrates charge and energy at th
 
 TEST_CASE("a trial moves the servos once per 20 ms servo frame, on the frame's tick") {
     Board b;
-    REQUIRE(is_ack(b.cmd(proto::LinkConfigWire{5000, 0})));   // no keep-alive needed, no telemetry
+    REQUIRE(is_ack(b.cmd(proto::LinkConfigWire{5000, 0})));  // no keep-alive needed, no telemetry
     REQUIRE(is_ack(b.cmd(gl::proto::paper_active_gait_wire())));
     REQUIRE(is_ack(b.cmd(proto::StartTrialWire{2, 1})));
     auto widths = [&] {
@@ -65,7 +65,7 @@ TEST_CASE("a trial moves the servos once per 20 ms servo frame, on the frame's t
         const uint64_t ticks = b.board.ticks();
         b.advance_ms(10);
         REQUIRE(b.board.ticks() == ticks + 1);
-        const bool frame = ticks % kTicksPerServoFrame == 0;   // the emulator's frames start at even ticks
+        const bool frame = ticks % kTicksPerServoFrame == 0;  // the emulator's frames start at even ticks
         const auto w = widths();
         frame_ticks += frame;
         if (w != last) (frame ? frame_moves : mid_moves) += 1;
@@ -73,8 +73,8 @@ TEST_CASE("a trial moves the servos once per 20 ms servo frame, on the frame's t
     }
     CHECK(mid_moves == 0);
     CHECK(frame_ticks == 60);
-    CHECK(frame_moves >= 55);   // the gait moves some servo at (almost) every frame
-    REQUIRE(b.of_type(proto::kTrialDone).empty());   // all of it inside the trial (2 x 790 ms)
+    CHECK(frame_moves >= 55);                       // the gait moves some servo at (almost) every frame
+    REQUIRE(b.of_type(proto::kTrialDone).empty());  // all of it inside the trial (2 x 790 ms)
 }
 
 TEST_CASE("failsafe: host silence during a trial stops the robot within one tick of the timeout") {
@@ -115,8 +115,7 @@ TEST_CASE("no pulse ever leaves the calibrated limits, whatever the host sends")
     Board b;
     // Narrow limits on every servo, then a storm of random commands, raw poses and bytes.
     const uint16_t lo = 1100, hi = 1900;
-    for (uint8_t ch = 0; ch < 9; ++ch)
-        REQUIRE(is_ack(b.cmd(proto::ServoCalWire{ch, 1500, 1, 6366, 0, lo, hi})));
+    for (uint8_t ch = 0; ch < 9; ++ch) REQUIRE(is_ack(b.cmd(proto::ServoCalWire{ch, 1500, 1, 6366, 0, lo, hi})));
     uint64_t pulses = 0, violations = 0;
     b.board.servos().on_command([&](uint64_t, uint8_t, uint16_t w) {
         ++pulses;
@@ -153,9 +152,13 @@ TEST_CASE("no pulse ever leaves the calibrated limits, whatever the host sends")
             break;
         }
         case 3: {  // calibrations with out-of-range limits must be refused
-            proto::ServoCalWire c{static_cast<uint8_t>(rng() % 9), static_cast<uint16_t>(rng() % 3000), 1,
-                                  static_cast<uint16_t>(rng()), static_cast<int16_t>(any16(rng)),
-                                  static_cast<uint16_t>(rng() % 500), static_cast<uint16_t>(2501 + rng() % 1000)};
+            proto::ServoCalWire c{static_cast<uint8_t>(rng() % 9),
+                                  static_cast<uint16_t>(rng() % 3000),
+                                  1,
+                                  static_cast<uint16_t>(rng()),
+                                  static_cast<int16_t>(any16(rng)),
+                                  static_cast<uint16_t>(rng() % 500),
+                                  static_cast<uint16_t>(2501 + rng() % 1000)};
             CHECK(b.cmd(c).type == proto::kNack);
             break;
         }

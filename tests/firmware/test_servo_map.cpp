@@ -18,11 +18,11 @@ using namespace gl;
 TEST_CASE("angle_to_pulse_us on the default calibration") {
     ServoCalibration c = default_robot_config().servo[kBackServo];  // zero 0 rad
     CHECK(angle_to_pulse_us(c, 0.0f) == 1500);
-    CHECK(angle_to_pulse_us(c, 0.1f) == 1564);                         // 63.66 us -> 1563.66
+    CHECK(angle_to_pulse_us(c, 0.1f) == 1564);                          // 63.66 us -> 1563.66
     CHECK(angle_to_pulse_us(c, static_cast<float>(M_PI / 2)) == 2400);  // 2500 clamped to max
     CHECK(angle_to_pulse_us(c, static_cast<float>(M_PI / 4)) == 2000);
     CHECK(angle_to_pulse_us(c, static_cast<float>(-M_PI / 4)) == 1000);
-    CHECK(angle_to_pulse_us(c, -1.0f) == 863);                          // 1500 - 636.62 = 863.38
+    CHECK(angle_to_pulse_us(c, -1.0f) == 863);  // 1500 - 636.62 = 863.38
     c.direction = -1;
     CHECK(angle_to_pulse_us(c, 0.1f) == 1436);
     c.zero_angle_rad = 0.5f;
@@ -31,9 +31,9 @@ TEST_CASE("angle_to_pulse_us on the default calibration") {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
     CHECK(angle_to_pulse_us(c, nan) == 1500);
-    CHECK(angle_to_pulse_us(c, inf) == 600);   // direction -1: +inf -> the low limit
+    CHECK(angle_to_pulse_us(c, inf) == 600);  // direction -1: +inf -> the low limit
     CHECK(angle_to_pulse_us(c, -inf) == 2400);
-    c.centre_us = 2450;                        // centre outside the limits: clamped too
+    c.centre_us = 2450;  // centre outside the limits: clamped too
     CHECK(angle_to_pulse_us(c, nan) == 2400);
 }
 
@@ -53,7 +53,10 @@ TEST_CASE("angle_to_pulse_us stays within the limits for 100000 random angles an
                               std::numeric_limits<float>::infinity(),
                               -std::numeric_limits<float>::infinity(),
                               std::numeric_limits<float>::max(),
-                              -std::numeric_limits<float>::max(), 1e30f, -1e30f, 0.0f};
+                              -std::numeric_limits<float>::max(),
+                              1e30f,
+                              -1e30f,
+                              0.0f};
     int failures = 0;
     for (int k = 0; k < 100000; ++k) {
         ServoCalibration c{};
@@ -176,7 +179,7 @@ TEST_CASE("cdeg_to_q16 rounds 0.01 deg to Q16 rad") {
         CAPTURE(v);
         CHECK(std::fabs(cdeg_to_q16(v) - exact) <= 0.5 + 1e-6 * std::fabs(exact));
     }
-    CHECK(cdeg_to_q16(18000) == 205887);   // round(pi 65536)
+    CHECK(cdeg_to_q16(18000) == 205887);  // round(pi 65536)
     CHECK(cdeg_to_q16(-18000) == -205887);
 }
 
@@ -196,16 +199,18 @@ TEST_CASE("angle_q16_to_pulse_us equals angle_to_pulse_us except near a rounding
             w.max_us = static_cast<uint16_t>(std::max<int>(w.min_us + 1, centre(rng)));
             w.centre_us = static_cast<uint16_t>((w.min_us + w.max_us) / 2);
         }
-        const ServoCalibration c = servo_cal_from_wire(w);   // what the host means by the record
+        const ServoCalibration c = servo_cal_from_wire(w);  // what the host means by the record
         // Angles on the Q16 grid, so both functions see the same value.
         const int32_t q = angle_rad_to_q16(angle(rng));
         const float a = static_cast<float>(q / 65536.0);
         const ServoMapQ m = prepare_servo_map(w);
         const uint16_t got = angle_q16_to_pulse_us(w, m, q);
         const uint16_t want = angle_to_pulse_us(c, a);
-        const double exact = c.centre_us + c.direction * static_cast<double>(c.us_per_rad) * (a - static_cast<double>(c.zero_angle_rad));
+        const double exact =
+            c.centre_us + c.direction * static_cast<double>(c.us_per_rad) * (a - static_cast<double>(c.zero_angle_rad));
         // The stated bound: zero and scale rounded to Q16, plus the float's own rounding.
-        const double tie = c.us_per_rad / 131072.0 + std::fabs(a - static_cast<double>(c.zero_angle_rad)) / 131072.0 + 1e-3;
+        const double tie =
+            c.us_per_rad / 131072.0 + std::fabs(a - static_cast<double>(c.zero_angle_rad)) / 131072.0 + 1e-3;
         CAPTURE(exact);
         CAPTURE(tie);
         CHECK(got >= uint16_t(w.min_us));
@@ -249,8 +254,8 @@ TEST_CASE("slew_step_q8 from the wire's deg/s and 0.1 us/rad: floor of the 20 ms
             CHECK(std::fabs(got - std::max(1.0, std::floor(exact))) <= 1.0 + exact * 2e-7);
         }
     }
-    CHECK(slew_step_q8(600, 6366) == 34132);   // MG90S default: 133.3 us per frame
-    CHECK(slew_step_q8(1, 1) == 1);            // 0.0045 / 256 us: at least one
+    CHECK(slew_step_q8(600, 6366) == 34132);  // MG90S default: 133.3 us per frame
+    CHECK(slew_step_q8(1, 1) == 1);           // 0.0045 / 256 us: at least one
 }
 
 TEST_CASE("slew_step_q8: floor of the limit in 1/256 us, at least 1, saturated, 0 = hold") {

@@ -50,19 +50,19 @@ TEST_CASE("telemetry comes every period on average, within a tick each time, how
         b.take_frames();
         Lateness late;
         std::vector<uint32_t> at;
-        const uint64_t ticks = 205ull * period_ms / 10;   // ~205 periods
+        const uint64_t ticks = 205ull * period_ms / 10;  // ~205 periods
         run_ticks(b, late, 1, ticks, at);
         REQUIRE(at.size() >= 100);
         const double mean_ms = (at.back() - at.front()) / 1000.0 / (at.size() - 1);
         MESSAGE("period " << period_ms << " ms: " << at.size() << " frames, mean interval " << mean_ms << " ms");
-        CHECK(mean_ms == doctest::Approx(period_ms).epsilon(0.2 / period_ms));   // within 0.2 ms
+        CHECK(mean_ms == doctest::Approx(period_ms).epsilon(0.2 / period_ms));  // within 0.2 ms
         uint32_t worst = 0;
         for (size_t i = 1; i < at.size(); ++i) {
             const uint32_t d = at[i] - at[i - 1];
             const uint32_t off = d > period_ms * 1000u ? d - period_ms * 1000u : period_ms * 1000u - d;
             worst = std::max(worst, off);
         }
-        CHECK(worst <= kTickPeriodUs + kJitterMaxUs);   // never more than a tick off
+        CHECK(worst <= kTickPeriodUs + kJitterMaxUs);  // never more than a tick off
         CHECK(at.size() >= 204);
     }
 }
@@ -73,20 +73,20 @@ TEST_CASE("after a stall of several periods without ticks the telemetry starts a
     b.fw.poll();
     Lateness late;
     std::vector<uint32_t> before, after;
-    run_ticks(b, late, 1, 100, before);     // 1 s
-    run_ticks(b, late, 131, 100, after);    // no tick from 1.01 s to 1.31 s (a long command)
+    run_ticks(b, late, 1, 100, before);   // 1 s
+    run_ticks(b, late, 131, 100, after);  // no tick from 1.01 s to 1.31 s (a long command)
     REQUIRE(before.size() >= 15);
     REQUIRE(after.size() >= 15);
-    CHECK(after.front() - before.back() >= 300000u);   // nothing could be sent during the stall
+    CHECK(after.front() - before.back() >= 300000u);  // nothing could be sent during the stall
     for (size_t i = 1; i < after.size(); ++i) {
         CAPTURE(i);
-        CHECK(after[i] - after[i - 1] >= 50000u - kTickPeriodUs - kJitterMaxUs);   // one a period, no catch-up
+        CHECK(after[i] - after[i - 1] >= 50000u - kTickPeriodUs - kJitterMaxUs);  // one a period, no catch-up
     }
 }
 
 TEST_CASE("the watchdog is fed by completed ticks only, never by poll()") {
     FakeBoard b;
-    REQUIRE(b.system.kicks == 0);   // begin() does not feed it either
+    REQUIRE(b.system.kicks == 0);  // begin() does not feed it either
     // The main loop polls and answers commands, but no tick comes (a stopped timer): no kick.
     int answered = 0;
     for (int i = 0; i < 2000; ++i) {
@@ -107,13 +107,15 @@ TEST_CASE("the watchdog is fed by completed ticks only, never by poll()") {
     CHECK(b.system.kicks == 50);
 }
 
-TEST_CASE("bytes the receive ring lost are reported as EVENT rx_overrun, at most every 100 ms, with the count since the last") {
+TEST_CASE(
+    "bytes the receive ring lost are reported as EVENT rx_overrun, at most every 100 ms, with the count since the last") {
     FakeBoard b;
     b.take_frames();
     auto overruns = [&](std::vector<std::pair<uint64_t, uint16_t>>& got, uint64_t k) {
         for (const proto::Frame& f : b.take_frames()) {
             proto::EventWire e{};
-            if (f.type == proto::kEvent && proto::decode(f, e) && e.code == static_cast<uint8_t>(proto::EventCode::rx_overrun))
+            if (f.type == proto::kEvent && proto::decode(f, e) &&
+                e.code == static_cast<uint8_t>(proto::EventCode::rx_overrun))
                 got.emplace_back(k, uint16_t(e.value));
         }
     };
@@ -141,8 +143,8 @@ TEST_CASE("bytes the receive ring lost are reported as EVENT rx_overrun, at most
     for (size_t i = 0; i < got.size(); ++i) {
         total += got[i].second;
         CHECK(got[i].second > 0);
-        if (i > 0) CHECK(got[i].first - got[i - 1].first >= 10);   // 100 ms apart at least
+        if (i > 0) CHECK(got[i].first - got[i - 1].first >= 10);  // 100 ms apart at least
     }
-    CHECK(got.front().first <= 51 + 10);   // the first within 100 ms
+    CHECK(got.front().first <= 51 + 10);  // the first within 100 ms
     CHECK(total == 57 + 40 * 5);
 }

@@ -51,8 +51,9 @@ struct Robot {
         if (large) {
             b.send(kLarge);
             b.fw.poll();
-            int acks = 0;   // after the boot's HELLO and EVENTs
-            for (const proto::Frame& f : b.take_frames()) acks += f.type == proto::kAck && f.payload[0] == proto::kSetGeometry;
+            int acks = 0;  // after the boot's HELLO and EVENTs
+            for (const proto::Frame& f : b.take_frames())
+                acks += f.type == proto::kAck && f.payload[0] == proto::kSetGeometry;
             REQUIRE(acks == 1);
         }
     }
@@ -65,7 +66,7 @@ struct Robot {
             s.reply = f.type;
             if (f.type == proto::kNack) s.param = f.payload[2];
         }
-        for (int k = 0; k < 2; ++k) {   // one servo frame: its motion tick moves the pulses
+        for (int k = 0; k < 2; ++k) {  // one servo frame: its motion tick moves the pulses
             ++tick;
             b.clock.now = static_cast<uint32_t>(tick * kTickPeriodUs);
             b.fw.tick(tick % kTicksPerServoFrame == 0);
@@ -94,7 +95,7 @@ TEST_CASE("two boards with different geometries, interleaved command by command,
         nacked += ref_a[i].reply == proto::kNack;
         differ += !(ref_a[i] == ref_b[i]);
     }
-    REQUIRE(acked > kSteps / 4);   // the sweep holds poses and refuses others
+    REQUIRE(acked > kSteps / 4);  // the sweep holds poses and refuses others
     REQUIRE(nacked > kSteps / 10);
     REQUIRE(differ > kSteps / 2);  // the two robots answer differently
     Robot a(false), b(true);

@@ -56,7 +56,7 @@ TEST_CASE("a successful flash is recognised from avrdude 7.1's and 8.x's output 
         CHECK(log.write_percent() == 100);
         CHECK(log.verify_percent() == 100);
         CHECK(log.verified());
-        CHECK(log.informative_lines().empty());   // the pty's TIOCMGET complaints are not errors
+        CHECK(log.informative_lines().empty());  // the pty's TIOCMGET complaints are not errors
         const Verdict v = judge(log, exited(0), kUno);
         CHECK(v.ok);
     }
@@ -74,8 +74,9 @@ TEST_CASE("a write that stops is reported with its percentage and the board-stop
         CHECK_FALSE(log.verify_started());
         const Verdict v = judge(log, stalled(30), kNanoOld);
         CHECK_FALSE(v.ok);
-        CHECK(v.what == "the write stopped at 39 % (the bootloader had answered and the signature was right) "
-                        "(avrdude made no progress for 30 s and was stopped)");
+        CHECK(v.what ==
+              "the write stopped at 39 % (the bootloader had answered and the signature was right) "
+              "(avrdude made no progress for 30 s and was stopped)");
         CHECK(v.hint.find("check its power and USB cable") != std::string::npos);
         CHECK(v.message().find("wrong port") == std::string::npos);
         CHECK(v.message().find("--baud") == std::string::npos);
@@ -95,15 +96,17 @@ TEST_CASE("a verification mismatch is reported with its address, not as a signat
         const Verdict v = judge(log, exited(1), kNanoOld);
         CHECK_FALSE(v.ok);
         CHECK(v.what == "verification failed: at address 0x7800 the flash holds 0x0C where the image has 0xE2");
-        CHECK(v.hint == "that address is in the bootloader's section (--board nano-old leaves 30720 B): is --board right?");
+        CHECK(v.hint ==
+              "that address is in the bootloader's section (--board nano-old leaves 30720 B): is --board right?");
         CHECK(v.message().find("signature") == std::string::npos);
         // The informative lines are quoted, not avrdude's sign-off.
         CHECK(v.quoted.find("device 0x0c != input 0xe2 at addr 0x7800 (error)") != std::string::npos);
         CHECK(v.quoted.find("Thank you") == std::string::npos);
     }
     // A mismatch inside the application flash is not blamed on --board.
-    const AvrdudeLog low = log_of("avrdude warning: verification mismatch\n        device 0xff != input 0x0c at addr 0x0100 (error)\n"
-                                  "avrdude error: verification mismatch\n");
+    const AvrdudeLog low = log_of(
+        "avrdude warning: verification mismatch\n        device 0xff != input 0x0c at addr 0x0100 (error)\n"
+        "avrdude error: verification mismatch\n");
     CHECK(judge(low, exited(1), kNanoOld).hint.find("flash again") != std::string::npos);
 }
 
@@ -141,8 +144,9 @@ TEST_CASE("a port that cannot be opened and avrdude missing are named as such") 
     CHECK(log.port_failed());
     const Verdict v = judge(log, exited(1), kUno);
     CHECK(v.what == "avrdude cannot open the port /dev/ttyACM0");
-    CHECK(v.quoted == "avrdude OS error: cannot open port /dev/ttyNONE: No such file or directory | "
-                      "avrdude error: unable to open programmer arduino on port /dev/ttyNONE");
+    CHECK(v.quoted ==
+          "avrdude OS error: cannot open port /dev/ttyNONE: No such file or directory | "
+          "avrdude error: unable to open programmer arduino on port /dev/ttyNONE");
 
     const AvrdudeLog none = log_of("gaitlab: cannot run /usr/bin/avrdudeX: No such file or directory\n");
     CHECK(judge(none, exited(127), kUno).what == "cannot run avrdude");

@@ -15,7 +15,8 @@ namespace {
 
 std::string script(const std::string& body) {
     static int n = 0;
-    const std::string path = std::string(GAITLAB_BINARY_DIR) + "/flash-fake-" + std::to_string(getpid()) + "-" + std::to_string(n++) + ".sh";
+    const std::string path =
+        std::string(GAITLAB_BINARY_DIR) + "/flash-fake-" + std::to_string(getpid()) + "-" + std::to_string(n++) + ".sh";
     std::ofstream s(path);
     s << "#!/bin/sh\n" << body << "\n";
     s.close();
@@ -27,8 +28,9 @@ std::string script(const std::string& body) {
 
 TEST_CASE("avrdude that stops making progress is stopped after the stall limit") {
     // The write reaches 10 %, then the program keeps printing the same error and never ends.
-    const std::string s = script("printf 'avrdude: AVR device initialized and ready to accept instructions\\n\\nWriting | #####'\n"
-                                 "while true; do echo 'avrdude error: programmer is not responding' >&2; sleep 0.2; done");
+    const std::string s = script(
+        "printf 'avrdude: AVR device initialized and ready to accept instructions\\n\\nWriting | #####'\n"
+        "while true; do echo 'avrdude error: programmer is not responding' >&2; sleep 0.2; done");
     AvrdudeLog log;
     std::string echoed;
     const RunEnd e = run_avrdude({s}, {1.0, 60.0}, log, [&](std::string_view c) { echoed += c; });
@@ -37,13 +39,15 @@ TEST_CASE("avrdude that stops making progress is stopped after the stall limit")
     CHECK(e.seconds < 10.0);
     CHECK(log.write_percent() == 10);
     CHECK(echoed == log.text());
-    CHECK(judge(log, e, FlashTarget{"/dev/x", find_board("uno"), 115200}).what.rfind("the write stopped at 10 %", 0) == 0);
+    CHECK(judge(log, e, FlashTarget{"/dev/x", find_board("uno"), 115200}).what.rfind("the write stopped at 10 %", 0) ==
+          0);
     std::remove(s.c_str());
 }
 
 TEST_CASE("avrdude that keeps progressing but runs too long is stopped at the overall limit") {
-    const std::string s = script("printf 'avrdude: AVR device initialized and ready to accept instructions\\n\\nWriting | '\n"
-                                 "while true; do printf '#'; sleep 0.1; done");
+    const std::string s = script(
+        "printf 'avrdude: AVR device initialized and ready to accept instructions\\n\\nWriting | '\n"
+        "while true; do printf '#'; sleep 0.1; done");
     AvrdudeLog log;
     const RunEnd e = run_avrdude({s}, {5.0, 1.5}, log);
     CHECK(e.limit == RunEnd::Limit::total);

@@ -17,7 +17,7 @@ TEST_CASE("each board maps to its bootloader's baud rate and the flash it leaves
     CHECK(nano->baud == 115200);
     CHECK(nano->app_bytes == 30720);
     CHECK(old->baud == 57600);
-    CHECK(old->app_bytes == 30720);   // a 31,000 B image does not fit the old Nano
+    CHECK(old->app_bytes == 30720);  // a 31,000 B image does not fit the old Nano
     CHECK(find_board("mega") == nullptr);
     CHECK(board_names() == "uno, nano, nano-old");
     // The flash each leaves is what its fuses' boot section leaves.

@@ -42,8 +42,8 @@ gl::proto::GaitWire fast_gait() {
 }
 
 std::string temp_path(const char* name) {
-    return (std::filesystem::temp_directory_path() / (std::string("gaitlab-link-") + name + "-" +
-                                                      std::to_string(::getpid())))
+    return (std::filesystem::temp_directory_path() /
+            (std::string("gaitlab-link-") + name + "-" + std::to_string(::getpid())))
         .string();
 }
 

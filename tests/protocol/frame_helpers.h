@@ -12,8 +12,7 @@ namespace gl::proto::testing {
 using Bytes = std::vector<uint8_t>;
 
 inline bool same_frame(const Frame& a, const Frame& b) {
-    return a.type == b.type && a.seq == b.seq && a.len == b.len &&
-           memcmp(a.payload, b.payload, a.len) == 0;
+    return a.type == b.type && a.seq == b.seq && a.len == b.len && memcmp(a.payload, b.payload, a.len) == 0;
 }
 
 inline Bytes wire(const Frame& f) {

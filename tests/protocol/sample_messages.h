@@ -12,14 +12,9 @@
 
 namespace gl::proto::samples {
 
+inline ServoCalWire servo_cal() { return ServoCalWire{5, 1500, -1, 6366, -4500, 600, 2400}; }
 
-inline ServoCalWire servo_cal() {
-    return ServoCalWire{5, 1500, -1, 6366, -4500, 600, 2400};
-}
-
-inline GeometryWire geometry() {
-    return GeometryWire{7, 3500, 4200, 6800, 500, 8000, 1500, -250, 1500, 600};
-}
+inline GeometryWire geometry() { return GeometryWire{7, 3500, 4200, 6800, 500, 8000, 1500, -250, 1500, 600}; }
 
 inline LinkConfigWire link_config() { return LinkConfigWire{500, 20}; }
 
@@ -58,9 +53,9 @@ inline PingAckWire ping_ack() {
 
 // A protocol 1.0 device's HELLO (fixed, so the recorded bytes stay valid as the minor grows).
 inline HelloBody hello() {
-    return HelloBody{1, 0, 0x0102, 7, 42, 4,
-                     kHelloFlagCurrentSensorOk, kCapTelemetry | kCapCurrentSensor | kCapStorage,
-                     kMaxPayload};
+    return HelloBody{
+        1,          0, 0x0102, 7, 42, 4, kHelloFlagCurrentSensorOk, kCapTelemetry | kCapCurrentSensor | kCapStorage,
+        kMaxPayload};
 }
 
 inline TelemetryWire telemetry() {
@@ -76,9 +71,7 @@ inline TelemetryWire telemetry() {
     return t;
 }
 
-inline TrialDoneWire trial_done() {
-    return TrialDoneWire{5530, 1800000, 9000000, 7, 1, 553};
-}
+inline TrialDoneWire trial_done() { return TrialDoneWire{5530, 1800000, 9000000, 7, 1, 553}; }
 
 inline EventWire event() { return EventWire{4, 11, 6001}; }
 

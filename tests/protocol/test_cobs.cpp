@@ -132,14 +132,12 @@ TEST_CASE("COBS encode refuses an output buffer that is too small") {
 
 TEST_CASE("COBS decode rejects malformed input") {
     Bytes out(300);
-    auto dec = [&](const Bytes& in, size_t cap) {
-        return cobs_decode(in.data(), in.size(), out.data(), cap);
-    };
-    CHECK(dec({}, 300) == 0);                           // empty
-    CHECK(dec({0x03, 0x11}, 300) == 0);                 // block runs past the end
-    CHECK(dec({0x05, 0x11, 0x22, 0x33}, 300) == 0);     // ditto
-    CHECK(dec({0x02, 0x11, 0x00}, 300) == 0);           // a zero inside the encoded data
-    CHECK(dec({0x00}, 300) == 0);                       // a zero code
+    auto dec = [&](const Bytes& in, size_t cap) { return cobs_decode(in.data(), in.size(), out.data(), cap); };
+    CHECK(dec({}, 300) == 0);                            // empty
+    CHECK(dec({0x03, 0x11}, 300) == 0);                  // block runs past the end
+    CHECK(dec({0x05, 0x11, 0x22, 0x33}, 300) == 0);      // ditto
+    CHECK(dec({0x02, 0x11, 0x00}, 300) == 0);            // a zero inside the encoded data
+    CHECK(dec({0x00}, 300) == 0);                        // a zero code
     CHECK(dec({0x03, 0x11, 0x22, 0x02, 0x33}, 4) == 4);  // exact capacity
     CHECK(dec({0x03, 0x11, 0x22, 0x02, 0x33}, 3) == 0);  // one byte short (the implied zero)
     CHECK(dec({0x03, 0x11, 0x22, 0x02, 0x33}, 1) == 0);

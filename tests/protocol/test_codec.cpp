@@ -20,10 +20,12 @@ struct Lengths {
 };
 // Every command, in the catalogue's order.
 constexpr Lengths kCommandLengths[] = {
-    {kHelloRequest, 0, 0}, {kPing, 0, 16},         {kSetGait, 24, 24},    {kGetGait, 0, 0},
-    {kSetServoCal, 12, 12}, {kGetServoCal, 1, 1},  {kSetGeometry, 20, 20}, {kGetGeometry, 0, 0},
-    {kSaveCalibration, 0, 0}, {kSetLinkConfig, 4, 4}, {kHoldPose, 19, 19}, {kStartTrial, 3, 3},
-    {kStop, 0, 0},         {kGetStatus, 0, 0},     {kGetTrialResult, 0, 0}, {kClearFault, 0, 0},
+    {kHelloRequest, 0, 0},  {kPing, 0, 16},         {kSetGait, 24, 24},
+    {kGetGait, 0, 0},       {kSetServoCal, 12, 12}, {kGetServoCal, 1, 1},
+    {kSetGeometry, 20, 20}, {kGetGeometry, 0, 0},   {kSaveCalibration, 0, 0},
+    {kSetLinkConfig, 4, 4}, {kHoldPose, 19, 19},    {kStartTrial, 3, 3},
+    {kStop, 0, 0},          {kGetStatus, 0, 0},     {kGetTrialResult, 0, 0},
+    {kClearFault, 0, 0},
 };
 
 template <class T>
@@ -38,7 +40,7 @@ bool all_bytes(const T& x, uint8_t b) {
     return true;
 }
 template <class T>
-bool same_bytes(const T& a, const T& b) {   // the wire structs have no padding
+bool same_bytes(const T& a, const T& b) {  // the wire structs have no padding
     return memcmp(&a, &b, sizeof a) == 0;
 }
 
@@ -55,15 +57,15 @@ Frame reencode(uint8_t type, const CommandBody& b, uint8_t seq) {
     Frame f{};
     bool ok = false;
     switch (type) {
-        case kPing: ok = encode(b.ping, f, seq); break;
-        case kSetGait: ok = encode(b.gait, f, seq); break;
-        case kSetServoCal: ok = encode(b.servo_cal, f, seq); break;
-        case kGetServoCal: ok = encode(b.servo_index, f, seq); break;
-        case kSetGeometry: ok = encode(b.geometry, f, seq); break;
-        case kSetLinkConfig: ok = encode(b.link_config, f, seq); break;
-        case kHoldPose: ok = encode(b.hold_pose, f, seq); break;
-        case kStartTrial: ok = encode(b.start_trial, f, seq); break;
-        default: ok = encode_empty(type, f, seq); break;
+    case kPing: ok = encode(b.ping, f, seq); break;
+    case kSetGait: ok = encode(b.gait, f, seq); break;
+    case kSetServoCal: ok = encode(b.servo_cal, f, seq); break;
+    case kGetServoCal: ok = encode(b.servo_index, f, seq); break;
+    case kSetGeometry: ok = encode(b.geometry, f, seq); break;
+    case kSetLinkConfig: ok = encode(b.link_config, f, seq); break;
+    case kHoldPose: ok = encode(b.hold_pose, f, seq); break;
+    case kStartTrial: ok = encode(b.start_trial, f, seq); break;
+    default: ok = encode_empty(type, f, seq); break;
     }
     REQUIRE(ok);
     return f;
@@ -73,15 +75,15 @@ Frame reencode(uint8_t type, const CommandBody& b, uint8_t seq) {
 bool typed_decode(uint8_t type, const Frame& f) {
     CommandBody b;
     switch (type) {
-        case kPing: return decode(f, b.ping);
-        case kSetGait: return decode(f, b.gait);
-        case kSetServoCal: return decode(f, b.servo_cal);
-        case kGetServoCal: return decode(f, b.servo_index);
-        case kSetGeometry: return decode(f, b.geometry);
-        case kSetLinkConfig: return decode(f, b.link_config);
-        case kHoldPose: return decode(f, b.hold_pose);
-        case kStartTrial: return decode(f, b.start_trial);
-        default: return decode_empty(f, type);
+    case kPing: return decode(f, b.ping);
+    case kSetGait: return decode(f, b.gait);
+    case kSetServoCal: return decode(f, b.servo_cal);
+    case kGetServoCal: return decode(f, b.servo_index);
+    case kSetGeometry: return decode(f, b.geometry);
+    case kSetLinkConfig: return decode(f, b.link_config);
+    case kHoldPose: return decode(f, b.hold_pose);
+    case kStartTrial: return decode(f, b.start_trial);
+    default: return decode_empty(f, type);
     }
 }
 
@@ -173,7 +175,7 @@ void check_write_read(const T& x, const Bytes& body, uint8_t fixed, bool echo) {
     REQUIRE(w0.ok());
     REQUIRE(w0.size() == body.size());
     CHECK(Bytes(buf, buf + w0.size()) == body);
-    for (size_t cap = 0; cap < body.size(); ++cap) {   // no room: nothing written
+    for (size_t cap = 0; cap < body.size(); ++cap) {  // no room: nothing written
         CAPTURE(cap);
         memset(buf, 0xEE, sizeof buf);
         Writer w(buf, cap);
@@ -193,7 +195,7 @@ void check_write_read(const T& x, const Bytes& body, uint8_t fixed, bool echo) {
         fill(y, 0xA5);
         Reader r(src, len);
         const bool ok = read(r, y);
-        if (len < fixed) {   // ran short: the Reader fails, y untouched
+        if (len < fixed) {  // ran short: the Reader fails, y untouched
             CHECK_FALSE(ok);
             CHECK_FALSE(r.ok());
             CHECK(all_bytes(y, 0xA5));
@@ -201,14 +203,14 @@ void check_write_read(const T& x, const Bytes& body, uint8_t fixed, bool echo) {
             REQUIRE(ok);
             CHECK(r.remaining() == len - fixed);
             CHECK(same_bytes(y, x));
-        } else if (len <= longest) {   // the rest is the echo
+        } else if (len <= longest) {  // the rest is the echo
             REQUIRE(ok);
             CHECK(r.at_end());
             const uint8_t* p = reinterpret_cast<const uint8_t*>(&y);
             CHECK(memcmp(p, src, fixed) == 0);
             CHECK(p[fixed] == len - fixed);
             CHECK(memcmp(p + fixed + 1, src + fixed, len - fixed) == 0);
-        } else {             // an echo longer than the protocol allows
+        } else {  // an echo longer than the protocol allows
             CHECK_FALSE(ok);
             CHECK(all_bytes(y, 0xA5));
         }
@@ -248,7 +250,7 @@ TEST_CASE("decode_command_index decodes every command at its length and refuses 
         for (int len = 0; len <= kMaxPayload; ++len) {
             CAPTURE(len);
             Frame f = make_frame(c.type, 3, Bytes(static_cast<size_t>(len), 0));
-            memcpy(f.payload, sample.payload, sample.len);   // the sample's bytes, then zeros
+            memcpy(f.payload, sample.payload, sample.len);  // the sample's bytes, then zeros
             fill(body, 0xA5);
             const uint8_t i = decode_command_index(f, body);
             CHECK(typed_decode(c.type, f) == (len >= c.min && len <= c.max));
@@ -261,7 +263,7 @@ TEST_CASE("decode_command_index decodes every command at its length and refuses 
                 continue;
             }
             REQUIRE(i == row);
-            if (c.type == kPing) {   // any echo length: the frame's bytes
+            if (c.type == kPing) {  // any echo length: the frame's bytes
                 CHECK(body.ping.len == len);
                 CHECK(memcmp(body.ping.echo, f.payload, static_cast<size_t>(len)) == 0);
             }

@@ -14,7 +14,7 @@ namespace {
 // Frames whose corruption is tried bit by bit: every message type plus the extremes.
 std::vector<Frame> test_frames() {
     std::vector<Frame> v = samples::all_frames();
-    v.push_back(make_frame(0x00, 0x00, {}));                   // all-zero header, empty payload
+    v.push_back(make_frame(0x00, 0x00, {}));                        // all-zero header, empty payload
     v.push_back(make_frame(0xFF, 0xFF, Bytes(kMaxPayload, 0xFF)));  // longest, no zero at all
     v.push_back(make_frame(0x41, 0x00, Bytes(kMaxPayload, 0x00)));  // longest, all zeros
     Bytes mixed(kMaxPayload);
@@ -36,8 +36,8 @@ TEST_CASE("encode_frame lays out type, seq, payload and a little-endian CRC, the
     const Frame f = make_frame(0x21, 0x05, {0x07, 0x00, 0x01});
     const uint8_t raw[] = {0x21, 0x05, 0x07, 0x00, 0x01};
     const uint16_t crc = crc16_ccitt(raw, sizeof raw);
-    const Bytes expect = {0x04, 0x21, 0x05, 0x07, 0x04, 0x01, static_cast<uint8_t>(crc & 0xFF),
-                          static_cast<uint8_t>(crc >> 8), 0x00};
+    const Bytes expect = {
+        0x04, 0x21, 0x05, 0x07, 0x04, 0x01, static_cast<uint8_t>(crc & 0xFF), static_cast<uint8_t>(crc >> 8), 0x00};
     // Only valid as written when neither CRC byte is zero, which holds for this frame.
     REQUIRE((crc & 0xFF) != 0);
     REQUIRE((crc >> 8) != 0);
@@ -140,8 +140,7 @@ TEST_CASE("specific errors are counted under their own heading") {
     CHECK(d.stats().frames == 0);
     // Empty frames are silent.
     for (int i = 0; i < 10; ++i) CHECK(d.push(0x00, out) == FrameDecoder::Result::none);
-    CHECK(d.stats().crc_errors + d.stats().cobs_errors + d.stats().length_errors +
-              d.stats().overruns == 3);
+    CHECK(d.stats().crc_errors + d.stats().cobs_errors + d.stats().length_errors + d.stats().overruns == 3);
     d.reset();
     CHECK(d.stats().cobs_errors == 0);
     CHECK(d.stats().length_errors == 0);
@@ -246,9 +245,8 @@ TEST_CASE("random garbage between and inside frames costs at most the garbled fr
             }
         }
     }
-    MESSAGE("good frames " << delivered_good << "/" << expected_good << ", spurious " << spurious
-                           << ", crc errors " << d.stats().crc_errors << ", cobs errors "
-                           << d.stats().cobs_errors << ", length errors "
+    MESSAGE("good frames " << delivered_good << "/" << expected_good << ", spurious " << spurious << ", crc errors "
+                           << d.stats().crc_errors << ", cobs errors " << d.stats().cobs_errors << ", length errors "
                            << d.stats().length_errors);
     CHECK(expected_good > 1000);
     CHECK(delivered_good == expected_good);  // every undamaged frame after garbage arrives

@@ -25,9 +25,7 @@ std::string hex(const uint8_t* p, size_t n) {
 }
 
 // type, seq and payload of one frame, e.g. "10 03 1603...".
-std::string frame_hex(const Frame& f) {
-    return hex(&f.type, 1) + " " + hex(&f.seq, 1) + " " + hex(f.payload, f.len);
-}
+std::string frame_hex(const Frame& f) { return hex(&f.type, 1) + " " + hex(&f.seq, 1) + " " + hex(f.payload, f.len); }
 
 }  // namespace
 
@@ -75,7 +73,9 @@ TEST_CASE("the EEPROM record's pieces are the wire bytes of SET_GEOMETRY and SET
     uint8_t g[kGeometryWireSize + 1];
     g[kGeometryWireSize] = 0x3C;
     to_wire(samples::geometry(), g);
-    CHECK(hex(g, sizeof g) == "0700ac0d6810901af401401fdc0506ffdc055802" "3c");   // nothing past its end
+    CHECK(hex(g, sizeof g) ==
+          "0700ac0d6810901af401401fdc0506ffdc055802"
+          "3c");  // nothing past its end
     GeometryWire y{};
     from_wire(g, y);
     CHECK(uint16_t(y.robot_id) == 7);
@@ -85,7 +85,9 @@ TEST_CASE("the EEPROM record's pieces are the wire bytes of SET_GEOMETRY and SET
     uint8_t s[kServoCalWireSize + 1];
     s[kServoCalWireSize] = 0x3C;
     to_wire(samples::servo_cal(), s);
-    CHECK(hex(s, sizeof s) == "05dc05ffde186cee58026009" "3c");
+    CHECK(hex(s, sizeof s) ==
+          "05dc05ffde186cee58026009"
+          "3c");
     ServoCalWire c{};
     from_wire(s, c);
     CHECK(c.index == 5);

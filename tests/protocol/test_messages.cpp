@@ -70,18 +70,30 @@ TEST_CASE("version 1.1, only the same major is compatible") {
 
 TEST_CASE("payload sizes are the ones of the protocol table") {
     Frame f{};
-    encode(gl::proto::paper_active_gait_wire(), f, 0);        CHECK(f.len == 24);
-    encode(samples::servo_cal(), f, 0);   CHECK(f.len == 12);
-    encode(samples::geometry(), f, 0);    CHECK(f.len == 20);
-    encode(samples::link_config(), f, 0); CHECK(f.len == 4);
-    encode(samples::hold_pose(), f, 0);   CHECK(f.len == 19);
-    encode(samples::start_trial(), f, 0); CHECK(f.len == 3);
-    encode(samples::hello(), f, 0);       CHECK(f.len == 13);
-    encode(samples::telemetry(), f, 0);   CHECK(f.len == 37);
-    encode(samples::trial_done(), f, 0);  CHECK(f.len == 17);
-    encode(samples::event(), f, 0);       CHECK(f.len == 4);
-    encode(samples::nack(), f, 0);        CHECK(f.len == 3);
-    encode_ack(samples::status(), f, 0);  CHECK(f.len == 1 + 10);
+    encode(gl::proto::paper_active_gait_wire(), f, 0);
+    CHECK(f.len == 24);
+    encode(samples::servo_cal(), f, 0);
+    CHECK(f.len == 12);
+    encode(samples::geometry(), f, 0);
+    CHECK(f.len == 20);
+    encode(samples::link_config(), f, 0);
+    CHECK(f.len == 4);
+    encode(samples::hold_pose(), f, 0);
+    CHECK(f.len == 19);
+    encode(samples::start_trial(), f, 0);
+    CHECK(f.len == 3);
+    encode(samples::hello(), f, 0);
+    CHECK(f.len == 13);
+    encode(samples::telemetry(), f, 0);
+    CHECK(f.len == 37);
+    encode(samples::trial_done(), f, 0);
+    CHECK(f.len == 17);
+    encode(samples::event(), f, 0);
+    CHECK(f.len == 4);
+    encode(samples::nack(), f, 0);
+    CHECK(f.len == 3);
+    encode_ack(samples::status(), f, 0);
+    CHECK(f.len == 1 + 10);
 }
 
 TEST_CASE("SET_GAIT round trip and layout") {
@@ -272,17 +284,25 @@ TEST_CASE("HELLO, TELEMETRY, TRIAL_DONE, EVENT, NACK round trips and layouts") {
 }
 
 TEST_CASE("payload-less commands encode empty and refuse any payload") {
-    const uint8_t types[] = {kHelloRequest, kGetGait, kGetGeometry, kSaveCalibration,
-                             kStop, kGetStatus, kGetTrialResult, kClearFault};
+    const uint8_t types[] = {kHelloRequest, kGetGait,   kGetGeometry,    kSaveCalibration,
+                             kStop,         kGetStatus, kGetTrialResult, kClearFault};
     Frame f{};
-    encode(HelloRequest{}, f, 1);     CHECK(f.type == kHelloRequest);
-    encode(GetGait{}, f, 1);          CHECK(f.type == kGetGait);
-    encode(GetGeometry{}, f, 1);      CHECK(f.type == kGetGeometry);
-    encode(SaveCalibration{}, f, 1);  CHECK(f.type == kSaveCalibration);
-    encode(Stop{}, f, 1);             CHECK(f.type == kStop);
-    encode(GetStatus{}, f, 1);        CHECK(f.type == kGetStatus);
-    encode(GetTrialResult{}, f, 1);   CHECK(f.type == kGetTrialResult);
-    encode(ClearFault{}, f, 1);       CHECK(f.type == kClearFault);
+    encode(HelloRequest{}, f, 1);
+    CHECK(f.type == kHelloRequest);
+    encode(GetGait{}, f, 1);
+    CHECK(f.type == kGetGait);
+    encode(GetGeometry{}, f, 1);
+    CHECK(f.type == kGetGeometry);
+    encode(SaveCalibration{}, f, 1);
+    CHECK(f.type == kSaveCalibration);
+    encode(Stop{}, f, 1);
+    CHECK(f.type == kStop);
+    encode(GetStatus{}, f, 1);
+    CHECK(f.type == kGetStatus);
+    encode(GetTrialResult{}, f, 1);
+    CHECK(f.type == kGetTrialResult);
+    encode(ClearFault{}, f, 1);
+    CHECK(f.type == kClearFault);
     CHECK(f.len == 0);
     for (uint8_t t : types) {
         CAPTURE(t);
@@ -429,8 +449,8 @@ TEST_CASE("names for logs") {
 
 TEST_CASE("is_command separates host commands from device messages") {
     for (int t = 0; t < 256; ++t) {
-        const bool known_device = t == kHello || t == kTelemetry || t == kTrialDone ||
-                                  t == kEvent || t == kAck || t == kNack;
+        const bool known_device =
+            t == kHello || t == kTelemetry || t == kTrialDone || t == kEvent || t == kAck || t == kNack;
         if (known_device) CHECK_FALSE(is_command(static_cast<uint8_t>(t)));
         if (is_command(static_cast<uint8_t>(t))) CHECK(std::string(type_name(static_cast<uint8_t>(t))) != "?");
     }

@@ -24,8 +24,8 @@ inline std::string scratch(const std::string& name) {
 }
 
 inline std::string small_session(int generations, unsigned seed, bool passive = false) {
-    std::string s = "name = \"" + std::string(passive ? "passive" : "active") + "-small\"\n[ga]\ngenerations = " +
-                    std::to_string(generations) +
+    std::string s = "name = \"" + std::string(passive ? "passive" : "active") +
+                    "-small\"\n[ga]\ngenerations = " + std::to_string(generations) +
                     "\ninitial_gaits = [\"walk\", \"trot\", \"gallop\"]\nfirst_random = 2\nrandom_per_generation = 1\n"
                     "mutation_per_generation = 2\npairing_per_generation = 2\narchive_size = 3\nseed = " +
                     std::to_string(seed) + "\n[trial]\nrepeats = 2\n";
@@ -42,8 +42,8 @@ struct StopAfter : gl::trainer::ProgressReporter {
 };
 
 // Runs a session into dir/journal.sqlite with the analytic robot; stop_after > 0 stops early.
-inline gl::trainer::SessionSummary run_analytic_session(const std::string& dir, const std::string& text, int fail_one_in = 0,
-                                                   int stop_after = 0) {
+inline gl::trainer::SessionSummary run_analytic_session(const std::string& dir, const std::string& text,
+                                                        int fail_one_in = 0, int stop_after = 0) {
     using namespace gl::trainer;
     Journal j = Journal::create(dir + "/journal.sqlite", text, "test.toml");
     auto cfg = gl::config::load_session_text(j.session_text(), j.session_source());

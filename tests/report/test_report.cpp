@@ -34,8 +34,9 @@ TEST_CASE("report: trajectory generations follow the paper's Fig. 6 and shrink f
 }
 
 TEST_CASE("report: inline SVG loses its prolog and gets prefixed ids") {
-    std::string svg = "<?xml version=\"1.0\"?>\n<svg viewBox='0 0 1 1'>\n<g id=\"gnuplot_canvas\"><path id='gpPt0'/>"
-                      "<use xlink:href='#gpPt0'/><rect fill='url(#grad)'/></g></svg>";
+    std::string svg =
+        "<?xml version=\"1.0\"?>\n<svg viewBox='0 0 1 1'>\n<g id=\"gnuplot_canvas\"><path id='gpPt0'/>"
+        "<use xlink:href='#gpPt0'/><rect fill='url(#grad)'/></g></svg>";
     std::string s = inline_svg(svg, "p1");
     CHECK(s.rfind("<svg", 0) == 0);
     CHECK(s.find("id=\"p1-gnuplot_canvas\"") != std::string::npos);
@@ -78,8 +79,8 @@ TEST_CASE("report: a 3-generation session on the analytic robot: numbers match t
     check_self_contained(html, 3);
     CHECK(html.find("Session complete") != std::string::npos);
     CHECK(html.find("name = &quot;active-small&quot;") != std::string::npos);  // the session text
-    for (const char* f : {"score.gp", "score.dat", "trajectories.gp", "track-gen1.dat", "track-gen3.dat",
-                          "best-vs-trials.dat"})
+    for (const char* f :
+         {"score.gp", "score.dat", "trajectories.gp", "track-gen1.dat", "track-gen3.dat", "best-vs-trials.dat"})
         CHECK(rt::fs::exists(dir + "/report-data/" + f));
 
     // The per-generation table holds the independently computed figures.

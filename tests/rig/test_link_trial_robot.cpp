@@ -11,7 +11,7 @@ using namespace gl;
 using namespace std::chrono_literals;
 
 TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standing, a held start pose too") {
-    emu_test::EmuProcess emu({});   // real time: the link client waits for replies on the wall clock
+    emu_test::EmuProcess emu({});  // real time: the link client waits for replies on the wall clock
     REQUIRE(emu.started());
     const std::string path = emu.read_line();
     REQUIRE(!path.empty());
@@ -20,14 +20,14 @@ TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standi
     link::Client client(o);
     client.connect();
     rig::LinkTrialRobotOptions ro;
-    ro.sleep = [](double) {};   // no settling: only the states matter here
+    ro.sleep = [](double) {};  // no settling: only the states matter here
     rig::LinkTrialRobot robot(client, default_robot_config(), ro);
     const auto state = [&] { return client.status().state; };
     constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
 
     robot.hold_start_pose(0);
     REQUIRE(state() == kHolding);
-    robot.stop();   // the cleanup after a failed trial: nothing runs, the robot keeps standing
+    robot.stop();  // the cleanup after a failed trial: nothing runs, the robot keeps standing
     CHECK(state() == kHolding);
 
     client.set_gait(gl::proto::paper_active_gait_wire());

@@ -65,8 +65,8 @@ TEST_CASE("run-gait: the paper's active gait walks forward in the twin, and back
 
 TEST_CASE("train: a 3-generation session in the sim world journals every trial and improves on generation 1") {
     fs::path dir = temp_dir("train");
-    auto r = run({"train", "--robot", "sim", "--camera", "sim", "--out", dir.string(), "--generations", "3",
-                  "--seed", "3"});
+    auto r =
+        run({"train", "--robot", "sim", "--camera", "sim", "--out", dir.string(), "--generations", "3", "--seed", "3"});
     INFO(r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0));
     INFO(r.err);
     REQUIRE(r.code == 0);
@@ -75,7 +75,8 @@ TEST_CASE("train: a 3-generation session in the sim world journals every trial a
     auto rows = read_csv(dir / "trials.csv");
     std::map<std::pair<int, int>, std::vector<double>> scores;  // (generation, gait) -> valid scores
     for (auto& row : rows)
-        if (row["valid"] == "1") scores[{std::stoi(row["generation"]), std::stoi(row["gait"])}].push_back(std::stod(row["score"]));
+        if (row["valid"] == "1")
+            scores[{std::stoi(row["generation"]), std::stoi(row["gait"])}].push_back(std::stod(row["score"]));
     CHECK(scores.size() == 30);  // 10 gaits per generation
     double best1 = 0, best_later = 0;
     for (auto& [key, s] : scores) {

@@ -13,7 +13,6 @@ namespace simtest {
 
 using namespace std::chrono_literals;
 
-
 // Every foot at the standing point, back flat.
 inline gl::proto::HoldPoseWire standing(const gl::RobotConfig& r) {
     gl::proto::HoldPoseWire h{};

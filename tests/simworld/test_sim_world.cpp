@@ -92,8 +92,8 @@ double paper_trial(const simworld::SimWorldOptions& options, double max_rms_mm) 
     REQUIRE(valid.size() > 0.95 * track.size());
     for (size_t i = 1; i < track.size(); ++i) CHECK(track[i].t_s > track[i - 1].t_s);
     const double dx = valid.back().x_mm - valid.front().x_mm;
-    MESSAGE("tracked dx = ", dx, " mm, dy = ", valid.back().y_mm - valid.front().y_mm, " mm; W = ",
-            done->energy_uj * 1e-6, " J (twin ", w.twin().energy_j(), " J); speed-up x", sim / wall);
+    MESSAGE("tracked dx = ", dx, " mm, dy = ", valid.back().y_mm - valid.front().y_mm,
+            " mm; W = ", done->energy_uj * 1e-6, " J (twin ", w.twin().energy_j(), " J); speed-up x", sim / wall);
     CHECK(dx > 50);
     // Every tracked frame against the twin's ground truth at that instant.
     double worst = 0, sum2 = 0;

@@ -62,7 +62,7 @@ TEST_CASE("a standing robot with 0.5 mm jitter at 30 fps over 7 s has Lpath of a
         Track t = make_track(7, 30, 0.5, seed, [](double) { return std::pair{300.0, 200.0}; });
         TrackMetrics m = measure_track(t, FitnessConfig{});
         REQUIRE(m.valid);
-        CHECK(m.raw_lpath_mm > 100);   // what the raw sum would have said
+        CHECK(m.raw_lpath_mm > 100);  // what the raw sum would have said
         CHECK(m.lpath_mm < 3.0);
         CHECK(fitness_score(m, 100, FitnessConfig{}) == 0.0);  // d below min_distance_mm
     }
@@ -98,7 +98,10 @@ TEST_CASE("a noisy circle arc keeps Lpath within 2 % of the true arc (no corner 
 TEST_CASE("invalid samples are skipped, too many or too long a gap invalidates the track") {
     FitnessConfig cfg;
     Track t = make_track(10, 30, 0, 1, [](double s) { return std::pair{10 * s, 0.0}; });
-    for (std::size_t i = 50; i < 60; ++i) { t[i].valid = false; t[i].x_mm = 9999; }  // 1/3 s lost
+    for (std::size_t i = 50; i < 60; ++i) {
+        t[i].valid = false;
+        t[i].x_mm = 9999;
+    }  // 1/3 s lost
     TrackMetrics m = measure_track(t, cfg);
     REQUIRE(m.valid);
     CHECK(m.invalid_samples == 10);

@@ -11,14 +11,20 @@ using gl::config::SessionConfig;
 namespace {
 bool inside(const Genes& g, const SearchSpace& s) {
     for (std::size_t i = 0; i < kGeneCount; ++i) {
-        if (s.frozen[i]) { if (g[i] != *s.frozen[i]) return false; continue; }
+        if (s.frozen[i]) {
+            if (g[i] != *s.frozen[i]) return false;
+            continue;
+        }
         if (g[i] < s.lower[i] || g[i] > s.upper[i]) return false;
         if (gl::config::is_phase(i) && g[i] >= 1.0) return false;
     }
     return true;
 }
 // Distance on the phase circle.
-double circ(double a, double b) { double d = std::fabs(a - b); return std::min(d, 1.0 - d); }
+double circ(double a, double b) {
+    double d = std::fabs(a - b);
+    return std::min(d, 1.0 - d);
+}
 }  // namespace
 
 TEST_CASE("random gaits are uniform within the bounds") {
@@ -135,8 +141,14 @@ TEST_CASE("generation composition: 6 named + 4 random, then 2 random / 4 mutatio
     int random = 0, mutation = 0, pairing = 0;
     for (const auto& p : g2) {
         CHECK(inside(p.genes, cfg.space));
-        if (p.op == Operator::random) { ++random; CHECK(p.parents.empty()); }
-        if (p.op == Operator::mutation) { ++mutation; CHECK(p.parents == std::vector<int>{4}); }
+        if (p.op == Operator::random) {
+            ++random;
+            CHECK(p.parents.empty());
+        }
+        if (p.op == Operator::mutation) {
+            ++mutation;
+            CHECK(p.parents == std::vector<int>{4});
+        }
         if (p.op == Operator::pairing) {
             ++pairing;
             REQUIRE(p.parents.size() == 2);

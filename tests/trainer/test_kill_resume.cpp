@@ -107,8 +107,8 @@ TEST_CASE("kill/resume: reference run is complete and non-trivial") {
     const std::string& csv = fixture().reference_csv;
     std::size_t rows = 0;
     for (char c : csv) rows += c == '\n';
-    CHECK(rows > 1 + 20 * 2);                    // 20 gaits x 2 repeats, plus retried attempts
-    CHECK(csv.find(",0,") != std::string::npos); // some attempts were invalid and retried
+    CHECK(rows > 1 + 20 * 2);                     // 20 gaits x 2 repeats, plus retried attempts
+    CHECK(csv.find(",0,") != std::string::npos);  // some attempts were invalid and retried
     CHECK(csv.find(",pairing,") != std::string::npos);
 }
 

@@ -101,7 +101,8 @@ TEST_CASE("session: full run journals every gait and trial, CSV has the document
     std::string csv = gl::config::read_text_file(dir + "/trials.csv");
     CHECK(csv.rfind(std::string(kTrialsCsvHeader) + "\n", 0) == 0);
     CHECK(csv.rfind("generation,gait,operator,parents,T_ms,phi1,psi1,phi2,psi2,phi3,psi3,phi4,psi4,phib,psib,L_mm,"
-                    "repeat,valid,reason,d_mm,v_mm_s,lpath_mm,w_mj,score\n", 0) == 0);
+                    "repeat,valid,reason,d_mm,v_mm_s,lpath_mm,w_mj,score\n",
+                    0) == 0);
     CHECK(csv.find("\n1,1,named,,1200,0,0.7,0.25,0.7,0.5,0.7,0.75,0.7,0,0.25,35,") != std::string::npos);
     CHECK(csv.find("e-0") == std::string::npos);  // plain numbers
     std::size_t rows = 0;
@@ -185,7 +186,11 @@ TEST_CASE("journal: refuses to overwrite, refuses foreign files") {
     { Journal::create(dir + "/j.sqlite", kSmallSession, "s"); }
     CHECK_THROWS_AS(Journal::create(dir + "/j.sqlite", kSmallSession, "s"), JournalError);
     CHECK_THROWS_WITH(Journal::open(dir + "/missing.sqlite"), doctest::Contains("no journal"));
-    { std::FILE* f = std::fopen((dir + "/junk.sqlite").c_str(), "w"); std::fputs("hello", f); std::fclose(f); }
+    {
+        std::FILE* f = std::fopen((dir + "/junk.sqlite").c_str(), "w");
+        std::fputs("hello", f);
+        std::fclose(f);
+    }
     CHECK_THROWS_AS(Journal::open(dir + "/junk.sqlite"), JournalError);
     Journal j = Journal::open(dir + "/j.sqlite");
     CHECK(j.session_text() == kSmallSession);
@@ -222,18 +227,30 @@ TEST_CASE("progress: plain log lines when not a terminal") {
 TEST_CASE("session directory: create, refuse to recreate, resume with the journaled settings") {
     const std::string dir = scratch("sessiondir") + "/s1";
     const std::string file = scratch("sessiondir-file") + "/small.toml";
-    { std::FILE* f = std::fopen(file.c_str(), "w"); std::fputs(kSmallSession, f); std::fclose(f); }
+    {
+        std::FILE* f = std::fopen(file.c_str(), "w");
+        std::fputs(kSmallSession, f);
+        std::fclose(f);
+    }
     {
         SessionDir s = create_session_dir(dir, file);
         CHECK(s.config.ga.generations == 3);
         CHECK(fs::exists(journal_path(dir)));
     }
     CHECK_THROWS_AS(create_session_dir(dir, file), JournalError);
-    { std::FILE* f = std::fopen(file.c_str(), "w"); std::fputs("[ga]\ngenerations = 9\n", f); std::fclose(f); }
+    {
+        std::FILE* f = std::fopen(file.c_str(), "w");
+        std::fputs("[ga]\ngenerations = 9\n", f);
+        std::fclose(f);
+    }
     SessionDir r = resume_session_dir(dir);
     CHECK(r.config.ga.generations == 3);  // the journal's copy, not the edited file
     CHECK_THROWS_WITH(resume_session_dir(dir + "-nope"), doctest::Contains("no journal"));
-    { std::FILE* f = std::fopen(file.c_str(), "w"); std::fputs("[ga]\nrho = 7\n", f); std::fclose(f); }
+    {
+        std::FILE* f = std::fopen(file.c_str(), "w");
+        std::fputs("[ga]\nrho = 7\n", f);
+        std::fclose(f);
+    }
     CHECK_THROWS_WITH(create_session_dir(dir + "-bad", file), doctest::Contains("ga.rho"));
     CHECK_FALSE(fs::exists(dir + "-bad"));
 }

@@ -11,7 +11,9 @@
 
 namespace {
 
-struct Target { float x, y; };
+struct Target {
+    float x, y;
+};
 
 void command_feet(gl::twin::Twin& twin, const Target t[4]) {
     const auto& cfg = twin.options().robot;

@@ -5,13 +5,13 @@
 
 #include "twin/servo_model.h"
 
-using gl::twin::ServoSpec;
 using gl::twin::servo_drive;
+using gl::twin::ServoSpec;
 
 TEST_CASE("MG90S spec carries the data-sheet numbers") {
     const ServoSpec s = ServoSpec::mg90s();
-    CHECK(s.stall_torque_nm == doctest::Approx(0.1765).epsilon(0.001));   // 1.8 kgf*cm
-    CHECK(s.no_load_speed_rad_s == doctest::Approx(10.472).epsilon(0.001)); // 60 deg / 0.1 s
+    CHECK(s.stall_torque_nm == doctest::Approx(0.1765).epsilon(0.001));      // 1.8 kgf*cm
+    CHECK(s.no_load_speed_rad_s == doctest::Approx(10.472).epsilon(0.001));  // 60 deg / 0.1 s
     CHECK(s.deadband_us == 5.0);
     CHECK(s.mass_g == 13.4);
 }

@@ -49,8 +49,8 @@ TEST_CASE("a limp robot sinks: the servos are what holds it up") {
     limp.step(1.0);
     held.step(1.0);
     CHECK(limp.led_pose().z_mm < held.led_pose().z_mm - 15.0);
-    CHECK(limp.servo_current_ma() == doctest::Approx(8 * limp.options().leg_servo.idle_ma +
-                                                     limp.options().back_servo.idle_ma));
+    CHECK(limp.servo_current_ma() ==
+          doctest::Approx(8 * limp.options().leg_servo.idle_ma + limp.options().back_servo.idle_ma));
 }
 
 TEST_CASE("a payload makes standing cost more current") {

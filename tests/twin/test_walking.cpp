@@ -7,8 +7,8 @@
 TEST_CASE("the paper's active-back gait walks forward and stays up") {
     gl::twin::Twin twin;
     const auto r = twin_test::play_gait(twin, twin_test::paper_gait(true), 7);
-    MESSAGE("active gait: dx ", r.end.x_mm - r.start.x_mm, " mm, dy ", r.end.y_mm - r.start.y_mm, " mm, E ",
-            r.energy_j, " J");
+    MESSAGE("active gait: dx ", r.end.x_mm - r.start.x_mm, " mm, dy ", r.end.y_mm - r.start.y_mm, " mm, E ", r.energy_j,
+            " J");
     CHECK(r.end.x_mm - r.start.x_mm > 80.0);  // 7 cycles of a 35 mm stride: up to ~245 mm
     CHECK_FALSE(r.fell);
     CHECK(r.energy_j > 0.0);

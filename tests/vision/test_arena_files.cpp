@@ -57,12 +57,20 @@ TEST_CASE("arena TOML round-trips through arena_to_toml") {
 
 TEST_CASE("arena TOML errors name the file, the line and the key") {
     const std::string base = "width_mm = 400\nlength_mm = 600\nled_height_mm = 50\n";
-    std::string e = error_of([&] { parse_arena(base + "[[tags]]\nid = 1\nx_mm = 0\ny_mm = 0\nsize_mm = -4\n", "a.toml"); });
+    std::string e =
+        error_of([&] { parse_arena(base + "[[tags]]\nid = 1\nx_mm = 0\ny_mm = 0\nsize_mm = -4\n", "a.toml"); });
     CHECK(e.find("a.toml:8") != std::string::npos);
     CHECK(e.find("tags[0].size_mm") != std::string::npos);
-    e = error_of([&] { parse_arena("width_mm = 400\nled_height_mm = 50\n[[tags]]\nid=0\nx_mm=0\ny_mm=0\nsize_mm=1\n", "b.toml"); });
+    e = error_of([&] {
+        parse_arena("width_mm = 400\nled_height_mm = 50\n[[tags]]\nid=0\nx_mm=0\ny_mm=0\nsize_mm=1\n", "b.toml");
+    });
     CHECK(e.find("length_mm") != std::string::npos);
-    e = error_of([&] { parse_arena(base + "[[tags]]\nid = 1\nx_mm = 0\ny_mm = 0\nsize_mm = 4\n[[tags]]\nid = 1\nx_mm = 9\ny_mm = 0\nsize_mm = 4\n", "c.toml"); });
+    e = error_of([&] {
+        parse_arena(
+            base +
+                "[[tags]]\nid = 1\nx_mm = 0\ny_mm = 0\nsize_mm = 4\n[[tags]]\nid = 1\nx_mm = 9\ny_mm = 0\nsize_mm = 4\n",
+            "c.toml");
+    });
     CHECK(e.find("duplicate tag id 1") != std::string::npos);
     CHECK(e.find("c.toml:10") != std::string::npos);
     e = error_of([&] { parse_arena(base + "[[tags]]\nid = 1\nx_mm = \"left\"\ny_mm = 0\nsize_mm = 4\n", "d.toml"); });

@@ -40,7 +40,7 @@ TEST_CASE("centroid of the rendered LED spot is within a few hundredths of a pix
 
 TEST_CASE("a broad reflection next to the LED and a dim glint are rejected") {
     VirtualCameraConfig vc;
-    vc.extra_spots.push_back({true, 18, -12, 0, 5.0, 120});  // glossy reflection, broad
+    vc.extra_spots.push_back({true, 18, -12, 0, 5.0, 120});   // glossy reflection, broad
     vc.extra_spots.push_back({false, 450, 300, 0, 1.4, 25});  // faint glint, LED-sized
     VirtualCamera cam(bare_arena(), vc);
     LedTracker tr;

@@ -45,7 +45,7 @@ inline void loop_once(App& app, BoardParts&) {
         PORTB = (uint8_t)(PORTB | _BV(kTickPinBit));
         const uint16_t t0 = kMeter ? TCNT1 : 0;
         app.tick((flags & kTickFrameStart) != 0);
-        servo_frame().publish();     // planning the frame is part of the tick's cost
+        servo_frame().publish();  // planning the frame is part of the tick's cost
         const uint16_t t1 = kMeter ? TCNT1 : 0;
         PORTB &= (uint8_t)~_BV(kTickPinBit);
         if (kMeter) tick_meter().add((uint16_t)(t1 - t0));

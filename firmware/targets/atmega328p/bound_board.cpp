@@ -1,6 +1,6 @@
 // The bound board's calls (bound_board.h): each goes to this board's one driver. LTO inlines
 // them into the core's call sites.
-#include "hal.h"   // with GAITLAB_BOUND_BOARD: bound_board.h
+#include "hal.h"  // with GAITLAB_BOUND_BOARD: bound_board.h
 
 #include "eeprom_storage.h"
 #include "servo_frame.h"
@@ -35,11 +35,15 @@ bool BoundI2c::start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_
 I2cStatus BoundI2c::reads_status() { return avr::twi_master().reads_status(); }
 void BoundI2c::cancel_reads() { avr::twi_master().cancel_reads(); }
 
-void BoundServos::set_pulse_us(uint8_t channel, uint16_t width_us) { avr::servo_frame().set_pulse_us(channel, width_us); }
+void BoundServos::set_pulse_us(uint8_t channel, uint16_t width_us) {
+    avr::servo_frame().set_pulse_us(channel, width_us);
+}
 
 uint16_t BoundStorage::size() { return avr::EepromStorage::size(); }
 bool BoundStorage::read(uint16_t addr, uint8_t* buf, uint16_t n) { return avr::EepromStorage::read(addr, buf, n); }
-bool BoundStorage::write(uint16_t addr, const uint8_t* buf, uint16_t n) { return avr::EepromStorage::write(addr, buf, n); }
+bool BoundStorage::write(uint16_t addr, const uint8_t* buf, uint16_t n) {
+    return avr::EepromStorage::write(addr, buf, n);
+}
 
 ResetCause BoundSystem::reset_cause() { return avr::AvrSystem::reset_cause(); }
 void BoundSystem::watchdog_kick() { avr::AvrSystem::watchdog_kick(); }

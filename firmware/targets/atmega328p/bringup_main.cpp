@@ -52,18 +52,21 @@ public:
                 line_[len_++] = (char)c;
             }
         }
-        if (hang_) for (;;) {}
+        if (hang_)
+            for (;;) {
+            }
     }
 
     void tick(bool) {
         if (sample_) read_ina219(nullptr);
-        b_.system.watchdog_kick();   // after each tick only, as the firmware (board_loop.h)
+        b_.system.watchdog_kick();  // after each tick only, as the firmware (board_loop.h)
     }
 
 private:
     void say(const char* s) {
         size_t n = strlen(s);
-        while (b_.uart.write_space() < n) {}   // bring-up only: wait for room
+        while (b_.uart.write_space() < n) {
+        }  // bring-up only: wait for room
         b_.uart.write((const uint8_t*)s, n);
     }
     void num(uint32_t v) {
@@ -109,24 +112,44 @@ private:
             read_ina219(r);
             say("I ");
             num(last_status_);
-            for (uint8_t i = 0; i < 3; ++i) { say(" "); num(r[i]); }
+            for (uint8_t i = 0; i < 3; ++i) {
+                say(" ");
+                num(r[i]);
+            }
             say("\n");
             return;
         }
         case 'E':
             if (a < 0 || a >= 1024 || v < 0 || v > 255) break;
-            { uint8_t byte = (uint8_t)v; b_.storage.write((uint16_t)a, &byte, 1); }
+            {
+                uint8_t byte = (uint8_t)v;
+                b_.storage.write((uint16_t)a, &byte, 1);
+            }
             say("OK\n");
             return;
         case 'R':
             if (a < 0 || a >= 1024) break;
-            { uint8_t byte = 0; b_.storage.read((uint16_t)a, &byte, 1);
-              say("R "); num((uint32_t)a); say(" "); num(byte); say("\n"); }
+            {
+                uint8_t byte = 0;
+                b_.storage.read((uint16_t)a, &byte, 1);
+                say("R ");
+                num((uint32_t)a);
+                say(" ");
+                num(byte);
+                say("\n");
+            }
             return;
         case 'T': {
             avr::TickMeter& m = avr::tick_meter();
-            say("T "); num(m.ticks); say(" "); num(m.max_cycles); say(" "); num(m.mean_cycles());
-            say(" "); num(avr::servo_frame().overruns()); say("\n");
+            say("T ");
+            num(m.ticks);
+            say(" ");
+            num(m.max_cycles);
+            say(" ");
+            num(m.mean_cycles());
+            say(" ");
+            num(avr::servo_frame().overruns());
+            say("\n");
             return;
         }
         case 'L':
@@ -137,8 +160,7 @@ private:
             say("OK\n");
             hang_ = true;
             return;
-        default:
-            break;
+        default: break;
         }
         say("ERR ");
         say(line_);

@@ -5,8 +5,10 @@
 #include "core/firmware.h"
 
 // The receive ring (usart.h) holds the longest command whole: SET_GAIT, COBS-encoded, delimiter.
-static_assert(gl::avr::kUartRxSize - 1 >= gl::proto::cobs_max_encoded(gl::proto::kFrameHeaderSize + gl::proto::kGaitWireSize +
-                                                                    gl::proto::kFrameCrcSize) + 1,
+static_assert(gl::avr::kUartRxSize - 1 >=
+                  gl::proto::cobs_max_encoded(gl::proto::kFrameHeaderSize + gl::proto::kGaitWireSize +
+                                              gl::proto::kFrameCrcSize) +
+                      1,
               "a command frame fits the receive ring");
 
 namespace {

@@ -10,7 +10,7 @@ namespace avr {
 
 namespace {
 ServoFrame g_frame;
-ServoSchedule g_schedule[3];   // .bss: see ServoFrame's last member
+ServoSchedule g_schedule[3];  // .bss: see ServoFrame's last member
 
 // Busy-waits until TCNT1 has reached t (modulo 2^16). Each pass reads TCNT1 in a few cycles,
 // so the edge lands within half a microsecond of t.
@@ -24,11 +24,11 @@ ServoFrame& servo_frame() { return g_frame; }
 
 void ServoFrame::begin() {
     PORTD &= (uint8_t)~kServoPortDMask;
-    PORTB &= (uint8_t)~(kServoPortBMask | _BV(kTickPinBit));
+    PORTB &= (uint8_t) ~(kServoPortBMask | _BV(kTickPinBit));
     DDRD |= kServoPortDMask;
     DDRB |= (uint8_t)(kServoPortBMask | _BV(kTickPinBit) | _BV(kLedPinBit));
-    TCCR1A = 0;                 // normal mode: free-running 16-bit counter, OC1A/B disconnected
-    TCCR1B = _BV(CS11);         // F_CPU / 8 = 0.5 us per count
+    TCCR1A = 0;          // normal mode: free-running 16-bit counter, OC1A/B disconnected
+    TCCR1B = _BV(CS11);  // F_CPU / 8 = 0.5 us per count
     TCNT1 = 0;
     // The first frame starts at count 5000; base_ is the start of the (virtual) frame before it.
     phase_ = 0;
@@ -64,7 +64,7 @@ void ServoFrame::set_pulse_us(uint8_t channel, uint16_t width_us) {
 }
 
 namespace {
-constexpr uint8_t kMaxShift = hal::kServoCount - 1;   // build() moves a pulse by at most this many gaps
+constexpr uint8_t kMaxShift = hal::kServoCount - 1;  // build() moves a pulse by at most this many gaps
 
 // A channel's toggles as an edge stores them: hb = the port B pins in at_b's top three bits
 // (bits 5..7 of its high byte), d = the port D pins. Unpacked once per pulse.
@@ -103,7 +103,7 @@ static_assert((uint32_t)kMaxShift * kMinGapCounts + kMinGapCounts <= kMinPulseUs
 // out.edge[kFallsAt], and moved down behind the rises at the end (no separate mask arrays).
 // ~1,000 cycles for nine pulses.
 __attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSchedule& out) {
-    uint8_t order[hal::kServoCount];   // the pulsing channels, shortest first (insertion sort)
+    uint8_t order[hal::kServoCount];  // the pulsing channels, shortest first (insertion sort)
     uint8_t n = 0;
     for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) {
         const uint16_t w = widths[ch];
@@ -118,14 +118,14 @@ __attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSc
     constexpr uint8_t kFallsAt = kMaxShift + 1;
     static_assert(kFallsAt + hal::kServoCount <= kMaxEdges, "the falls fit above every rise slot");
     ServoEdge* const fall = out.edge + kFallsAt;
-    ServoEdge* end = fall;          // one past the latest fall
-    ServoEdge* rises = out.edge;    // one past the rise slots in use
+    ServoEdge* end = fall;        // one past the latest fall
+    ServoEdge* rises = out.edge;  // one past the rise slots in use
     uint8_t n_edges = 0;
     for (const uint8_t* o = order; o != order + n; ++o) {
         const uint8_t ch = *o;
-        uint16_t t = (uint16_t)(widths[ch] * kCountsPerUs);   // rises and falls run the same code: no trim
+        uint16_t t = (uint16_t)(widths[ch] * kCountsPerUs);  // rises and falls run the same code: no trim
         const Toggles m = toggles_of(servo_port_mask(ch));
-        ServoEdge* slot = out.edge;   // the rise slot: one further per gap the pulse moves
+        ServoEdge* slot = out.edge;  // the rise slot: one further per gap the pulse moves
         uint16_t rise_at = 0;
         bool shared = false;
         if (end != fall) {
@@ -137,7 +137,7 @@ __attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSc
             }
             shared = t == last;
         }
-        if (shared) add_toggles(end[-1], m);   // shares the last fall's write
+        if (shared) add_toggles(end[-1], m);  // shares the last fall's write
         else {
             *end++ = edge_at(t, m);
             ++n_edges;
@@ -149,7 +149,7 @@ __attribute__((noinline)) void ServoFrame::build(const uint16_t* widths, ServoSc
             add_toggles(*slot, m);
         }
     }
-    for (const ServoEdge* p = fall; p != end;) *rises++ = *p++;   // down: never overtakes the source
+    for (const ServoEdge* p = fall; p != end;) *rises++ = *p++;  // down: never overtakes the source
     out.edges = n_edges;
 }
 
@@ -173,7 +173,7 @@ void ServoFrame::publish() {
 uint8_t ServoFrame::take_tick() {
     if (!tick_pending_) return 0;
     uint8_t t;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {   // a frame-start flag raised between read and clear is not lost
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {  // a frame-start flag raised between read and clear is not lost
         t = tick_pending_;
         tick_pending_ = 0;
     }
@@ -203,7 +203,7 @@ void ServoFrame::on_compare() {
         // The double-buffer swap happens only here: all servo pins are low, and the tick raised
         // at the frame start (3 ms ago) has normally published this frame's widths.
         {
-            const uint8_t r = ready_;   // read once: only publish() sets it, never while this runs
+            const uint8_t r = ready_;  // read once: only publish() sets it, never while this runs
             if (r != kNoSchedule) {
                 active_ = (uint8_t)(r - 1);
                 ready_ = kNoSchedule;
@@ -212,10 +212,9 @@ void ServoFrame::on_compare() {
         i_ = 0;
         phase_ = 2;
         break;
-    case 2:
-        break;
+    case 2: break;
     default:
-        raise_tick(kTickMidFrame);   // half frame
+        raise_tick(kTickMidFrame);  // half frame
         phase_ = 0;
         OCR1A = (uint16_t)(base_ + kFrameCounts);
         return;

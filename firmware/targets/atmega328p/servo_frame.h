@@ -40,12 +40,12 @@
 namespace gl {
 namespace avr {
 
-constexpr uint16_t kCountsPerUs = 2;           // Timer1 prescaler 8 at 16 MHz
-constexpr uint16_t kFrameCounts = 40000;       // 20 ms
-constexpr uint16_t kHalfFrameCounts = 20000;   // 10 ms: tick period
-constexpr uint16_t kRiseCounts = 6000;         // 3 ms: pulses start here
-constexpr uint16_t kWakeLead = 64;             // 32 us early wake-up before an edge
-constexpr uint16_t kMinPulseUs = 500;          // hardware limits, whatever the calibration says
+constexpr uint16_t kCountsPerUs = 2;          // Timer1 prescaler 8 at 16 MHz
+constexpr uint16_t kFrameCounts = 40000;      // 20 ms
+constexpr uint16_t kHalfFrameCounts = 20000;  // 10 ms: tick period
+constexpr uint16_t kRiseCounts = 6000;        // 3 ms: pulses start here
+constexpr uint16_t kWakeLead = 64;            // 32 us early wake-up before an edge
+constexpr uint16_t kMinPulseUs = 500;         // hardware limits, whatever the calibration says
 constexpr uint16_t kMaxPulseUs = 2500;
 
 // take_tick()'s flags: the tick raised at the half frame, and the one at the frame start (the
@@ -53,7 +53,7 @@ constexpr uint16_t kMaxPulseUs = 2500;
 constexpr uint8_t kTickMidFrame = 1;
 constexpr uint8_t kTickFrameStart = 2;
 
-constexpr uint16_t kMinGapCounts = 48;         // 24 us between distinct edge times
+constexpr uint16_t kMinGapCounts = 48;  // 24 us between distinct edge times
 constexpr uint8_t kMaxEdges = 2 * hal::kServoCount;
 constexpr uint16_t kEdgeAtMask = 0x1FFF;
 static_assert((hal::kServoCount - 1) * kMinGapCounts + kMaxPulseUs * kCountsPerUs <= kEdgeAtMask,
@@ -65,14 +65,14 @@ static_assert((hal::kServoCount - 1) * kMinGapCounts + kMaxPulseUs * kCountsPerU
 // comes at most 8 gaps + 2500 us = 5384 counts after kRise), the port B pins (PB0..PB2) ride in
 // the top three.
 struct ServoEdge {
-    uint16_t at_b;       // count after kRise (bits 0..12), PB0..PB2 toggles (bits 13..15)
-    uint8_t toggle_d;    // PD2..PD7 toggles
+    uint16_t at_b;     // count after kRise (bits 0..12), PB0..PB2 toggles (bits 13..15)
+    uint8_t toggle_d;  // PD2..PD7 toggles
     uint16_t at() const { return (uint16_t)(at_b & kEdgeAtMask); }
     uint8_t toggle_b() const { return (uint8_t)((uint8_t)(at_b >> 8) >> 5); }
 };
 
 struct ServoSchedule {
-    uint8_t edges;        // number of valid entries in edge[], sorted by time
+    uint8_t edges;  // number of valid entries in edge[], sorted by time
     ServoEdge edge[kMaxEdges];
 };
 
@@ -80,7 +80,7 @@ struct ServoSchedule {
 // calls, and an object of zeros (.bss, no start-up copy).
 class ServoFrame {
 public:
-    void begin();                                        // configure Timer1 and the pins
+    void begin();  // configure Timer1 and the pins
     uint32_t micros() const;
     void set_pulse_us(uint8_t channel, uint16_t width_us);
 
@@ -95,7 +95,7 @@ public:
     uint16_t overruns() const { return overruns_; }
     uint16_t width_us(uint8_t channel) const { return channel < hal::kServoCount ? width_us_[channel] : 0; }
 
-    void on_compare();                                   // Timer1 COMPA handler body
+    void on_compare();  // Timer1 COMPA handler body
 
 private:
 public:

@@ -18,10 +18,10 @@ constexpr uint8_t kStackPaint = 0xC5;
 // the chip's.
 class AvrSystem {
 public:
-    static void begin();                        // starts the watchdog (1 s, see system.cpp)
+    static void begin();  // starts the watchdog (1 s, see system.cpp)
     static hal::ResetCause reset_cause();
     static void watchdog_kick();
-    static uint8_t reset_flags();               // raw MCUSR bits captured at boot
+    static uint8_t reset_flags();  // raw MCUSR bits captured at boot
 };
 
 // Maps MCUSR bits to a cause; the strongest evidence wins (a watchdog or brown-out reset also

@@ -9,7 +9,7 @@ namespace avr {
 struct TickMeter {
     uint32_t ticks = 0;
     uint32_t max_cycles = 0;
-    uint32_t sum_cycles_lo = 0;   // sum over the ticks counted, wraps after ~2^32 cycles (268 s)
+    uint32_t sum_cycles_lo = 0;  // sum over the ticks counted, wraps after ~2^32 cycles (268 s)
 
     void add(uint16_t timer_counts) {
         uint32_t c = (uint32_t)timer_counts * 8u;
@@ -17,7 +17,11 @@ struct TickMeter {
         if (c > max_cycles) max_cycles = c;
         sum_cycles_lo += c;
     }
-    void reset() { ticks = 0; max_cycles = 0; sum_cycles_lo = 0; }
+    void reset() {
+        ticks = 0;
+        max_cycles = 0;
+        sum_cycles_lo = 0;
+    }
     uint32_t mean_cycles() const { return ticks ? sum_cycles_lo / ticks : 0; }
 };
 

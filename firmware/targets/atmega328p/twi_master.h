@@ -23,13 +23,12 @@ public:
     void begin();
     // hal::I2c's call (bound at compile time: core/hal.h, bound_board.h). Times out on
     // servo_frame().micros().
-    hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len,
-                            uint8_t* rx, size_t rx_len);
+    hal::I2cStatus transfer(uint8_t addr7, const uint8_t* tx, size_t tx_len, uint8_t* rx, size_t rx_len);
     bool start_reads(uint8_t addr7, const uint8_t* regs, uint8_t n, uint8_t each, uint8_t* rx);
     hal::I2cStatus reads_status();
     void cancel_reads();
 
-    void on_twi();   // TWI handler body
+    void on_twi();  // TWI handler body
 
 private:
     void finish(hal::I2cStatus status);
@@ -42,10 +41,10 @@ private:
     uint8_t* rx_ = nullptr;
     uint8_t addr_ = 0;
     uint8_t tx_len_ = 0, rx_len_ = 0;
-    uint8_t reads_left_ = 0;       // start_reads(): reads after the current one (each one pointer byte on from tx_)
+    uint8_t reads_left_ = 0;  // start_reads(): reads after the current one (each one pointer byte on from tx_)
     volatile uint8_t tx_i_ = 0, rx_i_ = 0;
     volatile uint8_t busy_ = 0;
-    uint8_t addr_phase_ = 0;       // the address byte is on the bus
+    uint8_t addr_phase_ = 0;  // the address byte is on the bus
     volatile hal::I2cStatus status_ = hal::I2cStatus::ok;
 };
 

@@ -25,8 +25,8 @@ Usart0& usart0() { return g_usart; }
 
 void Usart0::begin() {
     UCSR0A = _BV(U2X0);
-    UBRR0 = (uint16_t)((F_CPU / (8UL * kBaud)) - 1);   // 16 at 16 MHz
-    UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);                 // 8N1
+    UBRR0 = (uint16_t)((F_CPU / (8UL * kBaud)) - 1);  // 16 at 16 MHz
+    UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);               // 8N1
     UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
 }
 
@@ -34,12 +34,12 @@ size_t Usart0::read(uint8_t* buf, size_t max) {
     size_t n = 0;
     uint8_t tail = rx_tail_;
     const uint8_t head = rx_head_;
-    compiler_barrier();                 // the bytes up to head are read after head
+    compiler_barrier();  // the bytes up to head are read after head
     while (n < max && tail != head) {
         buf[n++] = rx_[tail];
         tail = rx_next(tail);
     }
-    compiler_barrier();                 // ...and before their slots are handed back
+    compiler_barrier();  // ...and before their slots are handed back
     rx_tail_ = tail;
     return n;
 }
@@ -53,20 +53,18 @@ uint16_t Usart0::take_rx_lost() {
     return n;
 }
 
-size_t Usart0::write_space() const {
-    return (size_t)((uint8_t)(tx_tail_ - tx_head_ - 1) & kTxMask);
-}
+size_t Usart0::write_space() const { return (size_t)((uint8_t)(tx_tail_ - tx_head_ - 1) & kTxMask); }
 
 size_t Usart0::write(const uint8_t* buf, size_t n) {
     size_t done = 0;
     uint8_t head = tx_head_;
     while (done < n) {
         uint8_t next = (uint8_t)((head + 1) & kTxMask);
-        if (next == tx_tail_) break;        // full: the caller decides what to drop
+        if (next == tx_tail_) break;  // full: the caller decides what to drop
         tx_[head] = buf[done++];
         head = next;
     }
-    compiler_barrier();                 // the bytes are in the ring before head publishes them
+    compiler_barrier();  // the bytes are in the ring before head publishes them
     tx_head_ = head;
     if (done) UCSR0B |= _BV(UDRIE0);
     return done;
@@ -85,7 +83,7 @@ void Usart0::on_rx() {
     uint8_t head = rx_head_;
     uint8_t next = rx_next(head);
     if (status & _BV(DOR0)) count_lost();
-    if (next == rx_tail_) {             // full: this byte is lost too
+    if (next == rx_tail_) {  // full: this byte is lost too
         count_lost();
         return;
     }
@@ -97,11 +95,11 @@ void Usart0::on_rx() {
 void Usart0::on_udre() {
     uint8_t tail = tx_tail_;
     if (tail == tx_head_) {
-        UCSR0B &= (uint8_t)~_BV(UDRIE0);   // nothing left: stop the requests
+        UCSR0B &= (uint8_t)~_BV(UDRIE0);  // nothing left: stop the requests
         return;
     }
     compiler_barrier();
-    UDR0 = tx_[tail];                   // writing UDR0 clears the request
+    UDR0 = tx_[tail];  // writing UDR0 clears the request
     tx_tail_ = (uint8_t)((tail + 1) & kTxMask);
 }
 

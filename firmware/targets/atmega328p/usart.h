@@ -20,8 +20,8 @@ namespace gl {
 namespace avr {
 
 constexpr uint32_t kBaud = 115200;
-constexpr uint8_t kUartRxSize = 48;    // not a power of two (64 would take RAM the stack needs): wraps with a compare
-constexpr uint8_t kUartTxSize = 64;    // a power of two: wraps with a mask
+constexpr uint8_t kUartRxSize = 48;  // not a power of two (64 would take RAM the stack needs): wraps with a compare
+constexpr uint8_t kUartTxSize = 64;  // a power of two: wraps with a mask
 
 class Usart0 {
 public:
@@ -30,18 +30,18 @@ public:
     size_t read(uint8_t* buf, size_t max);
     size_t write(const uint8_t* buf, size_t n);
     size_t write_space() const;
-    uint16_t take_rx_lost();   // bytes lost since the last call (ring full or DOR0), saturating
+    uint16_t take_rx_lost();  // bytes lost since the last call (ring full or DOR0), saturating
 
-    void on_rx();     // USART_RX handler body
-    void on_udre();   // USART_UDRE handler body
+    void on_rx();    // USART_RX handler body
+    void on_udre();  // USART_UDRE handler body
 
 private:
     void count_lost();
     // No initialisers: the one object is a static, zero before main() (an initialiser of these
     // volatile members would make it start-up code).
-    volatile uint8_t rx_head_, rx_tail_;   // head written by the handler, tail by read()
-    volatile uint8_t tx_head_, tx_tail_;   // head written by write(), tail by the handler
-    volatile uint16_t rx_lost_;            // counted by the handler, taken (and zeroed) by take_rx_lost()
+    volatile uint8_t rx_head_, rx_tail_;  // head written by the handler, tail by read()
+    volatile uint8_t tx_head_, tx_tail_;  // head written by write(), tail by the handler
+    volatile uint16_t rx_lost_;           // counted by the handler, taken (and zeroed) by take_rx_lost()
     // The rings last: the indices above stay within the AVR's 0..63 displacement from this.
     uint8_t rx_[kUartRxSize];
     uint8_t tx_[kUartTxSize];

@@ -54,7 +54,10 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         auto value = [&]() -> std::string {
-            if (i + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", a.c_str()); std::exit(1); }
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "%s needs a value\n", a.c_str());
+                std::exit(1);
+            }
             return argv[++i];
         };
         if (a == "--session") session = value();
@@ -62,9 +65,15 @@ int main(int argc, char** argv) {
         else if (a == "--kill-mid-trial") kill_mid_trial = std::stoi(value());
         else if (a == "--kill-after-plan") kill_after_plan = std::stoi(value());
         else if (dir.empty()) dir = a;
-        else { std::fprintf(stderr, "unexpected argument %s\n", a.c_str()); return 1; }
+        else {
+            std::fprintf(stderr, "unexpected argument %s\n", a.c_str());
+            return 1;
+        }
     }
-    if (dir.empty()) { std::fprintf(stderr, "usage: killable_session DIR [--session FILE] [--kill-...]\n"); return 1; }
+    if (dir.empty()) {
+        std::fprintf(stderr, "usage: killable_session DIR [--session FILE] [--kill-...]\n");
+        return 1;
+    }
     try {
         std::filesystem::create_directories(dir);
         const std::string jpath = dir + "/journal.sqlite";
