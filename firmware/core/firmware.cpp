@@ -30,6 +30,7 @@ int16_t div10(int16_t x) {
 }  // namespace
 
 void Firmware::begin() {
+    steer_set_q8_[0] = steer_set_q8_[1] = kScaleForwardQ8;
     failsafe_ms_ = kDefaultFailsafeMs;
     telemetry_ms_ = kDefaultTelemetryMs;
     // The stored calibration, or (blank, corrupt or invalid: cfg_ then holds part of it) the defaults.
@@ -242,7 +243,10 @@ IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
     const FiveBarGeometryQ leg = leg_geometry(cfg_.geometry);
     for (uint8_t i = 0; i < kLegCount; ++i) {
         int32_t front, rear;
-        const IkStatus st = leg_pose_q(plan_, ik_, leg, i, cyc_q16, trial_dir_, front, rear);
+        const PhaseQ ph = leg_phase_q(plan_.gait, i, cyc_q16);
+        const int16_t side = steer_set_q8_[steer_side(i)];
+        const int16_t k = steer_leg_q(steer_[i], ph, trial_dir_ < 0 ? -side : side);
+        const IkStatus st = leg_pose_at_q(plan_, ik_, leg, i, ph, k, front, rear);
         if (st != IkStatus::ok) {
             if (first == IkStatus::ok) first = st;
             continue;
@@ -280,6 +284,7 @@ void Firmware::end_trial(proto::EndReason reason) {
     result_.end_reason = static_cast<uint8_t>(reason);
     result_.samples = energy_.samples();
     have_result_ = true;
+    steer_set_q8_[0] = steer_set_q8_[1] = kScaleForwardQ8;  // the next trial walks straight
     send_message(proto::outgoing(result_));
     enter_safe_pose();
 }

@@ -17,7 +17,11 @@
 //   running_trial  START_TRIAL until the trial ends;
 //   fault          over-current (in any state): servos off until CLEAR_FAULT, which leaves idle.
 // STOP ends a trial into the standing pose and releases a held pose (servos off, idle), so two
-// STOPs always leave the robot idle and limp; in idle and fault it changes nothing.
+// STOPs always leave the robot idle and limp; in idle and fault it changes nothing. LIMP releases
+// the servos at once from any state: a trial ends (TRIAL_DONE released), then idle; a fault stays.
+// SET_STEERING sets each side's stride scale (core/motion.h); a trial starts with the value in
+// force, and while it runs each leg takes a new one when its foot passes x_offset; every end of a trial restores 100/100, so the next
+// trial walks the gait as it is unless the host steers it again.
 #pragma once
 #include <stddef.h>
 #include <stdint.h>
@@ -67,6 +71,9 @@ public:
     proto::DeviceState state() const { return state_; }
     const FirmwareConfig& config() const { return cfg_; }
     uint16_t servo_pulse_us(uint8_t channel) const;  // 0 when the output is off
+    // The joint angle the motion last commanded on a channel (Q16 rad), before the servo map
+    // and the slew limiter.
+    int32_t target_angle_q16(uint8_t channel) const { return target_q16_[channel]; }
     bool current_sensor_ok() const { return sensor_ok_; }
     const proto::FrameDecoder::Stats& link_stats() const { return decoder_.stats(); }
 
@@ -154,6 +161,11 @@ private:
     uint32_t cycle_start_us_ = 0;  // start of the gait cycle now running (trial start + done periods)
     uint16_t trial_cycles_ = 0;
     int8_t trial_dir_ = 0;  // set by START_TRIAL before any pose
+    // Stride scale per side (left, right; Q8, core/foot_path.h): SET_STEERING's, without the
+    // direction (begin() and every end of a trial: 256); and per leg the trial's, direction
+    // included, which takes its side's when the foot passes x_offset (core/motion.h).
+    int16_t steer_set_q8_[2]{};
+    LegSteerQ steer_[kLegCount]{};
     uint16_t cycles_done_ = 0;
     bool have_result_ = false;
 

@@ -27,8 +27,8 @@ bool refused_in_trial(uint8_t t) {
 void Firmware::execute(proto::Frame& f) {
     const uint8_t t = f.type;
     proto::CommandBody b;
-    // The command's place in the catalogue, a dense value for the switch: its 16 cases are one
-    // jump table of 16 entries (the command types themselves span 37 values, 0x01..0x25).
+    // The command's place in the catalogue, a dense value for the switch: its 18 cases are one
+    // jump table of 18 entries (the command types themselves span 39 values, 0x01..0x27).
     const uint8_t i = proto::decode_command_index(f, b);
     if (i == proto::kNotCommand) return nack(NackCode::unknown_type);
     if (i == proto::kBadLength) return nack(NackCode::bad_length);
@@ -85,6 +85,21 @@ void Firmware::execute(proto::Frame& f) {
             state_ = State::idle;  // servos stay limp until the host asks for a pose
             fault_event_ = static_cast<proto::EventCode>(0);
         }
+        return ack();
+    case proto::command_index(proto::kSetSteering): {
+        // In any state: a setting that moves nothing by itself (a running trial's legs take it).
+        const int8_t pct[2] = {b.steering.left_pct, b.steering.right_pct};
+        for (uint8_t s = 0; s < 2; ++s)
+            if (pct[s] < -proto::kSteeringMaxPct || pct[s] > proto::kSteeringMaxPct)
+                return nack(NackCode::bad_parameter, s);
+        for (uint8_t s = 0; s < 2; ++s) steer_set_q8_[s] = steer_scale_q8(pct[s]);
+        return ack();
+    }
+    case proto::command_index(proto::kLimp):
+        // Every pulse off now, whatever the state: a trial ends first (its TRIAL_DONE, then the
+        // release); a fault stays a fault (its servos are off already; CLEAR_FAULT leaves it).
+        if (state_ == State::running_trial) end_trial(proto::EndReason::released);
+        if (state_ != State::fault) go_limp(State::idle);
         return ack();
     }
 }
@@ -174,6 +189,11 @@ void Firmware::cmd_start_trial(const proto::StartTrialWire& w) {
     if (!prepare_motion_q(gait_, cfg_.geometry, plan_)) return nack(NackCode::wrong_state);
     const int8_t prev_dir = trial_dir_;
     trial_dir_ = w.direction;
+    // The trial starts at the steering in force, on every leg from its first pose.
+    for (uint8_t i = 0; i < kLegCount; ++i) {
+        const int16_t side = steer_set_q8_[steer_side(i)];
+        steer_[i].scale_q8 = w.direction < 0 ? static_cast<int16_t>(-side) : side;
+    }
     int32_t saved_q16[hal::kServoCount];
     memcpy(saved_q16, target_q16_, sizeof saved_q16);
     if (trial_pose(0) != IkStatus::ok) {

@@ -90,7 +90,13 @@ __attribute__((noinline)) int32_t mul_q16(int32_t a, uint32_t b) {
 }
 }  // namespace
 
-void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out) {
+int16_t steer_scale_q8(int8_t pct) {
+    // 2.5625 = 41 / 16 on |pct| (symmetric about 0): 100 -> 256, 50 -> 128, 40 -> 102. No division.
+    const int16_t m = static_cast<int16_t>(((pct < 0 ? -pct : pct) * 41) >> 4);
+    return static_cast<int16_t>(pct < 0 ? -m : m);
+}
+
+void foot_target_scaled_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int16_t scale_q8, FootTargetQ& out) {
     const uint16_t s = ph.progress_q16;
     // dx = L/2 - L f for the stance (f = s); for the swing
     // x(s) = -L/2 + L (3s^2 - 2s^3) + m s (1 - s)(1 - 2s) = m g - (L/2 - L f), f = 3s^2 - 2s^3:
@@ -118,7 +124,8 @@ void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction,
     const int32_t L = p.stride_q8;
     int32_t dx = (L >> 1) - mul_q16(L, f);  // L >= 0 (validated): a shift, not a library division
     if (!ph.stance) dx = ((p.tangent_q8[leg] * g) >> 16) - dx;
-    out.x_q8 = p.x_offset_q8 + (direction < 0 ? -dx : dx);
+    // |dx| <= 0.63 L < 2^14 in Q8 (L <= 60 mm): a 16 x 16 product. k = +-256 gives +-dx exactly.
+    out.x_q8 = p.x_offset_q8 + ((static_cast<int32_t>(static_cast<int16_t>(dx)) * scale_q8) >> 8);
 }
 
 }  // namespace gl

@@ -56,9 +56,22 @@ void prepare_foot_path_q(const proto::GeometryWire& geo, const proto::GaitWire& 
 // The part of prepare_foot_path_q that depends on the geometry alone: x_offset_q8, stance_y_q8
 // and swing_h_q8 (the other fields untouched).
 void prepare_path_frame_q(const proto::GeometryWire& geo, FootPathQ& out);
+// Steering (spec §3's foot path with a stride scale per side): the horizontal excursion from
+// x_offset multiplied by a signed factor k in Q8 (256 = the path as it is, -256 = mirrored, that
+// is walking backward; 128 = half the step length). It folds START_TRIAL's direction and the
+// side's steering percentage into one number: k = direction x pct x 256 / 100. y is not scaled,
+// nor is the back. |k| <= 256 keeps every target between x_offset and the unscaled target at the
+// same height.
+constexpr int16_t kScaleForwardQ8 = 256;
+// pct x 2.56 for pct in -100..100, as floor(|pct| x 41 / 16) with pct's sign (within one unit
+// of Q8): +-100 give +-256 exactly, so the unsteered path is foot_target_q's to the bit.
+int16_t steer_scale_q8(int8_t pct);
 // The firmware's form writes the target through out: an 8-byte struct returned in registers
 // goes through the stack on both sides on the AVR.
-void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out);
+void foot_target_scaled_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int16_t scale_q8, FootTargetQ& out);
+inline void foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction, FootTargetQ& out) {
+    foot_target_scaled_q(p, leg, ph, direction < 0 ? -kScaleForwardQ8 : kScaleForwardQ8, out);
+}
 inline FootTargetQ foot_target_q(const FootPathQ& p, uint8_t leg, PhaseQ ph, int8_t direction) {
     FootTargetQ t;
     foot_target_q(p, leg, ph, direction, t);

@@ -41,11 +41,29 @@ bool prepare_motion_q(const proto::GaitWire& g, const proto::GeometryWire& geo, 
     return true;
 }
 
+IkStatus leg_pose_at_q(const MotionPlanQ& m, FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geometry, uint8_t leg,
+                       PhaseQ ph, int16_t scale_q8, int32_t& front_q16, int32_t& rear_q16) {
+    FootTargetQ t;
+    foot_target_scaled_q(m.path, leg, ph, scale_q8, t);
+    return ik.ik(leg_geometry, t.x_q8, t.y_q8, front_q16, rear_q16);
+}
+
+IkStatus leg_pose_scaled_q(const MotionPlanQ& m, FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geometry, uint8_t leg,
+                           uint16_t cyc_q16, int16_t scale_q8, int32_t& front_q16, int32_t& rear_q16) {
+    return leg_pose_at_q(m, ik, leg_geometry, leg, leg_phase_q(m.gait, leg, cyc_q16), scale_q8, front_q16, rear_q16);
+}
+
 IkStatus leg_pose_q(const MotionPlanQ& m, FiveBarSolverQ& ik, const FiveBarGeometryQ& leg_geometry, uint8_t leg,
                     uint16_t cyc_q16, int8_t direction, int32_t& front_q16, int32_t& rear_q16) {
-    FootTargetQ t;
-    foot_target_q(m.path, leg, leg_phase_q(m.gait, leg, cyc_q16), direction, t);
-    return ik.ik(leg_geometry, t.x_q8, t.y_q8, front_q16, rear_q16);
+    return leg_pose_scaled_q(m, ik, leg_geometry, leg, cyc_q16, direction < 0 ? -kScaleForwardQ8 : kScaleForwardQ8,
+                             front_q16, rear_q16);
+}
+
+int16_t steer_leg_q(LegSteerQ& s, PhaseQ ph, int16_t target_q8) {
+    const uint8_t q = path_quarter(ph);
+    if ((q & 1) && s.quarter == q - 1) s.scale_q8 = target_q8;
+    s.quarter = q;
+    return s.scale_q8;
 }
 
 }  // namespace gl

@@ -64,6 +64,7 @@ constexpr Layout kGeometryBody = fixed_layout<GeometryWire, kGeometryWireSize>()
 constexpr Layout kLinkConfigBody = fixed_layout<LinkConfigWire, kLinkConfigWireSize>();
 constexpr Layout kHoldPoseBody = fixed_layout<HoldPoseWire, kHoldPoseWireSize>();
 constexpr Layout kStartTrialBody = fixed_layout<StartTrialWire, kStartTrialWireSize>();
+constexpr Layout kSteeringBody = fixed_layout<SteeringWire, kSteeringWireSize>();
 constexpr Layout kStatusBody = fixed_layout<StatusWire, kStatusWireSize>();
 constexpr Layout kPingBody = echo_layout<PingWire>();
 constexpr Layout kPingAckBody = echo_layout<PingAckWire>();
@@ -163,6 +164,8 @@ constexpr Message kCommands[] GL_PROTO_FLASH = {
     message(kGetStatus, 0, kNoBody),
     message(kGetTrialResult, 0, kNoBody),
     message(kClearFault, 0, kNoBody),
+    message(kSetSteering, 0, kSteeringBody),
+    message(kLimp, 0, kNoBody),
 };
 static_assert(sizeof kCommands / sizeof kCommands[0] == kCommandCount, "a record per command type");
 constexpr bool in_catalogue_order(uint8_t i = 0) {
@@ -187,6 +190,7 @@ constexpr Message kSetGeometryMsg = command(kSetGeometry);
 constexpr Message kSetLinkConfigMsg = command(kSetLinkConfig);
 constexpr Message kHoldPoseMsg = command(kHoldPose);
 constexpr Message kStartTrialMsg = command(kStartTrial);
+constexpr Message kSetSteeringMsg = command(kSetSteering);
 
 // Device messages.
 constexpr Message kHelloMsg = message(kHello, 0, kHelloBody);
@@ -244,6 +248,7 @@ void write(Writer& w, const GeometryWire& x) { write_fields(w, &x, kGeometryBody
 void write(Writer& w, const LinkConfigWire& x) { write_fields(w, &x, kLinkConfigBody); }
 void write(Writer& w, const HoldPoseWire& x) { write_fields(w, &x, kHoldPoseBody); }
 void write(Writer& w, const StartTrialWire& x) { write_fields(w, &x, kStartTrialBody); }
+void write(Writer& w, const SteeringWire& x) { write_fields(w, &x, kSteeringBody); }
 void write(Writer& w, const StatusWire& x) { write_fields(w, &x, kStatusBody); }
 void write(Writer& w, const PingWire& x) { write_fields(w, &x, kPingBody); }
 void write(Writer& w, const PingAckWire& x) { write_fields(w, &x, kPingAckBody); }
@@ -260,6 +265,7 @@ bool read(Reader& r, GeometryWire& x) { return read_fields(r, &x, kGeometryBody)
 bool read(Reader& r, LinkConfigWire& x) { return read_fields(r, &x, kLinkConfigBody); }
 bool read(Reader& r, HoldPoseWire& x) { return read_fields(r, &x, kHoldPoseBody); }
 bool read(Reader& r, StartTrialWire& x) { return read_fields(r, &x, kStartTrialBody); }
+bool read(Reader& r, SteeringWire& x) { return read_fields(r, &x, kSteeringBody); }
 bool read(Reader& r, StatusWire& x) { return read_fields(r, &x, kStatusBody); }
 bool read(Reader& r, PingWire& x) { return read_fields(r, &x, kPingBody); }
 bool read(Reader& r, PingAckWire& x) { return read_fields(r, &x, kPingAckBody); }
@@ -338,6 +344,8 @@ bool encode(const Stop&, Frame& f, uint8_t seq) { return encode_empty(kStop, f, 
 bool encode(const GetStatus&, Frame& f, uint8_t seq) { return encode_empty(kGetStatus, f, seq); }
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq) { return encode_empty(kGetTrialResult, f, seq); }
 bool encode(const ClearFault&, Frame& f, uint8_t seq) { return encode_empty(kClearFault, f, seq); }
+bool encode(const SteeringWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kSetSteeringMsg); }
+bool encode(const Limp&, Frame& f, uint8_t seq) { return encode_empty(kLimp, f, seq); }
 bool encode(const HelloBody& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kHelloMsg); }
 bool encode(const TelemetryWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kTelemetryMsg); }
 bool encode(const TrialDoneWire& x, Frame& f, uint8_t seq) { return encode_message(&x, f, seq, kTrialDoneMsg); }
@@ -360,6 +368,8 @@ bool decode(const Frame& f, Stop&) { return decode_empty(f, kStop); }
 bool decode(const Frame& f, GetStatus&) { return decode_empty(f, kGetStatus); }
 bool decode(const Frame& f, GetTrialResult&) { return decode_empty(f, kGetTrialResult); }
 bool decode(const Frame& f, ClearFault&) { return decode_empty(f, kClearFault); }
+bool decode(const Frame& f, SteeringWire& x) { return decode_message(f, &x, kSetSteeringMsg); }
+bool decode(const Frame& f, Limp&) { return decode_empty(f, kLimp); }
 bool decode(const Frame& f, HelloBody& x) { return decode_message(f, &x, kHelloMsg); }
 bool decode(const Frame& f, TelemetryWire& x) { return decode_message(f, &x, kTelemetryMsg); }
 bool decode(const Frame& f, TrialDoneWire& x) { return decode_message(f, &x, kTrialDoneMsg); }

@@ -40,6 +40,8 @@ constexpr uint8_t kStop = 0x22;
 constexpr uint8_t kGetStatus = 0x23;
 constexpr uint8_t kGetTrialResult = 0x24;
 constexpr uint8_t kClearFault = 0x25;
+constexpr uint8_t kSetSteering = 0x26;  // since 1.2
+constexpr uint8_t kLimp = 0x27;         // since 1.2
 // Device -> host.
 constexpr uint8_t kHello = 0x40;
 constexpr uint8_t kTelemetry = 0x41;
@@ -86,6 +88,7 @@ enum class EndReason : uint8_t {
     sensor_missing = 5,
     unreachable = 6,
     fault = 7,
+    released = 8,  // LIMP during the trial (since 1.2): the servos are off after it
 };
 
 enum class DeviceState : uint8_t { idle = 0, holding_pose = 1, running_trial = 2, fault = 3 };
@@ -199,6 +202,16 @@ struct GL_WIRE StartTrialWire {
 };
 constexpr uint8_t kStartTrialWireSize = 3;
 
+// SET_STEERING: the stride scale of each side's legs in percent (left = LH, LF; right = RH, RF),
+// -100..100. 100/100 is the gait as it is; a negative scale plays that side's stride reversed.
+// It multiplies START_TRIAL's direction: the side's stride is direction x scale.
+struct GL_WIRE SteeringWire {
+    int8_t left_pct;
+    int8_t right_pct;
+};
+constexpr uint8_t kSteeringWireSize = 2;
+constexpr int8_t kSteeringMaxPct = 100;
+
 // GET_STATUS ACK body.
 struct GL_WIRE StatusWire {
     uint8_t state;        // DeviceState
@@ -300,6 +313,7 @@ struct Stop {};
 struct GetStatus {};
 struct GetTrialResult {};
 struct ClearFault {};
+struct Limp {};
 
 // ---- Field (de)serialisation, shared by messages and ACK bodies ----------------------------
 // Each write() puts the struct's wire bytes whole, or writes nothing and fails the Writer (no
@@ -311,6 +325,7 @@ void write(Writer& w, const GeometryWire& x);
 void write(Writer& w, const LinkConfigWire& x);
 void write(Writer& w, const HoldPoseWire& x);
 void write(Writer& w, const StartTrialWire& x);
+void write(Writer& w, const SteeringWire& x);
 void write(Writer& w, const StatusWire& x);
 void write(Writer& w, const PingWire& x);  // writes only the len echo bytes
 void write(Writer& w, const PingAckWire& x);
@@ -329,6 +344,7 @@ bool read(Reader& r, GeometryWire& x);
 bool read(Reader& r, LinkConfigWire& x);
 bool read(Reader& r, HoldPoseWire& x);
 bool read(Reader& r, StartTrialWire& x);
+bool read(Reader& r, SteeringWire& x);
 bool read(Reader& r, StatusWire& x);
 bool read(Reader& r, PingWire& x);
 bool read(Reader& r, PingAckWire& x);
@@ -363,6 +379,8 @@ bool encode(const Stop&, Frame& f, uint8_t seq);
 bool encode(const GetStatus&, Frame& f, uint8_t seq);
 bool encode(const GetTrialResult&, Frame& f, uint8_t seq);
 bool encode(const ClearFault&, Frame& f, uint8_t seq);
+bool encode(const SteeringWire& x, Frame& f, uint8_t seq);  // SET_STEERING
+bool encode(const Limp&, Frame& f, uint8_t seq);
 // Device -> host.
 bool encode(const HelloBody& x, Frame& f, uint8_t seq);      // HELLO
 bool encode(const TelemetryWire& x, Frame& f, uint8_t seq);  // TELEMETRY
@@ -386,6 +404,8 @@ bool decode(const Frame& f, Stop& x);
 bool decode(const Frame& f, GetStatus& x);
 bool decode(const Frame& f, GetTrialResult& x);
 bool decode(const Frame& f, ClearFault& x);
+bool decode(const Frame& f, SteeringWire& x);
+bool decode(const Frame& f, Limp& x);
 bool decode(const Frame& f, HelloBody& x);
 bool decode(const Frame& f, TelemetryWire& x);
 bool decode(const Frame& f, TrialDoneWire& x);
@@ -403,6 +423,7 @@ union CommandBody {
     LinkConfigWire link_config;
     HoldPoseWire hold_pose;
     StartTrialWire start_trial;
+    SteeringWire steering;
 };
 // The command f into that member of body, as decode(f, member) does (for a command without a
 // body, decode_empty(f, f.type)). False, body untouched, when f is not a command or its length is
@@ -416,9 +437,10 @@ CommandDecode decode_command_status(const Frame& f, CommandBody& body);
 // The same with the command's place among the commands (kCommandTypes, the catalogue's order) for
 // decoded, a dense value a receiver can switch on: command_index(f.type); else kBadLength or
 // kNotCommand.
-constexpr uint8_t kCommandTypes[] = {
-    kHelloRequest,    kPing,          kSetGait,  kGetGait,    kSetServoCal, kGetServoCal, kSetGeometry,    kGetGeometry,
-    kSaveCalibration, kSetLinkConfig, kHoldPose, kStartTrial, kStop,        kGetStatus,   kGetTrialResult, kClearFault};
+constexpr uint8_t kCommandTypes[] = {kHelloRequest, kPing,        kSetGait,     kGetGait,         kSetServoCal,
+                                     kGetServoCal,  kSetGeometry, kGetGeometry, kSaveCalibration, kSetLinkConfig,
+                                     kHoldPose,     kStartTrial,  kStop,        kGetStatus,       kGetTrialResult,
+                                     kClearFault,   kSetSteering, kLimp};
 constexpr uint8_t kCommandCount = sizeof kCommandTypes / sizeof kCommandTypes[0];
 constexpr uint8_t kBadLength = 0xFE;
 constexpr uint8_t kNotCommand = 0xFF;

@@ -22,6 +22,8 @@ const char* type_name(uint8_t type) {
     case kGetStatus: return "GET_STATUS";
     case kGetTrialResult: return "GET_TRIAL_RESULT";
     case kClearFault: return "CLEAR_FAULT";
+    case kSetSteering: return "SET_STEERING";
+    case kLimp: return "LIMP";
     case kHello: return "HELLO";
     case kTelemetry: return "TELEMETRY";
     case kTrialDone: return "TRIAL_DONE";
@@ -73,6 +75,7 @@ const char* end_reason_name(uint8_t reason) {
     case EndReason::sensor_missing: return "sensor_missing";
     case EndReason::unreachable: return "unreachable";
     case EndReason::fault: return "fault";
+    case EndReason::released: return "released";
     }
     return "?";
 }

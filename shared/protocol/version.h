@@ -9,7 +9,7 @@ namespace gl {
 namespace proto {
 
 constexpr uint8_t kProtocolMajor = 1;
-constexpr uint8_t kProtocolMinor = 1;
+constexpr uint8_t kProtocolMinor = 2;
 
 // True when a peer reporting this major version can be talked to.
 constexpr bool version_compatible(uint8_t peer_major) { return peer_major == kProtocolMajor; }

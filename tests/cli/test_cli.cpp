@@ -62,7 +62,7 @@ TEST_CASE("gaitlab info prints the emulator's HELLO as JSON, and fails clearly o
     auto r = run({"info", "--port", pty});
     REQUIRE(r.code == 0);
     auto j = nlohmann::json::parse(r.out);
-    CHECK(j["protocol_version"] == "1.1");
+    CHECK(j["protocol_version"] == "1.2");
     CHECK(j["reset_cause"] == "watchdog");
     CHECK(j["boot_counter"] == 1);
     CHECK(j["calibration_defaults"] == true);

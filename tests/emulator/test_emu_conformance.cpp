@@ -232,6 +232,7 @@ proto::Frame valid_command(uint8_t t) {
     case proto::kSetLinkConfig: return Emu::encoded(proto::LinkConfigWire{10000, 0});
     case proto::kHoldPose: return Emu::encoded(standing_feet());
     case proto::kStartTrial: return Emu::encoded(proto::StartTrialWire{1, 1});
+    case proto::kSetSteering: return Emu::encoded(proto::SteeringWire{100, 40});
     default: return Emu::empty(t);
     }
 }

@@ -78,6 +78,7 @@ proto::Frame valid_command(uint8_t t) {
     case proto::kSetLinkConfig: REQUIRE(proto::encode(proto::LinkConfigWire{10000, 0}, f, 0)); break;
     case proto::kHoldPose: REQUIRE(proto::encode(standing_feet(), f, 0)); break;
     case proto::kStartTrial: REQUIRE(proto::encode(proto::StartTrialWire{1, 1}, f, 0)); break;
+    case proto::kSetSteering: REQUIRE(proto::encode(proto::SteeringWire{100, 40}, f, 0)); break;
     default: REQUIRE(proto::encode_empty(t, f, 0)); break;
     }
     return f;

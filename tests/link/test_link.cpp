@@ -190,7 +190,7 @@ TEST_CASE("link: a device speaking another major protocol version is refused pla
     } catch (const gl::link::IncompatibleFirmware& e) {
         std::string what = e.what();
         CHECK(what.find("2.3") != std::string::npos);
-        CHECK(what.find("this host speaks 1.1") != std::string::npos);
+        CHECK(what.find("this host speaks 1.2") != std::string::npos);
     }
     stop = true;
     dev.join();

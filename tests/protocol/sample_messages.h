@@ -31,6 +31,8 @@ inline HoldPoseWire hold_pose() {
 
 inline StartTrialWire start_trial() { return StartTrialWire{7, -1}; }
 
+inline SteeringWire steering() { return SteeringWire{100, -40}; }
+
 inline StatusWire status() { return StatusWire{2, 0, 123456789u, 65535, 3}; }
 
 inline PingWire ping() {
@@ -122,6 +124,9 @@ inline std::vector<Frame> all_frames() {
     Frame f{};
     encode_ack(kSetGait, nullptr, 0, f, seq++);
     v.push_back(f);
+    // The commands of 1.2, after the 1.0 set (whose recorded seqs stay as they were).
+    add(steering());
+    add(Limp{});
     return v;
 }
 

@@ -25,7 +25,7 @@ constexpr Lengths kCommandLengths[] = {
     {kSetGeometry, 20, 20}, {kGetGeometry, 0, 0},   {kSaveCalibration, 0, 0},
     {kSetLinkConfig, 4, 4}, {kHoldPose, 19, 19},    {kStartTrial, 3, 3},
     {kStop, 0, 0},          {kGetStatus, 0, 0},     {kGetTrialResult, 0, 0},
-    {kClearFault, 0, 0},
+    {kClearFault, 0, 0},    {kSetSteering, 2, 2},   {kLimp, 0, 0},
 };
 
 template <class T>
@@ -65,6 +65,7 @@ Frame reencode(uint8_t type, const CommandBody& b, uint8_t seq) {
     case kSetLinkConfig: ok = encode(b.link_config, f, seq); break;
     case kHoldPose: ok = encode(b.hold_pose, f, seq); break;
     case kStartTrial: ok = encode(b.start_trial, f, seq); break;
+    case kSetSteering: ok = encode(b.steering, f, seq); break;
     default: ok = encode_empty(type, f, seq); break;
     }
     REQUIRE(ok);
@@ -83,6 +84,7 @@ bool typed_decode(uint8_t type, const Frame& f) {
     case kSetLinkConfig: return decode(f, b.link_config);
     case kHoldPose: return decode(f, b.hold_pose);
     case kStartTrial: return decode(f, b.start_trial);
+    case kSetSteering: return decode(f, b.steering);
     default: return decode_empty(f, type);
     }
 }
@@ -295,7 +297,7 @@ TEST_CASE("decode_command_index refuses every type that is not a command, body u
             CHECK(all_bytes(body, 0xA5));
         }
     }
-    CHECK(commands == 16);
+    CHECK(commands == 18);
 }
 
 TEST_CASE("device messages: outgoing(x) encodes as encode(x), every other length or type refused") {
@@ -355,6 +357,7 @@ TEST_CASE("write() and read() copy a whole body or nothing, on buffers of every 
     check_write_read(samples::link_config(), message_body(samples::link_config()), 4, false);
     check_write_read(samples::hold_pose(), message_body(samples::hold_pose()), 19, false);
     check_write_read(samples::start_trial(), message_body(samples::start_trial()), 3, false);
+    check_write_read(samples::steering(), message_body(samples::steering()), 2, false);
     check_write_read(samples::status(), ack_body(samples::status()), 10, false);
     check_write_read(samples::ping(), message_body(samples::ping()), 0, true);
     check_write_read(samples::ping_ack(), ack_body(samples::ping_ack()), 4, true);

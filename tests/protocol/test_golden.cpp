@@ -60,6 +60,8 @@ TEST_CASE("every sample message and ACK has the recorded payload bytes") {
         "70 1b 23020015cd5b07ffff0300",
         "70 1c 249a15000040771b00405489000700012902",
         "70 1d 10",
+        "26 1e 64d8",
+        "27 1f ",
     };
     const auto frames = samples::all_frames();
     REQUIRE(frames.size() == sizeof expect / sizeof expect[0]);

@@ -60,9 +60,9 @@ void check_strict(const T& x) {
 
 }  // namespace
 
-TEST_CASE("version 1.1, only the same major is compatible") {
+TEST_CASE("version 1.2, only the same major is compatible") {
     CHECK(kProtocolMajor == 1);
-    CHECK(kProtocolMinor == 1);
+    CHECK(kProtocolMinor == 2);
     CHECK(version_compatible(1));
     CHECK_FALSE(version_compatible(0));
     CHECK_FALSE(version_compatible(2));
@@ -169,6 +169,11 @@ TEST_CASE("SET_LINK_CONFIG, START_TRIAL round trips and layouts") {
     CHECK(s.cycles == 7);
     CHECK(s.direction == -1);
     check_strict(samples::start_trial());
+
+    const SteeringWire st = round_trip(samples::steering(), kSetSteering, Bytes{100, 0xD8});
+    CHECK(st.left_pct == 100);
+    CHECK(st.right_pct == -40);
+    check_strict(samples::steering());
 }
 
 TEST_CASE("HOLD_POSE round trip in both modes") {
@@ -284,8 +289,8 @@ TEST_CASE("HELLO, TELEMETRY, TRIAL_DONE, EVENT, NACK round trips and layouts") {
 }
 
 TEST_CASE("payload-less commands encode empty and refuse any payload") {
-    const uint8_t types[] = {kHelloRequest, kGetGait,   kGetGeometry,    kSaveCalibration,
-                             kStop,         kGetStatus, kGetTrialResult, kClearFault};
+    const uint8_t types[] = {kHelloRequest,   kGetGait,    kGetGeometry, kSaveCalibration, kStop, kGetStatus,
+                             kGetTrialResult, kClearFault, kLimp};
     Frame f{};
     encode(HelloRequest{}, f, 1);
     CHECK(f.type == kHelloRequest);
@@ -319,6 +324,12 @@ TEST_CASE("payload-less commands encode empty and refuse any payload") {
     CHECK_FALSE(decode(make_frame(kClearFault, 1, {}), s));
     ClearFault c;
     CHECK(decode(make_frame(kClearFault, 1, {}), c));
+    Limp l;
+    encode(Limp{}, f, 1);
+    CHECK(f.type == kLimp);
+    CHECK(f.len == 0);
+    CHECK(decode(make_frame(kLimp, 1, {}), l));
+    CHECK_FALSE(decode(make_frame(kLimp, 1, {0x00}), l));
 }
 
 TEST_CASE("typed ACKs carry the acked command type and exactly the body") {
@@ -434,7 +445,10 @@ TEST_CASE("names for logs") {
     CHECK(std::string(event_name(12)) == "?");
     CHECK(std::string(end_reason_name(0)) == "completed");
     CHECK(std::string(end_reason_name(7)) == "fault");
-    CHECK(std::string(end_reason_name(8)) == "?");
+    CHECK(std::string(end_reason_name(8)) == "released");
+    CHECK(std::string(end_reason_name(9)) == "?");
+    CHECK(std::string(type_name(kSetSteering)) == "SET_STEERING");
+    CHECK(std::string(type_name(kLimp)) == "LIMP");
     CHECK(std::string(state_name(2)) == "running_trial");
     CHECK(std::string(state_name(4)) == "?");
     CHECK(std::string(reset_cause_name(3)) == "brown_out");
@@ -456,5 +470,8 @@ TEST_CASE("is_command separates host commands from device messages") {
     }
     CHECK(is_command(kSetGait));
     CHECK(is_command(kClearFault));
+    CHECK(is_command(kSetSteering));
+    CHECK(is_command(kLimp));
     CHECK_FALSE(is_command(0x03));
+    CHECK_FALSE(is_command(0x28));
 }
