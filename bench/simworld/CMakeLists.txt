@@ -1,3 +1,6 @@
 add_executable(simworld_bench simworld_bench.cpp)
 target_link_libraries(simworld_bench PRIVATE gaitlab_simworld gaitlab_link)
 set_target_properties(simworld_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_executable(steer_bench steer_bench.cpp)
+target_link_libraries(steer_bench PRIVATE gaitlab_simworld gaitlab_link gaitlab_trainer gaitlab_config)
+set_target_properties(steer_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

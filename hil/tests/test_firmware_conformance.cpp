@@ -10,6 +10,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -245,5 +246,138 @@ TEST_CASE("the AVR image: a resent STOP and a resent START_TRIAL are answered ag
     for (int ch = 0; ch < 9; ++ch) {
         CAPTURE(ch);
         CHECK(log.window(ch, resent + 20 * kCyclesPerMs, end).size() >= 10);  // still standing
+    }
+}
+
+namespace {
+
+// All legs in phase (phi 0, psi 0.6), T = 400 ms, L = 30 mm, a flat back: with the default
+// calibration (every leg's zeros at the standing pose) the four legs' pulses are alike.
+proto::GaitWire in_phase_gait() {
+    proto::GaitWire g{};
+    g.period_ms = 400;
+    for (int i = 0; i < 5; ++i) g.duty[i] = i < 4 ? 6000 : 0;
+    g.stride_cmm = 3000;
+    return g;
+}
+
+// The servo frames in [from, to): for each 20 ms frame the widths of channels 0..7 (legs), from
+// the edge log (a frame's pulses rise within 1 ms of each other).
+std::vector<std::array<double, 8>> leg_frames(const EdgeLog& log, uint64_t from, uint64_t to) {
+    std::vector<std::array<double, 8>> v;
+    const auto first = log.window(0, from, to);
+    for (const Pulse& p : first) {
+        std::array<double, 8> w{};
+        bool whole = true;
+        for (int ch = 0; ch < 8; ++ch) {
+            const auto same = log.window(ch, p.rise_cycle - 2 * kCyclesPerMs, p.rise_cycle + 2 * kCyclesPerMs);
+            if (same.size() != 1) whole = false;
+            else w[size_t(ch)] = same.front().width_us;
+        }
+        if (whole) v.push_back(w);
+    }
+    return v;
+}
+
+// Every foot at the standing point (x_offset 0, y -80 mm), the back flat.
+proto::HoldPoseWire standing_feet() {
+    proto::HoldPoseWire p{};
+    p.mode = proto::kHoldFootTargets;
+    for (uint8_t leg = 0; leg < 4; ++leg) {
+        proto::hold_foot_x(p, leg) = 0;
+        proto::hold_foot_y(p, leg) = -8000;
+    }
+    return p;
+}
+
+// Frames in which a side's four channels (first_ch .. first_ch + 3) all sit at the standing
+// pose's widths (within the edges' half microsecond): a side whose feet stand at x_offset.
+int standing_frames(const std::vector<std::array<double, 8>>& v, const std::array<double, 8>& standing, int first_ch) {
+    int n = 0;
+    for (const auto& w : v) {
+        bool at = true;
+        for (int c = first_ch; c < first_ch + 4; ++c) at &= std::fabs(w[size_t(c)] - standing[size_t(c)]) <= 0.5;
+        n += at;
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("the AVR image: SET_STEERING 100/0 keeps the right feet at x_offset through their stance, from mid-trial") {
+    if (!sim_only()) return;
+    RawRig rig;
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(in_phase_gait()), 2)));
+    // The standing pose's widths first (the trial then starts from it at the slew limit).
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(standing_feet()), 20)));
+    const uint64_t stand_from = rig.wait_sim_ms(100);
+    const uint64_t stand_to = rig.wait_sim_ms(100);
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(proto::StartTrialWire{12, 1}), 3)));
+    const uint64_t straight_from = rig.wait_sim_ms(100);
+    const uint64_t straight_to = rig.wait_sim_ms(1600);  // 4 cycles
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(proto::SteeringWire{100, 0}), 4)));
+    const uint64_t steered_from = rig.wait_sim_ms(500);  // within a cycle every leg has the new scale
+    const uint64_t steered_to = rig.wait_sim_ms(1600);
+    CHECK(rig.state(5) == kRunning);
+    // Out of range: refused, naming the right side's field.
+    const proto::Frame bad = rig.request(RawRig::encoded(proto::SteeringWire{100, -101}), 6);
+    REQUIRE(bad.type == proto::kNack);
+    proto::NackWire n{};
+    REQUIRE(proto::decode(bad, n));
+    CHECK(n.code == static_cast<uint8_t>(proto::NackCode::bad_parameter));
+    CHECK(n.param_index == 1);
+    EdgeLog log = rig.finish();
+    const auto stand = leg_frames(log, stand_from, stand_to);
+    REQUIRE(stand.size() >= 4);
+    const std::array<double, 8> standing = stand.back();
+    const auto straight = leg_frames(log, straight_from, straight_to);
+    const auto steered = leg_frames(log, steered_from, steered_to);
+    REQUIRE(straight.size() >= 75);
+    REQUIRE(steered.size() >= 75);
+    // Unsteered: the two sides' pulses are alike in every frame, and a foot in stance travels
+    // (it passes the standing point at mid-stance: a frame lands that close once a cycle at most).
+    for (const auto& w : straight)
+        for (int c = 0; c < 4; ++c) CHECK(std::fabs(w[size_t(c)] - w[size_t(c + 4)]) <= 1.0);
+    CHECK(standing_frames(straight, standing, 4) <= 4);
+    // 100/0: the right feet stand at the standing point through each stance (60 % of the cycle,
+    // less the slew limiter's frame or two after touch-down), the left ones still walk.
+    const int right = standing_frames(steered, standing, 4);
+    CHECK(right >= int(steered.size()) * 45 / 100);
+    CHECK(standing_frames(steered, standing, 0) <= 4);
+    MESSAGE("100/0: right side at the standing pose in " << right << " of " << steered.size() << " frames");
+}
+
+TEST_CASE("the AVR image: LIMP ends a trial (TRIAL_DONE released) and turns every pulse off, a held pose too") {
+    if (!sim_only()) return;
+    RawRig rig;
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(in_phase_gait()), 2)));
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(proto::StartTrialWire{20, 1}), 3)));
+    const uint64_t walking_from = rig.wait_sim_ms(200);
+    const uint64_t walking_to = rig.wait_sim_ms(200);
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::empty(proto::kLimp), 4)));
+    const uint64_t limp1 = rig.cycle();
+    REQUIRE(rig.count(proto::kTrialDone) == 1);
+    proto::TrialDoneWire done{};
+    for (const proto::Frame& f : rig.frames)
+        if (f.type == proto::kTrialDone) REQUIRE(proto::decode(f, done));
+    CHECK(done.end_reason == static_cast<uint8_t>(proto::EndReason::released));
+    CHECK(rig.state(5) == kIdle);
+    const uint64_t limp1_end = rig.wait_sim_ms(300);
+    // A held pose: LIMP releases it in one command.
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(angles(0)), 6)));
+    const uint64_t held_from = rig.wait_sim_ms(100);
+    const uint64_t held_to = rig.wait_sim_ms(200);
+    REQUIRE(RawRig::is_ack(rig.request(RawRig::empty(proto::kLimp), 7)));
+    const uint64_t limp2 = rig.cycle();
+    CHECK(rig.state(8) == kIdle);
+    const uint64_t end = rig.wait_sim_ms(300);
+    EdgeLog log = rig.finish();
+    for (int ch = 0; ch < 9; ++ch) {
+        CAPTURE(ch);
+        CHECK(log.window(ch, walking_from, walking_to).size() >= 9);
+        CHECK(log.window(ch, held_from, held_to).size() >= 9);
+        // From one servo frame after each LIMP's ACK on, no pulse at all.
+        CHECK(log.window(ch, limp1 + 20 * kCyclesPerMs, limp1_end).empty());
+        CHECK(log.window(ch, limp2 + 20 * kCyclesPerMs, end).empty());
     }
 }

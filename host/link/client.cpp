@@ -17,6 +17,7 @@ std::string describe_nack(uint8_t acked_type, proto::NackCode code, uint8_t para
         // Gene indices name themselves; other commands use field / leg indices.
         if (acked_type == proto::kSetGait || acked_type == proto::kStartTrial)
             s += std::string(" (") + proto::param_name(param) + ")";
+        else if (acked_type == proto::kSetSteering && param < 2) s += param == 0 ? " (left_pct)" : " (right_pct)";
         else s += " (field " + std::to_string(param) + ")";
     }
     return s;
@@ -277,6 +278,33 @@ void Client::set_link_config(uint16_t failsafe_ms, uint16_t telemetry_ms) {
 }
 
 void Client::start_trial(uint16_t cycles, int8_t direction) { command(proto::StartTrialWire{cycles, direction}); }
+
+bool Client::speaks(uint8_t minor) const {
+    const proto::HelloBody h = hello();
+    return h.proto_major == proto::kProtocolMajor && h.proto_minor >= minor;
+}
+
+void Client::set_steering(int8_t left_pct, int8_t right_pct) {
+    for (int8_t v : {left_pct, right_pct})
+        if (v < -proto::kSteeringMaxPct || v > proto::kSteeringMaxPct)
+            throw std::invalid_argument("steering " + std::to_string(left_pct) + "/" + std::to_string(right_pct) +
+                                        " %: each side's scale must be within -100..100");
+    if (!speaks(2)) {
+        const proto::HelloBody h = hello();
+        throw LinkError("SET_STEERING needs protocol 1.2, the device speaks " + std::to_string(h.proto_major) + "." +
+                        std::to_string(h.proto_minor) + ": flash matching firmware (gaitlab flash)");
+    }
+    command(proto::SteeringWire{left_pct, right_pct});
+}
+
+void Client::limp() {
+    if (speaks(2)) {
+        command_empty(proto::kLimp);
+        return;
+    }
+    command_empty(proto::kStop);  // a trial ends into the standing pose, a held pose is released
+    command_empty(proto::kStop);  // the standing pose is released
+}
 
 namespace {
 template <class T>

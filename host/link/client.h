@@ -98,6 +98,14 @@ public:
     void start_trial(uint16_t cycles, int8_t direction);
     void stop() { command_empty(proto::kStop); }
     void clear_fault() { command_empty(proto::kClearFault); }
+    // SET_STEERING (protocol 1.2): each side's stride scale in percent, -100..100 (std::invalid_argument
+    // beyond, before anything is sent); LinkError when the device speaks an older minor.
+    void set_steering(int8_t left_pct, int8_t right_pct);
+    // LIMP (1.2): every servo pulse off from any state (a trial ends, TRIAL_DONE released). On a
+    // 1.0/1.1 device: two STOPs, which leave it limp too (or in fault with its servos off).
+    void limp();
+    // The device's HELLO says it knows the commands of protocol 1.major.minor.
+    bool speaks(uint8_t minor) const;
     proto::StatusWire status();
     std::optional<proto::TrialDoneWire> trial_result();  // nullopt when the board has none
     uint32_t ping();                                     // returns the board's uptime in ms

@@ -143,6 +143,26 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
     return out;
 }
 
+void LinkTrialRobot::set_steering(double left_pct, double right_pct) {
+    check_steering(left_pct, right_pct);
+    ensure_link();
+    try {
+        client_.set_steering(static_cast<int8_t>(std::lround(left_pct)), static_cast<int8_t>(std::lround(right_pct)));
+    } catch (const link::NackError& e) {
+        throw TrialFailure(std::string("steering refused: ") + e.what());
+    } catch (const link::LinkError& e) {
+        throw TrialFailure(std::string("steering: ") + e.what());
+    }
+}
+
+void LinkTrialRobot::release() noexcept {
+    try {
+        keepalive_off();
+        if (client_.connected()) client_.limp();
+    } catch (...) {
+    }
+}
+
 void LinkTrialRobot::stop() noexcept {
     try {
         keepalive_off();

@@ -36,6 +36,11 @@ public:
     void start_trial(int cycles, int direction) override;
     trainer::TrialOutcome wait_trial_done(double timeout_s) override;
     void stop() noexcept override;
+    // SET_STEERING, each side rounded to a whole percent; TrialFailure when the link fails or
+    // the firmware is older than protocol 1.2.
+    void set_steering(double left_pct, double right_pct) override;
+    // LIMP (two STOPs on an older firmware).
+    void release() noexcept override;
 
     // Uploads the robot description (geometry + every servo calibration) to the board.
     void upload_robot();

@@ -42,7 +42,8 @@ void AnalyticRobot::start_trial(int cycles, int direction) {
     for (std::size_t i = 0; i < kGeneCount; ++i) key = mix(key, static_cast<uint64_t>(genes_[i] * 1e9));
     key = mix(mix(mix(key, static_cast<uint64_t>(label_.gait)), static_cast<uint64_t>(label_.repeat)),
               static_cast<uint64_t>(label_.attempt));
-    Rng rng(key);
+    rng_ = Rng(key);
+    Rng& rng = rng_;
     fault_ = Fault::none;
     if (opt_.fail_one_in > 0 && label_.attempt == 1 && rng.index(static_cast<std::size_t>(opt_.fail_one_in)) == 0)
         fault_ = static_cast<Fault>(1 + rng.index(3));
@@ -50,10 +51,15 @@ void AnalyticRobot::start_trial(int cycles, int direction) {
     const AnalyticGaitModel m = analytic_gait_model(genes_);
     trial_s_ = cycles * genes_.T_ms() / 1000.0;
     const double speed = m.speed_mm_s < 2.0 ? 0.0 : m.speed_mm_s;  // too feeble to move: stands still
+    speed_mm_s_ = speed;
+    curvature_per_mm_ = m.curvature_per_mm;
+    direction_ = direction > 0 ? 1 : -1;
     samples_.clear();
+    clean_.clear();
     cursor_ = 0;
     stopped_at_s_ = -1;
     running_ = true;
+    if (steer_left_ != 100 || steer_right_ != 100) return steered_track(0);
     const double dt = 1.0 / opt_.fps;
     const double heading0 = direction > 0 ? 0.0 : M_PI;
     const int n = static_cast<int>(std::ceil((trial_s_ + 1.0) * opt_.fps));
@@ -69,6 +75,7 @@ void AnalyticRobot::start_trial(int cycles, int direction) {
             x = (std::sin(heading0 + k * s) - std::sin(heading0)) / k;
             y = (std::cos(heading0) - std::cos(heading0 + k * s)) / k;
         }
+        clean_.push_back({x, y, k * s});  // the nose turns as the path does, either direction
         vision::PoseSample p;
         p.t_s = 100.0 + t;  // the camera's clock is not the trial's
         p.x_mm = opt_.start_x_mm + x + opt_.jitter_mm * gauss(rng);
@@ -76,6 +83,51 @@ void AnalyticRobot::start_trial(int cycles, int direction) {
         p.valid = !(fault_ == Fault::tracking && t > 0.3 * trial_s_ && t < 0.3 * trial_s_ + 1.5);
         samples_.push_back(p);
     }
+}
+
+void AnalyticRobot::steered_track(std::size_t from) {
+    const double dt = 1.0 / opt_.fps;
+    const std::size_t n = static_cast<std::size_t>(std::ceil((trial_s_ + 1.0) * opt_.fps));
+    samples_.resize(from);
+    clean_.resize(from);
+    // Each side's feet at direction x scale x the gait's speed; the body at their mean along its
+    // heading (the gait's own curvature acts over the distance walked), turning at their
+    // difference over the track width (clockwise when the left side is faster).
+    const double vl = direction_ * speed_mm_s_ * steer_left_ / 100.0;
+    const double vr = direction_ * speed_mm_s_ * steer_right_ / 100.0;
+    const double v = 0.5 * (vl + vr);  // along the body's nose
+    const double omega = (vr - vl) / kTrackWidthMm + curvature_per_mm_ * std::fabs(v);
+    // The nose's heading (a backward trial travels at heading + pi).
+    const Clean c = from > 0 ? clean_.back() : Clean{0, 0, 0};
+    double heading = c.heading, x = c.x, y = c.y;
+    for (std::size_t i = from; i <= n; ++i) {
+        const double t = static_cast<double>(i) * dt;
+        if (i > 0 && t - dt < trial_s_) {
+            const double h = std::min(dt, trial_s_ - (t - dt));  // the part of this step inside the trial
+            if (std::fabs(omega) < 1e-12) {
+                x += v * h * std::cos(heading);
+                y += v * h * std::sin(heading);
+            } else {
+                x += v / omega * (std::sin(heading + omega * h) - std::sin(heading));
+                y += v / omega * (std::cos(heading) - std::cos(heading + omega * h));
+            }
+            heading += omega * h;
+        }
+        clean_.push_back({x, y, heading});
+        vision::PoseSample p;
+        p.t_s = 100.0 + t;
+        p.x_mm = opt_.start_x_mm + x + opt_.jitter_mm * gauss(rng_);
+        p.y_mm = opt_.start_y_mm + y + opt_.jitter_mm * gauss(rng_);
+        p.valid = !(fault_ == Fault::tracking && t > 0.3 * trial_s_ && t < 0.3 * trial_s_ + 1.5);
+        samples_.push_back(p);
+    }
+}
+
+void AnalyticRobot::set_steering(double left_pct, double right_pct) {
+    check_steering(left_pct, right_pct);
+    steer_left_ = left_pct;
+    steer_right_ = right_pct;
+    if (running_ && cursor_ > 0 && cursor_ < samples_.size()) steered_track(cursor_);
 }
 
 bool AnalyticRobot::next(vision::PoseSample& out, double) {
@@ -87,6 +139,7 @@ bool AnalyticRobot::next(vision::PoseSample& out, double) {
 void AnalyticRobot::stop() noexcept {
     if (running_ && stopped_at_s_ < 0 && cursor_ > 0) stopped_at_s_ = samples_[cursor_ - 1].t_s - samples_.front().t_s;
     running_ = false;
+    steer_left_ = steer_right_ = 100;
 }
 
 TrialOutcome AnalyticRobot::wait_trial_done(double) {
@@ -96,6 +149,7 @@ TrialOutcome AnalyticRobot::wait_trial_done(double) {
     }
     const double duration = stopped_at_s_ >= 0 ? stopped_at_s_ : trial_s_;
     running_ = false;
+    steer_left_ = steer_right_ = 100;  // the end of the trial (the firmware's rule)
     TrialOutcome o;
     const AnalyticGaitModel m = analytic_gait_model(genes_);
     o.duration_s = duration;

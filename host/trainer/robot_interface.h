@@ -46,6 +46,27 @@ public:
     virtual TrialOutcome wait_trial_done(double timeout_s) = 0;
     // Stops the gait now (non-motion, or cleanup after a failure). Must not throw.
     virtual void stop() noexcept = 0;
+    // Each side's stride scale in percent of the gait's, -100..100 (docs/protocol.md,
+    // SET_STEERING): 100/100 the gait as it is, 100/50 a curve to the right, 100/-100 a turn in
+    // place (clockwise from above), both multiplied by the trial's direction. Called before
+    // start_trial it steers that trial from its start; during a trial the legs follow within a
+    // gait cycle. Every trial's end restores 100/100. A robot that cannot steer accepts only
+    // 100/100 (std::logic_error otherwise); std::invalid_argument outside -100..100.
+    virtual void set_steering(double left_pct, double right_pct) {
+        check_steering(left_pct, right_pct);
+        if (left_pct != 100 || right_pct != 100) throw std::logic_error("this robot cannot steer");
+    }
+    // Every servo off now, whatever the robot was doing (a running trial ends). Must not throw.
+    // A robot without servos to release stops.
+    virtual void release() noexcept { stop(); }
+
+protected:
+    static void check_steering(double left_pct, double right_pct) {
+        for (double v : {left_pct, right_pct})
+            if (!(v >= -100 && v <= 100))
+                throw std::invalid_argument("steering " + std::to_string(left_pct) + "/" + std::to_string(right_pct) +
+                                            " %: each side's scale must be within -100..100");
+    }
 };
 
 }  // namespace gl::trainer

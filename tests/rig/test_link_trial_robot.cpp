@@ -39,3 +39,41 @@ TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standi
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::stopped_by_host));
     CHECK(state() == kHolding);
 }
+
+TEST_CASE("LinkTrialRobot::set_steering is accepted before and during a trial, release() leaves the robot limp") {
+    emu_test::EmuProcess emu({});
+    REQUIRE(emu.started());
+    const std::string path = emu.read_line();
+    REQUIRE(!path.empty());
+    link::ClientOptions o;
+    o.port = path;
+    link::Client client(o);
+    client.connect();
+    rig::LinkTrialRobotOptions ro;
+    ro.sleep = [](double) {};
+    rig::LinkTrialRobot robot(client, default_robot_config(), ro);
+    const auto state = [&] { return client.status().state; };
+    constexpr uint8_t kIdle = static_cast<uint8_t>(proto::DeviceState::idle);
+
+    // Out of range: refused on the host, with the values in the message.
+    CHECK_THROWS_WITH_AS(robot.set_steering(100, -150),
+                         "steering 100.000000/-150.000000 %: each side's scale must be within -100..100",
+                         std::invalid_argument);
+    CHECK_THROWS_AS(robot.set_steering(std::nan(""), 0), std::invalid_argument);
+    robot.hold_start_pose(0);
+    robot.release();  // a held pose: limp in one call
+    CHECK(state() == kIdle);
+    robot.release();  // idle: nothing to do, no error
+    CHECK(state() == kIdle);
+
+    client.set_gait(gl::proto::paper_active_gait_wire());
+    robot.set_steering(99.6, -40.2);  // rounded to whole percents: accepted
+    robot.start_trial(20, 1);
+    REQUIRE(state() == static_cast<uint8_t>(proto::DeviceState::running_trial));
+    robot.set_steering(100, -100);  // during the trial
+    robot.release();
+    const auto done = client.wait_trial_done(2s);
+    REQUIRE(done.has_value());
+    CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::released));
+    CHECK(state() == kIdle);
+}
