@@ -68,6 +68,7 @@ void answer(uint8_t i, Frame& f) {
     case command_index(kSetLinkConfig): event.value = body.link_config.telemetry_period_ms; break;
     case command_index(kHoldPose): event.value = static_cast<uint16_t>(body.hold_pose.value[8]); break;
     case command_index(kStartTrial): trial_done.cycles_done = body.start_trial.cycles; break;
+    case command_index(kSetSteering): event.detail = static_cast<uint8_t>(body.steering.right_pct); break;
     case command_index(kGetStatus): encode(outgoing_ack(status), f, f.seq); return;
     case command_index(kGetTrialResult): encode(outgoing_ack(trial_done), f, f.seq); return;
     default: break;
