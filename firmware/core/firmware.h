@@ -10,7 +10,7 @@
 // target, the host emulator and the unit tests run this very code.
 //
 // States (proto::DeviceState; docs/protocol.md section 3.4 has every command in every state):
-//   idle           servos limp: at boot, after STOP from a held pose, after CLEAR_FAULT;
+//   idle           servos limp: at boot, after STOP from a held pose, after LIMP, after CLEAR_FAULT;
 //   holding_pose   HOLD_POSE's pose, or the safe standing pose a trial ends into, whatever ended
 //                  it (every foot at (x_offset, -stance_height), the back flat: a robot is not
 //                  dropped limp mid-stride);
