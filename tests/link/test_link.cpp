@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <mutex>
+#include <vector>
 #include <filesystem>
 #include <thread>
 
@@ -191,6 +193,70 @@ TEST_CASE("link: a device speaking another major protocol version is refused pla
         std::string what = e.what();
         CHECK(what.find("2.3") != std::string::npos);
         CHECK(what.find("this host speaks 1.2") != std::string::npos);
+    }
+    stop = true;
+    dev.join();
+    ::close(master);
+    ::close(slave);
+}
+
+TEST_CASE("link: on a protocol 1.1 device set_steering refuses plainly and limp() sends two STOPs") {
+    int master = -1, slave = -1;
+    char name[128];
+    REQUIRE(openpty(&master, &slave, name, nullptr, nullptr) == 0);
+    termios t{};
+    tcgetattr(slave, &t);
+    cfmakeraw(&t);
+    tcsetattr(slave, TCSANOW, &t);
+    std::atomic<bool> stop{false};
+    std::mutex m;
+    std::vector<uint8_t> received;  // the command types the device got, in order
+    // A fake 1.1 device: HELLO 1.1, every other command ACKed.
+    std::thread dev([&] {
+        gl::proto::FrameDecoder dec;
+        gl::proto::Frame f;
+        uint8_t buf[256];
+        fcntl(master, F_SETFL, O_NONBLOCK);
+        while (!stop) {
+            ssize_t n = ::read(master, buf, sizeof buf);
+            if (n <= 0) {
+                std::this_thread::sleep_for(2ms);
+                continue;
+            }
+            for (ssize_t i = 0; i < n; ++i) {
+                if (dec.push(buf[i], f) != gl::proto::FrameDecoder::Result::frame) continue;
+                gl::proto::Frame r;
+                if (f.type == gl::proto::kHelloRequest) {
+                    gl::proto::HelloBody h{};
+                    h.proto_major = 1;
+                    h.proto_minor = 1;
+                    gl::proto::encode_ack(h, r, f.seq);
+                } else {
+                    std::lock_guard<std::mutex> l(m);
+                    received.push_back(f.type);
+                    gl::proto::encode_ack(f.type, nullptr, 0, r, f.seq);
+                }
+                uint8_t out[gl::proto::kMaxEncodedFrame];
+                size_t k = gl::proto::encode_frame(r, out, sizeof out);
+                CHECK(::write(master, out, k) == static_cast<ssize_t>(k));
+            }
+        }
+    });
+    ClientOptions o;
+    o.port = name;
+    Client c(o);
+    c.connect();
+    CHECK_FALSE(c.speaks(2));
+    try {
+        c.set_steering(100, 50);
+        FAIL("set_steering should have refused a 1.1 device");
+    } catch (const gl::link::LinkError& e) {
+        CHECK(std::string(e.what()).find("needs protocol 1.2, the device speaks 1.1") != std::string::npos);
+    }
+    c.limp();
+    {
+        std::lock_guard<std::mutex> l(m);
+        CHECK(received == std::vector<uint8_t>{gl::proto::kStop, gl::proto::kStop});
     }
     stop = true;
     dev.join();
