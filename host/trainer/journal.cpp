@@ -26,10 +26,31 @@ CREATE TABLE trials(
   w_mj REAL, charge_mas REAL, robot_duration_s REAL, score REAL,
   samples INTEGER NOT NULL, invalid_samples INTEGER NOT NULL,
   end_reason TEXT NOT NULL, telemetry TEXT NOT NULL, track TEXT NOT NULL,
+  wall_time TEXT NOT NULL DEFAULT '',
   UNIQUE(gait, repeat, attempt));
 -- A repeat is scored exactly once: no trial counted twice, whatever happens around a crash.
 CREATE UNIQUE INDEX one_valid_trial_per_repeat ON trials(gait, repeat) WHERE valid = 1;
 )SQL";
+
+// The parts a journal of the same format may lack because an earlier gaitlab wrote it: added
+// when it is opened, so an old session resumes with the new records.
+constexpr const char* kEventsTable = R"SQL(
+CREATE TABLE IF NOT EXISTS events(
+  id INTEGER PRIMARY KEY AUTOINCREMENT, wall_time TEXT NOT NULL, kind TEXT NOT NULL,
+  reason TEXT NOT NULL, detail TEXT NOT NULL, trial_id INTEGER NOT NULL DEFAULT 0);
+)SQL";
+
+bool has_column(SqliteDb& db, const char* table, const char* column) {
+    Statement st(db, (std::string("SELECT 1 FROM pragma_table_info('") + table + "') WHERE name = ?").c_str());
+    st.bind(1, std::string(column));
+    return st.step();
+}
+
+void upgrade(SqliteDb& db) {
+    db.exec(kEventsTable);
+    if (!has_column(db, "trials", "wall_time"))
+        db.exec("ALTER TABLE trials ADD COLUMN wall_time TEXT NOT NULL DEFAULT ''");
+}
 
 void configure(SqliteDb& db) {
     db.exec("PRAGMA journal_mode=WAL");
@@ -95,6 +116,7 @@ Journal Journal::create(const std::string& path, const std::string& session_text
         db.exec("PRAGMA synchronous=FULL");
         db.exec("BEGIN IMMEDIATE");
         db.exec(kSchema);
+        db.exec(kEventsTable);
         for (auto [k, v] : {std::pair<const char*, const std::string*>{"format", nullptr},
                             {"session_text", &session_text},
                             {"session_source", &session_source}}) {
@@ -125,6 +147,7 @@ Journal Journal::open(const std::string& path) {
         throw JournalError(path + ": not a gaitlab journal");
     }
     if (format != kFormat) throw JournalError(path + ": journal format '" + format + "', expected " + kFormat);
+    upgrade(*db);
     return Journal(std::move(db));
 }
 
@@ -160,7 +183,8 @@ void Journal::commit_trial(const TrialRecord& r) {
     Statement st(*db_,
                  "INSERT INTO trials(gait, repeat, attempt, direction, valid, reason, non_motion, d_mm, v_mm_s, "
                  "lpath_mm, raw_lpath_mm, duration_s, w_mj, charge_mas, robot_duration_s, score, samples, "
-                 "invalid_samples, end_reason, telemetry, track) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+                 "invalid_samples, end_reason, telemetry, track, wall_time) "
+                 "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     const auto& m = r.metrics;
     st.bind(1, r.label.gait)
         .bind(2, r.label.repeat)
@@ -182,9 +206,41 @@ void Journal::commit_trial(const TrialRecord& r) {
         .bind(18, m.invalid_samples)
         .bind(19, r.end_reason)
         .bind(20, r.telemetry)
-        .bind(21, encode_track(r.track));
+        .bind(21, encode_track(r.track))
+        .bind(22, r.wall_time);
     st.run();  // a single INSERT outside BEGIN is its own durable transaction
 }
+
+int64_t Journal::commit_event(const JournalEvent& e) {
+    if (e.kind.empty()) throw JournalError(db_->path() + ": an event needs a kind");
+    Statement st(*db_, "INSERT INTO events(wall_time, kind, reason, detail, trial_id) VALUES(?,?,?,?,?)");
+    st.bind(1, e.wall_time.empty() ? utc_timestamp() : e.wall_time)
+        .bind(2, e.kind)
+        .bind(3, e.reason)
+        .bind(4, e.detail_json.empty() ? std::string("{}") : e.detail_json)
+        .bind(5, e.trial_id);
+    st.run();
+    Statement id(*db_, "SELECT last_insert_rowid()");
+    id.step();
+    return id.column_int(0);
+}
+
+namespace {
+std::vector<JournalEvent> read_events(SqliteDb& db, const std::string* kind) {
+    Statement st(db, kind
+                         ? "SELECT id, wall_time, kind, reason, detail, trial_id FROM events WHERE kind = ? ORDER BY id"
+                         : "SELECT id, wall_time, kind, reason, detail, trial_id FROM events ORDER BY id");
+    if (kind) st.bind(1, *kind);
+    std::vector<JournalEvent> out;
+    while (st.step())
+        out.push_back({st.column_int(0), st.column_text(1), st.column_text(2), st.column_text(3), st.column_text(4),
+                       st.column_int(5)});
+    return out;
+}
+}  // namespace
+
+std::vector<JournalEvent> Journal::events() const { return read_events(*db_, nullptr); }
+std::vector<JournalEvent> Journal::events(const std::string& kind) const { return read_events(*db_, &kind); }
 
 int Journal::planned_generations() const {
     Statement st(*db_, "SELECT COALESCE(MAX(generation), 0) FROM generations");
@@ -221,7 +277,7 @@ std::vector<JournalTrial> Journal::trials() const {
     Statement st(*db_,
                  "SELECT t.id, g.generation, t.gait, t.repeat, t.attempt, t.direction, t.valid, t.reason, "
                  "t.non_motion, t.d_mm, t.v_mm_s, t.lpath_mm, t.raw_lpath_mm, t.duration_s, t.w_mj, t.charge_mas, "
-                 "t.robot_duration_s, t.score, t.samples, t.invalid_samples, t.end_reason, t.telemetry "
+                 "t.robot_duration_s, t.score, t.samples, t.invalid_samples, t.end_reason, t.telemetry, t.wall_time "
                  "FROM trials t JOIN gaits g ON g.gait = t.gait ORDER BY t.id");
     std::vector<JournalTrial> out;
     while (st.step()) {
@@ -246,6 +302,7 @@ std::vector<JournalTrial> Journal::trials() const {
         t.invalid_samples = static_cast<int>(st.column_int(19));
         t.end_reason = st.column_text(20);
         t.telemetry = st.column_text(21);
+        t.wall_time = st.column_text(22);
         out.push_back(std::move(t));
     }
     return out;

@@ -2,7 +2,8 @@
 // It holds the session file text it was started with, every generation's planned gaits
 // (genes, operator, parents) together with the RNG state after planning (one transaction),
 // and every trial attempt (one transaction each): per-repeat track, energy, score, validity and
-// reason, firmware telemetry summary. A session killed at any point resumes from here.
+// reason, firmware telemetry summary, and the wall-clock time it started), and the session's
+// events (below). A session killed at any point resumes from here.
 #pragma once
 #include <memory>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "trainer/generation_planner.h"
 #include "trainer/journal_error.h"
 #include "trainer/trial_runner.h"
+#include "trainer/wall_time.h"
 
 namespace gl::trainer {
 
@@ -36,6 +38,21 @@ struct JournalTrial {
     double w_mj = 0, charge_mas = 0, robot_duration_s = 0, score = 0;
     int samples = 0, invalid_samples = 0;
     std::string end_reason, telemetry;
+    std::string wall_time;  // when the attempt started (UTC, ISO 8601); empty in older journals
+};
+
+// Something that happened around the trials, for the operator and the report: a human
+// intervention, a homing walk, a pause and its resume, a fault. One row each, committed as it
+// happens, with the wall-clock time (UTC, ISO 8601 with milliseconds).
+struct JournalEvent {
+    int64_t id = 0;         // insertion order
+    std::string wall_time;  // filled in by commit_event when empty
+    // What happened; the kinds the session writes are listed in docs/journal.md
+    // (intervention, homing, pause, resume, fault, boundary, session_start, session_end, ...).
+    std::string kind;
+    std::string reason;       // one line for people, e.g. "battery low: 6.41 V"
+    std::string detail_json;  // a JSON object with the figures ("{}" when there are none)
+    int64_t trial_id = 0;     // the trial it belongs to (0: none)
 };
 
 class Journal {
@@ -54,11 +71,15 @@ public:
 
     void commit_generation(int generation, const std::vector<JournalGait>& gaits, const std::string& rng_state_after);
     void commit_trial(const TrialRecord& rec);
+    // Returns the event's id. A JournalEvent with an empty wall_time gets utc_timestamp().
+    int64_t commit_event(const JournalEvent& event);
 
     int planned_generations() const;
     std::optional<std::string> rng_state_after(int generation) const;
     std::vector<JournalGait> gaits() const;
     std::vector<JournalTrial> trials() const;
+    std::vector<JournalEvent> events() const;
+    std::vector<JournalEvent> events(const std::string& kind) const;  // of one kind, in order
     Track track(int64_t trial_id) const;
 
 private:

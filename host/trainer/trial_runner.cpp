@@ -2,6 +2,7 @@
 #include <cmath>
 #include <deque>
 #include "trainer/plain_number.h"
+#include "trainer/wall_time.h"
 
 namespace gl::trainer {
 
@@ -35,6 +36,7 @@ void TrialRunner::collect_track(const Genes& genes, TrialRecord& rec) {
 TrialRecord TrialRunner::run(const Genes& genes, const TrialLabel& label) {
     TrialRecord rec;
     rec.label = label;
+    rec.wall_time = utc_timestamp();
     try {
         robot_.label(label);
         robot_.hold_start_pose(trial_.settle_s);

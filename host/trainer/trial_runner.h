@@ -21,6 +21,7 @@ struct TrialRecord {
     double w_mj = 0, charge_mas = 0, robot_duration_s = 0;
     double score = 0;  // meaningful only when valid
     std::string end_reason, telemetry;
+    std::string wall_time;  // when the attempt started (utc_timestamp())
     Track track;
 };
 
