@@ -50,6 +50,8 @@ add_executable(test_hil ${hil_test_srcs} ${PROJECT_SOURCE_DIR}/tests/doctest_mai
 # The suite talks to the board through the host's own link code, and predicts the pulse trains
 # with the firmware core built for the host.
 target_link_libraries(test_hil PRIVATE doctest::doctest gaitlab_link gaitlab_fw_core gaitlab_hil_board gaitlab_flash)
+# Raw frames with chosen seqs, as the emulator's conformance tests build them.
+target_include_directories(test_hil PRIVATE ${PROJECT_SOURCE_DIR}/tests/protocol)
 target_compile_definitions(test_hil PRIVATE
   GAITLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GAITLAB_BINARY_DIR="${PROJECT_BINARY_DIR}"
   GAITLAB_HIL_BOARD_EXE="$<TARGET_FILE:gaitlab-hil-board>"

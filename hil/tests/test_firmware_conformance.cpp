@@ -20,11 +20,13 @@
 #include <vector>
 
 #include "hil_board.h"
+#include "frame_builders.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
 #include "protocol/paper_gaits.h"
 
 using namespace gl;
+using namespace gl::proto_test;
 using namespace gl::hil::test;
 using namespace std::chrono;
 
@@ -68,19 +70,6 @@ struct RawRig {
     ~RawRig() {
         if (fd >= 0) ::close(fd);
     }
-
-    template <class M>
-    static proto::Frame encoded(const M& m) {
-        proto::Frame f;
-        REQUIRE(proto::encode(m, f, 0));
-        return f;
-    }
-    static proto::Frame empty(uint8_t type) {
-        proto::Frame f;
-        REQUIRE(proto::encode_empty(type, f, 0));
-        return f;
-    }
-    static bool is_ack(const proto::Frame& f) { return f.type == proto::kAck; }
 
     void send(proto::Frame f, uint8_t seq) {
         f.seq = seq;
@@ -189,8 +178,8 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
     RawRig rig;
     // The back servo (default calibration: centre 1500, zero 0, 636.6 us/rad, max 2400):
     // 81.04 deg is 2400 us exactly, 81.05 deg would be 2401 us.
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(angles(8104)), 2)));
-    const proto::Frame past = rig.request(RawRig::encoded(angles(8105)), 3);
+    REQUIRE(is_ack(rig.request(encoded(angles(8104)), 2)));
+    const proto::Frame past = rig.request(encoded(angles(8105)), 3);
     REQUIRE(past.type == proto::kNack);
     proto::NackWire n{};
     REQUIRE(proto::decode(past, n));
@@ -199,7 +188,7 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
     const uint64_t held_from = rig.wait_sim_ms(300);
     const uint64_t held_to = rig.wait_sim_ms(200);
     CHECK(rig.state(4) == kHolding);
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::empty(proto::kStop), 5)));
+    REQUIRE(is_ack(rig.request(empty(proto::kStop), 5)));
     const uint64_t stopped = rig.cycle();
     CHECK(rig.state(6) == kIdle);
     const uint64_t end = rig.wait_sim_ms(300);
@@ -220,17 +209,17 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
 TEST_CASE("the AVR image: a resent STOP and a resent START_TRIAL are answered again, not executed twice") {
     if (!sim_only()) return;
     RawRig rig;
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(gl::proto::paper_active_gait_wire()), 2)));
-    const proto::Frame start = RawRig::encoded(proto::StartTrialWire{20, 1});
+    REQUIRE(is_ack(rig.request(encoded(gl::proto::paper_active_gait_wire()), 2)));
+    const proto::Frame start = encoded(proto::StartTrialWire{20, 1});
     const proto::Frame started = rig.request(start, 3);
-    REQUIRE(RawRig::is_ack(started));
+    REQUIRE(is_ack(started));
     rig.wait_sim_ms(200);
     // Run again, START_TRIAL would be NACKed wrong_state (a trial runs).
     CHECK(same_frame(rig.request(start, 3), started));
     CHECK(rig.state(4) == kRunning);
-    const proto::Frame stop = RawRig::empty(proto::kStop);
+    const proto::Frame stop = empty(proto::kStop);
     const proto::Frame stopped = rig.request(stop, 5);
-    REQUIRE(RawRig::is_ack(stopped));
+    REQUIRE(is_ack(stopped));
     CHECK(rig.count(proto::kTrialDone) == 1);
     // Run again, this STOP would release the standing pose.
     CHECK(same_frame(rig.request(stop, 5), stopped));
@@ -239,7 +228,7 @@ TEST_CASE("the AVR image: a resent STOP and a resent START_TRIAL are answered ag
     const uint64_t end = rig.wait_sim_ms(300);
     CHECK(rig.count(proto::kTrialDone) == 1);
     // The same STOP under a new seq is a new command: released.
-    REQUIRE(RawRig::is_ack(rig.request(stop, 7)));
+    REQUIRE(is_ack(rig.request(stop, 7)));
     CHECK(rig.state(8) == kIdle);
     EdgeLog log = rig.finish();
     for (int ch = 0; ch < 9; ++ch) {

@@ -16,30 +16,12 @@
 #include "flash/boards.h"
 #include "flash/intel_hex.h"
 #include "hil_board.h"
+#include "shell_run.h"
 
 using namespace gl::hil::test;
 
 #ifdef GAITLAB_CLI_EXE
 namespace {
-
-struct Run {
-    int status;
-    std::string out;
-    double seconds;
-};
-
-Run run(const std::string& cmd) {
-    const auto t0 = std::chrono::steady_clock::now();
-    Run r{-1, "", 0};
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    REQUIRE(p);
-    char buf[512];
-    while (fgets(buf, sizeof buf, p)) r.out += buf;
-    int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-}
 
 bool have_avrdude() { return std::system("command -v avrdude > /dev/null 2>&1") == 0; }
 
@@ -99,8 +81,8 @@ void flash_and_hello(const gl::flash::Board& b) {
     c.auto_reset = true;
     SimulatedBoard board(c);
     CHECK(board.stat("app_crc") != crc_of_app(kHex, b.app_bytes));
-    const Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board " +
-                      std::string(b.name) + " --hex " + kHex + " --hello-timeout-ms 10000");
+    const ShellRun r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board " +
+                                 std::string(b.name) + " --hex " + kHex + " --hello-timeout-ms 10000");
     INFO(r.out);
     CHECK(r.status == 0);
     CHECK(r.out.find("written and verified") != std::string::npos);
@@ -147,8 +129,8 @@ TEST_CASE("a board that stops answering mid-write ends within the stall limit wi
     const uint64_t pages = (img.end() + 127) / 128;
     c.uart_stop_after = pages * 136 * 4 / 10;
     SimulatedBoard board(c);
-    const Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --board nano-old --hex " +
-                      kHex + " --stall-timeout 10 --timeout 120");
+    const ShellRun r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() +
+                                 " --board nano-old --hex " + kHex + " --stall-timeout 10 --timeout 120");
     INFO(r.out);
     CHECK(r.status == 1);
     const size_t at = r.out.find("the write stopped at ");

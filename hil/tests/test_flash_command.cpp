@@ -13,27 +13,12 @@
 #include <string>
 
 #include "hil_board.h"
+#include "shell_run.h"
 
 using namespace gl::hil::test;
 
 #ifdef GAITLAB_CLI_EXE
 namespace {
-
-struct Run {
-    int status;
-    std::string out;
-};
-
-Run run(const std::string& cmd) {
-    Run r{-1, ""};
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    REQUIRE(p);
-    char buf[512];
-    while (fgets(buf, sizeof buf, p)) r.out += buf;
-    int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
 
 // A stand-in avrdude: writes one argument per line to args_path and prints `answer`.
 std::string fake_avrdude(const std::string& args_path, const std::string& answer, int status) {
@@ -63,7 +48,8 @@ TEST_CASE("gaitlab flash runs avrdude with the bootloader protocol then waits fo
                                         "avrdude: Device signature = 0x1e950f (probably m328p)\n"
                                         "avrdude: 30158 bytes of flash verified",
                                         0);
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --hex " + kHex + " --avrdude " + ok);
+    ShellRun r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --port " + board.pty() + " --hex " + kHex +
+                           " --avrdude " + ok);
     CHECK(r.status == 0);
     CHECK(r.out.find("firmware running") != std::string::npos);
     CHECK(r.out.find("reset cause power_on") != std::string::npos);
@@ -74,8 +60,8 @@ TEST_CASE("gaitlab flash runs avrdude with the bootloader protocol then waits fo
           "-p\natmega328p\n-c\narduino\n-P\n" + board.pty() + "\n-b\n115200\n-D\n-U\nflash:w:" + kHex + ":i\n");
 
     // The old Nano bootloader's rate is passed through.
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --baud 57600 --port " + board.pty() + " --hex " + kHex +
-            " --avrdude " + ok);
+    r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --baud 57600 --port " + board.pty() + " --hex " +
+                  kHex + " --avrdude " + ok);
     CHECK(r.status == 0);
     std::ifstream a2(args);
     std::stringstream got2;
@@ -96,13 +82,15 @@ TEST_CASE("gaitlab flash refuses a bad HEX file, an unknown baud rate, a failing
           << ":10001000FFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFF00\n"  // checksum wrong (should be F0)
           << ":00000001FF\n";
     }
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --hex " + bad_hex + " --avrdude " + ok);
+    ShellRun r =
+        shell_run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --hex " + bad_hex + " --avrdude " + ok);
     CHECK(r.status == 1);
     CHECK(r.out.find(bad_hex + ":2: checksum mismatch") != std::string::npos);
     std::ifstream none(args);
     CHECK_FALSE(none.good());  // avrdude never ran
 
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --baud 9600 --hex " + kHex + " --avrdude " + ok);
+    r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --baud 9600 --hex " + kHex + " --avrdude " +
+                  ok);
     CHECK(r.status == 1);
     CHECK(r.out.find("--baud 9600") != std::string::npos);
 
@@ -110,14 +98,15 @@ TEST_CASE("gaitlab flash refuses a bad HEX file, an unknown baud rate, a failing
                                           "avrdude: stk500_recv(): programmer is not responding\n"
                                           "avrdude: stk500_getsync() attempt 10 of 10: not in sync: resp=0x00",
                                           1);
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --hex " + kHex + " --avrdude " + sync);
+    r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --port /dev/null --hex " + kHex + " --avrdude " + sync);
     CHECK(r.status == 1);
     CHECK(r.out.find("never reached the bootloader") != std::string::npos);
     CHECK(r.out.find("57600") != std::string::npos);
 
     const std::string other =
         fake_avrdude(args, "avrdude: Device signature = 0x1e9587\navrdude: 10 bytes of flash verified", 0);
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + kHex + " --avrdude " + other);
+    r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + kHex + " --avrdude " +
+                  other);
     CHECK(r.status == 1);
     CHECK(r.out.find("signature is 1E 95 87, not an ATmega328P's (1E 95 0F)") != std::string::npos);
     for (const auto& f : {ok, sync, other, bad_hex, args}) std::remove(f.c_str());
@@ -163,7 +152,8 @@ std::string hex_of_size(size_t n) {
 TEST_CASE("gaitlab flash takes avrdude 8's output, which has no signature line, as the success it is") {
     const std::string args = temp_path("args") + ".txt";
     const std::string av = replay_avrdude(args, "avrdude-8.0-ok.txt", 0);
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + kHex + " --avrdude " + av);
+    ShellRun r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + kHex +
+                           " --avrdude " + av);
     CHECK(r.status == 0);
     CHECK(r.out.find("written and verified") != std::string::npos);
     CHECK(r.out.find("HELLO") == std::string::npos);  // --no-wait: nothing is awaited
@@ -173,8 +163,8 @@ TEST_CASE("gaitlab flash takes avrdude 8's output, which has no signature line, 
 TEST_CASE("gaitlab flash reports a verification mismatch by address and quotes avrdude's error, not its sign-off") {
     const std::string args = temp_path("args") + ".txt";
     const std::string av = replay_avrdude(args, "avrdude-7.1-mismatch.txt", 1);
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano-old --hex " + kHex +
-                " --avrdude " + av);
+    ShellRun r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano-old --hex " +
+                           kHex + " --avrdude " + av);
     CHECK(r.status == 1);
     const std::string last = r.out.substr(r.out.rfind("gaitlab flash: "));
     CHECK(last.find("verification failed: at address 0x7800") != std::string::npos);
@@ -188,18 +178,18 @@ TEST_CASE("gaitlab flash refuses an image too large for the Nano's bootloader be
     const std::string args = temp_path("args") + ".txt";
     const std::string av = replay_avrdude(args, "avrdude-8.0-ok.txt", 0);
     const std::string big = hex_of_size(31000);
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano --hex " + big +
-                " --avrdude " + av);
+    ShellRun r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board nano --hex " +
+                           big + " --avrdude " + av);
     CHECK(r.status == 1);
     CHECK(r.out.find("reaches byte 31000, beyond the 30720 B") != std::string::npos);
     CHECK_FALSE(std::ifstream(args).good());  // avrdude never ran
     // The same image fits the Uno's optiboot.
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board uno --hex " + big +
-            " --avrdude " + av);
+    r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board uno --hex " + big +
+                  " --avrdude " + av);
     CHECK(r.status == 0);
     CHECK(std::ifstream(args).good());
-    r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board mega --hex " + big +
-            " --avrdude " + av);
+    r = shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --board mega --hex " + big +
+                  " --avrdude " + av);
     CHECK(r.status == 1);
     CHECK(r.out.find("--board mega: not one of uno, nano, nano-old") != std::string::npos);
     for (const auto& f : {av, args, big}) std::remove(f.c_str());
@@ -214,7 +204,8 @@ TEST_CASE(
         std::ofstream h(bad);
         h << ":100000000C9434000C9446000C9446000C9446006A\n:00000002FE\n:00000001FF\n";
     }
-    Run r = run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + bad + " --avrdude " + av);
+    ShellRun r =
+        shell_run(std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --hex " + bad + " --avrdude " + av);
     CHECK(r.status == 1);
     CHECK(r.out.find(bad + ":2: an extended segment address record carries 2 data bytes, this one 0") !=
           std::string::npos);
@@ -224,13 +215,14 @@ TEST_CASE(
     const std::string dir = temp_path("nohex");
     const std::string copy = dir + "/bin/gaitlab";
     REQUIRE(std::system(("mkdir -p " + dir + "/bin && cp " + std::string(GAITLAB_CLI_EXE) + " " + copy).c_str()) == 0);
-    r = run("cd " + dir + " && " + copy + " flash --no-wait --port /dev/null --avrdude " + av);
+    r = shell_run("cd " + dir + " && " + copy + " flash --no-wait --port /dev/null --avrdude " + av);
     CHECK(r.status == 1);
     CHECK(r.out.find("no firmware image") != std::string::npos);
     CHECK(r.out.find("cmake --preset avr && cmake --build build/avr") != std::string::npos);
     CHECK(r.out.find("build/host/avr-firmware/firmware/gaitlab_fw.hex") != std::string::npos);
     // The build's own copy of the program finds the host build's image.
-    r = run("cd " + dir + " && " + std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --avrdude " + av);
+    r = shell_run("cd " + dir + " && " + std::string(GAITLAB_CLI_EXE) + " flash --no-wait --port /dev/null --avrdude " +
+                  av);
     CHECK(r.status == 0);
     CHECK(r.out.find("avr-firmware/firmware/gaitlab_fw.hex") != std::string::npos);
     std::system(("rm -rf " + dir).c_str());

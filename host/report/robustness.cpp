@@ -1,6 +1,7 @@
 #include "report/robustness.h"
 #include <cmath>
 #include "report/html.h"
+#include "trainer/csv_export.h"
 #include "trainer/plain_number.h"
 #include "trainer/trial_runner.h"
 
@@ -74,20 +75,11 @@ RobustnessResult run_robustness(const std::vector<RobustnessGait>& gaits, const 
     return res;
 }
 
-namespace {
-std::string csv_field(const std::string& s) {
-    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-}
-}  // namespace
-
 std::string robustness_csv(const RobustnessResult& r) {
     std::string o = "gait,payload_g,repeat,attempt,valid,reason,d_mm,v_mm_s,w_mj,score\n";
     for (const auto& t : r.trials) {
-        o += csv_field(t.gait) + "," + trainer::plain_number(t.payload_g) + "," + std::to_string(t.repeat) + "," +
-             std::to_string(t.attempt) + "," + (t.valid ? "1" : "0") + "," + csv_field(t.reason);
+        o += trainer::csv_field(t.gait) + "," + trainer::plain_number(t.payload_g) + "," + std::to_string(t.repeat) + "," +
+             std::to_string(t.attempt) + "," + (t.valid ? "1" : "0") + "," + trainer::csv_field(t.reason);
         if (t.valid) {
             for (double x : {t.d_mm, t.v_mm_s, t.w_mj, t.score}) o += "," + trainer::plain_number(x, 8);
         } else {

@@ -11,14 +11,12 @@ const char* const kTrialsCsvHeader =
     "generation,gait,operator,parents,T_ms,phi1,psi1,phi2,psi2,phi3,psi3,phi4,psi4,phib,psib,L_mm,"
     "repeat,valid,reason,d_mm,v_mm_s,lpath_mm,w_mj,score";
 
-namespace {
 std::string csv_field(const std::string& s) {
     if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
     std::string q = "\"";
     for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
     return q + "\"";
 }
-}  // namespace
 
 std::string trials_csv(const Journal& journal) {
     std::map<int, JournalGait> gaits;

@@ -10,6 +10,10 @@ namespace gl::trainer {
 
 extern const char* const kTrialsCsvHeader;
 
+// One CSV field (RFC 4180): as it is, or quoted with its quotes doubled when it holds a comma,
+// a quote or a line break.
+std::string csv_field(const std::string& s);
+
 std::string trials_csv(const Journal& journal);
 // Writes atomically (temporary file + rename) so a crash never leaves half a CSV.
 void export_trials_csv(const Journal& journal, const std::string& csv_path);

@@ -10,12 +10,15 @@
 #include <functional>
 
 #include "core/defaults.h"
+#include "emu_port.h"
 #include "emu_process.h"
+#include "frame_builders.h"
 #include "protocol_doc.h"
 #include "pty_helpers.h"
 #include "stepped_host.h"
 
 using namespace gl;
+using namespace gl::proto_test;
 using emu_test::EmuProcess;
 
 namespace {
@@ -34,11 +37,7 @@ struct Emu {
     Emu()
         : c([this](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
             [this] { return emu_test::read_available(fd, 20); }, [this](uint64_t us) { emu.step(us); }) {
-        REQUIRE(emu.started());
-        const std::string path = emu.read_line();
-        REQUIRE(path.rfind("/dev/pts/", 0) == 0);
-        fd = emu_test::open_serial(path);
-        REQUIRE(fd >= 0);
+        fd = emu_test::open_emu_port(emu);
         REQUIRE(c.wait_type(proto::kHello, 200000));
         // No failsafe to race and no telemetry until a test asks for it.
         REQUIRE(is_ack(send(encoded(proto::LinkConfigWire{10000, 0}), 1)));
@@ -47,19 +46,6 @@ struct Emu {
         if (fd >= 0) ::close(fd);
         emu.stop();
     }
-
-    template <class M>
-    static proto::Frame encoded(const M& m) {
-        proto::Frame f;
-        REQUIRE(proto::encode(m, f, 0));
-        return f;
-    }
-    static proto::Frame empty(uint8_t type) {
-        proto::Frame f;
-        REQUIRE(proto::encode_empty(type, f, 0));
-        return f;
-    }
-    static bool is_ack(const proto::Frame& f) { return f.type == proto::kAck; }
 
     // f with this seq, sent, and its ACK or NACK.
     proto::Frame send(proto::Frame f, uint8_t seq) {
@@ -122,13 +108,13 @@ proto::HoldPoseWire angles(int16_t back_cdeg) {
 
 TEST_CASE("gaitlab-emu: a resent STOP is answered again and not executed, the next STOP releases the servos") {
     Emu e;
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(gl::proto::paper_active_gait_wire()), 2)));
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{20, 1}), 3)));
+    REQUIRE(is_ack(e.send(encoded(gl::proto::paper_active_gait_wire()), 2)));
+    REQUIRE(is_ack(e.send(encoded(proto::StartTrialWire{20, 1}), 3)));
     e.c.step(300000);
-    const proto::Frame stop = Emu::empty(proto::kStop);
+    const proto::Frame stop = empty(proto::kStop);
     e.c.frames().clear();
     const proto::Frame first = e.send(stop, 4);
-    REQUIRE(Emu::is_ack(first));
+    REQUIRE(is_ack(first));
     // TRIAL_DONE goes out before the STOP's ACK.
     int done = 0;
     for (const proto::Frame& f : e.c.frames()) {
@@ -142,28 +128,28 @@ TEST_CASE("gaitlab-emu: a resent STOP is answered again and not executed, the ne
     // The retransmission: the same bytes back, and still standing (executed, it would release).
     CHECK(same_frame(e.send(stop, 4), first));
     CHECK(e.status(5).state == kHolding);
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 6)));
+    REQUIRE(is_ack(e.send(encoded(proto::LinkConfigWire{10000, 50}), 6)));
     const proto::TelemetryWire standing =
         e.telemetry([](const proto::TelemetryWire& w) { return w.state == kHolding; });
     CHECK(all_on(standing));
     // A new STOP: idle, every pulse off.
-    REQUIRE(Emu::is_ack(e.send(stop, 7)));
+    REQUIRE(is_ack(e.send(stop, 7)));
     CHECK(e.status(8).state == kIdle);
     CHECK(all_off(e.telemetry([](const proto::TelemetryWire& w) { return w.state == kIdle; })));
 }
 
 TEST_CASE("gaitlab-emu: HOLD_POSE accepts a pulse at a limit, refuses one past it naming the field") {
     Emu e;
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 2)));
+    REQUIRE(is_ack(e.send(encoded(proto::LinkConfigWire{10000, 50}), 2)));
     // The back servo: 81.04 deg is 2400 us (its max) exactly, 81.05 deg 2401 us.
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(8104)), 3)));
+    REQUIRE(is_ack(e.send(encoded(angles(8104)), 3)));
     const proto::TelemetryWire at_limit =
         e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 2400; });
     CHECK(at_limit.state == kHolding);
     uint8_t seq = 4;
     for (int16_t v : {int16_t{8105}, int16_t{20000}, int16_t{-8105}}) {
         CAPTURE(v);
-        const proto::Frame r = e.send(Emu::encoded(angles(v)), seq++);
+        const proto::Frame r = e.send(encoded(angles(v)), seq++);
         REQUIRE(r.type == proto::kNack);
         proto::NackWire n{};
         REQUIRE(proto::decode(r, n));
@@ -176,35 +162,35 @@ TEST_CASE("gaitlab-emu: HOLD_POSE accepts a pulse at a limit, refuses one past i
     for (uint8_t leg = 0; leg < 4; ++leg) proto::hold_foot_y(feet, leg) = -8000;
     proto::hold_foot_y(feet, 2) = -20000;
     proto::NackWire n{};
-    REQUIRE(proto::decode(e.send(Emu::encoded(feet), seq++), n));
+    REQUIRE(proto::decode(e.send(encoded(feet), seq++), n));
     CHECK(n.code == static_cast<uint8_t>(proto::NackCode::unreachable));
     CHECK(n.param_index == 5);
     // Nothing of the refused poses reached the servos: the back still at 2400 us.
     CHECK(e.telemetry([](const proto::TelemetryWire&) { return true; }).servo_us[8] == 2400);
     // STOP from the held pose: idle, every pulse off.
-    REQUIRE(Emu::is_ack(e.send(Emu::empty(proto::kStop), seq++)));
+    REQUIRE(is_ack(e.send(empty(proto::kStop), seq++)));
     CHECK(all_off(e.telemetry([](const proto::TelemetryWire& w) { return w.state == kIdle; })));
 }
 
 TEST_CASE("gaitlab-emu: a command that reuses the seq with another body is executed") {
     Emu e;
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::LinkConfigWire{10000, 50}), 2)));
+    REQUIRE(is_ack(e.send(encoded(proto::LinkConfigWire{10000, 50}), 2)));
     // HOLD_POSE seq 9 with the back at 0, then (a restarted host) seq 9 with the back at 10 deg:
     // 1500 us, then 1500 + round(0.17453 rad x 636.6 us/rad) = 1611 us.
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(0)), 9)));
+    REQUIRE(is_ack(e.send(encoded(angles(0)), 9)));
     e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 1500; });
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(angles(1000)), 9)));
+    REQUIRE(is_ack(e.send(encoded(angles(1000)), 9)));
     e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 1611; });
     // PING seq 10 twice with other echo bytes: the second echo is the new body.
     proto::PingWire p{};
     p.len = 1;
     p.echo[0] = 0x11;
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(p), 10)));
+    REQUIRE(is_ack(e.send(encoded(p), 10)));
     p.len = 2;
     p.echo[0] = 0x22;
     p.echo[1] = 0x33;
     proto::PingAckWire a{};
-    REQUIRE(proto::decode_ack(e.send(Emu::encoded(p), 10), a));
+    REQUIRE(proto::decode_ack(e.send(encoded(p), 10), a));
     CHECK(a.len == 2);
     CHECK(a.echo[0] == 0x22);
     CHECK(a.echo[1] == 0x33);
@@ -224,15 +210,15 @@ proto::Frame valid_command(uint8_t t) {
     FirmwareConfig cfg{};
     default_firmware_config(cfg);
     switch (t) {
-    case proto::kPing: return Emu::encoded(proto::PingWire{});
-    case proto::kSetGait: return Emu::encoded(gl::proto::paper_active_gait_wire());
-    case proto::kSetServoCal: return Emu::encoded(cfg.servo[3]);
-    case proto::kGetServoCal: return Emu::encoded(proto::ServoIndexWire{3});
-    case proto::kSetGeometry: return Emu::encoded(cfg.geometry);
-    case proto::kSetLinkConfig: return Emu::encoded(proto::LinkConfigWire{10000, 0});
-    case proto::kHoldPose: return Emu::encoded(standing_feet());
-    case proto::kStartTrial: return Emu::encoded(proto::StartTrialWire{1, 1});
-    default: return Emu::empty(t);
+    case proto::kPing: return encoded(proto::PingWire{});
+    case proto::kSetGait: return encoded(gl::proto::paper_active_gait_wire());
+    case proto::kSetServoCal: return encoded(cfg.servo[3]);
+    case proto::kGetServoCal: return encoded(proto::ServoIndexWire{3});
+    case proto::kSetGeometry: return encoded(cfg.geometry);
+    case proto::kSetLinkConfig: return encoded(proto::LinkConfigWire{10000, 0});
+    case proto::kHoldPose: return encoded(standing_feet());
+    case proto::kStartTrial: return encoded(proto::StartTrialWire{1, 1});
+    default: return empty(t);
     }
 }
 
@@ -245,18 +231,18 @@ TEST_CASE("gaitlab-emu: the idle, holding_pose and running_trial columns of docs
     REQUIRE(rules.size() == proto::kCommandCount + 1);
     Emu e;
     uint8_t seq = 2;
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(gl::proto::paper_active_gait_wire()), seq++)));
-    REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{1, 1}), seq++)));
+    REQUIRE(is_ack(e.send(encoded(gl::proto::paper_active_gait_wire()), seq++)));
+    REQUIRE(is_ack(e.send(encoded(proto::StartTrialWire{1, 1}), seq++)));
     REQUIRE(e.c.wait_type(proto::kTrialDone, 2000000));  // a result to fetch, the robot standing
     const auto enter = [&](uint8_t s) {
         uint8_t now = e.status(seq++).state;
         if (now == kRunning || (s == kIdle && now == kHolding)) {
-            REQUIRE(Emu::is_ack(e.send(Emu::empty(proto::kStop), seq++)));
+            REQUIRE(is_ack(e.send(empty(proto::kStop), seq++)));
             now = e.status(seq++).state;
         }
-        if (s == kIdle && now == kHolding) REQUIRE(Emu::is_ack(e.send(Emu::empty(proto::kStop), seq++)));
-        if (s == kHolding && now != kHolding) REQUIRE(Emu::is_ack(e.send(Emu::encoded(standing_feet()), seq++)));
-        if (s == kRunning) REQUIRE(Emu::is_ack(e.send(Emu::encoded(proto::StartTrialWire{50, 1}), seq++)));
+        if (s == kIdle && now == kHolding) REQUIRE(is_ack(e.send(empty(proto::kStop), seq++)));
+        if (s == kHolding && now != kHolding) REQUIRE(is_ack(e.send(encoded(standing_feet()), seq++)));
+        if (s == kRunning) REQUIRE(is_ack(e.send(encoded(proto::StartTrialWire{50, 1}), seq++)));
         REQUIRE(e.status(seq++).state == s);
     };
     for (uint8_t s : {kIdle, kHolding, kRunning}) {
@@ -267,7 +253,7 @@ TEST_CASE("gaitlab-emu: the idle, holding_pose and running_trial columns of docs
             enter(s);
             const proto::Frame reply = e.send(valid_command(r.type), seq++);
             if (!r.refused[s]) {
-                CHECK(Emu::is_ack(reply));
+                CHECK(is_ack(reply));
                 continue;
             }
             REQUIRE(reply.type == proto::kNack);
@@ -282,12 +268,8 @@ TEST_CASE("gaitlab-emu: the idle, holding_pose and running_trial columns of docs
 
 TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 ms from boot, GET_GAIT no_result") {
     EmuProcess emu({"--stepped"});
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    const int fd = emu_test::open_serial(path);
-    REQUIRE(fd >= 0);
-    emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                            [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
+    const int fd = emu_test::open_emu_port(emu);
+    emu_test::SteppedHost c = emu_test::stepped_host(emu, fd);
     // The first second of board time: the default period.
     std::vector<uint32_t> t_ms;
     REQUIRE(c.wait_for(
@@ -309,7 +291,7 @@ TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 
     for (const Case& k : {Case{49, 50, 0}, Case{10001, 50, 0}, Case{500, 9, 1}, Case{500, 10001, 1}}) {
         CAPTURE(k.failsafe);
         CAPTURE(k.telemetry);
-        proto::Frame f = Emu::encoded(proto::LinkConfigWire{k.failsafe, k.telemetry});
+        proto::Frame f = encoded(proto::LinkConfigWire{k.failsafe, k.telemetry});
         f.seq = seq++;
         REQUIRE(c.command(f, &r, 2000000));
         proto::NackWire n{};
@@ -317,7 +299,7 @@ TEST_CASE("gaitlab-emu: SET_LINK_CONFIG names the bad field, telemetry every 50 
         CHECK(n.code == static_cast<uint8_t>(proto::NackCode::bad_parameter));
         CHECK(n.param_index == k.param);
     }
-    proto::Frame g = Emu::empty(proto::kGetGait);
+    proto::Frame g = empty(proto::kGetGait);
     g.seq = seq++;
     REQUIRE(c.command(g, &r, 2000000));
     proto::NackWire n{};

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "emu_port.h"
 #include "emu_process.h"
 #include "pty_helpers.h"
 #include "stepped_host.h"
@@ -15,8 +16,7 @@ namespace {
 
 // Reads the HELLO of one boot of the emulator program.
 proto::HelloBody boot_hello(EmuProcess& emu, int fd) {
-    emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                            [fd] { return emu_test::read_available(fd, 20); }, [&emu](uint64_t us) { emu.step(us); });
+    emu_test::SteppedHost c = emu_test::stepped_host(emu, fd);
     proto::Frame f;
     REQUIRE(c.wait_type(proto::kHello, 200000, &f));
     proto::HelloBody h{};
@@ -60,8 +60,7 @@ TEST_CASE("gaitlab-emu: stepped clock, pty, symlink, SIGTERM") {
     CHECK(emu.step(500000) == "t " + std::to_string(t0 + 500000));
     const int fd2 = emu_test::open_serial(path);
     REQUIRE(fd2 >= 0);
-    emu_test::SteppedHost c([fd2](const std::vector<uint8_t>& b) { emu_test::write_all(fd2, b); },
-                            [fd2] { return emu_test::read_available(fd2, 20); }, [&emu](uint64_t us) { emu.step(us); });
+    emu_test::SteppedHost c = emu_test::stepped_host(emu, fd2);
     proto::Frame cmd, reply;
     REQUIRE(proto::encode_empty(proto::kGetStatus, cmd, 9));
     REQUIRE(c.command(cmd, &reply));
@@ -81,11 +80,7 @@ TEST_CASE("gaitlab-emu: the EEPROM file carries the boot counter across runs") {
     uint16_t counters[2] = {};
     for (int run = 0; run < 2; ++run) {
         EmuProcess emu({"--stepped", "--eeprom", eeprom.string()});
-        REQUIRE(emu.started());
-        const std::string path = emu.read_line();
-        REQUIRE(!path.empty());
-        const int fd = emu_test::open_serial(path);
-        REQUIRE(fd >= 0);
+        const int fd = emu_test::open_emu_port(emu);
         counters[run] = boot_hello(emu, fd).boot_counter;
         ::close(fd);
         CHECK(emu.stop(SIGINT) == 0);
@@ -97,11 +92,7 @@ TEST_CASE("gaitlab-emu: the EEPROM file carries the boot counter across runs") {
 
 TEST_CASE("gaitlab-emu: realtime mode serves the pty and stops on SIGTERM") {
     EmuProcess emu({"--no-ina219"});
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    REQUIRE(path.rfind("/dev/pts/", 0) == 0);
-    const int fd = emu_test::open_serial(path);
-    REQUIRE(fd >= 0);
+    const int fd = emu_test::open_emu_port(emu);
     // Real time: let the board run while we ask it who it is (generous timeout: a loaded box).
     emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
                             [fd] { return emu_test::read_available(fd, 20); },

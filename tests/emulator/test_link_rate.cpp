@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/firmware.h"
+#include "emu_port.h"
 #include "emu_process.h"
 #include "emulated_board.h"
 #include "memory_transport.h"
@@ -177,18 +178,10 @@ TEST_CASE(
 
 TEST_CASE("gaitlab-emu: 600 back-to-back commands through the pty at 115200 baud are all answered") {
     EmuProcess emu({"--stepped"});
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    REQUIRE(path.rfind("/dev/pts/", 0) == 0);
-    const int fd = emu_test::open_serial(path);
-    REQUIRE(fd >= 0);
-    proto::FrameDecoder decoder;
-    std::vector<proto::Frame> frames;
-    auto collect = [&] {
-        proto::Frame f;
-        for (uint8_t b : emu_test::read_available(fd, 0))
-            if (decoder.push(b, f) == proto::FrameDecoder::Result::frame) frames.push_back(f);
-    };
+    const int fd = emu_test::open_emu_port(emu);
+    emu_test::FrameLog log;
+    std::vector<proto::Frame>& frames = log.frames;
+    auto collect = [&] { log.collect(fd, 0); };
     for (int i = 0; i < 40 && frames.empty(); ++i) {  // the boot HELLO
         emu.step(5000);
         collect();
@@ -218,18 +211,10 @@ TEST_CASE("gaitlab-emu: 600 back-to-back commands through the pty at 115200 baud
 TEST_CASE(
     "gaitlab-emu in real time: 600 back-to-back commands are all answered though the emulator is stalled mid-stream") {
     EmuProcess emu({});
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    REQUIRE(path.rfind("/dev/pts/", 0) == 0);
-    const int fd = emu_test::open_serial(path);
-    REQUIRE(fd >= 0);
-    proto::FrameDecoder decoder;
-    std::vector<proto::Frame> frames;
-    auto collect = [&] {
-        proto::Frame f;
-        for (uint8_t b : emu_test::read_available(fd, 10))
-            if (decoder.push(b, f) == proto::FrameDecoder::Result::frame) frames.push_back(f);
-    };
+    const int fd = emu_test::open_emu_port(emu);
+    emu_test::FrameLog log;
+    std::vector<proto::Frame>& frames = log.frames;
+    auto collect = [&] { log.collect(fd, 10); };
     // The board running first: its boot HELLO.
     const auto boot = std::chrono::steady_clock::now();
     while (frames.empty() && std::chrono::steady_clock::now() - boot < std::chrono::seconds(5)) collect();

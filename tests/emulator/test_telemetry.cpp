@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "emu_port.h"
 #include "emu_process.h"
 #include "pty_helpers.h"
 #include "stepped_host.h"
@@ -16,14 +17,8 @@ TEST_CASE("gaitlab-emu: TELEMETRY every telemetry_period_ms on average over 200 
     for (uint16_t period_ms : {50, 100, 25}) {
         CAPTURE(period_ms);
         EmuProcess emu({"--stepped"});
-        REQUIRE(emu.started());
-        const std::string path = emu.read_line();
-        REQUIRE(path.rfind("/dev/pts/", 0) == 0);
-        const int fd = emu_test::open_serial(path);
-        REQUIRE(fd >= 0);
-        emu_test::SteppedHost c([fd](const std::vector<uint8_t>& b) { emu_test::write_all(fd, b); },
-                                [fd] { return emu_test::read_available(fd, 5); },
-                                [&emu](uint64_t us) { emu.step(us); });
+        const int fd = emu_test::open_emu_port(emu);
+        emu_test::SteppedHost c = emu_test::stepped_host(emu, fd, 5);
         proto::Frame cmd, reply;
         REQUIRE(proto::encode(proto::LinkConfigWire{500, period_ms}, cmd, 1));
         REQUIRE(c.command(cmd, &reply));
