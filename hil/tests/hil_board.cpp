@@ -1,5 +1,7 @@
 #include "hil_board.h"
 
+#include <thread>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace gl::hil::test {
 
@@ -146,6 +149,23 @@ uint64_t SimulatedBoard::stat(const std::string& key) {
         }
         throw std::runtime_error("STATS has no " + key);
     }
+}
+
+void SimulatedBoard::wait_sim_ms(double ms, std::chrono::seconds wall_limit) {
+    constexpr double kCyclesPerMs = 16000;  // the ATmega328P at 16 MHz
+    const uint64_t target = stat("cycle") + static_cast<uint64_t>(ms * kCyclesPerMs);
+    const auto give_up = steady_clock::now() + wall_limit;
+    while (stat("cycle") < target) {
+        if (steady_clock::now() > give_up)
+            throw std::runtime_error("the simulated board did not run " + std::to_string(ms) + " ms in " +
+                                     std::to_string(wall_limit.count()) + " s of wall time");
+        usleep(2000);
+    }
+}
+
+void wait_board_ms(SimulatedBoard* sim, double ms) {
+    if (sim) sim->wait_sim_ms(ms);
+    else std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms));
 }
 
 EdgeLog EdgeLog::load(const std::string& path) {

@@ -39,6 +39,10 @@ public:
     void control(const std::string& line);
     // "stats" line as key=value pairs, e.g. stat("ticks").
     uint64_t stat(const std::string& key);
+    // Blocks until ms of simulated time have passed on the board (its cycle counter), however
+    // slowly the simulation runs on a loaded machine; throws after wall_limit of wall time (a
+    // board that stopped running).
+    void wait_sim_ms(double ms, std::chrono::seconds wall_limit = std::chrono::seconds(120));
     void quit();  // stop and wait (flushes the edge log)
 
 private:
@@ -47,6 +51,10 @@ private:
     int to_board_ = -1, from_board_ = -1;
     std::string pty_, edges_path_, buf_;
 };
+
+// Lets ms of board time pass: simulated time on the simulated board (sim), the wall clock on a
+// real one (sim == nullptr).
+void wait_board_ms(SimulatedBoard* sim, double ms);
 
 // One pulse on one channel, from the edge log.
 struct Pulse {

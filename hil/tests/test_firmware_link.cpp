@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
-#include <thread>
 
 #include "protocol/paper_gaits.h"
 #include "hil_board.h"
@@ -77,7 +76,7 @@ TEST_CASE("HELLO reports the reset cause: power-on at start, external after a re
     CHECK((rig.hello.flags & proto::kHelloFlagCurrentSensorOk) != 0);
     CHECK((rig.hello.flags & proto::kHelloFlagCalibrationDefaults) != 0);  // blank EEPROM: defaults
     rig.sim->control("reset");
-    std::this_thread::sleep_for(300ms);
+    wait_board_ms(rig.sim.get(), 300);
     CHECK(rig.client->resets_seen() >= 1);
     proto::HelloBody h = rig.client->reconnect();
     CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
@@ -105,7 +104,7 @@ TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial end
     }
     CHECK(refused_or_ended);
     // The firmware re-probes once a second and reports the sensor again while it is missing.
-    std::this_thread::sleep_for(1500ms);
+    wait_board_ms(rig.sim.get(), 1500);
     CHECK(has_event(rig.client->take_events(), proto::EventCode::sensor_missing));
 }
 
@@ -122,7 +121,7 @@ TEST_CASE("an INA219 that goes silent during a trial ends it, the background rea
     rig.client->set_gait(gl::proto::paper_active_gait_wire());
     rig.client->set_keepalive(true);
     rig.client->start_trial(20, 1);
-    std::this_thread::sleep_for(300ms);
+    wait_board_ms(rig.sim.get(), 300);
     rig.sim->control("ina219 absent");
     auto done = rig.client->wait_trial_done(2s);
     REQUIRE(done.has_value());
@@ -170,7 +169,7 @@ TEST_CASE("servo calibration saved to EEPROM survives a reset") {
     proto::HelloBody h{};
     if (rig.simulated()) {
         rig.sim->control("reset");
-        std::this_thread::sleep_for(300ms);
+        wait_board_ms(rig.sim.get(), 300);
         h = rig.client->reconnect();
         CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::external));
     } else {

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
-#include <thread>
 
 #include "protocol/paper_gaits.h"
 #include "firmware_predictor.h"
@@ -158,7 +157,7 @@ TrainMatch run_and_match_trial() {
     const bool completed = done->end_reason == static_cast<uint8_t>(proto::EndReason::completed);
     if (!completed) MESSAGE("trial ended with reason " << int(done->end_reason) << " instead of completed");
     rig.client->set_keepalive(false);
-    std::this_thread::sleep_for(300ms);
+    wait_board_ms(rig.sim.get(), 300);
     EdgeLog log = rig.finish();
 
     // The first pulses of the trial (the servos are limp before it).
@@ -343,7 +342,7 @@ TEST_CASE("the failsafe ends a trial and holds the servos still when the host go
     for (const auto& e : rig.client->take_events())
         event = event || e.code == static_cast<uint8_t>(proto::EventCode::failsafe);
     CHECK(event);
-    std::this_thread::sleep_for(1500ms);  // the slew limiter brings the legs to the standing pose
+    wait_board_ms(rig.sim.get(), 1500);  // the slew limiter brings the legs to the standing pose
     EdgeLog log = rig.finish();
     for (int ch = 0; ch < 9; ++ch) {
         CAPTURE(ch);

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
-#include <thread>
 
 #include "hil_board.h"
 
@@ -54,7 +53,7 @@ TEST_CASE("servo pulses have the commanded widths within 1 us in an exact 20 ms 
     REQUIRE(port.wait_for("HELLO", 3s));
     const uint16_t widths[9] = {500, 750, 1000, 1234, 1500, 1501, 1999, 2250, 2500};
     for (int ch = 0; ch < 9; ++ch) expect_ok(port, "P " + std::to_string(ch) + " " + std::to_string(widths[ch]));
-    std::this_thread::sleep_for(600ms);
+    board.wait_sim_ms(600);
     board.quit();
     EdgeLog log = EdgeLog::load(board.edges_path());
     for (int ch = 0; ch < 9; ++ch) {
@@ -88,7 +87,7 @@ TEST_CASE("servo edges stay within 1 us under UART and I2C load") {
     REQUIRE(port.wait_for("HELLO", 3s));
     for (int ch = 0; ch < 9; ++ch) expect_ok(port, "P " + std::to_string(ch) + " " + std::to_string(1000 + 100 * ch));
     expect_ok(port, "L 1");  // the tick now reads three INA219 registers every 10 ms
-    std::this_thread::sleep_for(100ms);
+    board.wait_sim_ms(100);
     const uint64_t load_from = board.stat("cycle");
     // Keep the UART busy both ways: each T line is answered with a ~20-byte line. The window is
     // 1.5 s of simulated time (a loaded machine runs the board slower than the wall clock).
@@ -132,7 +131,7 @@ TEST_CASE("a width update mid-frame never produces a runt or a stretched pulse")
     REQUIRE(port.wait_for("HELLO", 3s));
     for (int i = 0; i < 60; ++i) {
         expect_ok(port, i % 2 ? "P 4 500" : "P 4 2500");
-        std::this_thread::sleep_for(std::chrono::milliseconds(3 + (i * 7) % 17));  // hit every phase of the frame
+        board.wait_sim_ms(3 + (i * 7) % 17);  // hit every phase of the frame
     }
     board.quit();
     EdgeLog log = EdgeLog::load(board.edges_path());
@@ -172,7 +171,7 @@ TEST_CASE(
     // The servos moving to the new pulse draw more for a moment: wait until two readings agree.
     int holding = idle, previous = -100000;
     for (int i = 0; i < 60 && (holding - idle < 9 * 120 * 0.95 || std::abs(holding - previous) > 10); ++i) {
-        std::this_thread::sleep_for(50ms);
+        board.wait_sim_ms(50);
         previous = holding;
         holding = read_shunt(0);
     }
