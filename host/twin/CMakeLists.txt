@@ -4,7 +4,7 @@
 find_library(GAITLAB_MUJOCO_LIB NAMES mujoco REQUIRED)
 find_path(GAITLAB_MUJOCO_INCLUDE mujoco/mujoco.h REQUIRED)
 add_library(gaitlab_twin STATIC
-  servo_model.cpp five_bar_pose.cpp model_builder.cpp twin.cpp)
+  battery.cpp servo_model.cpp five_bar_pose.cpp model_builder.cpp twin.cpp)
 target_include_directories(gaitlab_twin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # gaitlab_fw_core carries the firmware world's -fno-exceptions -fno-rtti as INTERFACE options;
 # the twin is host code that throws, so it takes the core's headers and archive without them.

@@ -61,6 +61,12 @@ struct Twin::Impl {
     double t_goal = 0;  // time step() has been asked to reach
     int bad_qacc_seen = 0;
 
+    BatteryPack battery{BatterySpec{}};
+    std::array<bool, kChannels> jammed{};
+    std::array<double, kChannels> jam_q{};  // the angle a jammed joint is held at
+    // A push under way: force (N, world x/y) on each body half until push_until (physics time).
+    double push_fx = 0, push_fy = 0, push_until = -1;
+
     ~Impl() {
         if (d) mj_deleteData(d);
         if (m) mj_deleteModel(m);
@@ -71,9 +77,27 @@ struct Twin::Impl {
         for (double c : current) s += c;
         return s;
     }
+    // The source behind the tether: the battery's terminal voltage, or the ideal supply.
+    double source_v() const {
+        if (!battery.enabled()) return opt.supply.voltage_v;
+        return battery.terminal_v(total_current_ma() + opt.battery.board_ma);
+    }
     double bus_v() const {
-        return opt.supply.voltage_v -
-               (opt.supply.source_resistance_ohm + opt.supply.shunt_ohm) * total_current_ma() * 1e-3;
+        return source_v() - (opt.supply.source_resistance_ohm + opt.supply.shunt_ohm) * total_current_ma() * 1e-3;
+    }
+
+    void apply_push() {
+        if (root_q < 0) return;
+        mju_zero(d->qfrc_applied, m->nv);
+        if (d->time >= push_until) return;
+        const double force[3] = {push_fx, push_fy, 0}, no_torque[3] = {0, 0, 0};
+        const double* led = d->site_xpos + 3 * led_site;
+        for (int body : {front_body, rear_body}) {
+            // At the LED's height, above the half's own centre of mass.
+            const double* c = d->xipos + 3 * body;
+            double point[3] = {c[0], c[1], led[2]};
+            mj_applyFT(m, d, force, no_torque, point, body, d->qfrc_applied);
+        }
     }
 
     void apply_variation() {
@@ -94,12 +118,28 @@ struct Twin::Impl {
         }
     }
 
+    // A seized gear train: the joint is put back at its angle, at rest, before every step (one
+    // step's motion under the loads is all it can make, and that is undone at the next).
+    void hold_jammed() {
+        for (int ch = 0; ch < kChannels; ++ch) {
+            if (!jammed[ch]) continue;
+            d->qpos[qadr[ch]] = jam_q[ch];
+            d->qvel[dadr[ch]] = 0;
+        }
+    }
+
     void physics_step() {
+        hold_jammed();
         update_drive();
+        if (push_until >= 0) {
+            apply_push();
+            if (d->time >= push_until) push_until = -1;
+        }
         mj_step(m, d);
         const double i_ma = total_current_ma();
         energy_j += bus_v() * i_ma * 1e-3 * m->opt.timestep;
         charge_mas += i_ma * m->opt.timestep;
+        battery.draw(i_ma + opt.battery.board_ma, m->opt.timestep);
         if (d->warning[mjWARN_BADQACC].number != bad_qacc_seen)
             throw std::runtime_error(
                 "twin: the simulation diverged (MuJoCo bad qacc) at t = " + std::to_string(d->time) + " s");
@@ -144,6 +184,7 @@ Twin::Twin(const TwinOptions& options) : impl_(std::make_unique<Impl>()) {
     s.floor_geom = id_of(m, mjOBJ_GEOM, "floor");
     if (!options.fixed_base) s.root_q = m->jnt_qposadr[id_of(m, mjOBJ_JOINT, "root")];
     s.apply_variation();
+    s.battery = BatteryPack(options.battery);
     mj_forward(s.m, s.d);
     for (int ch = 0; ch < kChannels; ++ch) s.current[ch] = s.spec[ch].idle_ma;
 }
@@ -214,6 +255,7 @@ void Twin::reset_pose(double x_mm, double y_mm, double heading_rad, double settl
         root[2] -= lowest - s.opt.body.foot_radius_mm * 1e-3 - 0.0005;  // feet 0.5 mm above the floor
     }
     mj_forward(m, d);
+    s.push_until = -1;
     s.t_goal = 0;
     s.bad_qacc_seen = d->warning[mjWARN_BADQACC].number;
     step(settle_s);
@@ -275,6 +317,33 @@ double Twin::shunt_voltage_mv() const { return impl_->total_current_ma() * impl_
 double Twin::power_mw() const { return impl_->bus_v() * impl_->total_current_ma(); }
 double Twin::energy_j() const { return impl_->energy_j; }
 double Twin::charge_mas() const { return impl_->charge_mas; }
+
+double Twin::battery_soc() const { return impl_->battery.enabled() ? impl_->battery.soc() : 1.0; }
+double Twin::battery_used_mah() const { return impl_->battery.used_mah(); }
+double Twin::battery_voltage_v() const { return impl_->source_v(); }
+void Twin::swap_battery() { impl_->battery.swap(); }
+
+void Twin::jam_servo(int channel, bool jammed) {
+    if (channel < 0 || channel >= kChannels)
+        throw std::out_of_range("twin: servo channel " + std::to_string(channel) + " is not in [0, 8]");
+    Impl& s = *impl_;
+    if (jammed && !s.jammed[channel]) s.jam_q[channel] = s.d->qpos[s.qadr[channel]];
+    s.jammed[channel] = jammed;
+}
+
+bool Twin::servo_jammed(int channel) const { return impl_->jammed.at(channel); }
+
+void Twin::push(double impulse_ns, double direction_rad, double duration_s) {
+    if (!(std::isfinite(impulse_ns) && impulse_ns >= 0 && std::isfinite(direction_rad) && std::isfinite(duration_s) &&
+          duration_s > 0))
+        throw std::invalid_argument("twin: push needs a finite impulse >= 0, a direction and a duration > 0");
+    Impl& s = *impl_;
+    if (s.root_q < 0) throw std::logic_error("twin: push needs a free body (fixed_base is set)");
+    const double f = impulse_ns / duration_s / 2;  // each half
+    s.push_fx = f * std::cos(direction_rad);
+    s.push_fy = f * std::sin(direction_rad);
+    s.push_until = s.d->time + duration_s;
+}
 
 std::array<double, 9> Twin::joint_angles_rad() const {
     std::array<double, 9> a{};

@@ -83,6 +83,26 @@ public:
     double energy_j() const;
     double charge_mas() const;
 
+    // The battery (TwinOptions.battery): its state of charge, the charge drawn since the last
+    // swap, and its terminal voltage (before the tether and the shunt: what a board powered
+    // from the pack sees). Without a battery: soc 1, 0 mAh, the supply's voltage_v.
+    double battery_soc() const;
+    double battery_used_mah() const;
+    double battery_voltage_v() const;
+    void swap_battery();  // a fresh pack (BatterySpec.initial_soc)
+
+    // Faults. A jammed servo's gear train is seized: the joint is held at the angle it had when
+    // it jammed (put back there, at rest, before every physics step) while the servo's position
+    // loop keeps driving its motor against it, so it draws up to its stall current. Stays jammed
+    // through reset_pose until jam_servo(channel, false).
+    void jam_servo(int channel, bool jammed);
+    bool servo_jammed(int channel) const;
+    // A horizontal push on the body: impulse_ns (N s) spread evenly over duration_s, towards
+    // direction_rad (arena frame, from +x counter-clockwise), applied half to each body half at
+    // the height of the LED (above the centres of mass, so it tips the robot as well as
+    // shoving it). reset_pose cancels a push still under way.
+    void push(double impulse_ns, double direction_rad, double duration_s = 0.05);
+
     // Joint angles (rad, leg frame / back convention of twin_options.h) and the torques the
     // servos apply, in channel order.
     std::array<double, 9> joint_angles_rad() const;

@@ -5,6 +5,7 @@
 
 #include "core/defaults.h"
 #include "core/types.h"
+#include "twin/battery.h"
 #include "twin/servo_model.h"
 
 namespace gl::twin {
@@ -58,7 +59,8 @@ struct SpringShaft {
 };
 
 // The servo supply as the INA219 sees it: a source of fixed voltage behind a resistance (the
-// tether and connectors) and the INA219's shunt.
+// tether and connectors) and the INA219's shunt. With TwinOptions.battery the source is that
+// pack (battery.h) instead of voltage_v.
 struct PowerSupply {
     double voltage_v = 5.0;
     double source_resistance_ohm = 0.15;
@@ -90,6 +92,7 @@ struct TwinOptions {
     ContactParams contact;
     SpringShaft shaft;
     PowerSupply supply;
+    BatterySpec battery;  // capacity 0 (default): the ideal source of `supply`
     ArenaWalls walls;
     ServoSpec leg_servo = ServoSpec::mg90s();
     ServoSpec back_servo = ServoSpec::vex393_5v();
