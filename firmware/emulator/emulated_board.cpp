@@ -42,7 +42,7 @@ EmulatedBoard::EmulatedBoard(const EmulatorOptions& options, std::shared_ptr<Byt
 EmulatedBoard::~EmulatedBoard() = default;
 
 void EmulatedBoard::boot() {
-    if (fw_) return;
+    if (fw_ || !powered_) return;
     const uint64_t now = clock_.now_us();
     update_devices(now);
     fw_ = factory_(board_);
@@ -57,7 +57,15 @@ void EmulatedBoard::reset(hal::ResetCause cause) {
     uart_.clear();
     system_.set_reset_cause(cause);
     ++resets_;
+    powered_ = true;
     boot();
+}
+
+void EmulatedBoard::power_off() {
+    fw_.reset();
+    servos_.all_limp();
+    uart_.clear();
+    powered_ = false;
 }
 
 void EmulatedBoard::update_devices(uint64_t now_us) {
@@ -68,6 +76,10 @@ void EmulatedBoard::update_devices(uint64_t now_us) {
 
 void EmulatedBoard::loop_once(uint64_t now_us) {
     update_devices(now_us);
+    if (!fw_) {  // no power
+        uart_.clear();
+        return;
+    }
     fw_->poll();
     ++polls_;
     if (now_us >= next_tick_us_) {
@@ -85,6 +97,15 @@ void EmulatedBoard::advance_us(uint64_t dt) {
         throw std::logic_error("EmulatedBoard::advance_us needs a stepped clock (this board runs in realtime)");
     boot();
     const uint64_t end = clock_.now_us() + dt;
+    if (!powered_) {
+        while (clock_.now_us() < end) {
+            const uint64_t next = std::min(clock_.now_us() + options_.poll_interval_us, end);
+            clock_.advance_us(next - clock_.now_us());
+            update_devices(next);
+            uart_.clear();
+        }
+        return;
+    }
     while (clock_.now_us() < end) {
         const uint64_t now = clock_.now_us();
         // The next main-loop pass: one poll interval on, but never past a due tick or the end.

@@ -46,8 +46,14 @@ public:
     void advance_us(uint64_t dt);
     // Realtime clock only: runs until stop becomes true.
     void run_realtime(const std::atomic<bool>& stop);
-    // Resets the MCU: outputs off, UART rings emptied, firmware rebuilt, begin() again.
+    // Resets the MCU: outputs off, UART rings emptied, firmware rebuilt, begin() again. On a
+    // board without power it is the power coming back (with that cause).
     void reset(hal::ResetCause cause);
+    // The board loses its supply: the firmware stops, the outputs go off, the UART rings are
+    // emptied. advance_us then only moves the clock, the servo shafts, the sensor and the wire
+    // (bytes from the host are lost) until reset() powers it up again.
+    void power_off();
+    bool powered() const { return powered_; }
 
     uint64_t now_us() const { return clock_.now_us(); }
     bool booted() const { return fw_ != nullptr; }
@@ -98,6 +104,7 @@ private:
     uint64_t polls_ = 0;
     uint64_t resets_ = 0;
     uint64_t late_ticks_ = 0;
+    bool powered_ = true;
 };
 
 }  // namespace gl::emu

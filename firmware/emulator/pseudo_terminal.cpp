@@ -45,24 +45,27 @@ PseudoTerminal::PseudoTerminal(const std::string& symlink_path) {
         if (inotify_ < 0) throw sys_error("inotify_init1");
         if (inotify_add_watch(inotify_, name, IN_OPEN | IN_CLOSE) < 0)
             throw sys_error("inotify_add_watch " + slave_path_);
-        if (!symlink_path.empty()) {
-            struct stat st {};
-            if (lstat(symlink_path.c_str(), &st) == 0) {
-                if (!S_ISLNK(st.st_mode))
-                    throw std::runtime_error("pty: --symlink " + symlink_path +
-                                             " exists and is not a symlink; not replacing it");
-                if (::unlink(symlink_path.c_str()) != 0) throw sys_error("unlink old symlink " + symlink_path);
-            }
-            if (::symlink(name, symlink_path.c_str()) != 0)
-                throw sys_error("symlink " + symlink_path + " -> " + slave_path_);
-            symlink_path_ = symlink_path;
-        }
+        if (!symlink_path.empty()) set_symlink(symlink_path);
     } catch (...) {
         if (inotify_ >= 0) ::close(inotify_);
         if (own_slave_ >= 0) ::close(own_slave_);
         ::close(master_);
         throw;
     }
+}
+
+void PseudoTerminal::set_symlink(const std::string& symlink_path) {
+    struct stat st {};
+    if (lstat(symlink_path.c_str(), &st) == 0) {
+        if (!S_ISLNK(st.st_mode))
+            throw std::runtime_error("pty: --symlink " + symlink_path +
+                                     " exists and is not a symlink; not replacing it");
+        if (::unlink(symlink_path.c_str()) != 0) throw sys_error("unlink old symlink " + symlink_path);
+    }
+    if (::symlink(slave_path_.c_str(), symlink_path.c_str()) != 0)
+        throw sys_error("symlink " + symlink_path + " -> " + slave_path_);
+    if (!symlink_path_.empty() && symlink_path_ != symlink_path) ::unlink(symlink_path_.c_str());
+    symlink_path_ = symlink_path;
 }
 
 PseudoTerminal::~PseudoTerminal() {

@@ -25,6 +25,10 @@ public:
     PseudoTerminal(const PseudoTerminal&) = delete;
     PseudoTerminal& operator=(const PseudoTerminal&) = delete;
 
+    // Makes (or replaces, as the constructor does) the symlink to the slave; the destructor
+    // removes it.
+    void set_symlink(const std::string& symlink_path);
+
     const std::string& slave_path() const { return slave_path_; }
     const std::string& symlink_path() const { return symlink_path_; }
     int master_fd() const { return master_; }

@@ -58,6 +58,8 @@ public:
     void clear();
     void set_faults(const ByteFaultConfig& rx, const ByteFaultConfig& tx);
     const UartCounters& counters() const { return counters_; }
+    const ByteFaults& rx_faults() const { return rx_faults_; }  // host -> board: dropped(), corrupted()
+    const ByteFaults& tx_faults() const { return tx_faults_; }  // board -> host
     size_t tx_pending() const { return tx_.size(); }
     size_t rx_pending() const { return rx_.size(); }
 

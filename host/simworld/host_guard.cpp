@@ -10,14 +10,19 @@
 namespace gl::simworld {
 
 size_t CountingTransport::read_some(uint8_t* buf, size_t max) {
+    if (!pty_) return 0;
     const size_t n = pty_->read_some(buf, max);
     rx_ += n;
     return n;
 }
 
-size_t CountingTransport::write_some(const uint8_t* buf, size_t n) { return pty_->write_some(buf, n); }
+size_t CountingTransport::write_some(const uint8_t* buf, size_t n) { return pty_ ? pty_->write_some(buf, n) : 0; }
 
-void CountingTransport::service() { pty_->service(); }
+void CountingTransport::service() {
+    if (pty_) pty_->service();
+}
+
+int CountingTransport::master_fd() const { return pty_ ? pty_->master_fd() : -1; }
 
 HostSilenceGuard::HostSilenceGuard(double guard_ms, double guard_wait_s, CountingTransport& transport,
                                    const std::atomic<bool>& stop)
@@ -54,7 +59,7 @@ bool HostSilenceGuard::wait_for_host(LoopStats& stats) {
     while (!stop_.load()) {
         const double left = guard_wait_s_ - waited_s();
         if (left <= 0) break;
-        pollfd p{transport_.pty().master_fd(), POLLIN, 0};
+        pollfd p{transport_.master_fd(), POLLIN, 0};  // -1 (unplugged): poll only waits
         const int r = ::poll(&p, 1, std::max(1, std::min(50, static_cast<int>(left * 1000))));
         if (r > 0 && (p.revents & POLLIN)) {
             got = true;

@@ -7,7 +7,7 @@
 // failsafe. guard_ms = 0 turns the guard off.
 //
 // Threads: the loop thread only (CountingTransport is read inside board.advance_us on that
-// thread), so there is no lock.
+// thread, and plugged and unplugged by the fault injector there), so there is no lock.
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -22,7 +22,8 @@ class PseudoTerminal;
 
 namespace gl::simworld {
 
-// The pty, counting the bytes the host sent.
+// The pty, counting the bytes the host sent. Unplugged (no pty: a replug fault), nothing comes
+// in and what the board sends is lost.
 class CountingTransport final : public emu::ByteTransport {
 public:
     explicit CountingTransport(std::shared_ptr<emu::PseudoTerminal> pty) : pty_(std::move(pty)) {}
@@ -30,7 +31,10 @@ public:
     size_t write_some(const uint8_t* buf, size_t n) override;
     void service() override;
     uint64_t rx_bytes() const { return rx_; }
-    emu::PseudoTerminal& pty() { return *pty_; }
+    void plug(std::shared_ptr<emu::PseudoTerminal> pty) { pty_ = std::move(pty); }
+    void unplug() { pty_.reset(); }                                // the pty is closed (the host's end hangs up)
+    const emu::PseudoTerminal* pty() const { return pty_.get(); }  // null while unplugged
+    int master_fd() const;                                         // -1 while unplugged
 
 private:
     std::shared_ptr<emu::PseudoTerminal> pty_;

@@ -14,13 +14,15 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 }  // namespace
 
 LockstepLoop::LockstepLoop(const SimWorldOptions& options, emu::EmulatedBoard& board, twin::Twin& twin,
-                           HostSilenceGuard& guard, Experimenter& experimenter, VisionPipeline* vision,
-                           PoseQueue& poses, VirtualClock& clock, LoopReport& report, const std::atomic<bool>& stop)
+                           HostSilenceGuard& guard, Experimenter& experimenter, FaultInjector& faults,
+                           VisionPipeline* vision, PoseQueue& poses, VirtualClock& clock, LoopReport& report,
+                           const std::atomic<bool>& stop)
     : opt_(options),
       board_(board),
       twin_(twin),
       guard_(guard),
       experimenter_(experimenter),
+      faults_(faults),
       vision_(vision),
       poses_(poses),
       clock_(clock),
@@ -34,7 +36,20 @@ void LockstepLoop::apply_reset() {
     if (experimenter_.apply_pending(stats_)) report_.publish_led(twin_.led_pose());
 }
 
-void LockstepLoop::publish_stats() { report_.publish_stats(stats_); }
+void LockstepLoop::apply_operator() { faults_.apply_requests(board_.now_us() * 1e-6, stats_); }
+
+void LockstepLoop::publish_stats() {
+    const auto& uart = board_.uart();
+    stats_.to_board_dropped = uart.rx_faults().dropped();
+    stats_.to_board_corrupted = uart.rx_faults().corrupted();
+    stats_.to_host_dropped = uart.tx_faults().dropped();
+    stats_.to_host_corrupted = uart.tx_faults().corrupted();
+    stats_.battery_soc = twin_.battery_soc();
+    stats_.battery_used_mah = twin_.battery_used_mah();
+    stats_.battery_v = twin_.battery_voltage_v();
+    stats_.bus_v = twin_.bus_voltage_v();
+    report_.publish_stats(stats_);
+}
 
 void LockstepLoop::run() {
     guard_.begin(board_.now_us());
@@ -55,6 +70,7 @@ void LockstepLoop::run() {
         twin_.step(opt_.timestep_s);
         current_ma_ = twin_.servo_current_ma();
         board_.ina219().set_supply_v(static_cast<float>(twin_.bus_voltage_v()));
+        faults_.after_step(now * 1e-6, stats_);
         const auto t2 = Clock::now();
         stats_.board_s += seconds(t1 - t0);
         stats_.physics_s += seconds(t2 - t1);
@@ -65,7 +81,7 @@ void LockstepLoop::run() {
             if (t + 1e-9 >= next_frame_k * vision_->frame_period_s()) {
                 const twin::LedPose p = twin_.led_pose();
                 report_.publish_led(p);
-                const double spent = vision_->submit({t, p.x_mm, p.y_mm});
+                const double spent = vision_->submit({t, p.x_mm, p.y_mm, faults_.camera_blind(t)});
                 (vision_->threaded() ? stats_.vision_wait_s : stats_.vision_inline_s) += spent;
                 ++next_frame_k;
             }

@@ -3,8 +3,9 @@
 //   board.advance_us(step) -> commanded pulses -> twin.set_servo_pulses -> twin.step ->
 //   twin current and bus voltage -> the emulated INA219 (so the firmware's W is the twin's energy);
 // at the first step at or after every camera period k / fps, the twin's LED goes to the vision
-// pipeline as a frame job. Before each step a pending reset is carried out and the host-silence
-// guard may hold the clock back; realtime paces board time to the wall clock; every 64 steps the
+// pipeline as a frame job (a blank one while a camera fault blinds it). Before each step a
+// pending reset is carried out and the host-silence guard may hold the clock back; after it the
+// fault injector acts; realtime paces board time to the wall clock; every 64 steps the
 // experimenter checks the robot and the counters are published.
 //
 // Threads: run() on the loop thread; apply_reset() there too, or from the owner while the loop
@@ -18,6 +19,7 @@
 #include <cstdint>
 
 #include "simworld/experimenter.h"
+#include "simworld/fault_injector.h"
 #include "simworld/host_guard.h"
 #include "simworld/pose_queue.h"
 #include "simworld/sim_stats.h"
@@ -32,12 +34,13 @@ public:
     // vision: nullptr with the camera off. stop: the world's stop request. Takes over the
     // board's INA219 current source (the twin's servo current).
     LockstepLoop(const SimWorldOptions& options, emu::EmulatedBoard& board, twin::Twin& twin, HostSilenceGuard& guard,
-                 Experimenter& experimenter, VisionPipeline* vision, PoseQueue& poses, VirtualClock& clock,
-                 LoopReport& report, const std::atomic<bool>& stop);
+                 Experimenter& experimenter, FaultInjector& faults, VisionPipeline* vision, PoseQueue& poses,
+                 VirtualClock& clock, LoopReport& report, const std::atomic<bool>& stop);
 
-    void run();            // until stop is set; throws what the board, the twin or the inline vision throw
-    void apply_reset();    // a pending experimenter request, then the new LED pose published
-    void publish_stats();  // the counters to the LoopReport
+    void run();             // until stop is set; throws what the board, the twin or the inline vision throw
+    void apply_reset();     // a pending experimenter request, then the new LED pose published
+    void apply_operator();  // the operator's pending battery swaps
+    void publish_stats();   // the counters (and the supply's state) to the LoopReport
 
 private:
     const SimWorldOptions& opt_;
@@ -45,6 +48,7 @@ private:
     twin::Twin& twin_;
     HostSilenceGuard& guard_;
     Experimenter& experimenter_;
+    FaultInjector& faults_;
     VisionPipeline* vision_;
     PoseQueue& poses_;
     VirtualClock& clock_;

@@ -17,7 +17,7 @@ bool PoseQueue::next(vision::PoseSample& out, double timeout_s) {
             samples_.pop_front();
             return true;
         }
-        if (closed_ || !open_) return false;
+        if (closed_ || !open_ || failed_) return false;
         // No sample will come for times up to the deadline once the vision has done a frame
         // past it (frames are processed in order); without a camera, once the clock passed it.
         if (camera_ ? done_t_ >= deadline : clock_.now_s() >= deadline) return false;
@@ -33,7 +33,7 @@ void PoseQueue::flush() {
 
 void PoseQueue::push(double t_s, const vision::PoseSample& sample) {
     std::lock_guard l(m_);
-    if (t_s >= flush_t_) {
+    if (t_s >= flush_t_ && !failed_) {
         samples_.push_back(sample);
         while (samples_.size() > max_queued_) {
             samples_.pop_front();
@@ -57,6 +57,45 @@ void PoseQueue::close() {
         closed_ = true;
     }
     cv_.notify_all();
+}
+
+void PoseQueue::skip(double t_s) {
+    {
+        std::lock_guard l(m_);
+        done_t_ = t_s;
+    }
+    cv_.notify_all();
+}
+
+void PoseQueue::fail(double reopen_after_s) {
+    {
+        std::lock_guard l(m_);
+        failed_ = true;
+        reopen_after_ = reopen_after_s;
+        samples_.clear();
+    }
+    cv_.notify_all();
+}
+
+bool PoseQueue::failed() const {
+    std::lock_guard l(m_);
+    return failed_;
+}
+
+bool PoseQueue::reopen() {
+    std::lock_guard l(m_);
+    if (!failed_) return true;
+    const double now = clock_.now_s();
+    if (now < reopen_after_) return false;
+    failed_ = false;
+    flush_t_ = now;  // a reopened capture starts with new frames
+    reopens_.push_back(now);
+    return true;
+}
+
+std::vector<double> PoseQueue::reopen_times() const {
+    std::lock_guard l(m_);
+    return reopens_;
 }
 
 uint64_t PoseQueue::dropped() const {

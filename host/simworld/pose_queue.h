@@ -5,11 +5,16 @@
 // after close() (at once, so no caller waits on a stopped world). flush() drops the queued
 // samples and those of frames still in the pipeline that were taken before it. At most
 // max_queued samples are kept (a host not reading loses the oldest).
+// A camera fault: skip() marks a frame time with no frame (a stopped camera: next() then times
+// out in virtual time as without a sample); fail() is a capture that failed (next() returns
+// false at once, queued samples are dropped) until reopen() succeeds, which it does once the
+// clock has reached the time fail() gave.
 //
 // Threads: push() from the vision side (the vision thread, or the loop thread when the vision
 // runs inline); clock_moved() from the loop thread (camera off); next() and flush() from host
 // threads; open() and close() from SimWorld's start(), stop() and failure path; dropped() from
-// stats(). All the state is guarded by m_; cv_ wakes next() for a new sample, a moved clock or
+// stats(); skip() from the vision side, fail() from the loop thread, reopen(), failed() and
+// reopen_times() from any thread. All the state is guarded by m_; cv_ wakes next() for a new sample, a moved clock or
 // the end of the stream.
 #pragma once
 #include <condition_variable>
@@ -18,6 +23,7 @@
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <vector>
 
 #include "simworld/virtual_clock.h"
 #include "vision/pose_stream.h"
@@ -40,6 +46,12 @@ public:
     void close();              // the world stopped or failed: next() returns what is queued, then false
     uint64_t dropped() const;  // samples lost to the max_queued limit
 
+    void skip(double t_s);             // the frame of virtual time t_s did not come
+    void fail(double reopen_after_s);  // the capture failed; reopen() works from that virtual time
+    bool failed() const;
+    bool reopen();                             // true: the capture works (again); false: still gone
+    std::vector<double> reopen_times() const;  // virtual times of the successful reopens
+
 private:
     static constexpr double kNever = -std::numeric_limits<double>::infinity();
 
@@ -53,6 +65,9 @@ private:
     double done_t_ = kNever;   // virtual time of the last frame processed
     bool open_ = false, closed_ = false;
     uint64_t dropped_ = 0;
+    bool failed_ = false;
+    double reopen_after_ = 0;
+    std::vector<double> reopens_;
 };
 
 }  // namespace gl::simworld

@@ -1,5 +1,7 @@
 #include "simworld/sim_stats.h"
 
+#include <algorithm>
+
 namespace gl::simworld {
 
 void LoopReport::publish_stats(const LoopStats& s) {
@@ -22,8 +24,8 @@ twin::LedPose LoopReport::led() const {
     return led_;
 }
 
-SimStats sim_stats(const LoopStats& l, const VisionCounts& v, uint64_t dropped_poses, double sim_time_s,
-                   double wall_s) {
+SimStats sim_stats(const LoopStats& l, const VisionCounts& v, uint64_t dropped_poses,
+                   const std::vector<double>& camera_reopens, double sim_time_s, double wall_s) {
     SimStats s;
     s.sim_time_s = sim_time_s;
     s.wall_s = wall_s;
@@ -48,6 +50,28 @@ SimStats sim_stats(const LoopStats& l, const VisionCounts& v, uint64_t dropped_p
     s.render_ms = v.frames ? 1000 * v.render_s / v.frames : 0;
     s.track_ms = v.frames ? 1000 * v.track_s / v.frames : 0;
     s.dropped_poses = dropped_poses;
+    s.battery_swaps = l.battery_swaps;
+    s.brownouts = l.brownouts;
+    s.board_resets = l.board_resets;
+    s.unplugs = l.unplugs;
+    s.replugs = l.replugs;
+    s.camera_stops = l.camera_stops;
+    s.camera_gone = l.camera_gone;
+    s.camera_reopens = camera_reopens.size();
+    s.jams = l.jams;
+    s.pushes = l.pushes;
+    s.to_board_dropped = l.to_board_dropped;
+    s.to_board_corrupted = l.to_board_corrupted;
+    s.to_host_dropped = l.to_host_dropped;
+    s.to_host_corrupted = l.to_host_corrupted;
+    s.battery_soc = l.battery_soc;
+    s.battery_used_mah = l.battery_used_mah;
+    s.battery_v = l.battery_v;
+    s.bus_v = l.bus_v;
+    s.faults = l.faults;
+    for (double t : camera_reopens) s.faults.push_back({FaultKind::camera_reopen, t, 0});
+    std::stable_sort(s.faults.begin(), s.faults.end(),
+                     [](const FaultEvent& a, const FaultEvent& b) { return a.t_s < b.t_s; });
     return s;
 }
 

@@ -9,10 +9,11 @@
 // running), read by any thread; its one mutex m_ guards both.
 // VisionCounts: the vision pipeline's frame counts, kept under the pipeline's lock.
 // sim_stats(): SimWorld::stats(), the published counters put together with the vision's frame
-// counts and the pose queue's drops.
+// counts and the pose queue's drops and camera reopens.
 #pragma once
 #include <cstdint>
 #include <mutex>
+#include <vector>
 
 #include "simworld/sim_world.h"
 #include "twin/twin.h"
@@ -24,6 +25,12 @@ struct LoopStats {
     double board_s = 0, physics_s = 0, vision_inline_s = 0, vision_wait_s = 0, guard_wait_s = 0, pace_wait_s = 0;
     uint64_t guard_waits = 0, guard_timeouts = 0, host_bytes = 0, resets = 0, recenters = 0;
     bool fallen = false;
+    // The fault injector's (SimStats has their meaning).
+    uint64_t battery_swaps = 0, brownouts = 0, board_resets = 0, unplugs = 0, replugs = 0, camera_stops = 0,
+             camera_gone = 0, jams = 0, pushes = 0;
+    uint64_t to_board_dropped = 0, to_board_corrupted = 0, to_host_dropped = 0, to_host_corrupted = 0;
+    std::vector<FaultEvent> faults;
+    double battery_soc = 1, battery_used_mah = 0, battery_v = 0, bus_v = 0;
 };
 
 struct VisionCounts {
@@ -45,7 +52,7 @@ private:
 };
 
 // sim_time_s: board time; wall_s: wall time since start() (0 before).
-SimStats sim_stats(const LoopStats& loop, const VisionCounts& vision, uint64_t dropped_poses, double sim_time_s,
-                   double wall_s);
+SimStats sim_stats(const LoopStats& loop, const VisionCounts& vision, uint64_t dropped_poses,
+                   const std::vector<double>& camera_reopens, double sim_time_s, double wall_s);
 
 }  // namespace gl::simworld

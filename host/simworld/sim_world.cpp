@@ -2,6 +2,7 @@
 //   lockstep_loop    the loop thread: board, twin and INA219 in lock step, frame timing, pacing
 //   host_guard       the host-silence guard on the loop's clock (and the byte-counting pty)
 //   experimenter     carrying the robot back to a pose (on request, auto recenter)
+//   fault_injector   the fault plan (sim_faults.h) acting on board, pty, twin and camera
 //   vision_pipeline  virtual camera + tracker, inline or on the vision thread
 //   pose_queue       the PoseStream of tracked samples, in virtual time
 //   virtual_clock    board time for every thread
@@ -24,6 +25,7 @@
 #include "emulated_board.h"
 #include "pseudo_terminal.h"
 #include "simworld/experimenter.h"
+#include "simworld/fault_injector.h"
 #include "simworld/host_guard.h"
 #include "simworld/lockstep_loop.h"
 #include "simworld/pose_queue.h"
@@ -61,6 +63,7 @@ twin::TwinOptions twin_options(const SimWorldOptions& o) {
     t.timestep_s = o.timestep_s;
     t.seed = o.seed;
     t.walls.enabled = o.walls;
+    t.battery = o.faults.battery;
     return t;
 }
 
@@ -73,6 +76,9 @@ emu::EmulatorOptions board_options(const SimWorldOptions& o) {
     e.power.seed = o.seed;
     e.shunt_ohm = static_cast<float>(o.twin.supply.shunt_ohm);
     e.uart.baud = o.baud;
+    const SimFaultOptions& f = o.faults;
+    e.uart.rx_faults = {f.to_board_drop, f.to_board_corrupt, o.seed * 2 + 1};
+    e.uart.tx_faults = {f.to_host_drop, f.to_host_corrupt, o.seed * 2 + 2};
     return e;
 }
 
@@ -107,19 +113,19 @@ struct SimWorld::Impl {
     explicit Impl(const SimWorldOptions& o)
         : opt(o),
           arena(load_arena_or_default(o.arena_file)),
-          pty(std::make_shared<emu::PseudoTerminal>(o.pty_symlink)),
-          transport(std::make_shared<CountingTransport>(pty)),
+          transport(std::make_shared<CountingTransport>(std::make_shared<emu::PseudoTerminal>(o.pty_symlink))),
           board(std::make_unique<emu::EmulatedBoard>(board_options(o), transport)),
           twin(std::make_unique<twin::Twin>(twin_options(o))),
           poses(clock, o.camera.enabled, o.max_queued_poses),
           experimenter(opt, arena, *board, *twin),
+          faults(opt, *board, *twin, *transport, poses),
           guard(o.guard_ms, o.guard_wait_s, *transport, stop_req) {
         check_timestep(o.timestep_s);
         if (o.camera.enabled)
             vision = std::make_unique<VisionPipeline>(arena, o.camera, o.seed, o.vision_thread, poses,
                                                       [this](const std::string& why) { fail(why); });
-        loop = std::make_unique<LockstepLoop>(opt, *board, *twin, guard, experimenter, vision.get(), poses, clock,
-                                              report, stop_req);
+        loop = std::make_unique<LockstepLoop>(opt, *board, *twin, guard, experimenter, faults, vision.get(), poses,
+                                              clock, report, stop_req);
     }
 
     // The loop or the vision thread died: the world stops, and poses().next() returns false.
@@ -141,8 +147,7 @@ struct SimWorld::Impl {
 
     SimWorldOptions opt;
     vision::ArenaSpec arena;
-    std::shared_ptr<emu::PseudoTerminal> pty;
-    std::shared_ptr<CountingTransport> transport;
+    std::shared_ptr<CountingTransport> transport;  // over the pty (the fault injector may replace it)
     std::unique_ptr<emu::EmulatedBoard> board;
     std::unique_ptr<twin::Twin> twin;
     std::atomic<bool> stop_req{false};
@@ -150,6 +155,7 @@ struct SimWorld::Impl {
     LoopReport report;
     PoseQueue poses;
     Experimenter experimenter;
+    FaultInjector faults;
     HostSilenceGuard guard;
     std::unique_ptr<VisionPipeline> vision;  // null: camera off
     std::unique_ptr<LockstepLoop> loop;
@@ -190,7 +196,8 @@ bool SimWorld::running() const { return impl_->loop_thread.joinable() && !impl_-
 
 std::string SimWorld::error() const { return impl_->error.get(); }
 
-std::string SimWorld::port_path() const { return impl_->pty->slave_path(); }
+std::string SimWorld::port_path() const { return impl_->faults.port_path(); }
+std::vector<link::PortInfo> SimWorld::ports() const { return impl_->faults.ports(); }
 vision::PoseStream& SimWorld::poses() { return impl_->poses; }
 double SimWorld::time_s() const { return impl_->clock.now_s(); }
 
@@ -208,6 +215,14 @@ void SimWorld::reset_robot(double x_mm, double y_mm, double heading_rad) {
     if (!running()) impl_->loop->apply_reset();
 }
 
+void SimWorld::swap_battery() {
+    impl_->faults.request_swap();
+    if (!running()) impl_->loop->apply_operator();
+}
+
+bool SimWorld::camera_failed() const { return impl_->poses.failed(); }
+bool SimWorld::reopen_camera() { return impl_->poses.reopen(); }
+
 twin::LedPose SimWorld::led_truth() const { return impl_->report.led(); }
 
 void SimWorld::on_frame(std::function<void(const FrameRecord&)> cb) {
@@ -218,7 +233,7 @@ void SimWorld::on_frame(std::function<void(const FrameRecord&)> cb) {
 SimStats SimWorld::stats() const {
     const auto& w = *impl_;
     return sim_stats(w.report.stats(), w.vision ? w.vision->counts() : VisionCounts{}, w.poses.dropped(),
-                     w.clock.now_s(), w.started ? seconds_since(w.wall0) : 0);
+                     w.poses.reopen_times(), w.clock.now_s(), w.started ? seconds_since(w.wall0) : 0);
 }
 
 twin::Twin& SimWorld::twin() { return *impl_->twin; }

@@ -29,8 +29,11 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
+#include "link/port_list.h"
+#include "simworld/sim_faults.h"
 #include "twin/twin.h"
 #include "twin/twin_options.h"
 #include "vision/pose_stream.h"
@@ -83,6 +86,11 @@ struct SimWorldOptions {
     std::string pty_symlink;         // optional symlink to the pty slave
     uint32_t baud = 115200;          // emulated line rate (0 = ideal wire)
     size_t max_queued_poses = 4096;  // oldest samples are dropped beyond this (a host not reading)
+    SimFaultOptions faults;          // none by default (sim_faults.h)
+    // How the board's port lists (ports()): an Arduino Uno's USB VID/PID, and a serial number
+    // (empty: 20 hex digits from the seed, like an Uno's).
+    int usb_vid = 0x2341, usb_pid = 0x0043;
+    std::string usb_serial;
 };
 
 // One camera frame: what the tracker reported and where the twin's LED really was.
@@ -117,6 +125,21 @@ struct SimStats {
     uint64_t resets = 0;          // robot put back at a pose (reset_robot or auto recenter)
     uint64_t recenters = 0;       // ... of them by auto_recenter
     bool fallen = false;          // the twin's fallen() at the last check (every 64 steps)
+    // Faults (SimWorldOptions::faults) and operator actions: how many, and each with its time.
+    uint64_t battery_swaps = 0;
+    uint64_t brownouts = 0;
+    uint64_t board_resets = 0;  // scheduled resets (brown-outs and power cycles not included)
+    uint64_t unplugs = 0, replugs = 0;
+    uint64_t camera_stops = 0, camera_gone = 0, camera_reopens = 0;
+    uint64_t jams = 0, pushes = 0;
+    uint64_t to_board_dropped = 0, to_board_corrupted = 0;  // bytes, host -> board
+    uint64_t to_host_dropped = 0, to_host_corrupted = 0;    // bytes, board -> host
+    std::vector<FaultEvent> faults;                         // in board time order
+    // The supply at the last publication (every 64 steps).
+    double battery_soc = 1;       // 1 without a battery
+    double battery_used_mah = 0;  // since the last swap
+    double battery_v = 0;         // the pack's terminal voltage (the ideal supply's without one)
+    double bus_v = 0;             // the INA219's bus voltage
 };
 
 class SimWorld {
@@ -132,9 +155,15 @@ public:
     // An exception thrown in the loop (e.g. a diverging simulation) stops the world; its text.
     std::string error() const;
 
-    std::string port_path() const;  // pty slave path: gl::link::ClientOptions::port
-    vision::PoseStream& poses();    // tracked LED positions, time base = time_s()
-    double time_s() const;          // virtual (board) time since start()
+    // pty slave path: gl::link::ClientOptions::port. A replug fault changes it; empty while
+    // the cable is out.
+    std::string port_path() const;
+    // The board's port as gl::link::list_ports() would list a real one (path, USB VID/PID,
+    // serial number, board name): one entry, none while the cable is out. A host finds the
+    // board again after a replug by VID/PID and serial number in this list.
+    std::vector<link::PortInfo> ports() const;
+    vision::PoseStream& poses();  // tracked LED positions, time base = time_s()
+    double time_s() const;        // virtual (board) time since start()
     // Blocks until time_s() >= t_s (true) or the world stops / wall_timeout_s passes (false).
     // Note: while the host is silent, the guard throttles the clock; use this with the host
     // keepalive on, or expect the crawl.
@@ -145,6 +174,16 @@ public:
     // centre pulses while limp) and settling settle_s of twin time; board time does not move.
     void reset_robot(double x_mm, double y_mm, double heading_rad);
     void reset_robot() { reset_robot(opt_.start_x_mm, opt_.start_y_mm, opt_.start_heading_rad); }
+
+    // The operator puts a fresh battery in (faults.battery). Thread-safe: done by the loop before
+    // its next step, counted in SimStats::battery_swaps; with faults.board_on_pack the board
+    // restarts (HELLO power_on).
+    void swap_battery();
+    // The camera (faults.camera_gone): true while the capture has failed; reopen_camera() is
+    // the host reopening the device: true when the camera works again (at once when it never
+    // failed), false while it is still gone. Thread-safe. Also poses().
+    bool camera_failed() const;
+    bool reopen_camera();
 
     // Ground truth of the last physics step (thread-safe snapshot).
     twin::LedPose led_truth() const;

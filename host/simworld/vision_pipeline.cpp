@@ -68,6 +68,10 @@ void VisionPipeline::count(const FrameCost& c) {
 double VisionPipeline::submit(const FrameJob& job) {
     const auto t0 = Clock::now();
     if (!threaded_) {
+        if (job.blank) {
+            poses_.skip(job.t_s);
+            return seconds(Clock::now() - t0);
+        }
         const FrameCost c = process(job);
         std::lock_guard l(m_);
         count(c);
@@ -94,11 +98,12 @@ void VisionPipeline::thread_main() {
                 if (jobs_.empty()) return;
                 j = jobs_.front();
             }
-            const FrameCost c = process(j);
+            if (j.blank) poses_.skip(j.t_s);
+            const FrameCost c = j.blank ? FrameCost{} : process(j);
             {
                 std::lock_guard l(m_);
                 jobs_.pop_front();
-                count(c);
+                if (!j.blank) count(c);
             }
             cv_.notify_all();
         }

@@ -35,8 +35,10 @@ class VirtualCamera;
 namespace gl::simworld {
 
 struct FrameJob {
-    double t_s;         // virtual time of the frame
-    double x_mm, y_mm;  // the twin's LED on the floor, arena frame
+    double t_s;          // virtual time of the frame
+    double x_mm, y_mm;   // the twin's LED on the floor, arena frame
+    bool blank = false;  // the camera gave no frame (a camera fault): nothing rendered, the
+                         // pose queue only told the time (PoseQueue::skip), in order
 };
 
 class VisionPipeline {

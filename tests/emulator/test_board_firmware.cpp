@@ -105,3 +105,51 @@ TEST_CASE("in-process: the supply voltage option reaches the firmware's telemetr
     CHECK(uint16_t(t.bus_mv) == doctest::Approx(6000 - 18).epsilon(0.002));
     CHECK(int16_t(t.current_dma) == doctest::Approx(1200).epsilon(0.01));
 }
+
+TEST_CASE("in-process: a board without power is silent and deaf, and comes back with HELLO reset cause brown_out") {
+    emu::EmulatedBoard board{emu::EmulatorOptions{}};
+    SteppedHost c = client_for(board);
+    hello_of(c);
+    board.power_off();
+    CHECK_FALSE(board.powered());
+    CHECK(board.firmware() == nullptr);
+    const uint64_t t0 = board.now_us();
+    c.frames().clear();
+    proto::Frame ping{};
+    ping.type = proto::kPing;
+    ping.seq = c.next_seq();
+    c.send_frame(ping);
+    board.advance_us(500000);
+    CHECK(board.now_us() == t0 + 500000);                                       // the clock runs on
+    CHECK_FALSE(c.wait_for([](const proto::Frame&) { return true; }, 100000));  // nothing answers
+    for (uint8_t ch = 0; ch < hal::kServoCount; ++ch) CHECK(board.servos().commanded_us(ch) == 0);
+    board.reset(hal::ResetCause::brown_out);
+    CHECK(board.powered());
+    const proto::HelloBody h = hello_of(c);
+    CHECK(h.reset_cause == static_cast<uint8_t>(proto::ResetCause::brown_out));
+}
+
+TEST_CASE(
+    "in-process: board-to-host corruption shows as CRC errors in the host's decoder, host-to-board faults as lost commands") {
+    emu::EmulatorOptions opt;
+    opt.uart.tx_faults = {0.0, 0.01, 3};
+    emu::EmulatedBoard board(opt);
+    SteppedHost c = client_for(board);
+    board.advance_us(5000000);  // HELLO, then telemetry every 50 ms
+    c.wait_for([](const proto::Frame&) { return false; }, 2000000);
+    CHECK(board.uart().tx_faults().corrupted() > 5);
+    CHECK(c.stats().crc_errors + c.stats().cobs_errors + c.stats().length_errors > 3);
+    CHECK(c.frames().size() > 20);  // most frames still get through
+
+    emu::EmulatorOptions quiet;
+    quiet.uart.rx_faults = {1.0, 0.0, 3};  // every host byte lost
+    emu::EmulatedBoard deaf(quiet);
+    SteppedHost d = client_for(deaf);
+    hello_of(d);
+    proto::Frame ping{};
+    ping.type = proto::kPing;
+    ping.seq = d.next_seq();
+    proto::Frame reply;
+    CHECK_FALSE(d.command(ping, &reply));
+    CHECK(deaf.uart().rx_faults().dropped() > 0);
+}
