@@ -8,11 +8,14 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "command.h"
 #include "rig_options.h"
 #include "config/config_error.h"
 #include "config/session_file.h"
+#include "config/sim_faults_file.h"
 #include "session/run_session.h"
 #include "rig/rig.h"
 #include "session/session_overrides.h"
@@ -27,6 +30,7 @@ struct TrainArgs {
     std::optional<unsigned long long> seed;
     std::optional<int> generations;
     bool no_report = false;
+    std::vector<std::string> sim_faults;  // --sim-fault KEY=VALUE
 };
 
 gl::trainer::SessionRunner* g_runner = nullptr;
@@ -43,6 +47,9 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->add_option("--seed", a->seed, "override the session's GA seed (also seeds the sim)");
     sub->add_option("--generations", a->generations, "override the number of generations");
     sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
+    sub->add_option("--sim-fault", a->sim_faults,
+                    "sim: a fault to inject, KEY=VALUE of the session file's [sim.faults] table (repeatable, "
+                    "overrides the table; docs/simworld.md)");
     gl::cli::add_rig_options(sub, a->rig);
     sub->callback([a] {
         if (a->out.empty() == a->resume.empty())
@@ -63,6 +70,10 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
         a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);
+        if (!a->sim_faults.empty() && a->rig.robot != "sim")
+            throw std::invalid_argument("--sim-fault needs --robot sim (a real robot brings its own faults)");
+        a->rig.sim_faults = sd->config.sim_faults;
+        gl::config::apply_sim_fault_overrides(a->sim_faults, a->rig.sim_faults);
         std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,
                     static_cast<unsigned long long>(sd->config.ga.seed));
         gl::rig::Rig rig(a->rig);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "config/gene_layout.h"
+#include "config/sim_faults_config.h"
 
 namespace gl::config {
 
@@ -65,6 +66,7 @@ struct SessionConfig {
     GaConfig ga;
     TrialConfig trial;
     FitnessConfig fitness;
+    SimFaultsConfig sim_faults;  // [sim.faults]: what the sim world injects (none by default)
 };
 
 }  // namespace gl::config

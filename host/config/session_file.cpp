@@ -2,6 +2,7 @@
 #include <fstream>
 #include <sstream>
 #include "config/named_gaits.h"
+#include "config/sim_faults_file.h"
 #include "config/toml_reader.h"
 
 namespace gl::config {
@@ -110,6 +111,12 @@ void read_fitness(const TomlReader& r, const toml::table& t, FitnessConfig& f) {
     r.read(t, "min_samples", "fitness", f.min_samples, 2, 1000000);
 }
 
+// [sim]: the sim world's settings (a real robot ignores them).
+void read_sim(const TomlReader& r, const toml::table& t, SessionConfig& c) {
+    r.reject_unknown_keys(t, "sim", {"faults"});
+    if (const auto* f = r.table(t, "faults", "sim")) read_sim_faults(r, *f, "sim.faults", c.sim_faults);
+}
+
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
@@ -126,7 +133,7 @@ SessionConfig load_session_file(const std::string& path) { return load_session_t
 SessionConfig load_session_text(std::string_view text, const std::string& source) {
     TomlReader r(source);
     toml::table root = r.parse(text);
-    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness"});
+    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness", "sim"});
     SessionConfig c;
     r.read(root, "name", "", c.name);
     if (const auto* t = r.table(root, "ga", "")) read_ga(r, *t, c.ga);
@@ -134,6 +141,7 @@ SessionConfig load_session_text(std::string_view text, const std::string& source
     if (const auto* t = r.table(root, "frozen", "")) read_frozen(r, *t, c.space);
     if (const auto* t = r.table(root, "trial", "")) read_trial(r, *t, c.trial);
     if (const auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
+    if (const auto* t = r.table(root, "sim", "")) read_sim(r, *t, c);
     return c;
 }
 

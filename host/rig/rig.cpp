@@ -20,6 +20,44 @@ namespace gl::rig {
 
 std::string default_arena_file() { return std::string(GAITLAB_SOURCE_DIR) + "/config/arena.toml"; }
 
+#if GAITLAB_HAVE_SIMWORLD
+namespace {
+
+simworld::FaultTimes fault_times(const config::FaultTimesConfig& c) { return {c.at_s, c.per_hour}; }
+
+// [sim.faults] (config::SimFaultsConfig) as the sim world's fault plan.
+void apply_sim_faults(const config::SimFaultsConfig& c, simworld::SimWorldOptions& o) {
+    simworld::SimFaultOptions& f = o.faults;
+    f.battery.capacity_mah = c.battery_mah;
+    f.battery.cells = c.battery_cells;
+    f.battery.cell_ohm = c.battery_cell_ohm;
+    f.battery.initial_soc = c.battery_soc;
+    f.battery.board_ma = c.board_ma;
+    f.board_on_pack = c.board_on_pack;
+    f.brownout_v = c.brownout_v;
+    f.camera_stop = fault_times(c.camera_stop);
+    f.camera_stop_s = c.camera_stop_s;
+    f.camera_gone = fault_times(c.camera_gone);
+    f.camera_gone_s = c.camera_gone_s;
+    o.camera.dropout_probability = c.camera_dropout;
+    f.to_board_drop = c.to_board_drop;
+    f.to_board_corrupt = c.to_board_corrupt;
+    f.to_host_drop = c.to_host_drop;
+    f.to_host_corrupt = c.to_host_corrupt;
+    f.board_reset = fault_times(c.reset);
+    f.reset_cause = c.reset_cause == "external" ? hal::ResetCause::external : hal::ResetCause::watchdog;
+    f.replug = fault_times(c.replug);
+    f.replug_gap_s = c.replug_gap_s;
+    f.jam = fault_times(c.jam);
+    f.jam_channel = c.jam_channel;
+    f.jam_s = c.jam_s;
+    f.push = fault_times(c.push);
+    f.push_ns = c.push_ns;
+}
+
+}  // namespace
+#endif
+
 struct Rig::Impl {
 #if GAITLAB_HAVE_SIMWORLD
     std::unique_ptr<simworld::SimWorld> world;
@@ -52,6 +90,7 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         wo.payload_g = spec.payload_g;
         wo.realtime = spec.realtime;
         wo.seed = spec.seed;
+        apply_sim_faults(spec.sim_faults, wo);
         impl_->world = std::make_unique<simworld::SimWorld>(wo);
         impl_->world->start();
         lo.port = impl_->world->port_path();
@@ -110,6 +149,13 @@ std::string Rig::stats() const {
         o << "sim: " << s.sim_time_s << " s virtual in " << s.wall_s << " s wall (x" << s.speedup << "), "
           << s.steps_per_s << " physics steps/s, " << s.frames << " frames (render " << s.render_ms << " ms, track "
           << s.track_ms << " ms per frame)";
+        if (!s.faults.empty()) {
+            o << "; faults:";
+            for (const auto& e : s.faults) o << " " << simworld::fault_kind_name(e.kind) << "@" << e.t_s << "s";
+        }
+        if (s.battery_used_mah > 0 || s.battery_swaps)
+            o << "; battery: " << s.battery_used_mah << " mAh used since the last of " << s.battery_swaps << " swaps, "
+              << s.battery_v << " V";
         return o.str();
     }
 #endif

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "config/sim_faults_config.h"
 #include "core/types.h"
 #include "trainer/robot_interface.h"
 #include "vision/pose_stream.h"
@@ -17,15 +18,16 @@
 namespace gl::rig {
 
 struct RigSpec {
-    std::string robot = "sim";    // serial port path, "auto" (find the board by USB VID/PID), or "sim"
-    std::string camera = "sim";   // /dev/videoN, index, video file, image pattern, or "sim"
-    std::string robot_file;       // robot description TOML; empty: built-in defaults
-    std::string arena_file;       // arena TOML; empty: config/arena.toml
-    std::string intrinsics_file;  // camera intrinsics YAML (webcams); empty: estimated from tags
-    std::string eeprom_file;      // sim: the emulated board's EEPROM file; empty: in memory
-    double payload_g = 0;         // sim: extra mass on the body (robustness test)
-    unsigned seed = 1;            // sim: twin and camera noise
-    bool realtime = false;        // sim: pace virtual time to the wall clock
+    std::string robot = "sim";           // serial port path, "auto" (find the board by USB VID/PID), or "sim"
+    std::string camera = "sim";          // /dev/videoN, index, video file, image pattern, or "sim"
+    std::string robot_file;              // robot description TOML; empty: built-in defaults
+    std::string arena_file;              // arena TOML; empty: config/arena.toml
+    std::string intrinsics_file;         // camera intrinsics YAML (webcams); empty: estimated from tags
+    std::string eeprom_file;             // sim: the emulated board's EEPROM file; empty: in memory
+    double payload_g = 0;                // sim: extra mass on the body (robustness test)
+    unsigned seed = 1;                   // sim: twin and camera noise
+    bool realtime = false;               // sim: pace virtual time to the wall clock
+    config::SimFaultsConfig sim_faults;  // sim: the faults to inject ([sim.faults], --sim-fault)
 };
 
 class Rig {
@@ -36,7 +38,7 @@ public:
     vision::PoseStream& poses();
     const RobotConfig& robot_config() const { return robot_cfg_; }
     std::string describe() const;  // one line for logs
-    std::string stats() const;     // sim speed figures (empty for real hardware)
+    std::string stats() const;     // sim speed figures and the faults injected (empty for real hardware)
 
 private:
     struct Impl;

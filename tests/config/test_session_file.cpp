@@ -3,6 +3,7 @@
 #include "config/config_error.h"
 #include "config/named_gaits.h"
 #include "config/session_file.h"
+#include "config/sim_faults_file.h"
 
 using namespace gl::config;
 
@@ -148,4 +149,96 @@ TEST_CASE("bad session files are rejected with file, line and key") {
 TEST_CASE("missing session file names the path") {
     CHECK_THROWS_WITH_AS(load_session_file("/nonexistent/s.toml"), doctest::Contains("/nonexistent/s.toml"),
                          std::runtime_error);
+}
+
+TEST_CASE("[sim.faults]: defaults are no faults, every key is read") {
+    const SimFaultsConfig d;
+    CHECK(d.battery_mah == 0);
+    CHECK(d.camera_stop.at_s.empty());
+    CHECK(d.camera_stop.per_hour == 0);
+    CHECK(d.to_host_corrupt == 0);
+    CHECK(d.reset.at_s.empty());
+    CHECK(d.push.per_hour == 0);
+    const SessionConfig c = load_session_text(
+        "[sim.faults]\n"
+        "battery_mah = 900\nbattery_cells = 5\nbattery_cell_ohm = 0.02\nbattery_soc = 0.8\nboard_ma = 40\n"
+        "board_on_pack = true\nbrownout_v = 4.3\n"
+        "camera_stop_at = [60, 120.5]\ncamera_stop_per_hour = 2\ncamera_stop_s = 3\n"
+        "camera_gone_at = 30\ncamera_gone_s = 2\ncamera_dropout = 0.01\n"
+        "to_board_drop = 0.001\nto_board_corrupt = 0.002\nto_host_drop = 0.003\nto_host_corrupt = 0.004\n"
+        "reset_at = [100]\nreset_per_hour = 1\nreset_cause = \"external\"\n"
+        "replug_at = [200]\nreplug_gap_s = 4\njam_at = 300\njam_channel = 5\njam_s = 60\n"
+        "push_at = [400, 500]\npush_per_hour = 0.5\npush_ns = 0.6\n",
+        "f.toml");
+    const SimFaultsConfig& f = c.sim_faults;
+    CHECK(f.battery_mah == 900);
+    CHECK(f.battery_cells == 5);
+    CHECK(f.battery_cell_ohm == 0.02);
+    CHECK(f.battery_soc == 0.8);
+    CHECK(f.board_ma == 40);
+    CHECK(f.board_on_pack);
+    CHECK(f.brownout_v == 4.3);
+    CHECK(f.camera_stop.at_s == std::vector<double>{60, 120.5});
+    CHECK(f.camera_stop.per_hour == 2);
+    CHECK(f.camera_stop_s == 3);
+    CHECK(f.camera_gone.at_s == std::vector<double>{30});
+    CHECK(f.camera_gone_s == 2);
+    CHECK(f.camera_dropout == 0.01);
+    CHECK(f.to_board_drop == 0.001);
+    CHECK(f.to_board_corrupt == 0.002);
+    CHECK(f.to_host_drop == 0.003);
+    CHECK(f.to_host_corrupt == 0.004);
+    CHECK(f.reset.at_s == std::vector<double>{100});
+    CHECK(f.reset.per_hour == 1);
+    CHECK(f.reset_cause == "external");
+    CHECK(f.replug.at_s == std::vector<double>{200});
+    CHECK(f.replug_gap_s == 4);
+    CHECK(f.jam.at_s == std::vector<double>{300});
+    CHECK(f.jam_channel == 5);
+    CHECK(f.jam_s == 60);
+    CHECK(f.push.at_s == std::vector<double>{400, 500});
+    CHECK(f.push.per_hour == 0.5);
+    CHECK(f.push_ns == 0.6);
+}
+
+TEST_CASE("[sim.faults]: bad keys and values are rejected with file, line and key") {
+    auto e = load_bad("[sim.faults]\nbattery_mah = 900\nbatery_cells = 4\n");
+    CHECK(e.key() == "sim.faults.batery_cells");
+    CHECK(e.line() == 3);
+    e = load_bad("[sim]\nfault = 1\n");
+    CHECK(e.key() == "sim.fault");
+    e = load_bad("[sim.faults]\nto_host_corrupt = 1.5\n");
+    CHECK(e.key() == "sim.faults.to_host_corrupt");
+    CHECK(e.line() == 2);
+    e = load_bad("[sim.faults]\nreset_at = [10, -1]\n");
+    CHECK(e.key() == "sim.faults.reset_at[1]");
+    e = load_bad("[sim.faults]\npush_at = \"soon\"\n");
+    CHECK(e.key() == "sim.faults.push_at");
+    e = load_bad("[sim.faults]\nreset_cause = \"brown_out\"\n");
+    CHECK(e.key() == "sim.faults.reset_cause");
+    e = load_bad("[sim.faults]\njam_channel = 9\n");
+    CHECK(e.key() == "sim.faults.jam_channel");
+    e = load_bad("[sim.faults]\ncamera_stop_per_hour = -2\n");
+    CHECK(e.key() == "sim.faults.camera_stop_per_hour");
+    e = load_bad("[sim]\nfaults = 3\n");
+    CHECK(e.key() == "sim.faults");
+}
+
+TEST_CASE("--sim-fault KEY=VALUE overrides [sim.faults] keys, errors name the option") {
+    SimFaultsConfig f = load_session_text("[sim.faults]\nbattery_mah = 900\npush_at = [10]\n", "f.toml").sim_faults;
+    apply_sim_fault_overrides({"battery_mah=1200", "reset_cause=external", "camera_stop_at=[5, 6]", "push_at=20"}, f);
+    CHECK(f.battery_mah == 1200);
+    CHECK(f.reset_cause == "external");
+    CHECK(f.camera_stop.at_s == std::vector<double>{5, 6});
+    CHECK(f.push.at_s == std::vector<double>{20});
+    try {
+        apply_sim_fault_overrides({"to_host_drop=2"}, f);
+        FAIL("accepted");
+    } catch (const ConfigError& e) {
+        CHECK(e.key() == "sim.faults.to_host_drop");
+        CHECK(std::string(e.what()).find("--sim-fault to_host_drop=2") != std::string::npos);
+    }
+    CHECK_THROWS_AS(apply_sim_fault_overrides({"colour=red"}, f), ConfigError);
+    CHECK_THROWS_AS(apply_sim_fault_overrides({"battery_mah"}, f), ConfigError);
+    CHECK_THROWS_AS(apply_sim_fault_overrides({"reset_cause=brown_out"}, f), ConfigError);
 }
