@@ -1,3 +1,7 @@
 add_executable(simworld_bench simworld_bench.cpp)
 target_link_libraries(simworld_bench PRIVATE gaitlab_simworld gaitlab_link)
 set_target_properties(simworld_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(battery_bench battery_bench.cpp)
+target_link_libraries(battery_bench PRIVATE gaitlab_simworld gaitlab_link gaitlab_config)
+set_target_properties(battery_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

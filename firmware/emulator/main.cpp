@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     CLI::App app{"gaitlab-emu: the gaitlab firmware on an emulated board behind a pseudo-terminal"};
     std::string eeprom, reset_cause = "power_on", symlink_path;
     bool no_ina = false, ina_nack = false, stepped = false, watchdog = false;
-    double supply_v = 5.0, line_drop = 0.0, line_corrupt = 0.0;
+    double supply_v = 5.0, line_drop = 0.0, line_corrupt = 0.0, tx_drop = 0.0, tx_corrupt = 0.0;
     uint64_t seed = 1;
     uint32_t baud = 115200;
     app.add_option("--eeprom", eeprom, "EEPROM image file (created blank on first use); default: in memory");
@@ -99,6 +99,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 1.0));
     app.add_option("--line-corrupt", line_corrupt, "probability that a host->board byte is corrupted")
         ->check(CLI::Range(0.0, 1.0));
+    app.add_option("--tx-drop", tx_drop, "probability that a board->host byte is lost")->check(CLI::Range(0.0, 1.0));
+    app.add_option("--tx-corrupt", tx_corrupt, "probability that a board->host byte is corrupted")
+        ->check(CLI::Range(0.0, 1.0));
     app.add_flag("--watchdog", watchdog, "arm the 250 ms watchdog: the board resets when the firmware stops kicking");
     CLI11_PARSE(app, argc, argv);
 
@@ -113,6 +116,7 @@ int main(int argc, char** argv) {
         opt.power.seed = seed;
         opt.uart.baud = baud;
         opt.uart.rx_faults = {line_drop, line_corrupt, seed ^ 0x9E3779B97F4A7C15ull};
+        opt.uart.tx_faults = {tx_drop, tx_corrupt, seed ^ 0xC2B2AE3D27D4EB4Full};
         opt.watchdog_timeout_us = watchdog ? 250000u : 0u;
 
         install_signals();
