@@ -54,6 +54,12 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->callback([a] {
         if (a->out.empty() == a->resume.empty())
             throw std::invalid_argument("give exactly one of --out DIR (new session) or --resume DIR");
+        if (!a->sim_faults.empty()) {  // checked before anything is written
+            if (a->rig.robot != "sim")
+                throw std::invalid_argument("--sim-fault needs --robot sim (a real robot brings its own faults)");
+            gl::config::SimFaultsConfig check;
+            gl::config::apply_sim_fault_overrides(a->sim_faults, check);
+        }
         std::optional<gl::trainer::SessionDir> sd;
         if (!a->resume.empty()) {
             if (a->seed || a->generations || !a->config.empty())
@@ -70,8 +76,6 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
         a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);
-        if (!a->sim_faults.empty() && a->rig.robot != "sim")
-            throw std::invalid_argument("--sim-fault needs --robot sim (a real robot brings its own faults)");
         a->rig.sim_faults = sd->config.sim_faults;
         gl::config::apply_sim_fault_overrides(a->sim_faults, a->rig.sim_faults);
         std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,

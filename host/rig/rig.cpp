@@ -140,6 +140,14 @@ trainer::TrialRobot& Rig::robot() { return *impl_->robot; }
 vision::PoseStream& Rig::poses() { return *impl_->poses; }
 std::string Rig::describe() const { return impl_->description; }
 
+simworld::SimWorld* Rig::sim_world() {
+#if GAITLAB_HAVE_SIMWORLD
+    return impl_->world.get();
+#else
+    return nullptr;
+#endif
+}
+
 std::string Rig::stats() const {
 #if GAITLAB_HAVE_SIMWORLD
     if (impl_->world) {

@@ -15,6 +15,10 @@
 #include "trainer/robot_interface.h"
 #include "vision/pose_stream.h"
 
+namespace gl::simworld {
+class SimWorld;
+}
+
 namespace gl::rig {
 
 struct RigSpec {
@@ -39,6 +43,9 @@ public:
     const RobotConfig& robot_config() const { return robot_cfg_; }
     std::string describe() const;  // one line for logs
     std::string stats() const;     // sim speed figures and the faults injected (empty for real hardware)
+    // The sim world behind --robot sim (swap_battery, reopen_camera, ports, stats); null for
+    // real hardware and in a build without the sim world.
+    simworld::SimWorld* sim_world();
 
 private:
     struct Impl;

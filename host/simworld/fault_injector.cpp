@@ -185,7 +185,7 @@ void FaultInjector::apply_requests(double t_s, LoopStats& stats) {
         record(stats, FaultKind::battery_swap, t_s, soc);
         if (f_.board_on_pack) {  // the pack out and a new one in: the board's supply went and came back
             browned_ = false;
-            board_.reset(hal::ResetCause::power_on);
+            if (board_.booted() || !board_.powered()) board_.reset(hal::ResetCause::power_on);
         }
     }
 }

@@ -71,3 +71,20 @@ TEST_CASE("gaitlab info prints the emulator's HELLO as JSON, and fails clearly o
     CHECK(bad.code != 0);
     CHECK(bad.err.find("/dev/gaitlab-no-such-port") != std::string::npos);
 }
+
+TEST_CASE("gaitlab train --sim-fault: a bad key or value is refused before the session directory is made") {
+    const std::string dir = std::string(GAITLAB_BINARY_DIR) + "/tmp_cli_sim_fault";
+    std::filesystem::remove_all(dir);
+    auto bad = run({"train", "--out", dir, "--sim-fault", "to_host_corrupt=2"});
+    CHECK(bad.code != 0);
+    CHECK(bad.err.find("--sim-fault to_host_corrupt=2") != std::string::npos);
+    CHECK(bad.err.find("sim.faults.to_host_corrupt") != std::string::npos);
+    auto unknown = run({"train", "--out", dir, "--sim-fault", "colour=red"});
+    CHECK(unknown.code != 0);
+    CHECK(unknown.err.find("sim.faults.colour") != std::string::npos);
+    auto real = run({"train", "--out", dir, "--robot", "/dev/ttyACM9", "--camera", "/dev/video9", "--sim-fault",
+                     "battery_mah=900"});
+    CHECK(real.code != 0);
+    CHECK(real.err.find("--sim-fault needs --robot sim") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir));
+}
