@@ -21,11 +21,13 @@
 #include <vector>
 
 #include "hil_board.h"
+#include "frame_builders.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
 #include "protocol/paper_gaits.h"
 
 using namespace gl;
+using namespace gl::proto_test;
 using namespace gl::hil::test;
 using namespace std::chrono;
 
@@ -69,19 +71,6 @@ struct RawRig {
     ~RawRig() {
         if (fd >= 0) ::close(fd);
     }
-
-    template <class M>
-    static proto::Frame encoded(const M& m) {
-        proto::Frame f;
-        REQUIRE(proto::encode(m, f, 0));
-        return f;
-    }
-    static proto::Frame empty(uint8_t type) {
-        proto::Frame f;
-        REQUIRE(proto::encode_empty(type, f, 0));
-        return f;
-    }
-    static bool is_ack(const proto::Frame& f) { return f.type == proto::kAck; }
 
     void send(proto::Frame f, uint8_t seq) {
         f.seq = seq;
@@ -190,8 +179,8 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
     RawRig rig;
     // The back servo (default calibration: centre 1500, zero 0, 636.6 us/rad, max 2400):
     // 81.04 deg is 2400 us exactly, 81.05 deg would be 2401 us.
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(angles(8104)), 2)));
-    const proto::Frame past = rig.request(RawRig::encoded(angles(8105)), 3);
+    REQUIRE(is_ack(rig.request(encoded(angles(8104)), 2)));
+    const proto::Frame past = rig.request(encoded(angles(8105)), 3);
     REQUIRE(past.type == proto::kNack);
     proto::NackWire n{};
     REQUIRE(proto::decode(past, n));
@@ -200,7 +189,7 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
     const uint64_t held_from = rig.wait_sim_ms(300);
     const uint64_t held_to = rig.wait_sim_ms(200);
     CHECK(rig.state(4) == kHolding);
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::empty(proto::kStop), 5)));
+    REQUIRE(is_ack(rig.request(empty(proto::kStop), 5)));
     const uint64_t stopped = rig.cycle();
     CHECK(rig.state(6) == kIdle);
     const uint64_t end = rig.wait_sim_ms(300);
@@ -221,17 +210,17 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
 TEST_CASE("the AVR image: a resent STOP and a resent START_TRIAL are answered again, not executed twice") {
     if (!sim_only()) return;
     RawRig rig;
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(gl::proto::paper_active_gait_wire()), 2)));
-    const proto::Frame start = RawRig::encoded(proto::StartTrialWire{20, 1});
+    REQUIRE(is_ack(rig.request(encoded(gl::proto::paper_active_gait_wire()), 2)));
+    const proto::Frame start = encoded(proto::StartTrialWire{20, 1});
     const proto::Frame started = rig.request(start, 3);
-    REQUIRE(RawRig::is_ack(started));
+    REQUIRE(is_ack(started));
     rig.wait_sim_ms(200);
     // Run again, START_TRIAL would be NACKed wrong_state (a trial runs).
     CHECK(same_frame(rig.request(start, 3), started));
     CHECK(rig.state(4) == kRunning);
-    const proto::Frame stop = RawRig::empty(proto::kStop);
+    const proto::Frame stop = empty(proto::kStop);
     const proto::Frame stopped = rig.request(stop, 5);
-    REQUIRE(RawRig::is_ack(stopped));
+    REQUIRE(is_ack(stopped));
     CHECK(rig.count(proto::kTrialDone) == 1);
     // Run again, this STOP would release the standing pose.
     CHECK(same_frame(rig.request(stop, 5), stopped));
@@ -240,7 +229,7 @@ TEST_CASE("the AVR image: a resent STOP and a resent START_TRIAL are answered ag
     const uint64_t end = rig.wait_sim_ms(300);
     CHECK(rig.count(proto::kTrialDone) == 1);
     // The same STOP under a new seq is a new command: released.
-    REQUIRE(RawRig::is_ack(rig.request(stop, 7)));
+    REQUIRE(is_ack(rig.request(stop, 7)));
     CHECK(rig.state(8) == kIdle);
     EdgeLog log = rig.finish();
     for (int ch = 0; ch < 9; ++ch) {
@@ -307,20 +296,20 @@ int standing_frames(const std::vector<std::array<double, 8>>& v, const std::arra
 TEST_CASE("the AVR image: SET_STEERING 100/0 keeps the right feet at x_offset through their stance, from mid-trial") {
     if (!sim_only()) return;
     RawRig rig;
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(in_phase_gait()), 2)));
+    REQUIRE(is_ack(rig.request(encoded(in_phase_gait()), 2)));
     // The standing pose's widths first (the trial then starts from it at the slew limit).
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(standing_feet()), 20)));
+    REQUIRE(is_ack(rig.request(encoded(standing_feet()), 20)));
     const uint64_t stand_from = rig.wait_sim_ms(100);
     const uint64_t stand_to = rig.wait_sim_ms(100);
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(proto::StartTrialWire{12, 1}), 3)));
+    REQUIRE(is_ack(rig.request(encoded(proto::StartTrialWire{12, 1}), 3)));
     const uint64_t straight_from = rig.wait_sim_ms(100);
     const uint64_t straight_to = rig.wait_sim_ms(1600);  // 4 cycles
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(proto::SteeringWire{100, 0}), 4)));
+    REQUIRE(is_ack(rig.request(encoded(proto::SteeringWire{100, 0}), 4)));
     const uint64_t steered_from = rig.wait_sim_ms(500);  // within a cycle every leg has the new scale
     const uint64_t steered_to = rig.wait_sim_ms(1600);
     CHECK(rig.state(5) == kRunning);
     // Out of range: refused, naming the right side's field.
-    const proto::Frame bad = rig.request(RawRig::encoded(proto::SteeringWire{100, -101}), 6);
+    const proto::Frame bad = rig.request(encoded(proto::SteeringWire{100, -101}), 6);
     REQUIRE(bad.type == proto::kNack);
     proto::NackWire n{};
     REQUIRE(proto::decode(bad, n));
@@ -350,11 +339,11 @@ TEST_CASE("the AVR image: SET_STEERING 100/0 keeps the right feet at x_offset th
 TEST_CASE("the AVR image: LIMP ends a trial (TRIAL_DONE released) and turns every pulse off, a held pose too") {
     if (!sim_only()) return;
     RawRig rig;
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(in_phase_gait()), 2)));
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(proto::StartTrialWire{20, 1}), 3)));
+    REQUIRE(is_ack(rig.request(encoded(in_phase_gait()), 2)));
+    REQUIRE(is_ack(rig.request(encoded(proto::StartTrialWire{20, 1}), 3)));
     const uint64_t walking_from = rig.wait_sim_ms(200);
     const uint64_t walking_to = rig.wait_sim_ms(200);
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::empty(proto::kLimp), 4)));
+    REQUIRE(is_ack(rig.request(empty(proto::kLimp), 4)));
     const uint64_t limp1 = rig.cycle();
     REQUIRE(rig.count(proto::kTrialDone) == 1);
     proto::TrialDoneWire done{};
@@ -364,10 +353,10 @@ TEST_CASE("the AVR image: LIMP ends a trial (TRIAL_DONE released) and turns ever
     CHECK(rig.state(5) == kIdle);
     const uint64_t limp1_end = rig.wait_sim_ms(300);
     // A held pose: LIMP releases it in one command.
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::encoded(angles(0)), 6)));
+    REQUIRE(is_ack(rig.request(encoded(angles(0)), 6)));
     const uint64_t held_from = rig.wait_sim_ms(100);
     const uint64_t held_to = rig.wait_sim_ms(200);
-    REQUIRE(RawRig::is_ack(rig.request(RawRig::empty(proto::kLimp), 7)));
+    REQUIRE(is_ack(rig.request(empty(proto::kLimp), 7)));
     const uint64_t limp2 = rig.cycle();
     CHECK(rig.state(8) == kIdle);
     const uint64_t end = rig.wait_sim_ms(300);
