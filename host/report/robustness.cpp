@@ -78,8 +78,8 @@ RobustnessResult run_robustness(const std::vector<RobustnessGait>& gaits, const 
 std::string robustness_csv(const RobustnessResult& r) {
     std::string o = "gait,payload_g,repeat,attempt,valid,reason,d_mm,v_mm_s,w_mj,score\n";
     for (const auto& t : r.trials) {
-        o += trainer::csv_field(t.gait) + "," + trainer::plain_number(t.payload_g) + "," + std::to_string(t.repeat) + "," +
-             std::to_string(t.attempt) + "," + (t.valid ? "1" : "0") + "," + trainer::csv_field(t.reason);
+        o += trainer::csv_field(t.gait) + "," + trainer::plain_number(t.payload_g) + "," + std::to_string(t.repeat) +
+             "," + std::to_string(t.attempt) + "," + (t.valid ? "1" : "0") + "," + trainer::csv_field(t.reason);
         if (t.valid) {
             for (double x : {t.d_mm, t.v_mm_s, t.w_mj, t.score}) o += "," + trainer::plain_number(x, 8);
         } else {
