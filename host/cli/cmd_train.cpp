@@ -1,6 +1,9 @@
 // gaitlab train: an unattended GA session (spec §6-7) against a board + webcam or the sim world.
 // Every trial is journaled (DIR/journal.sqlite) as it completes; --resume DIR continues a
-// killed session exactly where it stopped; DIR/trials.csv and DIR/report.html are written at
+// killed session exactly where it stopped, with the rig it was started with (the robot,
+// arena and intrinsics files, the board: rig/rig_setup.h); faults pause the session
+// (trainer/fault_supervisor.h), DIR/status.json says what it does, `gaitlab pause DIR` and
+// friends act on it (cmd_pause.cpp); DIR/trials.csv and DIR/report.html are written at
 // the end (and can be rebuilt from the journal with `gaitlab report DIR`).
 #include <csignal>
 #include <cstdio>
@@ -8,6 +11,8 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
+#include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "rig_options.h"
@@ -15,6 +20,7 @@
 #include "config/session_file.h"
 #include "session/run_session.h"
 #include "rig/rig.h"
+#include "rig/rig_setup.h"
 #include "session/session_overrides.h"
 #include "trainer/progress.h"
 #include "trainer/session_dir.h"
@@ -44,15 +50,25 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->add_option("--generations", a->generations, "override the number of generations");
     sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
     gl::cli::add_rig_options(sub, a->rig);
-    sub->callback([a] {
+    sub->callback([a, sub] {
         if (a->out.empty() == a->resume.empty())
             throw std::invalid_argument("give exactly one of --out DIR (new session) or --resume DIR");
         std::optional<gl::trainer::SessionDir> sd;
+        std::optional<nlohmann::json> journaled_setup;
         if (!a->resume.empty()) {
             if (a->seed || a->generations || !a->config.empty())
                 throw std::invalid_argument(
                     "--resume continues with the journaled settings: drop --config/--seed/--generations");
             sd.emplace(gl::trainer::resume_session_dir(a->resume));
+            // The rig as journaled, for every option the command line does not give again.
+            if (auto setup = gl::rig::last_setup(sd->journal)) {
+                std::set<std::string> given;
+                for (const char* o :
+                     {"robot", "camera", "robot-file", "arena", "intrinsics", "eeprom", "payload-g", "realtime"})
+                    if (sub->count(std::string("--") + o) > 0) given.insert(o);
+                a->rig = gl::rig::restore_spec(*setup, a->rig, given);
+                journaled_setup = setup;
+            }
         } else {
             if (std::filesystem::exists(gl::trainer::journal_path(a->out)))
                 throw std::invalid_argument(a->out + " already holds a session: use --resume " + a->out +
@@ -67,11 +83,23 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                     static_cast<unsigned long long>(sd->config.ga.seed));
         gl::rig::Rig rig(a->rig);
         std::printf("%s\n", rig.describe().c_str());
+        const nlohmann::json setup = gl::rig::setup_json(a->rig, rig.probe().board_identity());
+        if (journaled_setup) {
+            std::vector<std::string> changes = gl::rig::setup_changes(*journaled_setup, setup);
+            for (const auto& c : changes) std::printf("warning: %s\n", c.c_str());
+            if (!changes.empty())
+                sd->journal.commit_event(
+                    {0, "", "setup_changed", changes.front(), nlohmann::json{{"changes", changes}}.dump(), 0});
+        }
+        std::printf("status: %s/status.json (gaitlab pause|resume-paused|stop %s)\n", sd->dir.c_str(), sd->dir.c_str());
         std::fflush(stdout);
 
         gl::trainer::ConsoleProgress progress(stdout);
         gl::session::SessionRunOptions ro;
         ro.write_report = !a->no_report;
+        ro.clock = &rig.clock();
+        ro.probe = &rig.probe();
+        ro.setup_json = setup.dump();
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);

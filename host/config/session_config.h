@@ -41,7 +41,8 @@ struct TrialConfig {
     int cycles = 7;                       // a trial lasts 7 T
     double non_motion_threshold_mm = 10;  // net displacement below this ...
     double non_motion_window_s = 2;       // ... over this window ends the trial early
-    int max_retries = 3;                  // invalid attempts retried this many times, then the session stops
+    int max_retries = 3;                  // invalid attempts retried this many times, then the session pauses
+                                          // (with fault handling) or stops (SessionStalled)
     bool alternate_direction = true;      // forward, backward, forward, ... so the robot stays in the arena
     double pose_timeout_s = 1.0;          // no pose sample for this long => tracking lost
     double done_timeout_s = 5.0;          // extra wait for TRIAL_DONE beyond 7T
@@ -59,12 +60,46 @@ struct FitnessConfig {
     int min_samples = 10;               // fewer valid samples => invalid track
 };
 
+// How faults are told from bad gaits and when a paused session goes on by itself
+// (host/trainer/fault_policy.h, docs/faults.md).
+struct FaultConfig {
+    // Battery: a trial is not started when the servo supply at rest is below low_mv or the trend of
+    // the lowest voltage under load predicts that the next trial would end below the firmware's
+    // cut-off (4300 mV) plus margin_mv. A paused session resumes when the supply at rest has been
+    // at or above resume_mv for recover_s (a fresh battery).
+    double battery_low_mv = 4500;
+    double battery_margin_mv = 100;
+    double battery_resume_mv = 4800;
+    double battery_recover_s = 10;
+    // Repeats of a symptom that make it a fault of the robot rather than a bad gait.
+    int non_motion_in_a_row = 3;   // non-motion ends in a row, over different gaits: stuck or fallen
+    int led_lost_in_a_row = 2;     // trials with the LED lost while the board walked: fallen
+    int overcurrent_in_a_row = 2;  // over-current / stalled servo ends in a row: jammed
+    // A paused condition is checked again this often; a camera or board is reopened with a
+    // back-off from retry_min_s doubling up to retry_max_s.
+    double check_period_s = 2;
+    double retry_min_s = 1;
+    double retry_max_s = 60;
+    // A pause for a condition nothing can measure (a jam, a fall, repeated failures) ends after
+    // this long and the session tries again (0: only the operator resumes it).
+    double auto_retry_s = 600;
+};
+
+// An optional command run with each pause and fault as one JSON object on stdin (e.g. a chat
+// message or an e-mail). Empty: none.
+struct NotifyConfig {
+    std::string command;
+    double timeout_s = 5;
+};
+
 struct SessionConfig {
     std::string name = "session";
     SearchSpace space;
     GaConfig ga;
     TrialConfig trial;
     FitnessConfig fitness;
+    FaultConfig faults;
+    NotifyConfig notify;
 };
 
 }  // namespace gl::config

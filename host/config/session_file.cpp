@@ -110,6 +110,34 @@ void read_fitness(const TomlReader& r, const toml::table& t, FitnessConfig& f) {
     r.read(t, "min_samples", "fitness", f.min_samples, 2, 1000000);
 }
 
+void read_faults(const TomlReader& r, const toml::table& t, FaultConfig& f) {
+    r.reject_unknown_keys(
+        t, "faults",
+        {"battery_low_mv", "battery_margin_mv", "battery_resume_mv", "battery_recover_s", "non_motion_in_a_row",
+         "led_lost_in_a_row", "overcurrent_in_a_row", "check_period_s", "retry_min_s", "retry_max_s", "auto_retry_s"});
+    r.read(t, "battery_low_mv", "faults", f.battery_low_mv, 0.0, 30000.0);
+    r.read(t, "battery_margin_mv", "faults", f.battery_margin_mv, 0.0, 10000.0);
+    r.read(t, "battery_resume_mv", "faults", f.battery_resume_mv, 0.0, 30000.0);
+    r.read(t, "battery_recover_s", "faults", f.battery_recover_s, 0.0, 3600.0);
+    r.read(t, "non_motion_in_a_row", "faults", f.non_motion_in_a_row, 1, 1000);
+    r.read(t, "led_lost_in_a_row", "faults", f.led_lost_in_a_row, 1, 1000);
+    r.read(t, "overcurrent_in_a_row", "faults", f.overcurrent_in_a_row, 1, 1000);
+    r.read(t, "check_period_s", "faults", f.check_period_s, 0.01, 3600.0);
+    r.read(t, "retry_min_s", "faults", f.retry_min_s, 0.01, 3600.0);
+    r.read(t, "retry_max_s", "faults", f.retry_max_s, 0.01, 86400.0);
+    r.read(t, "auto_retry_s", "faults", f.auto_retry_s, 0.0, 864000.0);
+    if (f.battery_resume_mv < f.battery_low_mv)
+        r.fail(t.get("battery_resume_mv"), "faults.battery_resume_mv", "must not be below faults.battery_low_mv");
+    if (f.retry_max_s < f.retry_min_s)
+        r.fail(t.get("retry_max_s"), "faults.retry_max_s", "must not be below faults.retry_min_s");
+}
+
+void read_notify(const TomlReader& r, const toml::table& t, NotifyConfig& n) {
+    r.reject_unknown_keys(t, "notify", {"command", "timeout_s"});
+    r.read(t, "command", "notify", n.command);
+    r.read(t, "timeout_s", "notify", n.timeout_s, 0.1, 600.0);
+}
+
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
@@ -126,7 +154,7 @@ SessionConfig load_session_file(const std::string& path) { return load_session_t
 SessionConfig load_session_text(std::string_view text, const std::string& source) {
     TomlReader r(source);
     toml::table root = r.parse(text);
-    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness"});
+    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness", "faults", "notify"});
     SessionConfig c;
     r.read(root, "name", "", c.name);
     if (const auto* t = r.table(root, "ga", "")) read_ga(r, *t, c.ga);
@@ -134,6 +162,8 @@ SessionConfig load_session_text(std::string_view text, const std::string& source
     if (const auto* t = r.table(root, "frozen", "")) read_frozen(r, *t, c.space);
     if (const auto* t = r.table(root, "trial", "")) read_trial(r, *t, c.trial);
     if (const auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
+    if (const auto* t = r.table(root, "faults", "")) read_faults(r, *t, c.faults);
+    if (const auto* t = r.table(root, "notify", "")) read_notify(r, *t, c.notify);
     return c;
 }
 

@@ -130,6 +130,17 @@ void Client::disconnect() {
     fut.wait();
 }
 
+void Client::set_port(const std::string& port) {
+    std::lock_guard<std::mutex> one(command_m_);
+    std::lock_guard<std::mutex> l(m_);
+    opts_.port = port;
+}
+
+std::string Client::port() const {
+    std::lock_guard<std::mutex> l(m_);
+    return opts_.port;
+}
+
 bool Client::connected() const {
     std::lock_guard<std::mutex> l(m_);
     return connected_;

@@ -78,6 +78,10 @@ public:
     proto::HelloBody reconnect(int attempts = 6);
     void disconnect();
     bool connected() const;
+    // The port the next connect() opens (a board found again under another name); the current
+    // connection is not touched.
+    void set_port(const std::string& port);
+    std::string port() const;
     proto::HelloBody hello() const;
 
     // Sends a command and waits for its reply; returns the ACK body. Throws NackError on a

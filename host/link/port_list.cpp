@@ -75,4 +75,19 @@ std::optional<std::string> find_board_port() {
     return hits.front();
 }
 
+std::optional<std::string> refind_board_port(const std::vector<PortInfo>& ports, const std::string& usb_serial,
+                                             int usb_vid, int usb_pid) {
+    if (!usb_serial.empty())
+        for (const auto& p : ports)
+            if (p.serial == usb_serial) return p.path;
+    if (usb_vid < 0 || usb_pid < 0) return std::nullopt;
+    std::optional<std::string> hit;
+    for (const auto& p : ports)
+        if (p.usb_vid == usb_vid && p.usb_pid == usb_pid && (usb_serial.empty() || p.serial.empty())) {
+            if (hit) return std::nullopt;  // several: do not guess
+            hit = p.path;
+        }
+    return hit;
+}
+
 }  // namespace gl::link

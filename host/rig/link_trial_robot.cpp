@@ -21,6 +21,7 @@ LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, L
         t->sum_ma += ma;
         t->peak_ma = std::max(t->peak_ma, ma);
         t->min_bus_mv = std::min<double>(t->min_bus_mv, w.bus_mv);
+        t->sum_bus_mv += w.bus_mv;
     });
 }
 
@@ -101,11 +102,12 @@ void LinkTrialRobot::keepalive_off() {
 }
 
 std::string LinkTrialRobot::telemetry_summary() const {
-    char buf[160];
+    char buf[200];
     double mean = tele_->frames ? tele_->sum_ma / tele_->frames : 0;
-    std::snprintf(buf, sizeof buf, "frames=%llu mean_ma=%.0f peak_ma=%.0f min_bus_mv=%.0f",
+    double mean_bus = tele_->frames ? tele_->sum_bus_mv / tele_->frames : 0;
+    std::snprintf(buf, sizeof buf, "frames=%llu mean_ma=%.0f peak_ma=%.0f min_bus_mv=%.0f mean_bus_mv=%.0f",
                   static_cast<unsigned long long>(tele_->frames), mean, tele_->peak_ma,
-                  tele_->frames ? tele_->min_bus_mv : 0.0);
+                  tele_->frames ? tele_->min_bus_mv : 0.0, mean_bus);
     return buf;
 }
 
@@ -115,6 +117,13 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
     keepalive_off();
     trainer::TrialOutcome out;
     out.telemetry = telemetry_summary();
+    // The firmware's EVENTs of the trial (low_battery with its voltage, over_current with its
+    // current, failsafe, ...) go into the journaled summary: "events=low_battery:4280,...".
+    std::string events;
+    for (const auto& e : client_.take_events())
+        events +=
+            std::string(events.empty() ? " events=" : ",") + proto::event_name(e.code) + ":" + std::to_string(e.value);
+    out.telemetry += events;
     if (client_.resets_seen() != resets_at_start_) {
         out.failure = "board reset during the trial";
         return out;
@@ -134,10 +143,13 @@ trainer::TrialOutcome LinkTrialRobot::wait_trial_done(double timeout_s) {
     out.duration_s = done->duration_ms / 1000.0;
     out.end_reason = proto::end_reason_name(done->end_reason);
     auto reason = static_cast<proto::EndReason>(done->end_reason);
-    // Over-current is the gait's own doing (it drives the servos too hard): the trial stands,
-    // cut short, and scores what it achieved. Everything else is a failed measurement.
-    if (reason != proto::EndReason::completed && reason != proto::EndReason::stopped_by_host &&
-        reason != proto::EndReason::over_current)
+    // Over-current (a stalled or jammed servo, or a gait that drives them too hard) is never
+    // scored: the trial is retried, and repeated ones pause the session (trainer/fault_policy.h).
+    // Everything else but a completed or host-stopped trial is a failed measurement.
+    if (reason == proto::EndReason::over_current)
+        out.failure = "over-current: the firmware ended the trial (peak " +
+                      std::to_string(static_cast<long>(tele_->peak_ma)) + " mA)";
+    else if (reason != proto::EndReason::completed && reason != proto::EndReason::stopped_by_host)
         out.failure = std::string("trial ended by the firmware: ") + out.end_reason;
     else if (done->samples == 0) out.failure = "no current samples (sensor missing?)";
     return out;

@@ -54,7 +54,7 @@ private:
     // Telemetry of the running trial.
     struct TelemetryStats {
         uint64_t frames = 0;
-        double peak_ma = 0, sum_ma = 0, min_bus_mv = 1e9;
+        double peak_ma = 0, sum_ma = 0, min_bus_mv = 1e9, sum_bus_mv = 0;
     };
     std::shared_ptr<TelemetryStats> tele_;
 };

@@ -7,6 +7,8 @@
 #include "core/defaults.h"
 #include "link/client.h"
 #include "link/port_list.h"
+#include "rig/camera_feed.h"
+#include "rig/link_probe.h"
 #include "rig/link_trial_robot.h"
 #include "vision/arena_spec.h"
 #include "vision/camera_model.h"
@@ -18,6 +20,21 @@
 
 namespace gl::rig {
 
+namespace {
+#if GAITLAB_HAVE_SIMWORLD
+// The sim world's virtual time: a paused session's hour passes as fast as the world runs.
+class SimClock final : public trainer::Clock {
+public:
+    explicit SimClock(simworld::SimWorld& w) : w_(w) {}
+    double now_s() override { return w_.time_s(); }
+    void sleep_s(double s) override { w_.wait_until(w_.time_s() + s); }
+
+private:
+    simworld::SimWorld& w_;
+};
+#endif
+}  // namespace
+
 std::string default_arena_file() { return std::string(GAITLAB_SOURCE_DIR) + "/config/arena.toml"; }
 
 struct Rig::Impl {
@@ -26,8 +43,10 @@ struct Rig::Impl {
 #endif
     std::unique_ptr<link::Client> client;
     std::unique_ptr<LinkTrialRobot> robot;
-    std::unique_ptr<vision::PoseStream> owned_poses;
+    std::unique_ptr<CameraFeed> camera;
     vision::PoseStream* poses = nullptr;
+    std::unique_ptr<LinkProbe> probe;
+    std::unique_ptr<trainer::Clock> clock;
     std::string description;
 };
 
@@ -62,6 +81,7 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         ro.sleep = [w](double s) { w->wait_until(w->time_s() + s); };
         ro.keepalive_always = true;
         impl_->poses = &w->poses();
+        impl_->clock = std::make_unique<SimClock>(*w);
         impl_->description = "robot: sim world (the firmware core in the emulator on " + lo.port +
                              ", driving the MuJoCo twin); camera: virtual camera + vision pipeline";
 #else
@@ -77,19 +97,27 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         vision::ArenaSpec arena = vision::load_arena(arena_file);
         vision::ArenaTrackerConfig tc;
         if (!spec.intrinsics_file.empty()) tc.intrinsics = vision::load_intrinsics(spec.intrinsics_file);
-        auto src = vision::open_frame_source(spec.camera, {}, &arena);
-        impl_->owned_poses = std::make_unique<vision::CapturePoseStream>(std::move(src), arena, tc);
-        impl_->poses = impl_->owned_poses.get();
+        std::string camera = spec.camera;
+        impl_->camera = std::make_unique<CameraFeed>([camera, arena, tc]() -> std::unique_ptr<vision::PoseStream> {
+            auto src = vision::open_frame_source(camera, {}, &arena);
+            return std::make_unique<vision::CapturePoseStream>(std::move(src), arena, tc);
+        });
+        impl_->poses = impl_->camera.get();
+        impl_->clock = std::make_unique<trainer::SteadyClock>();
         impl_->description = "robot: board on " + lo.port + "; camera: " + spec.camera;
     }
     impl_->client = std::make_unique<link::Client>(lo);
     impl_->client->connect();
     impl_->robot = std::make_unique<LinkTrialRobot>(*impl_->client, robot_cfg_, ro);
     impl_->robot->upload_robot();
+    LinkProbeOptions po;
+    if (CameraFeed* cam = impl_->camera.get()) po.reopen_camera = [cam](std::string& why) { return cam->reopen(why); };
+    impl_->probe = std::make_unique<LinkProbe>(*impl_->client, *impl_->robot, po);
 }
 
 Rig::~Rig() {
     if (!impl_) return;
+    impl_->probe.reset();
     impl_->robot.reset();
     impl_->client.reset();
 #if GAITLAB_HAVE_SIMWORLD
@@ -99,6 +127,8 @@ Rig::~Rig() {
 
 trainer::TrialRobot& Rig::robot() { return *impl_->robot; }
 vision::PoseStream& Rig::poses() { return *impl_->poses; }
+trainer::RigProbe& Rig::probe() { return *impl_->probe; }
+trainer::Clock& Rig::clock() { return *impl_->clock; }
 std::string Rig::describe() const { return impl_->description; }
 
 std::string Rig::stats() const {

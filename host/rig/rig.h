@@ -11,7 +11,9 @@
 #include <string>
 
 #include "core/types.h"
+#include "trainer/rig_probe.h"
 #include "trainer/robot_interface.h"
+#include "trainer/session_clock.h"
 #include "vision/pose_stream.h"
 
 namespace gl::rig {
@@ -34,6 +36,10 @@ public:
     ~Rig();
     trainer::TrialRobot& robot();
     vision::PoseStream& poses();
+    // The fault handling's checks and recovery actions (rig/link_probe.h), and the clock a
+    // paused session waits on (the steady clock; the sim world's virtual clock).
+    trainer::RigProbe& probe();
+    trainer::Clock& clock();
     const RobotConfig& robot_config() const { return robot_cfg_; }
     std::string describe() const;  // one line for logs
     std::string stats() const;     // sim speed figures (empty for real hardware)

@@ -1,10 +1,29 @@
 #include "session/run_session.h"
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include "report/analysis.h"
 #include "report/report.h"
+#include "session/control_file.h"
+#include "session/notifier.h"
+#include "session/status_file.h"
 #include "trainer/csv_export.h"
+#include "trainer/fault_supervisor.h"
 
 namespace gl::session {
+
+namespace {
+// Hands each status and event to every observer.
+struct FanOut final : trainer::SessionObserver {
+    std::vector<trainer::SessionObserver*> to;
+    void status_changed(const trainer::SessionStatus& s) override {
+        for (auto* o : to) o->status_changed(s);
+    }
+    void event(const trainer::JournalEvent& e) override {
+        for (auto* o : to) o->event(e);
+    }
+};
+}  // namespace
 
 SessionState session_state(const std::string& dir) {
     const std::string jp = trainer::journal_path(dir);
@@ -27,15 +46,56 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
     SessionRunResult res;
     res.csv_path = trainer::trials_csv_path(sd.dir);
     trainer::SessionRunner runner(sd.config, robot, poses, sd.journal, progress);
+    // Fault handling: the supervisor and the operator's outputs around it.
+    std::optional<ControlFile> control;
+    std::optional<StatusFile> status;
+    std::optional<Notifier> notifier;
+    FanOut observers;
+    std::optional<trainer::FaultSupervisor> supervisor;
+    if (options.clock) {
+        control.emplace(sd.dir);
+        control->discard_stale();
+        status.emplace(sd.dir);
+        notifier.emplace(sd.config.notify, sd.dir, &sd.journal,
+                         [&progress](const std::string& l) { progress.message(l); });
+        observers.to = {&*status, &*notifier};
+        trainer::SupervisorParts parts;
+        parts.clock = options.clock;
+        parts.probe = options.probe;
+        parts.control = &*control;
+        parts.observer = &observers;
+        parts.progress = &progress;
+        supervisor.emplace(sd.config, sd.journal, poses, parts);
+        runner.set_supervisor(&*supervisor);
+        sd.journal.commit_event({0, options.clock->wall_time(), "session_start",
+                                 sd.journal.trials().empty() ? "new session" : "resumed", options.setup_json, 0});
+    }
+    auto end = [&](const std::string& state, const std::string& why) {
+        if (!supervisor) return;
+        supervisor->finished(state, why);
+        nlohmann::json d{{"state", state},
+                         {"attempts", supervisor->status().attempts},
+                         {"pauses", supervisor->status().pauses},
+                         {"faults", supervisor->status().faults}};
+        sd.journal.commit_event({0, options.clock->wall_time(), "session_end", why, d.dump(), 0});
+    };
     if (options.on_runner) options.on_runner(&runner);
     try {
         res.summary = runner.run();
+    } catch (const std::exception& e) {
+        if (options.on_runner) options.on_runner(nullptr);
+        end("failed", e.what());
+        trainer::export_trials_csv(sd.journal, res.csv_path);
+        throw;
     } catch (...) {
         if (options.on_runner) options.on_runner(nullptr);
+        end("failed", "unknown error");
         trainer::export_trials_csv(sd.journal, res.csv_path);
         throw;
     }
     if (options.on_runner) options.on_runner(nullptr);
+    end(res.summary.complete ? "complete" : "stopped",
+        res.summary.complete ? "every generation done" : "stopped by the operator");
     trainer::export_trials_csv(sd.journal, res.csv_path);
     if (options.write_report) res.report_path = report::write_report(sd.journal, sd.dir);
     return res;

@@ -8,6 +8,8 @@
 #include <functional>
 #include <string>
 #include "trainer/progress.h"
+#include "trainer/rig_probe.h"
+#include "trainer/session_clock.h"
 #include "trainer/session_dir.h"
 #include "trainer/session_runner.h"
 
@@ -24,6 +26,12 @@ struct SessionRunOptions {
     // Called with the runner before it starts and with nullptr after it returned or threw
     // (e.g. to let a SIGINT handler call request_stop()).
     std::function<void(trainer::SessionRunner*)> on_runner;
+    // Fault handling (trainer/fault_supervisor.h): with a clock, faults pause the session instead
+    // of ending it; DIR/status.json is kept, DIR/control is obeyed (session/control_file.h), the
+    // session file's [notify] command is run, and session_start / session_end are journaled.
+    trainer::Clock* clock = nullptr;
+    trainer::RigProbe* probe = nullptr;  // the rig's checks and servo release (null: none)
+    std::string setup_json = "{}";       // the session_start event's detail (rig/rig_setup.h)
 };
 
 struct SessionRunResult {
@@ -32,7 +40,7 @@ struct SessionRunResult {
     std::string report_path;  // empty when not written
 };
 
-// Throws what SessionRunner::run throws (SessionStalled, JournalError, robot errors) after the
+// Without a clock in the options, throws what SessionRunner::run throws (SessionStalled, JournalError, robot errors) after the
 // CSV export; report errors (e.g. GnuplotMissing) propagate after the session itself is done.
 SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot, vision::PoseStream& poses,
                              trainer::ProgressReporter& progress, const SessionRunOptions& options = {});

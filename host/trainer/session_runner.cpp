@@ -89,7 +89,7 @@ SessionSummary SessionRunner::run() {
             for (int rep = 1; rep <= repeats; ++rep) {
                 if (scored_repeats.contains({g.gait, rep})) continue;
                 for (int retry = 0;; ++retry) {
-                    if (stop_.load()) {
+                    auto stopped = [&] {
                         summary.gaits = static_cast<int>(gaits.size());
                         summary.valid_trials = static_cast<int>(scored_repeats.size());
                         Progress p;
@@ -97,6 +97,12 @@ SessionSummary SessionRunner::run() {
                         summary.best_gait = p.best_gait;
                         summary.best_score = p.best_score;
                         return summary;
+                    };
+                    if (stop_.load()) return stopped();
+                    FaultSupervisor* sup = supervisor_.load();
+                    if (retry > cfg_.trial.max_retries && sup) {
+                        sup->repeated_failures({gen, g.gait, rep, 0, 0}, retry, trials.back().reason);
+                        retry = 0;
                     }
                     if (retry > cfg_.trial.max_retries)
                         throw SessionStalled("gait " + std::to_string(g.gait) + " repeat " + std::to_string(rep) +
@@ -116,10 +122,17 @@ SessionSummary SessionRunner::run() {
                                static_cast<int>(scored_repeats.size()),
                                trials_total};
                     refresh_best(p);
+                    if (sup) {
+                        const int pauses = sup->status().pauses;
+                        if (!sup->before_trial(p, label)) return stopped();
+                        if (sup->status().pauses != pauses) retry = 0;  // the setup was fixed: a fresh count
+                    }
                     progress_.trial_started(p);
 
                     TrialRecord rec = runner.run(g.genes, label);
-                    journal_.commit_trial(rec);
+                    if (sup) sup->after_trial(rec);
+                    const int64_t trial_id = journal_.commit_trial(rec);
+                    if (sup) sup->trial_committed(rec, trial_id);
                     ++summary.attempts_this_run;
                     ++total_attempts;
                     attempts[{g.gait, rep}] += 1;

@@ -4,11 +4,15 @@
 // truth: planned generations and their RNG state are replayed, valid repeats are never rerun).
 // An invalid attempt is retried up to max_retries times in this run; beyond that the session
 // stops with SessionStalled (the hardware needs a human), and a later resume continues there.
+// With a FaultSupervisor (set_supervisor) faults pause the session instead: it checks the rig
+// before each trial, classifies each attempt before it is journaled, and a repeat that keeps
+// failing pauses instead of throwing SessionStalled.
 #pragma once
 #include <atomic>
 #include <stdexcept>
 #include <string>
 #include "config/session_config.h"
+#include "trainer/fault_supervisor.h"
 #include "trainer/journal.h"
 #include "trainer/progress.h"
 #include "trainer/robot_interface.h"
@@ -41,8 +45,15 @@ public:
     // besides TrialFailure.
     SessionSummary run();
 
-    // Asks run() to return after the current trial (e.g. from a SIGINT handler: lock-free).
-    void request_stop() { stop_.store(true); }
+    // Asks run() to return after the current trial (e.g. from a SIGINT handler: lock-free); a
+    // paused session returns at once.
+    void request_stop() {
+        stop_.store(true);
+        if (FaultSupervisor* s = supervisor_.load()) s->request_stop();
+    }
+
+    // Fault handling (fault_supervisor.h); null (the default): faults are retried, then SessionStalled.
+    void set_supervisor(FaultSupervisor* s) { supervisor_.store(s); }
 
 private:
     config::SessionConfig cfg_;
@@ -51,6 +62,7 @@ private:
     Journal& journal_;
     ProgressReporter& progress_;
     std::atomic<bool> stop_{false};
+    std::atomic<FaultSupervisor*> supervisor_{nullptr};
 };
 
 // Mean score per gait over its valid repeats, for gaits with all `repeats` repeats scored.
