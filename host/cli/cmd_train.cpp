@@ -12,12 +12,15 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "rig_options.h"
 #include "config/config_error.h"
 #include "config/session_file.h"
+#include "config/sim_faults_file.h"
 #include "session/run_session.h"
 #include "rig/rig.h"
 #include "rig/rig_setup.h"
@@ -33,6 +36,7 @@ struct TrainArgs {
     std::optional<unsigned long long> seed;
     std::optional<int> generations;
     bool no_report = false;
+    std::vector<std::string> sim_faults;  // --sim-fault KEY=VALUE
 };
 
 gl::trainer::SessionRunner* g_runner = nullptr;
@@ -49,10 +53,19 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->add_option("--seed", a->seed, "override the session's GA seed (also seeds the sim)");
     sub->add_option("--generations", a->generations, "override the number of generations");
     sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
+    sub->add_option("--sim-fault", a->sim_faults,
+                    "sim: a fault to inject, KEY=VALUE of the session file's [sim.faults] table (repeatable, "
+                    "overrides the table; docs/simworld.md)");
     gl::cli::add_rig_options(sub, a->rig);
     sub->callback([a, sub] {
         if (a->out.empty() == a->resume.empty())
             throw std::invalid_argument("give exactly one of --out DIR (new session) or --resume DIR");
+        if (!a->sim_faults.empty()) {  // checked before anything is written
+            if (a->rig.robot != "sim")
+                throw std::invalid_argument("--sim-fault needs --robot sim (a real robot brings its own faults)");
+            gl::config::SimFaultsConfig check;
+            gl::config::apply_sim_fault_overrides(a->sim_faults, check);
+        }
         std::optional<gl::trainer::SessionDir> sd;
         std::optional<nlohmann::json> journaled_setup;
         if (!a->resume.empty()) {
@@ -67,6 +80,8 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                      {"robot", "camera", "robot-file", "arena", "intrinsics", "eeprom", "payload-g", "realtime"})
                     if (sub->count(std::string("--") + o) > 0) given.insert(o);
                 a->rig = gl::rig::restore_spec(*setup, a->rig, given);
+                if (a->sim_faults.empty() && setup->contains("sim_fault_args"))
+                    a->sim_faults = (*setup)["sim_fault_args"].get<std::vector<std::string>>();
                 journaled_setup = setup;
             }
         } else {
@@ -79,11 +94,14 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
         a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);
+        a->rig.sim_faults = sd->config.sim_faults;
+        gl::config::apply_sim_fault_overrides(a->sim_faults, a->rig.sim_faults);
         std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,
                     static_cast<unsigned long long>(sd->config.ga.seed));
         gl::rig::Rig rig(a->rig);
         std::printf("%s\n", rig.describe().c_str());
-        const nlohmann::json setup = gl::rig::setup_json(a->rig, rig.probe().board_identity());
+        nlohmann::json setup = gl::rig::setup_json(a->rig, rig.probe().board_identity());
+        setup["sim_fault_args"] = a->sim_faults;
         if (journaled_setup) {
             std::vector<std::string> changes = gl::rig::setup_changes(*journaled_setup, setup);
             for (const auto& c : changes) std::printf("warning: %s\n", c.c_str());
@@ -100,6 +118,19 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         ro.clock = &rig.clock();
         ro.probe = &rig.probe();
         ro.setup_json = setup.dump();
+        if (rig.is_sim()) {
+            // The sim world's operator: told of a battery pause, puts in a fresh pack (a human
+            // intervention, journaled as one).
+            gl::trainer::Journal* j = &sd->journal;
+            gl::rig::Rig* r = &rig;
+            ro.on_event = [r, j](const gl::trainer::JournalEvent& e) {
+                if (e.kind != "pause" || nlohmann::json::parse(e.detail_json).value("condition", "") != "battery")
+                    return;
+                r->sim_swap_battery();
+                j->commit_event({0, "", "intervention", "battery swapped (the sim world's operator)",
+                                 R"({"what":"battery_swap","by":"sim"})", 0});
+            };
+        }
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);

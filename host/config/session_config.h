@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "config/gene_layout.h"
+#include "config/sim_faults_config.h"
 
 namespace gl::config {
 
@@ -100,6 +101,7 @@ struct SessionConfig {
     FitnessConfig fitness;
     FaultConfig faults;
     NotifyConfig notify;
+    SimFaultsConfig sim_faults;  // [sim.faults]: what the sim world injects (none by default)
 };
 
 }  // namespace gl::config

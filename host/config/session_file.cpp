@@ -2,6 +2,7 @@
 #include <fstream>
 #include <sstream>
 #include "config/named_gaits.h"
+#include "config/sim_faults_file.h"
 #include "config/toml_reader.h"
 
 namespace gl::config {
@@ -138,6 +139,12 @@ void read_notify(const TomlReader& r, const toml::table& t, NotifyConfig& n) {
     r.read(t, "timeout_s", "notify", n.timeout_s, 0.1, 600.0);
 }
 
+// [sim]: the sim world's settings (a real robot ignores them).
+void read_sim(const TomlReader& r, const toml::table& t, SessionConfig& c) {
+    r.reject_unknown_keys(t, "sim", {"faults"});
+    if (const auto* f = r.table(t, "faults", "sim")) read_sim_faults(r, *f, "sim.faults", c.sim_faults);
+}
+
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
@@ -154,7 +161,7 @@ SessionConfig load_session_file(const std::string& path) { return load_session_t
 SessionConfig load_session_text(std::string_view text, const std::string& source) {
     TomlReader r(source);
     toml::table root = r.parse(text);
-    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness", "faults", "notify"});
+    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness", "faults", "notify", "sim"});
     SessionConfig c;
     r.read(root, "name", "", c.name);
     if (const auto* t = r.table(root, "ga", "")) read_ga(r, *t, c.ga);
@@ -164,6 +171,7 @@ SessionConfig load_session_text(std::string_view text, const std::string& source
     if (const auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
     if (const auto* t = r.table(root, "faults", "")) read_faults(r, *t, c.faults);
     if (const auto* t = r.table(root, "notify", "")) read_notify(r, *t, c.notify);
+    if (const auto* t = r.table(root, "sim", "")) read_sim(r, *t, c);
     return c;
 }
 

@@ -43,6 +43,7 @@ trainer::BoardIdentity LinkProbe::board_identity() {
         // Not connected: the identity as last seen.
     }
     id_.port = client_.port();
+    id_.resets_seen = static_cast<long>(client_.resets_seen());  // counted over reconnects
     return id_;
 }
 

@@ -13,14 +13,16 @@
 namespace gl::session {
 
 namespace {
-// Hands each status and event to every observer.
+// Hands each status and event to every observer, and each event to a callback.
 struct FanOut final : trainer::SessionObserver {
     std::vector<trainer::SessionObserver*> to;
+    std::function<void(const trainer::JournalEvent&)> on_event;
     void status_changed(const trainer::SessionStatus& s) override {
         for (auto* o : to) o->status_changed(s);
     }
     void event(const trainer::JournalEvent& e) override {
         for (auto* o : to) o->event(e);
+        if (on_event) on_event(e);
     }
 };
 }  // namespace
@@ -59,6 +61,7 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
         notifier.emplace(sd.config.notify, sd.dir, &sd.journal,
                          [&progress](const std::string& l) { progress.message(l); });
         observers.to = {&*status, &*notifier};
+        observers.on_event = options.on_event;
         trainer::SupervisorParts parts;
         parts.clock = options.clock;
         parts.probe = options.probe;

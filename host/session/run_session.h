@@ -32,6 +32,9 @@ struct SessionRunOptions {
     trainer::Clock* clock = nullptr;
     trainer::RigProbe* probe = nullptr;  // the rig's checks and servo release (null: none)
     std::string setup_json = "{}";       // the session_start event's detail (rig/rig_setup.h)
+    // Called with each fault, pause and resume as journaled (e.g. the sim world's operator
+    // swapping the battery when a battery pause is announced).
+    std::function<void(const trainer::JournalEvent&)> on_event;
 };
 
 struct SessionRunResult {

@@ -130,6 +130,24 @@ bool FaultSupervisor::check_rig(Pause& out) {
                     d.dump());
             ++status_.faults["link"];
         }
+        // A reset between trials spoils no trial, but says something (a brown-out: the battery).
+        const long resets = b.identity.resets_seen;
+        if (resets_seen_ >= 0 && resets > resets_seen_) {
+            resets_seen_ = resets;
+            const std::string cause = b.identity.reset_cause.empty() ? "unknown" : b.identity.reset_cause;
+            json d{{"fault", "board_reset"}, {"board", identity_json(b.identity)}};
+            std::string reason = "board reset between trials (reset cause " + cause + ")";
+            if (cause == "brown_out") {
+                reason += ": the supply sagged";
+                d["pause"] = "battery";
+                out = {Condition::battery, reason, d.dump()};
+                return false;
+            }
+            journal("fault", reason, d.dump());
+            ++status_.faults["board_reset"];
+            say("FAULT (board_reset): " + reason);
+        }
+        resets_seen_ = resets;
     }
     std::string why;
     Condition c = Condition::none;
@@ -353,6 +371,7 @@ void FaultSupervisor::trial_committed(const TrialRecord& rec, int64_t trial_id) 
         std::string reason = v.reason;
         if (v.fault == FaultKind::board_reset && parts_.probe) {
             BoardIdentity b = parts_.probe->board_identity();
+            resets_seen_ = b.resets_seen;  // journaled here, not again before the next trial
             d["board"] = identity_json(b);
             reason += " (reset cause " + (b.reset_cause.empty() ? std::string("unknown") : b.reset_cause) + ")";
             // A brown-out is the servo supply sagging below what the chip needs: the battery.

@@ -79,7 +79,7 @@ private:
     std::optional<Pause> pending_;
     Verdict last_verdict_;
     TrialLabel last_label_;
-    bool last_valid_before_policy_ = false;
+    long resets_seen_ = -1;  // the board's resets as last seen (-1: not yet)
     std::atomic<bool> stop_{false};
 };
 

@@ -17,6 +17,7 @@ struct BoardIdentity {
     std::string reset_cause;  // HELLO reset_cause: unknown, power_on, external, brown_out, watchdog, software
     std::string usb_serial;   // USB serial number of the port (empty: none, e.g. a pty)
     int usb_vid = -1, usb_pid = -1;
+    long resets_seen = 0;  // resets the host noticed (unsolicited HELLOs) since it started
 };
 
 struct BoardCheck {

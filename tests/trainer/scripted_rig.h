@@ -45,6 +45,7 @@ struct World {
     std::string port = "/dev/ttyACM0";
     std::string port_after_reconnect;  // non-empty: the board comes back under this name
     std::string reset_cause = "power_on";
+    long resets = 0;                // resets the host noticed (HELLOs)
     double bus_mv = 5000;           // at rest
     double sag_mv = 300;            // under load, on average (its minimum 250 mV lower)
     double drain_mv_per_trial = 0;  // the battery empties
@@ -92,7 +93,10 @@ public:
             break;
         case Act::link_lost: world.connected = false; throw TrialFailure("link lost during the trial");
         case Act::bad_energy: o.energy_mj = 0; break;
-        case Act::board_reset: o.failure = "board reset during the trial"; break;
+        case Act::board_reset:
+            ++world.resets;
+            o.failure = "board reset during the trial";
+            break;
         case Act::over_current:
             o.end_reason = "over_current";
             o.failure = "over-current: the firmware ended the trial (EVENT over_current 3100 mA)";
@@ -150,6 +154,7 @@ public:
         b.robot_id = 7;
         b.reset_cause = world.reset_cause;
         b.usb_serial = "A1B2C3";
+        b.resets_seen = world.resets;
         return b;
     }
     std::optional<BatteryReading> battery() override {

@@ -239,6 +239,37 @@ TEST_CASE("faults: a brown-out reset is journaled with its cause and pauses for 
     CHECK(detail(pauses[0])["condition"] == "battery");
 }
 
+TEST_CASE("faults: a reset between trials is journaled, and a brown-out between trials pauses for the battery") {
+    Harness h("reset-between");
+    h.rig.world.bus_mv = 4750;
+    bool swapped = false;
+    h.clock.on_time = [&](double) {
+        // Both resets come after a trial ended, before the next one starts.
+        if (h.rig.attempts == 2 && h.rig.world.resets == 0) {
+            h.rig.world.resets = 1;
+            h.rig.world.reset_cause = "watchdog";
+        }
+        if (h.rig.attempts == 5 && h.rig.world.resets == 1) {
+            h.rig.world.resets = 2;
+            h.rig.world.reset_cause = "brown_out";
+        }
+        if (!swapped && h.observer.statuses.back().state == "paused") {
+            h.rig.world.bus_mv = 5200;
+            swapped = true;
+        }
+    };
+    CHECK(h.run().complete);
+    CHECK(h.scored() == 8);
+    CHECK(h.journal->trials().size() == 8);  // no trial was spoiled
+    auto faults = h.events("fault");
+    REQUIRE(faults.size() == 2);
+    CHECK(faults[0].reason == "board reset between trials (reset cause watchdog)");
+    CHECK(faults[1].reason == "board reset between trials (reset cause brown_out): the supply sagged");
+    auto pauses = h.events("pause");
+    REQUIRE(pauses.size() == 1);
+    CHECK(detail(pauses[0])["condition"] == "battery");
+}
+
 TEST_CASE("faults: a board reset for another reason is retried without a pause") {
     Harness h("reset");
     h.rig.script[5] = Act::board_reset;
