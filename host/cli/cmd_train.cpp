@@ -1,6 +1,9 @@
 // gaitlab train: an unattended GA session (spec §6-7) against a board + webcam or the sim world.
 // Every trial is journaled (DIR/journal.sqlite) as it completes; --resume DIR continues a
-// killed session exactly where it stopped; DIR/trials.csv and DIR/report.html are written at
+// killed session exactly where it stopped, with the rig it was started with (the robot,
+// arena and intrinsics files, the board: rig/rig_setup.h); faults pause the session
+// (trainer/fault_supervisor.h), DIR/status.json says what it does, `gaitlab pause DIR` and
+// friends act on it (cmd_pause.cpp); DIR/trials.csv and DIR/report.html are written at
 // the end (and can be rebuilt from the journal with `gaitlab report DIR`).
 #include <csignal>
 #include <cstdio>
@@ -8,8 +11,10 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "rig_options.h"
@@ -18,6 +23,7 @@
 #include "config/sim_faults_file.h"
 #include "session/run_session.h"
 #include "rig/rig.h"
+#include "rig/rig_setup.h"
 #include "session/session_overrides.h"
 #include "trainer/progress.h"
 #include "trainer/session_dir.h"
@@ -51,7 +57,7 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                     "sim: a fault to inject, KEY=VALUE of the session file's [sim.faults] table (repeatable, "
                     "overrides the table; docs/simworld.md)");
     gl::cli::add_rig_options(sub, a->rig);
-    sub->callback([a] {
+    sub->callback([a, sub] {
         if (a->out.empty() == a->resume.empty())
             throw std::invalid_argument("give exactly one of --out DIR (new session) or --resume DIR");
         if (!a->sim_faults.empty()) {  // checked before anything is written
@@ -61,11 +67,23 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             gl::config::apply_sim_fault_overrides(a->sim_faults, check);
         }
         std::optional<gl::trainer::SessionDir> sd;
+        std::optional<nlohmann::json> journaled_setup;
         if (!a->resume.empty()) {
             if (a->seed || a->generations || !a->config.empty())
                 throw std::invalid_argument(
                     "--resume continues with the journaled settings: drop --config/--seed/--generations");
             sd.emplace(gl::trainer::resume_session_dir(a->resume));
+            // The rig as journaled, for every option the command line does not give again.
+            if (auto setup = gl::rig::last_setup(sd->journal)) {
+                std::set<std::string> given;
+                for (const char* o :
+                     {"robot", "camera", "robot-file", "arena", "intrinsics", "eeprom", "payload-g", "realtime"})
+                    if (sub->count(std::string("--") + o) > 0) given.insert(o);
+                a->rig = gl::rig::restore_spec(*setup, a->rig, given);
+                if (a->sim_faults.empty() && setup->contains("sim_fault_args"))
+                    a->sim_faults = (*setup)["sim_fault_args"].get<std::vector<std::string>>();
+                journaled_setup = setup;
+            }
         } else {
             if (std::filesystem::exists(gl::trainer::journal_path(a->out)))
                 throw std::invalid_argument(a->out + " already holds a session: use --resume " + a->out +
@@ -82,11 +100,37 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                     static_cast<unsigned long long>(sd->config.ga.seed));
         gl::rig::Rig rig(a->rig);
         std::printf("%s\n", rig.describe().c_str());
+        nlohmann::json setup = gl::rig::setup_json(a->rig, rig.probe().board_identity());
+        setup["sim_fault_args"] = a->sim_faults;
+        if (journaled_setup) {
+            std::vector<std::string> changes = gl::rig::setup_changes(*journaled_setup, setup);
+            for (const auto& c : changes) std::printf("warning: %s\n", c.c_str());
+            if (!changes.empty())
+                sd->journal.commit_event(
+                    {0, "", "setup_changed", changes.front(), nlohmann::json{{"changes", changes}}.dump(), 0});
+        }
+        std::printf("status: %s/status.json (gaitlab pause|resume-paused|stop %s)\n", sd->dir.c_str(), sd->dir.c_str());
         std::fflush(stdout);
 
         gl::trainer::ConsoleProgress progress(stdout);
         gl::session::SessionRunOptions ro;
         ro.write_report = !a->no_report;
+        ro.clock = &rig.clock();
+        ro.probe = &rig.probe();
+        ro.setup_json = setup.dump();
+        if (rig.is_sim()) {
+            // The sim world's operator: told of a battery pause, puts in a fresh pack (a human
+            // intervention, journaled as one).
+            gl::trainer::Journal* j = &sd->journal;
+            gl::rig::Rig* r = &rig;
+            ro.on_event = [r, j](const gl::trainer::JournalEvent& e) {
+                if (e.kind != "pause" || nlohmann::json::parse(e.detail_json).value("condition", "") != "battery")
+                    return;
+                r->sim_swap_battery();
+                j->commit_event({0, "", "intervention", "battery swapped (the sim world's operator)",
+                                 R"({"what":"battery_swap","by":"sim"})", 0});
+            };
+        }
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);

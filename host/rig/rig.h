@@ -12,7 +12,9 @@
 
 #include "config/sim_faults_config.h"
 #include "core/types.h"
+#include "trainer/rig_probe.h"
 #include "trainer/robot_interface.h"
+#include "trainer/session_clock.h"
 #include "vision/pose_stream.h"
 
 namespace gl::simworld {
@@ -40,12 +42,20 @@ public:
     ~Rig();
     trainer::TrialRobot& robot();
     vision::PoseStream& poses();
+    // The fault handling's checks and recovery actions (rig/link_probe.h), and the clock a
+    // paused session waits on (the steady clock; the sim world's virtual clock).
+    trainer::RigProbe& probe();
+    trainer::Clock& clock();
     const RobotConfig& robot_config() const { return robot_cfg_; }
     std::string describe() const;  // one line for logs
     std::string stats() const;     // sim speed figures and the faults injected (empty for real hardware)
     // The sim world behind --robot sim (swap_battery, reopen_camera, ports, stats); null for
     // real hardware and in a build without the sim world.
     simworld::SimWorld* sim_world();
+    bool is_sim() const;
+    // The sim world's operator puts in a fresh battery (SimWorld::swap_battery); nothing for
+    // real hardware.
+    void sim_swap_battery();
 
 private:
     struct Impl;
