@@ -25,6 +25,7 @@
 #include "report/analysis.h"
 #include "report/gnuplot.h"
 #include "report/html.h"
+#include "rig/arena_keeping.h"
 #include "rig/rig.h"
 #include "session/session_overrides.h"
 #include "trainer/genes.h"
@@ -91,6 +92,7 @@ bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string&
     }
     gl::rig::RigSpec spec = a.rig;
     spec.seed = static_cast<unsigned>(sd->config.ga.seed);
+    spec.experimenter = spec.experimenter || sd->config.sim.experimenter;
     gl::rig::Rig rig(spec);
     std::printf("%s\n", rig.describe().c_str());
     std::fflush(stdout);
@@ -101,10 +103,15 @@ bool run_one(const ExperimentArgs& a, const std::string& arm, const std::string&
         g_runner = r;
         if (r && g_stop) r->request_stop();
     };
+    auto keeper = gl::rig::make_arena_keeper(rig, sd->config, sd->journal, &progress, !spec.experimenter);
+    opt.hooks = keeper.get();
     auto res = gl::session::run_session(*sd, rig.robot(), rig.poses(), progress, opt);
     const auto& sum = res.summary;
-    std::printf("%s: %s: %d gaits, %d valid trials; best gait %d, score %.6g\n", dir.c_str(),
-                sum.complete ? "complete" : "stopped", sum.gaits, sum.valid_trials, sum.best_gait, sum.best_score);
+    std::printf(
+        "%s: %s: %d gaits, %d valid trials; best gait %d, score %.6g; human interventions %d, homing walks "
+        "%d, boundary ends %d\n",
+        dir.c_str(), sum.complete ? "complete" : "stopped", sum.gaits, sum.valid_trials, sum.best_gait, sum.best_score,
+        sum.hooks.interventions, sum.hooks.homing_walks, sum.hooks.boundary_ends);
     std::string st = rig.stats();
     if (!st.empty()) std::printf("%s\n", st.c_str());
     return sum.complete;
@@ -149,6 +156,8 @@ gl::cli::CommandRegistrar reg("experiment", [](CLI::App& app) {
     sub->add_option("--intrinsics", a->rig.intrinsics_file, "camera intrinsics (OpenCV YAML)");
     sub->add_option("--eeprom", a->rig.eeprom_file, "sim: EEPROM file of the emulated board");
     sub->add_flag("--realtime", a->rig.realtime, "sim: run the world in real time instead of virtual time");
+    sub->add_flag("--experimenter", a->rig.experimenter,
+                  "sim: the experimenter carries the robot back near the border (counted interventions)");
     sub->add_option("--payload-g", a->payloads,
                     "robustness: payloads in grams, comma separated (0 is always added): re-score each arm's best gait")
         ->delimiter(',');

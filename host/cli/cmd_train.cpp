@@ -14,6 +14,7 @@
 #include "config/config_error.h"
 #include "config/session_file.h"
 #include "session/run_session.h"
+#include "rig/arena_keeping.h"
 #include "rig/rig.h"
 #include "session/session_overrides.h"
 #include "trainer/progress.h"
@@ -27,6 +28,7 @@ struct TrainArgs {
     std::optional<unsigned long long> seed;
     std::optional<int> generations;
     bool no_report = false;
+    bool experimenter = false;
 };
 
 gl::trainer::SessionRunner* g_runner = nullptr;
@@ -43,6 +45,9 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->add_option("--seed", a->seed, "override the session's GA seed (also seeds the sim)");
     sub->add_option("--generations", a->generations, "override the number of generations");
     sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
+    sub->add_flag("--experimenter", a->experimenter,
+                  "sim: the experimenter carries the robot back near the border (each carry a counted "
+                  "intervention) instead of the robot walking itself back; also [sim] experimenter = true");
     gl::cli::add_rig_options(sub, a->rig);
     sub->callback([a] {
         if (a->out.empty() == a->resume.empty())
@@ -63,6 +68,7 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
         a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);
+        a->rig.experimenter = a->experimenter || sd->config.sim.experimenter;
         std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,
                     static_cast<unsigned long long>(sd->config.ga.seed));
         gl::rig::Rig rig(a->rig);
@@ -72,6 +78,8 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         gl::trainer::ConsoleProgress progress(stdout);
         gl::session::SessionRunOptions ro;
         ro.write_report = !a->no_report;
+        auto keeper = gl::rig::make_arena_keeper(rig, sd->config, sd->journal, &progress, !a->rig.experimenter);
+        ro.hooks = keeper.get();
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);
@@ -83,6 +91,12 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",
                     sum.complete ? "session complete" : "session stopped (resume with --resume)", sum.gaits,
                     sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
+        const gl::trainer::HookCounts& hc = sum.hooks;
+        std::printf(
+            "human interventions: %d%s; homing: %d walks (%d failed), %.1f s and %.0f mJ; %d probe walks; "
+            "boundary ends: %d\n",
+            hc.interventions, a->rig.experimenter ? " (the sim's experimenter)" : "", hc.homing_walks,
+            hc.homing_failures, hc.homing_s, hc.homing_mj, hc.probes, hc.boundary_ends);
         std::string st = rig.stats();
         if (!st.empty()) std::printf("%s\n", st.c_str());
         std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(), res.csv_path.c_str());

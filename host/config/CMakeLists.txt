@@ -2,7 +2,7 @@
 # file, line and key. The robot file starts from the firmware core's defaults (gaitlab_fw_core).
 find_package(tomlplusplus REQUIRED)
 add_library(gaitlab_config STATIC
-  toml_reader.cpp session_file.cpp robot_file.cpp named_gaits.cpp)
+  toml_reader.cpp session_file.cpp robot_file.cpp named_gaits.cpp homing_settings.cpp)
 target_include_directories(gaitlab_config PUBLIC ${PROJECT_SOURCE_DIR}/host)
 # gaitlab_fw_core keeps the firmware world's -fno-exceptions/-fno-rtti flags PRIVATE, so linking
 # it brings only its headers (and the protocol's) and object code into host code.

@@ -29,7 +29,8 @@ RobotConfig load_robot_file(const std::string& path) { return load_robot_text(re
 RobotConfig load_robot_text(std::string_view text, const std::string& source) {
     TomlReader r(source);
     toml::table root = r.parse(text);
-    r.reject_unknown_keys(root, "", {"robot_id", "max_slew_deg_per_s", "leg", "path", "servo"});
+    r.reject_unknown_keys(
+        root, "", {"robot_id", "max_slew_deg_per_s", "leg", "path", "servo", "homing"});  // homing: homing_settings.h
     RobotConfig cfg = default_robot_config();
 
     read_u16(r, root, "robot_id", "", cfg.robot_id, 0, 65535);

@@ -46,6 +46,9 @@ struct TrialConfig {
     double pose_timeout_s = 1.0;          // no pose sample for this long => tracking lost
     double done_timeout_s = 5.0;          // extra wait for TRIAL_DONE beyond 7T
     double settle_s = 0.5;                // hold the start pose this long before starting
+    // The boundary guard: a trial ends (reason `boundary`) when the LED comes this close to the
+    // arena border (the robot reaches ~95 mm beyond its LED); 0 turns the guard off.
+    double boundary_margin_mm = 110;
 };
 
 struct FitnessConfig {
@@ -59,12 +62,21 @@ struct FitnessConfig {
     int min_samples = 10;               // fewer valid samples => invalid track
 };
 
+// The sim world's settings that belong to a session ([sim]; ignored on real hardware).
+struct SimSessionConfig {
+    // The sim's experimenter carries the robot back to the start when it nears the border (every
+    // carry counted and journaled as a human intervention); for comparisons with the zero-touch
+    // session, where the robot walks itself back. Also `gaitlab train --experimenter`.
+    bool experimenter = false;
+};
+
 struct SessionConfig {
     std::string name = "session";
     SearchSpace space;
     GaConfig ga;
     TrialConfig trial;
     FitnessConfig fitness;
+    SimSessionConfig sim;
 };
 
 }  // namespace gl::config

@@ -78,9 +78,10 @@ void read_ga(const TomlReader& r, const toml::table& t, GaConfig& g) {
 }
 
 void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
-    r.reject_unknown_keys(t, "trial",
-                          {"repeats", "cycles", "non_motion_threshold_mm", "non_motion_window_s", "max_retries",
-                           "alternate_direction", "pose_timeout_s", "done_timeout_s", "settle_s"});
+    r.reject_unknown_keys(
+        t, "trial",
+        {"repeats", "cycles", "non_motion_threshold_mm", "non_motion_window_s", "max_retries", "alternate_direction",
+         "pose_timeout_s", "done_timeout_s", "settle_s", "boundary_margin_mm"});
     r.read(t, "repeats", "trial", c.repeats, 1, 100);
     r.read(t, "cycles", "trial", c.cycles, 1, 100);
     r.read(t, "non_motion_threshold_mm", "trial", c.non_motion_threshold_mm, 0.0, 1000.0);
@@ -90,6 +91,12 @@ void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
     r.read(t, "pose_timeout_s", "trial", c.pose_timeout_s, 0.01, 60.0);
     r.read(t, "done_timeout_s", "trial", c.done_timeout_s, 0.0, 600.0);
     r.read(t, "settle_s", "trial", c.settle_s, 0.0, 60.0);
+    r.read(t, "boundary_margin_mm", "trial", c.boundary_margin_mm, 0.0, 1000.0);
+}
+
+void read_sim_session(const TomlReader& r, const toml::table& t, SimSessionConfig& c) {
+    r.reject_unknown_keys(t, "sim", {"experimenter"});
+    r.read(t, "experimenter", "sim", c.experimenter);
 }
 
 void read_fitness(const TomlReader& r, const toml::table& t, FitnessConfig& f) {
@@ -126,7 +133,7 @@ SessionConfig load_session_file(const std::string& path) { return load_session_t
 SessionConfig load_session_text(std::string_view text, const std::string& source) {
     TomlReader r(source);
     toml::table root = r.parse(text);
-    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness"});
+    r.reject_unknown_keys(root, "", {"name", "ga", "bounds", "frozen", "trial", "fitness", "sim"});
     SessionConfig c;
     r.read(root, "name", "", c.name);
     if (const auto* t = r.table(root, "ga", "")) read_ga(r, *t, c.ga);
@@ -134,6 +141,7 @@ SessionConfig load_session_text(std::string_view text, const std::string& source
     if (const auto* t = r.table(root, "frozen", "")) read_frozen(r, *t, c.space);
     if (const auto* t = r.table(root, "trial", "")) read_trial(r, *t, c.trial);
     if (const auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
+    if (const auto* t = r.table(root, "sim", "")) read_sim_session(r, *t, c.sim);
     return c;
 }
 

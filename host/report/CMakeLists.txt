@@ -5,7 +5,7 @@
 # subprocess without a shell. Needs gaitlab_trainer only: the robot and pose stream come in as
 # interfaces (the CLI builds them with gaitlab_rig).
 add_library(gaitlab_report STATIC
-  analysis.cpp gnuplot.cpp html.cpp report.cpp comparison.cpp robustness.cpp)
+  analysis.cpp gnuplot.cpp html.cpp report.cpp comparison.cpp robustness.cpp arena_events.cpp)
 target_include_directories(gaitlab_report PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(gaitlab_report PUBLIC gaitlab_trainer gaitlab_config)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_report CACHE INTERNAL "")

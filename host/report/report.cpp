@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include "report/analysis.h"
+#include "report/arena_events.h"
 #include "report/gnuplot.h"
 #include "report/html.h"
 #include "trainer/generation_planner.h"
@@ -229,6 +230,8 @@ std::string write_report(const gl::trainer::Journal& journal, const std::string&
     b += html_table("best-gaits", hdr, best_rows);
     b += "<p class=\"note\">Means over the gait's valid repeats. Genes in spec §3 order (phases and duties as "
          "fractions of the cycle T).</p>\n";
+
+    b += arena_events_html(journal, a.attempts);
 
     b += "<h2>Invalid trials</h2>\n<p>" + std::to_string(a.invalid_trials) + " of " + std::to_string(a.attempts) +
          " attempts were invalid (the measurement failed; they were retried, not scored).</p>\n";

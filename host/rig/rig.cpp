@@ -4,10 +4,12 @@
 #include <stdexcept>
 
 #include "config/robot_file.h"
+#include "config/session_file.h"
 #include "core/defaults.h"
 #include "link/client.h"
 #include "link/port_list.h"
 #include "rig/link_trial_robot.h"
+#include "rig/sim_assistance.h"
 #include "vision/arena_spec.h"
 #include "vision/camera_model.h"
 #include "vision/capture_pose_stream.h"
@@ -27,13 +29,20 @@ struct Rig::Impl {
     std::unique_ptr<link::Client> client;
     std::unique_ptr<LinkTrialRobot> robot;
     std::unique_ptr<vision::PoseStream> owned_poses;
+    std::unique_ptr<trainer::Assistance> assistance;
     vision::PoseStream* poses = nullptr;
     std::string description;
 };
 
 Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
     robot_cfg_ = spec.robot_file.empty() ? default_robot_config() : config::load_robot_file(spec.robot_file);
+    if (!spec.robot_file.empty())
+        homing_ = config::load_homing_settings(config::read_text_file(spec.robot_file), spec.robot_file);
     std::string arena_file = spec.arena_file.empty() ? default_arena_file() : spec.arena_file;
+    {
+        const vision::ArenaSpec a = vision::load_arena(arena_file);
+        arena_ = {a.length_mm, a.width_mm};
+    }
     bool sim_robot = spec.robot == "sim", sim_camera = spec.camera == "sim";
     if (sim_robot != sim_camera)
         throw std::invalid_argument(
@@ -52,7 +61,9 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         wo.payload_g = spec.payload_g;
         wo.realtime = spec.realtime;
         wo.seed = spec.seed;
+        wo.auto_recenter = spec.experimenter;
         impl_->world = std::make_unique<simworld::SimWorld>(wo);
+        impl_->assistance = std::make_unique<SimAssistance>(*impl_->world);
         impl_->world->start();
         lo.port = impl_->world->port_path();
         // Virtual time runs many times faster than the wall clock: PING often enough that the
@@ -81,6 +92,7 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         impl_->owned_poses = std::make_unique<vision::CapturePoseStream>(std::move(src), arena, tc);
         impl_->poses = impl_->owned_poses.get();
         impl_->description = "robot: board on " + lo.port + "; camera: " + spec.camera;
+        impl_->assistance = std::make_unique<trainer::NoAssistance>();
     }
     impl_->client = std::make_unique<link::Client>(lo);
     impl_->client->connect();
@@ -98,6 +110,7 @@ Rig::~Rig() {
 }
 
 trainer::TrialRobot& Rig::robot() { return *impl_->robot; }
+trainer::Assistance& Rig::assistance() { return *impl_->assistance; }
 vision::PoseStream& Rig::poses() { return *impl_->poses; }
 std::string Rig::describe() const { return impl_->description; }
 

@@ -10,7 +10,10 @@
 #include <memory>
 #include <string>
 
+#include "config/homing_settings.h"
 #include "core/types.h"
+#include "trainer/assistance.h"
+#include "trainer/boundary_guard.h"
 #include "trainer/robot_interface.h"
 #include "vision/pose_stream.h"
 
@@ -26,6 +29,7 @@ struct RigSpec {
     double payload_g = 0;         // sim: extra mass on the body (robustness test)
     unsigned seed = 1;            // sim: twin and camera noise
     bool realtime = false;        // sim: pace virtual time to the wall clock
+    bool experimenter = false;    // sim: the experimenter carries the robot back near the border
 };
 
 class Rig {
@@ -35,13 +39,20 @@ public:
     trainer::TrialRobot& robot();
     vision::PoseStream& poses();
     const RobotConfig& robot_config() const { return robot_cfg_; }
-    std::string describe() const;  // one line for logs
-    std::string stats() const;     // sim speed figures (empty for real hardware)
+    // Who can carry the robot: the sim's experimenter, or on real hardware nobody (a rescue
+    // stops the session with SessionStalled naming what is needed).
+    trainer::Assistance& assistance();
+    trainer::ArenaRect arena() const { return arena_; }
+    const config::HomingSettings& homing() const { return homing_; }  // the robot file's [homing]
+    std::string describe() const;                                     // one line for logs
+    std::string stats() const;                                        // sim speed figures (empty for real hardware)
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     RobotConfig robot_cfg_;
+    trainer::ArenaRect arena_;
+    config::HomingSettings homing_;
 };
 
 // config/arena.toml of the source tree (GAITLAB_SOURCE_DIR) unless the file is given.

@@ -27,6 +27,7 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
     SessionRunResult res;
     res.csv_path = trainer::trials_csv_path(sd.dir);
     trainer::SessionRunner runner(sd.config, robot, poses, sd.journal, progress);
+    runner.set_hooks(options.hooks);
     if (options.on_runner) options.on_runner(&runner);
     try {
         res.summary = runner.run();

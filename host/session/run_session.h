@@ -24,6 +24,9 @@ struct SessionRunOptions {
     // Called with the runner before it starts and with nullptr after it returned or threw
     // (e.g. to let a SIGINT handler call request_stop()).
     std::function<void(trainer::SessionRunner*)> on_runner;
+    // Called around every trial (the arena keeper: interventions, homing, planning, the
+    // boundary guard); null: none.
+    trainer::TrialHooks* hooks = nullptr;
 };
 
 struct SessionRunResult {

@@ -169,7 +169,7 @@ void SimWorld::start() {
     w.board->boot();
     // The experimenter puts the robot down at the start pose, standing; the board is limp until
     // the host asks for a pose (HOLD_POSE / START_TRIAL), as on the real robot.
-    w.experimenter.request(opt_.start_x_mm, opt_.start_y_mm, opt_.start_heading_rad);
+    w.experimenter.request(opt_.start_x_mm, opt_.start_y_mm, opt_.start_heading_rad, "");
     w.loop->apply_reset();
     w.poses.open();
     w.started = true;
@@ -203,10 +203,12 @@ bool SimWorld::wait_until(double t_s, double wall_timeout_s) const {
     return true;
 }
 
-void SimWorld::reset_robot(double x_mm, double y_mm, double heading_rad) {
-    impl_->experimenter.request(x_mm, y_mm, heading_rad);
+void SimWorld::reset_robot(double x_mm, double y_mm, double heading_rad, const std::string& reason) {
+    impl_->experimenter.request(x_mm, y_mm, heading_rad, reason.empty() ? "reset_robot" : reason);
     if (!running()) impl_->loop->apply_reset();
 }
+
+std::vector<SimIntervention> SimWorld::take_interventions() { return impl_->experimenter.take_carries(); }
 
 twin::LedPose SimWorld::led_truth() const { return impl_->report.led(); }
 

@@ -29,6 +29,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 #include "twin/twin.h"
@@ -72,7 +73,9 @@ struct SimWorldOptions {
     // The margin is larger than half the robot's length (~110 mm at the LED), so a robot
     // stopped by a wall counts as near. recenter_every_trial: every TRIAL_DONE (spec §6's fixed
     // start pose) instead of only near the border.
-    bool auto_recenter = true;
+    // Off by default: the host session keeps the robot in the arena itself; on for comparisons
+    // (gaitlab train --experimenter). Every carry is logged (take_interventions()).
+    bool auto_recenter = false;
     double recenter_margin_mm = 150;
     bool recenter_every_trial = false;
     bool realtime = false;
@@ -83,6 +86,15 @@ struct SimWorldOptions {
     std::string pty_symlink;         // optional symlink to the pty slave
     uint32_t baud = 115200;          // emulated line rate (0 = ideal wire)
     size_t max_queued_poses = 4096;  // oldest samples are dropped beyond this (a host not reading)
+};
+
+// One carry of the robot by the sim world's experimenter (auto recenter, reset_robot() with a
+// reason): on a real arena, a person picking the robot up. Board time; LED pose before and after.
+struct SimIntervention {
+    double t_s = 0;
+    std::string reason;
+    double from_x_mm = 0, from_y_mm = 0, from_heading_rad = 0;
+    double to_x_mm = 0, to_y_mm = 0, to_heading_rad = 0;
 };
 
 // One camera frame: what the tracker reported and where the twin's LED really was.
@@ -143,8 +155,12 @@ public:
     // Puts the robot back at a pose (the experimenter carrying it back). Thread-safe: done by
     // the loop before its next step, holding the pulses the firmware commands (the standing
     // centre pulses while limp) and settling settle_s of twin time; board time does not move.
-    void reset_robot(double x_mm, double y_mm, double heading_rad);
+    // Every reset is logged as an intervention (take_interventions()) with the reason.
+    void reset_robot(double x_mm, double y_mm, double heading_rad, const std::string& reason = "reset_robot");
     void reset_robot() { reset_robot(opt_.start_x_mm, opt_.start_y_mm, opt_.start_heading_rad); }
+    // The carries (auto recenter and reset_robot) since the last call, oldest first: the channel
+    // through which the host session counts and journals them.
+    std::vector<SimIntervention> take_interventions();
 
     // Ground truth of the last physics step (thread-safe snapshot).
     twin::LedPose led_truth() const;

@@ -6,7 +6,8 @@ find_package(SQLite3 REQUIRED)
 add_library(gaitlab_trainer STATIC
   plain_number.cpp genes.cpp rng.cpp ga_operators.cpp generation_planner.cpp
   track_csv.cpp path_length.cpp fitness.cpp trial_runner.cpp
-  sqlite_db.cpp journal.cpp wall_time.cpp csv_export.cpp progress.cpp session_runner.cpp analytic_robot.cpp session_dir.cpp)
+  sqlite_db.cpp journal.cpp wall_time.cpp csv_export.cpp progress.cpp session_runner.cpp analytic_robot.cpp session_dir.cpp
+  boundary_guard.cpp trial_planner.cpp homing.cpp arena_keeper.cpp assistance.cpp)
 target_include_directories(gaitlab_trainer PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(gaitlab_trainer PUBLIC gaitlab_config SQLite::SQLite3)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_trainer CACHE INTERNAL "")

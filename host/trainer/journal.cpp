@@ -179,7 +179,7 @@ void Journal::commit_generation(int generation, const std::vector<JournalGait>& 
     }
 }
 
-void Journal::commit_trial(const TrialRecord& r) {
+int64_t Journal::commit_trial(const TrialRecord& r) {
     Statement st(*db_,
                  "INSERT INTO trials(gait, repeat, attempt, direction, valid, reason, non_motion, d_mm, v_mm_s, "
                  "lpath_mm, raw_lpath_mm, duration_s, w_mj, charge_mas, robot_duration_s, score, samples, "
@@ -209,6 +209,9 @@ void Journal::commit_trial(const TrialRecord& r) {
         .bind(21, encode_track(r.track))
         .bind(22, r.wall_time);
     st.run();  // a single INSERT outside BEGIN is its own durable transaction
+    Statement id(*db_, "SELECT last_insert_rowid()");
+    id.step();
+    return id.column_int(0);
 }
 
 int64_t Journal::commit_event(const JournalEvent& e) {

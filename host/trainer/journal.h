@@ -70,7 +70,7 @@ public:
     std::string session_source() const;
 
     void commit_generation(int generation, const std::vector<JournalGait>& gaits, const std::string& rng_state_after);
-    void commit_trial(const TrialRecord& rec);
+    int64_t commit_trial(const TrialRecord& rec);  // returns the trial's id
     // Returns the event's id. A JournalEvent with an empty wall_time gets utc_timestamp().
     int64_t commit_event(const JournalEvent& event);
 

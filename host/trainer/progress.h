@@ -17,6 +17,7 @@ struct Progress {
     bool have_best = false;
     double best_score = 0;
     int best_gait = 0;
+    int interventions = -1;  // carries of the robot by hand so far this run (-1: not counted, not shown)
 };
 
 class ProgressReporter {

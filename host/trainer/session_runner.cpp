@@ -61,6 +61,10 @@ SessionSummary SessionRunner::run() {
     };
 
     TrialRunner runner(cfg_.trial, cfg_.fitness, robot_, poses_);
+    if (hooks_) runner.set_boundary(hooks_->boundary());
+    auto finish = [&](SessionSummary& s) {
+        if (hooks_) s.hooks = hooks_->counts();
+    };
     for (int gen = 1; gen <= cfg_.ga.generations; ++gen) {
         if (gen > journal_.planned_generations()) {
             Rng rng(cfg_.ga.seed);
@@ -96,6 +100,7 @@ SessionSummary SessionRunner::run() {
                         refresh_best(p);
                         summary.best_gait = p.best_gait;
                         summary.best_score = p.best_score;
+                        finish(summary);
                         return summary;
                     }
                     if (retry > cfg_.trial.max_retries)
@@ -105,6 +110,7 @@ SessionSummary SessionRunner::run() {
                                              trials.back().reason + ")");
                     TrialLabel label{gen, g.gait, rep, attempts[{g.gait, rep}] + 1,
                                      cfg_.trial.alternate_direction && total_attempts % 2 == 1 ? -1 : 1};
+                    if (hooks_) label.direction = hooks_->before_trial(g.genes, g.gait, label.direction);
                     Progress p{gen,
                                cfg_.ga.generations,
                                g.gait,
@@ -116,10 +122,12 @@ SessionSummary SessionRunner::run() {
                                static_cast<int>(scored_repeats.size()),
                                trials_total};
                     refresh_best(p);
+                    if (hooks_) p.interventions = hooks_->counts().interventions;
                     progress_.trial_started(p);
 
                     TrialRecord rec = runner.run(g.genes, label);
-                    journal_.commit_trial(rec);
+                    const int64_t trial_id = journal_.commit_trial(rec);
+                    if (hooks_) hooks_->after_trial(rec, trial_id);
                     ++summary.attempts_this_run;
                     ++total_attempts;
                     attempts[{g.gait, rep}] += 1;
@@ -133,6 +141,7 @@ SessionSummary SessionRunner::run() {
 
                     p.trials_done = static_cast<int>(scored_repeats.size());
                     refresh_best(p);
+                    if (hooks_) p.interventions = hooks_->counts().interventions;
                     progress_.trial_finished(p, rec.valid, rec.score, rec.reason);
                     if (rec.valid) break;
                 }
@@ -146,6 +155,7 @@ SessionSummary SessionRunner::run() {
     refresh_best(p);
     summary.best_gait = p.best_gait;
     summary.best_score = p.best_score;
+    finish(summary);
     return summary;
 }
 

@@ -12,6 +12,7 @@
 #include "trainer/journal.h"
 #include "trainer/progress.h"
 #include "trainer/robot_interface.h"
+#include "trainer/trial_hooks.h"
 #include "vision/pose_stream.h"
 
 namespace gl::trainer {
@@ -29,6 +30,7 @@ struct SessionSummary {
     int best_gait = 0;          // 0 when nothing is scored yet
     double best_score = 0;
     Genes best_genes;
+    HookCounts hooks;  // this run's interventions, homing walks, boundary ends (with hooks set)
 };
 
 class SessionRunner {
@@ -43,6 +45,8 @@ public:
 
     // Asks run() to return after the current trial (e.g. from a SIGINT handler: lock-free).
     void request_stop() { stop_.store(true); }
+    // Called around every trial (homing, planning, interventions; trainer/trial_hooks.h); may be null.
+    void set_hooks(TrialHooks* hooks) { hooks_ = hooks; }
 
 private:
     config::SessionConfig cfg_;
@@ -51,6 +55,7 @@ private:
     Journal& journal_;
     ProgressReporter& progress_;
     std::atomic<bool> stop_{false};
+    TrialHooks* hooks_ = nullptr;
 };
 
 // Mean score per gait over its valid repeats, for gaits with all `repeats` repeats scored.

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 #include <cmath>
 #include "config/config_error.h"
+#include "config/homing_settings.h"
 #include "config/robot_file.h"
 #include "core/defaults.h"
 
@@ -86,4 +87,18 @@ TEST_CASE("bad robot files are rejected with the key named") {
     e = bad("[path]\nstance_height_mm = 200\n");  // foot out of reach (42 + 68 = 110 mm)
     CHECK(e.key() == "path");
     CHECK(e.line() == 1);
+}
+
+TEST_CASE("robot file: the [homing] gait and budget") {
+    const auto d = gl::config::load_homing_settings("", "empty.toml");
+    CHECK(d.gait == "trot");
+    const auto h = gl::config::load_homing_settings("[homing]\ngait = \"amble\"\nmax_time_s = 30\n", "r.toml");
+    CHECK(h.gait == "amble");
+    CHECK(h.max_time_s == 30);
+    CHECK(h.max_energy_mj == d.max_energy_mj);
+    CHECK_NOTHROW(gl::config::load_robot_text("[homing]\ngait = \"amble\"\n", "r.toml"));
+    CHECK_THROWS_WITH_AS(gl::config::load_homing_settings("[homing]\ngait = \"moonwalk\"\n", "r.toml"),
+                         doctest::Contains("homing.gait"), gl::config::ConfigError);
+    CHECK_THROWS_WITH_AS(gl::config::load_homing_settings("[homing]\nspeed = 3\n", "r.toml"),
+                         doctest::Contains("speed"), gl::config::ConfigError);
 }

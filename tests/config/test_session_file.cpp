@@ -149,3 +149,17 @@ TEST_CASE("missing session file names the path") {
     CHECK_THROWS_WITH_AS(load_session_file("/nonexistent/s.toml"), doctest::Contains("/nonexistent/s.toml"),
                          std::runtime_error);
 }
+
+TEST_CASE("session file: the boundary margin in [trial] and the sim's experimenter in [sim]") {
+    const auto d = load_session_text("", "empty.toml");
+    CHECK(d.trial.boundary_margin_mm == 110);
+    CHECK_FALSE(d.sim.experimenter);
+    const auto c = load_session_text("[trial]\nboundary_margin_mm = 80\n[sim]\nexperimenter = true\n", "s.toml");
+    CHECK(c.trial.boundary_margin_mm == 80);
+    CHECK(c.sim.experimenter);
+    CHECK(load_session_file(std::string(GAITLAB_SOURCE_DIR) + "/config/session.toml").trial.boundary_margin_mm == 110);
+    CHECK(std::string(load_bad("[trial]\nboundary_margin_mm = -1\n").what()).find("trial.boundary_margin_mm") !=
+          std::string::npos);
+    CHECK(std::string(load_bad("[sim]\nexperimenter = 1\n").what()).find("sim.experimenter") != std::string::npos);
+    CHECK(std::string(load_bad("[sim]\nexperimentor = true\n").what()).find("experimentor") != std::string::npos);
+}

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 #include <cmath>
 #include "report/analysis.h"
+#include "report/arena_events.h"
 #include "report/gnuplot.h"
 #include "report/report.h"
 #include "report_test_util.h"
@@ -205,4 +206,30 @@ TEST_CASE("report: without gnuplot the error names it and the Debian package") {
         rt::ScopedEnv bad("GAITLAB_GNUPLOT", (empty_bin + "/nope").c_str());
         CHECK_THROWS_AS(write_report(j, dir), GnuplotMissing);
     }
+}
+
+TEST_CASE("report: interventions, homing walks and boundary ends from the journal's events") {
+    const std::string dir = rt::scratch("arena-events");
+    auto sum = rt::run_analytic_session(dir, rt::small_session(1, 5), 0);
+    REQUIRE(sum.complete);
+    Journal j = Journal::open(dir + "/journal.sqlite");
+    j.commit_event({0, "", "intervention", "rescue: homing failed: stuck", R"({"to":[300,200,0]})", 4});
+    j.commit_event({0, "", "homing", "homing: reached",
+                    R"({"walk":"homing","success":true,"time_s":3.5,"energy_mj":24000,"distance_mm":130,"legs":2})",
+                    0});
+    j.commit_event({0, "", "homing", "homing: failed: stuck",
+                    R"({"walk":"homing","success":false,"time_s":1.5,"energy_mj":6000,"distance_mm":4,"legs":2})", 0});
+    j.commit_event({0, "", "boundary", "trial stopped", "{}", 5});
+    const ArenaEventCounts c = count_arena_events(j);
+    CHECK(c.interventions == 1);
+    CHECK(c.homing_walks == 2);
+    CHECK(c.homing_failures == 1);
+    CHECK(c.homing_s == doctest::Approx(5.0));
+    CHECK(c.homing_mj == doctest::Approx(30000));
+    CHECK(c.homing_mm == doctest::Approx(134));
+    CHECK(c.boundary_ends == 1);
+    const std::string html = rt::read(write_report(j, dir));
+    CHECK(html.find("Human interventions: <strong>1</strong>") != std::string::npos);
+    CHECK(html.find("rescue: homing failed: stuck") != std::string::npos);
+    CHECK(html.find("Homing walks (never scored): 2, 1 failed; 5 s, 30 J") != std::string::npos);
 }

@@ -299,8 +299,15 @@ TEST_CASE("reset_robot puts the twin back at a pose while the board keeps its st
     auto c = connect(w);
     c->hold_pose(standing(o.robot));
     c->set_keepalive(true);
-    w.reset_robot(200, 150, M_PI);
+    CHECK(w.take_interventions().empty());  // the placement at start() is the set-up, not a carry
+    w.reset_robot(200, 150, M_PI, "test: carried to (200, 150)");
     REQUIRE(w.wait_until(w.time_s() + 0.2, 20));
+    const auto carries = w.take_interventions();
+    REQUIRE(carries.size() == 1);
+    CHECK(carries[0].reason == "test: carried to (200, 150)");
+    CHECK(carries[0].from_x_mm == doctest::Approx(o.start_x_mm).epsilon(0.02));
+    CHECK(carries[0].to_x_mm == 200);
+    CHECK(w.take_interventions().empty());  // taken once
     const auto p = w.led_truth();
     CHECK(p.x_mm == doctest::Approx(200).epsilon(0.02));
     CHECK(p.y_mm == doctest::Approx(150).epsilon(0.02));
@@ -311,6 +318,7 @@ TEST_CASE("reset_robot puts the twin back at a pose while the board keeps its st
 
 TEST_CASE("auto recenter: after a trial that ends near the border the robot is carried back to the start") {
     simworld::SimWorldOptions o = fast_options(false);
+    o.auto_recenter = true;
     o.start_x_mm = 420;  // 30 mm inside the 150 mm margin's limit; 6 cycles take it to the wall
     simworld::SimWorld w(o);
     w.start();
@@ -330,6 +338,10 @@ TEST_CASE("auto recenter: after a trial that ends near the border the robot is c
     MESSAGE("max LED x during the trial ", x_during, " mm; after it (", p.x_mm, ", ", p.y_mm, ")");
     CHECK(x_during > 450);
     CHECK(w.stats().recenters == 1);
+    const auto carries = w.take_interventions();  // logged for the host, with the reason
+    REQUIRE(carries.size() == 1);
+    CHECK(carries[0].reason.find("arena border") != std::string::npos);
+    CHECK(carries[0].from_x_mm > 450);
     CHECK(std::abs(p.x_mm - o.start_x_mm) < 5);  // back at the start pose, standing
     CHECK(std::abs(p.y_mm - o.start_y_mm) < 5);
     CHECK_FALSE(w.stats().fallen);

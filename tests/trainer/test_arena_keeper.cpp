@@ -1,0 +1,197 @@
+// The boundary guard in the trial runner, and the arena keeper's journal: interventions,
+// homing walks, boundary ends (docs/journal.md), against the kinematic robot.
+#include <doctest/doctest.h>
+#include <unistd.h>
+#include <filesystem>
+#include "kinematic_robot.h"
+#include "trainer/arena_keeper.h"
+#include "trainer/session_runner.h"
+#include "trainer/trial_runner.h"
+
+using namespace gl::trainer;
+using gl::trainer::test::KinematicRobot;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string scratch_journal(const std::string& name) {
+    fs::path dir = fs::path(GAITLAB_BINARY_DIR) / "test_scratch" / (name + "-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return (dir / "journal.sqlite").string();
+}
+
+// A kinematic robot whose camera follows the trial as it runs (samples every 1/30 s of walking),
+// so the trial runner sees the walk and its boundary guard can stop it.
+struct WalkingRobot : KinematicRobot {
+    int to_walk = 0, dir = 1;
+    double phase = 0;  // fraction of a cycle walked
+    bool stopped = false;
+    void start_trial(int cycles, int direction) override {
+        to_walk = cycles * 18;  // 18 frames per 0.6 s cycle
+        dir = direction;
+        stopped = false;
+        ++trials;
+    }
+    bool next(gl::vision::PoseSample& s, double timeout) override {
+        if (to_walk > 0 && !stopped) {
+            pending_cycles = 1;
+            pending_dir = dir;
+            const double keep = stride_mm;
+            stride_mm = keep / 18;
+            KinematicRobot::wait_trial_done(0);
+            stride_mm = keep;
+            t -= 0.6;  // one frame, not one cycle
+            --to_walk;
+        }
+        return KinematicRobot::next(s, timeout);
+    }
+    TrialOutcome wait_trial_done(double) override {
+        TrialOutcome o;
+        o.energy_mj = 900;
+        o.duration_s = 4.2;
+        o.end_reason = stopped ? "stopped" : "cycles_done";
+        to_walk = 0;
+        return o;
+    }
+    void stop() noexcept override { stopped = true; }
+};
+
+// A world that logs carries: rescue() puts the robot back at the centre facing +x.
+struct FakeAssistance : Assistance {
+    KinematicRobot& bot;
+    std::vector<Intervention> log;
+    int rescues = 0;
+    explicit FakeAssistance(KinematicRobot& b) : bot(b) {}
+    void rescue(const std::string& reason) override {
+        ++rescues;
+        log.push_back({"rescue: " + reason, R"({"to":[300,200]})"});
+        bot.x = 300;
+        bot.y = 200;
+        bot.heading = 0;
+        bot.stuck = false;
+    }
+    std::vector<Intervention> take_interventions() override {
+        std::vector<Intervention> out;
+        out.swap(log);
+        return out;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("boundary guard: a trial that walks towards the wall is stopped at the margin and scored pro rata") {
+    WalkingRobot bot;
+    bot.x = 330;  // trot: 7 cycles of 30 mm would reach x = 540, inside the margin from x = 490
+    gl::config::TrialConfig tc;
+    gl::config::FitnessConfig fc;
+    TrialRunner runner(tc, fc, bot, bot);
+    BoundaryGuard g;
+    g.enabled = true;
+    g.margin_mm = 110;
+    runner.set_boundary(g);
+    TrialRecord r = runner.run(named_gait("trot"), {1, 1, 1, 1, 1});
+    CHECK(r.boundary);
+    CHECK(r.end_reason == "boundary");
+    CHECK(bot.stopped);
+    CHECK(r.valid);
+    CHECK(bot.x == doctest::Approx(490).epsilon(0.01));
+    // The score of the partial walk, scaled by the fraction of the 4.2 s trial it lasted.
+    const double full = fitness_score(r.metrics, r.w_mj, fc);
+    CHECK(r.metrics.duration_s < 4.2 * 0.9);
+    CHECK(r.score == doctest::Approx(full * r.metrics.duration_s / 4.2));
+
+    // Away from the wall the same trial runs its 7 T.
+    WalkingRobot free;
+    free.x = 200;
+    TrialRunner runner2(tc, fc, free, free);
+    runner2.set_boundary(g);
+    TrialRecord r2 = runner2.run(named_gait("trot"), {1, 1, 1, 1, 1});
+    CHECK_FALSE(r2.boundary);
+    CHECK(r2.end_reason == "cycles_done");
+    CHECK(free.x == doctest::Approx(410).epsilon(0.01));
+
+    // A robot that starts a little inside the margin may walk out of it.
+    WalkingRobot inside;
+    inside.x = 495;
+    TrialRunner runner3(tc, fc, inside, inside);
+    runner3.set_boundary(g);
+    TrialRecord r3 = runner3.run(named_gait("trot"), {1, 1, 1, 1, -1});
+    CHECK_FALSE(r3.boundary);
+    CHECK(inside.x < 300);
+}
+
+TEST_CASE(
+    "arena keeper: homes the robot before a trial that does not fit, journals it, and counts nothing as an "
+    "intervention") {
+    const std::string path = scratch_journal("keeper-home");
+    Journal j = Journal::create(path, "name = \"k\"\n", "k.toml");
+    KinematicRobot bot;
+    bot.x = 450;
+    bot.y = 200;
+    bot.heading = 0;
+    FakeAssistance help(bot);
+    ArenaKeeperOptions o;
+    o.guard.enabled = true;
+    o.homing_gait = named_gait("trot");
+    o.homing.can_steer = true;
+    ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
+    const int dir = keeper.before_trial(named_gait("trot"), 1, 1);  // 245 mm expected
+    // From x = 450 a forward trial has 40 mm and a backward one 340 mm, but the probe walk (2
+    // cycles forward) takes the robot against the wall: it homes to the east zone (the nearer)
+    // and the trial goes backward from there, with the room it needs.
+    CHECK(dir == -1);
+    CHECK(std::abs(bot.x - 440) <= 25);
+    CHECK(std::abs(bot.y - 200) <= 40);
+    CHECK(room_mm(o.guard, bot.x, bot.y, bot.heading + M_PI) >= 245 + 30);
+    const auto homing = j.events("homing");
+    REQUIRE(homing.size() >= 2);  // the probe (heading unknown), then the walk
+    CHECK(homing.front().detail_json.find("\"walk\":\"probe\"") != std::string::npos);
+    CHECK(homing.back().reason == "homing: reached");
+    CHECK(homing.back().detail_json.find("\"success\":true") != std::string::npos);
+    CHECK(keeper.counts().homing_walks == static_cast<int>(homing.size()));
+    CHECK(keeper.counts().homing_mj > 0);
+    CHECK(keeper.counts().interventions == 0);
+    CHECK(j.events("intervention").empty());
+    CHECK(help.rescues == 0);
+}
+
+TEST_CASE("arena keeper: a homing walk that fails asks for a rescue, journaled as an intervention") {
+    const std::string path = scratch_journal("keeper-rescue");
+    Journal j = Journal::create(path, "name = \"k\"\n", "k.toml");
+    KinematicRobot bot;
+    bot.x = 450;
+    bot.stuck = true;  // fallen: the legs move, the robot does not
+    FakeAssistance help(bot);
+    ArenaKeeperOptions o;
+    o.guard.enabled = true;
+    o.homing_gait = named_gait("trot");
+    ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
+    keeper.before_trial(named_gait("trot"), 1, 1);
+    CHECK(help.rescues == 1);
+    const auto iv = j.events("intervention");
+    REQUIRE(iv.size() == 1);
+    CHECK(iv[0].reason.find("rescue: the robot does not move") == 0);
+    CHECK(iv[0].detail_json == R"({"to":[300,200]})");
+    CHECK(keeper.counts().interventions == 1);
+    // Carries the world made on its own are journaled too, with the trial they followed.
+    help.log.push_back({"experimenter: the LED was within 150 mm of the arena border", "{}"});
+    TrialRecord rec;
+    rec.label = {1, 1, 1, 1, 1};
+    keeper.after_trial(rec, 7);
+    const auto iv2 = j.events("intervention");
+    REQUIRE(iv2.size() == 2);
+    CHECK(iv2[1].trial_id == 7);
+    CHECK(keeper.counts().interventions == 2);
+}
+
+TEST_CASE("no assistance: a rescue on real hardware stops the session naming what is needed") {
+    NoAssistance none;
+    CHECK_THROWS_AS(none.rescue("homing failed: stuck"), SessionStalled);
+    try {
+        none.rescue("homing failed: stuck");
+    } catch (const SessionStalled& e) {
+        CHECK(std::string(e.what()).find("needs a person: homing failed: stuck") != std::string::npos);
+    }
+    CHECK(none.take_interventions().empty());
+}
