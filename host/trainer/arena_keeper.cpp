@@ -104,11 +104,14 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
     const auto it = walked_.find(gait);
     const double expected = expected_distance_mm(
         genes, opt_.cycles, it == walked_.end() ? std::vector<double>{} : it->second, opt_.planner);
+    PathBend bend;
+    if (auto b = bend_.find({gait, 1}); b != bend_.end()) bend.forward_rad = b->second;
+    if (auto b = bend_.find({gait, -1}); b != bend_.end()) bend.backward_rad = b->second;
     bool rescued = false;
     int probe_dir = 1;
     TrialPlan plan;
     for (int round = 0; round < 6; ++round) {
-        plan = plan_trial(opt_.guard, here, expected, preferred_direction, opt_.planner);
+        plan = plan_trial(opt_.guard, here, expected, preferred_direction, opt_.planner, bend);
         if (plan.kind == TrialPlan::Kind::go) break;
         HomingResult r;
         if (plan.kind == TrialPlan::Kind::probe) {
@@ -164,9 +167,11 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
         here.heading_known = pose_.heading_known;
     }
     pose_ = here;
+    start_heading_known_ = here.heading_known;
+    start_heading_ = here.heading_rad;
     if (plan.kind == TrialPlan::Kind::home && pose_.heading_known) {
         // Still no room: go the way with more; the boundary guard stops it in time.
-        const TrialPlan p = plan_trial(opt_.guard, here, expected, preferred_direction, opt_.planner);
+        const TrialPlan p = plan_trial(opt_.guard, here, expected, preferred_direction, opt_.planner, bend);
         return p.room_forward_mm >= p.room_backward_mm ? 1 : -1;
     }
     if (plan.kind != TrialPlan::Kind::go) say(std::string("trial planned without room (") + plan_name(plan.kind) + ")");
@@ -175,6 +180,24 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
 
 void ArenaKeeper::after_trial(const TrialRecord& rec, int64_t trial_id) {
     last_trial_id_ = trial_id;
+    if (start_heading_known_ && opt_.keep_in_arena) {
+        // The bend: the chord of the walked path against the start heading (or its reverse).
+        const vision::PoseSample *first = nullptr, *last = nullptr;
+        for (const auto& s : rec.track)
+            if (s.valid) {
+                if (!first) first = &s;
+                last = &s;
+            }
+        if (first && std::hypot(last->x_mm - first->x_mm, last->y_mm - first->y_mm) >= 40) {
+            const double chord = std::atan2(last->y_mm - first->y_mm, last->x_mm - first->x_mm);
+            const double travel = rec.label.direction > 0 ? start_heading_ : start_heading_ + M_PI;
+            const double b = std::remainder(chord - travel, 2 * M_PI);
+            const std::pair<int, int> key{rec.label.gait, rec.label.direction > 0 ? 1 : -1};
+            const int n = ++bends_[key];
+            bend_[key] += (b - bend_[key]) / n;
+        }
+    }
+    start_heading_known_ = false;
     double h = 0;
     if (track_heading(rec.track, rec.label.direction, h)) {
         pose_.heading_known = true;

@@ -67,6 +67,10 @@ private:
     HomingWalk walk_;
     RobotPose pose_;                             // the last known pose and heading
     std::map<int, std::vector<double>> walked_;  // gait -> distances of its full-length trials
+    std::map<std::pair<int, int>, double> bend_;  // (gait, direction) -> its trials' bend (mean)
+    std::map<std::pair<int, int>, int> bends_;    // ... over this many trials
+    bool start_heading_known_ = false;            // of the trial about to run
+    double start_heading_ = 0;
     HookCounts counts_;
     int64_t last_trial_id_ = 0;  // carries found before a trial followed this one
 };

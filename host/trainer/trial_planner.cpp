@@ -28,7 +28,7 @@ double expected_distance_mm(const Genes& g, int cycles, const std::vector<double
 }
 
 TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, double expected_mm, int preferred_direction,
-                     const PlannerConfig& cfg) {
+                     const PlannerConfig& cfg, const PathBend& bend) {
     TrialPlan p;
     p.need_mm = expected_mm + cfg.slack_mm;
     p.direction = preferred_direction < 0 ? -1 : 1;
@@ -36,8 +36,8 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, double e
         p.kind = TrialPlan::Kind::probe;
         return p;
     }
-    p.room_forward_mm = room_mm(guard, pose.x_mm, pose.y_mm, pose.heading_rad);
-    p.room_backward_mm = room_mm(guard, pose.x_mm, pose.y_mm, pose.heading_rad + M_PI);
+    p.room_forward_mm = room_mm(guard, pose.x_mm, pose.y_mm, pose.heading_rad + bend.forward_rad);
+    p.room_backward_mm = room_mm(guard, pose.x_mm, pose.y_mm, pose.heading_rad + M_PI + bend.backward_rad);
     const double room_pref = p.direction > 0 ? p.room_forward_mm : p.room_backward_mm;
     const double room_other = p.direction > 0 ? p.room_backward_mm : p.room_forward_mm;
     if (room_pref >= p.need_mm) {
@@ -57,7 +57,7 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, double e
         const double inset = cfg.zone_tol_x_mm + 20;
         const bool forward = p.room_backward_mm <= p.room_forward_mm;
         const double back = std::max(0.0, (forward ? p.room_backward_mm : p.room_forward_mm) - inset);
-        const double travel = forward ? pose.heading_rad : pose.heading_rad + M_PI;
+        const double travel = forward ? pose.heading_rad + bend.forward_rad : pose.heading_rad + M_PI + bend.backward_rad;
         p.direction = forward ? 1 : -1;
         p.target.x_mm = pose.x_mm - back * std::cos(travel);
         p.target.y_mm = pose.y_mm - back * std::sin(travel);
@@ -79,12 +79,13 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, double e
     p.target.y_mm = guard.arena.width_mm / 2;
     p.target.tol_x_mm = cfg.zone_tol_x_mm;
     p.target.tol_y_mm = cfg.zone_tol_y_mm;
-    p.target.heading_rad = axis;
     p.target.heading_tol_rad = cfg.heading_tol_rad;
     // From the west zone the trial goes towards +x: forward when facing +x.
     const int travel_x = go_west ? 1 : -1;
     const int facing_x = axis == 0.0 ? 1 : -1;
     p.direction = travel_x * facing_x;
+    // Facing so that the trial's chord, not its start heading, runs along x.
+    p.target.heading_rad = axis - (p.direction > 0 ? bend.forward_rad : bend.backward_rad);
     return p;
 }
 

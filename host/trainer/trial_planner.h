@@ -61,11 +61,20 @@ struct TrialPlan {
     double room_forward_mm = 0, room_backward_mm = 0;  // from where the robot is (heading known)
 };
 
+// How a gait's trials bend: the angle from the robot's heading (backward: its reverse) to the
+// chord of the walked path, per direction, as measured on its earlier trials (a gait that curves
+// left by 40 degrees over a trial has a chord ~20 degrees left of the start heading).
+struct PathBend {
+    double forward_rad = 0, backward_rad = 0;
+};
+
 // probe: the heading is unknown (walk a little first to see it). go: the trial fits in the
 // preferred direction (else in the other). home: it fits in neither; the target is the start
 // zone, of the two, nearer the robot (without steering: the spot on the heading's line), and
 // direction the trial it serves.
+// The room of each direction is measured along its chord (heading + bend); the zone's heading
+// is set so that the chord of the trial it serves runs along x.
 TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, double expected_mm, int preferred_direction,
-                     const PlannerConfig& cfg);
+                     const PlannerConfig& cfg, const PathBend& bend = {});
 
 }  // namespace gl::trainer
