@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "config/gene_layout.h"
+#include "config/sim_faults_config.h"
 
 namespace gl::config {
 
@@ -77,6 +78,7 @@ struct SessionConfig {
     TrialConfig trial;
     FitnessConfig fitness;
     SimSessionConfig sim;
+    SimFaultsConfig sim_faults;  // [sim.faults]: what the sim world injects (none by default)
 };
 
 }  // namespace gl::config

@@ -2,6 +2,7 @@
 #include <fstream>
 #include <sstream>
 #include "config/named_gaits.h"
+#include "config/sim_faults_file.h"
 #include "config/toml_reader.h"
 
 namespace gl::config {
@@ -95,7 +96,6 @@ void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
 }
 
 void read_sim_session(const TomlReader& r, const toml::table& t, SimSessionConfig& c) {
-    r.reject_unknown_keys(t, "sim", {"experimenter"});
     r.read(t, "experimenter", "sim", c.experimenter);
 }
 
@@ -115,6 +115,13 @@ void read_fitness(const TomlReader& r, const toml::table& t, FitnessConfig& f) {
     r.read(t, "max_invalid_fraction", "fitness", f.max_invalid_fraction, 0.0, 1.0);
     r.read(t, "max_gap_s", "fitness", f.max_gap_s, 0.0, 600.0);
     r.read(t, "min_samples", "fitness", f.min_samples, 2, 1000000);
+}
+
+// [sim]: the sim world's settings (a real robot ignores them).
+void read_sim(const TomlReader& r, const toml::table& t, SessionConfig& c) {
+    r.reject_unknown_keys(t, "sim", {"faults", "experimenter"});
+    read_sim_session(r, t, c.sim);
+    if (const auto* f = r.table(t, "faults", "sim")) read_sim_faults(r, *f, "sim.faults", c.sim_faults);
 }
 
 }  // namespace
@@ -141,7 +148,7 @@ SessionConfig load_session_text(std::string_view text, const std::string& source
     if (const auto* t = r.table(root, "frozen", "")) read_frozen(r, *t, c.space);
     if (const auto* t = r.table(root, "trial", "")) read_trial(r, *t, c.trial);
     if (const auto* t = r.table(root, "fitness", "")) read_fitness(r, *t, c.fitness);
-    if (const auto* t = r.table(root, "sim", "")) read_sim_session(r, *t, c.sim);
+    if (const auto* t = r.table(root, "sim", "")) read_sim(r, *t, c);
     return c;
 }
 
