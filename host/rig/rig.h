@@ -50,8 +50,8 @@ public:
     trainer::Assistance& assistance();
     trainer::ArenaRect arena() const { return arena_; }
     const config::HomingSettings& homing() const { return homing_; }  // the robot file's [homing]
-    std::string describe() const;  // one line for logs
-    std::string stats() const;     // sim speed figures and the faults injected (empty for real hardware)
+    std::string describe() const;                                     // one line for logs
+    std::string stats() const;  // sim speed figures and the faults injected (empty for real hardware)
     // The sim world behind --robot sim (swap_battery, reopen_camera, ports, stats); null for
     // real hardware and in a build without the sim world.
     simworld::SimWorld* sim_world();

@@ -65,8 +65,8 @@ private:
     Assistance& assistance_;
     ProgressReporter* progress_;
     HomingWalk walk_;
-    RobotPose pose_;                             // the last known pose and heading
-    std::map<int, std::vector<double>> walked_;  // gait -> distances of its full-length trials
+    RobotPose pose_;                              // the last known pose and heading
+    std::map<int, std::vector<double>> walked_;   // gait -> distances of its full-length trials
     std::map<std::pair<int, int>, double> bend_;  // (gait, direction) -> its trials' bend (mean)
     std::map<std::pair<int, int>, int> bends_;    // ... over this many trials
     bool start_heading_known_ = false;            // of the trial about to run

@@ -57,7 +57,8 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, double e
         const double inset = cfg.zone_tol_x_mm + 20;
         const bool forward = p.room_backward_mm <= p.room_forward_mm;
         const double back = std::max(0.0, (forward ? p.room_backward_mm : p.room_forward_mm) - inset);
-        const double travel = forward ? pose.heading_rad + bend.forward_rad : pose.heading_rad + M_PI + bend.backward_rad;
+        const double travel =
+            forward ? pose.heading_rad + bend.forward_rad : pose.heading_rad + M_PI + bend.backward_rad;
         p.direction = forward ? 1 : -1;
         p.target.x_mm = pose.x_mm - back * std::cos(travel);
         p.target.y_mm = pose.y_mm - back * std::sin(travel);
