@@ -14,26 +14,6 @@ const char* plan_name(TrialPlan::Kind k) {
     return "?";
 }
 
-// The heading (forward walking direction) at the end of a track walked in `direction`: the
-// chord of its last third when that is long enough to measure, else of the whole track.
-bool track_heading(const Track& track, int direction, double& heading_rad) {
-    std::vector<const vision::PoseSample*> v;
-    for (const auto& s : track)
-        if (s.valid) v.push_back(&s);
-    if (v.size() < 2) return false;
-    auto chord = [&](std::size_t a, std::size_t b, double& len) {
-        const double dx = v[b]->x_mm - v[a]->x_mm, dy = v[b]->y_mm - v[a]->y_mm;
-        len = std::hypot(dx, dy);
-        return std::atan2(dy, dx);
-    };
-    double len = 0;
-    double h = chord(2 * (v.size() - 1) / 3, v.size() - 1, len);
-    if (len < 15) h = chord(0, v.size() - 1, len);
-    if (len < 15) return false;
-    heading_rad = std::remainder(direction > 0 ? h : h + M_PI, 2 * M_PI);
-    return true;
-}
-
 }  // namespace
 
 ArenaKeeper::ArenaKeeper(ArenaKeeperOptions opt, TrialRobot& robot, vision::PoseStream& poses, Journal& journal,
@@ -198,11 +178,10 @@ void ArenaKeeper::after_trial(const TrialRecord& rec, int64_t trial_id) {
         }
     }
     start_heading_known_ = false;
-    double h = 0;
-    if (track_heading(rec.track, rec.label.direction, h)) {
-        pose_.heading_known = true;
-        pose_.heading_rad = h;
-    }
+    // With one LED the heading after a trial is not known: the gait may have turned, and a GA
+    // gait may travel backwards or sideways under "forward". The next plan probes it with the
+    // homing gait, whose forward is known.
+    pose_.heading_known = false;
     if (rec.valid && !rec.boundary && !rec.non_motion) walked_[rec.label.gait].push_back(rec.metrics.d_mm);
     if (rec.boundary) {
         ++counts_.boundary_ends;

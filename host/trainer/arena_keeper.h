@@ -6,8 +6,10 @@
 //   and, when it does not fit from where the robot stands, walks the robot to a start zone
 //   (trainer/homing.h; an event of kind `homing`, never scored). A homing walk that fails asks
 //   for a rescue (Assistance::rescue: a counted, journaled intervention).
-//   After each trial: the heading from its track, the gait's walked distance for the planner,
-//   an event of kind `boundary` when the guard ended it.
+//   After each trial: the gait's walked distance and bend for the planner, an event of kind
+//   `boundary` when the guard ended it. The heading is then unknown (one LED cannot see a turn,
+//   and a GA gait's forward may not be the robot's), so the next trial starts with a probe walk
+//   of the homing gait.
 // With keep_in_arena off (the sim's experimenter keeps the robot in, for comparisons) it only
 // counts and journals the interventions; the trials keep the preferred direction.
 #pragma once

@@ -153,7 +153,11 @@ HomingResult HomingWalk::run(const RobotPose& start, const HomingTarget& target)
     measured_ = start.heading_known;
     measured_heading_ = start.heading_rad;
     turn_cycles_since_ = 0;
-    auto dist = [&](const RobotPose& p) { return std::hypot(target.x_mm - p.x_mm, target.y_mm - p.y_mm); };
+    // How far the robot is from the zone's box (0 inside it).
+    auto dist = [&](const RobotPose& p) {
+        return std::hypot(std::max(0.0, std::abs(target.x_mm - p.x_mm) - target.tol_x_mm),
+                          std::max(0.0, std::abs(target.y_mm - p.y_mm) - target.tol_y_mm));
+    };
     double best = dist(cur);
     int no_progress = 0, stuck = 0;
     auto finish = [&](bool ok, std::string why) {
@@ -196,7 +200,7 @@ HomingResult HomingWalk::run(const RobotPose& start, const HomingTarget& target)
                 return finish(false, "stuck: the LED moved " + plain_number(moved, 3) + " mm in " +
                                          std::to_string(step.cycles) + " cycles of walking");
             const double d = dist(cur);
-            if (d < best - 10) {
+            if (d < best - std::min(10.0, 0.2 * best) || d == 0) {
                 best = d;
                 no_progress = 0;
             } else if (++no_progress >= budget_.no_progress_legs) {

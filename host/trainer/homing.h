@@ -25,9 +25,10 @@
 namespace gl::trainer {
 
 struct HomingParams {
-    bool can_steer = false;            // per-side stride scale available (TrialRobot steering)
-    double stride_mm_per_cycle = 25;   // nominal; the walk updates it from each straight leg
-    double turn_rad_per_cycle = 0.35;  // turn in place (100 / -100 %), nominal; updated likewise
+    bool can_steer = false;           // per-side stride scale available (TrialRobot steering)
+    double stride_mm_per_cycle = 25;  // nominal; the walk updates it from each straight leg
+    double turn_rad_per_cycle =
+        0.25;  // turn in place (100 / -100 %): the trot turns 13-16 deg/cycle in the twin; updated likewise
     int max_cycles_per_leg = 3;
     double steer_gain = 1.2;     // % of stride difference per degree of bearing error / 100
     double walk_cone_rad = 0.6;  // walk (steering) when the bearing is within this of the axis
@@ -50,7 +51,8 @@ struct HomingBudget {
     double max_energy_mj = 200000;  // about six trials of the trot in the twin
     int max_legs = 40;
     double stuck_mm = 8;       // a walk leg moving the LED less than this: stuck
-    int no_progress_legs = 3;  // this many walk legs in a row without getting 10 mm nearer
+    int no_progress_legs = 4;  // this many walk legs in a row without getting nearer (10 mm, or
+                               // a fifth of the distance left when that is less)
 };
 
 struct HomingResult {

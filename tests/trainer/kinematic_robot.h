@@ -14,7 +14,7 @@ namespace gl::trainer::test {
 struct KinematicRobot : TrialRobot, vision::PoseStream {
     double x = 300, y = 200, heading = 0;  // LED position (mm), forward direction (rad)
     double stride_mm = 30;                 // per cycle at 100 % both sides
-    double track_mm = 120;                 // turn in place: 2 * stride / track rad per cycle
+    double track_mm = 200;                 // turn in place: 2 * stride / track rad per cycle (0.3)
     double length_mm = 600, width_mm = 400, body_mm = 95;
     double drift_rad_per_cycle = 0;  // the gait's own curve
     bool stuck = false;
