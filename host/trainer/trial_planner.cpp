@@ -11,7 +11,10 @@ bool HomingTarget::contains(double x, double y) const {
 double room_mm(const BoundaryGuard& guard, double x_mm, double y_mm, double angle_rad) {
     const double lo_x = guard.margin_mm, hi_x = guard.arena.length_mm - guard.margin_mm;
     const double lo_y = guard.margin_mm, hi_y = guard.arena.width_mm - guard.margin_mm;
-    if (x_mm < lo_x || x_mm > hi_x || y_mm < lo_y || y_mm > hi_y) return 0;
+    // A robot a little inside the margin (a trial the guard stopped, a homing walk that ended
+    // there) counts from the margin's edge: the guard lets it walk inwards (boundary_guard.h).
+    x_mm = std::clamp(x_mm, lo_x, hi_x);
+    y_mm = std::clamp(y_mm, lo_y, hi_y);
     const double c = std::cos(angle_rad), s = std::sin(angle_rad);
     double t = INFINITY;
     if (c > 1e-12) t = std::min(t, (hi_x - x_mm) / c);

@@ -43,7 +43,7 @@ struct HomingTarget {
 };
 
 // Length of the straight walk from (x, y) in direction angle before the LED would come within
-// the guard's margin (0 when already inside it).
+// the guard's margin; a point inside the margin counts from the margin's nearest edge.
 double room_mm(const BoundaryGuard& guard, double x_mm, double y_mm, double angle_rad);
 
 // The distance a trial of this gait is expected to walk: from its scored repeats (their

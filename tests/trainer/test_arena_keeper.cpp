@@ -127,7 +127,7 @@ TEST_CASE(
     const std::string path = scratch_journal("keeper-home");
     Journal j = Journal::create(path, "name = \"k\"\n", "k.toml");
     KinematicRobot bot;
-    bot.x = 450;
+    bot.x = 300;
     bot.y = 200;
     bot.heading = 0;
     FakeAssistance help(bot);
@@ -137,9 +137,8 @@ TEST_CASE(
     o.homing.can_steer = true;
     ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
     const int dir = keeper.before_trial(named_gait("trot"), 1, 1);  // 245 mm expected
-    // From x = 450 a forward trial has 40 mm and a backward one 340 mm, but the probe walk (2
-    // cycles forward) takes the robot against the wall: it homes to the east zone (the nearer)
-    // and the trial goes backward from there, with the room it needs.
+    // The probe walk (2 cycles forward) takes the robot to x = 360: 130 mm ahead, 250 behind,
+    // 275 needed. It homes to the east zone (the nearer) and the trial goes backward from there.
     CHECK(dir == -1);
     CHECK(std::abs(bot.x - 440) <= 25);
     CHECK(std::abs(bot.y - 200) <= 40);

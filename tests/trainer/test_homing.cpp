@@ -39,7 +39,8 @@ TEST_CASE("planner: the room along a heading ends at the guard's margin") {
     CHECK(room_mm(g, 300, 200, M_PI) == doctest::Approx(190));
     CHECK(room_mm(g, 300, 200, M_PI / 2) == doctest::Approx(90));
     CHECK(room_mm(g, 150, 200, M_PI / 4) == doctest::Approx(90 * std::sqrt(2.0)));
-    CHECK(room_mm(g, 100, 200, 0) == 0);  // already inside the margin
+    CHECK(room_mm(g, 100, 200, 0) == doctest::Approx(380));  // inside the margin: from its edge
+    CHECK(room_mm(g, 100, 200, M_PI) == 0);                  // ... and none outwards
 }
 
 TEST_CASE("planner: a trial goes the preferred way when it fits, else the other, else home first") {
