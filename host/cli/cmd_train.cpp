@@ -22,6 +22,7 @@
 #include "config/session_file.h"
 #include "config/sim_faults_file.h"
 #include "session/run_session.h"
+#include "rig/arena_keeping.h"
 #include "rig/rig.h"
 #include "rig/rig_setup.h"
 #include "session/session_overrides.h"
@@ -36,6 +37,7 @@ struct TrainArgs {
     std::optional<unsigned long long> seed;
     std::optional<int> generations;
     bool no_report = false;
+    bool experimenter = false;
     std::vector<std::string> sim_faults;  // --sim-fault KEY=VALUE
 };
 
@@ -53,6 +55,9 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
     sub->add_option("--seed", a->seed, "override the session's GA seed (also seeds the sim)");
     sub->add_option("--generations", a->generations, "override the number of generations");
     sub->add_flag("--no-report", a->no_report, "do not write report.html at the end");
+    sub->add_flag("--experimenter", a->experimenter,
+                  "sim: the experimenter carries the robot back near the border (each carry a counted "
+                  "intervention) instead of the robot walking itself back; also [sim] experimenter = true");
     sub->add_option("--sim-fault", a->sim_faults,
                     "sim: a fault to inject, KEY=VALUE of the session file's [sim.faults] table (repeatable, "
                     "overrides the table; docs/simworld.md)");
@@ -94,6 +99,7 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
             sd.emplace(gl::trainer::create_session_dir_from_text(a->out, text, file));
         }
         a->rig.seed = static_cast<unsigned>(sd->config.ga.seed);
+        a->rig.experimenter = a->experimenter || sd->config.sim.experimenter;
         a->rig.sim_faults = sd->config.sim_faults;
         gl::config::apply_sim_fault_overrides(a->sim_faults, a->rig.sim_faults);
         std::printf("session %s: %d generations, seed %llu\n", sd->dir.c_str(), sd->config.ga.generations,
@@ -131,6 +137,8 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                                  R"({"what":"battery_swap","by":"sim"})", 0});
             };
         }
+        auto keeper = gl::rig::make_arena_keeper(rig, sd->config, sd->journal, &progress, !a->rig.experimenter);
+        ro.hooks = keeper.get();
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);
@@ -142,6 +150,12 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",
                     sum.complete ? "session complete" : "session stopped (resume with --resume)", sum.gaits,
                     sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
+        const gl::trainer::HookCounts& hc = sum.hooks;
+        std::printf(
+            "human interventions: %d%s; homing: %d walks (%d failed), %.1f s and %.0f mJ; %d probe walks; "
+            "boundary ends: %d\n",
+            hc.interventions, a->rig.experimenter ? " (the sim's experimenter)" : "", hc.homing_walks,
+            hc.homing_failures, hc.homing_s, hc.homing_mj, hc.probes, hc.boundary_ends);
         std::string st = rig.stats();
         if (!st.empty()) std::printf("%s\n", st.c_str());
         std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(), res.csv_path.c_str());

@@ -79,9 +79,10 @@ void read_ga(const TomlReader& r, const toml::table& t, GaConfig& g) {
 }
 
 void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
-    r.reject_unknown_keys(t, "trial",
-                          {"repeats", "cycles", "non_motion_threshold_mm", "non_motion_window_s", "max_retries",
-                           "alternate_direction", "pose_timeout_s", "done_timeout_s", "settle_s"});
+    r.reject_unknown_keys(
+        t, "trial",
+        {"repeats", "cycles", "non_motion_threshold_mm", "non_motion_window_s", "max_retries", "alternate_direction",
+         "pose_timeout_s", "done_timeout_s", "settle_s", "boundary_margin_mm"});
     r.read(t, "repeats", "trial", c.repeats, 1, 100);
     r.read(t, "cycles", "trial", c.cycles, 1, 100);
     r.read(t, "non_motion_threshold_mm", "trial", c.non_motion_threshold_mm, 0.0, 1000.0);
@@ -91,6 +92,11 @@ void read_trial(const TomlReader& r, const toml::table& t, TrialConfig& c) {
     r.read(t, "pose_timeout_s", "trial", c.pose_timeout_s, 0.01, 60.0);
     r.read(t, "done_timeout_s", "trial", c.done_timeout_s, 0.0, 600.0);
     r.read(t, "settle_s", "trial", c.settle_s, 0.0, 60.0);
+    r.read(t, "boundary_margin_mm", "trial", c.boundary_margin_mm, 0.0, 1000.0);
+}
+
+void read_sim_session(const TomlReader& r, const toml::table& t, SimSessionConfig& c) {
+    r.read(t, "experimenter", "sim", c.experimenter);
 }
 
 void read_fitness(const TomlReader& r, const toml::table& t, FitnessConfig& f) {
@@ -141,7 +147,8 @@ void read_notify(const TomlReader& r, const toml::table& t, NotifyConfig& n) {
 
 // [sim]: the sim world's settings (a real robot ignores them).
 void read_sim(const TomlReader& r, const toml::table& t, SessionConfig& c) {
-    r.reject_unknown_keys(t, "sim", {"faults"});
+    r.reject_unknown_keys(t, "sim", {"faults", "experimenter"});
+    read_sim_session(r, t, c.sim);
     if (const auto* f = r.table(t, "faults", "sim")) read_sim_faults(r, *f, "sim.faults", c.sim_faults);
 }
 

@@ -122,8 +122,7 @@ void LinkProbe::release_servos() noexcept {
             return;
         }
         if (!client_.connected()) return;
-        client_.stop();
-        client_.stop();
+        client_.limp();  // LIMP (two STOPs on a protocol 1.1 board): every pulse off, idle
     } catch (...) {
         // A board that cannot be reached cannot be released; its failsafe holds a pose, limp
         // after a reset.

@@ -10,9 +10,12 @@
 #include <memory>
 #include <string>
 
+#include "config/homing_settings.h"
 #include "config/sim_faults_config.h"
 #include "core/types.h"
 #include "trainer/rig_probe.h"
+#include "trainer/assistance.h"
+#include "trainer/boundary_guard.h"
 #include "trainer/robot_interface.h"
 #include "trainer/session_clock.h"
 #include "vision/pose_stream.h"
@@ -34,6 +37,7 @@ struct RigSpec {
     unsigned seed = 1;                   // sim: twin and camera noise
     bool realtime = false;               // sim: pace virtual time to the wall clock
     config::SimFaultsConfig sim_faults;  // sim: the faults to inject ([sim.faults], --sim-fault)
+    bool experimenter = false;           // sim: the experimenter carries the robot back near the border
 };
 
 class Rig {
@@ -47,8 +51,13 @@ public:
     trainer::RigProbe& probe();
     trainer::Clock& clock();
     const RobotConfig& robot_config() const { return robot_cfg_; }
-    std::string describe() const;  // one line for logs
-    std::string stats() const;     // sim speed figures and the faults injected (empty for real hardware)
+    // Who can carry the robot: the sim's experimenter, or on real hardware nobody (a rescue
+    // stops the session with SessionStalled naming what is needed).
+    trainer::Assistance& assistance();
+    trainer::ArenaRect arena() const { return arena_; }
+    const config::HomingSettings& homing() const { return homing_; }  // the robot file's [homing]
+    std::string describe() const;                                     // one line for logs
+    std::string stats() const;  // sim speed figures and the faults injected (empty for real hardware)
     // The sim world behind --robot sim (swap_battery, reopen_camera, ports, stats); null for
     // real hardware and in a build without the sim world.
     simworld::SimWorld* sim_world();
@@ -61,6 +70,8 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     RobotConfig robot_cfg_;
+    trainer::ArenaRect arena_;
+    config::HomingSettings homing_;
 };
 
 // config/arena.toml of the source tree (GAITLAB_SOURCE_DIR) unless the file is given.

@@ -82,6 +82,7 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
                          {"faults", supervisor->status().faults}};
         sd.journal.commit_event({0, options.clock->wall_time(), "session_end", why, d.dump(), 0});
     };
+    runner.set_hooks(options.hooks);
     if (options.on_runner) options.on_runner(&runner);
     try {
         res.summary = runner.run();

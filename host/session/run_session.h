@@ -35,6 +35,9 @@ struct SessionRunOptions {
     // Called with each fault, pause and resume as journaled (e.g. the sim world's operator
     // swapping the battery when a battery pause is announced).
     std::function<void(const trainer::JournalEvent&)> on_event;
+    // Called around every trial (the arena keeper: interventions, homing, planning, the
+    // boundary guard); null: none.
+    trainer::TrialHooks* hooks = nullptr;
 };
 
 struct SessionRunResult {

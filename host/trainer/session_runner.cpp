@@ -61,6 +61,10 @@ SessionSummary SessionRunner::run() {
     };
 
     TrialRunner runner(cfg_.trial, cfg_.fitness, robot_, poses_);
+    if (hooks_) runner.set_boundary(hooks_->boundary());
+    auto finish = [&](SessionSummary& s) {
+        if (hooks_) s.hooks = hooks_->counts();
+    };
     for (int gen = 1; gen <= cfg_.ga.generations; ++gen) {
         if (gen > journal_.planned_generations()) {
             Rng rng(cfg_.ga.seed);
@@ -96,6 +100,7 @@ SessionSummary SessionRunner::run() {
                         refresh_best(p);
                         summary.best_gait = p.best_gait;
                         summary.best_score = p.best_score;
+                        finish(summary);
                         return summary;
                     };
                     if (stop_.load()) return stopped();
@@ -127,12 +132,18 @@ SessionSummary SessionRunner::run() {
                         if (!sup->before_trial(p, label)) return stopped();
                         if (sup->status().pauses != pauses) retry = 0;  // the setup was fixed: a fresh count
                     }
+                    // Homing and planning after the checks: the robot walks only on a working rig.
+                    if (hooks_) {
+                        label.direction = hooks_->before_trial(g.genes, g.gait, label.direction);
+                        p.interventions = hooks_->counts().interventions;
+                    }
                     progress_.trial_started(p);
 
                     TrialRecord rec = runner.run(g.genes, label);
                     if (sup) sup->after_trial(rec);
                     const int64_t trial_id = journal_.commit_trial(rec);
                     if (sup) sup->trial_committed(rec, trial_id);
+                    if (hooks_) hooks_->after_trial(rec, trial_id);
                     ++summary.attempts_this_run;
                     ++total_attempts;
                     attempts[{g.gait, rep}] += 1;
@@ -146,6 +157,7 @@ SessionSummary SessionRunner::run() {
 
                     p.trials_done = static_cast<int>(scored_repeats.size());
                     refresh_best(p);
+                    if (hooks_) p.interventions = hooks_->counts().interventions;
                     progress_.trial_finished(p, rec.valid, rec.score, rec.reason);
                     if (rec.valid) break;
                 }
@@ -159,6 +171,7 @@ SessionSummary SessionRunner::run() {
     refresh_best(p);
     summary.best_gait = p.best_gait;
     summary.best_score = p.best_score;
+    finish(summary);
     return summary;
 }
 

@@ -16,6 +16,7 @@
 #include "trainer/journal.h"
 #include "trainer/progress.h"
 #include "trainer/robot_interface.h"
+#include "trainer/trial_hooks.h"
 #include "vision/pose_stream.h"
 
 namespace gl::trainer {
@@ -33,6 +34,7 @@ struct SessionSummary {
     int best_gait = 0;          // 0 when nothing is scored yet
     double best_score = 0;
     Genes best_genes;
+    HookCounts hooks;  // this run's interventions, homing walks, boundary ends (with hooks set)
 };
 
 class SessionRunner {
@@ -54,6 +56,8 @@ public:
 
     // Fault handling (fault_supervisor.h); null (the default): faults are retried, then SessionStalled.
     void set_supervisor(FaultSupervisor* s) { supervisor_.store(s); }
+    // Called around every trial (homing, planning, interventions; trainer/trial_hooks.h); may be null.
+    void set_hooks(TrialHooks* hooks) { hooks_ = hooks; }
 
 private:
     config::SessionConfig cfg_;
@@ -63,6 +67,7 @@ private:
     ProgressReporter& progress_;
     std::atomic<bool> stop_{false};
     std::atomic<FaultSupervisor*> supervisor_{nullptr};
+    TrialHooks* hooks_ = nullptr;
 };
 
 // Mean score per gait over its valid repeats, for gaits with all `repeats` repeats scored.
