@@ -66,8 +66,12 @@ TEST_CASE("train: the twin's replug, camera loss, reset and low battery pause an
     for (const auto& e : j.events("fault"))
         if (json::parse(e.detail_json)["fault"] == "board_reset")
             CHECK(json::parse(e.detail_json)["board"]["reset_cause"] == "watchdog");
-    // The sim world's operator swapped the battery once per battery pause, journaled as an intervention.
-    CHECK(static_cast<int>(j.events("intervention").size()) == pauses["battery"]);
+    // The sim world's operator swapped the battery once per battery pause, journaled as an
+    // intervention (the session's other interventions are rescues of a robot with no room).
+    int swaps = 0;
+    for (const auto& e : j.events("intervention"))
+        swaps += json::parse(e.detail_json).value("what", "") == "battery_swap";
+    CHECK(swaps == pauses["battery"]);
     // Nothing a fault interrupted was scored; every repeat was, once.
     int valid = 0;
     for (const auto& t : j.trials()) {
