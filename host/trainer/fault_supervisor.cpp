@@ -157,7 +157,23 @@ bool FaultSupervisor::check_rig(Pause& out) {
     }
     if (parts_.probe) {
         auto now = parts_.probe->battery();
-        if (auto low = battery_.check(now)) {
+        auto low = battery_.check(now);
+        if (low && now && now->servos_on && parts_.clock) {
+            // The trend under load says the pack is running out, but the load voltage also moves
+            // with the gait: the supply at rest decides. A pack that reads as a fresh one with the
+            // servos released is not running out (the trend starts again); anything else pauses.
+            parts_.probe->release_servos();
+            parts_.clock->sleep_s(cfg_.faults.check_period_s);
+            auto rest = parts_.probe->battery();
+            if (rest && !rest->servos_on && rest->bus_mv >= cfg_.faults.battery_resume_mv) {
+                if (parts_.progress)
+                    parts_.progress->message("battery check: " + plain_number(rest->bus_mv / 1000, 3) +
+                                             " V at rest, the trend under load was the gaits'");
+                battery_.reset();
+                low.reset();
+            }
+        }
+        if (low) {
             json d{{"fault", "battery"}};
             if (now) d["bus_mv"] = now->bus_mv, d["servos_on"] = now->servos_on;
             double next = battery_.predicted_next_min_mv();
