@@ -21,13 +21,13 @@
 #include <vector>
 
 #include "hil_board.h"
-#include "frame_builders.h"
+#include "frame_helpers.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
 #include "protocol/paper_gaits.h"
 
 using namespace gl;
-using namespace gl::proto_test;
+using namespace gl::proto::testing;
 using namespace gl::hil::test;
 using namespace std::chrono;
 
@@ -150,22 +150,6 @@ private:
     std::deque<uint8_t> rx_;
 };
 
-bool same_frame(const proto::Frame& a, const proto::Frame& b) {
-    return a.type == b.type && a.seq == b.seq && a.len == b.len && std::memcmp(a.payload, b.payload, a.len) == 0;
-}
-
-proto::HoldPoseWire angles(int16_t back_cdeg) {
-    // The default calibration's zeros (the standing pose's joint angles), the back as given.
-    proto::HoldPoseWire p{};
-    p.mode = proto::kHoldServoAngles;
-    for (uint8_t leg = 0; leg < 4; ++leg) {
-        p.value[2 * leg] = -4634;
-        p.value[2 * leg + 1] = -13366;
-    }
-    p.value[8] = back_cdeg;
-    return p;
-}
-
 bool sim_only() {
     if (real_board_port().empty()) return true;
     MESSAGE("skipped on the real board: reads the simulated board's pins");
@@ -179,8 +163,8 @@ TEST_CASE("the AVR image: HOLD_POSE takes a pulse at a limit and refuses one pas
     RawRig rig;
     // The back servo (default calibration: centre 1500, zero 0, 636.6 us/rad, max 2400):
     // 81.04 deg is 2400 us exactly, 81.05 deg would be 2401 us.
-    REQUIRE(is_ack(rig.request(encoded(angles(8104)), 2)));
-    const proto::Frame past = rig.request(encoded(angles(8105)), 3);
+    REQUIRE(is_ack(rig.request(encoded(standing_angles(8104)), 2)));
+    const proto::Frame past = rig.request(encoded(standing_angles(8105)), 3);
     REQUIRE(past.type == proto::kNack);
     proto::NackWire n{};
     REQUIRE(proto::decode(past, n));
@@ -353,7 +337,7 @@ TEST_CASE("the AVR image: LIMP ends a trial (TRIAL_DONE released) and turns ever
     CHECK(rig.state(5) == kIdle);
     const uint64_t limp1_end = rig.wait_sim_ms(300);
     // A held pose: LIMP releases it in one command.
-    REQUIRE(is_ack(rig.request(encoded(angles(0)), 6)));
+    REQUIRE(is_ack(rig.request(encoded(standing_angles(0)), 6)));
     const uint64_t held_from = rig.wait_sim_ms(100);
     const uint64_t held_to = rig.wait_sim_ms(200);
     REQUIRE(is_ack(rig.request(empty(proto::kLimp), 7)));

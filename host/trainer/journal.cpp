@@ -209,9 +209,7 @@ int64_t Journal::commit_trial(const TrialRecord& r) {
         .bind(21, encode_track(r.track))
         .bind(22, r.wall_time);
     st.run();  // a single INSERT outside BEGIN is its own durable transaction
-    Statement id(*db_, "SELECT last_insert_rowid()");
-    id.step();
-    return id.column_int(0);
+    return db_->last_insert_rowid();
 }
 
 int64_t Journal::commit_event(const JournalEvent& e) {
@@ -223,9 +221,7 @@ int64_t Journal::commit_event(const JournalEvent& e) {
         .bind(4, e.detail_json.empty() ? std::string("{}") : e.detail_json)
         .bind(5, e.trial_id);
     st.run();
-    Statement id(*db_, "SELECT last_insert_rowid()");
-    id.step();
-    return id.column_int(0);
+    return db_->last_insert_rowid();
 }
 
 namespace {

@@ -44,6 +44,7 @@ public:
     void exec(const char* sql);
     [[noreturn]] void fail(const std::string& what) const;
     sqlite3* handle() { return db_; }
+    int64_t last_insert_rowid() { return sqlite3_last_insert_rowid(db_); }  // of this connection's last INSERT
     const std::string& path() const { return path_; }
 
 private:

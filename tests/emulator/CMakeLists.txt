@@ -4,5 +4,5 @@ gaitlab_add_suite(emulator LIBS gaitlab_emu $<LINK_ONLY:gaitlab_protocol> gaitla
 add_dependencies(test_emulator gaitlab-emu)
 target_compile_definitions(test_emulator PRIVATE GAITLAB_EMU_EXE="$<TARGET_FILE:gaitlab-emu>")
 # The conformance session reads docs/protocol.md's state table with the firmware suite's reader and
-# builds its frames with the protocol suite's frame_builders.h.
+# builds its frames with the protocol suite's frame_helpers.h.
 target_include_directories(test_emulator PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware ${PROJECT_SOURCE_DIR}/tests/protocol)

@@ -12,13 +12,13 @@
 #include "core/defaults.h"
 #include "emu_port.h"
 #include "emu_process.h"
-#include "frame_builders.h"
+#include "frame_helpers.h"
 #include "protocol_doc.h"
 #include "pty_helpers.h"
 #include "stepped_host.h"
 
 using namespace gl;
-using namespace gl::proto_test;
+using namespace gl::proto::testing;
 using emu_test::EmuProcess;
 
 namespace {
@@ -77,10 +77,6 @@ struct Emu {
     }
 };
 
-bool same_frame(const proto::Frame& a, const proto::Frame& b) {
-    return a.type == b.type && a.seq == b.seq && a.len == b.len && std::memcmp(a.payload, b.payload, a.len) == 0;
-}
-
 bool all_off(const proto::TelemetryWire& t) {
     for (uint16_t w : t.servo_us)
         if (w != 0) return false;
@@ -90,18 +86,6 @@ bool all_on(const proto::TelemetryWire& t) {
     for (uint16_t w : t.servo_us)
         if (w == 0) return false;
     return true;
-}
-
-proto::HoldPoseWire angles(int16_t back_cdeg) {
-    // The default calibration's zeros (the standing pose), the back as given.
-    proto::HoldPoseWire p{};
-    p.mode = proto::kHoldServoAngles;
-    for (uint8_t leg = 0; leg < 4; ++leg) {
-        p.value[2 * leg] = -4634;
-        p.value[2 * leg + 1] = -13366;
-    }
-    p.value[8] = back_cdeg;
-    return p;
 }
 
 }  // namespace
@@ -142,14 +126,14 @@ TEST_CASE("gaitlab-emu: HOLD_POSE accepts a pulse at a limit, refuses one past i
     Emu e;
     REQUIRE(is_ack(e.send(encoded(proto::LinkConfigWire{10000, 50}), 2)));
     // The back servo: 81.04 deg is 2400 us (its max) exactly, 81.05 deg 2401 us.
-    REQUIRE(is_ack(e.send(encoded(angles(8104)), 3)));
+    REQUIRE(is_ack(e.send(encoded(standing_angles(8104)), 3)));
     const proto::TelemetryWire at_limit =
         e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 2400; });
     CHECK(at_limit.state == kHolding);
     uint8_t seq = 4;
     for (int16_t v : {int16_t{8105}, int16_t{20000}, int16_t{-8105}}) {
         CAPTURE(v);
-        const proto::Frame r = e.send(encoded(angles(v)), seq++);
+        const proto::Frame r = e.send(encoded(standing_angles(v)), seq++);
         REQUIRE(r.type == proto::kNack);
         proto::NackWire n{};
         REQUIRE(proto::decode(r, n));
@@ -177,9 +161,9 @@ TEST_CASE("gaitlab-emu: a command that reuses the seq with another body is execu
     REQUIRE(is_ack(e.send(encoded(proto::LinkConfigWire{10000, 50}), 2)));
     // HOLD_POSE seq 9 with the back at 0, then (a restarted host) seq 9 with the back at 10 deg:
     // 1500 us, then 1500 + round(0.17453 rad x 636.6 us/rad) = 1611 us.
-    REQUIRE(is_ack(e.send(encoded(angles(0)), 9)));
+    REQUIRE(is_ack(e.send(encoded(standing_angles(0)), 9)));
     e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 1500; });
-    REQUIRE(is_ack(e.send(encoded(angles(1000)), 9)));
+    REQUIRE(is_ack(e.send(encoded(standing_angles(1000)), 9)));
     e.telemetry([](const proto::TelemetryWire& w) { return w.servo_us[8] == 1611; });
     // PING seq 10 twice with other echo bytes: the second echo is the new body.
     proto::PingWire p{};

@@ -8,17 +8,15 @@
 #include <optional>
 
 #include "board_fixture.h"
+#include "frame_helpers.h"
 #include "core/firmware.h"
 #include "protocol/crc16.h"
 
 using namespace gl;
 using namespace gl::test;
+using gl::proto::testing::same_frame;
 
 namespace {
-
-bool same_frame(const proto::Frame& a, const proto::Frame& b) {
-    return a.type == b.type && a.seq == b.seq && a.len == b.len && std::memcmp(a.payload, b.payload, a.len) == 0;
-}
 
 proto::Frame frame_of(uint8_t type, std::initializer_list<uint8_t> payload) {
     proto::Frame f{};

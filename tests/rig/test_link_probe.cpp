@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/defaults.h"
+#include "emu_robot.h"
 #include "emu_process.h"
 #include "rig/link_probe.h"
 #include "rig/link_trial_robot.h"
@@ -101,17 +102,9 @@ TEST_CASE("link probe: a board that comes back under another port is found by it
 }
 
 TEST_CASE("link probe: the supply voltage from TELEMETRY, and the servos released from a held pose") {
-    emu_test::EmuProcess emu({"--supply-v", "4.4"});
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    REQUIRE(!path.empty());
-    link::ClientOptions o;
-    o.port = path;
-    link::Client client(o);
-    client.connect();
-    rig::LinkTrialRobotOptions ro;
-    ro.sleep = [](double) {};
-    rig::LinkTrialRobot robot(client, default_robot_config(), ro);
+    rig_test::EmuRobot emu_robot({"--supply-v", "4.4"});
+    link::Client& client = emu_robot.client;
+    rig::LinkTrialRobot& robot = emu_robot.robot;
     robot.upload_robot();
     rig::LinkProbeOptions po;
     po.list_ports = [] { return std::vector<link::PortInfo>{}; };

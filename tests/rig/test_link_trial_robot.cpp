@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "core/defaults.h"
+#include "emu_robot.h"
 #include "emu_process.h"
 #include "protocol/paper_gaits.h"
 #include "rig/link_trial_robot.h"
@@ -11,17 +12,9 @@ using namespace gl;
 using namespace std::chrono_literals;
 
 TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standing, a held start pose too") {
-    emu_test::EmuProcess emu({});  // real time: the link client waits for replies on the wall clock
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    REQUIRE(!path.empty());
-    link::ClientOptions o;
-    o.port = path;
-    link::Client client(o);
-    client.connect();
-    rig::LinkTrialRobotOptions ro;
-    ro.sleep = [](double) {};  // no settling: only the states matter here
-    rig::LinkTrialRobot robot(client, default_robot_config(), ro);
+    rig_test::EmuRobot emu_robot;
+    link::Client& client = emu_robot.client;
+    rig::LinkTrialRobot& robot = emu_robot.robot;
     const auto state = [&] { return client.status().state; };
     constexpr uint8_t kHolding = static_cast<uint8_t>(proto::DeviceState::holding_pose);
 
@@ -41,17 +34,9 @@ TEST_CASE("LinkTrialRobot::stop ends a running trial and leaves the robot standi
 }
 
 TEST_CASE("LinkTrialRobot::set_steering is accepted before and during a trial, release() leaves the robot limp") {
-    emu_test::EmuProcess emu({});
-    REQUIRE(emu.started());
-    const std::string path = emu.read_line();
-    REQUIRE(!path.empty());
-    link::ClientOptions o;
-    o.port = path;
-    link::Client client(o);
-    client.connect();
-    rig::LinkTrialRobotOptions ro;
-    ro.sleep = [](double) {};
-    rig::LinkTrialRobot robot(client, default_robot_config(), ro);
+    rig_test::EmuRobot emu_robot;
+    link::Client& client = emu_robot.client;
+    rig::LinkTrialRobot& robot = emu_robot.robot;
     const auto state = [&] { return client.status().state; };
     constexpr uint8_t kIdle = static_cast<uint8_t>(proto::DeviceState::idle);
 

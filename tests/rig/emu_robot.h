@@ -1,0 +1,45 @@
+// gaitlab-emu in real time (the link client waits for replies on the wall clock), a client
+// connected to its pty, and the trainer's LinkTrialRobot on that client with no settling (the
+// tests look at states, not at a settled twin).
+#pragma once
+#include <doctest/doctest.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/defaults.h"
+#include "emu_process.h"
+#include "link/client.h"
+#include "rig/link_trial_robot.h"
+
+namespace gl::rig_test {
+
+inline link::ClientOptions emu_client_options(emu_test::EmuProcess& emu) {
+    REQUIRE(emu.started());
+    link::ClientOptions o;
+    o.port = emu.read_line();
+    REQUIRE(!o.port.empty());
+    return o;
+}
+
+inline rig::LinkTrialRobotOptions no_settling() {
+    rig::LinkTrialRobotOptions ro;
+    ro.sleep = [](double) {};
+    return ro;
+}
+
+struct EmuRobot {
+    emu_test::EmuProcess emu;
+    link::Client client;
+    rig::LinkTrialRobot robot;
+
+    explicit EmuRobot(std::vector<std::string> emu_args = {})
+        : emu(std::move(emu_args)),
+          client(emu_client_options(emu)),
+          robot(client, default_robot_config(), no_settling()) {
+        client.connect();
+    }
+};
+
+}  // namespace gl::rig_test
