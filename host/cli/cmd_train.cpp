@@ -152,10 +152,11 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                     sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
         const gl::trainer::HookCounts& hc = sum.hooks;
         std::printf(
-            "human interventions: %d%s; homing: %d walks (%d failed), %.1f s and %.0f mJ; %d probe walks; "
-            "boundary ends: %d\n",
+            "human interventions: %d%s; homing: %d walks (%d failed), %.1f s and %.0f mJ; %d probe walks, %d gait "
+            "probes; boundary ends: %d (%d of trials planned to fit; %d trials had no spot that fits)\n",
             hc.interventions, a->rig.experimenter ? " (the sim's experimenter)" : "", hc.homing_walks,
-            hc.homing_failures, hc.homing_s, hc.homing_mj, hc.probes, hc.boundary_ends);
+            hc.homing_failures, hc.homing_s, hc.homing_mj, hc.probes, hc.gait_probes, hc.boundary_ends,
+            hc.boundary_ends_planned, hc.unplanned);
         std::string st = rig.stats();
         if (!st.empty()) std::printf("%s\n", st.c_str());
         std::printf("journal: %s\ntrials:  %s\n", sd->journal.path().c_str(), res.csv_path.c_str());

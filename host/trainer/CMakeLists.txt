@@ -9,7 +9,7 @@ add_library(gaitlab_trainer STATIC
   track_csv.cpp path_length.cpp fitness.cpp trial_runner.cpp
   sqlite_db.cpp journal.cpp wall_time.cpp csv_export.cpp progress.cpp session_runner.cpp analytic_robot.cpp session_dir.cpp
   fault_policy.cpp battery_monitor.cpp fault_supervisor.cpp pause_control.cpp
-  boundary_guard.cpp trial_planner.cpp homing.cpp arena_keeper.cpp assistance.cpp)
+  boundary_guard.cpp travel_model.cpp trial_planner.cpp homing.cpp arena_keeper.cpp assistance.cpp)
 target_include_directories(gaitlab_trainer PUBLIC ${PROJECT_SOURCE_DIR}/host)
 target_link_libraries(gaitlab_trainer PUBLIC gaitlab_config SQLite::SQLite3 nlohmann_json::nlohmann_json)
 set(GAITLAB_HOST_LIBS ${GAITLAB_HOST_LIBS} gaitlab_trainer CACHE INTERNAL "")

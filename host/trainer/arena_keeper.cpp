@@ -1,4 +1,5 @@
 #include "trainer/arena_keeper.h"
+#include <array>
 #include <cmath>
 #include "trainer/plain_number.h"
 
@@ -9,6 +10,7 @@ const char* plan_name(TrialPlan::Kind k) {
     switch (k) {
     case TrialPlan::Kind::go: return "go";
     case TrialPlan::Kind::probe: return "probe";
+    case TrialPlan::Kind::gait_probe: return "gait probe";
     case TrialPlan::Kind::home: return "home";
     }
     return "?";
@@ -46,18 +48,24 @@ void ArenaKeeper::journal_interventions(int64_t trial_id) {
     }
 }
 
-void ArenaKeeper::journal_homing(const HomingResult& r, const std::string& what) {
+void ArenaKeeper::journal_homing(const HomingResult& r, const std::string& what, const HomingTarget* target) {
     if (r.legs == 0 && r.success) return;  // already there: no walk
     JournalEvent e;
     e.kind = "homing";
     e.reason = what + (r.success ? ": reached" : ": failed: " + r.reason);
     std::string d = r.detail_json();
+    if (target)
+        d.insert(1, "\"target\":{\"x_mm\":" + plain_number(target->x_mm, 4) +
+                        ",\"y_mm\":" + plain_number(target->y_mm, 4) +
+                        ",\"heading_deg\":" + plain_number(target->heading_rad * 180 / M_PI, 4) +
+                        ",\"heading_tol_deg\":" + plain_number(target->heading_tol_rad * 180 / M_PI, 3) + "},");
     d.insert(1, "\"walk\":\"" + what + "\",");
     e.detail_json = d;
     e.trial_id = 0;
     journal_.commit_event(e);
     ++counts_.homing_walks;
     if (!r.success) ++counts_.homing_failures;
+    if (r.distance_mm >= opt_.budget.stuck_mm) ++counts_.walks_moved;
     counts_.homing_s += r.time_s;
     counts_.homing_mj += r.energy_mj;
     counts_.homing_mm += r.distance_mm;
@@ -70,8 +78,61 @@ void ArenaKeeper::rescue(const std::string& reason) {
     pose_.heading_known = false;
 }
 
+bool ArenaKeeper::probe_heading(RobotPose& here) {
+    for (int dir : {1, -1}) {
+        ++counts_.probes;
+        HomingResult r;
+        r.start_x_mm = here.x_mm;
+        r.start_y_mm = here.y_mm;
+        try {
+            walk_.probe(here, r, dir * opt_.probe_cycles);
+            r.success = true;
+        } catch (const TrialFailure& e) {
+            robot_.stop();
+            r.reason = e.what();  // against a wall, perhaps: the other way
+        }
+        r.end = here;
+        r.end_x_mm = here.x_mm;
+        r.end_y_mm = here.y_mm;
+        journal_homing(r, "probe");
+        if (r.success) return true;
+    }
+    return false;
+}
+
+void ArenaKeeper::probe_gait(RobotPose& here, const Genes& genes, int gait, int direction) {
+    ++counts_.gait_probes;
+    const int cycles = std::max(1, opt_.planner.probe_cycles);
+    const double before = here.heading_rad;
+    HomingResult r;
+    r.start_x_mm = here.x_mm;
+    r.start_y_mm = here.y_mm;
+    TravelMeasurement m;
+    try {
+        m = walk_.gait_probe(here, r, genes, cycles, direction);
+        r.success = true;
+    } catch (const TrialFailure& e) {
+        robot_.stop();
+        r.reason = e.what();
+    }
+    r.end = here;
+    r.end_x_mm = here.x_mm;
+    r.end_y_mm = here.y_mm;
+    journal_homing(r, "gait probe");
+    if (!r.success) return;  // nothing learnt; the next plan probes again
+    if (!m.ok) {
+        model(gait, direction).add(0, 0, m.stride_mm, -1, false);  // it does not walk: any spot will do
+        return;
+    }
+    const double travel = before + (direction < 0 ? M_PI : 0);
+    model(gait, direction).add(std::remainder(m.start_angle_rad - travel, 2 * M_PI), 0, m.stride_mm, -1, false);
+}
+
 int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direction) {
     journal_interventions(last_trial_id_);
+    period_s_ = genes.T_ms() / 1000.0;
+    start_heading_known_ = false;
+    start_fits_ = false;
     if (!opt_.keep_in_arena) return preferred_direction;
     RobotPose here;
     try {
@@ -81,100 +142,118 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
     }
     here.heading_known = pose_.heading_known;
     here.heading_rad = pose_.heading_rad;
-    const auto it = walked_.find(gait);
-    const double expected = expected_distance_mm(
-        genes, opt_.cycles, it == walked_.end() ? std::vector<double>{} : it->second, opt_.planner);
-    PathBend bend;
-    if (auto b = bend_.find({gait, 1}); b != bend_.end()) bend.forward_rad = b->second;
-    if (auto b = bend_.find({gait, -1}); b != bend_.end()) bend.backward_rad = b->second;
     bool rescued = false;
-    int probe_dir = 1;
+    int gait_probes = 0, homing_failures = 0;
     TrialPlan plan;
-    for (int round = 0; round < 6; ++round) {
-        plan = plan_trial(opt_.guard, here, expected, preferred_direction, opt_.planner, bend);
-        if (plan.kind == TrialPlan::Kind::go) break;
-        HomingResult r;
-        if (plan.kind == TrialPlan::Kind::probe) {
-            ++counts_.probes;
-            r.start_x_mm = here.x_mm;
-            r.start_y_mm = here.y_mm;
-            try {
-                walk_.probe(here, r, probe_dir * opt_.probe_cycles);
-                r.success = true;
-            } catch (const TrialFailure& e) {
-                robot_.stop();
-                r.reason = e.what();
-            }
-            r.end = here;
-            r.end_x_mm = here.x_mm;
-            r.end_y_mm = here.y_mm;
-            journal_homing(r, "probe");
-            if (r.success) continue;
-            if (probe_dir > 0) {
-                probe_dir = -1;  // against a wall, perhaps: the other way
-                continue;
-            }
-            if (rescued) break;
-            rescue("the robot does not move (probe walks both ways): " + r.reason);
-            rescued = true;
-            probe_dir = 1;
-        } else {
-            r = walk_.run(here, plan.target);
-            journal_homing(r, "homing");
-            here = r.end;
-            if (r.success && r.legs == 0) {
-                // At the best spot there is. With some room, go from here (the guard stops the
-                // trial in time); with next to none, that is a robot someone must turn round.
-                const double room = std::max(plan.room_forward_mm, plan.room_backward_mm);
-                if (room >= opt_.min_room_fraction * plan.need_mm || rescued) break;
-                rescue("no room for the trial: " + plain_number(room, 3) + " mm along the robot's heading, " +
-                       plain_number(plan.need_mm, 3) + " mm needed");
-                rescued = true;
-            } else if (r.success) {
-                continue;
-            } else {
-                if (rescued) break;
-                rescue("homing failed: " + r.reason);
-                rescued = true;
-            }
-        }
+    auto models = [&] {
+        std::array<TravelModel, 2> m{model(gait, 1), model(gait, -1)};
+        return m;
+    };
+    auto relocate = [&] {
         try {
             const RobotPose p = walk_.locate();
             here.x_mm = p.x_mm;
             here.y_mm = p.y_mm;
         } catch (const TrialFailure&) {
         }
-        here.heading_known = pose_.heading_known;
+    };
+    // A homing walk that is stuck (against a wall, perhaps): a probe walk each way frees it or
+    // shows that the robot cannot walk (fallen): then someone must help.
+    auto free_stuck = [&](const HomingResult& r) {
+        relocate();
+        here.heading_known = false;
+        if (probe_heading(here) || rescued) return;
+        rescue("homing failed: " + r.reason + "; probe walks both ways did not move it");
+        rescued = true;
+        relocate();
+        here.heading_known = false;
+    };
+    for (int round = 0; round < 10; ++round) {
+        const auto m = models();
+        plan = plan_trial(opt_.guard, here, m.data(), opt_.cycles, preferred_direction, opt_.planner);
+        if (plan.kind == TrialPlan::Kind::go) break;
+        if (plan.kind == TrialPlan::Kind::probe) {
+            if (probe_heading(here)) continue;
+            if (rescued) break;
+            rescue("the robot does not move (probe walks both ways)");
+            rescued = true;
+            relocate();
+            here.heading_known = false;
+            continue;
+        }
+        if (plan.kind == TrialPlan::Kind::gait_probe) {
+            if (gait_probes >= 2) break;  // the gait does not say where it goes: go as planned
+            if (!plan.target.contains(here.x_mm, here.y_mm)) {
+                const HomingResult r = walk_.run(here, plan.target);
+                journal_homing(r, "homing", &plan.target);
+                here = r.end;
+                if (!r.success && r.reason.rfind("stuck", 0) == 0) {
+                    free_stuck(r);
+                    continue;
+                }
+                if (!here.heading_known) continue;
+            }
+            ++gait_probes;
+            probe_gait(here, genes, gait, plan.direction);
+            continue;
+        }
+        // Home to the planned start spot, or any spot on the way the trial fits from.
+        auto fits_here = [&](const RobotPose& p) {
+            return plan_trial(opt_.guard, p, m.data(), opt_.cycles, preferred_direction, opt_.planner).kind ==
+                   TrialPlan::Kind::go;
+        };
+        const HomingResult r = walk_.run(here, plan.target, fits_here);
+        journal_homing(r, "homing", &plan.target);
+        here = r.end;
+        if (r.success) {
+            if (!plan.fits || r.legs == 0) break;  // the best spot there is: the guard stops it in time
+            continue;
+        }
+        if (r.reason.rfind("stuck", 0) == 0) {
+            free_stuck(r);
+            continue;
+        }
+        if (++homing_failures >= 2) break;
+        relocate();
     }
     pose_ = here;
+    if (plan.kind != TrialPlan::Kind::go && here.heading_known) {
+        // No spot fits the whole trial, or homing did not get there: the way with the most
+        // room for the predicted path (the boundary guard stops it in time).
+        const auto m = models();
+        double best = -INFINITY;
+        const int dir = preferred_direction < 0 ? -1 : 1;
+        for (int d : {dir, -dir}) {
+            const TravelModel& tm = m[d > 0 ? 0 : 1];
+            if (!tm.known) continue;  // a direction not walked yet may go anywhere
+            double free = 0;
+            path_fits(opt_.guard, tm, here.x_mm, here.y_mm, here.heading_rad, d, opt_.cycles, opt_.planner, &free);
+            if (free > best) {
+                best = free;
+                plan.direction = d;
+            }
+        }
+        ++counts_.unplanned;
+        start_fits_ = false;
+        say(std::string("trial planned without room (") + plan_name(plan.kind) + ")");
+    }
     start_heading_known_ = here.heading_known;
     start_heading_ = here.heading_rad;
-    if (plan.kind == TrialPlan::Kind::home && pose_.heading_known) {
-        // Still no room: go the way with more; the boundary guard stops it in time.
-        const TrialPlan p = plan_trial(opt_.guard, here, expected, preferred_direction, opt_.planner, bend);
-        return p.room_forward_mm >= p.room_backward_mm ? 1 : -1;
-    }
-    if (plan.kind != TrialPlan::Kind::go) say(std::string("trial planned without room (") + plan_name(plan.kind) + ")");
+    if (plan.kind == TrialPlan::Kind::go) start_fits_ = true;
     return plan.direction;
 }
 
 void ArenaKeeper::after_trial(const TrialRecord& rec, int64_t trial_id) {
     last_trial_id_ = trial_id;
     if (start_heading_known_ && opt_.keep_in_arena) {
-        // The bend: the chord of the walked path against the start heading (or its reverse).
-        const vision::PoseSample *first = nullptr, *last = nullptr;
-        for (const auto& s : rec.track)
-            if (s.valid) {
-                if (!first) first = &s;
-                last = &s;
-            }
-        if (first && std::hypot(last->x_mm - first->x_mm, last->y_mm - first->y_mm) >= 40) {
-            const double chord = std::atan2(last->y_mm - first->y_mm, last->x_mm - first->x_mm);
-            const double travel = rec.label.direction > 0 ? start_heading_ : start_heading_ + M_PI;
-            const double b = std::remainder(chord - travel, 2 * M_PI);
-            const std::pair<int, int> key{rec.label.gait, rec.label.direction > 0 ? 1 : -1};
-            const int n = ++bends_[key];
-            bend_[key] += (b - bend_[key]) / n;
+        // How the gait walked from the heading it started with: its travel model learns.
+        const TravelMeasurement m = measure_travel(rec.track, period_s_);
+        if (m.ok) {
+            const int d = rec.label.direction > 0 ? 1 : -1;
+            const double travel = start_heading_ + (d < 0 ? M_PI : 0);
+            model(rec.label.gait, d)
+                .add(std::remainder(m.start_angle_rad - travel, 2 * M_PI), m.turn_rad_per_cycle, m.stride_mm,
+                     m.sway_mm);
         }
     }
     start_heading_known_ = false;
@@ -182,9 +261,9 @@ void ArenaKeeper::after_trial(const TrialRecord& rec, int64_t trial_id) {
     // gait may travel backwards or sideways under "forward". The next plan probes it with the
     // homing gait, whose forward is known.
     pose_.heading_known = false;
-    if (rec.valid && !rec.boundary && !rec.non_motion) walked_[rec.label.gait].push_back(rec.metrics.d_mm);
     if (rec.boundary) {
         ++counts_.boundary_ends;
+        if (start_fits_) ++counts_.boundary_ends_planned;
         const vision::PoseSample* last = nullptr;
         for (const auto& s : rec.track)
             if (s.valid) last = &s;
@@ -200,7 +279,8 @@ void ArenaKeeper::after_trial(const TrialRecord& rec, int64_t trial_id) {
                             ",\"border_mm\":" + plain_number(dist) +
                             ",\"margin_mm\":" + plain_number(opt_.guard.margin_mm) +
                             ",\"walked_s\":" + plain_number(rec.metrics.duration_s) +
-                            ",\"d_mm\":" + plain_number(rec.metrics.d_mm) + "}";
+                            ",\"d_mm\":" + plain_number(rec.metrics.d_mm) +
+                            ",\"planned_to_fit\":" + (start_fits_ ? "true" : "false") + "}";
         } else {
             e.reason = "trial stopped at the border";
         }

@@ -1,15 +1,19 @@
 // The arena keeper: keeps the robot in the arena between trials without anyone touching it,
 // and counts and journals whenever someone did.
 //   Before each trial: journals the carries the world reports (Assistance::take_interventions,
-//   events of kind `intervention`); finds the robot (camera) and its heading (the motion of the
-//   last trial or homing walk, else a short probe walk); plans the trial (trainer/trial_planner.h)
-//   and, when it does not fit from where the robot stands, walks the robot to a start zone
-//   (trainer/homing.h; an event of kind `homing`, never scored). A homing walk that fails asks
-//   for a rescue (Assistance::rescue: a counted, journaled intervention).
-//   After each trial: the gait's walked distance and bend for the planner, an event of kind
-//   `boundary` when the guard ended it. The heading is then unknown (one LED cannot see a turn,
-//   and a GA gait's forward may not be the robot's), so the next trial starts with a probe walk
-//   of the homing gait.
+//   events of kind `intervention`); finds the robot (camera) and its heading (a short probe
+//   walk of the homing gait, whose forward is known); walks a gait that has not walked yet for
+//   a couple of cycles from the arena's middle (a gait probe: where does it go, how far, how
+//   much does it turn); plans the trial from the gait's travel model (trainer/trial_planner.h)
+//   and, when it does not fit from where the robot stands, walks the robot to the start spot
+//   the planner chose (trainer/homing.h). Every such walk is an event of kind `homing`, never
+//   scored. A robot that does not move with the homing gait either way, or whose homing walk
+//   is stuck, needs a person: Assistance::rescue (a counted, journaled intervention). A homing
+//   walk that only failed to get there (no progress, budget) is not: the trial goes the way
+//   with the most room and the boundary guard stops it in time.
+//   After each trial: the gait's travel model learns from the track, an event of kind
+//   `boundary` when the guard ended it. The heading is then unknown (one LED cannot see a turn),
+//   so the next trial starts with a probe walk of the homing gait.
 // With keep_in_arena off (the sim's experimenter keeps the robot in, for comparisons) it only
 // counts and journals the interventions; the trials keep the preferred direction.
 #pragma once
@@ -28,14 +32,12 @@ namespace gl::trainer {
 struct ArenaKeeperOptions {
     bool keep_in_arena = true;  // homing and planning (false: count and journal interventions only)
     BoundaryGuard guard;        // the trial runner's boundary guard, and the planner's rectangle
-    int cycles = 7;             // of a trial (the planner's expected distance)
+    int cycles = 7;             // of a trial (the planner's predicted path)
     PlannerConfig planner;
     Genes homing_gait;
     HomingParams homing;
     HomingBudget budget;
-    int probe_cycles = 2;
-    // Homing cannot make more room than this fraction of what the trial needs: a rescue.
-    double min_room_fraction = 0.3;
+    int probe_cycles = 2;  // of a probe walk of the homing gait
 };
 
 class ArenaKeeper : public TrialHooks {
@@ -56,9 +58,15 @@ public:
     const RobotPose& last_pose() const { return pose_; }
 
 private:
-    void journal_homing(const HomingResult& r, const std::string& what);
+    void journal_homing(const HomingResult& r, const std::string& what, const HomingTarget* target = nullptr);
     void rescue(const std::string& reason);
     void say(const std::string& text);
+    // A probe walk of the homing gait (forward, then backward when that did not move it):
+    // false when it moved neither way.
+    bool probe_heading(RobotPose& here);
+    // Walks the gait for the planner's probe cycles and merges what it did into its model.
+    void probe_gait(RobotPose& here, const Genes& genes, int gait, int direction);
+    TravelModel& model(int gait, int direction) { return models_[{gait, direction > 0 ? 1 : -1}]; }
 
     ArenaKeeperOptions opt_;
     TrialRobot& robot_;
@@ -67,12 +75,12 @@ private:
     Assistance& assistance_;
     ProgressReporter* progress_;
     HomingWalk walk_;
-    RobotPose pose_;                              // the last known pose and heading
-    std::map<int, std::vector<double>> walked_;   // gait -> distances of its full-length trials
-    std::map<std::pair<int, int>, double> bend_;  // (gait, direction) -> its trials' bend (mean)
-    std::map<std::pair<int, int>, int> bends_;    // ... over this many trials
-    bool start_heading_known_ = false;            // of the trial about to run
+    RobotPose pose_;                                     // the last known pose and heading
+    std::map<std::pair<int, int>, TravelModel> models_;  // (gait, direction) -> how it walks
+    bool start_heading_known_ = false;                   // of the trial about to run
     double start_heading_ = 0;
+    bool start_fits_ = false;  // the trial about to run was planned from a spot its path fits from
+    double period_s_ = 1;      // of the gait about to run
     HookCounts counts_;
     int64_t last_trial_id_ = 0;  // carries found before a trial followed this one
 };

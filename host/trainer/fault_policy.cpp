@@ -43,6 +43,11 @@ void FaultPolicy::reset_streaks() {
     overcurrent_ = 0;
 }
 
+void FaultPolicy::robot_walked() {
+    non_motion_gaits_ = 0;
+    last_non_motion_gait_ = 0;
+}
+
 Verdict FaultPolicy::classify(const TrialRecord& rec) {
     Verdict v;
     if (rec.valid) {

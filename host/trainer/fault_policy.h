@@ -47,6 +47,9 @@ public:
     Verdict classify(const TrialRecord& rec);
     // A pause ended (condition cleared or operator): the robot was looked at, streaks start over.
     void reset_streaks();
+    // The robot walked with the homing gait since the last attempt: it is neither stuck nor
+    // fallen, whatever the gaits did (the non-motion streak starts over).
+    void robot_walked();
 
 private:
     config::FaultConfig cfg_;

@@ -42,6 +42,8 @@ public:
 
     bool before_trial(const Progress& p, const TrialLabel& label);
     void after_trial(TrialRecord& rec);
+    // A homing or probe walk moved the robot before this attempt (FaultPolicy::robot_walked).
+    void robot_walked() { policy_.robot_walked(); }
     void trial_committed(const TrialRecord& rec, int64_t trial_id);
     // One repeat failed max_retries + 1 times: pause instead of ending the session.
     void repeated_failures(const TrialLabel& label, int attempts, const std::string& last_reason);

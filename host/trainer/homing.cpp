@@ -19,6 +19,16 @@ HomingStep turn_step(double by_rad, const HomingParams& p) {
     s.left_pct = by_rad > 0 ? -100 : 100;
     s.right_pct = -s.left_pct;
     const double rate = std::max(p.turn_rad_per_cycle, 1e-3);
+    if (std::abs(by_rad) < rate) {
+        // Less than one cycle's turn: one cycle with the strides scaled down to it (the turn
+        // rate goes with the stride scale), no less than min_turn_pct.
+        const double pct = std::clamp(100 * std::abs(by_rad) / rate, p.min_turn_pct, 100.0);
+        s.left_pct = std::copysign(pct, s.left_pct);
+        s.right_pct = -s.left_pct;
+        s.cycles = 1;
+        s.expected_turn_rad = std::copysign(rate * pct / 100, by_rad);
+        return s;
+    }
     s.cycles = std::clamp(static_cast<int>(std::lround(std::abs(by_rad) / rate)), 1, p.max_cycles_per_leg);
     s.expected_turn_rad = std::copysign(std::min(std::abs(by_rad), s.cycles * rate), by_rad);
     return s;
@@ -42,7 +52,8 @@ HomingStep next_homing_step(const RobotPose& pose, const HomingTarget& target, c
         return s;
     }
     if (target.contains(pose.x_mm, pose.y_mm)) {
-        const double err = axis_error(target.heading_rad, pose.heading_rad);
+        const double err = target.any_end ? axis_error(target.heading_rad, pose.heading_rad)
+                                          : wrap_pi(target.heading_rad - pose.heading_rad);
         if (std::abs(err) <= target.heading_tol_rad) return s;  // arrived
         return turn_step(err, p);
     }
@@ -97,13 +108,18 @@ RobotPose HomingWalk::locate(double timeout_s) {
 }
 
 RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, HomingResult& r) {
+    return leg(before, step, r, gait_, true);
+}
+
+RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, HomingResult& r, const Genes& gait,
+                          bool learn) {
     if (steer_) steer_(step.left_pct, step.right_pct);
     robot_.label(TrialLabel{0, 0, 0, 0, step.direction});
     robot_.hold_start_pose(0.2);
-    robot_.set_gait(gait_);
+    robot_.set_gait(gait);
     const RobotPose p0 = locate();
     robot_.start_trial(step.cycles, step.direction);
-    TrialOutcome out = robot_.wait_trial_done(step.cycles * gait_.T_ms() / 1000.0 + 5.0);
+    TrialOutcome out = robot_.wait_trial_done(step.cycles * gait.T_ms() / 1000.0 + 5.0);
     if (!out.failure.empty()) throw TrialFailure(out.failure);
     RobotPose p1 = locate();
     r.legs += 1;
@@ -113,14 +129,16 @@ RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, Homin
     r.distance_mm += moved;
     p1.heading_known = before.heading_known;
     p1.heading_rad = before.heading_rad;
+    if (!learn) return p1;
     if (step.kind == HomingStep::Kind::turn) {
         p1.heading_rad = wrap_pi(before.heading_rad + step.expected_turn_rad);
-        turn_cycles_since_ += step.expected_turn_rad > 0 ? step.cycles : -step.cycles;
-    } else if (moved >= budget_.stuck_mm) {
+        // In cycles of a full-stride turn (a scaled-down one turns proportionally less).
+        turn_cycles_since_ += std::copysign(step.cycles * std::abs(step.left_pct) / 100, step.expected_turn_rad);
+    } else if (moved >= budget_.heading_mm) {
         const double chord = std::atan2(p1.y_mm - p0.y_mm, p1.x_mm - p0.x_mm);
         p1.heading_rad = wrap_pi(step.direction > 0 ? chord : chord + M_PI);
         p1.heading_known = true;
-        if (measured_ && turn_cycles_since_ != 0) {
+        if (measured_ && std::abs(turn_cycles_since_) >= 0.5) {
             // The turn that really happened since the last measured heading, per commanded cycle.
             const double rate = wrap_pi(p1.heading_rad - measured_heading_) / turn_cycles_since_;
             if (rate > 0.02 && rate < 1.5) params_.turn_rad_per_cycle = 0.5 * params_.turn_rad_per_cycle + 0.5 * rate;
@@ -135,16 +153,41 @@ RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, Homin
     return p1;
 }
 
+TravelMeasurement HomingWalk::gait_probe(RobotPose& pose, HomingResult& r, const Genes& gait, int cycles,
+                                         int direction) {
+    HomingStep s;
+    s.kind = HomingStep::Kind::walk;
+    s.direction = direction < 0 ? -1 : 1;
+    s.cycles = cycles;
+    const RobotPose before = pose;
+    if (steer_) steer_(100, 100);
+    RobotPose after = leg(before, s, r, gait, false);
+    // The walk said nothing about the homing gait's heading: the robot may have turned.
+    after.heading_known = false;
+    TravelMeasurement m;
+    const double dx = after.x_mm - before.x_mm, dy = after.y_mm - before.y_mm;
+    m.cycles = cycles;
+    m.stride_mm = std::hypot(dx, dy) / cycles;
+    m.ok = std::hypot(dx, dy) >= budget_.stuck_mm;
+    if (m.ok) m.start_angle_rad = std::atan2(dy, dx);  // the chord: the caller corrects it for the turn
+    pose = after;
+    measured_ = false;
+    return m;
+}
+
 void HomingWalk::probe(RobotPose& pose, HomingResult& r, int cycles) {
     HomingStep s;
     s.kind = HomingStep::Kind::walk;
     s.direction = cycles < 0 ? -1 : 1;
     s.cycles = std::abs(cycles);
     pose = leg(pose, s, r);
-    if (!pose.heading_known) throw TrialFailure("homing: the probe walk did not move the robot");
+    if (!pose.heading_known)
+        throw TrialFailure("homing: the probe walk moved the robot less than " + plain_number(budget_.heading_mm) +
+                           " mm");
 }
 
-HomingResult HomingWalk::run(const RobotPose& start, const HomingTarget& target) {
+HomingResult HomingWalk::run(const RobotPose& start, const HomingTarget& target,
+                             const std::function<bool(const RobotPose&)>& good_enough) {
     HomingResult r;
     r.start_x_mm = start.x_mm;
     r.start_y_mm = start.y_mm;
@@ -172,8 +215,9 @@ HomingResult HomingWalk::run(const RobotPose& start, const HomingTarget& target)
     try {
         while (true) {
             HomingStep step = next_homing_step(cur, target, params_);
-            const bool verify = step.kind == HomingStep::Kind::arrived && params_.can_steer && turn_cycles_since_ != 0;
-            if (step.kind == HomingStep::Kind::arrived && !verify) return finish(true, "");
+            const bool arrived = step.kind == HomingStep::Kind::arrived || (good_enough && good_enough(cur));
+            const bool verify = arrived && params_.can_steer && turn_cycles_since_ != 0;
+            if (arrived && !verify) return finish(true, "");
             if (r.legs >= budget_.max_legs)
                 return finish(false, "budget: " + std::to_string(r.legs) + " legs without reaching the zone");
             if (r.time_s >= budget_.max_time_s)

@@ -19,6 +19,7 @@
 #include <string>
 #include "trainer/genes.h"
 #include "trainer/robot_interface.h"
+#include "trainer/travel_model.h"
 #include "trainer/trial_planner.h"
 #include "vision/pose_stream.h"
 
@@ -30,6 +31,7 @@ struct HomingParams {
     double turn_rad_per_cycle =
         0.25;  // turn in place (100 / -100 %): the trot turns 13-16 deg/cycle in the twin; updated likewise
     int max_cycles_per_leg = 3;
+    double min_turn_pct = 50;    // a turn of less than one cycle scales the strides down to this
     double steer_gain = 1.2;     // % of stride difference per degree of bearing error / 100
     double walk_cone_rad = 0.6;  // walk (steering) when the bearing is within this of the axis
 };
@@ -51,6 +53,7 @@ struct HomingBudget {
     double max_energy_mj = 200000;  // about six trials of the trot in the twin
     int max_legs = 40;
     double stuck_mm = 8;       // a walk leg moving the LED less than this: stuck
+    double heading_mm = 20;    // a walk leg must move it this far for its chord to be the heading
     int no_progress_legs = 4;  // this many walk legs in a row without getting nearer (10 mm, or
                                // a fifth of the distance left when that is less)
 };
@@ -77,15 +80,24 @@ public:
     // One straight leg (forward with cycles > 0, backward with < 0) to see which way the robot
     // faces: pose gets the heading. Counted in the result's time, energy and distance.
     void probe(RobotPose& pose, HomingResult& result, int cycles = 2);
+    // Walks `gait` (not the homing gait) for cycles in direction from pose: where it went (the
+    // chord's angle and length per cycle; ok = false when it moved less than a stuck walk).
+    // pose gets the new position; its heading is then unknown. Counted in the result.
+    TravelMeasurement gait_probe(RobotPose& pose, HomingResult& result, const Genes& gait, int cycles, int direction);
     // Walks to the target from pose (heading known). Never throws TrialFailure: a failed
-    // measurement ends the walk as a failure with its reason.
-    HomingResult run(const RobotPose& pose, const HomingTarget& target);
+    // measurement ends the walk as a failure with its reason. good_enough (optional): a pose
+    // on the way that will do as well (the coming trial fits from there); checked, like the
+    // zone, with a heading measured after the last turn.
+    HomingResult run(const RobotPose& pose, const HomingTarget& target,
+                     const std::function<bool(const RobotPose&)>& good_enough = {});
 
     const HomingParams& params() const { return params_; }
 
 private:
     // One leg; returns the pose after it (heading re-estimated for a walk leg).
     RobotPose leg(const RobotPose& before, const HomingStep& step, HomingResult& result);
+    // learn: a leg of the homing gait (its chord is the heading; it updates stride and turn rate).
+    RobotPose leg(const RobotPose& before, const HomingStep& step, HomingResult& result, const Genes& gait, bool learn);
 
     TrialRobot& robot_;
     vision::PoseStream& poses_;
@@ -97,7 +109,7 @@ private:
     // commanded since (signed: + counter-clockwise).
     bool measured_ = false;
     double measured_heading_ = 0;
-    int turn_cycles_since_ = 0;
+    double turn_cycles_since_ = 0;
 };
 
 }  // namespace gl::trainer

@@ -134,7 +134,9 @@ SessionSummary SessionRunner::run() {
                     }
                     // Homing and planning after the checks: the robot walks only on a working rig.
                     if (hooks_) {
+                        const int walked = hooks_->counts().walks_moved;
                         label.direction = hooks_->before_trial(g.genes, g.gait, label.direction);
+                        if (sup && hooks_->counts().walks_moved > walked) sup->robot_walked();
                         p.interventions = hooks_->counts().interventions;
                     }
                     progress_.trial_started(p);

@@ -12,9 +12,12 @@ namespace gl::trainer {
 
 struct HookCounts {
     int interventions = 0;  // carries of the robot by someone's hand (or the sim's experimenter)
-    int homing_walks = 0, homing_failures = 0, probes = 0;
+    int homing_walks = 0, homing_failures = 0, probes = 0, gait_probes = 0;
+    int walks_moved = 0;                                // homing and probe walks that moved the robot (it is not stuck)
     double homing_s = 0, homing_mj = 0, homing_mm = 0;  // robot time, energy, LED distance, summed
     int boundary_ends = 0;
+    int boundary_ends_planned = 0;  // ... of trials planned from a spot their path fits from
+    int unplanned = 0;              // trials that went without a start spot that fits their predicted path
 };
 
 class TrialHooks {

@@ -3,9 +3,12 @@
 // with walls, filmed at 30 fps without noise. Each cycle of a trial moves each side by
 // stride * scale * direction; the body turns by the difference over the track width. A wall
 // stops the body (the LED stays `body_mm` from it). stuck: the feet slip, nothing moves.
+// reverse_others: every gait but the homing gait (the trot) walks backwards under "forward",
+// as a GA gait may.
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include "trainer/genes.h"
 #include "trainer/robot_interface.h"
 #include "vision/pose_stream.h"
 
@@ -18,6 +21,8 @@ struct KinematicRobot : TrialRobot, vision::PoseStream {
     double length_mm = 600, width_mm = 400, body_mm = 95;
     double drift_rad_per_cycle = 0;  // the gait's own curve
     bool stuck = false;
+    bool reverse_others = false;
+    bool reversed = false;  // the gait set now walks backwards
     double left = 100, right = 100;
     double t = 0;
     int trials = 0, cycles_walked = 0;
@@ -28,7 +33,7 @@ struct KinematicRobot : TrialRobot, vision::PoseStream {
         right = r;
     }
     void hold_start_pose(double s) override { t += s; }
-    void set_gait(const Genes&) override {}
+    void set_gait(const Genes& g) override { reversed = reverse_others && !(g == named_gait("trot")); }
     void start_trial(int cycles, int direction) override {
         pending_cycles = cycles;
         pending_dir = direction;
@@ -39,8 +44,9 @@ struct KinematicRobot : TrialRobot, vision::PoseStream {
         for (int c = 0; c < pending_cycles; ++c)
             for (int k = 0; k < sub; ++k) {
                 if (stuck) continue;
-                const double sl = pending_dir * stride_mm * left / 100 / sub;
-                const double sr = pending_dir * stride_mm * right / 100 / sub;
+                const int dir = reversed ? -pending_dir : pending_dir;
+                const double sl = dir * stride_mm * left / 100 / sub;
+                const double sr = dir * stride_mm * right / 100 / sub;
                 heading += (sr - sl) / track_mm + drift_rad_per_cycle / sub;
                 const double v = (sl + sr) / 2;
                 x = std::clamp(x + v * std::cos(heading), body_mm, length_mm - body_mm);

@@ -47,6 +47,8 @@ struct WalkingRobot : KinematicRobot {
         return KinematicRobot::next(s, timeout);
     }
     TrialOutcome wait_trial_done(double) override {
+        gl::vision::PoseSample s;
+        while (to_walk > 0 && !stopped) next(s, 0);  // a walk nobody watched (a homing leg)
         TrialOutcome o;
         o.energy_mj = 900;
         o.duration_s = 4.2;
@@ -136,23 +138,62 @@ TEST_CASE(
     o.homing_gait = named_gait("trot");
     o.homing.can_steer = true;
     ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
-    const int dir = keeper.before_trial(named_gait("trot"), 1, 1);  // 245 mm expected
-    // The probe walk (2 cycles forward) takes the robot to x = 360: 130 mm ahead, 250 behind,
-    // 275 needed. It homes to the east zone (the nearer) and the trial goes backward from there.
-    CHECK(dir == -1);
-    CHECK(std::abs(bot.x - 440) <= 25);
-    CHECK(std::abs(bot.y - 200) <= 40);
-    CHECK(room_mm(o.guard, bot.x, bot.y, bot.heading + M_PI) >= 245 + 30);
+    const int dir = keeper.before_trial(named_gait("trot"), 1, 1);
+    // The heading is unknown: a probe walk. The gait has not walked: a gait probe (3 cycles)
+    // from the middle, and a probe for the heading after it. Then a start spot from which 7
+    // cycles of 30 mm fit in the arena less the margin.
+    CHECK(keeper.counts().gait_probes == 1);
+    const double travel = bot.heading + (dir < 0 ? M_PI : 0);
+    CHECK(room_mm(o.guard, bot.x, bot.y, travel) >= 7 * 30 + 20);
     const auto homing = j.events("homing");
-    REQUIRE(homing.size() >= 2);  // the probe (heading unknown), then the walk
+    REQUIRE(homing.size() >= 3);  // the probe (heading unknown), the gait probe, the walk
     CHECK(homing.front().detail_json.find("\"walk\":\"probe\"") != std::string::npos);
-    CHECK(homing.back().reason == "homing: reached");
-    CHECK(homing.back().detail_json.find("\"success\":true") != std::string::npos);
+    int gait_probes = 0;
+    for (const auto& e : homing) gait_probes += e.reason == "gait probe: reached";
+    CHECK(gait_probes == 1);
+    for (const auto& e : homing) CHECK(e.detail_json.find("\"success\":false") == std::string::npos);
     CHECK(keeper.counts().homing_walks == static_cast<int>(homing.size()));
     CHECK(keeper.counts().homing_mj > 0);
     CHECK(keeper.counts().interventions == 0);
     CHECK(j.events("intervention").empty());
     CHECK(help.rescues == 0);
+}
+
+TEST_CASE(
+    "arena keeper: a gait that walks backwards under forward is probed, placed, and runs its trials clear of the walls") {
+    const std::string path = scratch_journal("keeper-reversed");
+    Journal j = Journal::create(path, "name = \"k\"\n", "k.toml");
+    WalkingRobot bot;
+    bot.x = 180;  // near the west end, facing +x: "forward" of the GA gait goes into the wall
+    bot.y = 210;
+    bot.reverse_others = true;
+    FakeAssistance help(bot);
+    ArenaKeeperOptions o;
+    o.guard.enabled = true;
+    o.homing_gait = named_gait("trot");
+    o.homing.can_steer = true;
+    ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
+    gl::config::TrialConfig tc;
+    gl::config::FitnessConfig fc;
+    TrialRunner runner(tc, fc, bot, bot);
+    runner.set_boundary(keeper.boundary());
+    Genes ga = named_gait("trot");
+    ga[1] = 0.1;  // another gait (the robot walks it reversed)
+    for (int rep = 1; rep <= 3; ++rep) {
+        const int dir = keeper.before_trial(ga, 7, rep % 2 ? 1 : -1);
+        TrialLabel label{1, 7, rep, 1, dir};
+        TrialRecord rec = runner.run(ga, label);
+        CAPTURE(rep);
+        CHECK(rec.valid);
+        CHECK_FALSE(rec.boundary);
+        CHECK(rec.metrics.d_mm == doctest::Approx(210).epsilon(0.05));
+        keeper.after_trial(rec, rep);
+    }
+    CHECK(keeper.counts().gait_probes == 1);
+    CHECK(keeper.counts().boundary_ends == 0);
+    CHECK(keeper.counts().interventions == 0);
+    CHECK(help.rescues == 0);
+    CHECK(j.events("boundary").empty());
 }
 
 TEST_CASE("arena keeper: a homing walk that fails asks for a rescue, journaled as an intervention") {

@@ -75,6 +75,14 @@ TEST_CASE("fault policy: streaks count repeats of a symptom and a good trial end
     p.classify(scored(8, true));
     p.classify(scored(9, false));
     CHECK(p.classify(scored(10, true)).fault == FaultKind::none);
+    // The homing gait walked between them: the robot is neither stuck nor fallen.
+    p.reset_streaks();
+    p.classify(scored(12, true));
+    p.classify(scored(13, true));
+    p.robot_walked();
+    CHECK(p.classify(scored(14, true)).fault == FaultKind::none);
+    CHECK(p.classify(scored(15, true)).fault == FaultKind::none);
+    CHECK(p.classify(scored(16, true)).fault == FaultKind::stuck);  // three more without a walk
     // Over-current: twice in a row pauses, a good trial between resets.
     CHECK(p.classify(failed("over-current: x", "over_current")).pause == Condition::none);
     p.classify(scored(11, false));
