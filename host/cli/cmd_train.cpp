@@ -139,6 +139,7 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         }
         auto keeper = gl::rig::make_arena_keeper(rig, sd->config, sd->journal, &progress, !a->rig.experimenter);
         ro.hooks = keeper.get();
+        ro.rescue = &rig.assistance();
         ro.on_runner = [](gl::trainer::SessionRunner* r) {
             g_runner = r;
             std::signal(SIGINT, on_sigint);
@@ -152,9 +153,9 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                     sum.valid_trials, sum.attempts_this_run, sum.best_gait, sum.best_score);
         const gl::trainer::HookCounts& hc = sum.hooks;
         std::printf(
-            "human interventions: %d%s; homing: %d walks (%d failed), %.1f s and %.0f mJ; %d probe walks, %d gait "
+            "human interventions: %d%s (%d for falls); homing: %d walks (%d failed), %.1f s and %.0f mJ; %d probe walks, %d gait "
             "probes; boundary ends: %d (%d of trials planned to fit; %d trials had no spot that fits)\n",
-            hc.interventions, a->rig.experimenter ? " (the sim's experimenter)" : "", hc.homing_walks,
+            hc.interventions, a->rig.experimenter ? " (the sim's experimenter)" : "", hc.falls, hc.homing_walks,
             hc.homing_failures, hc.homing_s, hc.homing_mj, hc.probes, hc.gait_probes, hc.boundary_ends,
             hc.boundary_ends_planned, hc.unplanned);
         std::string st = rig.stats();

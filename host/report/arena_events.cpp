@@ -20,6 +20,7 @@ ArenaEventCounts count_arena_events(const trainer::Journal& journal) {
     ArenaEventCounts c;
     for (const auto& e : journal.events()) {
         if (e.kind == "intervention") ++c.interventions;
+        if (e.kind == "fall") ++c.falls;
         if (e.kind == "boundary") ++c.boundary_ends;
         if (e.kind == "homing") {
             ++c.homing_walks;
@@ -44,12 +45,20 @@ std::string arena_events_html(const trainer::Journal& journal, int attempts) {
         plain_number(c.homing_mj / 1000, 4) + " J and " + plain_number(c.homing_mm, 4) + " mm in all, " +
         plain_number(c.homing_s * per, 3) + " s and " + plain_number(c.homing_mj * per / 1000, 3) +
         " J per trial attempt. Trials ended by the boundary " + "guard: " + std::to_string(c.boundary_ends) + " of " +
-        std::to_string(attempts) + ".</p>\n";
+        std::to_string(attempts) +
+        ". Falls (the robot could not walk and needed a rescue): " + std::to_string(c.falls) + ".</p>\n";
     std::vector<std::vector<std::string>> rows;
     for (const auto& e : journal.events("intervention"))
         rows.push_back({html_escape(e.wall_time), html_escape(e.reason),
                         e.trial_id ? std::to_string(e.trial_id) : std::string("-"), html_escape(e.detail_json)});
     if (!rows.empty()) b += html_table("interventions-table", {"time (UTC)", "reason", "after trial", "detail"}, rows);
+    std::vector<std::vector<std::string>> falls;
+    for (const auto& e : journal.events("fall"))
+        falls.push_back({html_escape(e.wall_time),
+                         std::to_string(static_cast<int>(detail_number(e.detail_json, "gait"))),
+                         e.trial_id ? std::to_string(e.trial_id) : std::string("-"), html_escape(e.reason)});
+    if (!falls.empty())
+        b += html_table("falls-table", {"time (UTC)", "gait of the trial before", "trial", "reason"}, falls);
     return b;
 }
 

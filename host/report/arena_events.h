@@ -13,11 +13,12 @@ struct ArenaEventCounts {
     int homing_walks = 0, homing_failures = 0;
     double homing_s = 0, homing_mj = 0, homing_mm = 0;
     int boundary_ends = 0;
+    int falls = 0;
 };
 
 ArenaEventCounts count_arena_events(const trainer::Journal& journal);
 
-// The HTML section (a heading, a summary paragraph, the table of interventions).
+// The HTML section (a heading, a summary paragraph, the tables of interventions and falls).
 std::string arena_events_html(const trainer::Journal& journal, int attempts);
 
 }  // namespace gl::report

@@ -86,6 +86,7 @@ struct Rig::Impl {
     std::unique_ptr<CameraFeed> camera;
     std::unique_ptr<vision::PoseStream> owned_poses;
     std::unique_ptr<trainer::Assistance> assistance;
+    std::unique_ptr<trainer::PausingAssistance> pausing;
     vision::PoseStream* poses = nullptr;
     std::unique_ptr<LinkProbe> probe;
     std::unique_ptr<trainer::Clock> clock;
@@ -123,6 +124,7 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         apply_sim_faults(spec.sim_faults, wo);
         impl_->world = std::make_unique<simworld::SimWorld>(wo);
         impl_->assistance = std::make_unique<SimAssistance>(*impl_->world);
+        impl_->pausing = std::make_unique<trainer::PausingAssistance>(*impl_->assistance, true);
         impl_->world->start();
         lo.port = impl_->world->port_path();
         // Virtual time runs many times faster than the wall clock: PING often enough that the
@@ -157,6 +159,7 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         impl_->clock = std::make_unique<trainer::SteadyClock>();
         impl_->description = "robot: board on " + lo.port + "; camera: " + spec.camera;
         impl_->assistance = std::make_unique<trainer::NoAssistance>();
+        impl_->pausing = std::make_unique<trainer::PausingAssistance>(*impl_->assistance, false);
     }
     impl_->client = std::make_unique<link::Client>(lo);
     impl_->client->connect();
@@ -189,7 +192,7 @@ Rig::~Rig() {
 }
 
 trainer::TrialRobot& Rig::robot() { return *impl_->robot; }
-trainer::Assistance& Rig::assistance() { return *impl_->assistance; }
+trainer::PausingAssistance& Rig::assistance() { return *impl_->pausing; }
 vision::PoseStream& Rig::poses() { return *impl_->poses; }
 trainer::RigProbe& Rig::probe() { return *impl_->probe; }
 

@@ -53,7 +53,8 @@ public:
     const RobotConfig& robot_config() const { return robot_cfg_; }
     // Who can carry the robot: the sim's experimenter, or on real hardware nobody (a rescue
     // stops the session with SessionStalled naming what is needed).
-    trainer::Assistance& assistance();
+    // Rescues pause the session once run_session sets the pause (trainer::PausingAssistance).
+    trainer::PausingAssistance& assistance();
     trainer::ArenaRect arena() const { return arena_; }
     const config::HomingSettings& homing() const { return homing_; }  // the robot file's [homing]
     std::string describe() const;                                     // one line for logs

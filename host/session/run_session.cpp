@@ -70,10 +70,15 @@ SessionRunResult run_session(trainer::SessionDir& sd, trainer::TrialRobot& robot
         parts.progress = &progress;
         supervisor.emplace(sd.config, sd.journal, poses, parts);
         runner.set_supervisor(&*supervisor);
+        if (options.rescue)
+            options.rescue->set_pause([&supervisor](const std::string& reason, const std::function<void()>& carry) {
+                return supervisor->person_needed(reason, carry);
+            });
         sd.journal.commit_event({0, options.clock->wall_time(), "session_start",
                                  sd.journal.trials().empty() ? "new session" : "resumed", options.setup_json, 0});
     }
     auto end = [&](const std::string& state, const std::string& why) {
+        if (options.rescue) options.rescue->set_pause({});
         if (!supervisor) return;
         supervisor->finished(state, why);
         nlohmann::json d{{"state", state},

@@ -11,6 +11,7 @@
 #include "trainer/rig_probe.h"
 #include "trainer/session_clock.h"
 #include "trainer/session_dir.h"
+#include "trainer/assistance.h"
 #include "trainer/session_runner.h"
 
 namespace gl::session {
@@ -38,6 +39,9 @@ struct SessionRunOptions {
     // Called around every trial (the arena keeper: interventions, homing, planning, the
     // boundary guard); null: none.
     trainer::TrialHooks* hooks = nullptr;
+    // A rescue the arena keeper asks for pauses the session (trainer::PausingAssistance): set
+    // to the supervisor's person_needed for the run, cleared after it.
+    trainer::PausingAssistance* rescue = nullptr;
 };
 
 struct SessionRunResult {

@@ -71,7 +71,17 @@ void ArenaKeeper::journal_homing(const HomingResult& r, const std::string& what,
     counts_.homing_mm += r.distance_mm;
 }
 
-void ArenaKeeper::rescue(const std::string& reason) {
+void ArenaKeeper::rescue(const std::string& reason, bool fall) {
+    if (fall) {
+        // It cannot walk: fallen (or stuck for good). The gait of the trial before is marked.
+        ++counts_.falls;
+        JournalEvent e;
+        e.kind = "fall";
+        e.reason = reason;
+        e.detail_json = "{\"gait\":" + std::to_string(last_gait_) + "}";
+        e.trial_id = last_trial_id_;
+        journal_.commit_event(e);
+    }
     say("asking for a rescue: " + reason);
     assistance_.rescue(reason);
     journal_interventions(last_trial_id_);
@@ -163,7 +173,7 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
         relocate();
         here.heading_known = false;
         if (probe_heading(here) || rescued) return;
-        rescue("homing failed: " + r.reason + "; probe walks both ways did not move it");
+        rescue("homing failed: " + r.reason + "; probe walks both ways did not move it", true);
         rescued = true;
         relocate();
         here.heading_known = false;
@@ -175,7 +185,7 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
         if (plan.kind == TrialPlan::Kind::probe) {
             if (probe_heading(here)) continue;
             if (rescued) break;
-            rescue("the robot does not move (probe walks both ways)");
+            rescue("the robot does not move (probe walks both ways)", true);
             rescued = true;
             relocate();
             here.heading_known = false;
@@ -245,6 +255,7 @@ int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direct
 
 void ArenaKeeper::after_trial(const TrialRecord& rec, int64_t trial_id) {
     last_trial_id_ = trial_id;
+    last_gait_ = rec.label.gait;
     if (start_heading_known_ && opt_.keep_in_arena) {
         // How the gait walked from the heading it started with: its travel model learns.
         const TravelMeasurement m = measure_travel(rec.track, period_s_);

@@ -8,7 +8,8 @@
 //   and, when it does not fit from where the robot stands, walks the robot to the start spot
 //   the planner chose (trainer/homing.h). Every such walk is an event of kind `homing`, never
 //   scored. A robot that does not move with the homing gait either way, or whose homing walk
-//   is stuck, needs a person: Assistance::rescue (a counted, journaled intervention). A homing
+//   is stuck, needs a person: Assistance::rescue (a counted, journaled intervention; a `fall`
+//   event names the gait of the trial before, the likely cause). A homing
 //   walk that only failed to get there (no progress, budget) is not: the trial goes the way
 //   with the most room and the boundary guard stops it in time.
 //   After each trial: the gait's travel model learns from the track, an event of kind
@@ -59,7 +60,8 @@ public:
 
 private:
     void journal_homing(const HomingResult& r, const std::string& what, const HomingTarget* target = nullptr);
-    void rescue(const std::string& reason);
+    // fall: the robot cannot walk (journaled as a `fall` with the gait of the trial before).
+    void rescue(const std::string& reason, bool fall = false);
     void say(const std::string& text);
     // A probe walk of the homing gait (forward, then backward when that did not move it):
     // false when it moved neither way.
@@ -83,6 +85,7 @@ private:
     double period_s_ = 1;      // of the gait about to run
     HookCounts counts_;
     int64_t last_trial_id_ = 0;  // carries found before a trial followed this one
+    int last_gait_ = 0;          // ... of this gait
 };
 
 }  // namespace gl::trainer

@@ -281,7 +281,14 @@ bool FaultSupervisor::cleared(Condition c, std::string& how, double& backoff_s) 
     return false;
 }
 
-bool FaultSupervisor::wait_paused(const Pause& p) {
+bool FaultSupervisor::person_needed(const std::string& reason, const std::function<void()>& carry) {
+    Pause p;
+    p.condition = Condition::fallen;
+    p.reason = "the robot needs a person: " + reason;
+    return wait_paused(p, carry);
+}
+
+bool FaultSupervisor::wait_paused(const Pause& p, const std::function<void()>& carry) {
     Condition c = p.condition;
     if (parts_.probe) parts_.probe->release_servos();
     const auto& f = cfg_.faults;
@@ -322,6 +329,16 @@ bool FaultSupervisor::wait_paused(const Pause& p) {
         if (c == Condition::battery || by_operator) battery_.reset();
     };
 
+    if (carry) {
+        carry();
+        resume("carried back by the sim world's experimenter", false);
+        return true;
+    }
+    if (carry) {
+        carry();
+        resume("carried back by the sim world's experimenter", false);
+        return true;
+    }
     while (true) {
         if (stop_.load()) return false;
         OperatorRequest req = parts_.control ? parts_.control->poll() : OperatorRequest::none;

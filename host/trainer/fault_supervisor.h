@@ -11,6 +11,7 @@
 // Everything it waits on goes through the Clock, so tests run hours of pause in no time.
 #pragma once
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include "config/session_config.h"
@@ -47,6 +48,11 @@ public:
     void trial_committed(const TrialRecord& rec, int64_t trial_id);
     // One repeat failed max_retries + 1 times: pause instead of ending the session.
     void repeated_failures(const TrialLabel& label, int attempts, const std::string& last_reason);
+    // The robot needs a person (it cannot walk: fallen or stuck; the arena keeper's rescue):
+    // a pause of condition `fallen`. carry (the sim world's experimenter) is done at once and
+    // the session resumes; without one it waits for the operator (or auto_retry_s). False: stop.
+    bool person_needed(const std::string& reason, const std::function<void()>& carry);
+    bool stopping() const { return stop_.load(); }
     // Lock-free (a SIGINT handler): ends a pause wait and makes before_trial return false.
     void request_stop() { stop_.store(true); }
     // The run ended: state complete, stopped or failed; the servos are released.
@@ -62,7 +68,7 @@ private:
     };
     bool check_rig(Pause& out);
     bool frames_ok(std::string& why, Condition& c);
-    bool wait_paused(const Pause& p);
+    bool wait_paused(const Pause& p, const std::function<void()>& carry = {});
     bool cleared(Condition c, std::string& how, double& backoff_s);
     double first_check_s(Condition c) const;
     int64_t journal(const std::string& kind, const std::string& reason, const std::string& detail_json,

@@ -137,6 +137,7 @@ SessionSummary SessionRunner::run() {
                         const int walked = hooks_->counts().walks_moved;
                         label.direction = hooks_->before_trial(g.genes, g.gait, label.direction);
                         if (sup && hooks_->counts().walks_moved > walked) sup->robot_walked();
+                        if (sup && sup->stopping()) return stopped();  // stopped during a rescue
                         p.interventions = hooks_->counts().interventions;
                     }
                     progress_.trial_started(p);

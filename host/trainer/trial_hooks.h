@@ -12,6 +12,7 @@ namespace gl::trainer {
 
 struct HookCounts {
     int interventions = 0;  // carries of the robot by someone's hand (or the sim's experimenter)
+    int falls = 0;          // ... of them for a robot that could not walk (`fall` events)
     int homing_walks = 0, homing_failures = 0, probes = 0, gait_probes = 0;
     int walks_moved = 0;                                // homing and probe walks that moved the robot (it is not stuck)
     double homing_s = 0, homing_mj = 0, homing_mm = 0;  // robot time, energy, LED distance, summed

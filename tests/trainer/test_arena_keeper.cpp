@@ -214,6 +214,11 @@ TEST_CASE("arena keeper: a homing walk that fails asks for a rescue, journaled a
     CHECK(iv[0].reason.find("rescue: the robot does not move") == 0);
     CHECK(iv[0].detail_json == R"({"to":[300,200]})");
     CHECK(keeper.counts().interventions == 1);
+    // It could not walk: a fall, journaled with the gait of the trial before (none yet: 0).
+    CHECK(keeper.counts().falls == 1);
+    const auto falls = j.events("fall");
+    REQUIRE(falls.size() == 1);
+    CHECK(falls[0].detail_json == R"({"gait":0})");
     // Carries the world made on its own are journaled too, with the trial they followed.
     help.log.push_back({"experimenter: the LED was within 150 mm of the arena border", "{}"});
     TrialRecord rec;

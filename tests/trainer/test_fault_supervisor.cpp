@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include "config/session_file.h"
 #include "scripted_rig.h"
+#include "trainer/assistance.h"
 #include "trainer/session_runner.h"
 
 using namespace gl::trainer;
@@ -415,4 +416,70 @@ TEST_CASE("faults: only the operator stops a paused session, it resumes later wh
     h.control = nullptr;
     CHECK(h.run().complete);
     CHECK(h.scored() == 8);
+}
+
+TEST_CASE(
+    "faults: a rescue pauses the session; on hardware until the operator resumes, in the sim the carry is at once") {
+    Harness h("rescue");
+    ScriptedControl ctl;
+    const double t0 = h.clock.t;
+    // The operator comes after 5 minutes (before the session's auto_retry_s of 600 s).
+    ctl.fn = [&] { return h.clock.t > t0 + 300 ? OperatorRequest::resume : OperatorRequest::none; };
+    SupervisorParts parts;
+    parts.clock = &h.clock;
+    parts.probe = &h.rig;
+    parts.control = &ctl;
+    parts.observer = &h.observer;
+    FaultSupervisor sup(h.cfg, *h.journal, h.rig, parts);
+    auto pause = [&](const std::string& reason, const std::function<void()>& carry) {
+        return sup.person_needed(reason, carry);
+    };
+
+    // Real hardware: nobody carries; the session waits for the operator, who put it back.
+    NoAssistance nobody;
+    PausingAssistance hw(nobody, false);
+    CHECK_THROWS_AS(hw.rescue("fallen"), SessionStalled);  // no supervisor yet: as before
+    hw.set_pause(pause);
+    hw.rescue("the robot does not move (probe walks both ways)");
+    CHECK(h.clock.t > t0 + 300);
+    CHECK(h.clock.t < t0 + 600);
+    auto pauses = h.events("pause");
+    REQUIRE(pauses.size() == 1);
+    CHECK(detail(pauses[0])["condition"] == "fallen");
+    CHECK(pauses[0].reason == "the robot needs a person: the robot does not move (probe walks both ways)");
+    auto resumes = h.events("resume");
+    REQUIRE(resumes.size() == 1);
+    CHECK(detail(resumes[0])["how"] == "operator");
+    CHECK(h.rig.releases == 1);  // servos released for the pause
+    auto carried = hw.take_interventions();
+    REQUIRE(carried.size() == 1);
+    CHECK(carried[0].reason == "rescue by a person: the robot does not move (probe walks both ways)");
+    CHECK(hw.take_interventions().empty());
+
+    // The sim world: the pause is announced, its experimenter carries, the session goes on.
+    struct Carrier : Assistance {
+        int carries = 0;
+        void rescue(const std::string& r) override {
+            ++carries;
+            log.push_back({"rescue: " + r, "{}"});
+        }
+        std::vector<Intervention> take_interventions() override {
+            auto out = log;
+            log.clear();
+            return out;
+        }
+        std::vector<Intervention> log;
+    } sim;
+    PausingAssistance in_sim(sim, true);
+    in_sim.set_pause(pause);
+    const double t1 = h.clock.t;
+    in_sim.rescue("homing failed: stuck");
+    CHECK(sim.carries == 1);
+    CHECK(h.clock.t == t1);  // no waiting
+    REQUIRE(h.events("pause").size() == 2);
+    REQUIRE(h.events("resume").size() == 2);
+    CHECK(h.events("resume")[1].reason == "carried back by the sim world's experimenter");
+    auto sim_carried = in_sim.take_interventions();
+    REQUIRE(sim_carried.size() == 1);
+    CHECK(sim_carried[0].reason == "rescue: homing failed: stuck");
 }
