@@ -1,3 +1,6 @@
 add_executable(vision_bench vision_bench.cpp)
 target_link_libraries(vision_bench PRIVATE gaitlab_vision)
 set_target_properties(vision_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_executable(vision_cases_bench vision_cases_bench.cpp)
+target_link_libraries(vision_cases_bench PRIVATE gaitlab_vision)
+set_target_properties(vision_cases_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

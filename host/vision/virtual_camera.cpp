@@ -20,6 +20,18 @@ CameraPose VirtualCameraConfig::pose() const {
     return CameraPose::looking_down({look_at_mm[0], look_at_mm[1], 0}, distance_mm, tilt_deg, roll_deg);
 }
 
+LedLook VirtualCameraConfig::led_look() const {
+    return {led_sigma_px, led_peak, led_bloom_fraction, led_bloom_sigma_px, exposure_s};
+}
+
+void VirtualCameraConfig::set_led_look(const LedLook& l) {
+    led_sigma_px = l.sigma_px;
+    led_peak = l.peak;
+    led_bloom_fraction = l.bloom_fraction;
+    led_bloom_sigma_px = l.bloom_sigma_px;
+    exposure_s = l.exposure_s;
+}
+
 namespace {
 
 struct TagShade {
@@ -77,16 +89,45 @@ void VirtualCamera::add_spot(cv::Mat& img, cv::Point2d c, double sigma, double p
     }
 }
 
+void VirtualCamera::add_led(cv::Mat& img, cv::Point2d a, cv::Point2d b) const {
+    const double len = cv::norm(b - a);
+    // Sub-spots a quarter pixel apart along the streak sum to a uniform line blurred by sigma.
+    const int n = std::max(1, int(std::ceil(len / 0.25)));
+    for (int i = 0; i < n; ++i) {
+        const double f = n == 1 ? 0.5 : double(i) / (n - 1);
+        add_spot(img, a + (b - a) * f, cfg_.led_sigma_px, cfg_.led_peak / n);
+    }
+    if (cfg_.led_bloom_fraction > 0) {
+        const double bs = cfg_.led_bloom_sigma_px > 0 ? cfg_.led_bloom_sigma_px : 4 * cfg_.led_sigma_px;
+        add_spot(img, (a + b) * 0.5, bs, cfg_.led_bloom_fraction * cfg_.led_peak);
+    }
+}
+
 cv::Mat VirtualCamera::render(double x, double y, double t_s, RenderTruth* truth) {
     background_.copyTo(work_);
     const double h = arena_.led_height_mm;
     cv::Point2d led = project({x, y, h});
     std::uniform_real_distribution<double> uni(0, 1);
     bool dropped = cfg_.dropout_probability > 0 && uni(rng_) < cfg_.dropout_probability;
+    for (const auto& w : cfg_.led_hidden_s)
+        if (t_s >= w.first && t_s < w.second) dropped = true;
     bool inside = led.x >= 0 && led.y >= 0 && led.x <= work_.cols - 1 && led.y <= work_.rows - 1;
-    if (!dropped) add_spot(work_, led, cfg_.led_sigma_px, cfg_.led_peak);
+    // The LED's velocity from the previous frame (a frame more than 0.25 s ago: standing).
+    const double dt = t_s - last_t_;
+    const double vx = dt > 0 && dt < 0.25 ? (x - last_x_) / dt : 0, vy = dt > 0 && dt < 0.25 ? (y - last_y_) / dt : 0;
+    last_x_ = x;
+    last_y_ = y;
+    last_t_ = t_s;
+    if (!dropped) {
+        const double e = 0.5 * cfg_.exposure_s;
+        if (e > 0 && (vx != 0 || vy != 0))
+            add_led(work_, project({x - vx * e, y - vy * e, h}), project({x + vx * e, y + vy * e, h}));
+        else add_led(work_, led, led);
+    }
     for (const auto& s : cfg_.extra_spots) {
-        cv::Vec3d p = s.follows_led ? cv::Vec3d(x + s.x_mm, y + s.y_mm, s.z_mm) : cv::Vec3d(s.x_mm, s.y_mm, s.z_mm);
+        if (t_s < s.t_on_s || t_s >= s.t_off_s) continue;
+        cv::Vec3d p = s.follows_led ? cv::Vec3d(x + s.x_mm, y + s.y_mm, s.z_mm)
+                                    : cv::Vec3d(s.x_mm + s.vx_mm_s * t_s, s.y_mm + s.vy_mm_s * t_s, s.z_mm);
         if (s.follows_led && dropped) continue;  // a reflection vanishes with its source
         add_spot(work_, project(p), s.sigma_px, s.peak);
     }

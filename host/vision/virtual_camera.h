@@ -6,6 +6,7 @@
 #pragma once
 #include <opencv2/core.hpp>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "vision/arena_spec.h"
@@ -14,13 +15,27 @@
 
 namespace gl::vision {
 
-// An extra bright spot: a reflection of the LED (follows it at an offset on the floor) or a
-// fixed light (a second LED, a lamp glint).
+// An extra bright spot: a reflection of the LED (follows it at an offset on the floor), a fixed
+// light (a second LED, a lamp glint, a static reflection) or, with a velocity, a moving
+// distractor (a hand, a phone screen) seen from t_on_s to t_off_s.
 struct ExtraSpot {
     bool follows_led = true;
     double x_mm = 0, y_mm = 0, z_mm = 0;  // offset from the LED's floor point if follows_led
     double sigma_px = 4;
-    double peak = 60;  // grey levels above the background at the spot's centre
+    double peak = 60;                         // grey levels above the background at the spot's centre
+    double vx_mm_s = 0, vy_mm_s = 0;          // not follows_led: at (x + vx t, y + vy t, z)
+    double t_on_s = -1e300, t_off_s = 1e300;  // visible for t_on_s <= t < t_off_s
+};
+
+// The LED's look on the sensor. peak + floor above 255 clips the core (a saturated spot);
+// blooming adds a broad halo of bloom_fraction * peak; exposure_s > 0 streaks the spot along
+// its motion over the exposure, centred on the frame time.
+struct LedLook {
+    double sigma_px = 1.4;  // blur of the LED image
+    double peak = 170;      // grey levels above the floor at the spot's centre
+    double bloom_fraction = 0;
+    double bloom_sigma_px = 0;  // 0: 4 x sigma_px
+    double exposure_s = 0;
 };
 
 struct VirtualCameraConfig {
@@ -29,18 +44,24 @@ struct VirtualCameraConfig {
     double tilt_deg = 4;
     double roll_deg = 1.5;
     cv::Vec2d look_at_mm{300, 200};
-    double led_sigma_px = 1.4;  // blur of the LED image
-    double led_peak = 170;      // grey levels above the floor at the spot's centre
-    double noise_sigma = 2.0;   // sensor noise, grey levels
-    float floor_grey = 70;      // fabric, with a gentle illumination gradient
+    double led_sigma_px = 1.4;  // blur of the LED image (LedLook::sigma_px)
+    double led_peak = 170;      // LedLook::peak
+    double led_bloom_fraction = 0;
+    double led_bloom_sigma_px = 0;
+    double exposure_s = 0;
+    double noise_sigma = 2.0;  // sensor noise, grey levels
+    float floor_grey = 70;     // fabric, with a gentle illumination gradient
     float tag_black = 20, tag_white = 190;
     float outside_grey = 40;  // beyond the arena fabric
     std::vector<ExtraSpot> extra_spots;
-    double dropout_probability = 0;  // LED hidden in a frame (occlusion by the robot, blink)
+    double dropout_probability = 0;                       // LED hidden in a frame (occlusion by the robot, blink)
+    std::vector<std::pair<double, double>> led_hidden_s;  // [from, to) windows with the LED hidden
     unsigned seed = 1;
 
     static Intrinsics default_intrinsics();  // 640x480, f = 800 px, moderate barrel distortion
     CameraPose pose() const;
+    LedLook led_look() const;
+    void set_led_look(const LedLook& look);
 };
 
 struct RenderTruth {
@@ -65,6 +86,8 @@ public:
 
 private:
     static void add_spot(cv::Mat& img, cv::Point2d c, double sigma, double peak);
+    // The LED from a to b (a streak; a == b: a spot) with its halo.
+    void add_led(cv::Mat& img, cv::Point2d a, cv::Point2d b) const;
 
     ArenaSpec arena_;
     VirtualCameraConfig cfg_;
@@ -72,6 +95,7 @@ private:
     cv::Mat background_;
     cv::Mat work_, noise_;
     std::mt19937 rng_;
+    double last_x_ = 0, last_y_ = 0, last_t_ = -1e300;
 };
 
 }  // namespace gl::vision
