@@ -10,10 +10,12 @@
 //   ms         tracker time per VGA frame (calibration frames not counted)
 // Every sequence starts with the robot standing at the arena centre for 1.5 s (where a session
 // starts), then walks a path that keeps 60 mm from the tags.
-// Usage: vision_cases_bench [--case SUBSTRING]
+// Usage: vision_cases_bench [--case SUBSTRING] [--trace N]  (--trace: the tracker's figures for
+// each of the first N frames)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -58,7 +60,7 @@ ArenaSpec arena_for(const Case& c) {
 
 const cv::Point2d kReflection{420, 130};
 
-Result run_case(const Case& c) {
+Result run_case(const Case& c, int trace_frames) {
     const ArenaSpec arena = arena_for(c);
     VirtualCameraConfig vc;
     vc.set_led_look(c.look);
@@ -81,6 +83,7 @@ Result run_case(const Case& c) {
     ArenaTrackerConfig tc;
     tc.intrinsics = vc.intrinsics;
     ArenaTracker tr(arena, tc);
+    tr.expect_led_at(300, 200);  // the session's start pose
     // A closed path around the centre, inside x 110..490, y 90..310, at the case's speed.
     const double ax = 190, ay = 110;
     const double w = c.speed_mm_s / (0.5 * (ax + ay) * 1.05);
@@ -108,6 +111,16 @@ Result run_case(const Case& c) {
             ++timed;
         }
         if (!tr.calibrated()) continue;
+        if (k < trace_frames) {
+            const auto& o = tr.last_observation();
+            const auto& md = tr.led_tracker().model();
+            std::printf(
+                "k %d vis %d valid %d reason %s state %s rej %d | blob c %.1f f %.0f a %d t %d sat %d hw %d ef %.2f | model c %.1f f %.0f a %.1f e %.1f hw %d n %d | truth %.1f %.1f\n",
+                k, truth.led_visible, s.valid, to_string(s.reason), to_string(o.state), o.rejected, o.blob.contrast,
+                o.blob.flux, o.blob.area_half_max, o.blob.area_tenth, o.blob.saturated, o.blob.half_window,
+                o.blob.edge_fraction, md.contrast, md.flux, md.area, md.extent, md.half_window, md.still_frames,
+                truth.led_px.x, truth.led_px.y);
+        }
         if (truth.led_visible) {
             ++r.visible;
             if (!s.valid) ++r.missed;
@@ -171,8 +184,11 @@ std::vector<Case> cases() {
 
 int main(int argc, char** argv) {
     std::string only;
-    for (int i = 1; i + 1 < argc; ++i)
+    int trace = 0;
+    for (int i = 1; i + 1 < argc; ++i) {
         if (!std::strcmp(argv[i], "--case")) only = argv[i + 1];
+        if (!std::strcmp(argv[i], "--trace")) trace = std::atoi(argv[i + 1]);
+    }
     std::printf(
         "vision_cases_bench: ArenaTracker on the virtual camera, 640x480, f=800 px, k1=-0.12, noise sigma 2, LED "
         "50 mm high, 30 fps, LED hidden 3 x 12 frames (or 3 s)\n");
@@ -180,7 +196,7 @@ int main(int argc, char** argv) {
                 "ms");
     for (const auto& c : cases()) {
         if (!only.empty() && c.name.find(only) == std::string::npos) continue;
-        Result r = run_case(c);
+        Result r = run_case(c, trace);
         std::printf("%-38s %8.3f %8.3f %7.2f %7d %6d %6d %7.3f\n", c.name.c_str(), r.rms, r.max, r.miss_pct,
                     r.hidden_valid, r.wrong, r.on_static, r.ms);
         std::fflush(stdout);

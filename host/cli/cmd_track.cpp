@@ -1,5 +1,5 @@
 // gaitlab track: LED floor positions from a camera, video, image sequence or `sim` to a CSV
-// (t_s,x_mm,y_mm,valid). The arena is calibrated from the tags visible in the first frames of
+// (t_s,x_mm,y_mm,valid,reason). The arena is calibrated from the tags visible in the first frames of
 // the same input. --view opens a live window with the track overlaid when a display exists.
 #include <cstdio>
 #include <cstdlib>

@@ -81,7 +81,7 @@ Verdict FaultPolicy::classify(const TrialRecord& rec) {
         v.fault = FaultKind::link;
         v.reason = r;
         v.pause = Condition::board;
-    } else if (starts_with(r, "tracking lost: no pose sample")) {
+    } else if (starts_with(r, "tracking lost: no pose sample") || starts_with(r, "camera gap")) {
         v.fault = FaultKind::camera;
         v.reason = r;
         v.pause = Condition::camera;

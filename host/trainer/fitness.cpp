@@ -1,10 +1,37 @@
 #include "trainer/fitness.h"
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include "trainer/path_length.h"
 #include "trainer/plain_number.h"
 
 namespace gl::trainer {
+
+namespace {
+
+// Why the track's samples are invalid, most frequent first: " (occluded 12, not_found 3)";
+// `camera` is set when most of them are camera gaps (the camera, not the LED, failed).
+std::string invalid_reasons(const Track& track, bool& camera) {
+    int counts[8] = {};
+    for (const auto& s : track)
+        if (!s.valid) ++counts[std::min<std::size_t>(static_cast<std::size_t>(s.reason), 7)];
+    int invalid = 0;
+    for (int c : counts) invalid += c;
+    camera = 2 * counts[static_cast<int>(vision::SampleReason::camera_gap)] > invalid;
+    std::string out;
+    for (int n = 0; n < 7; ++n) {
+        int best = -1;
+        for (int r = 0; r < 8; ++r)
+            if (counts[r] > 0 && (best < 0 || counts[r] > counts[best])) best = r;
+        if (best < 0) break;
+        out += (out.empty() ? " (" : ", ") + std::string(vision::to_string(static_cast<vision::SampleReason>(best))) +
+               " " + std::to_string(counts[best]);
+        counts[best] = 0;
+    }
+    return out.empty() ? out : out + ")";
+}
+
+}  // namespace
 
 TrackMetrics measure_track(const Track& track, const config::FitnessConfig& cfg) {
     TrackMetrics m;
@@ -28,13 +55,17 @@ TrackMetrics measure_track(const Track& track, const config::FitnessConfig& cfg)
     if (in_gap && !track.empty()) longest_gap = std::max(longest_gap, track.back().t_s - last_valid_t);
     if (!any_valid && !track.empty()) longest_gap = track.back().t_s - track.front().t_s;
 
+    bool camera = false;
+    const std::string why = invalid_reasons(track, camera);
+    // "camera gap" when the frames were missing, "tracking lost" when the LED was not seen.
+    const std::string lost = camera ? "camera gap" : "tracking lost";
     if (m.samples > 0 && m.invalid_samples > cfg.max_invalid_fraction * m.samples) {
-        m.reason = "tracking lost: " + std::to_string(m.invalid_samples) + " of " + std::to_string(m.samples) +
-                   " samples invalid";
+        m.reason = lost + ": " + std::to_string(m.invalid_samples) + " of " + std::to_string(m.samples) +
+                   " samples invalid" + why;
         return m;
     }
     if (longest_gap > cfg.max_gap_s) {
-        m.reason = "tracking lost for " + plain_number(longest_gap, 3) + " s";
+        m.reason = lost + " for " + plain_number(longest_gap, 3) + " s" + why;
         return m;
     }
     if (static_cast<int>(pts.size()) < cfg.min_samples) {

@@ -30,7 +30,7 @@ Track read_track_csv(const std::string& path) { return parse_track_csv(config::r
 
 Track parse_track_csv(const std::string& text, const std::string& source) {
     Track track;
-    int col_t = -1, col_x = -1, col_y = -1, col_valid = -1;
+    int col_t = -1, col_x = -1, col_y = -1, col_valid = -1, col_reason = -1;
     std::size_t columns = 0;
     bool header_seen = false;
     std::size_t pos = 0;
@@ -48,13 +48,15 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
         auto fields = split_commas(line);
         if (!header_seen) {
             for (std::size_t i = 0; i < fields.size(); ++i) {
-                int* slot = fields[i] == "t_s"     ? &col_t
-                            : fields[i] == "x_mm"  ? &col_x
-                            : fields[i] == "y_mm"  ? &col_y
-                            : fields[i] == "valid" ? &col_valid
-                                                   : nullptr;
+                int* slot = fields[i] == "t_s"      ? &col_t
+                            : fields[i] == "x_mm"   ? &col_x
+                            : fields[i] == "y_mm"   ? &col_y
+                            : fields[i] == "valid"  ? &col_valid
+                            : fields[i] == "reason" ? &col_reason
+                                                    : nullptr;
                 if (!slot)
-                    throw fail("unknown column '" + std::string(fields[i]) + "' (expected t_s,x_mm,y_mm[,valid])");
+                    throw fail("unknown column '" + std::string(fields[i]) +
+                               "' (expected t_s,x_mm,y_mm[,valid[,reason]])");
                 if (*slot >= 0) throw fail("column '" + std::string(fields[i]) + "' appears twice");
                 *slot = static_cast<int>(i);
             }
@@ -75,14 +77,26 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
         };
         vision::PoseSample s;
         s.t_s = number(col_t, "t_s");
-        s.x_mm = number(col_x, "x_mm");
-        s.y_mm = number(col_y, "y_mm");
         s.valid = true;
         if (col_valid >= 0) {
             std::string_view f = fields[static_cast<std::size_t>(col_valid)];
             if (f == "1" || f == "true") s.valid = true;
             else if (f == "0" || f == "false") s.valid = false;
             else throw fail("column valid: '" + std::string(f) + "' must be 0 or 1");
+        }
+        // An invalid row may leave the position empty (gaitlab track writes it so).
+        const bool no_position = !s.valid && fields[static_cast<std::size_t>(col_x)].empty() &&
+                                 fields[static_cast<std::size_t>(col_y)].empty();
+        if (!no_position) {
+            s.x_mm = number(col_x, "x_mm");
+            s.y_mm = number(col_y, "y_mm");
+        }
+        s.reason = s.valid ? vision::SampleReason::ok : vision::SampleReason::not_found;
+        if (col_reason >= 0) {
+            std::string_view f = fields[static_cast<std::size_t>(col_reason)];
+            if (!f.empty() && !vision::parse_sample_reason(f, s.reason))
+                throw fail("column reason: '" + std::string(f) +
+                           "' (expected ok, not_found, occluded, rejected_static, ambiguous or camera_gap)");
         }
         if (!std::isfinite(s.t_s)) throw fail("column t_s: not finite");
         if (s.valid && (!std::isfinite(s.x_mm) || !std::isfinite(s.y_mm))) throw fail("position not finite");
@@ -91,15 +105,16 @@ Track parse_track_csv(const std::string& text, const std::string& source) {
                        ")");
         track.push_back(s);
     }
-    if (!header_seen) throw std::runtime_error(source + ": empty file (expected header t_s,x_mm,y_mm[,valid])");
+    if (!header_seen)
+        throw std::runtime_error(source + ": empty file (expected header t_s,x_mm,y_mm[,valid[,reason]])");
     return track;
 }
 
 std::string format_track_csv(const Track& track) {
-    std::string s = "t_s,x_mm,y_mm,valid\n";
+    std::string s = "t_s,x_mm,y_mm,valid,reason\n";
     for (const auto& p : track)
         s += plain_number(p.t_s, 10) + "," + plain_number(p.x_mm, 8) + "," + plain_number(p.y_mm, 8) + "," +
-             (p.valid ? "1" : "0") + "\n";
+             (p.valid ? "1," + std::string("ok") : "0," + std::string(vision::to_string(p.reason))) + "\n";
     return s;
 }
 

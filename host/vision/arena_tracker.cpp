@@ -28,6 +28,36 @@ cv::Mat arena_mask(const ArenaCalibration& cal, const ArenaSpec& a, cv::Size siz
     return m;
 }
 
+cv::Mat tag_mask(const ArenaCalibration& cal, const ArenaSpec& a, const std::vector<TagDetection>& detected,
+                 cv::Size size, int margin_px) {
+    cv::Mat m = cv::Mat::zeros(size, CV_8U);
+    std::vector<std::vector<cv::Point>> polys;
+    for (const auto& t : a.tags) {
+        const double h = 0.5 * t.size_mm * 10.0 / 8.0;  // the white border adds a cell each side
+        std::vector<cv::Point> poly;
+        const double corners[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+        for (const auto& c : corners) {
+            cv::Point2d p = cal.project({t.x_mm + c[0], t.y_mm + c[1], 0});
+            poly.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
+        }
+        polys.push_back(poly);
+    }
+    for (const auto& d : detected) {
+        // The detection is the black square; its white border is a quarter of it each side.
+        std::vector<cv::Point> poly;
+        for (const auto& c : d.corners) {
+            cv::Point2d p = d.centre + (c - d.centre) * 1.25;
+            poly.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
+        }
+        polys.push_back(poly);
+    }
+    // One at a time: fillPoly's even-odd rule would hollow out a spec square and its detection.
+    for (const auto& p : polys) cv::fillConvexPoly(m, p, cv::Scalar(255));
+    if (margin_px > 0)
+        cv::dilate(m, m, cv::getStructuringElement(cv::MORPH_RECT, {2 * margin_px + 1, 2 * margin_px + 1}));
+    return m;
+}
+
 ArenaTracker::ArenaTracker(const ArenaSpec& arena, const ArenaTrackerConfig& cfg)
     : arena_(arena), cfg_(cfg), led_(cfg.led) {}
 
@@ -38,7 +68,23 @@ const ArenaCalibration& ArenaTracker::calibration() const {
 
 void ArenaTracker::set_calibration(const ArenaCalibration& cal) {
     cal_ = cal;
-    led_.set_search_mask(arena_mask(cal, arena_, cal.intrinsics.image_size, cfg_.search_margin_mm));
+    start_led_search(cal.intrinsics.image_size);
+}
+
+void ArenaTracker::start_led_search(cv::Size size) {
+    led_.set_search_mask(arena_mask(*cal_, arena_, size, cfg_.search_margin_mm));
+    led_.set_static_mask(tag_mask(*cal_, arena_, last_tags_, size, cfg_.tag_margin_px));
+    if (expected_mm_) {
+        const cv::Point2d c = cal_->project({expected_mm_->x, expected_mm_->y, arena_.led_height_mm});
+        const cv::Point2d e =
+            cal_->project({expected_mm_->x + cfg_.start_radius_mm, expected_mm_->y, arena_.led_height_mm});
+        led_.expect_at(c, cv::norm(e - c));
+    }
+}
+
+void ArenaTracker::expect_led_at(double x_mm, double y_mm) {
+    expected_mm_ = cv::Point2d(x_mm, y_mm);
+    if (cal_) start_led_search(cal_->intrinsics.image_size);
 }
 
 void ArenaTracker::accumulate_tags(const cv::Mat& grey) {
@@ -83,7 +129,7 @@ PoseSample ArenaTracker::process(const cv::Mat& frame, double t_s) {
             }
             cal_ = calibrate_arena(avg, arena_, intr, cfg_.min_tags);
             detector_.reset();
-            led_.set_search_mask(arena_mask(*cal_, arena_, grey.size(), cfg_.search_margin_mm));
+            start_led_search(grey.size());
             led_.reset();
         } else if (frames_seen_ >= cfg_.calibration_timeout_frames) {
             std::string ids;
@@ -99,11 +145,14 @@ PoseSample ArenaTracker::process(const cv::Mat& frame, double t_s) {
     // be taken for the LED.
     if (!cal_) return s;
     last_obs_ = led_.update(grey, t_s);
+    s.reason = last_obs_.reason;
     if (last_obs_.valid) {
         cv::Point2d p = cal_->floor_projection(last_obs_.px, arena_.led_height_mm);
         s.x_mm = p.x;
         s.y_mm = p.y;
         s.valid = std::isfinite(p.x) && std::isfinite(p.y);
+        s.confidence = float(last_obs_.confidence);
+        if (!s.valid) s.reason = SampleReason::not_found;
     }
     return s;
 }

@@ -49,12 +49,21 @@ BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw, const cv::Ma
         }
     }
     if (!(flux > 0) || !(peak > 0)) return m;
-    int area = 0;
+    // The border's residual spread is the noise: the extent counts pixels clear of it.
+    double b2 = 0;
+    for (int d = -hw; d <= hw; ++d)
+        for (int e : {-hw, hw}) {
+            const double r1 = px(d, e) - (a + bx * d + by * e), r2 = px(e, d) - (a + bx * e + by * d);
+            b2 += r1 * r1 + r2 * r2;
+        }
+    const double tenth_level = std::max(0.1 * peak, 3 * std::sqrt(b2 / (8.0 * hw + 4)));
+    int area = 0, tenth = 0;
     double edge = 0;
     for (int dy = -hw; dy <= hw; ++dy) {
         for (int dx = -hw; dx <= hw; ++dx) {
             double r = px(dx, dy) - (a + bx * dx + by * dy);
             if (r > 0.5 * peak) ++area;
+            if (r > tenth_level) ++tenth;
             if (std::abs(dx) == hw || std::abs(dy) == hw) edge = std::max(edge, std::fabs(r));
         }
     }
@@ -63,7 +72,10 @@ BlobMeasurement measure_once(const cv::Mat& g, cv::Point c, int hw, const cv::Ma
     m.contrast = peak;
     m.flux = flux;
     m.area_half_max = area;
+    m.area_tenth = tenth;
     m.edge_fraction = edge / peak;
+    m.half_window = hw;
+    m.saturated = cv::countNonZero(g(win) == 255);
     return m;
 }
 
@@ -83,8 +95,23 @@ BlobMeasurement measure_blob(const cv::Mat& g, cv::Point2d seed, int hw, int ite
     return m;
 }
 
+BlobMeasurement measure_blob_adaptive(const cv::Mat& g, cv::Point2d seed, int hw, int max_hw, double max_edge,
+                                      const cv::Mat* bg, const cv::Mat* bgv) {
+    BlobMeasurement m = measure_blob(g, seed, hw, 3, bg, bgv);
+    // Grown while the spot overflows the window or its extent (a tenth of its peak, as a disc)
+    // leaves less than a sixth of the window outside it.
+    auto cramped = [&] { return 1.2 * std::sqrt(std::max(1, m.area_tenth) / CV_PI) + 1 > hw; };
+    // A window inside a flat saturated core sees no signal: grown too.
+    while ((!m.ok || m.edge_fraction > max_edge || cramped()) && hw < max_hw) {
+        hw = std::min(max_hw, int(std::ceil(hw * 1.5)));
+        m = measure_blob(g, m.ok ? m.centre : seed, hw, 3, bg, bgv);
+    }
+    return m;
+}
+
 std::vector<cv::Point> find_spot_candidates(const cv::Mat& g, cv::Rect roi, double min_contrast, int ring, int step,
-                                            size_t max) {
+                                            size_t max, const cv::Mat* allowed) {
+    if (allowed && (allowed->empty() || allowed->size() != g.size())) allowed = nullptr;
     roi &= cv::Rect(ring, ring, g.cols - 2 * ring, g.rows - 2 * ring);
     std::vector<std::pair<int, cv::Point>> found;
     if (roi.width <= 0 || roi.height <= 0) return {};
@@ -114,6 +141,7 @@ std::vector<cv::Point> find_spot_candidates(const cv::Mat& g, cv::Rect roi, doub
                 if (best == q) break;
                 q = best;
             }
+            if (allowed && !allowed->at<uint8_t>(q)) continue;
             bool dup = false;
             for (auto& f : found)
                 if (std::abs(f.second.x - q.x) <= 2 && std::abs(f.second.y - q.y) <= 2) dup = true;

@@ -1,7 +1,9 @@
 // PoseStream over a capture thread: frames from a camera, file or the virtual camera go through
 // the ArenaTracker; next() returns one sample per frame once the arena is calibrated (samples
-// are invalid while the LED is lost).
+// are invalid while the LED is lost). Frames the source dropped (gaps in its frame numbers, up
+// to a second's worth) come out as invalid samples with reason camera_gap, in order.
 #pragma once
+#include <deque>
 #include <memory>
 
 #include "vision/arena_tracker.h"
@@ -27,6 +29,9 @@ private:
     ArenaTracker tracker_;
     CaptureThread capture_;
     Frame last_;
+    int64_t last_index_ = -1;
+    double last_t_ = 0;
+    std::deque<PoseSample> pending_;  // camera_gap samples, then the frame's own sample
 };
 
 }  // namespace gl::vision

@@ -1,5 +1,7 @@
-// The track CSV the trainer and plots read: header `t_s,x_mm,y_mm,valid`, one row per frame,
-// valid = 0 while the tracker is lost (x, y then empty).
+// The track CSV the trainer and plots read: header `t_s,x_mm,y_mm,valid,reason`, one row per
+// frame. valid = 0 while the LED is not seen (x, y then empty); reason says why
+// (vision::to_string(SampleReason): not_found, occluded, rejected_static, ambiguous,
+// camera_gap), ok on a valid row.
 #pragma once
 #include <fstream>
 #include <string>

@@ -134,6 +134,37 @@ TEST_CASE("fitness guards against W <= 0 and invalid tracks") {
     CHECK_THROWS_AS(fitness_score(bad, 10, cfg), std::invalid_argument);
 }
 
+TEST_CASE("an invalid track names why its samples were invalid, a camera gap apart from a lost LED") {
+    FitnessConfig cfg;
+    Track t = make_track(4.0, 20, 0.0, 1, [](double ts) { return std::pair{100 + 50 * ts, 100.0}; });
+    for (std::size_t i = 20; i < 50; ++i) {
+        t[i].valid = false;
+        t[i].reason = i < 26 ? gl::vision::SampleReason::occluded : gl::vision::SampleReason::not_found;
+    }
+    TrackMetrics m = measure_track(t, cfg);
+    CHECK_FALSE(m.valid);
+    CHECK(m.reason.find("tracking lost") == 0);
+    CHECK(m.reason.find("(not_found 24, occluded 6)") != std::string::npos);
+    for (std::size_t i = 20; i < 50; ++i) t[i].reason = gl::vision::SampleReason::camera_gap;
+    m = measure_track(t, cfg);
+    CHECK(m.reason.find("camera gap") == 0);
+    CHECK(m.reason.find("(camera_gap 30)") != std::string::npos);
+}
+
+TEST_CASE("track CSV: the reason column, and invalid rows without a position") {
+    Track t = parse_track_csv("t_s,x_mm,y_mm,valid,reason\n0,1,2,1,ok\n0.1,,,0,rejected_static\n0.2,,,0,\n", "r.csv");
+    REQUIRE(t.size() == 3);
+    CHECK(t[0].valid);
+    CHECK_FALSE(t[1].valid);
+    CHECK(t[1].reason == gl::vision::SampleReason::rejected_static);
+    CHECK(t[2].reason == gl::vision::SampleReason::not_found);
+    Track back = parse_track_csv(format_track_csv(t), "r2.csv");
+    CHECK(back[1].reason == gl::vision::SampleReason::rejected_static);
+    CHECK_THROWS_WITH(parse_track_csv("t_s,x_mm,y_mm,valid,reason\n0,,,0,lost\n", "r.csv"),
+                      doctest::Contains("r.csv:2: column reason: 'lost'"));
+    CHECK_THROWS_WITH(parse_track_csv("t_s,x_mm,y_mm,valid\n0,,,1\n", "r.csv"), doctest::Contains("column x_mm"));
+}
+
 TEST_CASE("track CSV: header, optional valid column, errors name file and line") {
     Track t = parse_track_csv("t_s,x_mm,y_mm\n0,1,2\n0.5,3,4\r\n\n1,5,6\n", "a.csv");
     REQUIRE(t.size() == 3);
