@@ -37,6 +37,9 @@ struct Case {
     bool distractor = false;
     double speed_mm_s = 150;
     bool long_hide = false;
+    bool twin_distractor = false;  // the distractor looks exactly like the LED
+    int width = 640;               // the camera scaled to this width (the sim world: 320)
+    unsigned random_look = 0;      // > 0: the sim world's look for this session seed
 };
 
 struct Result {
@@ -63,13 +66,19 @@ const cv::Point2d kReflection{420, 130};
 Result run_case(const Case& c, int trace_frames) {
     const ArenaSpec arena = arena_for(c);
     VirtualCameraConfig vc;
-    vc.set_led_look(c.look);
+    vc.intrinsics = vc.intrinsics.scaled_to({c.width, c.width * 3 / 4});
+    vc.set_led_look(c.random_look ? random_led_look(c.random_look, c.width) : c.look);
     vc.seed = 11;
     if (c.static_reflection) vc.extra_spots.push_back({false, kReflection.x, kReflection.y, 0, 2.0, 150});
     if (c.distractor) {
         // A hand-sized spot crossing the arena at 250 mm/s from t = 8 s to 11 s; it passes
         // within 60 mm of the LED's path.
         ExtraSpot d{false, -2000, 420, 30, 2.2 * c.look.sigma_px + 1, 0.7 * std::min(c.look.peak, 180.0)};
+        if (c.twin_distractor) {
+            d.sigma_px = c.look.sigma_px;
+            d.peak = c.look.peak;
+            d.z_mm = 50;
+        }
         d.vx_mm_s = 250;
         d.vy_mm_s = -25;
         d.t_on_s = 8;
@@ -115,11 +124,11 @@ Result run_case(const Case& c, int trace_frames) {
             const auto& o = tr.last_observation();
             const auto& md = tr.led_tracker().model();
             std::printf(
-                "k %d vis %d valid %d reason %s state %s rej %d | blob c %.1f f %.0f a %d t %d sat %d hw %d ef %.2f | model c %.1f f %.0f a %.1f e %.1f hw %d n %d | truth %.1f %.1f\n",
+                "k %d vis %d valid %d reason %s state %s rej %d | blob c %.1f f %.0f a %d t %d sat %d hw %d ef %.2f | model c %.1f f %.0f a %.1f e %.1f hw %d n %d | truth %.1f %.1f | px %.2f %.2f\n",
                 k, truth.led_visible, s.valid, to_string(s.reason), to_string(o.state), o.rejected, o.blob.contrast,
                 o.blob.flux, o.blob.area_half_max, o.blob.area_tenth, o.blob.saturated, o.blob.half_window,
                 o.blob.edge_fraction, md.contrast, md.flux, md.area, md.extent, md.half_window, md.still_frames,
-                truth.led_px.x, truth.led_px.y);
+                truth.led_px.x, truth.led_px.y, o.px.x, o.px.y);
         }
         if (truth.led_visible) {
             ++r.visible;
@@ -135,6 +144,7 @@ Result run_case(const Case& c, int trace_frames) {
             ++n_err;
         }
         if (e > 5 || !truth.led_visible) {
+            if (trace_frames > 0) std::printf("wrong at k %d: error %.2f mm\n", k, e);
             ++r.wrong;
             for (const auto& q : statics)
                 if (std::hypot(s.x_mm - q.x, s.y_mm - q.y) < 20) {
@@ -177,6 +187,15 @@ std::vector<Case> cases() {
     v.push_back({"moving distractor, sigma 1.4", look(1.4, 170), false, false, true});
     v.push_back({"moving distractor, sigma 2.4 sat", look(2.4, 600), true, true, true});
     v.push_back({"hidden 3 s, tags inside + reflection", look(2.4, 600), true, true, false, 150, true});
+    v.push_back({"LED-like distractor, sigma 1.4", look(1.4, 170), false, false, true, 150, false, true});
+    v.push_back({"LED-like distractor, sigma 2.4 sat", look(2.4, 600), true, true, true, 150, false, true});
+    v.push_back({"LED-like distractor, blur 400 mm/s", look(1.4, 170, 0, 0.010), false, false, true, 400, false, true});
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+        Case c{"sim world look, seed " + std::to_string(seed) + ", 320x240", {}, false, false, false, 150};
+        c.width = 320;
+        c.random_look = seed;
+        v.push_back(c);
+    }
     return v;
 }
 
@@ -192,12 +211,20 @@ int main(int argc, char** argv) {
     std::printf(
         "vision_cases_bench: ArenaTracker on the virtual camera, 640x480, f=800 px, k1=-0.12, noise sigma 2, LED "
         "50 mm high, 30 fps, LED hidden 3 x 12 frames (or 3 s)\n");
-    std::printf("%-38s %8s %8s %7s %7s %6s %6s %7s\n", "case", "RMS mm", "max mm", "miss%", "hidden", "wrong", "static",
+    std::printf("%-44s %8s %8s %7s %7s %6s %6s %7s\n", "case", "RMS mm", "max mm", "miss%", "hidden", "wrong", "static",
                 "ms");
     for (const auto& c : cases()) {
         if (!only.empty() && c.name.find(only) == std::string::npos) continue;
         Result r = run_case(c, trace);
-        std::printf("%-38s %8.3f %8.3f %7.2f %7d %6d %6d %7.3f\n", c.name.c_str(), r.rms, r.max, r.miss_pct,
+        std::string name = c.name;
+        if (c.random_look) {
+            const LedLook l = random_led_look(c.random_look, c.width);
+            char buf[96];
+            std::snprintf(buf, sizeof buf, " (s %.2f p %.0f b %.2f e %.0f ms)", l.sigma_px, l.peak, l.bloom_fraction,
+                          l.exposure_s * 1000);
+            name = "sim look " + std::to_string(c.random_look) + buf;
+        }
+        std::printf("%-44s %8.3f %8.3f %7.2f %7d %6d %6d %7.3f\n", name.c_str(), r.rms, r.max, r.miss_pct,
                     r.hidden_valid, r.wrong, r.on_static, r.ms);
         std::fflush(stdout);
     }

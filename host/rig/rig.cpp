@@ -1,5 +1,6 @@
 #include "rig/rig.h"
 
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -16,6 +17,7 @@
 #include "vision/camera_model.h"
 #include "vision/capture_pose_stream.h"
 #include "vision/frame_source.h"
+#include "vision/v4l2_devices.h"
 #if GAITLAB_HAVE_SIMWORLD
 #include "simworld/sim_world.h"
 #endif
@@ -149,10 +151,23 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         vision::ArenaTrackerConfig tc;
         if (!spec.intrinsics_file.empty()) tc.intrinsics = vision::load_intrinsics(spec.intrinsics_file);
         std::string camera = spec.camera;
-        impl_->camera = std::make_unique<CameraFeed>([camera, arena, tc]() -> std::unique_ptr<vision::PoseStream> {
-            auto src = vision::open_frame_source(camera, {}, &arena);
-            return std::make_unique<vision::CapturePoseStream>(std::move(src), arena, tc);
-        });
+        // A webcam that comes back may come back as another /dev/videoN: it is found again by
+        // the bus info (its USB port) it had when first opened.
+        auto bus_info = std::make_shared<std::string>();
+        impl_->camera =
+            std::make_unique<CameraFeed>([camera, arena, tc, bus_info]() -> std::unique_ptr<vision::PoseStream> {
+                std::unique_ptr<vision::FrameSource> src;
+                try {
+                    src = vision::open_frame_source(camera, {}, &arena);
+                } catch (const std::exception&) {
+                    auto moved = vision::find_v4l2_by_bus_info(*bus_info);
+                    if (!moved) throw;
+                    src = vision::open_frame_source(*moved, {}, &arena);
+                }
+                if (bus_info->empty() && camera.rfind("/dev/video", 0) == 0)
+                    *bus_info = vision::query_v4l2_device(camera).bus_info;
+                return std::make_unique<vision::CapturePoseStream>(std::move(src), arena, tc);
+            });
         impl_->poses = impl_->camera.get();
         impl_->clock = std::make_unique<trainer::SteadyClock>();
         impl_->description = "robot: board on " + lo.port + "; camera: " + spec.camera;

@@ -54,6 +54,11 @@ struct SimCameraOptions {
     double noise_sigma = 2.0;  // grey levels (VirtualCameraConfig default)
     bool distortion = true;    // the default barrel distortion (false: an ideal lens)
     double dropout_probability = 0;
+    // The LED's look drawn per session from the seed (vision::random_led_look), so the
+    // trainer never depends on one appearance: sigma 1-3 px at 640x480 (scaled with the size),
+    // peak 80-600 grey levels (a clipped core above ~180), blooming in half the sessions,
+    // exposure 0-10 ms (motion blur). false: the virtual camera's default small LED.
+    bool random_led_look = true;
 };
 
 struct SimWorldOptions {

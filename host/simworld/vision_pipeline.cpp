@@ -25,6 +25,7 @@ vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned se
     vc.noise_sigma = c.noise_sigma;
     vc.dropout_probability = c.dropout_probability;
     vc.seed = seed;
+    if (c.random_led_look) vc.set_led_look(vision::random_led_look(seed, c.width));
     return vc;
 }
 
@@ -49,6 +50,10 @@ void VisionPipeline::start() {
 
 VisionPipeline::FrameCost VisionPipeline::process(const FrameJob& j) {
     const auto t0 = Clock::now();
+    // The world knows where it stood the robot: the tracker's first lock is the LED there (as a
+    // session's start pose tells a real tracker).
+    if (first_frame_) tracker_->expect_led_at(j.x_mm, j.y_mm);
+    first_frame_ = false;
     cv::Mat img = camera_->render(j.x_mm, j.y_mm, j.t_s);
     const auto t1 = Clock::now();
     const vision::PoseSample s = tracker_->process(img, j.t_s);

@@ -81,6 +81,7 @@ private:
     std::unique_ptr<vision::VirtualCamera> camera_;
     std::unique_ptr<vision::ArenaTracker> tracker_;
     double frame_period_s_ = 0;
+    bool first_frame_ = true;
     std::function<void(const FrameRecord&)> frame_cb_;
     std::thread thread_;
 

@@ -22,6 +22,7 @@ add_library(gaitlab_vision STATIC
   capture_pose_stream.cpp
   camera_calibration.cpp
   track_writer.cpp
+  v4l2_devices.cpp
 )
 target_include_directories(gaitlab_vision PUBLIC ${PROJECT_SOURCE_DIR}/host ${GAITLAB_APRILTAG_INCLUDE})
 target_link_libraries(gaitlab_vision PUBLIC ${OpenCV_LIBS} tomlplusplus::tomlplusplus Threads::Threads

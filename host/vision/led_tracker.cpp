@@ -174,8 +174,12 @@ LedObservation LedTracker::update(const cv::Mat& grey, double t) {
     std::vector<Candidate> fits;
     int rejected_static = 0, merged = 0;
     for (const auto& c : seeds) {
-        BlobMeasurement m = measure_blob_adaptive(grey, cv::Point2d(c.x, c.y), hw0, cfg_.max_half_window,
-                                                  cfg_.max_edge_fraction, &bg_, &bg_valid_);
+        // A known LED does not grow past twice its window (a streak included): a spot that
+        // would need more is something else, and a window that large only adds noise.
+        const int max_hw =
+            model_.seeded ? std::min(cfg_.max_half_window, 2 * model_.half_window + 2) : cfg_.max_half_window;
+        BlobMeasurement m =
+            measure_blob_adaptive(grey, cv::Point2d(c.x, c.y), hw0, max_hw, cfg_.max_edge_fraction, &bg_, &bg_valid_);
         if (!m.ok) continue;
         // Two seeds on one spot (a flat saturated core) converge to one centroid.
         bool same = false;

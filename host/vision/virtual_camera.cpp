@@ -20,6 +20,17 @@ CameraPose VirtualCameraConfig::pose() const {
     return CameraPose::looking_down({look_at_mm[0], look_at_mm[1], 0}, distance_mm, tilt_deg, roll_deg);
 }
 
+LedLook random_led_look(unsigned seed, int width) {
+    std::mt19937 rng(seed * 2654435761u + 0x1ed);
+    std::uniform_real_distribution<double> u(0, 1);
+    LedLook l;
+    l.sigma_px = (1.0 + 2.0 * u(rng)) * width / 640.0;
+    l.peak = 80 * std::pow(600.0 / 80, u(rng));  // log-uniform: as many dim as saturated
+    l.bloom_fraction = u(rng) < 0.5 ? 0 : 0.05 + 0.1 * u(rng);
+    l.exposure_s = 0.010 * u(rng);
+    return l;
+}
+
 LedLook VirtualCameraConfig::led_look() const {
     return {led_sigma_px, led_peak, led_bloom_fraction, led_bloom_sigma_px, exposure_s};
 }

@@ -38,6 +38,11 @@ struct LedLook {
     double exposure_s = 0;
 };
 
+// A plausible LED look drawn from `seed` for a camera `width` px wide: sigma 1-3 px at 640x480
+// (scaled with the width), peak 80-600 grey levels log-uniform (a clipped core above ~180),
+// blooming (5-15 %) half the time, exposure 0-10 ms.
+LedLook random_led_look(unsigned seed, int width);
+
 struct VirtualCameraConfig {
     Intrinsics intrinsics = default_intrinsics();
     double distance_mm = 1000;  // camera to the arena centre

@@ -143,12 +143,18 @@ TEST_CASE("CapturePoseStream over the sim source: samples match the scripted pat
     LedPath path = demo_led_path(a);
     CapturePoseStream ps(std::make_unique<SimFrameSource>(a, sim), a);
     PoseSample s;
-    int n = 0;
+    int n = 0, gaps = 0;
     double worst = 0, last_t = -1;
     while (ps.next(s, 5.0)) {
-        REQUIRE(s.valid);
         CHECK(s.t_s > last_t);
         last_t = s.t_s;
+        // A dropped frame's slot is an invalid camera_gap sample; every frame's sample is valid.
+        if (s.reason == SampleReason::camera_gap) {
+            CHECK_FALSE(s.valid);
+            ++gaps;
+            continue;
+        }
+        REQUIRE(s.valid);
         cv::Point2d p = path(s.t_s);
         worst = std::max(worst, std::hypot(s.x_mm - p.x, s.y_mm - p.y));
         ++n;
@@ -156,6 +162,7 @@ TEST_CASE("CapturePoseStream over the sim source: samples match the scripted pat
     CHECK(n > 40);
     CHECK(worst < 2.0);
     CHECK(ps.stats().dropped_source > 0);  // the sim dropped frames and the thread counted them
+    CHECK(gaps > 0);
 }
 
 TEST_CASE("chessboard calibration recovers the virtual camera's intrinsics") {
