@@ -266,3 +266,36 @@ TEST_CASE("the track CSV carries the reason of every invalid row") {
     CHECK(r == SampleReason::camera_gap);
     CHECK_FALSE(parse_sample_reason("lost", r));
 }
+
+TEST_CASE("the sim world's per-session LED looks differ by seed and all track at 320x240") {
+    const LedLook a = random_led_look(1, 640), b = random_led_look(1, 640), c = random_led_look(2, 640);
+    CHECK(a.sigma_px == b.sigma_px);
+    CHECK(a.peak == b.peak);
+    CHECK(a.sigma_px != c.sigma_px);
+    CHECK(random_led_look(1, 320).sigma_px == doctest::Approx(a.sigma_px / 2));
+    int saturated = 0;
+    for (unsigned seed = 1; seed <= 40; ++seed) {
+        const LedLook l = random_led_look(seed, 640);
+        CHECK(l.sigma_px >= 1.0);
+        CHECK(l.sigma_px <= 3.0);
+        CHECK(l.peak >= 80);
+        CHECK(l.peak <= 600);
+        CHECK(l.exposure_s <= 0.010);
+        saturated += l.peak > 190;
+    }
+    CHECK(saturated > 5);
+    CHECK(saturated < 35);
+    const ArenaSpec arena = ArenaSpec::default_arena();
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+        INFO("seed ", seed);
+        VirtualCameraConfig vc;
+        vc.intrinsics = vc.intrinsics.scaled_to({320, 240});
+        vc.set_led_look(random_led_look(seed, 320));
+        VirtualCamera cam(arena, vc);
+        auto tr = calibrated_tracker(arena, vc, {300, 200});
+        Run r = run(*tr, cam, loop_path, 5);
+        CHECK(r.rms < 0.6);
+        CHECK(r.far_valid == 0);
+        CHECK(r.missed <= r.visible / 50);
+    }
+}
