@@ -139,6 +139,21 @@ void ArenaKeeper::probe_gait(RobotPose& here, const Genes& genes, int gait, int 
 }
 
 int ArenaKeeper::before_trial(const Genes& genes, int gait, int preferred_direction) {
+    try {
+        return prepare_trial(genes, gait, preferred_direction);
+    } catch (const TrialFailure& e) {
+        // The rig failed under a homing walk (the link, the camera): the trial that follows
+        // fails the same way and the session's fault handling takes it from there.
+        robot_.stop();
+        say(std::string("homing stopped: ") + e.what());
+        pose_.heading_known = false;
+        start_heading_known_ = false;
+        start_fits_ = false;
+        return preferred_direction;
+    }
+}
+
+int ArenaKeeper::prepare_trial(const Genes& genes, int gait, int preferred_direction) {
     journal_interventions(last_trial_id_);
     period_s_ = genes.T_ms() / 1000.0;
     start_heading_known_ = false;

@@ -66,6 +66,7 @@ private:
     // A probe walk of the homing gait (forward, then backward when that did not move it):
     // false when it moved neither way.
     bool probe_heading(RobotPose& here);
+    int prepare_trial(const Genes& genes, int gait, int preferred_direction);
     // Walks the gait for the planner's probe cycles and merges what it did into its model.
     void probe_gait(RobotPose& here, const Genes& genes, int gait, int direction);
     TravelModel& model(int gait, int direction) { return models_[{gait, direction > 0 ? 1 : -1}]; }

@@ -209,7 +209,12 @@ HomingResult HomingWalk::run(const RobotPose& start, const HomingTarget& target,
         r.end = cur;
         r.end_x_mm = cur.x_mm;
         r.end_y_mm = cur.y_mm;
-        if (steer_) steer_(100, 100);
+        try {
+            if (steer_) steer_(100, 100);
+        } catch (const TrialFailure&) {
+            // The link is gone: the trial that follows reports it (the firmware resets the
+            // steering at the end of every trial anyway).
+        }
         return r;
     };
     try {
