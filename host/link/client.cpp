@@ -27,11 +27,37 @@ NackError::NackError(uint8_t t, proto::NackCode c, uint8_t p)
     : std::runtime_error(describe_nack(t, c, p)), acked_type(t), code(c), param(p) {}
 
 Client::Client(ClientOptions opts) : opts_(std::move(opts)), work_(asio::make_work_guard(io_)), port_(io_) {
-    // A random first seq, so a restarted host never collides with the seq the firmware
-    // remembers from the previous host process (which would skip the command as a repeat).
-    next_seq_ = static_cast<uint8_t>(std::random_device{}());
+    next_seq_ = opts_.first_seq ? *opts_.first_seq : static_cast<uint8_t>(std::random_device{}());
+    if (opts_.driver) {
+        opts_.driver->on_tick([this](double t) { keepalive_tick(t); });
+        return;
+    }
     io_thread_ = std::thread([this] { io_.run(); });
     keepalive_thread_ = std::thread([this] { keepalive_loop(); });
+}
+
+double Client::now_s() const {
+    if (opts_.driver) return opts_.driver->now_s();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void Client::sleep(std::chrono::milliseconds d) {
+    if (opts_.driver) opts_.driver->run_until(opts_.driver->now_s() + d.count() * 1e-3, {});
+    else std::this_thread::sleep_for(d);
+}
+
+template <class Pred>
+bool Client::wait(std::unique_lock<std::mutex>& l, std::chrono::milliseconds timeout, Pred pred) {
+    if (!opts_.driver) return cv_.wait_for(l, timeout, pred);
+    if (pred()) return true;
+    const double deadline = opts_.driver->now_s() + timeout.count() * 1e-3;
+    l.unlock();
+    opts_.driver->run_until(deadline, [&] {
+        std::lock_guard<std::mutex> g(m_);
+        return pred();
+    });
+    l.lock();
+    return pred();
 }
 
 Client::~Client() {
@@ -40,17 +66,22 @@ Client::~Client() {
         stopping_ = true;
     }
     keepalive_cv_.notify_all();
-    keepalive_thread_.join();
+    if (keepalive_thread_.joinable()) keepalive_thread_.join();
     disconnect();
+    if (opts_.driver) opts_.driver->on_tick(nullptr);
     work_.reset();
     io_.stop();
-    io_thread_.join();
+    if (io_thread_.joinable()) io_thread_.join();
 }
 
 proto::HelloBody Client::connect() {
     disconnect();
-    open_serial(port_, opts_.port, opts_.baud);
     decoder_.reset();
+    if (opts_.driver)
+        opts_.driver->open(
+            opts_.port, [this](const uint8_t* p, size_t n) { on_bytes(p, n); },
+            [this](const std::string& why) { fail(why); });
+    else open_serial(port_, opts_.port, opts_.baud);
     {
         std::lock_guard<std::mutex> l(m_);
         connected_ = true;
@@ -60,12 +91,12 @@ proto::HelloBody Client::connect() {
         events_.clear();
         telemetry_.reset();
     }
-    asio::post(io_, [this] { start_read(); });
+    if (!opts_.driver) asio::post(io_, [this] { start_read(); });
 
-    auto deadline = std::chrono::steady_clock::now() + opts_.hello_timeout;
+    const double deadline = now_s() + opts_.hello_timeout.count() * 1e-3;
     std::optional<proto::HelloBody> got;
     std::string last_error;
-    while (!got && std::chrono::steady_clock::now() < deadline) {
+    while (!got && now_s() < deadline) {
         try {
             std::vector<uint8_t> body = command_empty(proto::kHelloRequest);
             proto::Reader r(body.data(), body.size());
@@ -105,7 +136,7 @@ proto::HelloBody Client::reconnect(int attempts) {
         } catch (const std::exception& e) {
             last = e.what();
         }
-        std::this_thread::sleep_for(delay);
+        sleep(delay);
         delay = std::min<std::chrono::milliseconds>(delay * 2, 4000ms);
     }
     throw LinkError("could not reconnect to " + opts_.port + " after " + std::to_string(attempts) +
@@ -118,6 +149,10 @@ void Client::disconnect() {
         connected_ = false;
     }
     cv_.notify_all();
+    if (opts_.driver) {
+        opts_.driver->close();
+        return;
+    }
     std::promise<void> done;
     auto fut = done.get_future();
     asio::post(io_, [this, &done] {
@@ -228,6 +263,10 @@ void Client::write_frame(const proto::Frame& f) {
     size_t n = proto::encode_frame(f, bytes->data() + 1, bytes->size() - 1);
     if (n == 0) throw std::invalid_argument("frame too long to encode");
     bytes->resize(n + 1);
+    if (opts_.driver) {
+        if (!opts_.driver->write(bytes->data(), bytes->size())) fail("port " + port() + " is gone");
+        return;
+    }
     asio::post(io_, [this, bytes] {
         if (!port_.is_open()) return;
         boost::system::error_code ec;
@@ -249,7 +288,7 @@ std::vector<uint8_t> Client::command(proto::Frame f) {
         l.unlock();
         write_frame(f);
         l.lock();
-        cv_.wait_for(l, opts_.reply_timeout, [&] { return reply_.has_value() || !connected_; });
+        wait(l, opts_.reply_timeout, [&] { return reply_.has_value() || !connected_; });
         if (reply_) {
             proto::Frame r = *reply_;
             awaiting_seq_.reset();
@@ -349,7 +388,7 @@ uint32_t Client::ping() {
 
 std::optional<proto::TrialDoneWire> Client::wait_trial_done(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> l(m_);
-    cv_.wait_for(l, timeout, [&] { return !trial_done_.empty() || !connected_; });
+    wait(l, timeout, [&] { return !trial_done_.empty() || !connected_; });
     if (trial_done_.empty()) return std::nullopt;
     auto d = trial_done_.front();
     trial_done_.pop_front();
@@ -405,6 +444,21 @@ void Client::keepalive_loop() {
         }
         l.lock();
     }
+}
+
+void Client::keepalive_tick(double t) {
+    proto::Frame f;
+    {
+        std::lock_guard<std::mutex> l(m_);
+        if (t < next_keepalive_s_) return;
+        next_keepalive_s_ = t + opts_.keepalive_period.count() * 1e-3;
+        // A command in flight is traffic enough; its ACK wait owns the seq.
+        if (!keepalive_on_ || !connected_ || awaiting_seq_) return;
+        proto::PingWire p{};
+        p.len = 0;
+        if (!proto::encode(p, f, next_seq_++)) return;
+    }
+    write_frame(f);
 }
 
 LinkStats Client::stats() const {

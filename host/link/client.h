@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "link/link_driver.h"
 #include "protocol/frame.h"
 #include "protocol/messages.h"
 
@@ -32,6 +33,16 @@ struct ClientOptions {
     int attempts = 6;                                    // first try + retransmissions
     std::chrono::milliseconds hello_timeout = 4000ms;    // covers an Arduino auto-reset on open
     std::chrono::milliseconds keepalive_period = 150ms;  // PINGs keep the firmware failsafe quiet
+    // Null: the serial port (or pty) at `port`, timed by the steady clock, read by an I/O thread,
+    // PINGed by a keepalive thread. Set: the port is the driver's (the sim world in lock-step):
+    // every timeout above is virtual time, the client's waits advance the driver, and the
+    // keepalive PINGs go out from the driver's tick without waiting for their ACK. The driver
+    // must outlive the client.
+    LinkDriver* driver = nullptr;
+    // The first command's seq; none: a random one, so a restarted host never collides with the
+    // seq the firmware remembers from the previous host process (which would skip the command
+    // as a repeat). A driven link to a board that starts with the host may fix it.
+    std::optional<uint8_t> first_seq;
 };
 
 // The link failed: nothing answered, or the port went away.
@@ -133,7 +144,13 @@ private:
     void on_frame(const proto::Frame& f);
     void write_frame(const proto::Frame& f);
     void keepalive_loop();
+    void keepalive_tick(double now_s);  // driven mode
     void fail(const std::string& why);
+    double now_s() const;  // the steady clock, or the driver's virtual time
+    void sleep(std::chrono::milliseconds d);
+    // Waits (m_ held in l) until pred() or timeout: on cv_, or by running the driver.
+    template <class Pred>
+    bool wait(std::unique_lock<std::mutex>& l, std::chrono::milliseconds timeout, Pred pred);
 
     ClientOptions opts_;
     boost::asio::io_context io_;
@@ -163,6 +180,7 @@ private:
     bool keepalive_on_ = false;
     bool stopping_ = false;
     std::condition_variable keepalive_cv_;
+    double next_keepalive_s_ = 0;  // driven mode
 };
 
 // "SET_GAIT refused: bad_parameter (psi2)" etc.

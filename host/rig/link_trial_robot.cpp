@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "core/wire_convert.h"
 
@@ -12,7 +11,7 @@ using trainer::TrialFailure;
 
 LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, LinkTrialRobotOptions opts)
     : client_(client), robot_(robot), opts_(std::move(opts)), tele_(std::make_shared<TelemetryStats>()) {
-    if (!opts_.sleep) opts_.sleep = [](double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); };
+    if (!opts_.clock) opts_.clock = &steady_;
     if (opts_.keepalive_always) client_.set_keepalive(true);
     auto t = tele_;
     client_.on_telemetry([t](const proto::TelemetryWire& w) {
@@ -63,7 +62,7 @@ void LinkTrialRobot::hold_start_pose(double settle_s) {
     } catch (const link::LinkError& e) {
         throw TrialFailure(std::string("link lost: ") + e.what());
     }
-    opts_.sleep(settle_s);
+    opts_.clock->sleep_s(settle_s);
 }
 
 void LinkTrialRobot::set_gait(const trainer::Genes& g) {

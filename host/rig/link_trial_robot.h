@@ -9,17 +9,19 @@
 #include "core/types.h"
 #include "link/client.h"
 #include "trainer/robot_interface.h"
+#include "trainer/session_clock.h"
 
 namespace gl::rig {
 
 struct LinkTrialRobotOptions {
     uint16_t telemetry_period_ms = 50;
     uint16_t failsafe_ms = 500;
-    // How the robot's time passes while it settles: wall-clock sleep for a real board; the sim
-    // world passes a function that waits for its virtual clock.
-    std::function<void(double seconds)> sleep = nullptr;
-    // Wall-clock seconds per robot second, for TRIAL_DONE timeouts (1 for a real board; the
-    // sim world is faster, so 1 is a safe bound there too).
+    // The clock the robot settles on: null, the steady clock (a real board); the sim world's
+    // virtual clock (rig/sim_clock.h). The client's own timeouts (TRIAL_DONE) are on the
+    // client's clock (link::ClientOptions::driver).
+    trainer::Clock* clock = nullptr;
+    // Client seconds per robot second, for TRIAL_DONE timeouts (1 for a real board and for a
+    // lock-step sim world; a free-running sim world is faster, so 1 is a safe bound there too).
     double wall_per_robot_s = 1.0;
     // PING all the time, not only during trials: the sim world's host-silence guard holds its
     // virtual clock back while the host is silent, so a quiet host would slow it down.
@@ -51,6 +53,7 @@ private:
     std::string telemetry_summary() const;
 
     link::Client& client_;
+    trainer::SteadyClock steady_;
     RobotConfig robot_;
     LinkTrialRobotOptions opts_;
     trainer::TrialLabel label_;

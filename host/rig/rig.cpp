@@ -17,25 +17,11 @@
 #include "vision/capture_pose_stream.h"
 #include "vision/frame_source.h"
 #if GAITLAB_HAVE_SIMWORLD
+#include "rig/sim_clock.h"
 #include "simworld/sim_world.h"
 #endif
 
 namespace gl::rig {
-
-namespace {
-#if GAITLAB_HAVE_SIMWORLD
-// The sim world's virtual time: a paused session's hour passes as fast as the world runs.
-class SimClock final : public trainer::Clock {
-public:
-    explicit SimClock(simworld::SimWorld& w) : w_(w) {}
-    double now_s() override { return w_.time_s(); }
-    void sleep_s(double s) override { w_.wait_until(w_.time_s() + s); }
-
-private:
-    simworld::SimWorld& w_;
-};
-#endif
-}  // namespace
 
 std::string default_arena_file() { return std::string(GAITLAB_SOURCE_DIR) + "/config/arena.toml"; }
 
@@ -118,6 +104,9 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         wo.eeprom_path = spec.eeprom_file;
         wo.payload_g = spec.payload_g;
         wo.realtime = spec.realtime;
+        // Lock-step unless paced to the wall clock: the session is then the same for a seed
+        // however loaded the machine is.
+        wo.lockstep = !spec.realtime;
         wo.seed = spec.seed;
         wo.auto_recenter = spec.experimenter;
         apply_sim_faults(spec.sim_faults, wo);
@@ -125,14 +114,19 @@ Rig::Rig(const RigSpec& spec) : impl_(std::make_unique<Impl>()) {
         impl_->assistance = std::make_unique<SimAssistance>(*impl_->world);
         impl_->world->start();
         lo.port = impl_->world->port_path();
-        // Virtual time runs many times faster than the wall clock: PING often enough that the
-        // world's host-silence guard never has to hold it back for long.
-        lo.keepalive_period = std::chrono::milliseconds(10);
         simworld::SimWorld* w = impl_->world.get();
-        ro.sleep = [w](double s) { w->wait_until(w->time_s() + s); };
-        ro.keepalive_always = true;
+        if (link::LinkDriver* d = w->link_driver()) {
+            lo.driver = d;
+            lo.first_seq = static_cast<uint8_t>(spec.seed * 37 + 11);  // the board starts with the host
+        } else {
+            // Realtime over the pty: PING often enough that the world's host-silence guard never
+            // has to hold its clock back for long.
+            lo.keepalive_period = std::chrono::milliseconds(10);
+            ro.keepalive_always = true;
+        }
         impl_->poses = &w->poses();
         impl_->clock = std::make_unique<SimClock>(*w);
+        ro.clock = impl_->clock.get();
         impl_->description = "robot: sim world (the firmware core in the emulator on " + lo.port +
                              ", driving the MuJoCo twin); camera: virtual camera + vision pipeline";
 #else

@@ -105,7 +105,7 @@ FaultInjector::FaultInjector(const SimWorldOptions& options, emu::EmulatedBoard&
                                     ": must be a servo channel in [0, 8]");
     if (f_.reset_cause != hal::ResetCause::watchdog && f_.reset_cause != hal::ResetCause::external)
         throw std::invalid_argument("SimFaultOptions.reset_cause must be watchdog or external");
-    if (const auto* pty = transport_.pty()) port_ = pty->slave_path();
+    port_ = transport_.port().path;
 }
 
 FaultInjector::~FaultInjector() = default;
@@ -141,8 +141,8 @@ std::vector<link::PortInfo> FaultInjector::ports() const {
 }
 
 void FaultInjector::unplug(double t_s, LoopStats& stats) {
-    // The next pty is opened while the old one still exists, so it gets another path.
-    spare_ = std::make_shared<emu::PseudoTerminal>();
+    // The next port is made while the old one still exists, so it gets another path.
+    spare_ = opt_.lockstep ? WirePort::make_wire(++plugs_) : WirePort::make_pty("");
     transport_.unplug();
     publish_port("");
     plug_at_ = t_s + f_.replug_gap_s;
@@ -152,10 +152,10 @@ void FaultInjector::unplug(double t_s, LoopStats& stats) {
 }
 
 void FaultInjector::plug(double t_s, LoopStats& stats) {
-    if (!opt_.pty_symlink.empty()) spare_->set_symlink(opt_.pty_symlink);
-    const std::string path = spare_->slave_path();
+    if (spare_.pty && !opt_.pty_symlink.empty()) spare_.pty->set_symlink(opt_.pty_symlink);
+    const std::string path = spare_.path;
     transport_.plug(std::move(spare_));
-    spare_.reset();
+    spare_ = WirePort{};
     plug_at_ = -1;
     publish_port(path);
     if (!f_.board_on_pack) board_.reset(hal::ResetCause::power_on);

@@ -83,10 +83,11 @@ private:
     FaultTimer camera_stop_, camera_gone_, board_reset_, replug_, jam_, push_;
     std::atomic<int> swap_requests_{0};
     // Loop thread.
-    double blind_until_ = -1;                     // camera stopped until this board time
-    std::shared_ptr<emu::PseudoTerminal> spare_;  // the next port, made while the old one existed
-    double plug_at_ = -1;                         // unplugged: the new port appears then
-    bool browned_ = false;                        // the pack is below the brown-out level
+    double blind_until_ = -1;  // camera stopped until this board time
+    WirePort spare_;           // the next port, made while the old one existed
+    unsigned plugs_ = 0;       // wires made (lock-step mode names them by it)
+    double plug_at_ = -1;      // unplugged: the new port appears then
+    bool browned_ = false;     // the pack is below the brown-out level
     double unjam_at_ = -1;
     // Any thread.
     mutable std::mutex m_;

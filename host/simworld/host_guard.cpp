@@ -5,24 +5,45 @@
 #include <algorithm>
 #include <chrono>
 
+#include "memory_transport.h"
 #include "pseudo_terminal.h"
 
 namespace gl::simworld {
 
+WirePort WirePort::make_pty(const std::string& symlink) {
+    auto pty = std::make_shared<emu::PseudoTerminal>(symlink);
+    WirePort p;
+    p.pty = pty.get();
+    p.path = pty->slave_path();
+    p.transport = std::move(pty);
+    return p;
+}
+
+WirePort WirePort::make_wire(unsigned n) {
+    auto wire = std::make_shared<emu::MemoryTransport>();
+    WirePort p;
+    p.wire = wire.get();
+    p.path = "sim-wire:" + std::to_string(n);
+    p.transport = std::move(wire);
+    return p;
+}
+
 size_t CountingTransport::read_some(uint8_t* buf, size_t max) {
-    if (!pty_) return 0;
-    const size_t n = pty_->read_some(buf, max);
+    if (!port_.transport) return 0;
+    const size_t n = port_.transport->read_some(buf, max);
     rx_ += n;
     return n;
 }
 
-size_t CountingTransport::write_some(const uint8_t* buf, size_t n) { return pty_ ? pty_->write_some(buf, n) : 0; }
-
-void CountingTransport::service() {
-    if (pty_) pty_->service();
+size_t CountingTransport::write_some(const uint8_t* buf, size_t n) {
+    return port_.transport ? port_.transport->write_some(buf, n) : 0;
 }
 
-int CountingTransport::master_fd() const { return pty_ ? pty_->master_fd() : -1; }
+void CountingTransport::service() {
+    if (port_.transport) port_.transport->service();
+}
+
+int CountingTransport::master_fd() const { return port_.pty ? port_.pty->master_fd() : -1; }
 
 HostSilenceGuard::HostSilenceGuard(double guard_ms, double guard_wait_s, CountingTransport& transport,
                                    const std::atomic<bool>& stop)

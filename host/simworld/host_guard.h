@@ -1,4 +1,4 @@
-// The host-silence guard of the sim world's clock, and the pty transport that counts the host's
+// The host-silence guard of the sim world's clock, and the board's port that counts the host's
 // bytes for it. The firmware stops a trial after 500 ms of board time without a valid frame from
 // the host; a sim running many times faster than the wall clock would get there while the host
 // is merely descheduled. So board time runs at most guard_ms ahead of the last host byte: there
@@ -12,32 +12,47 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "byte_transport.h"
 #include "simworld/sim_stats.h"
 
 namespace gl::emu {
+class MemoryTransport;
 class PseudoTerminal;
-}
+}  // namespace gl::emu
 
 namespace gl::simworld {
 
-// The pty, counting the bytes the host sent. Unplugged (no pty: a replug fault), nothing comes
+// One plug of the board's USB cable: a pty (a device path for any serial client), or in lock-step
+// mode an in-process wire (emu::MemoryTransport) named "sim-wire:N" that the world's LinkDriver
+// opens.
+struct WirePort {
+    std::shared_ptr<emu::ByteTransport> transport;
+    emu::PseudoTerminal* pty = nullptr;    // the pty, when it is one
+    emu::MemoryTransport* wire = nullptr;  // the in-process wire, when it is one
+    std::string path;                      // the pty's slave path or the wire's name
+
+    static WirePort make_pty(const std::string& symlink);
+    static WirePort make_wire(unsigned n);
+};
+
+// The board's port, counting the bytes the host sent. Unplugged (a replug fault), nothing comes
 // in and what the board sends is lost.
 class CountingTransport final : public emu::ByteTransport {
 public:
-    explicit CountingTransport(std::shared_ptr<emu::PseudoTerminal> pty) : pty_(std::move(pty)) {}
+    explicit CountingTransport(WirePort port) : port_(std::move(port)) {}
     size_t read_some(uint8_t* buf, size_t max) override;
     size_t write_some(const uint8_t* buf, size_t n) override;
     void service() override;
     uint64_t rx_bytes() const { return rx_; }
-    void plug(std::shared_ptr<emu::PseudoTerminal> pty) { pty_ = std::move(pty); }
-    void unplug() { pty_.reset(); }                                // the pty is closed (the host's end hangs up)
-    const emu::PseudoTerminal* pty() const { return pty_.get(); }  // null while unplugged
-    int master_fd() const;                                         // -1 while unplugged
+    void plug(WirePort port) { port_ = std::move(port); }
+    void unplug() { port_ = WirePort{}; }           // the port is closed (the host's end hangs up)
+    const WirePort& port() const { return port_; }  // transport null while unplugged
+    int master_fd() const;                          // the pty's master; -1 while unplugged or a wire
 
 private:
-    std::shared_ptr<emu::PseudoTerminal> pty_;
+    WirePort port_;
     uint64_t rx_ = 0;
 };
 

@@ -8,7 +8,8 @@
 // fault injector acts; realtime paces board time to the wall clock; every 64 steps the
 // experimenter checks the robot and the counters are published.
 //
-// Threads: run() on the loop thread; apply_reset() there too, or from the owner while the loop
+// Threads: run() on the loop thread (in lock-step mode, begin() and step() on the host thread that
+// waits, SimWorld::run_until); apply_reset() there too, or from the owner while the loop
 // thread is not running. The board, the twin, the guard and the counters are that thread's
 // alone (the INA219's current source runs inside board.advance_us, on that thread). What other
 // threads see goes out through the VirtualClock (board time, every step), the LoopReport
@@ -16,6 +17,7 @@
 // steps without camera).
 #pragma once
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 
 #include "simworld/experimenter.h"
@@ -37,7 +39,10 @@ public:
                  Experimenter& experimenter, FaultInjector& faults, VisionPipeline* vision, PoseQueue& poses,
                  VirtualClock& clock, LoopReport& report, const std::atomic<bool>& stop);
 
-    void run();             // until stop is set; throws what the board, the twin or the inline vision throw
+    void run();    // begin(), then step() until stop is set
+    void begin();  // the loop starts at the board's time
+    // One physics step; throws what the board, the twin or the inline vision throw.
+    void step();
     void apply_reset();     // a pending experimenter request, then the new LED pose published
     void apply_operator();  // the operator's pending battery swaps
     void publish_stats();   // the counters (and the supply's state) to the LoopReport
@@ -56,6 +61,8 @@ private:
     const std::atomic<bool>& stop_;
     const uint64_t step_us_;
     double current_ma_ = 0;  // the twin's servo current of the last step
+    uint64_t next_frame_k_ = 0;
+    std::chrono::steady_clock::time_point origin_;  // realtime: the wall time of board time 0
     LoopStats stats_;
 };
 

@@ -8,9 +8,24 @@ namespace gl::simworld {
 PoseQueue::PoseQueue(const VirtualClock& clock, bool camera, std::size_t max_queued)
     : clock_(clock), camera_(camera), max_queued_(max_queued) {}
 
+bool PoseQueue::ready(double deadline) const {
+    return !samples_.empty() || closed_ || !open_ || failed_ ||
+           (camera_ ? done_t_ >= deadline : clock_.now_s() >= deadline);
+}
+
 bool PoseQueue::next(vision::PoseSample& out, double timeout_s) {
     std::unique_lock l(m_);
     const double deadline = clock_.now_s() + std::max(0.0, timeout_s);
+    if (driver_ && !ready(deadline)) {
+        l.unlock();
+        // With a camera the answer comes with the first frame past the deadline.
+        driver_->run_until(camera_ ? deadline + 1.0 : deadline, [&] {
+            std::lock_guard g(m_);
+            return ready(deadline);
+        });
+        l.lock();
+        if (!ready(deadline)) return false;  // the world stopped
+    }
     for (;;) {
         if (!samples_.empty()) {
             out = samples_.front();

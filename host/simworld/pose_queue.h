@@ -12,7 +12,7 @@
 //
 // Threads: push() from the vision side (the vision thread, or the loop thread when the vision
 // runs inline); clock_moved() from the loop thread (camera off); next() and flush() from host
-// threads; open() and close() from SimWorld's start(), stop() and failure path; dropped() from
+// threads (in lock-step mode everything runs on the one host thread); open() and close() from SimWorld's start(), stop() and failure path; dropped() from
 // stats(); skip() from the vision side, fail() from the loop thread, reopen(), failed() and
 // reopen_times() from any thread. All the state is guarded by m_; cv_ wakes next() for a new sample, a moved clock or
 // the end of the stream.
@@ -25,6 +25,7 @@
 #include <mutex>
 #include <vector>
 
+#include "link/link_driver.h"
 #include "simworld/virtual_clock.h"
 #include "vision/pose_stream.h"
 
@@ -42,6 +43,9 @@ public:
     void push(double t_s, const vision::PoseSample& sample);
     // Camera off: lets a waiting next() compare the clock with its deadline.
     void clock_moved();
+    // Lock-step mode: next() waits by running the world through the driver (on the calling
+    // thread) instead of waiting for the loop thread. Set before open().
+    void drive_with(link::LinkDriver* driver) { driver_ = driver; }
     void open();               // the world started: next() may wait for samples
     void close();              // the world stopped or failed: next() returns what is queued, then false
     uint64_t dropped() const;  // samples lost to the max_queued limit
@@ -54,6 +58,9 @@ public:
 
 private:
     static constexpr double kNever = -std::numeric_limits<double>::infinity();
+    bool ready(double deadline) const;  // m_ held: next() need not wait longer
+
+    link::LinkDriver* driver_ = nullptr;
 
     const VirtualClock& clock_;
     const bool camera_;

@@ -1,6 +1,7 @@
 // SimWorld: builds the parts of the sim world and runs their threads. The parts, one job each:
 //   lockstep_loop    the loop thread: board, twin and INA219 in lock step, frame timing, pacing
-//   host_guard       the host-silence guard on the loop's clock (and the byte-counting pty)
+//   host_guard       the host-silence guard on the loop's clock (and the byte-counting port)
+//   lockstep_link    lock-step mode: the host's waits run the loop (link::LinkDriver)
 //   experimenter     carrying the robot back to a pose (on request, auto recenter)
 //   fault_injector   the fault plan (sim_faults.h) acting on board, pty, twin and camera
 //   vision_pipeline  virtual camera + tracker, inline or on the vision thread
@@ -8,7 +9,8 @@
 //   virtual_clock    board time for every thread
 //   sim_stats        the loop's counters, what it publishes (counters, LED pose), SimStats
 //
-// Threads: the constructor, start(), stop(), on_frame(), twin() and board() on the owner's
+// Threads: in lock-step mode all of it on the owner's thread (there is no loop or vision thread).
+// Otherwise: the constructor, start(), stop(), on_frame(), twin() and board() on the owner's
 // thread; the loop thread (and the vision thread) run from start() to stop(); the rest of the
 // API from any thread. The state kept here: stop_req (atomic; set by stop() and by a failure
 // on the loop or vision thread), the first error (written once, then only read: no lock),
@@ -27,6 +29,7 @@
 #include "simworld/experimenter.h"
 #include "simworld/fault_injector.h"
 #include "simworld/host_guard.h"
+#include "simworld/lockstep_link.h"
 #include "simworld/lockstep_loop.h"
 #include "simworld/pose_queue.h"
 #include "simworld/sim_stats.h"
@@ -113,17 +116,24 @@ struct SimWorld::Impl {
     explicit Impl(const SimWorldOptions& o)
         : opt(o),
           arena(load_arena_or_default(o.arena_file)),
-          transport(std::make_shared<CountingTransport>(std::make_shared<emu::PseudoTerminal>(o.pty_symlink))),
+          transport(std::make_shared<CountingTransport>(o.lockstep ? WirePort::make_wire(0)
+                                                                   : WirePort::make_pty(o.pty_symlink))),
           board(std::make_unique<emu::EmulatedBoard>(board_options(o), transport)),
           twin(std::make_unique<twin::Twin>(twin_options(o))),
           poses(clock, o.camera.enabled, o.max_queued_poses),
           experimenter(opt, arena, *board, *twin),
           faults(opt, *board, *twin, *transport, poses),
-          guard(o.guard_ms, o.guard_wait_s, *transport, stop_req) {
+          guard(o.lockstep ? 0.0 : o.guard_ms, o.guard_wait_s, *transport, stop_req) {
         check_timestep(o.timestep_s);
+        if (o.lockstep && o.realtime)
+            throw std::invalid_argument("SimWorldOptions: lockstep and realtime exclude each other");
         if (o.camera.enabled)
-            vision = std::make_unique<VisionPipeline>(arena, o.camera, o.seed, o.vision_thread, poses,
+            vision = std::make_unique<VisionPipeline>(arena, o.camera, o.seed, o.vision_thread && !o.lockstep, poses,
                                                       [this](const std::string& why) { fail(why); });
+        if (o.lockstep) {
+            link = std::make_unique<LockstepLink>(clock, *transport, [this] { return step_lockstep(); });
+            poses.drive_with(link.get());
+        }
         loop = std::make_unique<LockstepLoop>(opt, *board, *twin, guard, experimenter, faults, vision.get(), poses,
                                               clock, report, stop_req);
     }
@@ -134,6 +144,19 @@ struct SimWorld::Impl {
         stop_req.store(true);
         if (vision) vision->halt();
         poses.close();
+    }
+
+    // Lock-step: one step on the host's thread; false once the world stopped or failed.
+    bool step_lockstep() {
+        if (!started || stop_req.load()) return false;
+        try {
+            loop->step();
+        } catch (const std::exception& e) {
+            fail(e.what());
+            loop->publish_stats();
+            return false;
+        }
+        return true;
     }
 
     void run_loop() {
@@ -159,6 +182,7 @@ struct SimWorld::Impl {
     HostSilenceGuard guard;
     std::unique_ptr<VisionPipeline> vision;  // null: camera off
     std::unique_ptr<LockstepLoop> loop;
+    std::unique_ptr<LockstepLink> link;  // lock-step mode only
     std::thread loop_thread;
     FirstError error;
     bool started = false;
@@ -181,18 +205,29 @@ void SimWorld::start() {
     w.started = true;
     w.wall0 = Clock::now();
     if (w.vision) w.vision->start();
+    if (w.link) {
+        w.loop->begin();
+        return;
+    }
     w.loop_thread = std::thread([&w] { w.run_loop(); });
 }
 
 void SimWorld::stop() {
     auto& w = *impl_;
+    const bool was_running = running();
     w.stop_req.store(true);
     if (w.loop_thread.joinable()) w.loop_thread.join();
+    else if (w.link && was_running) w.loop->publish_stats();
     if (w.vision) w.vision->join();  // the frames already queued are still processed
     w.poses.close();
 }
 
-bool SimWorld::running() const { return impl_->loop_thread.joinable() && !impl_->stop_req.load(); }
+bool SimWorld::running() const {
+    const bool on = impl_->link ? impl_->started : impl_->loop_thread.joinable();
+    return on && !impl_->stop_req.load();
+}
+
+link::LinkDriver* SimWorld::link_driver() { return impl_->link.get(); }
 
 std::string SimWorld::error() const { return impl_->error.get(); }
 
@@ -202,6 +237,11 @@ vision::PoseStream& SimWorld::poses() { return impl_->poses; }
 double SimWorld::time_s() const { return impl_->clock.now_s(); }
 
 bool SimWorld::wait_until(double t_s, double wall_timeout_s) const {
+    if (impl_->link) {
+        if (!running()) return impl_->clock.now_s() >= t_s;
+        impl_->link->run_until(t_s, {});
+        return impl_->clock.now_s() >= t_s;
+    }
     const auto t0 = Clock::now();
     while (impl_->clock.now_s() < t_s) {
         if (!running() || seconds_since(t0) > wall_timeout_s) return false;

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "link/link_driver.h"
 #include "link/port_list.h"
 #include "simworld/sim_faults.h"
 #include "twin/twin.h"
@@ -81,6 +82,14 @@ struct SimWorldOptions {
     double recenter_margin_mm = 150;
     bool recenter_every_trial = false;
     bool realtime = false;
+    // Lock-step: no loop thread and no pty. The world advances only while the host waits, on
+    // the host's thread: the host's link client drives it through link_driver() (its timeouts
+    // in virtual time), and poses().next() and wait_until() run it too. The board's port is an
+    // in-process wire at the line rate (port_path() names it for the driver); the host-silence
+    // guard is off (a host cannot fall behind a world that waits for it) and the vision runs
+    // inline. A session is then the same for a seed on a quiet or a loaded machine.
+    // Not with realtime.
+    bool lockstep = false;
     unsigned seed = 1;      // camera noise, INA219 noise, twin variation
     double guard_ms = 300;  // host-silence guard (0 = off)
     double guard_wait_s = 1.0;
@@ -166,9 +175,11 @@ public:
     // An exception thrown in the loop (e.g. a diverging simulation) stops the world; its text.
     std::string error() const;
 
-    // pty slave path: gl::link::ClientOptions::port. A replug fault changes it; empty while
-    // the cable is out.
+    // pty slave path (lock-step: the wire's name): gl::link::ClientOptions::port. A replug fault
+    // changes it; empty while the cable is out.
     std::string port_path() const;
+    // Lock-step mode: gl::link::ClientOptions::driver for a client on port_path(); null otherwise.
+    link::LinkDriver* link_driver();
     // The board's port as gl::link::list_ports() would list a real one (path, USB VID/PID,
     // serial number, board name): one entry, none while the cable is out. A host finds the
     // board again after a replug by VID/PID and serial number in this list.
@@ -177,7 +188,7 @@ public:
     double time_s() const;        // virtual (board) time since start()
     // Blocks until time_s() >= t_s (true) or the world stops / wall_timeout_s passes (false).
     // Note: while the host is silent, the guard throttles the clock; use this with the host
-    // keepalive on, or expect the crawl.
+    // keepalive on, or expect the crawl. Lock-step: runs the world to t_s (no wall timeout).
     bool wait_until(double t_s, double wall_timeout_s = 60) const;
 
     // Puts the robot back at a pose (the experimenter carrying it back). Thread-safe: done by

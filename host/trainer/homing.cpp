@@ -99,7 +99,9 @@ RobotPose HomingWalk::locate(double timeout_s) {
 RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, HomingResult& r) {
     if (steer_) steer_(step.left_pct, step.right_pct);
     robot_.label(TrialLabel{0, 0, 0, 0, step.direction});
-    robot_.hold_start_pose(0.2);
+    // Half a second, the trial's settle: at 0.2 s the body is still moving from the last walk,
+    // and the pose located below would bend the leg's chord (and the heading taken from it).
+    robot_.hold_start_pose(0.5);
     robot_.set_gait(gait_);
     const RobotPose p0 = locate();
     robot_.start_trial(step.cycles, step.direction);

@@ -12,6 +12,7 @@
 #include "emu_process.h"
 #include "link/client.h"
 #include "rig/link_trial_robot.h"
+#include "trainer/session_clock.h"
 
 namespace gl::rig_test {
 
@@ -23,9 +24,20 @@ inline link::ClientOptions emu_client_options(emu_test::EmuProcess& emu) {
     return o;
 }
 
+// The steady clock's seconds with waits that pass at once: the robot does not settle.
+class NoSettleClock final : public trainer::Clock {
+public:
+    double now_s() override { return steady_.now_s(); }
+    void sleep_s(double) override {}
+
+private:
+    trainer::SteadyClock steady_;
+};
+
 inline rig::LinkTrialRobotOptions no_settling() {
+    static NoSettleClock clock;
     rig::LinkTrialRobotOptions ro;
-    ro.sleep = [](double) {};
+    ro.clock = &clock;
     return ro;
 }
 

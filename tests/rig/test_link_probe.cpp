@@ -61,9 +61,7 @@ TEST_CASE("link probe: a board that comes back under another port is found by it
     o.hello_timeout = 2000ms;
     link::Client client(o);
     client.connect();
-    rig::LinkTrialRobotOptions ro;
-    ro.sleep = [](double) {};
-    rig::LinkTrialRobot robot(client, default_robot_config(), ro);
+    rig::LinkTrialRobot robot(client, default_robot_config(), rig_test::no_settling());
     robot.upload_robot();
     rig::LinkProbeOptions po;
     po.list_ports = [&] { return ports; };

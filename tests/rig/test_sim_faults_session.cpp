@@ -30,24 +30,18 @@ repeats = 2
 )";
 }  // namespace
 
-// Skipped by default (run it with `test_rig --no-skip`): it failed in about two runs of five on
-// this 2-core machine, alone as well as beside other tests, because the session's link client
-// still waits on the wall clock while the world runs in virtual time (the replug's reconnect
-// alone spends ~16 s of wall time). Lock-step time (issue 13) makes it deterministic; until
-// then each fault's pause is tested in tests/trainer/test_fault_supervisor.cpp and
-// tests/simworld/test_sim_faults.cpp.
-TEST_CASE("train: the twin's replug, camera loss, reset and low battery pause and resume, nothing spoiled is scored" *
-          doctest::skip()) {
+// The session runs in lock-step virtual time (the link client's timeouts are the world's), so
+// the faults fall on the same moments of the session however loaded the machine is.
+TEST_CASE("train: the twin's replug, camera loss, reset and low battery pause and resume, nothing spoiled is scored") {
     fs::path dir = fs::temp_directory_path() / ("gaitlab-rig-simfaults-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir / "s.toml") << kSession;
     const fs::path out = dir / "s";
-    // A 2000 mAh pack at 71 % is near the charge where the gallop's sag trips the firmware.
-    auto r =
-        run({"train", "--config", (dir / "s.toml").string(), "--out", out.string(), "--no-report", "--sim-fault",
-             "replug_at=[15]", "--sim-fault", "camera_gone_at=[40]", "--sim-fault", "camera_gone_s=6", "--sim-fault",
-             "reset_at=[70]", "--sim-fault", "battery_mah=2000", "--sim-fault", "battery_soc=0.71"});
+    // A 2000 mAh pack at 50 % is near the charge where the gallop's sag trips the firmware.
+    auto r = run({"train", "--config", (dir / "s.toml").string(), "--out", out.string(), "--no-report", "--sim-fault",
+                  "replug_at=[15]", "--sim-fault", "camera_gone_at=[40]", "--sim-fault", "camera_gone_s=6",
+                  "--sim-fault", "reset_at=[70]", "--sim-fault", "battery_mah=2000", "--sim-fault", "battery_soc=0.5"});
     INFO(r.out.substr(r.out.size() > 4000 ? r.out.size() - 4000 : 0));
     INFO(r.err);
     REQUIRE(r.code == 0);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "rig/link_trial_robot.h"
+#include "rig/sim_clock.h"
 #include "sim_test_util.h"
 #include "trainer/homing.h"
 
@@ -29,8 +30,9 @@ TEST_CASE("homing in the twin: from each arena corner into the start zone") {
         simworld::SimWorld w(o);
         w.start();
         auto client = connect(w);
+        rig::SimClock clock(w);
         rig::LinkTrialRobotOptions ro;
-        ro.sleep = [&w](double s) { w.wait_until(w.time_s() + s); };
+        ro.clock = &clock;
         ro.keepalive_always = true;
         rig::LinkTrialRobot robot(*client, o.robot, ro);
         robot.upload_robot();

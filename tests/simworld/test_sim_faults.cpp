@@ -313,6 +313,7 @@ TEST_CASE("replug: the port goes away and comes back under another path, found a
     c.reset();
     link::ClientOptions co;
     co.port = found->path;
+    co.driver = w.link_driver();
     co.keepalive_period = 10ms;
     link::Client c2(co);
     const proto::HelloBody h = c2.connect();

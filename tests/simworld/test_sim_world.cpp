@@ -5,6 +5,7 @@
 #include <cmath>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/firmware.h"
@@ -23,7 +24,7 @@ double wall_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 TEST_CASE("the pty speaks HELLO to gl::link::Client (the real firmware on the board)") {
-    const simworld::SimWorldOptions o = fast_options(false);
+    const simworld::SimWorldOptions o = fast_options(false, false);
     simworld::SimWorld w(o);
     w.start();
     auto c = connect(w);
@@ -156,7 +157,7 @@ TEST_CASE("a standing robot gives a still track") {
 }
 
 TEST_CASE("the silence guard: a host that stops talking mid-trial triggers the firmware failsafe") {
-    simworld::SimWorld w(fast_options(false));
+    simworld::SimWorld w(fast_options(false, false));
     w.start();
     auto c = connect(w);
     c->set_gait(gl::proto::paper_active_gait_wire());
@@ -177,7 +178,7 @@ TEST_CASE("the silence guard: a host that stops talking mid-trial triggers the f
 }
 
 TEST_CASE("the silence guard holds the board back while the host is alive but slow") {
-    simworld::SimWorld w(fast_options(false));
+    simworld::SimWorld w(fast_options(false, false));
     w.start();
     auto c = connect(w);
     c->set_gait(gl::proto::paper_active_gait_wire());
@@ -192,6 +193,66 @@ TEST_CASE("the silence guard holds the board back while the host is alive but sl
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::completed));
     CHECK(w.stats().guard_waits >= 3);
     CHECK(w.stats().guard_timeouts == 0);
+}
+
+TEST_CASE("lock-step: a host silent after START_TRIAL sees the failsafe 500 ms of virtual time later, every time") {
+    auto failsafe_run = [] {
+        simworld::SimWorld w(fast_options(false));
+        w.start();
+        auto c = connect(w);
+        c->set_gait(gl::proto::paper_active_gait_wire());
+        c->start_trial(7, 1);  // no keepalive: after START_TRIAL's ACK the host says nothing
+        const double t_ack = w.time_s();
+        auto done = c->wait_trial_done(10s);  // virtual time: the world runs while the host waits
+        REQUIRE(done);
+        CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::failsafe));
+        // The board's 500 ms count from the START_TRIAL frame, which reached it before its ACK
+        // left (the ACK's 8 bytes take ~0.7 ms at 115200 baud).
+        CHECK(uint32_t(done->duration_ms) >= 500);
+        CHECK(uint32_t(done->duration_ms) <= 510);
+        CHECK(w.time_s() - t_ack >= 0.49);
+        CHECK(w.stats().guard_waits == 0);  // no guard: the world never ran ahead of the host
+        return std::make_pair(uint32_t(done->duration_ms), int64_t(done->energy_uj));
+    };
+    const auto a = failsafe_run(), b = failsafe_run();
+    MESSAGE("failsafe after ", a.first, " ms, ", a.second, " uJ");
+    CHECK(a == b);
+}
+
+TEST_CASE("lock-step: two worlds with one seed give the same trial, frame for frame") {
+    auto trial = [] {
+        simworld::SimWorldOptions o = fast_options(true);
+        simworld::SimWorld w(o);
+        w.start();
+        auto c = connect(w, 150);
+        c->hold_pose(standing(o.robot));
+        REQUIRE(w.wait_until(w.time_s() + 0.5));
+        c->set_gait(gl::proto::paper_active_gait_wire());
+        c->set_keepalive(true);
+        w.poses().flush();
+        c->start_trial(3, 1);
+        std::vector<vision::PoseSample> track;
+        vision::PoseSample s;
+        while (track.size() < 60 && w.poses().next(s, 1.0)) track.push_back(s);
+        auto done = c->wait_trial_done(10s);
+        REQUIRE(done);
+        CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::completed));
+        return std::make_pair(track, *done);
+    };
+    const auto a = trial(), b = trial();
+    REQUIRE(a.first.size() == 60);
+    REQUIRE(b.first.size() == 60);
+    for (size_t i = 0; i < a.first.size(); ++i) {
+        CAPTURE(i);
+        CHECK(a.first[i].t_s == b.first[i].t_s);
+        CHECK(a.first[i].valid == b.first[i].valid);
+        CHECK(a.first[i].x_mm == b.first[i].x_mm);
+        CHECK(a.first[i].y_mm == b.first[i].y_mm);
+    }
+    CHECK(a.first.back().x_mm - a.first.front().x_mm > 20);  // it walked
+    CHECK(int64_t(a.second.energy_uj) == int64_t(b.second.energy_uj));
+    CHECK(uint32_t(a.second.duration_ms) == uint32_t(b.second.duration_ms));
+    CHECK(uint32_t(a.second.samples) == uint32_t(b.second.samples));
 }
 
 TEST_CASE("PoseStream: timeouts in virtual time, no deadlock after stop") {
@@ -211,7 +272,7 @@ TEST_CASE("PoseStream: timeouts in virtual time, no deadlock after stop") {
         CHECK(wall_since(wall0) < 0.5);
     }
     SUBCASE("camera on: a sample per frame; after flush only frames taken later; stop ends the stream") {
-        simworld::SimWorldOptions o = fast_options(true);
+        simworld::SimWorldOptions o = fast_options(true, false);  // stopped by another thread
         o.guard_ms = 0;
         simworld::SimWorld w(o);
         w.start();
@@ -227,7 +288,7 @@ TEST_CASE("PoseStream: timeouts in virtual time, no deadlock after stop") {
         for (int i = 0; i < 10; ++i) got += w.poses().next(s, 0.01) ? 1 : 0;
         CHECK(got >= 2);
         std::thread stopper([&] {
-            std::this_thread::sleep_for(50ms);
+            while (w.time_s() < tf + 1.0) std::this_thread::yield();
             w.stop();
         });
         const auto wall0 = std::chrono::steady_clock::now();
@@ -240,7 +301,7 @@ TEST_CASE("PoseStream: timeouts in virtual time, no deadlock after stop") {
 
 TEST_CASE("the vision thread gives exactly the samples of the inline pipeline (same seed)") {
     auto run = [](bool thread) {
-        simworld::SimWorldOptions o = fast_options(true);
+        simworld::SimWorldOptions o = fast_options(true, false);  // lock-step runs the vision inline
         o.guard_ms = 0;
         o.vision_thread = thread;
         o.start_heading_rad = 0.3;
