@@ -1,6 +1,7 @@
 // gaitlab train: an unattended GA session (spec §6-7) against a board + webcam or the sim world.
 // Every trial is journaled (DIR/journal.sqlite) as it completes; --resume DIR continues a
-// killed session exactly where it stopped, with the rig it was started with (the robot,
+// killed session exactly where it stopped (a killed lock-step sim session by replay: see
+// killed_lockstep_sim), with the rig it was started with (the robot,
 // arena and intrinsics files, the board: rig/rig_setup.h); faults pause the session
 // (trainer/fault_supervisor.h), DIR/status.json says what it does, `gaitlab pause DIR` and
 // friends act on it (cmd_pause.cpp); DIR/trials.csv and DIR/report.html are written at
@@ -41,6 +42,54 @@ struct TrainArgs {
     std::vector<std::string> sim_faults;  // --sim-fault KEY=VALUE
 };
 
+// Resuming a killed sim session by replay. The lock-step sim world is a function of the seed and
+// of what the host did, but its state at the kill (the robot's pose, the pack, the board, every
+// noise stream) is not in the journal, so a session continued in a fresh world would measure
+// its remaining trials from another state. A lock-step sim session whose last run was killed
+// (its last session_start has no session_end) is therefore run again from its start, in a new
+// journal; the killed run's journal is kept as DIR/journal.killed.sqlite until the replay has
+// reproduced each of its trials. A stopped or failed sim session, and a real robot's, resume
+// where they stopped.
+bool killed_lockstep_sim(const gl::trainer::Journal& j, const gl::rig::RigSpec& rig) {
+    if (rig.robot != "sim" || rig.realtime) return false;
+    const auto starts = j.events("session_start"), ends = j.events("session_end");
+    return !starts.empty() && (ends.empty() || ends.back().id < starts.back().id);
+}
+
+std::string killed_journal_path(const std::string& dir) {
+    return (std::filesystem::path(dir) / "journal.killed.sqlite").string();
+}
+
+// Moves the killed run's journal aside (its WAL, already checkpointed by the close, too) and
+// opens a new one with the same session text.
+void start_replay(std::optional<gl::trainer::SessionDir>& sd) {
+    namespace fs = std::filesystem;
+    const std::string dir = sd->dir, text = sd->journal.session_text(), source = sd->journal.session_source();
+    sd.reset();
+    const std::string jp = gl::trainer::journal_path(dir), kept = killed_journal_path(dir);
+    for (const char* ext : {"", "-wal", "-shm"}) {
+        fs::remove(kept + ext);
+        if (fs::exists(jp + ext)) fs::rename(jp + ext, kept + ext);
+    }
+    fs::remove(gl::trainer::trials_csv_path(dir));
+    sd.emplace(gl::trainer::create_session_dir_from_text(dir, text, source));
+}
+
+// The first trial of `before` the replay did not reproduce (its index), or -1. Wall times aside.
+long first_difference(const std::vector<gl::trainer::JournalTrial>& before,
+                      const std::vector<gl::trainer::JournalTrial>& after) {
+    for (size_t i = 0; i < before.size(); ++i) {
+        if (i >= after.size()) return static_cast<long>(i);
+        const auto &a = before[i], &b = after[i];
+        const bool same = a.label.generation == b.label.generation && a.label.gait == b.label.gait &&
+                          a.label.repeat == b.label.repeat && a.valid == b.valid && a.reason == b.reason &&
+                          a.d_mm == b.d_mm && a.v_mm_s == b.v_mm_s && a.lpath_mm == b.lpath_mm && a.w_mj == b.w_mj &&
+                          a.score == b.score && a.end_reason == b.end_reason && a.telemetry == b.telemetry;
+        if (!same) return static_cast<long>(i);
+    }
+    return -1;
+}
+
 gl::trainer::SessionRunner* g_runner = nullptr;
 extern "C" void on_sigint(int) {
     if (g_runner) g_runner->request_stop();
@@ -73,6 +122,7 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         }
         std::optional<gl::trainer::SessionDir> sd;
         std::optional<nlohmann::json> journaled_setup;
+        std::optional<std::vector<gl::trainer::JournalTrial>> replayed;  // the killed run's trials
         if (!a->resume.empty()) {
             if (a->seed || a->generations || !a->config.empty())
                 throw std::invalid_argument(
@@ -88,6 +138,14 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
                 if (a->sim_faults.empty() && setup->contains("sim_fault_args"))
                     a->sim_faults = (*setup)["sim_fault_args"].get<std::vector<std::string>>();
                 journaled_setup = setup;
+            }
+            if (killed_lockstep_sim(sd->journal, a->rig)) {
+                replayed = sd->journal.trials();
+                start_replay(sd);
+                std::printf(
+                    "resume: the sim session was killed; replaying it from its start in lock-step time "
+                    "(%zu journaled trials to reproduce; the killed run's journal: %s)\n",
+                    replayed->size(), killed_journal_path(sd->dir).c_str());
             }
         } else {
             if (std::filesystem::exists(gl::trainer::journal_path(a->out)))
@@ -146,6 +204,17 @@ gl::cli::CommandRegistrar reg("train", [](CLI::App& app) {
         };
         gl::session::SessionRunResult res = gl::session::run_session(*sd, rig.robot(), rig.poses(), progress, ro);
         g_runner = nullptr;
+        if (replayed) {
+            const long diff = first_difference(*replayed, sd->journal.trials());
+            if (diff < 0) {
+                std::printf("replay: the killed run's %zu trials were reproduced exactly\n", replayed->size());
+                for (const char* ext : {"", "-wal", "-shm"})
+                    std::filesystem::remove(killed_journal_path(sd->dir) + ext);
+            } else {
+                std::printf("warning: the replay differs from the killed run at its trial %ld (kept in %s)\n", diff + 1,
+                            killed_journal_path(sd->dir).c_str());
+            }
+        }
         const gl::trainer::SessionSummary& sum = res.summary;
         std::printf("%s: %d gaits, %d valid trials (%d attempts this run); best gait %d, score %.6g\n",
                     sum.complete ? "session complete" : "session stopped (resume with --resume)", sum.gaits,

@@ -2,10 +2,15 @@
 // lock-step virtual time, so a seed gives the same trials.csv whether the machine is quiet or
 // both of its cores are busy with other work.
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -50,6 +55,39 @@ private:
     std::vector<std::thread> threads_;
 };
 
+// `gaitlab train ARGS` started in the background, its output to a file; SIGKILLed by kill().
+class Background {
+public:
+    Background(std::vector<std::string> args, const fs::path& log) {
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+        args.insert(args.begin(), GAITLAB_EXE);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        if (posix_spawn(&pid_, GAITLAB_EXE, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+        posix_spawn_file_actions_destroy(&fa);
+    }
+    ~Background() { kill(); }
+    bool started() const { return pid_ > 0; }
+    bool running() {
+        if (pid_ <= 0) return false;
+        if (::waitpid(pid_, nullptr, WNOHANG) == pid_) pid_ = -1;
+        return pid_ > 0;
+    }
+    void kill() {
+        if (pid_ <= 0) return;
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+        pid_ = -1;
+    }
+
+private:
+    pid_t pid_ = -1;
+};
+
 }  // namespace
 
 TEST_CASE("gaitlab train --robot sim: a seed gives a bit-identical trials.csv on a quiet and a loaded machine") {
@@ -78,5 +116,41 @@ TEST_CASE("gaitlab train --robot sim: a seed gives a bit-identical trials.csv on
     REQUIRE(std::count(a.begin(), a.end(), '\n') == 3);  // the header and two trials
     CHECK(a == b);
     CHECK(a != c);  // another seed: another world (camera noise, INA219 noise, GA draws)
+    fs::remove_all(dir);
+}
+
+TEST_CASE("gaitlab train --resume: a sim session killed with SIGKILL ends with the uninterrupted run's trials.csv") {
+    const fs::path dir = fs::temp_directory_path() / ("gaitlab-killresume-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "small.toml") << kSmallSession;
+    auto args = [&](const std::string& out) {
+        return std::vector<std::string>{
+            "train",  "--robot", "sim",   "--camera",           "sim",        "--config", (dir / "small.toml").string(),
+            "--seed", "7",       "--out", (dir / out).string(), "--no-report"};
+    };
+    const auto whole = run(args("whole"));
+    REQUIRE_MESSAGE(whole.code == 0, whole.err);
+
+    // Killed once its first trial is journaled (the progress line says so), before the second.
+    {
+        Background bg(args("killed"), dir / "killed.log");
+        REQUIRE(bg.started());
+        const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+        bool first = false;
+        while (!first && bg.running() && std::chrono::steady_clock::now() < end) {
+            first = read_file(dir / "killed.log").find("trials 1/2") != std::string::npos;
+            if (!first) std::this_thread::yield();
+        }
+        REQUIRE(first);
+        bg.kill();
+    }
+    REQUIRE_FALSE(fs::exists(dir / "killed" / "trials.csv"));  // written at the end only
+    const auto resumed = run({"train", "--resume", (dir / "killed").string(), "--no-report"});
+    REQUIRE_MESSAGE(resumed.code == 0, resumed.err);
+    CHECK(resumed.out.find("replaying it from its start") != std::string::npos);
+    CHECK(resumed.out.find("were reproduced exactly") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "killed" / "journal.killed.sqlite"));  // removed once reproduced
+    CHECK(read_file(dir / "killed" / "trials.csv") == read_file(dir / "whole" / "trials.csv"));
     fs::remove_all(dir);
 }
