@@ -1,7 +1,7 @@
 # One doctest executable per area: tests/<area>/*.cpp. Each area's CMakeLists.txt calls
 # gaitlab_add_suite(<area> [SERIAL] LIBS <libs...> [LABELS <labels...>]). SERIAL: ctest runs the
-# suite's tests one at a time with nothing beside them (sessions whose link client still times
-# out on the wall clock, which a second test on a 2-core machine can starve).
+# suite's tests one at a time with nothing beside them (for tests that a second one beside them
+# on a 2-core machine could starve; none needs it while every wait is in simulated time).
 include(doctest)
 add_library(gaitlab_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(gaitlab_doctest_main PUBLIC doctest::doctest)

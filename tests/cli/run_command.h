@@ -39,7 +39,9 @@ inline Result run(std::vector<std::string> args, const std::string& exe = GAITLA
     pollfd fds[2] = {{out[0], POLLIN, 0}, {err[0], POLLIN, 0}};
     int open_fds = 2;
     while (open_fds > 0) {
-        if (::poll(fds, 2, 60000) <= 0) break;
+        // No limit of its own: a session may print nothing for minutes of a loaded machine (a
+        // 600 s pause of virtual time); ctest's timeout bounds a program that hangs.
+        if (::poll(fds, 2, -1) < 0) break;
         for (int i = 0; i < 2; ++i) {
             if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP))) continue;
             char buf[4096];
