@@ -22,6 +22,7 @@ PACKAGES=(
   arduino-core-avr       # the real Arduino bootloaders the HIL suite flashes the simulated board through
   clang libclang-rt-14-dev  # libFuzzer target for the frame parser + command handler
   clang-tidy clang-format    # scripts/tidy.sh, scripts/format.sh
+  stress-ng              # CI: the hil and simworld suites again with both cores busy
 )
 
 missing=()

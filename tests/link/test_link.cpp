@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <pty.h>
 #include <termios.h>
 #include <unistd.h>
@@ -115,9 +116,11 @@ TEST_CASE("link: a board reset is seen and the link reconnects after the port co
         first_boot = c.connect().boot_counter;
         c.ping();
     }  // the board "loses power": the process dies, the pty disappears
-    std::this_thread::sleep_for(200ms);
-    CHECK_THROWS_AS(c.ping(), gl::link::LinkError);
+    // The client's reader sees the port hang up (wall clock: the port is another process's).
+    const auto give_up = std::chrono::steady_clock::now() + 5s;
+    while (c.connected() && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
     CHECK_FALSE(c.connected());
+    CHECK_THROWS_AS(c.ping(), gl::link::LinkError);
     Emu emu({"--symlink", link, "--eeprom", eeprom, "--reset-cause", "brown_out"});
     gl::proto::HelloBody h = c.reconnect();
     CHECK(uint16_t(h.boot_counter) == first_boot + 1);
@@ -164,11 +167,10 @@ TEST_CASE("link: a device speaking another major protocol version is refused pla
         uint8_t buf[256];
         fcntl(master, F_SETFL, O_NONBLOCK);
         while (!stop) {
+            pollfd p{master, POLLIN, 0};
+            if (::poll(&p, 1, 20) <= 0) continue;  // bounded, so that stop is seen
             ssize_t n = ::read(master, buf, sizeof buf);
-            if (n <= 0) {
-                std::this_thread::sleep_for(2ms);
-                continue;
-            }
+            if (n <= 0) continue;
             for (ssize_t i = 0; i < n; ++i) {
                 if (dec.push(buf[i], f) != gl::proto::FrameDecoder::Result::frame) continue;
                 if (f.type != gl::proto::kHelloRequest) continue;
@@ -218,11 +220,10 @@ TEST_CASE("link: on a protocol 1.1 device set_steering refuses plainly and limp(
         uint8_t buf[256];
         fcntl(master, F_SETFL, O_NONBLOCK);
         while (!stop) {
+            pollfd p{master, POLLIN, 0};
+            if (::poll(&p, 1, 20) <= 0) continue;  // bounded, so that stop is seen
             ssize_t n = ::read(master, buf, sizeof buf);
-            if (n <= 0) {
-                std::this_thread::sleep_for(2ms);
-                continue;
-            }
+            if (n <= 0) continue;
             for (ssize_t i = 0; i < n; ++i) {
                 if (dec.push(buf[i], f) != gl::proto::FrameDecoder::Result::frame) continue;
                 gl::proto::Frame r;
