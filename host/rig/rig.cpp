@@ -1,5 +1,6 @@
 #include "rig/rig.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -220,6 +221,11 @@ std::string Rig::stats() const {
         o << "sim: " << s.sim_time_s << " s virtual in " << s.wall_s << " s wall (x" << s.speedup << "), "
           << s.steps_per_s << " physics steps/s, " << s.frames << " frames (render " << s.render_ms << " ms, track "
           << s.track_ms << " ms per frame)";
+        // Where the wall time went: the world's parts, and the rest (the host: link, trainer,
+        // journal; in free-running mode also the loop's waits).
+        const double world_s = s.board_s + s.physics_s + s.vision_inline_s;
+        o << "; wall: firmware " << s.board_s << " s, physics " << s.physics_s << " s, vision inline "
+          << s.vision_inline_s << " s, rest " << std::max(0.0, s.wall_s - world_s) << " s";
         if (!s.faults.empty()) {
             o << "; faults:";
             for (const auto& e : s.faults) o << " " << simworld::fault_kind_name(e.kind) << "@" << e.t_s << "s";
