@@ -1,6 +1,7 @@
 // The sim world: `gaitlab train --robot sim --camera sim` as a real learning session.
 //
-//   host (gl::link::Client on port_path())  <-- pty -->  EmulatedBoard (the real gl::Firmware)
+//   host (gl::link::Client on port_path())  <-- pty, or the in-process wire in lock-step -->
+//        EmulatedBoard (the real gl::Firmware)
 //        servo pulses --> Twin (MuJoCo) --> current, bus voltage --> the board's INA219
 //        Twin LED --> VirtualCamera --> ArenaTracker (the real vision pipeline) --> poses()
 //
@@ -13,7 +14,10 @@
 // render + track runs on a second thread, pipelined behind the physics (bounded queue, frames in
 // order: the samples are the same as without the thread, for a given seed).
 //
-// Time: as fast as the CPU allows (realtime = false), with a host-silence guard: while no byte
+// Time, lock-step (SimWorldOptions::lockstep, what gaitlab train uses): no loop thread; the world
+// steps only while the host waits (link_driver(), poses().next(), wait_until()), on the host's
+// thread, so a seed gives the same session on a quiet or a loaded machine.
+// Time, free-running: as fast as the CPU allows (realtime = false), with a host-silence guard: while no byte
 // came from the host for `guard_ms` of board time, the loop waits (wall clock, up to
 // `guard_wait_s`) for host traffic; if none comes it moves on by another guard_ms and waits
 // again. So a live host that talks at least every guard_ms of wall time (use a short keepalive,
