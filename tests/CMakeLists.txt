@@ -1,7 +1,7 @@
 # One doctest executable per area: tests/<area>/*.cpp. Each area's CMakeLists.txt calls
 # gaitlab_add_suite(<area> [SERIAL] LIBS <libs...> [LABELS <labels...>]). SERIAL: ctest runs the
-# suite's tests one at a time with nothing beside them (for tests that a second one beside them
-# on a 2-core machine could starve; none needs it while every wait is in simulated time).
+# suite's tests one at a time with nothing beside them (tests that wait on the wall clock, which a
+# second test beside them on a 2-core machine can starve).
 include(doctest)
 add_library(gaitlab_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(gaitlab_doctest_main PUBLIC doctest::doctest)
