@@ -1,6 +1,7 @@
 // The sim world: `gaitlab train --robot sim --camera sim` as a real learning session.
 //
-//   host (gl::link::Client on port_path())  <-- pty -->  EmulatedBoard (the real gl::Firmware)
+//   host (gl::link::Client on port_path())  <-- pty, or the in-process wire in lock-step -->
+//        EmulatedBoard (the real gl::Firmware)
 //        servo pulses --> Twin (MuJoCo) --> current, bus voltage --> the board's INA219
 //        Twin LED --> VirtualCamera --> ArenaTracker (the real vision pipeline) --> poses()
 //
@@ -13,7 +14,10 @@
 // render + track runs on a second thread, pipelined behind the physics (bounded queue, frames in
 // order: the samples are the same as without the thread, for a given seed).
 //
-// Time: as fast as the CPU allows (realtime = false), with a host-silence guard: while no byte
+// Time, lock-step (SimWorldOptions::lockstep, what gaitlab train uses): no loop thread; the world
+// steps only while the host waits (link_driver(), poses().next(), wait_until()), on the host's
+// thread, so a seed gives the same session on a quiet or a loaded machine.
+// Time, free-running: as fast as the CPU allows (realtime = false), with a host-silence guard: while no byte
 // came from the host for `guard_ms` of board time, the loop waits (wall clock, up to
 // `guard_wait_s`) for host traffic; if none comes it moves on by another guard_ms and waits
 // again. So a live host that talks at least every guard_ms of wall time (use a short keepalive,
@@ -32,6 +36,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "link/link_driver.h"
 #include "link/port_list.h"
 #include "simworld/sim_faults.h"
 #include "twin/twin.h"
@@ -86,6 +91,14 @@ struct SimWorldOptions {
     double recenter_margin_mm = 150;
     bool recenter_every_trial = false;
     bool realtime = false;
+    // Lock-step: no loop thread and no pty. The world advances only while the host waits, on
+    // the host's thread: the host's link client drives it through link_driver() (its timeouts
+    // in virtual time), and poses().next() and wait_until() run it too. The board's port is an
+    // in-process wire at the line rate (port_path() names it for the driver); the host-silence
+    // guard is off (a host cannot fall behind a world that waits for it) and the vision runs
+    // inline. A session is then the same for a seed on a quiet or a loaded machine.
+    // Not with realtime.
+    bool lockstep = false;
     unsigned seed = 1;      // camera noise, INA219 noise, twin variation
     double guard_ms = 300;  // host-silence guard (0 = off)
     double guard_wait_s = 1.0;
@@ -171,9 +184,11 @@ public:
     // An exception thrown in the loop (e.g. a diverging simulation) stops the world; its text.
     std::string error() const;
 
-    // pty slave path: gl::link::ClientOptions::port. A replug fault changes it; empty while
-    // the cable is out.
+    // pty slave path (lock-step: the wire's name): gl::link::ClientOptions::port. A replug fault
+    // changes it; empty while the cable is out.
     std::string port_path() const;
+    // Lock-step mode: gl::link::ClientOptions::driver for a client on port_path(); null otherwise.
+    link::LinkDriver* link_driver();
     // The board's port as gl::link::list_ports() would list a real one (path, USB VID/PID,
     // serial number, board name): one entry, none while the cable is out. A host finds the
     // board again after a replug by VID/PID and serial number in this list.
@@ -182,7 +197,7 @@ public:
     double time_s() const;        // virtual (board) time since start()
     // Blocks until time_s() >= t_s (true) or the world stops / wall_timeout_s passes (false).
     // Note: while the host is silent, the guard throttles the clock; use this with the host
-    // keepalive on, or expect the crawl.
+    // keepalive on, or expect the crawl. Lock-step: runs the world to t_s (no wall timeout).
     bool wait_until(double t_s, double wall_timeout_s = 60) const;
 
     // Puts the robot back at a pose (the experimenter carrying it back). Thread-safe: done by
