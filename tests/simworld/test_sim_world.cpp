@@ -150,8 +150,10 @@ TEST_CASE("a standing robot gives a still track") {
         miny = std::min(miny, p.y_mm), maxy = std::max(maxy, p.y_mm);
     }
     MESSAGE("standing: x spread ", maxx - minx, " mm, y spread ", maxy - miny, " mm");
-    CHECK(maxx - minx < 1.0);
-    CHECK(maxy - miny < 1.0);
+    // The LED's look is drawn from the world's seed (SimCameraOptions::random_led_look): at
+    // 320 x 240 the tracker's noise over the drawn looks reaches ~1.5 mm peak to peak.
+    CHECK(maxx - minx < 1.5);
+    CHECK(maxy - miny < 1.5);
     CHECK(track.front().x_mm == doctest::Approx(o.start_x_mm).epsilon(0.05));
     CHECK(track.front().y_mm == doctest::Approx(o.start_y_mm).epsilon(0.05));
 }
