@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -139,13 +140,17 @@ TEST_CASE("the model adapts to an LED that dims slowly during the session") {
     auto tr = calibrated_tracker(arena, vc, {300, 200});
     int missed = 0;
     double first_contrast = 0;
-    // The battery sags: the LED loses 60 % of its light over 40 s.
+    // The battery sags: the LED loses 60 % of its light over 40 s, in steps of 1.5 % a second
+    // (a camera per step: building one renders the arena's background).
+    std::optional<VirtualCamera> cam;
     for (int k = 0; k < 1200; ++k) {
         const double t = k / 30.0;
-        vc.led_peak = 200 * (1 - 0.6 * t / 40);
-        VirtualCamera cam(arena, vc);
+        if (k % 30 == 0) {
+            vc.led_peak = 200 * (1 - 0.6 * t / 40);
+            cam.emplace(arena, vc);
+        }
         const cv::Point2d p = loop_path(t);
-        missed += !tr->process(cam.render(p.x, p.y, t), t).valid;
+        missed += !tr->process(cam->render(p.x, p.y, t), t).valid;
         if (k == 40) first_contrast = tr->led_tracker().model().contrast;
     }
     CHECK(missed == 0);
