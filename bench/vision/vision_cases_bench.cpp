@@ -161,35 +161,28 @@ Result run_case(const Case& c, int trace_frames) {
 
 std::vector<Case> cases() {
     std::vector<Case> v;
-    auto look = [](double sigma, double peak, double bloom = 0, double exposure = 0) {
-        LedLook l;
-        l.sigma_px = sigma;
-        l.peak = peak;
-        l.bloom_fraction = bloom;
-        l.exposure_s = exposure;
-        return l;
-    };
-    v.push_back({"sigma 1.0 peak 170", look(1.0, 170)});
-    v.push_back({"sigma 1.4 peak 170", look(1.4, 170)});
-    v.push_back({"sigma 2.0 peak 170", look(2.0, 170)});
-    v.push_back({"sigma 1.4 dim peak 45", look(1.4, 45)});
-    v.push_back({"sigma 2.4 saturated 600", look(2.4, 600)});
-    v.push_back({"sigma 4 saturated 600", look(4.0, 600)});
-    v.push_back({"sigma 6 peak 150", look(6.0, 150)});
-    v.push_back({"sigma 6 saturated 900", look(6.0, 900)});
-    v.push_back({"sigma 2.4 sat + bloom 0.15", look(2.4, 600, 0.15)});
-    v.push_back({"sigma 1.4 blur 400 mm/s 10 ms", look(1.4, 170, 0, 0.010), false, false, false, 400});
-    v.push_back({"sigma 2.4 sat blur 400 mm/s", look(2.4, 600, 0.1, 0.010), false, false, false, 400});
-    v.push_back({"tags inside, sigma 1.4", look(1.4, 170), true});
-    v.push_back({"tags inside, sigma 2.4 sat", look(2.4, 600), true});
-    v.push_back({"tags inside, sigma 4 sat", look(4.0, 600), true});
-    v.push_back({"static reflection, sigma 2.4 sat", look(2.4, 600), true, true});
-    v.push_back({"moving distractor, sigma 1.4", look(1.4, 170), false, false, true});
-    v.push_back({"moving distractor, sigma 2.4 sat", look(2.4, 600), true, true, true});
-    v.push_back({"hidden 3 s, tags inside + reflection", look(2.4, 600), true, true, false, 150, true});
-    v.push_back({"LED-like distractor, sigma 1.4", look(1.4, 170), false, false, true, 150, false, true});
-    v.push_back({"LED-like distractor, sigma 2.4 sat", look(2.4, 600), true, true, true, 150, false, true});
-    v.push_back({"LED-like distractor, blur 400 mm/s", look(1.4, 170, 0, 0.010), false, false, true, 400, false, true});
+    v.push_back({"sigma 1.0 peak 170", led_look(1.0, 170)});
+    v.push_back({"sigma 1.4 peak 170", led_look(1.4, 170)});
+    v.push_back({"sigma 2.0 peak 170", led_look(2.0, 170)});
+    v.push_back({"sigma 1.4 dim peak 45", led_look(1.4, 45)});
+    v.push_back({"sigma 2.4 saturated 600", led_look(2.4, 600)});
+    v.push_back({"sigma 4 saturated 600", led_look(4.0, 600)});
+    v.push_back({"sigma 6 peak 150", led_look(6.0, 150)});
+    v.push_back({"sigma 6 saturated 900", led_look(6.0, 900)});
+    v.push_back({"sigma 2.4 sat + bloom 0.15", led_look(2.4, 600, 0.15)});
+    v.push_back({"sigma 1.4 blur 400 mm/s 10 ms", led_look(1.4, 170, 0, 0.010), false, false, false, 400});
+    v.push_back({"sigma 2.4 sat blur 400 mm/s", led_look(2.4, 600, 0.1, 0.010), false, false, false, 400});
+    v.push_back({"tags inside, sigma 1.4", led_look(1.4, 170), true});
+    v.push_back({"tags inside, sigma 2.4 sat", led_look(2.4, 600), true});
+    v.push_back({"tags inside, sigma 4 sat", led_look(4.0, 600), true});
+    v.push_back({"static reflection, sigma 2.4 sat", led_look(2.4, 600), true, true});
+    v.push_back({"moving distractor, sigma 1.4", led_look(1.4, 170), false, false, true});
+    v.push_back({"moving distractor, sigma 2.4 sat", led_look(2.4, 600), true, true, true});
+    v.push_back({"hidden 3 s, tags inside + reflection", led_look(2.4, 600), true, true, false, 150, true});
+    v.push_back({"LED-like distractor, sigma 1.4", led_look(1.4, 170), false, false, true, 150, false, true});
+    v.push_back({"LED-like distractor, sigma 2.4 sat", led_look(2.4, 600), true, true, true, 150, false, true});
+    v.push_back(
+        {"LED-like distractor, blur 400 mm/s", led_look(1.4, 170, 0, 0.010), false, false, true, 400, false, true});
     for (unsigned seed = 1; seed <= 8; ++seed) {
         Case c{"sim world look, seed " + std::to_string(seed) + ", 320x240", {}, false, false, false, 150};
         c.width = 320;

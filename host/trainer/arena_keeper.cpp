@@ -182,16 +182,20 @@ int ArenaKeeper::prepare_trial(const Genes& genes, int gait, int preferred_direc
         } catch (const TrialFailure&) {
         }
     };
+    // The robot cannot walk (fallen): someone must help, once per trial.
+    auto fallen = [&](const std::string& reason) {
+        rescue(reason, true);
+        rescued = true;
+        relocate();
+        here.heading_known = false;
+    };
     // A homing walk that is stuck (against a wall, perhaps): a probe walk each way frees it or
-    // shows that the robot cannot walk (fallen): then someone must help.
+    // shows that the robot cannot walk.
     auto free_stuck = [&](const HomingResult& r) {
         relocate();
         here.heading_known = false;
         if (probe_heading(here) || rescued) return;
-        rescue("homing failed: " + r.reason + "; probe walks both ways did not move it", true);
-        rescued = true;
-        relocate();
-        here.heading_known = false;
+        fallen("homing failed: " + r.reason + "; probe walks both ways did not move it");
     };
     for (int round = 0; round < 10; ++round) {
         const auto m = models();
@@ -200,10 +204,7 @@ int ArenaKeeper::prepare_trial(const Genes& genes, int gait, int preferred_direc
         if (plan.kind == TrialPlan::Kind::probe) {
             if (probe_heading(here)) continue;
             if (rescued) break;
-            rescue("the robot does not move (probe walks both ways)", true);
-            rescued = true;
-            relocate();
-            here.heading_known = false;
+            fallen("the robot does not move (probe walks both ways)");
             continue;
         }
         if (plan.kind == TrialPlan::Kind::gait_probe) {

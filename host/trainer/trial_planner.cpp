@@ -113,7 +113,6 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, const Tr
     TrialPlan p;
     p.direction = preferred_direction < 0 ? -1 : 1;
     auto model = [&](int d) -> const TravelModel& { return models[d > 0 ? 0 : 1]; };
-    auto need = [&](int d) { return cycles * model(d).stride_mm * cfg.score_margin + cfg.slack_mm; };
     if (!pose.heading_known) {
         p.kind = TrialPlan::Kind::probe;
         return p;
@@ -135,7 +134,6 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, const Tr
         if (path_fits(guard, m, pose.x_mm, pose.y_mm, pose.heading_rad, d, cycles, cfg)) {
             p.kind = TrialPlan::Kind::go;
             p.direction = d;
-            p.need_mm = need(d);
             return p;
         }
     }
@@ -158,8 +156,7 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, const Tr
             if (room <= best_room) continue;
             best_room = room;
             p.direction = d;
-            p.need_mm = need(d);
-            p.fits = room >= p.need_mm;
+            p.fits = room >= cycles * m.stride_mm * cfg.score_margin + cfg.slack_mm;
             p.target.x_mm = pose.x_mm - back * std::cos(c);
             p.target.y_mm = pose.y_mm - back * std::sin(c);
             p.target.tol_x_mm = p.target.tol_y_mm = cfg.zone_tol_x_mm;
@@ -176,8 +173,8 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, const Tr
         const double lo_x = edge_mm(guard, m, cfg), hi_x = guard.arena.length_mm - lo_x;
         const double lo_y = lo_x, hi_y = guard.arena.width_mm - lo_y;
         const double tol_needed = cfg.min_heading_tol_rad + cfg.heading_sigma_rad + bend_uncertainty(m, cfg);
-        const std::vector<PathPoint> local = padded_path(scaled(m, cfg), 0, 0, 0, d, cycles, cfg);
         const auto paths = possible_paths(m, 0, 0, 0, d, cycles, tol_needed, cfg);
+        const std::vector<PathPoint>& local = paths.front();  // the model's own path
         const double chord = std::atan2(local.back().y_mm, local.back().x_mm);
         double reach = 0;
         for (const PathPoint& q : local) reach = std::max(reach, std::hypot(q.x_mm, q.y_mm));
@@ -236,7 +233,6 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, const Tr
     p.direction = best.direction;
     p.target = best.target;
     p.fits = best.free_mm >= 0;
-    p.need_mm = need(best.direction);
     // No spot fits every path the gait may take (too long, or too unpredictable): the one
     // that leaves the most room, reached roughly (the guard ends the trial in time).
     if (!p.fits) p.target.heading_tol_rad = std::max(p.target.heading_tol_rad, cfg.heading_tol_rad);

@@ -89,8 +89,7 @@ struct TrialPlan {
     Kind kind = Kind::go;
     int direction = 1;
     HomingTarget target;
-    bool fits = true;    // home: false when no start spot fits the whole path (the guard stops it)
-    double need_mm = 0;  // the predicted path's length plus the slack
+    bool fits = true;  // home: false when no start spot fits the whole path (the guard stops it)
 };
 
 // models[0]: forward, models[1]: backward (known = false: not walked yet).

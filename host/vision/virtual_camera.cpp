@@ -20,6 +20,15 @@ CameraPose VirtualCameraConfig::pose() const {
     return CameraPose::looking_down({look_at_mm[0], look_at_mm[1], 0}, distance_mm, tilt_deg, roll_deg);
 }
 
+LedLook led_look(double sigma_px, double peak, double bloom_fraction, double exposure_s) {
+    LedLook l;
+    l.sigma_px = sigma_px;
+    l.peak = peak;
+    l.bloom_fraction = bloom_fraction;
+    l.exposure_s = exposure_s;
+    return l;
+}
+
 LedLook random_led_look(unsigned seed, int width) {
     std::mt19937 rng(seed * 2654435761u + 0x1ed);
     std::uniform_real_distribution<double> u(0, 1);

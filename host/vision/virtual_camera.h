@@ -38,6 +38,9 @@ struct LedLook {
     double exposure_s = 0;
 };
 
+// A look from its figures (the halo's width left at its default).
+LedLook led_look(double sigma_px, double peak, double bloom_fraction = 0, double exposure_s = 0);
+
 // A plausible LED look drawn from `seed` for a camera `width` px wide: sigma 1-3 px at 640x480
 // (scaled with the width), peak 80-600 grey levels log-uniform (a clipped core above ~180),
 // blooming (5-15 %) half the time, exposure 0-10 ms.

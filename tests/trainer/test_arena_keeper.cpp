@@ -80,6 +80,15 @@ struct FakeAssistance : Assistance {
     }
 };
 
+// The keeper's options of the tests: the guard on, the trot as the homing gait, steering.
+ArenaKeeperOptions keeper_options() {
+    ArenaKeeperOptions o;
+    o.guard.enabled = true;
+    o.homing_gait = named_gait("trot");
+    o.homing.can_steer = true;
+    return o;
+}
+
 }  // namespace
 
 TEST_CASE("boundary guard: a trial that walks towards the wall is stopped at the margin and scored pro rata") {
@@ -133,10 +142,7 @@ TEST_CASE(
     bot.y = 200;
     bot.heading = 0;
     FakeAssistance help(bot);
-    ArenaKeeperOptions o;
-    o.guard.enabled = true;
-    o.homing_gait = named_gait("trot");
-    o.homing.can_steer = true;
+    const ArenaKeeperOptions o = keeper_options();
     ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
     const int dir = keeper.before_trial(named_gait("trot"), 1, 1);
     // The heading is unknown: a probe walk. The gait has not walked: a gait probe (3 cycles)
@@ -168,10 +174,7 @@ TEST_CASE(
     bot.y = 210;
     bot.reverse_others = true;
     FakeAssistance help(bot);
-    ArenaKeeperOptions o;
-    o.guard.enabled = true;
-    o.homing_gait = named_gait("trot");
-    o.homing.can_steer = true;
+    const ArenaKeeperOptions o = keeper_options();
     ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
     gl::config::TrialConfig tc;
     gl::config::FitnessConfig fc;

@@ -31,15 +31,6 @@ ArenaSpec tags_inside() {
     return a;
 }
 
-LedLook look(double sigma, double peak, double bloom = 0, double exposure = 0) {
-    LedLook l;
-    l.sigma_px = sigma;
-    l.peak = peak;
-    l.bloom_fraction = bloom;
-    l.exposure_s = exposure;
-    return l;
-}
-
 // A tracker calibrated from one noiseless frame of the scene (as calibrate-arena does), told
 // where the robot stands at the start.
 std::unique_ptr<ArenaTracker> calibrated_tracker(const ArenaSpec& arena, const VirtualCameraConfig& vc,
@@ -106,13 +97,13 @@ TEST_CASE("spots from sigma 1 to 6 px, dim, saturated or blooming track within 0
     struct Look {
         const char* name;
         LedLook look;
-    } looks[] = {{"sigma 1", look(1.0, 170)},
-                 {"sigma 1.4 dim", look(1.4, 45)},
-                 {"sigma 2.4 saturated", look(2.4, 600)},
-                 {"sigma 4 saturated", look(4.0, 600)},
-                 {"sigma 6", look(6.0, 150)},
-                 {"sigma 6 saturated", look(6.0, 900)},
-                 {"sigma 2.4 blooming", look(2.4, 600, 0.15)}};
+    } looks[] = {{"sigma 1", led_look(1.0, 170)},
+                 {"sigma 1.4 dim", led_look(1.4, 45)},
+                 {"sigma 2.4 saturated", led_look(2.4, 600)},
+                 {"sigma 4 saturated", led_look(4.0, 600)},
+                 {"sigma 6", led_look(6.0, 150)},
+                 {"sigma 6 saturated", led_look(6.0, 900)},
+                 {"sigma 2.4 blooming", led_look(2.4, 600, 0.15)}};
     for (const auto& l : looks) {
         INFO(l.name);
         VirtualCameraConfig vc;
@@ -136,7 +127,7 @@ TEST_CASE("spots from sigma 1 to 6 px, dim, saturated or blooming track within 0
 TEST_CASE("the model adapts to an LED that dims slowly during the session") {
     const ArenaSpec arena = ArenaSpec::default_arena();
     VirtualCameraConfig vc;
-    vc.set_led_look(look(1.6, 200));
+    vc.set_led_look(led_look(1.6, 200));
     auto tr = calibrated_tracker(arena, vc, {300, 200});
     int missed = 0;
     double first_contrast = 0;
@@ -161,7 +152,7 @@ TEST_CASE("the model adapts to an LED that dims slowly during the session") {
 TEST_CASE("tags inside the arena and a static reflection are never the LED, even while it is hidden") {
     const ArenaSpec arena = tags_inside();
     VirtualCameraConfig vc;
-    vc.set_led_look(look(2.4, 600));
+    vc.set_led_look(led_look(2.4, 600));
     // A glint as bright as the LED and of its size, on the floor where the robot passes.
     vc.extra_spots.push_back({false, 420, 130, 0, 2.4, 600});
     vc.led_hidden_s = {{3, 6}};
@@ -182,7 +173,7 @@ TEST_CASE("tags inside the arena and a static reflection are never the LED, even
 TEST_CASE("the first lock is the LED at the robot's start, not a brighter static spot") {
     const ArenaSpec arena = ArenaSpec::default_arena();
     VirtualCameraConfig vc;
-    vc.set_led_look(look(1.4, 120));
+    vc.set_led_look(led_look(1.4, 120));
     vc.extra_spots.push_back({false, 450, 300, 50, 1.6, 180});  // a brighter lamp glint
     VirtualCamera cam(arena, vc);
     auto tr = calibrated_tracker(arena, vc, {300, 200});
