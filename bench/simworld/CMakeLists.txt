@@ -9,3 +9,7 @@ set_target_properties(battery_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 add_executable(steer_bench steer_bench.cpp)
 target_link_libraries(steer_bench PRIVATE gaitlab_simworld gaitlab_link gaitlab_trainer gaitlab_config)
 set_target_properties(steer_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(homing_bench homing_bench.cpp)
+target_link_libraries(homing_bench PRIVATE gaitlab_simworld gaitlab_link gaitlab_trainer gaitlab_config gaitlab_rig)
+set_target_properties(homing_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

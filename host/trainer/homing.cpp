@@ -131,7 +131,10 @@ RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, Homin
     r.distance_mm += moved;
     p1.heading_known = before.heading_known;
     p1.heading_rad = before.heading_rad;
-    if (!learn) return p1;
+    if (!learn) {
+        if (on_leg_) on_leg_(step, before, p1);
+        return p1;
+    }
     if (step.kind == HomingStep::Kind::turn) {
         p1.heading_rad = wrap_pi(before.heading_rad + step.expected_turn_rad);
         // In cycles of a full-stride turn (a scaled-down one turns proportionally less).
@@ -152,6 +155,7 @@ RobotPose HomingWalk::leg(const RobotPose& before, const HomingStep& step, Homin
         if (step.left_pct == step.right_pct)
             params_.stride_mm_per_cycle = 0.5 * params_.stride_mm_per_cycle + 0.5 * moved / step.cycles;
     }
+    if (on_leg_) on_leg_(step, before, p1);
     return p1;
 }
 

@@ -93,6 +93,11 @@ public:
 
     const HomingParams& params() const { return params_; }
 
+    // Called after every leg (of a walk, a probe or a gait probe) with the step it ran and the
+    // poses before and after it: for traces and benchmarks.
+    using LegObserver = std::function<void(const HomingStep&, const RobotPose& before, const RobotPose& after)>;
+    void set_leg_observer(LegObserver f) { on_leg_ = std::move(f); }
+
 private:
     // One leg; returns the pose after it (heading re-estimated for a walk leg).
     RobotPose leg(const RobotPose& before, const HomingStep& step, HomingResult& result);
@@ -105,6 +110,7 @@ private:
     HomingParams params_;
     HomingBudget budget_;
     std::function<void(double, double)> steer_;
+    LegObserver on_leg_;
     // Turn-rate learning: the heading last measured by a walk leg, and the turn cycles
     // commanded since (signed: + counter-clockwise).
     bool measured_ = false;

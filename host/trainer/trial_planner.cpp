@@ -95,15 +95,14 @@ TravelModel nominal_travel(const Genes& g, const PlannerConfig& cfg) {
 
 bool path_fits(const BoundaryGuard& guard, const TravelModel& model, double x_mm, double y_mm, double heading_rad,
                int direction, int cycles, const PlannerConfig& cfg, double* free_mm) {
-    // A robot that starts inside the margin may walk out of it (the guard's start allowance).
-    const double start_border = border_distance_mm(guard.arena, x_mm, y_mm);
-    const double edge = std::max(0.0, edge_mm(guard, model, cfg) - guard.margin_mm +
-                                          std::min(guard.margin_mm, start_border - guard.start_allowance_mm));
+    // A robot that starts inside the margin of a side may walk out of it (the guard's start
+    // allowance); every predicted position keeps the slack and the sway from the guard's limits.
+    const GuardLimits limits = guard.limits(x_mm, y_mm);
+    const double edge = edge_mm(guard, model, cfg) - guard.margin_mm;
     const double tol = cfg.heading_sigma_rad + bend_uncertainty(model, cfg);
     double worst = INFINITY;
     for (const auto& p : possible_paths(model, x_mm, y_mm, heading_rad, direction, cycles, tol, cfg))
-        for (size_t k = 1; k < p.size(); ++k)
-            worst = std::min(worst, border_distance_mm(guard.arena, p[k].x_mm, p[k].y_mm) - edge);
+        for (size_t k = 1; k < p.size(); ++k) worst = std::min(worst, limits.inside_mm(p[k].x_mm, p[k].y_mm) - edge);
     if (free_mm) *free_mm = worst;
     return worst >= 0;
 }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <optional>
 #include "trainer/plain_number.h"
 #include "trainer/wall_time.h"
 
@@ -13,7 +14,7 @@ void TrialRunner::collect_track(const Genes& genes, TrialRecord& rec) {
     // Valid samples of the last non-motion window, oldest first.
     std::deque<vision::PoseSample> window;
     double t0 = NAN;
-    double start_border = NAN;  // border distance of the first valid sample (the boundary guard)
+    std::optional<GuardLimits> limits;  // the boundary guard's, from the first valid sample
     while (true) {
         if (!poses_.next(s, trial_.pose_timeout_s))
             throw TrialFailure("tracking lost: no pose sample for " + plain_number(trial_.pose_timeout_s, 3) + " s");
@@ -21,8 +22,8 @@ void TrialRunner::collect_track(const Genes& genes, TrialRecord& rec) {
         if (s.t_s - t0 > trial_s) break;  // 7T elapsed: this sample belongs after the trial
         rec.track.push_back(s);
         if (!s.valid) continue;
-        if (std::isnan(start_border)) start_border = border_distance_mm(boundary_.arena, s.x_mm, s.y_mm);
-        if (boundary_.tripped(s.x_mm, s.y_mm, start_border)) {
+        if (!limits) limits = boundary_.limits(s.x_mm, s.y_mm);
+        if (boundary_.tripped(s.x_mm, s.y_mm, *limits)) {
             rec.boundary = true;
             robot_.stop();
             break;

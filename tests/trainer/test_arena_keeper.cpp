@@ -130,6 +130,22 @@ TEST_CASE("boundary guard: a trial that walks towards the wall is stopped at the
     TrialRecord r3 = runner3.run(named_gait("trot"), {1, 1, 1, 1, -1});
     CHECK_FALSE(r3.boundary);
     CHECK(inside.x < 300);
+
+    // Starting inside the margin of one side relaxes that side only: the robot that starts
+    // 100 mm from x = 0 is stopped at the full margin of x = 600.
+    const GuardLimits lim = g.limits(100, 200);
+    CHECK(lim.x_lo == doctest::Approx(90));
+    CHECK(lim.x_hi == doctest::Approx(490));
+    CHECK(lim.y_lo == doctest::Approx(110));
+    CHECK(lim.y_hi == doctest::Approx(290));
+    WalkingRobot near_west;
+    near_west.x = 100;
+    near_west.stride_mm = 60;  // 7 cycles of 60 mm would reach x = 520
+    TrialRunner runner4(tc, fc, near_west, near_west);
+    runner4.set_boundary(g);
+    TrialRecord r4 = runner4.run(named_gait("trot"), {1, 1, 1, 1, 1});
+    CHECK(r4.boundary);
+    CHECK(near_west.x == doctest::Approx(490).epsilon(0.01));
 }
 
 TEST_CASE(
