@@ -2,7 +2,7 @@
      comes from TwinOptions and is documented in docs/twin.md. Units: m, kg, s, rad. -->
 <mujoco model="gaitlab_quadruped">
   <compiler angle="radian" inertiafromgeom="true"/>
-  <option timestep="0.001" gravity="0 0 -9.81" integrator="implicit" iterations="50" tolerance="1e-10"/>
+  <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler" iterations="50" tolerance="1e-10"/>
   <default>
     <geom contype="0" conaffinity="0" solref="0.005 1"/>
     <equality solref="0.002 1" solimp="0.99 0.999 0.0001"/>
