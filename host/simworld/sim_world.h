@@ -64,6 +64,10 @@ struct SimCameraOptions {
     // peak 80-600 grey levels (a clipped core above ~180), blooming in half the sessions,
     // exposure 0-10 ms (motion blur). false: the virtual camera's default small LED.
     bool random_led_look = true;
+    // With the vision inline (lock-step), the virtual camera draws the next frame's sensor noise
+    // on a worker thread while the physics runs (VirtualCameraConfig::noise_ahead): the same
+    // frames, most of the render cost off the world's thread.
+    bool noise_ahead = true;
 };
 
 struct SimWorldOptions {

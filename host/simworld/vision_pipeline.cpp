@@ -15,7 +15,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned seed) {
+vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned seed, bool threaded) {
     if (c.width < 64 || c.height < 48)
         throw std::invalid_argument("SimCameraOptions: width x height must be >= 64 x 48");
     if (!(c.fps > 0 && c.fps <= 1000)) throw std::invalid_argument("SimCameraOptions.fps must be in (0, 1000]");
@@ -26,6 +26,9 @@ vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned se
     vc.dropout_probability = c.dropout_probability;
     vc.seed = seed;
     if (c.random_led_look) vc.set_led_look(vision::random_led_look(seed, c.width));
+    // Inline, the next frame's noise is drawn on a second core while the physics runs; on the
+    // vision thread the physics already has the other core.
+    vc.noise_ahead = c.noise_ahead && !threaded;
     return vc;
 }
 
@@ -34,7 +37,7 @@ vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned se
 VisionPipeline::VisionPipeline(const vision::ArenaSpec& arena, const SimCameraOptions& camera, unsigned seed,
                                bool threaded, PoseQueue& poses, FailFn fail)
     : threaded_(threaded), poses_(poses), fail_(std::move(fail)) {
-    const vision::VirtualCameraConfig vc = camera_config(camera, seed);
+    const vision::VirtualCameraConfig vc = camera_config(camera, seed, threaded);
     camera_ = std::make_unique<vision::VirtualCamera>(arena, vc);
     vision::ArenaTrackerConfig tc;
     tc.intrinsics = vc.intrinsics;  // a calibrated camera (gaitlab calibrate-camera)

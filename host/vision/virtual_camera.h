@@ -3,7 +3,11 @@
 // spot at its height above the floor, sensor noise, lens distortion, optional reflections and
 // second bright spots, LED dropouts, and the ground truth of each frame. Deterministic for a
 // given seed. Used by the tests, the benchmark, `--camera sim` and the physics twin.
+// Threads: one caller at a time; with VirtualCameraConfig::noise_ahead the camera has its own
+// worker thread, which touches only its own generator and buffers (class Ahead in the .cpp).
 #pragma once
+#include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <random>
 #include <utility>
@@ -65,6 +69,11 @@ struct VirtualCameraConfig {
     double dropout_probability = 0;                       // LED hidden in a frame (occlusion by the robot, blink)
     std::vector<std::pair<double, double>> led_hidden_s;  // [from, to) windows with the LED hidden
     unsigned seed = 1;
+    // Draw each frame's random part (sensor noise, dropout) on a worker thread, one frame ahead,
+    // while the caller does other work between frames. It does not depend on the LED, so the
+    // frames are the same as without (bit for bit, for a seed); render() then only draws the
+    // spots and waits for the worker if it is not done yet.
+    bool noise_ahead = false;
 
     static Intrinsics default_intrinsics();  // 640x480, f = 800 px, moderate barrel distortion
     CameraPose pose() const;
@@ -82,6 +91,9 @@ struct RenderTruth {
 class VirtualCamera {
 public:
     VirtualCamera(const ArenaSpec& arena, const VirtualCameraConfig& cfg);
+    ~VirtualCamera();  // stops the noise_ahead worker
+    VirtualCamera(VirtualCamera&&);
+    VirtualCamera& operator=(VirtualCamera&&);
     // Renders one CV_8UC1 frame with the LED at (led_x_mm, led_y_mm, arena.led_height_mm).
     cv::Mat render(double led_x_mm, double led_y_mm, double t_s, RenderTruth* truth = nullptr);
     // The static scene (floor and tags) without LED or noise, as CV_32F.
@@ -92,17 +104,32 @@ public:
     const VirtualCameraConfig& config() const { return cfg_; }
     const CameraPose& pose() const { return pose_; }
 
+    // The random part of one frame, drawn in frame order from the seed: whether the LED drops
+    // out, the sensor noise (CV_32F) and the background with that noise as the sensor gives it
+    // (CV_8U), and the state the drawing thread's cv::theRNG() is left in.
+    struct FrameRandom {
+        bool dropped = false;
+        cv::Mat noise, base;
+        uint64_t cv_rng_state = 0;
+    };
+
 private:
-    static void add_spot(cv::Mat& img, cv::Point2d c, double sigma, double peak);
+    class Ahead;
+    // Adds the spot to work_ (which is the background outside dirty_) and its pixels to dirty_.
+    void add_spot(cv::Point2d c, double sigma, double peak);
     // The LED from a to b (a streak; a == b: a spot) with its halo.
-    void add_led(cv::Mat& img, cv::Point2d a, cv::Point2d b) const;
+    void add_led(cv::Point2d a, cv::Point2d b);
+    void draw_random(FrameRandom& r);  // the next frame's, from rng_
 
     ArenaSpec arena_;
     VirtualCameraConfig cfg_;
     CameraPose pose_;
     cv::Mat background_;
-    cv::Mat work_, noise_;
-    std::mt19937 rng_;
+    cv::Mat work_;                  // background_ + the spots of the frame being rendered
+    std::vector<cv::Rect> dirty_;   // where work_ differs from background_
+    std::mt19937 rng_;              // the frames' random parts (the worker's with noise_ahead)
+    FrameRandom random_;            // the current frame's
+    std::unique_ptr<Ahead> ahead_;  // noise_ahead: the worker drawing the next frame's
     double last_x_ = 0, last_y_ = 0, last_t_ = -1e300;
 };
 
