@@ -239,11 +239,14 @@ std::string Rig::stats() const {
         o << "sim: " << s.sim_time_s << " s virtual in " << s.wall_s << " s wall (x" << s.speedup << "), "
           << s.steps_per_s << " physics steps/s, " << s.frames << " frames (render " << s.render_ms << " ms, track "
           << s.track_ms << " ms per frame)";
-        // Where the wall time went: the world's parts, and the rest (the host: link, trainer,
-        // journal; in free-running mode also the loop's waits).
-        const double world_s = s.board_s + s.physics_s + s.vision_inline_s;
+        // Where the wall time went: the world's parts, the host's link work inside its waits
+        // (lock-step), and the rest (the host: trainer, GA, journal, the link outside its
+        // waits; in free-running mode also the loop's waits). Vision inline = render + track +
+        // handing the sample over. CPU: every thread (the camera's noise worker included).
+        const double world_s = s.board_s + s.physics_s + s.vision_inline_s + s.link_s;
         o << "; wall: firmware " << s.board_s << " s, physics " << s.physics_s << " s, vision inline "
-          << s.vision_inline_s << " s, rest " << std::max(0.0, s.wall_s - world_s) << " s";
+          << s.vision_inline_s << " s (render " << s.render_s << " s, track " << s.track_s << " s), link " << s.link_s
+          << " s, rest " << std::max(0.0, s.wall_s - world_s) << " s; cpu " << s.cpu_s << " s";
         if (!s.faults.empty()) {
             o << "; faults:";
             for (const auto& e : s.faults) o << " " << simworld::fault_kind_name(e.kind) << "@" << e.t_s << "s";

@@ -1,5 +1,6 @@
 #include "simworld/lockstep_link.h"
 
+#include <chrono>
 #include <stdexcept>
 
 #include "memory_transport.h"
@@ -16,13 +17,29 @@ bool LockstepLink::run_until(double deadline_s, const std::function<bool()>& don
         bool& b;
         ~Reset() { b = false; }
     } reset{running_};
+    using Clock = std::chrono::steady_clock;
+    auto t0 = Clock::now();
+    const auto spent = [&](Clock::time_point t1) { link_s_ += std::chrono::duration<double>(t1 - t0).count(); };
     for (;;) {
-        if (done && done()) return true;
-        if (clock_.now_s() >= deadline_s) return false;
+        if (done && done()) break;
+        if (clock_.now_s() >= deadline_s) {
+            spent(Clock::now());
+            return false;
+        }
         if (tick_) tick_(clock_.now_s());
-        if (!step_()) return done && done();
+        const auto t1 = Clock::now();
+        spent(t1);
+        const bool stepped = step_();
+        t0 = Clock::now();
+        if (!stepped) {
+            const bool ok = done && done();
+            spent(Clock::now());
+            return ok;
+        }
         deliver();
     }
+    spent(Clock::now());
+    return true;
 }
 
 void LockstepLink::deliver() {

@@ -28,6 +28,8 @@ public:
     void close() override;
     bool write(const uint8_t* p, size_t n) override;
     void on_tick(std::function<void(double now_s)> tick) override { tick_ = std::move(tick); }
+    // Wall seconds spent in run_until outside the world's steps (SimStats::link_s).
+    double link_s() const { return link_s_; }
 
 private:
     void deliver();  // after a step: the board's bytes to the host, or the loss of its port
@@ -42,6 +44,7 @@ private:
     LostFn lost_;
     std::function<void(double)> tick_;
     bool running_ = false;  // inside run_until (a callback must not run the world again)
+    double link_s_ = 0;
 };
 
 }  // namespace gl::simworld

@@ -49,6 +49,8 @@ SimStats sim_stats(const LoopStats& l, const VisionCounts& v, uint64_t dropped_p
     s.frames_per_s = wall_s > 0 ? v.frames / wall_s : 0;
     s.render_ms = v.frames ? 1000 * v.render_s / v.frames : 0;
     s.track_ms = v.frames ? 1000 * v.track_s / v.frames : 0;
+    s.render_s = v.render_s;
+    s.track_s = v.track_s;
     s.dropped_poses = dropped_poses;
     s.battery_swaps = l.battery_swaps;
     s.brownouts = l.brownouts;

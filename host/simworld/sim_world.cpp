@@ -14,8 +14,10 @@
 // thread; the loop thread (and the vision thread) run from start() to stop(); the rest of the
 // API from any thread. The state kept here: stop_req (atomic; set by stop() and by a failure
 // on the loop or vision thread), the first error (written once, then only read: no lock),
-// started and wall0 (set by start() before the threads exist).
+// started, wall0 and cpu0 (set by start() before the threads exist).
 #include "simworld/sim_world.h"
+
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -50,6 +52,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// User + system CPU time of the process, every thread.
+double process_cpu_s() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
 
 vision::ArenaSpec load_arena_or_default(const std::string& file) {
     if (!file.empty()) return vision::load_arena(file);
@@ -187,6 +196,7 @@ struct SimWorld::Impl {
     FirstError error;
     bool started = false;
     Clock::time_point wall0;
+    double cpu0 = 0;  // process_cpu_s() at start()
 };
 
 SimWorld::SimWorld(const SimWorldOptions& options) : opt_(options), impl_(std::make_unique<Impl>(options)) {}
@@ -204,6 +214,7 @@ void SimWorld::start() {
     w.poses.open();
     w.started = true;
     w.wall0 = Clock::now();
+    w.cpu0 = process_cpu_s();
     if (w.vision) w.vision->start();
     if (w.link) {
         w.loop->begin();
@@ -274,8 +285,11 @@ void SimWorld::on_frame(std::function<void(const FrameRecord&)> cb) {
 
 SimStats SimWorld::stats() const {
     const auto& w = *impl_;
-    return sim_stats(w.report.stats(), w.vision ? w.vision->counts() : VisionCounts{}, w.poses.dropped(),
-                     w.poses.reopen_times(), w.clock.now_s(), w.started ? seconds_since(w.wall0) : 0);
+    SimStats s = sim_stats(w.report.stats(), w.vision ? w.vision->counts() : VisionCounts{}, w.poses.dropped(),
+                           w.poses.reopen_times(), w.clock.now_s(), w.started ? seconds_since(w.wall0) : 0);
+    if (w.link) s.link_s = w.link->link_s();
+    if (w.started) s.cpu_s = process_cpu_s() - w.cpu0;
+    return s;
 }
 
 twin::Twin& SimWorld::twin() { return *impl_->twin; }

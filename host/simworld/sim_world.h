@@ -144,6 +144,8 @@ struct SimStats {
     double frames_per_s = 0;  // per wall second
     double render_ms = 0;     // per frame (mean)
     double track_ms = 0;      // per frame (mean)
+    double render_s = 0;      // render, summed over the frames (wall; vision inline: on the loop's thread)
+    double track_s = 0;       // track, summed over the frames
     // Where the loop thread's wall time went (seconds).
     double board_s = 0;           // emulated firmware + UART/pty
     double physics_s = 0;         // twin.step
@@ -151,6 +153,9 @@ struct SimStats {
     double vision_wait_s = 0;     // loop waiting for the vision thread (pipeline full)
     double guard_wait_s = 0;      // loop waiting for the host (silence guard)
     double pace_wait_s = 0;       // realtime pacing
+    double link_s = 0;            // lock-step: the host's link work inside its waits (bytes to the
+                                  // client, its keepalive, the wait conditions), between the steps
+    double cpu_s = 0;             // CPU time of the whole process (every thread) since start()
     uint64_t guard_waits = 0;     // times the guard waited
     uint64_t guard_timeouts = 0;  // ... and the host stayed silent for guard_wait_s
     uint64_t host_bytes = 0;      // bytes the host sent
