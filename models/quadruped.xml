@@ -2,7 +2,7 @@
      comes from TwinOptions and is documented in docs/twin.md. Units: m, kg, s, rad. -->
 <mujoco model="gaitlab_quadruped">
   <compiler angle="radian" inertiafromgeom="true"/>
-  <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler" iterations="50" tolerance="1e-10"/>
+  <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler" iterations="50" tolerance="1e-10" collision="predefined"/>
   <default>
     <geom contype="0" conaffinity="0" solref="0.005 1"/>
     <equality solref="0.002 1" solimp="0.99 0.999 0.0001"/>
@@ -18,8 +18,8 @@
       <site name="led" pos="0 0 0.01"/>
         <body name="leg_LF" pos="0.07 0.054 -0.014">
           <joint name="shaft_LF" type="hinge" axis="0 -1 0" stiffness="1" damping="0.01" limited="true" range="-0.5 0.5"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_LF_front" type="box" size="0.0114 0.0061 0.01425" pos="0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_LF_rear" type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
           <geom type="box" size="0.0289 0.001 0.006" pos="0 -0.0152 0.01425" mass="0.006"/>
           <body name="crank_LF_front" pos="0.0175 0 0" axisangle="0 -1 0 -0.808702404">
             <joint name="motor_LF_front" type="hinge" axis="0 -1 0" ref="-0.808702404" armature="0.0002" frictionloss="0.004"/>
@@ -43,8 +43,8 @@
         </body>
         <body name="leg_RF" pos="0.07 -0.054 -0.014">
           <joint name="shaft_RF" type="hinge" axis="0 -1 0" stiffness="1" damping="0.01" limited="true" range="-0.5 0.5"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_RF_front" type="box" size="0.0114 0.0061 0.01425" pos="0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_RF_rear" type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
           <geom type="box" size="0.0289 0.001 0.006" pos="0 0.0152 0.01425" mass="0.006"/>
           <body name="crank_RF_front" pos="0.0175 0 0" axisangle="0 -1 0 -0.808702404">
             <joint name="motor_RF_front" type="hinge" axis="0 -1 0" ref="-0.808702404" armature="0.0002" frictionloss="0.004"/>
@@ -72,8 +72,8 @@
         <geom name="back_servo" type="box" size="0.0203 0.0249 0.01245" pos="-0.0223 0 0.01445" mass="0.09" contype="2" conaffinity="1"/>
         <body name="leg_LH" pos="-0.07 0.054 -0.014">
           <joint name="shaft_LH" type="hinge" axis="0 -1 0" stiffness="1" damping="0.01" limited="true" range="-0.5 0.5"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_LH_front" type="box" size="0.0114 0.0061 0.01425" pos="0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_LH_rear" type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 -0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
           <geom type="box" size="0.0289 0.001 0.006" pos="0 -0.0152 0.01425" mass="0.006"/>
           <body name="crank_LH_front" pos="0.0175 0 0" axisangle="0 -1 0 -0.808702404">
             <joint name="motor_LH_front" type="hinge" axis="0 -1 0" ref="-0.808702404" armature="0.0002" frictionloss="0.004"/>
@@ -97,8 +97,8 @@
         </body>
         <body name="leg_RH" pos="-0.07 -0.054 -0.014">
           <joint name="shaft_RH" type="hinge" axis="0 -1 0" stiffness="1" damping="0.01" limited="true" range="-0.5 0.5"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
-          <geom type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_RH_front" type="box" size="0.0114 0.0061 0.01425" pos="0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
+          <geom name="servo_RH_rear" type="box" size="0.0114 0.0061 0.01425" pos="-0.0175 0.0071 0" mass="0.0134" contype="2" conaffinity="1"/>
           <geom type="box" size="0.0289 0.001 0.006" pos="0 0.0152 0.01425" mass="0.006"/>
           <body name="crank_RH_front" pos="0.0175 0 0" axisangle="0 -1 0 -0.808702404">
             <joint name="motor_RH_front" type="hinge" axis="0 -1 0" ref="-0.808702404" armature="0.0002" frictionloss="0.004"/>
@@ -123,6 +123,23 @@
       </body>
     </body>
   </worldbody>
+  <contact>
+    <pair geom1="floor" geom2="front_plate" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="rear_plate" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="back_servo" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_LH_front" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_LH_rear" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="foot_LH_geom" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_LF_front" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_LF_rear" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="foot_LF_geom" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_RH_front" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_RH_rear" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="foot_RH_geom" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_RF_front" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="servo_RF_rear" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="floor" geom2="foot_RF_geom" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" solref="0.005 1"/>
+  </contact>
   <equality>
     <connect name="closure_LH" body1="distal_LH_front" body2="distal_LH_rear" anchor="0.068 0 0"/>
     <connect name="closure_LF" body1="distal_LF_front" body2="distal_LF_rear" anchor="0.068 0 0"/>

@@ -67,16 +67,15 @@ struct PowerSupply {
     double shunt_ohm = 0.1;  // the INA219 breakout's R100 shunt
 };
 
-// Walls around the arena (off by default): four static boxes whose inner faces stand on the
-// arena border, x = 0 / length_mm and y = 0 / width_mm, colliding with the robot only. The sim
-// world (host/simworld) turns them on so a long session cannot walk the robot out of the arena.
-// They are invisible to the virtual camera (a clear fence).
+// Walls around the arena (off by default): four static planes on the arena border, x = 0 /
+// length_mm and y = 0 / width_mm, facing inwards, colliding with the robot only. For collisions
+// a plane is a half-space: to a robot inside the arena they are walls taller than the robot. The
+// sim world (host/simworld) turns them on so a long session cannot walk the robot out of the
+// arena. They are invisible to the virtual camera (a clear fence).
 struct ArenaWalls {
     bool enabled = false;
     double length_mm = 600.0;  // along x
     double width_mm = 400.0;   // along y
-    double height_mm = 150.0;  // above the body plates, so the body meets them, not only the feet
-    double thickness_mm = 10.0;
 };
 
 struct TwinOptions {
