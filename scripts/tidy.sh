@@ -27,9 +27,13 @@ if [ $# -gt 0 ]; then
   for r in "$@"; do files+=("^$root/.*$r"); done
 fi
 
+# The compile commands are GCC's: clang does not know GCC's -Wlogical-op, -Wduplicated-cond and
+# -Wduplicated-branches (cmake/warnings.cmake). GCC itself rejects a warning flag it does not
+# know, so telling clang to pass over unknown ones hides nothing the build would catch.
 log="$root/build/tidy.log"
 rc=0
 "$rct" -quiet -j "${GAITLAB_JOBS:-2}" -p build/host -clang-tidy-binary "$tidy" \
+  -extra-arg=-Wno-unknown-warning-option \
   -header-filter="^$root/$dirs/" "${files[@]}" >"$log" 2>&1 || rc=$?
 
 # Plain text (run-clang-tidy asks for colours), paths relative to the tree, "a/../" folded; a
