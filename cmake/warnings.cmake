@@ -30,9 +30,6 @@ target_compile_options(gaitlab_warnings INTERFACE
   $<${_gl_gcc}:-Wlogical-op>
   $<${_gl_gcc7}:-Wduplicated-cond -Wduplicated-branches -Wimplicit-fallthrough>
   $<${_gl_gcc8_or_clang}:$<${_gl_cxx}:-Wextra-semi>>
-  # The firmware's GCC-only attributes (noclone, which steers avr-gcc's code size) mean nothing
-  # to clang (the fuzz build); GCC still checks every attribute.
-  $<$<CXX_COMPILER_ID:Clang>:-Wno-unknown-attributes>
   # The firmware world (the protocol, the core, the AVR target layer and images: every target
   # that links gaitlab_fw_flags) is fixed-point code where a silent narrowing is a bug.
   $<$<BOOL:$<TARGET_PROPERTY:GAITLAB_FIRMWARE_WORLD>>:-Wconversion>

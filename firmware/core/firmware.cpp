@@ -8,6 +8,7 @@
 #include "core/defaults.h"
 #include "core/foot_path.h"
 #include "core/motion.h"
+#include "protocol/compiler.h"
 #include "protocol/version.h"
 
 namespace gl {
@@ -119,7 +120,7 @@ constexpr uint8_t kKeptAckedType = offsetof(proto::Frame, payload);
 // 4-byte absolute address; through `this` most are a 2-byte displacement.
 // The reply goes into the command's own frame (the decoder's, untouched until the next byte is
 // pushed): no second Frame on the stack, and the seq is the command's already.
-__attribute__((noclone)) void Firmware::handle_frame(proto::Frame& f) {
+GL_NOCLONE void Firmware::handle_frame(proto::Frame& f) {
     // Every good frame is link activity for the failsafe, a retransmission too.
     last_rx_us_ = board_.clock.micros();
     update_uptime();
@@ -179,7 +180,7 @@ __attribute__((noinline)) proto::HelloBody Firmware::hello_body() const {
     return h;
 }
 
-__attribute__((noclone)) void Firmware::send_hello() { send_message(proto::outgoing(hello_body())); }
+GL_NOCLONE void Firmware::send_hello() { send_message(proto::outgoing(hello_body())); }
 
 void Firmware::ack() {
     proto::Frame& f = decoder_.frame();
@@ -351,7 +352,7 @@ void Firmware::check_supply() {
 // begin() always programs the default calibration (ina_.begin() sets its factor before it talks
 // to the chip), and nothing reads a current before begin().
 // noclone (here and at send_hello): see handle_frame.
-__attribute__((noinline, noclone)) int16_t Firmware::current_dma() const {
+__attribute__((noinline)) GL_NOCLONE int16_t Firmware::current_dma() const {
     return ina219::current_dma(sample_.current, ina219::kDefaultCalibration.dma_q16);
 }
 

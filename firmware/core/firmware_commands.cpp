@@ -8,6 +8,7 @@
 #include "core/foot_path.h"
 #include "core/gait_validation.h"
 #include "core/motion.h"
+#include "protocol/compiler.h"
 
 namespace gl {
 
@@ -152,7 +153,7 @@ void Firmware::cmd_set_link_config(const proto::LinkConfigWire& w) {
 // displacement for the frame's other variables; noclone: members through this (see handle_frame).
 // A pose is accepted only when every servo can take it unclamped: the NACK names the HoldPoseWire
 // field (0 mode, 1 + k value[k]; a foot target by its x, 1 + 2i) and nothing changes.
-__attribute__((noinline, noclone)) void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
+__attribute__((noinline)) GL_NOCLONE void Firmware::cmd_hold_pose(const proto::HoldPoseWire& w) {
     const bool feet = w.mode == proto::kHoldFootTargets;
     if (!feet && w.mode != proto::kHoldServoAngles) return nack(NackCode::bad_parameter, 0);
     // Every value as a joint angle (the servo angles mode, and the back in both); in the foot

@@ -5,6 +5,7 @@
 
 #include "core/fast_math.h"
 #include "core/firmware_config.h"
+#include "protocol/compiler.h"
 
 namespace gl {
 namespace {
@@ -303,7 +304,7 @@ inline uint32_t product16(uint16_t a, uint16_t b) { return static_cast<uint32_t>
 // tests).
 // noclone: a copy specialised for the firmware's one solver would store every field with 4-byte
 // STS instructions instead of 2-byte displacements from a pointer.
-__attribute__((noinline, noclone)) void FiveBarSolverQ::rebuild(const FiveBarGeometryQ& g) {
+__attribute__((noinline)) GL_NOCLONE void FiveBarSolverQ::rebuild(const FiveBarGeometryQ& g) {
     SolverCache& c = c_;
     static_assert(sizeof g == sizeof key_, "the integer geometry's bytes are the key");
     memcpy(key_, &g, sizeof g);

@@ -4,6 +4,7 @@
 
 #include "core/fast_math.h"
 #include "core/avr_port.h"
+#include "protocol/compiler.h"
 
 namespace gl {
 namespace {
@@ -131,7 +132,7 @@ uint16_t cycle_q16(const GaitQ& q, uint32_t t_us, uint16_t& cycles_done) {
 
 // noclone: the copy specialised to the firmware's plan reached the gait by 4-byte absolute
 // addresses; through q they are 2-byte displacements.
-__attribute__((noclone)) PhaseQ leg_phase_q(const GaitQ& q, uint8_t i, uint16_t cyc_q16) {
+GL_NOCLONE PhaseQ leg_phase_q(const GaitQ& q, uint8_t i, uint16_t cyc_q16) {
     PhaseQ s;
     const uint16_t p = static_cast<uint16_t>(cyc_q16 - q.phase_q16[i]);
     if (p < q.duty_q16[i]) {

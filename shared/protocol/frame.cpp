@@ -3,6 +3,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "protocol/compiler.h"
 #include "protocol/crc16.h"
 
 namespace gl {
@@ -83,7 +84,7 @@ void FrameDecoder::append(uint8_t b) {
 // Out of line and not cloned: inlined into the firmware's poll loop (or specialised to the MCU's
 // one decoder), every member access would be a 4-byte absolute address; through `this` each is a
 // 2-byte displacement.
-__attribute__((noinline, noclone)) FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
+__attribute__((noinline)) GL_NOCLONE FrameDecoder::Result FrameDecoder::push(uint8_t byte) {
     if (byte != 0x00) {
         if (overrun_) return Result::none;  // skipping to the next delimiter
         uint8_t data = byte;
