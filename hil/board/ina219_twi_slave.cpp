@@ -11,8 +11,7 @@ namespace {
 const char* kIrqNames[2] = {"8>ina219.out", "32<ina219.in"};
 }
 
-Ina219TwiSlave::Ina219TwiSlave(avr_t* avr, emu::Ina219Model& model, uint8_t addr7)
-    : avr_(avr), model_(model), addr7_(addr7) {
+Ina219TwiSlave::Ina219TwiSlave(avr_t* avr, emu::Ina219Model& model, uint8_t addr7) : model_(model), addr7_(addr7) {
     irq_ = avr_alloc_irq(&avr->irq_pool, 0, 2, kIrqNames);
     avr_irq_register_notify(irq_ + TWI_IRQ_OUTPUT, &Ina219TwiSlave::on_master, this);
     avr_connect_irq(irq_ + TWI_IRQ_INPUT, avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));

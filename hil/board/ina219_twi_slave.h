@@ -23,7 +23,6 @@ private:
     void handle(uint32_t value);
     void reply(uint8_t msg, uint8_t data);
 
-    avr_t* avr_;
     emu::Ina219Model& model_;
     uint8_t addr7_;
     avr_irq_t* irq_ = nullptr;
