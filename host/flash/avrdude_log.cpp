@@ -104,10 +104,9 @@ void AvrdudeLog::line(std::string_view raw, bool complete) {
         reached_ = true;
         std::string v = lc.substr(sig + 19);
         unsigned a = 0, b = 0, c = 0;
-        if (starts(v, "0x") && std::sscanf(v.c_str() + 2, "%2x%2x%2x", &a, &b, &c) == 3)
-            signature_ = a << 16 | b << 8 | c;  // 7.x: 0x1e950f
-        else if (std::sscanf(v.c_str(), "%2x %2x %2x", &a, &b, &c) == 3)
-            signature_ = a << 16 | b << 8 | c;  // 8.x: 1E 95 0F
+        const bool v7 = starts(v, "0x") && std::sscanf(v.c_str() + 2, "%2x%2x%2x", &a, &b, &c) == 3;  // 7.x: 0x1e950f
+        if (v7 || std::sscanf(v.c_str(), "%2x %2x %2x", &a, &b, &c) == 3)                             // 8.x: 1E 95 0F
+            signature_ = a << 16 | b << 8 | c;
     }
     if (has(lc, "expected signature for")) {
         reached_ = true;

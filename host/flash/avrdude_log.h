@@ -59,7 +59,6 @@ private:
     std::optional<uint32_t> signature_;
     std::optional<VerifyMismatch> mismatch_;
     uint64_t progress_ = 0;
-    enum class Bar { none, init, write, verify } bar_ = Bar::none;
     bool in_error_ = false;  // the last complete line was an error or warning
     std::vector<std::pair<std::string, int>> informative_;
 };
