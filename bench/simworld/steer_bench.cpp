@@ -6,6 +6,7 @@
 // twin's ground truth. The figures a homing controller is built on (docs/simworld.md).
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -47,25 +48,30 @@ int main(int argc, char** argv) {
     if (steers.empty()) steers = {{100, 100}, {100, 40}, {100, 0}, {100, -100}, {-100, 100}};
     std::printf("%-14s %9s %12s %10s %10s %10s  %s\n", "gait", "steer", "deg/cycle", "mm/cycle", "path/cyc", "radius",
                 "end");
-    for (const std::string& name : gaits) {
-        const config::NamedGait* ng = config::find_named_gait(name);
-        if (!ng) {
-            std::fprintf(stderr, "no named gait '%s'\n", name.c_str());
-            return 2;
+    try {
+        for (const std::string& name : gaits) {
+            const config::NamedGait* ng = config::find_named_gait(name);
+            if (!ng) {
+                std::fprintf(stderr, "no named gait '%s'\n", name.c_str());
+                return 2;
+            }
+            trainer::Genes genes;
+            for (size_t k = 0; k < genes.v.size(); ++k) genes.v[k] = ng->genes[k];
+            const proto::GaitWire g = gait_to_wire(trainer::to_firmware_gait(genes));
+            for (const auto& [l, r] : steers) {
+                const simworld::SteeredWalk w =
+                    simworld::steered_walk(g, static_cast<int8_t>(l), static_cast<int8_t>(r), cycles);
+                char steer[16];
+                std::snprintf(steer, sizeof steer, "%d/%d", l, r);
+                std::printf("%-14s %9s %12.1f %10.1f %10.1f %10.0f  %s%s\n", name.c_str(), steer, w.deg_per_cycle(),
+                            w.mm_per_cycle(), w.path_mm / cycles, w.radius_mm, w.end_reason.c_str(),
+                            w.fell ? " (fell)" : "");
+                std::fflush(stdout);
+            }
         }
-        trainer::Genes genes;
-        for (size_t k = 0; k < genes.v.size(); ++k) genes.v[k] = ng->genes[k];
-        const proto::GaitWire g = gait_to_wire(trainer::to_firmware_gait(genes));
-        for (const auto& [l, r] : steers) {
-            const simworld::SteeredWalk w =
-                simworld::steered_walk(g, static_cast<int8_t>(l), static_cast<int8_t>(r), cycles);
-            char steer[16];
-            std::snprintf(steer, sizeof steer, "%d/%d", l, r);
-            std::printf("%-14s %9s %12.1f %10.1f %10.1f %10.0f  %s%s\n", name.c_str(), steer, w.deg_per_cycle(),
-                        w.mm_per_cycle(), w.path_mm / cycles, w.radius_mm, w.end_reason.c_str(),
-                        w.fell ? " (fell)" : "");
-            std::fflush(stdout);
-        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "steer_bench: %s\n", e.what());
+        return 1;
     }
     return 0;
 }
