@@ -246,7 +246,7 @@ IkStatus Firmware::trial_pose(uint16_t cyc_q16) {
         int32_t front, rear;
         const PhaseQ ph = leg_phase_q(plan_.gait, i, cyc_q16);
         const int16_t side = steer_set_q8_[steer_side(i)];
-        const int16_t k = steer_leg_q(steer_[i], ph, trial_dir_ < 0 ? -side : side);
+        const int16_t k = steer_leg_q(steer_[i], ph, static_cast<int16_t>(trial_dir_ < 0 ? -side : side));
         const IkStatus st = leg_pose_at_q(plan_, ik_, leg, i, ph, k, front, rear);
         if (st != IkStatus::ok) {
             if (first == IkStatus::ok) first = st;
