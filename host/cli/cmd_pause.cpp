@@ -67,7 +67,7 @@ void request(const ControlArgs& a, OperatorRequest r, const std::function<bool(c
     std::printf("%s\n", describe(st).c_str());
 }
 
-CLI::App* add(CLI::App& app, const char* name, const char* help, std::shared_ptr<ControlArgs> a) {
+CLI::App* add(CLI::App& app, const char* name, const char* help, const std::shared_ptr<ControlArgs>& a) {
     auto* sub = app.add_subcommand(name, help);
     sub->add_option("dir", a->dir, "session directory")->required();
     sub->add_option("--wait", a->wait_s, "seconds to wait for the session to acknowledge")->capture_default_str();
