@@ -63,7 +63,7 @@ std::string stamp_path(const json& setup, const char* key) {
 
 RigSpec restore_spec(const json& setup, const RigSpec& given, const std::set<std::string>& given_options) {
     RigSpec s = given;
-    auto keep = [&](const char* opt) { return given_options.count(opt) != 0; };
+    auto keep = [&](const char* opt) { return given_options.contains(opt); };
     if (!keep("robot")) s.robot = setup.value("robot", s.robot);
     if (!keep("camera")) s.camera = setup.value("camera", s.camera);
     if (!keep("robot-file")) s.robot_file = stamp_path(setup, "robot_file");
