@@ -119,6 +119,7 @@ std::vector<V4l2Device> list_v4l2_devices(const std::string& dev_dir) {
     }
     std::sort(nodes.begin(), nodes.end());
     std::vector<V4l2Device> out;
+    out.reserve(nodes.size());
     for (const auto& n : nodes) out.push_back(query_v4l2_device(n.second));
     return out;
 }
