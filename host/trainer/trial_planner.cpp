@@ -1,6 +1,7 @@
 #include "trainer/trial_planner.h"
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gl::trainer {
 namespace {
@@ -61,7 +62,8 @@ struct Candidate {
     bool valid = false;
     int direction = 1;
     HomingTarget target;
-    double free_mm = -INFINITY;  // the smaller half-width of the start ranges (negative: none)
+    // The smaller half-width of the start ranges (negative: none).
+    double free_mm = -std::numeric_limits<double>::infinity();
     double cost = INFINITY;
 };
 
@@ -142,7 +144,7 @@ TrialPlan plan_trial(const BoundaryGuard& guard, const RobotPose& pose, const Tr
     if (!cfg.can_steer) {
         // Slide along the heading's line to the spot that leaves the predicted chord the most
         // room; of the directions with a model, the one with more.
-        double best_room = -INFINITY;
+        double best_room = -std::numeric_limits<double>::infinity();
         for (int d : order) {
             const TravelModel& m = model(d);
             if (!m.known) continue;
