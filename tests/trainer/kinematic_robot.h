@@ -28,7 +28,7 @@ struct KinematicRobot : TrialRobot, vision::PoseStream {
     int trials = 0, cycles_walked = 0;
     int pending_cycles = 0, pending_dir = 1;
 
-    void set_steering(double l, double r) {
+    void set_steering(double l, double r) override {
         left = l;
         right = r;
     }

@@ -69,7 +69,7 @@ public:
     void set_gait(const Genes& g) override { T_s_ = g.T_ms() / 1000.0; }
     void start_trial(int cycles, int) override {
         ++attempts;
-        act_ = script.count(attempts) ? script[attempts] : Act::move;
+        act_ = script.contains(attempts) ? script[attempts] : Act::move;
         if (!world.connected) throw TrialFailure("link lost: not connected (scripted)");
         started_at_attempt.push_back(attempts);
         running_ = true;
