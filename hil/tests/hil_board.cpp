@@ -1,7 +1,5 @@
 #include "hil_board.h"
 
-#include <thread>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>

@@ -29,7 +29,7 @@ const std::string kHex = std::string(GAITLAB_AVR_FW_ELF).substr(0, std::string(G
 
 // The bootloader image of this board, or why it cannot be used (then the test skips).
 std::string bootloader_for(const gl::flash::Board& b, std::string& why) {
-    const std::string path = std::string(GAITLAB_ARDUINO_BOOTLOADERS) + "/" + std::string(b.bootloader_file);
+    std::string path = std::string(GAITLAB_ARDUINO_BOOTLOADERS) + "/" + std::string(b.bootloader_file);
     if (!std::ifstream(path)) {
         why = path + " is not installed (apt-get install arduino-core-avr)";
         return "";

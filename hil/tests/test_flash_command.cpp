@@ -116,7 +116,7 @@ namespace {
 
 // A stand-in avrdude that prints a recorded transcript and exits with `status`.
 std::string replay_avrdude(const std::string& args_path, const std::string& name, int status) {
-    const std::string path = temp_path("avrdude") + ".sh";
+    std::string path = temp_path("avrdude") + ".sh";
     std::ofstream s(path);
     s << "#!/bin/sh\nfor a in \"$@\"; do echo \"$a\"; done > '" << args_path << "'\n"
       << "cat '" << GAITLAB_SOURCE_DIR << "/tests/flash/transcripts/" << name << "' >&2\nexit " << status << "\n";
@@ -126,7 +126,7 @@ std::string replay_avrdude(const std::string& args_path, const std::string& name
 }
 
 std::string hex_of_size(size_t n) {
-    const std::string path = temp_path("big") + ".hex";
+    std::string path = temp_path("big") + ".hex";
     std::ofstream h(path);
     char line[64];
     for (size_t a = 0; a < n; a += 16) {
