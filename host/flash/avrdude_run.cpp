@@ -29,6 +29,7 @@ RunEnd run_avrdude(const std::vector<std::string>& args, const RunLimits& limits
         close(pipefd[0]);
         close(pipefd[1]);
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
         argv.push_back(nullptr);
         execvp(argv[0], argv.data());
