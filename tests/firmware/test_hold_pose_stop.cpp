@@ -23,7 +23,7 @@ constexpr uint8_t kUnreachable = static_cast<uint8_t>(proto::NackCode::unreachab
 // The default calibration (core/defaults.cpp): centre 1500, direction +1, 636.6 us/rad, limits
 // 600..2400; the zeros are the standing pose's joint angles.
 constexpr int16_t kFrontZero = -4634, kRearZero = -13366;
-int16_t zero_of(uint8_t ch) { return ch == 8 ? 0 : (ch & 1) ? kRearZero : kFrontZero; }
+int16_t zero_of(uint8_t ch) { return ch == 8 ? int16_t{0} : (ch & 1) ? kRearZero : kFrontZero; }
 
 // docs/protocol.md's integer servo map, written from the doc (not the firmware's code).
 int64_t doc_q16(int64_t cdeg) {

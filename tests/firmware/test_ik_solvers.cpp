@@ -3,8 +3,9 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <bit>
 #include <initializer_list>
-#include <cstring>
+#include <cstdint>
 #include <thread>
 #include <vector>
 
@@ -20,8 +21,8 @@ struct FloatResult {
     IkStatus st;
     float front, rear;
     bool operator==(const FloatResult& o) const {
-        return st == o.st && std::memcmp(&front, &o.front, sizeof front) == 0 &&
-               std::memcmp(&rear, &o.rear, sizeof rear) == 0;
+        return st == o.st && std::bit_cast<uint32_t>(front) == std::bit_cast<uint32_t>(o.front) &&
+               std::bit_cast<uint32_t>(rear) == std::bit_cast<uint32_t>(o.rear);
     }
 };
 
@@ -46,6 +47,7 @@ FloatResult solve_free(const FiveBarGeometry& g, float x, float y) {
 
 std::vector<FloatResult> reference(const FiveBarGeometry& g, const std::vector<std::pair<float, float>>& t) {
     std::vector<FloatResult> out;
+    out.reserve(t.size());
     for (const auto& p : t) out.push_back(solve_free(g, p.first, p.second));
     return out;
 }
@@ -99,6 +101,7 @@ TEST_CASE("validate_gait in two threads with different geometries gives each thr
     }
     auto verdicts = [&](const proto::GeometryWire& geo) {
         std::vector<ParamCheck> v;
+        v.reserve(gaits.size());
         for (const auto& g : gaits) v.push_back(validate_gait(g, geo));
         return v;
     };
@@ -161,6 +164,7 @@ std::vector<std::pair<int32_t, int32_t>> targets_q() {
 std::vector<QResult> reference_q(const FiveBarGeometryQ& g, const std::vector<std::pair<int32_t, int32_t>>& t) {
     FiveBarSolverQ s;
     std::vector<QResult> out;
+    out.reserve(t.size());
     for (const auto& p : t) out.push_back(solve_q(s, g, p.first, p.second));
     return out;
 }

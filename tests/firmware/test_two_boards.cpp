@@ -81,6 +81,7 @@ constexpr int kSteps = 2000;
 std::vector<Step> alone(bool large) {
     Robot r(large);
     std::vector<Step> v;
+    v.reserve(kSteps);
     for (int i = 0; i < kSteps; ++i) v.push_back(r.step(i));
     return v;
 }
