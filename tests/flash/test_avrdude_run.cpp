@@ -15,7 +15,7 @@ namespace {
 
 std::string script(const std::string& body) {
     static int n = 0;
-    const std::string path =
+    std::string path =
         std::string(GAITLAB_BINARY_DIR) + "/flash-fake-" + std::to_string(getpid()) + "-" + std::to_string(n++) + ".sh";
     std::ofstream s(path);
     s << "#!/bin/sh\n" << body << "\n";
