@@ -161,6 +161,18 @@ void SimulatedBoard::wait_sim_ms(double ms, std::chrono::seconds wall_limit) {
     }
 }
 
+std::optional<proto::TrialDoneWire> wait_trial_done_board(link::Client& client, SimulatedBoard* sim, double ms) {
+    if (!sim) return client.wait_trial_done(std::chrono::milliseconds(static_cast<int64_t>(ms)));
+    constexpr double kCyclesPerMs = 16000;  // the ATmega328P at 16 MHz
+    const uint64_t target = sim->stat("cycle") + static_cast<uint64_t>(ms * kCyclesPerMs);
+    const auto give_up = steady_clock::now() + std::chrono::seconds(120);
+    while (true) {
+        if (auto done = client.wait_trial_done(std::chrono::milliseconds(20))) return done;
+        if (sim->stat("cycle") >= target || steady_clock::now() > give_up)
+            return client.wait_trial_done(std::chrono::milliseconds(0));
+    }
+}
+
 void wait_board_ms(SimulatedBoard* sim, double ms) {
     if (sim) sim->wait_sim_ms(ms);
     else std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms));

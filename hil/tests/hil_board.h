@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "link/client.h"
+
 namespace gl::hil::test {
 
 // GAITLAB_HIL_PORT, or empty for the simulated board.
@@ -55,6 +57,10 @@ private:
 // Lets ms of board time pass: simulated time on the simulated board (sim), the wall clock on a
 // real one (sim == nullptr).
 void wait_board_ms(SimulatedBoard* sim, double ms);
+
+// Waits for TRIAL_DONE for up to ms of board time (as wait_board_ms), however slowly the
+// simulated board runs on a loaded machine.
+std::optional<proto::TrialDoneWire> wait_trial_done_board(link::Client& client, SimulatedBoard* sim, double ms);
 
 // One pulse on one channel, from the edge log.
 struct Pulse {

@@ -95,7 +95,7 @@ TEST_CASE("a missing INA219 is reported in HELLO and as an EVENT and a trial end
     bool refused_or_ended = false;
     try {
         rig.client->start_trial(2, 1);
-        auto done = rig.client->wait_trial_done(2s);
+        auto done = wait_trial_done_board(*rig.client, rig.sim.get(), 2000);
         REQUIRE(done.has_value());
         CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::sensor_missing));
         refused_or_ended = true;
@@ -123,7 +123,7 @@ TEST_CASE("an INA219 that goes silent during a trial ends it, the background rea
     rig.client->start_trial(20, 1);
     wait_board_ms(rig.sim.get(), 300);
     rig.sim->control("ina219 absent");
-    auto done = rig.client->wait_trial_done(2s);
+    auto done = wait_trial_done_board(*rig.client, rig.sim.get(), 2000);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::sensor_missing));
     CHECK(uint16_t(done->samples) >= 20);  // it was sampling at 100 Hz until then

@@ -149,7 +149,7 @@ TrainMatch run_and_match_trial() {
     rig.client->set_gait(gait);
     rig.client->set_keepalive(true);
     rig.client->start_trial(2, 1);
-    auto done = rig.client->wait_trial_done(5s);
+    auto done = wait_trial_done_board(*rig.client, rig.sim.get(), 5000);
     REQUIRE(done.has_value());
     // A trial cut short fails the test: the caller checks `completed`. (The failsafe used to end
     // about one trial in fifteen here: a keep-alive PING lost to the USART receive handler's
@@ -333,7 +333,7 @@ TEST_CASE("the failsafe ends a trial and holds the servos still when the host go
     rig.client->set_link_config(300, 0);  // failsafe 300 ms, no telemetry
     rig.client->start_trial(20, 1);       // would run 15.8 s
     // Silence: no keepalive, no commands.
-    auto done = rig.client->wait_trial_done(3s);
+    auto done = wait_trial_done_board(*rig.client, rig.sim.get(), 3000);
     REQUIRE(done.has_value());
     CHECK(done->end_reason == static_cast<uint8_t>(proto::EndReason::failsafe));
     CHECK(uint32_t(done->duration_ms) >= 300);
@@ -418,7 +418,7 @@ TEST_CASE("random and out-of-range commands never produce a pulse outside the ca
     rig.client->set_gait(gl::proto::paper_active_gait_wire());
     rig.client->set_keepalive(true);
     attempt([&] { rig.client->start_trial(1, -1); });
-    rig.client->wait_trial_done(3s);
+    wait_trial_done_board(*rig.client, rig.sim.get(), 3000);
     rig.client->set_keepalive(false);
     auto after = read_cals(*rig.client);
     EdgeLog log = rig.finish();
