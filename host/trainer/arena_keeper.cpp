@@ -182,8 +182,26 @@ int ArenaKeeper::prepare_trial(const Genes& genes, int gait, int preferred_direc
         } catch (const TrialFailure&) {
         }
     };
-    // The robot cannot walk (fallen): someone must help, once per trial.
+    // The robot cannot walk: after a wait (a jammed servo frees itself) it is probed again;
+    // if it still does not move (fallen), someone must help, once per trial.
     auto fallen = [&](const std::string& reason) {
+        if (opt_.immobile_wait_s > 0 && !rescued) {
+            say("the robot does not move: standing " + plain_number(opt_.immobile_wait_s) +
+                " s before asking for a person");
+            robot_.hold_start_pose(opt_.immobile_wait_s);
+            relocate();
+            here.heading_known = false;
+            const bool freed = probe_heading(here);
+            JournalEvent e;
+            e.kind = "immobile";
+            e.reason = reason + (freed ? "; it walked again after " : "; it still did not walk after ") +
+                       plain_number(opt_.immobile_wait_s) + " s standing";
+            e.detail_json = std::string("{\"wait_s\":") + plain_number(opt_.immobile_wait_s) +
+                            ",\"freed\":" + (freed ? "true" : "false") + "}";
+            e.trial_id = last_trial_id_;
+            journal_.commit_event(e);
+            if (freed) return;
+        }
         rescue(reason, true);
         rescued = true;
         relocate();

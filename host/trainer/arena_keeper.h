@@ -8,7 +8,8 @@
 //   and, when it does not fit from where the robot stands, walks the robot to the start spot
 //   the planner chose (trainer/homing.h). Every such walk is an event of kind `homing`, never
 //   scored. A robot that does not move with the homing gait either way, or whose homing walk
-//   is stuck, needs a person: Assistance::rescue (a counted, journaled intervention; a `fall`
+//   is stuck, stands for immobile_wait_s and is probed again (an event of kind `immobile`);
+//   one that still does not move needs a person: Assistance::rescue (a counted, journaled intervention; a `fall`
 //   event names the gait of the trial before, the likely cause). A homing
 //   walk that only failed to get there (no progress, budget) is not: the trial goes the way
 //   with the most room and the boundary guard stops it in time.
@@ -39,6 +40,10 @@ struct ArenaKeeperOptions {
     HomingParams homing;
     HomingBudget budget;
     int probe_cycles = 2;  // of a probe walk of the homing gait
+    // A robot that the homing gait moves neither way stands this long and is probed again
+    // before anyone is asked to help: a servo that jammed for a while frees itself, a fallen
+    // robot does not (0: ask at once).
+    double immobile_wait_s = 30;
 };
 
 class ArenaKeeper : public TrialHooks {

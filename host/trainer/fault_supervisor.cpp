@@ -413,23 +413,6 @@ void FaultSupervisor::trial_committed(const TrialRecord& rec, int64_t trial_id) 
                 reason += ": the supply sagged";
             }
         }
-        if (v.fault == FaultKind::battery && pause == Condition::battery && parts_.probe && parts_.clock) {
-            // The firmware cuts a trial off when the bus sags below its limit under load, and a
-            // gait with high peak currents does that on a pack with plenty of charge left. The
-            // supply at rest decides, as before a trial: a pack that reads as a fresh one with
-            // the servos released is not empty (no pause, nobody swaps it); the attempt stays
-            // invalid and is retried.
-            parts_.probe->release_servos();
-            parts_.clock->sleep_s(cfg_.faults.check_period_s);
-            auto rest = parts_.probe->battery();
-            if (rest && !rest->servos_on && rest->bus_mv >= cfg_.faults.battery_resume_mv) {
-                pause = Condition::none;
-                d["rest_mv"] = std::lround(rest->bus_mv);
-                reason += "; the supply reads " + plain_number(rest->bus_mv / 1000, 3) +
-                          " V at rest: the sag was the gait's load, the trial is retried";
-                battery_.reset();
-            }
-        }
         if (pause != Condition::none) d["pause"] = to_string(pause);
         journal("fault", reason, d.dump(), trial_id);
         ++status_.faults[to_string(v.fault)];

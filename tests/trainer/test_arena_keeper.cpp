@@ -238,6 +238,11 @@ TEST_CASE("arena keeper: a homing walk that fails asks for a rescue, journaled a
     const auto falls = j.events("fall");
     REQUIRE(falls.size() == 1);
     CHECK(falls[0].detail_json == R"({"gait":0})");
+    // Before asking, it stood for immobile_wait_s and was probed again.
+    const auto waits = j.events("immobile");
+    REQUIRE(waits.size() == 1);
+    CHECK(waits[0].detail_json == R"({"wait_s":30,"freed":false})");
+    CHECK(waits[0].id < falls[0].id);
     // Carries the world made on its own are journaled too, with the trial they followed.
     help.log.push_back({"experimenter: the LED was within 150 mm of the arena border", "{}"});
     TrialRecord rec;
@@ -247,6 +252,50 @@ TEST_CASE("arena keeper: a homing walk that fails asks for a rescue, journaled a
     REQUIRE(iv2.size() == 2);
     CHECK(iv2[1].trial_id == 7);
     CHECK(keeper.counts().interventions == 2);
+}
+
+// A servo that jams (nothing moves) and frees itself once the robot has stood for a while.
+struct JammedRobot : KinematicRobot {
+    double free_at_s = 0;
+    void hold_start_pose(double s) override {
+        KinematicRobot::hold_start_pose(s);
+        if (t >= free_at_s) stuck = false;
+    }
+};
+
+TEST_CASE("arena keeper: a robot that cannot walk for a while stands and walks again, nobody is asked") {
+    const std::string path = scratch_journal("keeper-jam");
+    Journal j = Journal::create(path, "name = \"k\"\n", "k.toml");
+    JammedRobot bot;
+    bot.stuck = true;
+    bot.free_at_s = 20;  // a jam of 20 s; the keeper stands 30 s before asking for help
+    FakeAssistance help(bot);
+    ArenaKeeperOptions o;
+    o.guard.enabled = true;
+    o.homing_gait = named_gait("trot");
+    ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
+    keeper.before_trial(named_gait("trot"), 1, 1);
+    CHECK(help.rescues == 0);
+    CHECK(keeper.counts().falls == 0);
+    CHECK(j.events("fall").empty());
+    CHECK(j.events("intervention").empty());
+    const auto waits = j.events("immobile");
+    REQUIRE(waits.size() == 1);
+    CHECK(waits[0].detail_json == R"({"wait_s":30,"freed":true})");
+    CHECK(keeper.last_pose().heading_known);  // the probe after the wait measured it
+
+    // Without the wait the same jam is a fall and a rescue.
+    const std::string path2 = scratch_journal("keeper-jam-nowait");
+    Journal j2 = Journal::create(path2, "name = \"k\"\n", "k.toml");
+    JammedRobot bot2;
+    bot2.stuck = true;
+    bot2.free_at_s = 20;
+    FakeAssistance help2(bot2);
+    o.immobile_wait_s = 0;
+    ArenaKeeper keeper2(o, bot2, bot2, j2, help2, [&](double l, double r) { bot2.set_steering(l, r); });
+    keeper2.before_trial(named_gait("trot"), 1, 1);
+    CHECK(help2.rescues == 1);
+    CHECK(keeper2.counts().falls == 1);
 }
 
 TEST_CASE("no assistance: a rescue on real hardware stops the session naming what is needed") {

@@ -118,34 +118,10 @@ TEST_CASE("faults: the firmware's low-battery end pauses with the servos release
     const double paused_s = detail(resumes[0])["paused_s"];
     CHECK(paused_s >= 310);
     CHECK(paused_s <= 314);
-    CHECK(h.rig.releases == 3);  // the rest reading after the cut-off, the pause, the end
+    CHECK(h.rig.releases == 2);  // the pause, the end
     // No trial started while it was paused: the fourth attempt began after the resume.
     CHECK(h.rig.started_at_attempt.size() == 9);
     CHECK(attempts_at_pause == 3);
-}
-
-TEST_CASE("faults: a low-battery end with a pack that reads fresh at rest is the gait's sag: retried, no pause") {
-    Harness h("sag");
-    h.rig.script[3] = Act::low_battery;
-    h.rig.world.bus_mv = 5300;  // a fresh pack at rest: the firmware's cut-off was the gait's peak load
-    SessionSummary s = h.run();
-    CHECK(s.complete);
-    CHECK(h.scored() == 8);
-    auto trials = h.journal->trials();
-    REQUIRE(trials.size() == 9);
-    CHECK_FALSE(trials[2].valid);
-    CHECK(trials[2].end_reason == "low_battery");
-    CHECK(trials[3].valid);  // the retry of the same repeat
-    CHECK(trials[3].label.gait == trials[2].label.gait);
-    CHECK(trials[3].label.repeat == trials[2].label.repeat);
-    auto faults = h.events("fault");
-    REQUIRE(faults.size() == 1);
-    CHECK(detail(faults[0])["fault"] == "battery");
-    CHECK(detail(faults[0])["rest_mv"] == 5300);
-    CHECK_FALSE(detail(faults[0]).contains("pause"));
-    CHECK(faults[0].reason.find("the sag was the gait's load") != std::string::npos);
-    CHECK(h.events("pause").empty());
-    CHECK(h.events("intervention").empty());
 }
 
 TEST_CASE("faults: the bus-voltage trend pauses before the trial the firmware would cut off") {
