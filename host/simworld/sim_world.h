@@ -64,10 +64,13 @@ struct SimCameraOptions {
     // peak 80-600 grey levels (a clipped core above ~180), blooming in half the sessions,
     // exposure 0-10 ms (motion blur). false: the virtual camera's default small LED.
     bool random_led_look = true;
-    // With the vision inline (lock-step), the virtual camera draws the next frame's sensor noise
-    // on a worker thread while the physics runs (VirtualCameraConfig::noise_ahead): the same
-    // frames, most of the render cost off the world's thread.
-    bool noise_ahead = true;
+    // The sensor noise of each frame: a run of a pool of noise_pool_frames + 1 frames' worth of
+    // Gaussian noise drawn once, at an offset from the seed (VirtualCameraConfig::
+    // noise_pool_frames: the same per-pixel statistics at ~1/10 of the render cost). 0: fresh
+    // noise per frame (cv::randn); then noise_ahead draws it on a worker thread while the physics
+    // runs, when the vision is inline (lock-step).
+    int noise_pool_frames = 32;
+    bool noise_ahead = false;
 };
 
 struct SimWorldOptions {

@@ -26,8 +26,9 @@ vision::VirtualCameraConfig camera_config(const SimCameraOptions& c, unsigned se
     vc.dropout_probability = c.dropout_probability;
     vc.seed = seed;
     if (c.random_led_look) vc.set_led_look(vision::random_led_look(seed, c.width));
-    // Inline, the next frame's noise is drawn on a second core while the physics runs; on the
-    // vision thread the physics already has the other core.
+    vc.noise_pool_frames = c.noise_pool_frames;
+    // Inline, the next frame's noise can be drawn on a second core while the physics runs; on
+    // the vision thread the physics already has the other core.
     vc.noise_ahead = c.noise_ahead && !threaded;
     return vc;
 }

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <opencv2/calib3d.hpp>
 #include <thread>
 
@@ -64,16 +65,23 @@ struct TagShade {
 };
 
 // One frame's random part (VirtualCamera::FrameRandom): the dropout draw, then the noise seed
-// for cv::randn, from rng; base = the 8-bit background with that noise.
-void draw_frame_random(std::mt19937& rng, const cv::Mat& background, double noise_sigma, double dropout_probability,
-                       VirtualCamera::FrameRandom& r) {
+// for cv::randn (or, with a noise pool, the offset into it), from rng; base = the 8-bit
+// background with that noise.
+void draw_frame_random(std::mt19937& rng, const cv::Mat& background, const cv::Mat& pool, double noise_sigma,
+                       double dropout_probability, VirtualCamera::FrameRandom& r) {
     std::uniform_real_distribution<double> uni(0, 1);
     r.dropped = dropout_probability > 0 && uni(rng) < dropout_probability;
     if (noise_sigma > 0) {
-        r.noise.create(background.size(), CV_32F);
-        cv::theRNG().state = uint64_t(rng()) | 1;
-        cv::randn(r.noise, 0, noise_sigma);
-        r.cv_rng_state = cv::theRNG().state;
+        if (!pool.empty()) {
+            const size_t span = pool.total() - background.total();
+            const size_t offset = size_t(rng()) % (span + 1);
+            r.noise = cv::Mat(background.size(), CV_32F, const_cast<float*>(pool.ptr<float>()) + offset);
+        } else {
+            r.noise.create(background.size(), CV_32F);
+            cv::theRNG().state = uint64_t(rng()) | 1;
+            cv::randn(r.noise, 0, noise_sigma);
+            r.cv_rng_state = cv::theRNG().state;
+        }
         cv::Mat sum;
         cv::add(background, r.noise, sum);
         sum.convertTo(r.base, CV_8U);  // rounds and saturates like a sensor
@@ -90,8 +98,9 @@ void draw_frame_random(std::mt19937& rng, const cv::Mat& background, double nois
 // under m_.
 class VirtualCamera::Ahead {
 public:
-    Ahead(const std::mt19937& rng, const cv::Mat& background, double noise_sigma, double dropout_probability)
-        : rng_(rng), background_(background), noise_sigma_(noise_sigma), dropout_(dropout_probability) {
+    Ahead(const std::mt19937& rng, const cv::Mat& background, const cv::Mat& pool, double noise_sigma,
+          double dropout_probability)
+        : rng_(rng), background_(background), pool_(pool), noise_sigma_(noise_sigma), dropout_(dropout_probability) {
         thread_ = std::thread([this] { run(); });
     }
     ~Ahead() {
@@ -125,7 +134,7 @@ private:
                     cv_.wait(l, [&] { return !ready_ || stop_; });
                     if (stop_) return;
                 }
-                draw_frame_random(rng_, background_, noise_sigma_, dropout_, next_);
+                draw_frame_random(rng_, background_, pool_, noise_sigma_, dropout_, next_);
                 {
                     std::lock_guard l(m_);
                     ready_ = true;
@@ -140,7 +149,7 @@ private:
     }
 
     std::mt19937 rng_;
-    const cv::Mat background_;
+    const cv::Mat background_, pool_;
     const double noise_sigma_, dropout_;
     FrameRandom next_;
     std::mutex m_;
@@ -170,7 +179,14 @@ VirtualCamera::VirtualCamera(const ArenaSpec& arena, const VirtualCameraConfig& 
     };
     background_ = render_floor(cfg.intrinsics, pose_, shade, 6, cfg.outside_grey * 0.5f);
     work_ = background_.clone();
-    if (cfg.noise_ahead) ahead_ = std::make_unique<Ahead>(rng_, background_, cfg.noise_sigma, cfg.dropout_probability);
+    if (cfg.noise_pool_frames < 0) throw std::invalid_argument("VirtualCameraConfig.noise_pool_frames must be >= 0");
+    if (cfg.noise_pool_frames > 0 && cfg.noise_sigma > 0) {
+        noise_pool_.create(1, int(background_.total()) * (cfg.noise_pool_frames + 1), CV_32F);
+        cv::theRNG().state = uint64_t(rng_()) | 1;
+        cv::randn(noise_pool_, 0, cfg.noise_sigma);
+    }
+    if (cfg.noise_ahead)
+        ahead_ = std::make_unique<Ahead>(rng_, background_, noise_pool_, cfg.noise_sigma, cfg.dropout_probability);
 }
 
 VirtualCamera::~VirtualCamera() = default;
@@ -225,7 +241,7 @@ void VirtualCamera::add_led(cv::Point2d a, cv::Point2d b) {
 
 cv::Mat VirtualCamera::render(double x, double y, double t_s, RenderTruth* truth) {
     if (ahead_) ahead_->take(random_);
-    else draw_frame_random(rng_, background_, cfg_.noise_sigma, cfg_.dropout_probability, random_);
+    else draw_frame_random(rng_, background_, noise_pool_, cfg_.noise_sigma, cfg_.dropout_probability, random_);
     const double h = arena_.led_height_mm;
     cv::Point2d led = project({x, y, h});
     bool dropped = random_.dropped;
@@ -267,7 +283,8 @@ cv::Mat VirtualCamera::render(double x, double y, double t_s, RenderTruth* truth
     }
     for (const cv::Rect& box : dirty_) background_(box).copyTo(work_(box));
     dirty_.clear();
-    if (cfg_.noise_sigma > 0) cv::theRNG().state = random_.cv_rng_state;  // as if drawn on this thread
+    if (cfg_.noise_sigma > 0 && noise_pool_.empty())
+        cv::theRNG().state = random_.cv_rng_state;  // as if drawn on this thread
     if (truth) {
         truth->t_s = t_s;
         truth->led_x_mm = x;

@@ -74,6 +74,12 @@ struct VirtualCameraConfig {
     // frames are the same as without (bit for bit, for a seed); render() then only draws the
     // spots and waits for the worker if it is not done yet.
     bool noise_ahead = false;
+    // 0: each frame's sensor noise is drawn afresh (cv::randn over the whole frame, ~3/4 of a
+    // render). N > 0: a pool of N + 1 frames' worth of the same Gaussian noise is drawn once,
+    // and each frame's noise is the frame-sized run of it at an offset drawn from the seed: every
+    // pixel's noise is still N(0, noise_sigma), white across the frame, and two frames share
+    // noise only as a copy shifted by a random number of pixels, for ~1/10 of the render cost.
+    int noise_pool_frames = 0;
 
     static Intrinsics default_intrinsics();  // 640x480, f = 800 px, moderate barrel distortion
     CameraPose pose() const;
@@ -105,8 +111,9 @@ public:
     const CameraPose& pose() const { return pose_; }
 
     // The random part of one frame, drawn in frame order from the seed: whether the LED drops
-    // out, the sensor noise (CV_32F) and the background with that noise as the sensor gives it
-    // (CV_8U), and the state the drawing thread's cv::theRNG() is left in.
+    // out, the sensor noise (CV_32F; with noise_pool_frames a view into the pool) and the
+    // background with that noise as the sensor gives it (CV_8U), and the state the drawing
+    // thread's cv::theRNG() is left in (fresh noise only).
     struct FrameRandom {
         bool dropped = false;
         cv::Mat noise, base;
@@ -129,6 +136,7 @@ private:
     std::vector<cv::Rect> dirty_;   // where work_ differs from background_
     std::mt19937 rng_;              // the frames' random parts (the worker's with noise_ahead)
     FrameRandom random_;            // the current frame's
+    cv::Mat noise_pool_;            // noise_pool_frames: 1 x (N + 1) frames of noise, CV_32F
     std::unique_ptr<Ahead> ahead_;  // noise_ahead: the worker drawing the next frame's
     double last_x_ = 0, last_y_ = 0, last_t_ = -1e300;
 };

@@ -10,8 +10,8 @@ using namespace gl::vision;
 
 namespace {
 
-// Four looks: the default spot; a streaked, blooming LED; reflections, a glint, dropouts and a
-// hidden window; no noise.
+// Five looks: the default spot; a streaked, blooming LED; reflections, a glint, dropouts and a
+// hidden window; no noise; the noise from a pool.
 VirtualCameraConfig config(int which) {
     VirtualCameraConfig vc;
     vc.intrinsics = vc.intrinsics.scaled_to({320, 240});
@@ -32,15 +32,21 @@ VirtualCameraConfig config(int which) {
         vc.noise_sigma = 0;
         vc.exposure_s = 0.01;
     }
+    if (which == 4) {
+        vc.noise_pool_frames = 8;
+        vc.exposure_s = 0.01;
+    }
     return vc;
 }
+
+constexpr int kLooks = 5;
 
 int differing_pixels(const cv::Mat& a, const cv::Mat& b) { return cv::countNonZero(a != b); }
 
 }  // namespace
 
 TEST_CASE("noise drawn ahead on a worker gives the frames and the cv::theRNG state of the inline camera") {
-    for (int which = 0; which < 4; ++which) {
+    for (int which = 0; which < kLooks; ++which) {
         CAPTURE(which);
         VirtualCameraConfig inline_cfg = config(which), ahead_cfg = config(which);
         ahead_cfg.noise_ahead = true;
@@ -64,7 +70,7 @@ TEST_CASE("noise drawn ahead on a worker gives the frames and the cv::theRNG sta
 }
 
 TEST_CASE("a frame shows its own spots only: nothing is left where the previous frame had the LED") {
-    for (int which = 0; which < 4; ++which) {
+    for (int which = 0; which < kLooks; ++which) {
         CAPTURE(which);
         VirtualCameraConfig vc = config(which);
         vc.exposure_s = 0;  // no streak: the second frame's LED does not depend on the first
@@ -75,5 +81,35 @@ TEST_CASE("a frame shows its own spots only: nothing is left where the previous 
         CHECK(differing_pixels(h0, t0) > 20);
         const cv::Mat h1 = here.render(300, 200, 1.0), t1 = there.render(300, 200, 1.0);
         CHECK(differing_pixels(h1, t1) == 0);
+    }
+}
+
+TEST_CASE("pooled noise: every pixel N(0, sigma), white across the frame, uncorrelated between frames") {
+    VirtualCameraConfig vc = config(4);
+    vc.noise_sigma = 3;
+    vc.dropout_probability = 1;  // no LED: the frame is the background and the noise
+    VirtualCamera cam(ArenaSpec::default_arena(), vc);
+    cv::Mat bg8;
+    cam.background().convertTo(bg8, CV_32F);
+    std::vector<cv::Mat> noise;
+    for (int k = 0; k < 12; ++k) {
+        cv::Mat f;
+        cam.render(300, 200, k / 30.0).convertTo(f, CV_32F);
+        noise.push_back(f - bg8);
+    }
+    const auto corr = [](const cv::Mat& a, const cv::Mat& b) {
+        cv::Scalar ma, sa, mb, sb;
+        cv::meanStdDev(a, ma, sa);
+        cv::meanStdDev(b, mb, sb);
+        return (cv::mean((a - ma[0]).mul(b - mb[0]))[0]) / (sa[0] * sb[0]);
+    };
+    for (size_t k = 0; k < noise.size(); ++k) {
+        cv::Scalar m, sd;
+        cv::meanStdDev(noise[k], m, sd);
+        CHECK(std::fabs(m[0]) < 0.05);
+        CHECK(sd[0] == doctest::Approx(std::sqrt(9 + 1.0 / 12)).epsilon(0.03));  // + the 8-bit rounding
+        const cv::Mat& n = noise[k];
+        CHECK(std::fabs(corr(n.colRange(0, n.cols - 1), n.colRange(1, n.cols))) < 0.02);  // neighbours
+        if (k > 0) CHECK(std::fabs(corr(noise[k - 1], n)) < 0.02);                        // frames
     }
 }
