@@ -10,7 +10,7 @@ namespace gl::rig {
 using trainer::TrialFailure;
 
 LinkTrialRobot::LinkTrialRobot(link::Client& client, const RobotConfig& robot, LinkTrialRobotOptions opts)
-    : client_(client), robot_(robot), opts_(std::move(opts)), tele_(std::make_shared<TelemetryStats>()) {
+    : client_(client), robot_(robot), opts_(opts), tele_(std::make_shared<TelemetryStats>()) {
     if (!opts_.clock) opts_.clock = &steady_;
     if (opts_.keepalive_always) client_.set_keepalive(true);
     auto t = tele_;
