@@ -12,9 +12,9 @@ namespace {
 
 // What ends a pause by itself, for people (status file, console, notification).
 std::string clears_text(Condition c, const config::FaultConfig& f) {
-    const std::string auto_retry = f.auto_retry_s > 0
-                                       ? "a new try after " + plain_number(f.auto_retry_s, 6) + " s, or the operator"
-                                       : "the operator only (gaitlab resume-paused DIR)";
+    std::string auto_retry = f.auto_retry_s > 0
+                                 ? "a new try after " + plain_number(f.auto_retry_s, 6) + " s, or the operator"
+                                 : "the operator only (gaitlab resume-paused DIR)";
     switch (c) {
     case Condition::camera: return "frames from the camera again (reopened with back-off)";
     case Condition::led_not_visible: return "the LED seen again in the arena";

@@ -1,6 +1,7 @@
 #include "trainer/travel_model.h"
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace gl::trainer {
 namespace {
@@ -40,7 +41,7 @@ TravelMeasurement measure_travel(const Track& track, double period_s, double min
     const double t0 = v.front().t_s;
     std::vector<double> dts;
     for (size_t i = 1; i < v.size(); ++i) dts.push_back(v[i].t_s - v[i - 1].t_s);
-    std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2), dts.end());
     const double tol = std::max(period_s / 4, 0.75 * dts[dts.size() / 2]);
 
     // Positions at whole cycles.
@@ -65,12 +66,11 @@ TravelMeasurement measure_travel(const Track& track, double period_s, double min
     }
     // The steps' angles, unwrapped, weighted by their length (a step that barely moved says
     // little about where the gait goes).
-    double sw = 0, sk = 0, sa = 0, skk = 0, ska = 0, length = 0, prev = NAN;
+    double sw = 0, sk = 0, sa = 0, skk = 0, ska = 0, prev = NAN;
     const int steps = static_cast<int>(at.size()) - 1;
     for (int k = 0; k < steps; ++k) {
         const double dx = at[k + 1].x_mm - at[k].x_mm, dy = at[k + 1].y_mm - at[k].y_mm;
         const double len = std::hypot(dx, dy);
-        length += len;
         if (len < 1.0) continue;
         double a = std::atan2(dy, dx);
         if (!std::isnan(prev)) a = prev + wrap_pi(a - prev);
