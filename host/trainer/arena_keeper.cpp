@@ -1,6 +1,7 @@
 #include "trainer/arena_keeper.h"
 #include <array>
 #include <cmath>
+#include <limits>
 #include "trainer/plain_number.h"
 
 namespace gl::trainer {
@@ -20,9 +21,8 @@ const char* plan_name(TrialPlan::Kind k) {
 
 ArenaKeeper::ArenaKeeper(ArenaKeeperOptions opt, TrialRobot& robot, vision::PoseStream& poses, Journal& journal,
                          Assistance& assistance, std::function<void(double, double)> steer, ProgressReporter* progress)
-    : opt_(std::move(opt)),
+    : opt_(opt),
       robot_(robot),
-      poses_(poses),
       journal_(journal),
       assistance_(assistance),
       progress_(progress),
@@ -247,7 +247,7 @@ int ArenaKeeper::prepare_trial(const Genes& genes, int gait, int preferred_direc
         // No spot fits the whole trial, or homing did not get there: the way with the most
         // room for the predicted path (the boundary guard stops it in time).
         const auto m = models();
-        double best = -INFINITY;
+        double best = -std::numeric_limits<double>::infinity();
         const int dir = preferred_direction < 0 ? -1 : 1;
         for (int d : {dir, -dir}) {
             const TravelModel& tm = m[d > 0 ? 0 : 1];

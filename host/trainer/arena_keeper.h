@@ -73,7 +73,6 @@ private:
 
     ArenaKeeperOptions opt_;
     TrialRobot& robot_;
-    vision::PoseStream& poses_;
     Journal& journal_;
     Assistance& assistance_;
     ProgressReporter* progress_;
