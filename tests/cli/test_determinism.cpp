@@ -65,6 +65,7 @@ public:
         posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
         args.insert(args.begin(), GAITLAB_EXE);
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
         if (posix_spawn(&pid_, GAITLAB_EXE, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
