@@ -164,7 +164,7 @@ void FaultInjector::plug(double t_s, LoopStats& stats) {
 }
 
 void FaultInjector::check_supply(double t_s, LoopStats& stats) {
-    if (!f_.board_on_pack || !f_.battery.capacity_mah) return;
+    if (!f_.board_on_pack || f_.battery.capacity_mah == 0) return;
     const double v = twin_.battery_voltage_v();
     if (!browned_ && v < f_.brownout_v) {
         browned_ = true;

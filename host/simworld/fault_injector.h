@@ -68,7 +68,7 @@ public:
     std::vector<link::PortInfo> ports() const;
 
 private:
-    void record(LoopStats& stats, FaultKind kind, double t_s, double value);
+    static void record(LoopStats& stats, FaultKind kind, double t_s, double value);
     void unplug(double t_s, LoopStats& stats);
     void plug(double t_s, LoopStats& stats);
     void check_supply(double t_s, LoopStats& stats);
