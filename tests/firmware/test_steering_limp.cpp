@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdlib>
+#include <initializer_list>
 #include <iterator>
 #include <vector>
 
@@ -119,7 +120,7 @@ TEST_CASE("foot_target_scaled_q multiplies the horizontal excursion about x_offs
                 foot_target_scaled_q(p, leg, ph, -256, t);
                 CHECK(t.x_q8 == bwd.x_q8);
                 CHECK(t.y_q8 == bwd.y_q8);
-                for (int16_t k : {128, 102, 0, -51, -192}) {
+                for (int16_t k : std::initializer_list<int16_t>{128, 102, 0, -51, -192}) {
                     CAPTURE(k);
                     foot_target_scaled_q(p, leg, ph, k, t);
                     CHECK(t.y_q8 == fwd.y_q8);
