@@ -33,6 +33,7 @@ struct Background {
         posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
         args.insert(args.begin(), GAITLAB_EXE);
         std::vector<char*> argv;
+        argv.reserve(args.size() + 1);
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
         if (posix_spawn(&pid, GAITLAB_EXE, &fa, nullptr, argv.data(), environ) != 0) pid = -1;
