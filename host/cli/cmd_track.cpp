@@ -19,6 +19,7 @@ struct TrackOptions {
     bool view = false;
     double exposure = -1;
     int width = 640, height = 480;
+    std::vector<double> start_mm;  // where the LED stands when tracking starts (x y, arena mm)
 };
 
 void draw_view(const gl::vision::CapturePoseStream& ps, std::vector<cv::Point2d>& trail,
@@ -52,6 +53,10 @@ gl::cli::CommandRegistrar reg("track", [](CLI::App& app) {
     sub->add_option("--width", o->width, "camera width");
     sub->add_option("--height", o->height, "camera height");
     sub->add_flag("--view", o->view, "live view window (only when DISPLAY is set)");
+    sub->add_option("--start", o->start_mm,
+                    "where the LED stands at the start, X Y in arena mm: the first lock takes the spot there "
+                    "(not a brighter static one elsewhere)")
+        ->expected(2);
     sub->callback([o] {
         gl::vision::ArenaSpec arena = gl::vision::load_arena(o->arena);
         gl::vision::ArenaTrackerConfig cfg;
@@ -66,6 +71,16 @@ gl::cli::CommandRegistrar reg("track", [](CLI::App& app) {
         for (const auto& w : src->warnings) std::fprintf(stderr, "gaitlab track: warning: %s\n", w.c_str());
         const bool live = src->is_live();
         gl::vision::CapturePoseStream ps(std::move(src), arena, cfg);
+        if (!o->start_mm.empty()) {
+            const double x = o->start_mm[0], y = o->start_mm[1];
+            if (!(x >= 0 && x <= arena.length_mm && y >= 0 && y <= arena.width_mm)) {
+                char why[256];
+                std::snprintf(why, sizeof why, "--start %g %g: outside the arena (x 0..%g mm, y 0..%g mm in %s)", x, y,
+                              arena.length_mm, arena.width_mm, o->arena.c_str());
+                throw std::runtime_error(why);
+            }
+            ps.expect_led_at(x, y);
+        }
         gl::vision::TrackWriter out(o->out);
         const bool view = o->view && std::getenv("DISPLAY") && *std::getenv("DISPLAY");
         if (o->view && !view) std::fprintf(stderr, "gaitlab track: --view ignored: no DISPLAY\n");

@@ -26,6 +26,12 @@ struct SimFaultsConfig {
     FaultTimesConfig camera_gone;
     double camera_gone_s = 0;
     double camera_dropout = 0;  // per frame
+    // When frames reach the host (simworld::FrameDeliveryOptions): the delay after exposure
+    // (< 0: drawn per session from the seed, 50-150 ms), its jitter, frames held up by a hiccup.
+    double camera_latency_s = 0;
+    double camera_latency_jitter_s = 0;
+    double camera_late_probability = 0;
+    double camera_late_s = 0.2;
     double to_board_drop = 0, to_board_corrupt = 0, to_host_drop = 0, to_host_corrupt = 0;
     FaultTimesConfig reset;
     std::string reset_cause = "watchdog";  // or "external"

@@ -47,6 +47,10 @@ void read_sim_faults(const TomlReader& r, const toml::table& t, const std::strin
                            "camera_gone_per_hour",
                            "camera_gone_s",
                            "camera_dropout",
+                           "camera_latency_s",
+                           "camera_latency_jitter_s",
+                           "camera_late_probability",
+                           "camera_late_s",
                            "to_board_drop",
                            "to_board_corrupt",
                            "to_host_drop",
@@ -76,6 +80,10 @@ void read_sim_faults(const TomlReader& r, const toml::table& t, const std::strin
     read_times(r, t, path, "camera_gone", f.camera_gone);
     r.read(t, "camera_gone_s", path, f.camera_gone_s, 0.0, kMaxTimeS);
     r.read(t, "camera_dropout", path, f.camera_dropout, 0.0, 1.0);
+    r.read(t, "camera_latency_s", path, f.camera_latency_s, -1.0, 2.0);
+    r.read(t, "camera_latency_jitter_s", path, f.camera_latency_jitter_s, 0.0, 0.5);
+    r.read(t, "camera_late_probability", path, f.camera_late_probability, 0.0, 1.0);
+    r.read(t, "camera_late_s", path, f.camera_late_s, 0.0, 5.0);
     r.read(t, "to_board_drop", path, f.to_board_drop, 0.0, 1.0);
     r.read(t, "to_board_corrupt", path, f.to_board_corrupt, 0.0, 1.0);
     r.read(t, "to_host_drop", path, f.to_host_drop, 0.0, 1.0);

@@ -16,6 +16,9 @@ public:
     explicit CameraFeed(Open open);
     bool next(vision::PoseSample& out, double timeout_s) override;
     void flush() override;
+    // Summed over every stream opened so far; the time base is the open stream's.
+    vision::FrameCounts frame_counts() const override;
+    double now_s() const override;
     // Closes and opens again; false with why when it cannot be opened (then next() has nothing).
     bool reopen(std::string& why);
     int reopens() const { return reopens_; }
@@ -24,6 +27,7 @@ private:
     Open open_;
     std::unique_ptr<vision::PoseStream> inner_;
     int reopens_ = 0;
+    vision::FrameCounts closed_;  // the counts of the streams closed by reopen()
 };
 
 }  // namespace gl::rig

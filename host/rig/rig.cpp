@@ -48,6 +48,7 @@ void apply_sim_faults(const config::SimFaultsConfig& c, simworld::SimWorldOption
     f.camera_gone = fault_times(c.camera_gone);
     f.camera_gone_s = c.camera_gone_s;
     o.camera.dropout_probability = c.camera_dropout;
+    o.camera.delivery = {c.camera_latency_s, c.camera_latency_jitter_s, c.camera_late_probability, c.camera_late_s};
     f.to_board_drop = c.to_board_drop;
     f.to_board_corrupt = c.to_board_corrupt;
     f.to_host_drop = c.to_host_drop;

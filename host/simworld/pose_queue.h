@@ -1,12 +1,16 @@
 // The sim world's PoseStream: the tracked samples on their way from the vision side to the host,
-// with timeouts in virtual time. next() returns the oldest queued sample; without one it returns
-// false once the vision has processed a frame later than now + timeout (frames are processed in
-// order; camera off: once the clock has passed that time), when the world has not started, or
-// after close() (at once, so no caller waits on a stopped world). flush() drops the queued
-// samples and those of frames still in the pipeline that were taken before it. At most
-// max_queued samples are kept (a host not reading loses the oldest).
+// with timeouts in virtual time. Each frame is delivered when the camera would hand it over
+// (FrameDelivery: its exposure plus the camera's latency) and its sample carries that time.
+// next() returns the oldest sample delivered by now; without one it returns false once the
+// clock has passed now + timeout and the vision has processed a frame delivered later than
+// that (frames are processed in order; camera off: once the clock has passed it), when the
+// world has not started, or after close() (at once, so no caller waits on a stopped world).
+// flush() drops the samples delivered before it. At most max_queued samples are kept (a host
+// not reading loses the oldest).
 // A camera fault: skip() marks a frame time with no frame (a stopped camera: next() then times
-// out in virtual time as without a sample); fail() is a capture that failed (next() returns
+// out in virtual time as without a sample; when frames come again within a second, the missing
+// ones come first as invalid samples with reason camera_gap, as vision::CapturePoseStream gives
+// a webcam's dropped frames); fail() is a capture that failed (next() returns
 // false at once, queued samples are dropped) until reopen() succeeds, which it does once the
 // clock has reached the time fail() gave.
 //
@@ -26,6 +30,7 @@
 #include <vector>
 
 #include "link/link_driver.h"
+#include "simworld/frame_delivery.h"
 #include "simworld/virtual_clock.h"
 #include "vision/pose_stream.h"
 
@@ -34,12 +39,17 @@ namespace gl::simworld {
 class PoseQueue final : public vision::PoseStream {
 public:
     // camera: frames will come (false: next() waits for the clock instead).
-    PoseQueue(const VirtualClock& clock, bool camera, std::size_t max_queued);
+    PoseQueue(const VirtualClock& clock, bool camera, std::size_t max_queued, FrameDelivery delivery);
 
     bool next(vision::PoseSample& out, double timeout_s) override;
     void flush() override;
+    // dropped: frames a stopped camera did not give (skip()) and samples lost to max_queued;
+    // late: frames FrameDelivery held up.
+    vision::FrameCounts frame_counts() const override;
+    double now_s() const override { return clock_.now_s(); }
+    double latency_s() const { return delivery_.latency_s(); }  // the camera's delivery delay
 
-    // The sample of the frame taken at virtual time t_s (frames come in order).
+    // The sample of the frame exposed at virtual time t_s (frames come in order).
     void push(double t_s, const vision::PoseSample& sample);
     // Camera off: lets a waiting next() compare the clock with its deadline.
     void clock_moved();
@@ -67,9 +77,12 @@ private:
     const std::size_t max_queued_;
     mutable std::mutex m_;
     std::condition_variable cv_;
-    std::deque<vision::PoseSample> samples_;
-    double flush_t_ = kNever;  // samples of frames taken before this virtual time are dropped
-    double done_t_ = kNever;   // virtual time of the last frame processed
+    FrameDelivery delivery_;
+    std::deque<vision::PoseSample> samples_;  // t_s: the delivery time, in order
+    double flush_t_ = kNever;                 // samples delivered before this virtual time are dropped
+    double done_t_ = kNever;                  // delivery time of the last frame processed
+    int64_t skipped_ = 0, late_ = 0;
+    std::vector<double> gap_;  // delivery times of the frames skipped since the last push()
     bool open_ = false, closed_ = false;
     uint64_t dropped_ = 0;
     bool failed_ = false;

@@ -120,7 +120,8 @@ struct SimWorld::Impl {
                                                                    : WirePort::make_pty(o.pty_symlink))),
           board(std::make_unique<emu::EmulatedBoard>(board_options(o), transport)),
           twin(std::make_unique<twin::Twin>(twin_options(o))),
-          poses(clock, o.camera.enabled, o.max_queued_poses),
+          poses(clock, o.camera.enabled, o.max_queued_poses,
+                FrameDelivery(o.camera.delivery, o.seed, 1.0 / o.camera.fps)),
           experimenter(opt, arena, *board, *twin),
           faults(opt, *board, *twin, *transport, poses),
           guard(o.lockstep ? 0.0 : o.guard_ms, o.guard_wait_s, *transport, stop_req) {

@@ -38,6 +38,7 @@
 #include "core/types.h"
 #include "link/link_driver.h"
 #include "link/port_list.h"
+#include "simworld/frame_delivery.h"
 #include "simworld/sim_faults.h"
 #include "twin/twin.h"
 #include "twin/twin_options.h"
@@ -64,6 +65,9 @@ struct SimCameraOptions {
     // peak 80-600 grey levels (a clipped core above ~180), blooming in half the sessions,
     // exposure 0-10 ms (motion blur). false: the virtual camera's default small LED.
     bool random_led_look = true;
+    // When frames reach the host (frame_delivery.h). Default: at exposure. A webcam's 50-150 ms
+    // with jitter: latency_s < 0 (drawn from the seed) and jitter_s 0.008.
+    FrameDeliveryOptions delivery;
 };
 
 struct SimWorldOptions {

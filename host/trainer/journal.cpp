@@ -1,6 +1,7 @@
 #include "trainer/journal.h"
 #include <fcntl.h>
 #include <unistd.h>
+#include <cmath>
 #include <filesystem>
 #include "trainer/sqlite_db.h"
 
@@ -27,6 +28,7 @@ CREATE TABLE trials(
   samples INTEGER NOT NULL, invalid_samples INTEGER NOT NULL,
   end_reason TEXT NOT NULL, telemetry TEXT NOT NULL, track TEXT NOT NULL,
   wall_time TEXT NOT NULL DEFAULT '',
+  frames_dropped INTEGER, frames_late INTEGER, latency_s REAL,
   UNIQUE(gait, repeat, attempt));
 -- A repeat is scored exactly once: no trial counted twice, whatever happens around a crash.
 CREATE UNIQUE INDEX one_valid_trial_per_repeat ON trials(gait, repeat) WHERE valid = 1;
@@ -50,6 +52,12 @@ void upgrade(SqliteDb& db) {
     db.exec(kEventsTable);
     if (!has_column(db, "trials", "wall_time"))
         db.exec("ALTER TABLE trials ADD COLUMN wall_time TEXT NOT NULL DEFAULT ''");
+    // The camera per trial; NULL in the rows written before.
+    for (const char* c : {"frames_dropped INTEGER", "frames_late INTEGER", "latency_s REAL"}) {
+        const std::string def(c);
+        if (!has_column(db, "trials", def.substr(0, def.find(' ')).c_str()))
+            db.exec(("ALTER TABLE trials ADD COLUMN " + def).c_str());
+    }
 }
 
 void configure(SqliteDb& db) {
@@ -183,8 +191,8 @@ int64_t Journal::commit_trial(const TrialRecord& r) {
     Statement st(*db_,
                  "INSERT INTO trials(gait, repeat, attempt, direction, valid, reason, non_motion, d_mm, v_mm_s, "
                  "lpath_mm, raw_lpath_mm, duration_s, w_mj, charge_mas, robot_duration_s, score, samples, "
-                 "invalid_samples, end_reason, telemetry, track, wall_time) "
-                 "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+                 "invalid_samples, end_reason, telemetry, track, wall_time, frames_dropped, frames_late, latency_s) "
+                 "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     const auto& m = r.metrics;
     st.bind(1, r.label.gait)
         .bind(2, r.label.repeat)
@@ -207,7 +215,10 @@ int64_t Journal::commit_trial(const TrialRecord& r) {
         .bind(19, r.end_reason)
         .bind(20, r.telemetry)
         .bind(21, encode_track(r.track))
-        .bind(22, r.wall_time);
+        .bind(22, r.wall_time)
+        .bind(23, r.frames_dropped)
+        .bind(24, r.frames_late);
+    if (std::isfinite(r.latency_s)) st.bind(25, r.latency_s);  // unbound: NULL, not measured
     st.run();  // a single INSERT outside BEGIN is its own durable transaction
     return db_->last_insert_rowid();
 }
@@ -276,7 +287,8 @@ std::vector<JournalTrial> Journal::trials() const {
     Statement st(*db_,
                  "SELECT t.id, g.generation, t.gait, t.repeat, t.attempt, t.direction, t.valid, t.reason, "
                  "t.non_motion, t.d_mm, t.v_mm_s, t.lpath_mm, t.raw_lpath_mm, t.duration_s, t.w_mj, t.charge_mas, "
-                 "t.robot_duration_s, t.score, t.samples, t.invalid_samples, t.end_reason, t.telemetry, t.wall_time "
+                 "t.robot_duration_s, t.score, t.samples, t.invalid_samples, t.end_reason, t.telemetry, t.wall_time, "
+                 "t.frames_dropped, t.frames_late, t.latency_s "
                  "FROM trials t JOIN gaits g ON g.gait = t.gait ORDER BY t.id");
     std::vector<JournalTrial> out;
     while (st.step()) {
@@ -302,6 +314,9 @@ std::vector<JournalTrial> Journal::trials() const {
         t.end_reason = st.column_text(20);
         t.telemetry = st.column_text(21);
         t.wall_time = st.column_text(22);
+        if (!st.column_null(23)) t.frames_dropped = st.column_int(23);
+        if (!st.column_null(24)) t.frames_late = st.column_int(24);
+        if (!st.column_null(25)) t.latency_s = st.column_double(25);
         out.push_back(std::move(t));
     }
     return out;

@@ -5,6 +5,7 @@
 // reason, firmware telemetry summary, and the wall-clock time it started), and the session's
 // events (below). A session killed at any point resumes from here.
 #pragma once
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +40,9 @@ struct JournalTrial {
     int samples = 0, invalid_samples = 0;
     std::string end_reason, telemetry;
     std::string wall_time;  // when the attempt started (UTC, ISO 8601); empty in older journals
+    // The camera during the attempt (TrialRecord); -1 and NaN in older journals.
+    int64_t frames_dropped = -1, frames_late = -1;
+    double latency_s = NAN;
 };
 
 // Something that happened around the trials, for the operator and the report: a human

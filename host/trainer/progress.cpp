@@ -29,13 +29,16 @@ double ConsoleProgress::eta_s(const Progress& p) const {
 }
 
 std::string ConsoleProgress::status(const Progress& p) const {
-    char buf[320];
+    char buf[400];
+    std::string frames;
+    if (p.frames_dropped >= 0)
+        frames = "  frames dropped " + std::to_string(p.frames_dropped) + " late " + std::to_string(p.frames_late);
     std::snprintf(
-        buf, sizeof buf, "gen %d/%d  gait %d (%d/%d)  repeat %d/%d%s  trials %d/%d  best %s%s  ETA %s", p.generation,
+        buf, sizeof buf, "gen %d/%d  gait %d (%d/%d)  repeat %d/%d%s  trials %d/%d  best %s%s%s  ETA %s", p.generation,
         p.generations, p.gait, p.gait_in_generation, p.gaits_in_generation, p.repeat, p.repeats,
         p.attempt > 1 ? (" try " + std::to_string(p.attempt)).c_str() : "", p.trials_done, p.trials_total,
         p.have_best ? (plain_number(p.best_score, 4) + " (gait " + std::to_string(p.best_gait) + ")").c_str() : "-",
-        p.interventions >= 0 ? ("  interventions " + std::to_string(p.interventions)).c_str() : "",
+        p.interventions >= 0 ? ("  interventions " + std::to_string(p.interventions)).c_str() : "", frames.c_str(),
         format_duration(eta_s(p)).c_str());
     return buf;
 }

@@ -3,6 +3,7 @@
 // the output is not a terminal (a pipe, a log file).
 #pragma once
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -18,6 +19,8 @@ struct Progress {
     double best_score = 0;
     int best_gait = 0;
     int interventions = -1;  // carries of the robot by hand so far this run (-1: not counted, not shown)
+    // Camera frames dropped and late in this run's trials so far (TrialRecord; -1: not shown).
+    int64_t frames_dropped = -1, frames_late = -1;
 };
 
 class ProgressReporter {

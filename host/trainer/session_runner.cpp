@@ -61,6 +61,7 @@ SessionSummary SessionRunner::run() {
     };
 
     TrialRunner runner(cfg_.trial, cfg_.fitness, robot_, poses_);
+    int64_t frames_dropped = 0, frames_late = 0;  // this run's trials (the progress line)
     if (hooks_) runner.set_boundary(hooks_->boundary());
     auto finish = [&](SessionSummary& s) {
         if (hooks_) s.hooks = hooks_->counts();
@@ -140,9 +141,13 @@ SessionSummary SessionRunner::run() {
                         if (sup && sup->stopping()) return stopped();  // stopped during a rescue
                         p.interventions = hooks_->counts().interventions;
                     }
+                    p.frames_dropped = frames_dropped;
+                    p.frames_late = frames_late;
                     progress_.trial_started(p);
 
                     TrialRecord rec = runner.run(g.genes, label);
+                    frames_dropped += rec.frames_dropped;
+                    frames_late += rec.frames_late;
                     if (sup) sup->after_trial(rec);
                     const int64_t trial_id = journal_.commit_trial(rec);
                     if (sup) sup->trial_committed(rec, trial_id);
@@ -161,6 +166,8 @@ SessionSummary SessionRunner::run() {
                     p.trials_done = static_cast<int>(scored_repeats.size());
                     refresh_best(p);
                     if (hooks_) p.interventions = hooks_->counts().interventions;
+                    p.frames_dropped = frames_dropped;
+                    p.frames_late = frames_late;
                     progress_.trial_finished(p, rec.valid, rec.score, rec.reason);
                     if (rec.valid) break;
                 }

@@ -23,9 +23,10 @@ bool CapturePoseStream::next(PoseSample& out, double timeout_s) {
         double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
         Frame f;
         if (!capture_.pop(f, std::max(0.0, left))) return false;
+        const double fps = capture_.source().nominal_fps();
+        if (fps > 0 && capture_.source().now_s() - f.t_s > 2.0 / fps) ++late_;
         const PoseSample s = tracker_.process(f.image, f.t_s);
         const int64_t gap = last_index_ >= 0 ? f.index - last_index_ - 1 : 0;
-        const double fps = capture_.source().nominal_fps();
         if (tracker_.calibrated() && gap > 0 && fps > 0 && gap <= int64_t(fps)) {
             // The dropped frames' slots, evenly between the frames around them.
             for (int64_t k = 1; k <= gap; ++k) {
@@ -49,6 +50,11 @@ bool CapturePoseStream::next(PoseSample& out, double timeout_s) {
         pending_.pop_front();
         return true;
     }
+}
+
+FrameCounts CapturePoseStream::frame_counts() const {
+    const CaptureStats c = capture_.stats();
+    return {c.dropped_source + c.dropped_queue, late_};
 }
 
 void CapturePoseStream::flush() {

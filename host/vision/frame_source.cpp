@@ -77,6 +77,9 @@ public:
     std::string name() const override { return name_; }
     bool is_live() const override { return live_; }
     double nominal_fps() const override { return fps_; }
+    double now_s() const override {
+        return live_ ? std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() : NAN;
+    }
     void set_fps(double f) { fps_ = f; }
     void start_clock() { t0_ = std::chrono::steady_clock::now(); }
 

@@ -2,6 +2,7 @@
 // sequence (printf pattern such as frames/%04d.png) or `sim` (the virtual camera following a
 // scripted LED path). Every frame carries its own timestamp.
 #pragma once
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -32,6 +33,9 @@ public:
     virtual double nominal_fps() const = 0;
     // The source's true intrinsics when known (the virtual camera).
     virtual std::optional<Intrinsics> known_intrinsics() const { return std::nullopt; }
+    // A live source's clock, in the time base of its frames' t_s; NaN for files and the sim
+    // source (their time is media time).
+    virtual double now_s() const { return NAN; }
     // Settings the device refused (a live camera's set() returning false or not sticking).
     std::vector<std::string> warnings;
 };

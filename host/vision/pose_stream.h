@@ -3,6 +3,7 @@
 // Implemented by the webcam/file/virtual-camera tracking pipeline and, in tests, by recorded
 // or generated tracks; the trial runner consumes only this.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <string_view>
@@ -50,6 +51,15 @@ struct PoseSample {
     float confidence = 0;                           // 0..1: how well the spot matches the LED's model
 };
 
+// Frames the camera did not deliver, or delivered late, since the stream was made (a reopened
+// camera keeps counting). dropped: frames that never reached the tracker (gaps in the camera's
+// frame numbers, a stopped camera's missing frames, frames a full queue discarded). late:
+// frames that reached the tracker more than two frame periods after they were due.
+struct FrameCounts {
+    int64_t dropped = 0;
+    int64_t late = 0;
+};
+
 class PoseStream {
 public:
     virtual ~PoseStream() = default;
@@ -58,6 +68,10 @@ public:
     virtual bool next(PoseSample& out, double timeout_s) = 0;
     // Drops samples buffered so far, so a trial starts with fresh positions.
     virtual void flush() = 0;
+    virtual FrameCounts frame_counts() const { return {}; }
+    // The current time in the samples' time base (a sample's t_s is when its frame reached the
+    // host), or NaN when the stream has no clock (a file played as fast as it is read).
+    virtual double now_s() const { return NAN; }
 };
 
 }  // namespace gl::vision

@@ -88,3 +88,40 @@ TEST_CASE("gaitlab train --sim-fault: a bad key or value is refused before the s
     CHECK(real.err.find("--sim-fault needs --robot sim") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir));
 }
+
+TEST_CASE("gaitlab track --start: the first lock takes the LED at the known start, not a spot elsewhere") {
+    const std::string dir = std::string(GAITLAB_BINARY_DIR) + "/tmp_cli_track_start";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string arena = std::string(GAITLAB_SOURCE_DIR) + "/config/arena.toml";
+    auto rows = [](const std::string& path, int& valid) {
+        std::ifstream in(path);
+        std::string line;
+        int n = 0;
+        valid = 0;
+        std::getline(in, line);  // header
+        while (std::getline(in, line)) {
+            ++n;
+            valid += line.find(",1,ok") != std::string::npos;
+        }
+        return n;
+    };
+    // The sim source's LED starts at the arena's centre (vision::demo_led_path).
+    auto at = run({"track", "--camera", "sim", "--arena", arena, "--out", dir + "/at.csv", "--duration", "2", "--start",
+                   "300", "200"});
+    REQUIRE_MESSAGE(at.code == 0, at.err);
+    int valid = 0;
+    const int n = rows(dir + "/at.csv", valid);
+    CHECK(n > 50);
+    CHECK(valid == n);
+    // Told the LED stands 250 mm from where it is, the tracker takes no spot.
+    auto away = run({"track", "--camera", "sim", "--arena", arena, "--out", dir + "/away.csv", "--duration", "2",
+                     "--start", "100", "100"});
+    REQUIRE_MESSAGE(away.code == 0, away.err);
+    CHECK(rows(dir + "/away.csv", valid) > 50);
+    CHECK(valid == 0);
+    auto outside = run({"track", "--camera", "sim", "--arena", arena, "--out", dir + "/x.csv", "--start", "700", "0"});
+    CHECK(outside.code != 0);
+    CHECK(outside.err.find("--start 700 0: outside the arena (x 0..600 mm, y 0..400 mm") != std::string::npos);
+    std::filesystem::remove_all(dir);
+}

@@ -1,5 +1,7 @@
 // The journal's events table and the trials' wall-clock times (docs/journal.md).
 #include <doctest/doctest.h>
+
+#include <cmath>
 #include <unistd.h>
 #include <filesystem>
 #include <regex>
@@ -77,10 +79,13 @@ TEST_CASE("journal: one written before events and trial times opens, gains both,
     const std::string path = scratch_journal("upgrade");
     { Journal::create(path, "name = \"u\"\n", "u.toml"); }
     {
-        // Take the journal back to the earlier layout: no events table, no trials.wall_time.
+        // Take the journal back to the earlier layout: no events table, no trials.wall_time,
+        // no camera columns.
         SqliteDb db(path, false);
         db.exec("DROP TABLE events");
         db.exec("ALTER TABLE trials DROP COLUMN wall_time");
+        for (const char* c : {"frames_dropped", "frames_late", "latency_s"})
+            db.exec((std::string("ALTER TABLE trials DROP COLUMN ") + c).c_str());
         db.exec(
             "INSERT INTO generations(generation, rng_state) VALUES(1, 'rng');"
             "INSERT INTO gaits VALUES(1, 1, 'named', '', 'walk', 1000, 0, 0.75, 0.5, 0.75, 0.25, 0.75, 0.75, 0.75,"
@@ -93,6 +98,37 @@ TEST_CASE("journal: one written before events and trial times opens, gains both,
     REQUIRE(trials.size() == 1);
     CHECK(trials[0].reason == "old");
     CHECK(trials[0].wall_time.empty());
+    CHECK(trials[0].frames_dropped == -1);  // not recorded then
+    CHECK(trials[0].frames_late == -1);
+    CHECK(std::isnan(trials[0].latency_s));
     j.commit_event({0, "", "resume", "resumed", "{}", 0});
     CHECK(j.events().size() == 1);
+    // The session goes on with the camera figures in its new trials.
+    TrialRecord r;
+    r.label = {1, 1, 1, 2, 1};
+    r.reason = "camera gap";
+    r.frames_dropped = 18;
+    r.frames_late = 2;
+    r.latency_s = 0.125;
+    j.commit_trial(r);
+    trials = j.trials();
+    REQUIRE(trials.size() == 2);
+    CHECK(trials[1].frames_dropped == 18);
+    CHECK(trials[1].frames_late == 2);
+    CHECK(trials[1].latency_s == 0.125);
+}
+
+TEST_CASE("journal: a trial's camera figures are kept, an unmeasured latency as NaN") {
+    const std::string path = scratch_journal("trial-camera");
+    Journal j = Journal::create(path, "name = \"t\"\n", "t.toml");
+    j.commit_generation(1, {{1, 1, Operator::named, {}, "walk", Genes{}}}, "rng");
+    TrialRecord r;
+    r.label = {1, 1, 1, 1, 1};
+    r.frames_dropped = 3;
+    j.commit_trial(r);
+    const auto trials = j.trials();
+    REQUIRE(trials.size() == 1);
+    CHECK(trials[0].frames_dropped == 3);
+    CHECK(trials[0].frames_late == 0);
+    CHECK(std::isnan(trials[0].latency_s));
 }

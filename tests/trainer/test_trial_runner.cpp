@@ -152,3 +152,61 @@ TEST_CASE("trial runner: measurement failures give invalid trials with the reaso
         CHECK(r.track.size() > 100);  // the track is kept for the journal
     }
 }
+
+namespace {
+
+// A robot filmed by a camera `latency_s` late, on one clock (the stream's, PoseStream::now_s):
+// frames exposed every 1/30 s reach the host latency_s later, stamped then; the LED stands at
+// x = 100 until START_TRIAL, then moves at 100 mm/s for the trial's 7 T and stands again.
+struct LateCameraRig : TrialRobot, gl::vision::PoseStream {
+    explicit LateCameraRig(double latency) : latency_s(latency) {}
+    double latency_s, now = 0, start = NAN, trial_s = 0;
+    int64_t k = 0;
+    double x_at(double exposure) const {
+        if (!(exposure > start)) return 100;
+        return 100 + 100 * std::min(exposure - start, trial_s);
+    }
+    void hold_start_pose(double settle_s) override { now += settle_s; }
+    void set_gait(const Genes& g) override { trial_s = 7 * g.T_ms() / 1000; }
+    void start_trial(int, int) override {
+        now += 0.004;  // the START_TRIAL round trip
+        start = now;
+    }
+    TrialOutcome wait_trial_done(double) override { return {"", 1000.0, 100.0, trial_s, "cycles_done", ""}; }
+    void stop() noexcept override {}
+    bool next(gl::vision::PoseSample& out, double) override {
+        const double exposure = double(k++) / 30, delivered = exposure + latency_s;
+        now = std::max(now, delivered);
+        out = {delivered, x_at(exposure), 200.0, true};
+        return true;
+    }
+    void flush() override {
+        while (double(k) / 30 + latency_s < now) ++k;  // the frames delivered so far are gone
+    }
+    double now_s() const override { return now; }
+};
+
+}  // namespace
+
+TEST_CASE("trial runner: a camera 120 ms late gives the trial of a camera without delay, and the delay measured") {
+    auto trial = [](double latency_s) {
+        LateCameraRig rig(latency_s);
+        TrialRunner runner({}, {}, rig, rig);
+        return runner.run(trot(), {1, 1, 1, 1, 1});  // 7 T = 4.2 s: 420 mm at 100 mm/s
+    };
+    const TrialRecord none = trial(0), late = trial(0.12);
+    REQUIRE(none.valid);
+    REQUIRE(late.valid);
+    // The last frame in which the LED still stood: less than a frame period after the delay.
+    CHECK(none.latency_s >= 0);
+    CHECK(none.latency_s < 1.0 / 30);
+    CHECK(late.latency_s >= 0.12 - 1.0 / 30);
+    CHECK(late.latency_s < 0.12 + 1.0 / 30);
+    // The whole trial is in the window: its start at x = 100, its 420 mm, its 7 T.
+    for (const TrialRecord* r : {&none, &late}) {
+        CHECK(std::abs(r->track.front().x_mm - 100) <= TrialRunner::kOnsetMm);  // a frame of the robot standing
+        CHECK(r->metrics.d_mm == doctest::Approx(420).epsilon(0.01));
+        CHECK(r->metrics.duration_s == doctest::Approx(4.2).epsilon(0.01));
+    }
+    CHECK(late.score == doctest::Approx(none.score).epsilon(0.02));
+}
