@@ -38,6 +38,7 @@
 #include "core/types.h"
 #include "link/link_driver.h"
 #include "link/port_list.h"
+#include "simworld/frame_delivery.h"
 #include "simworld/sim_faults.h"
 #include "twin/twin.h"
 #include "twin/twin_options.h"
@@ -71,6 +72,9 @@ struct SimCameraOptions {
     // runs, when the vision is inline (lock-step).
     int noise_pool_frames = 32;
     bool noise_ahead = false;
+    // When frames reach the host (frame_delivery.h). Default: at exposure. A webcam's 50-150 ms
+    // with jitter: latency_s < 0 (drawn from the seed) and jitter_s 0.008.
+    FrameDeliveryOptions delivery;
 };
 
 struct SimWorldOptions {
