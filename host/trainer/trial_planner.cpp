@@ -53,9 +53,13 @@ std::vector<std::vector<PathPoint>> possible_paths(const TravelModel& m, double 
     return out;
 }
 
-// How near the border a predicted position may come: the margin, the slack and the sway.
+// How much room a predicted position keeps inside the guard's limits: the slack and the sway.
+double clearance_mm(const TravelModel& m, const PlannerConfig& cfg) {
+    return cfg.side_slack_mm + (m.sway_mm >= 0 ? m.sway_mm : cfg.default_sway_mm);
+}
+// How near the border a predicted position may come: the margin and the clearance.
 double edge_mm(const BoundaryGuard& guard, const TravelModel& m, const PlannerConfig& cfg) {
-    return guard.margin_mm + cfg.side_slack_mm + (m.sway_mm >= 0 ? m.sway_mm : cfg.default_sway_mm);
+    return guard.margin_mm + clearance_mm(m, cfg);
 }
 
 struct Candidate {
@@ -100,7 +104,7 @@ bool path_fits(const BoundaryGuard& guard, const TravelModel& model, double x_mm
     // A robot that starts inside the margin of a side may walk out of it (the guard's start
     // allowance); every predicted position keeps the slack and the sway from the guard's limits.
     const GuardLimits limits = guard.limits(x_mm, y_mm);
-    const double edge = edge_mm(guard, model, cfg) - guard.margin_mm;
+    const double edge = clearance_mm(model, cfg);
     const double tol = cfg.heading_sigma_rad + bend_uncertainty(model, cfg);
     double worst = INFINITY;
     for (const auto& p : possible_paths(model, x_mm, y_mm, heading_rad, direction, cycles, tol, cfg))

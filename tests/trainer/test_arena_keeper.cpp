@@ -264,38 +264,44 @@ struct JammedRobot : KinematicRobot {
 };
 
 TEST_CASE("arena keeper: a robot that cannot walk for a while stands and walks again, nobody is asked") {
-    const std::string path = scratch_journal("keeper-jam");
-    Journal j = Journal::create(path, "name = \"k\"\n", "k.toml");
-    JammedRobot bot;
-    bot.stuck = true;
-    bot.free_at_s = 20;  // a jam of 20 s; the keeper stands 30 s before asking for help
-    FakeAssistance help(bot);
-    ArenaKeeperOptions o;
-    o.guard.enabled = true;
-    o.homing_gait = named_gait("trot");
-    ArenaKeeper keeper(o, bot, bot, j, help, [&](double l, double r) { bot.set_steering(l, r); });
-    keeper.before_trial(named_gait("trot"), 1, 1);
-    CHECK(help.rescues == 0);
-    CHECK(keeper.counts().falls == 0);
-    CHECK(j.events("fall").empty());
-    CHECK(j.events("intervention").empty());
-    const auto waits = j.events("immobile");
+    // A jam of 20 s before the first trial, with the keeper standing immobile_wait_s before it asks.
+    struct Run {
+        Journal j;
+        int rescues = 0;
+        HookCounts counts;
+        RobotPose pose;
+    };
+    auto run = [](const std::string& name, double immobile_wait_s) {
+        Run r{Journal::create(scratch_journal(name), "name = \"k\"\n", "k.toml"), 0, {}, {}};
+        JammedRobot bot;
+        bot.stuck = true;
+        bot.free_at_s = 20;
+        FakeAssistance help(bot);
+        ArenaKeeperOptions o;
+        o.guard.enabled = true;
+        o.homing_gait = named_gait("trot");
+        o.immobile_wait_s = immobile_wait_s;
+        ArenaKeeper keeper(o, bot, bot, r.j, help, [&](double l, double rr) { bot.set_steering(l, rr); });
+        keeper.before_trial(named_gait("trot"), 1, 1);
+        r.rescues = help.rescues;
+        r.counts = keeper.counts();
+        r.pose = keeper.last_pose();
+        return r;
+    };
+    Run waited = run("keeper-jam", 30);
+    CHECK(waited.rescues == 0);
+    CHECK(waited.counts.falls == 0);
+    CHECK(waited.j.events("fall").empty());
+    CHECK(waited.j.events("intervention").empty());
+    const auto waits = waited.j.events("immobile");
     REQUIRE(waits.size() == 1);
     CHECK(waits[0].detail_json == R"({"wait_s":30,"freed":true})");
-    CHECK(keeper.last_pose().heading_known);  // the probe after the wait measured it
+    CHECK(waited.pose.heading_known);  // the probe after the wait measured it
 
     // Without the wait the same jam is a fall and a rescue.
-    const std::string path2 = scratch_journal("keeper-jam-nowait");
-    Journal j2 = Journal::create(path2, "name = \"k\"\n", "k.toml");
-    JammedRobot bot2;
-    bot2.stuck = true;
-    bot2.free_at_s = 20;
-    FakeAssistance help2(bot2);
-    o.immobile_wait_s = 0;
-    ArenaKeeper keeper2(o, bot2, bot2, j2, help2, [&](double l, double r) { bot2.set_steering(l, r); });
-    keeper2.before_trial(named_gait("trot"), 1, 1);
-    CHECK(help2.rescues == 1);
-    CHECK(keeper2.counts().falls == 1);
+    Run at_once = run("keeper-jam-nowait", 0);
+    CHECK(at_once.rescues == 1);
+    CHECK(at_once.counts.falls == 1);
 }
 
 TEST_CASE("no assistance: a rescue on real hardware stops the session naming what is needed") {
